@@ -1,0 +1,20 @@
+# warpengine-sim: a SystemC/TLM model of the WarpEngine, a sort-first parallel IBRW architecture.
+cmake_minimum_required(VERSION 3.22)
+project(warpengine-sim VERSION 0.1.0 LANGUAGES C CXX)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(SystemCCache)     # finds SystemC (bootstrap's cache) and takes its C++ standard
+include(WarpEngineTargets) # we_library / we_test helpers, warnings, sanitizers
+
+find_package(glm REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Catch2 2.13 REQUIRED)
+include(CTest)
+include(Catch)
+
+add_subdirectory(model)
+add_subdirectory(scenes)
+add_subdirectory(host)
+add_subdirectory(testbench)

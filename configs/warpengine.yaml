@@ -1,0 +1,51 @@
+# The WarpEngine as the paper describes it ("Sort-First Parallelism for Image-Based Rendering").
+# Every key and its meaning: `warpengine-sim config list`, `warpengine-sim config explain KEY`.
+nodes: 4                        # 4 nodes, the 6x4 VGA regions interleaved over them (3.2)
+
+output:
+  resolution: VGA               # 720x486 (3.1)
+  fov: 70 deg
+  rate: 30 Hz
+
+tile:
+  size: 16                      # 16x16 samples
+  sample_bytes: 8 B             # colour and depth: 2 KB a tile (3.2)
+
+region:
+  width: 128                    # 128x128 pixels = 256x256 warpbuffer locations (3.1)
+  height: 128
+
+warpbuffer:
+  supersampling: 2              # 2x2 (1.2)
+  access_bytes: 10 B            # per subsample (1.2)
+
+warp_array:
+  clock: 300 MHz                # (3.3)
+  warp_cycles: 2000             # about 2000 cycles to warp a tile...
+  output_cycles: 256            # ...plus n x 256 to output n subsamples a sample
+  subsamples: 8                 # n where it is predicted (8 to 16 measured, 1.2)
+
+region_accumulator:
+  sample_processors: 4          # (2.4)
+
+tile_cache:
+  capacity: 256 Mbit            # one SDRAM chip: 16 Ktiles (3.2)
+  chips: 1
+  bandwidth: 266 MB/s           # 16 pins at 133 MHz
+  instruction_share: 0.5        # half kept for warp-array instructions
+
+agp:
+  bandwidth: 533 MB/s           # AGP 2x; AGP 4x is 1066 MB/s (3.2)
+  latency: 1 us
+
+ring:
+  bandwidth: 8 Gb/s             # 8 to 64 Gb/s attainable (3.2)
+  hop_latency: 10 ns
+  buffer_depth: 4
+
+host:
+  mode: vfc                     # vfc | vfcts | oc (3)
+  segments: 8                   # up to 8 depth segments a tile
+  allocation: static            # regions interleaved over nodes (3.2)
+  imbalance_bound: 1.2
+  cache_policy: drop_unused     # a tile not used in a frame is dropped (3.2)

@@ -1,0 +1,3 @@
+# The WarpEngine model: plain-C++ parts first (no SystemC), then the SystemC modules.
+add_subdirectory(config)
+add_subdirectory(analytic)

@@ -1,0 +1,1 @@
+we_library(we_analytic SOURCES cost.cpp DEPS we_config)

@@ -1,0 +1,179 @@
+// The parameter table itself: defaults are the paper's (DESIGN.md section 3).
+#include "model/config/params.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include <fmt/format.h>
+
+namespace we::config {
+namespace {
+
+using D = Dimension;
+using T = ParamType;
+constexpr double kBig = 1e15;
+
+const std::vector<ParamSpec> kTable = {
+    {"nodes", T::integer, "4", D::none, "", 1, 1024, {},
+     "WarpEngine nodes on the ring (one node a region at most is useful)", "2.4, 3.3"},
+    {"output.resolution", T::resolution, "VGA", D::none, "", 1, 16384, {},
+     "desired-image size: VGA (720x486), XVGA (1280x1024), HDTV (2000x1000) or WxH in pixels", "3.1"},
+    {"output.fov", T::real, "70 deg", D::angle, "deg", 1, 179, {},
+     "horizontal field of view of the desired image", "3.1"},
+    {"output.rate", T::real, "30 Hz", D::frequency, "Hz", 1, 1000, {},
+     "target frame rate: sets the per-frame budget of every link in the closed forms", "3.2"},
+    {"tile.size", T::integer, "16", D::none, "", 2, 64, {},
+     "side of a tile in reference-image samples (a tile is size x size samples)", "3.1"},
+    {"tile.sample_bytes", T::real, "8 B", D::size, "B", 1, 64, {},
+     "bytes a reference-image sample takes (colour and depth)", "3.2"},
+    {"region.width", T::integer, "128", D::none, "", 1, 4096, {},
+     "screen-region width in pixels (a multiple of tile.size)", "3.1"},
+    {"region.height", T::integer, "128", D::none, "", 1, 4096, {},
+     "screen-region height in pixels (a multiple of tile.size)", "3.1"},
+    {"warpbuffer.supersampling", T::integer, "2", D::none, "", 1, 4, {},
+     "warpbuffer locations a pixel along each axis (2 means 2x2)", "1.2"},
+    {"warpbuffer.access_bytes", T::real, "10 B", D::size, "B", 1, 64, {},
+     "average warpbuffer bytes accessed a subsample (8-byte subsamples, depth complexity 2)", "1.2"},
+    {"warp_array.clock", T::real, "300 MHz", D::frequency, "MHz", 1e6, 1e11, {},
+     "clock of the 16x16 SIMD warp array", "3.3"},
+    {"warp_array.warp_cycles", T::integer, "2000", D::none, "", 0, 1e7, {},
+     "cycles to warp one tile, before any subsample is output", "3.3"},
+    {"warp_array.output_cycles", T::integer, "256", D::none, "", 1, 1e6, {},
+     "cycles to output one subsample of every sample of a tile (a tile costs warp_cycles + n x this)", "3.3"},
+    {"warp_array.subsamples", T::real, "8", D::none, "", 1, 256, {},
+     "subsamples a sample (n) assumed where they are predicted, not measured", "1.2, 3.3"},
+    {"region_accumulator.sample_processors", T::integer, "4", D::none, "", 1, 64, {},
+     "sample processors resolving visibility in the warpbuffer", "2.4"},
+    {"tile_cache.capacity", T::real, "256 Mbit", D::size, "Mbit", 1, kBig, {},
+     "storage of one tile-cache chip (256 Mbit SDRAM holds 16 Ktiles of 2 KB)", "3.2"},
+    {"tile_cache.chips", T::integer, "1", D::none, "", 1, 4, {},
+     "memory chips a tile cache: 1, 2 or 4 (capacity and bandwidth scale with it)", "3.2"},
+    {"tile_cache.bandwidth", T::real, "266 MB/s", D::bandwidth, "MB/s", 1, kBig, {},
+     "bandwidth of one tile-cache chip (16 pins at 133 MHz)", "3.2"},
+    {"tile_cache.instruction_share", T::real, "0.5", D::none, "", 0, 0.99, {},
+     "share of tile-cache bandwidth kept for warp-array instructions", "3.2"},
+    {"agp.bandwidth", T::real, "533 MB/s", D::bandwidth, "MB/s", 1, kBig, {},
+     "host-to-engine link: AGP 2x is 533 MB/s, AGP 4x 1066 MB/s", "3.2"},
+    {"agp.latency", T::real, "1 us", D::time, "us", 0, 1, {},
+     "latency of one host-to-engine transfer, before its bytes flow", ""},
+    {"ring.bandwidth", T::real, "8 Gb/s", D::bandwidth, "Gb/s", 1, kBig, {},
+     "bandwidth of each ring link between nodes (8 to 64 Gb/s attainable)", "3.2"},
+    {"ring.hop_latency", T::real, "10 ns", D::time, "ns", 0, 1, {},
+     "latency of one ring hop, stop to stop", ""},
+    {"ring.buffer_depth", T::integer, "4", D::none, "", 1, 1024, {},
+     "tiles a ring stop can buffer before it back-pressures its upstream link", ""},
+    {"host.mode", T::choice, "vfc", D::none, "", 0, 0, "vfc|vfcts|oc",
+     "tile selection: view-frustum culling, with tile segmentation, or with occlusion culling", "3"},
+    {"host.segments", T::integer, "8", D::none, "", 1, 8, {},
+     "most depth segments a tile is split into (vfcts, oc)", "3"},
+    {"host.allocation", T::choice, "static", D::none, "", 0, 0, "static|greedy|quasi_static|split",
+     "region-to-node allocation: interleaved, greedy every frame, quasi-static, or splitting bottleneck regions",
+     "3.2, 3.3, 4"},
+    {"host.imbalance_bound", T::real, "1.2", D::none, "", 1, 100, {},
+     "predicted busiest/least-busy ratio above which quasi-static allocation reassigns regions", ""},
+    {"host.cache_policy", T::choice, "drop_unused", D::none, "", 0, 0, "drop_unused|lru",
+     "tile-cache replacement: drop a tile not used in a frame (the paper's), or capacity-bounded LRU", "3.2"},
+};
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string_view last_part(std::string_view key) {
+  const auto dot = key.rfind('.');
+  return dot == std::string_view::npos ? key : key.substr(dot + 1);
+}
+
+}  // namespace
+
+const std::vector<ParamSpec>& param_table() { return kTable; }
+
+const ParamSpec* find_param(std::string_view key) {
+  for (const auto& p : kTable)
+    if (p.key == key) return &p;
+  return nullptr;
+}
+
+std::vector<std::string_view> similar_keys(std::string_view key) {
+  std::vector<std::pair<std::size_t, std::string_view>> scored;
+  for (const auto& p : kTable) {
+    // A misspelt leaf under the right section, or the right leaf under the wrong section.
+    const std::size_t d = std::min(edit_distance(key, p.key), edit_distance(last_part(key), last_part(p.key)) + 2);
+    if (d <= std::max<std::size_t>(2, key.size() / 4)) scored.emplace_back(d, p.key);
+  }
+  std::stable_sort(scored.begin(), scored.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  std::vector<std::string_view> out;  // only the closest, so the hint points somewhere
+  for (std::size_t i = 0; i < scored.size() && i < 3 && scored[i].first == scored[0].first; ++i)
+    out.push_back(scored[i].second);
+  return out;
+}
+
+std::vector<std::string_view> split_choices(std::string_view choices) {
+  std::vector<std::string_view> out;
+  while (!choices.empty()) {
+    const auto bar = choices.find('|');
+    out.push_back(choices.substr(0, bar));
+    if (bar == std::string_view::npos) break;
+    choices.remove_prefix(bar + 1);
+  }
+  return out;
+}
+
+std::string_view type_name(const ParamSpec& p) {
+  switch (p.type) {
+    case T::integer: return "integer";
+    case T::real: return p.dim == D::none ? "number" : dimension_name(p.dim);
+    case T::boolean: return "boolean";
+    case T::choice: return "choice";
+    case T::resolution: return "resolution";
+  }
+  return "";
+}
+
+std::string valid_values(const ParamSpec& p) {
+  switch (p.type) {
+    case T::choice: {
+      const auto c = split_choices(p.choices);
+      std::string s;
+      for (std::size_t i = 0; i < c.size(); ++i)
+        s += fmt::format("{}{}", i == 0 ? "" : (i + 1 == c.size() ? " or " : ", "), c[i]);
+      return s;
+    }
+    case T::boolean: return "true or false";
+    case T::resolution: return fmt::format("VGA, XVGA, HDTV or WxH (each 1 to {:g})", p.max);
+    case T::integer:
+    case T::real:
+      if (p.max >= kBig) return fmt::format("at least {}", format_quantity(p.min, p.dim, p.unit));
+      return fmt::format("{} to {}", format_quantity(p.min, p.dim, p.unit), format_quantity(p.max, p.dim, p.unit));
+  }
+  return {};
+}
+
+std::string markdown_table() {
+  std::string s = "| key | type | default | valid | description | paper |\n|---|---|---|---|---|---|\n";
+  for (const auto& p : kTable)
+    s += fmt::format("| `{}` | {} | `{}` | {} | {} | {} |\n", p.key, type_name(p), p.default_value,
+                     valid_values(p), p.description, p.paper.empty() ? "" : fmt::format("§{}", p.paper));
+  return s;
+}
+
+std::string explain(const ParamSpec& p) {
+  std::string s = fmt::format("{}\n  {}\n  type:    {}\n  default: {}\n  valid:   {}\n", p.key, p.description,
+                              type_name(p), p.default_value, valid_values(p));
+  if (p.dim != D::none) s += fmt::format("  units:   {} (shown in {})\n", dimension_name(p.dim), p.unit);
+  if (!p.paper.empty()) s += fmt::format("  paper:   section {}\n", p.paper);
+  return s;
+}
+
+}  // namespace we::config

@@ -1,0 +1,3 @@
+we_test(test_cli SOURCES test_cli.cpp test_run_folder.cpp DEPS we_cli)
+target_compile_definitions(test_cli PRIVATE WE_SIM_EXE="$<TARGET_FILE:warpengine-sim>")
+add_dependencies(test_cli warpengine-sim)

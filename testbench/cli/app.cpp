@@ -1,0 +1,67 @@
+// Top of the command line: builds the subcommands and turns every user error into one line, exit 2.
+#include "testbench/cli/app.hpp"
+
+#include <cstdio>
+#include <exception>
+
+#include <fmt/format.h>
+
+#include "testbench/cli/build_info.hpp"
+
+namespace we::cli {
+
+config::Config ConfigOptions::resolve() const {
+  config::Config c = path.empty() ? config::Config() : config::Config::load(path);
+  for (const auto& s : sets) c.set(s);
+  c.validate();
+  return c;
+}
+
+void add_config_options(CLI::App& cmd, ConfigOptions& opts) {
+  cmd.add_option("-c,--config", opts.path, "architecture config (YAML); default: the paper's defaults");
+  cmd.add_option("--set", opts.sets, "override one key, KEY=VALUE (repeatable), e.g. --set ring.bandwidth='16 Gb/s'")
+      ->take_all();
+}
+
+std::string command_line(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.find_first_of(" \t'\"") != std::string::npos) a = "'" + a + "'";
+    s += (i ? " " : "") + a;
+  }
+  return s;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"warpengine-sim: a SystemC/TLM model of the WarpEngine, a sort-first parallel architecture for "
+               "image-based rendering by warping"};
+  app.require_subcommand(1);
+  const auto& b = build_info();
+  app.set_version_flag("--version", fmt::format("warpengine-sim {} ({}), SystemC {}, {} C++{}, {}", b.version,
+                                                b.git_revision, b.systemc_version, b.compiler, b.cxx_standard,
+                                                b.build_type));
+  add_config_commands(app);
+  add_cost_command(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "warpengine-sim: error: %s (see --help)\n", e.what());
+    return kExitUserError;
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "warpengine-sim: error: %s\n", e.what());
+    return kExitUserError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "warpengine-sim: error: %s\n", e.what());
+    return kExitUserError;
+  }
+  return 0;
+}
+
+}  // namespace we::cli

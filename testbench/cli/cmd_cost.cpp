@@ -1,0 +1,46 @@
+// `warpengine-sim cost`: the paper's closed forms evaluated for a config, printed and optionally saved.
+#include <chrono>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "model/analytic/cost.hpp"
+#include "testbench/cli/app.hpp"
+#include "testbench/cli/run_folder.hpp"
+
+namespace we::cli {
+
+void add_cost_command(CLI::App& app, int argc, char** argv) {
+  struct Options {
+    ConfigOptions config;
+    double tiles = 22000;
+    bool json = false;
+    std::string out;
+  };
+  auto opts = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("cost", "the paper's closed forms for a config: warp rate, warpbuffer bandwidth, "
+                                         "tiles a frame each link carries, ideal frame rate");
+  add_config_options(*cmd, opts->config);
+  cmd->add_option("--tiles", opts->tiles, "tiles a frame for the frame-rate rows (the paper's OC HDTV Eurotown: 22000)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--json", opts->json, "print JSON instead of the tables");
+  cmd->add_option("-o,--out", opts->out, "also write cost.json, cost.txt, config.yaml and manifest.json here");
+  cmd->callback([opts, argc, argv] {
+    const auto start = std::chrono::steady_clock::now();
+    const config::Config cfg = opts->config.resolve();
+    const auto report = analytic::cost_report(cfg, opts->tiles);
+    const std::string text = analytic::to_text(report);
+    const std::string json = analytic::to_json(report);
+    fmt::print("{}", opts->json ? json : text);
+    if (opts->out.empty()) return;
+    RunFolder folder(opts->out);
+    folder.write("cost.txt", text);
+    folder.write("cost.json", json);
+    folder.write("config.yaml", cfg.to_yaml());
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    folder.write("manifest.json", manifest_json(command_line(argc, argv), wall));
+    fmt::print(stderr, "warpengine-sim: wrote {}\n", folder.commit().string());
+  });
+}
+
+}  // namespace we::cli

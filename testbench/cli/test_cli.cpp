@@ -1,0 +1,99 @@
+// The warpengine-sim command line as a user meets it: help, version, config commands, cost, errors.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+#include "common/process.hpp"
+
+using we::test::run_process;
+using we::test::TempDir;
+
+namespace {
+const std::string sim = WE_SIM_EXE;
+
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+}  // namespace
+
+TEST_CASE("cli: --help lists the subcommands, --version names SystemC", "[cli]") {
+  auto r = run_process(sim + " --help");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("config") && Catch::Contains("cost"));
+  r = run_process(sim + " --version");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("SystemC 2.3.4") && Catch::Contains("C++17"));
+}
+
+TEST_CASE("cli: no or an unknown subcommand is a usage error, exit 2", "[cli][errors]") {
+  auto r = run_process(sim);
+  CHECK(r.exit_code == 2);
+  r = run_process(sim + " frobnicate");
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+}
+
+TEST_CASE("cli: config explain, list, dump and check", "[cli][config]") {
+  auto r = run_process(sim + " config explain ring.bandwidth");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("8 Gb/s") && Catch::Contains("bandwidth"));
+  r = run_process(sim + " config explain ring.bandwith");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("did you mean ring.bandwidth"));
+  r = run_process(sim + " config list");
+  CHECK_THAT(r.out, Catch::Contains("warp_array.clock"));
+  r = run_process(sim + " config dump --set nodes=9 --set 'ring.bandwidth=64 Gb/s'");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("nodes: 9") && Catch::Contains("bandwidth: 64 Gb/s"));
+  r = run_process(sim + " config check --config configs/warpengine.yaml");
+  CHECK(r.exit_code == 0);
+}
+
+TEST_CASE("cli: a bad config is one line naming file, line and key, exit 2", "[cli][errors]") {
+  TempDir dir;
+  const auto path = (dir.path / "bad.yaml").string();
+  {
+    std::ofstream f(path);
+    f << "nodes: 4\nring:\n  bandwith: 8 Gb/s\n";
+  }
+  auto r = run_process(sim + " config check --config " + path);
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Catch::Contains(path + ":3: ring.bandwith: unknown key"));
+  r = run_process(sim + " cost --set nodes=0");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("nodes: 0 is out of range"));
+  r = run_process(sim + " cost --config " + (dir.path / "missing.yaml").string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("missing.yaml: cannot open"));
+}
+
+TEST_CASE("cli: cost prints the paper's closed forms and writes a complete folder", "[cli][cost]") {
+  TempDir dir;
+  const auto out = dir.path / "cost";
+  auto r = run_process(sim + " cost --set nodes=32 --out " + out.string());
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("MWarps/s") && Catch::Contains("AGP 2x") && Catch::Contains("fps"));
+  for (const char* f : {"cost.txt", "cost.json", "config.yaml", "manifest.json"}) {
+    INFO(f);
+    CHECK(std::filesystem::exists(out / f));
+  }
+  CHECK_THAT(we::test::slurp(out / "config.yaml"), Catch::Contains("nodes: 32"));
+  const auto manifest = we::test::slurp(out / "manifest.json");
+  CHECK_THAT(manifest, Catch::Contains("\"systemc_version\": \"2.3.4") && Catch::Contains("--set nodes=32"));
+  // Only the committed folder remains: no staging folder beside it.
+  std::size_t entries = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path)) entries += e.is_directory();
+  CHECK(entries == 1);
+  // The written config reproduces the run.
+  r = run_process(sim + " cost --json --config " + (out / "config.yaml").string());
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\"nodes\": 32"));
+}
+
+TEST_CASE("cli: a failing run leaves an earlier output folder untouched", "[cli][errors]") {
+  TempDir dir;
+  const auto out = dir.path / "cost";
+  REQUIRE(run_process(sim + " cost --out " + out.string()).exit_code == 0);
+  const auto before = we::test::slurp(out / "config.yaml");
+  CHECK(run_process(sim + " cost --set nodes=-3 --out " + out.string()).exit_code == 2);
+  CHECK(we::test::slurp(out / "config.yaml") == before);
+}

@@ -1,0 +1,150 @@
+// Configs as users meet them: defaults, files, --set, and every kind of bad value refused clearly.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "model/config/config.hpp"
+
+using namespace we::config;
+
+namespace {
+
+// The message a config text is refused with ("" if accepted).
+std::string error_of(const std::string& yaml) {
+  try {
+    Config c;
+    c.merge_yaml(yaml, "bad.yaml");
+    c.validate();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string error_of_set(const std::string& assignment) {
+  try {
+    Config c;
+    c.set(assignment);
+    c.validate();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("config: the defaults are the paper's and are valid", "[config]") {
+  Config c;
+  REQUIRE_NOTHROW(c.validate());
+  CHECK(c.integer("nodes") == 4);
+  CHECK(c.real("warp_array.clock") == Approx(300e6));
+  CHECK(c.real("agp.bandwidth") == Approx(533e6));
+  CHECK(c.real("ring.bandwidth") == Approx(1e9));
+  CHECK(c.real("tile_cache.capacity") / 2048 == Approx(16384));  // 16 Ktiles
+  CHECK(c.resolution("output.resolution").width == 720);
+  CHECK(c.resolution("output.resolution").height == 486);
+  CHECK(c.choice("host.mode") == "vfc");
+  CHECK(c.source("nodes") == "default");
+}
+
+TEST_CASE("config: configs/warpengine.yaml holds exactly the table's defaults", "[config]") {
+  const Config file = Config::load("configs/warpengine.yaml");
+  const Config defaults;
+  for (const auto& p : param_table()) {
+    INFO(p.key);
+    CHECK(file.value_text(p.key) == defaults.value_text(p.key));
+    CHECK(file.source(p.key).rfind("configs/warpengine.yaml:", 0) == 0);  // every key is written out
+  }
+}
+
+TEST_CASE("config: a file and --set override, in that order, and remember where from", "[config]") {
+  Config c;
+  c.merge_yaml("nodes: 9\nring:\n  bandwidth: 64 Gb/s\n", "mine.yaml");
+  CHECK(c.integer("nodes") == 9);
+  CHECK(c.source("ring.bandwidth") == "mine.yaml:3");
+  c.set("nodes=16");
+  c.set("host.mode=oc");
+  c.set("output.resolution=1920x1080");
+  CHECK(c.integer("nodes") == 16);
+  CHECK(c.source("nodes") == "--set");
+  CHECK(c.choice("host.mode") == "oc");
+  CHECK(c.resolution("output.resolution").width == 1920);
+  CHECK(c.real("ring.bandwidth") == Approx(8e9));
+}
+
+TEST_CASE("config: the resolved dump reads back to the same values", "[config]") {
+  Config c;
+  c.set("nodes=32");
+  c.set("ring.bandwidth=16 Gb/s");
+  c.set("output.resolution=HDTV");
+  c.set("tile_cache.chips=4");
+  Config back;
+  back.merge_yaml(c.to_yaml(), "dump.yaml");
+  for (const auto& p : param_table()) {
+    INFO(p.key);
+    CHECK(back.value_text(p.key) == c.value_text(p.key));
+  }
+}
+
+TEST_CASE("config: an unknown key names file, line and a suggestion", "[config][errors]") {
+  const auto e = error_of("nodes: 4\nring:\n  bandwith: 8 Gb/s\n");
+  CHECK_THAT(e, Catch::StartsWith("bad.yaml:3: ring.bandwith: unknown key"));
+  CHECK_THAT(e, Catch::Contains("did you mean ring.bandwidth?"));
+  CHECK_THAT(error_of("node: 4\n"), Catch::Contains("did you mean nodes"));
+  CHECK_THAT(error_of_set("ring.bandwith=8 Gb/s"), Catch::StartsWith("--set ring.bandwith=8 Gb/s: ring.bandwith: unknown key"));
+  CHECK_THAT(error_of("warp_array:\n  clok: 300 MHz\n"), Catch::Contains("did you mean warp_array.clock"));
+}
+
+TEST_CASE("config: wrong types, bad units and impossible values are one-line errors", "[config][errors]") {
+  struct Case {
+    const char* yaml;
+    const char* expect;
+  } cases[] = {
+      {"nodes: four\n", "bad.yaml:1: nodes: 'four' is not a number"},
+      {"nodes: 2.5\n", "bad.yaml:1: nodes: '2.5' is not a whole number"},
+      {"nodes: 0\n", "bad.yaml:1: nodes: 0 is out of range; expected 1 to 1024"},
+      {"ring:\n  bandwidth: 8 furlongs\n", "bad.yaml:2: ring.bandwidth: 'furlongs' is not a bandwidth unit"},
+      {"ring:\n  bandwidth: -1 Gb/s\n", "bad.yaml:2: ring.bandwidth: -1 Gb/s is out of range"},
+      {"warp_array:\n  clock: 300 MB/s\n", "'MB/s' is not a frequency unit"},
+      {"host:\n  mode: fast\n", "bad.yaml:2: host.mode: 'fast' is not one of the choices; expected vfc, vfcts or oc"},
+      {"output:\n  resolution: big\n", "output.resolution: 'big' is not a resolution"},
+      {"region:\n  width: 100\n", "bad.yaml:2: region.width: 100 is not a multiple of tile.size (16)"},
+      {"tile_cache:\n  capacity: 1 KiB\n", "bad.yaml:2: tile_cache.capacity: 1024 B holds less than one tile (2048 B)"},
+      {"tile_cache:\n  chips: 3\n", "tile_cache.chips: 3 chips; expected 1, 2 or 4"},
+      {"ring: 8 Gb/s\n", "bad.yaml:1: ring: is a section; expected a map of its keys"},
+      {"nodes:\n  count: 4\n", "bad.yaml:1: nodes: expected a integer value, not a map"},
+      {"nodes: [4\n", "bad.yaml:"},
+      {"- 4\n", "expected a map of keys at the top level"},
+  };
+  for (const auto& c : cases) {
+    const auto e = error_of(c.yaml);
+    INFO(c.yaml);
+    CHECK_THAT(e, Catch::Contains(c.expect));
+    CHECK(e.find('\n') == std::string::npos);
+  }
+  CHECK_THAT(error_of_set("nodes"), Catch::Contains("expected key=value"));
+  CHECK_THAT(error_of_set("region.height=72"), Catch::StartsWith("--set: region.height: 72 is not a multiple"));
+}
+
+TEST_CASE("config: a missing file is an error naming it", "[config][errors]") {
+  CHECK_THROWS_WITH(Config::load("no/such/config.yaml"), Catch::Contains("no/such/config.yaml: cannot open"));
+}
+
+TEST_CASE("config: every key is documented and the README's table is the generated one", "[config][docs]") {
+  for (const auto& p : param_table()) {
+    INFO(p.key);
+    CHECK_FALSE(p.description.empty());
+    CHECK(find_param(p.key) == &p);  // declared once
+  }
+  const std::string readme = read_file("README.md");
+  CHECK_THAT(readme, Catch::Contains(markdown_table()));
+}
