@@ -11,7 +11,7 @@ add_custom_target(we_build_info ALL
 we_library(we_cli
   SOURCES cli/app.cpp cli/run_folder.cpp cli/cmd_config.cpp cli/cmd_cost.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
-  DEPS we_config we_analytic CLI11::CLI11 fmt::fmt)
+  DEPS we_config we_analytic we_ibrw we_scenes CLI11::CLI11 fmt::fmt)
 add_dependencies(we_cli we_build_info)
 
 add_executable(warpengine-sim main.cpp)
@@ -29,3 +29,5 @@ target_include_directories(we_test_main_systemc PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 add_subdirectory(config)
 add_subdirectory(analytic)
 add_subdirectory(cli)
+add_subdirectory(ibrw)
+add_subdirectory(scenes)
