@@ -1,1 +1,2 @@
-we_test(test_ibrw SOURCES test_camera.cpp DEPS we_ibrw)
+# Tests of the functional IBRW kernels (plain C++, no SystemC kernel).
+we_test(test_ibrw SOURCES test_camera.cpp test_warp.cpp DEPS we_ibrw)
