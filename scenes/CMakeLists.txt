@@ -1,4 +1,8 @@
 # Scenes: EXR depth images, scene files, generators, ground truth. No SystemC here.
-# An interface target until its sources land (issue 3), so that dependants can name it now.
-add_library(we_scenes INTERFACE)
-target_link_libraries(we_scenes INTERFACE we_ibrw we_config)
+find_package(OpenEXR 3 REQUIRED)
+find_package(embree 3 REQUIRED)
+
+we_library(we_scenes
+  SOURCES atomic_file.cpp depth_image_io.cpp mesh.cpp texture.cpp raycaster.cpp scene_file.cpp
+          generators.cpp scene.cpp stb_impl.cpp
+  DEPS we_ibrw we_config OpenEXR::OpenEXR embree yaml-cpp fmt::fmt)

@@ -1,0 +1,204 @@
+// Scenes made lazily: an image is ray cast on first use, cached on disk by a hash of everything it
+// depends on, and kept in memory only while used.
+#include "scenes/scene.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include <fmt/format.h>
+
+#include "scenes/depth_image_io.hpp"
+#include "scenes/error.hpp"
+
+namespace we::scenes {
+namespace fs = std::filesystem;
+
+namespace {
+// Bump when generators, textures or the ray caster change what they make: old cache entries then
+// simply stop matching.
+constexpr const char* kGeneratorVersion = "scenes-v1";
+
+std::string exact(double v) { return fmt::format("{:.17g}", v); }
+}  // namespace
+
+fs::path scene_cache_dir() {
+  if (const char* env = std::getenv("WARPENGINE_CACHE"); env && *env) return fs::path(env) / "scenes";
+  const char* home = std::getenv("HOME");
+  return fs::path(home && *home ? home : "/tmp") / ".cache" / "warpengine-sim" / "scenes";
+}
+
+std::string hash_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+Scene::Scene(SceneDesc desc, std::shared_ptr<const Mesh> mesh, RenderOptions render)
+    : desc_(std::move(desc)), mesh_(std::move(mesh)), render_(render) {
+  if (desc_.generator) {
+    geometry_key_ = fmt::format("{};{};scale={}", kGeneratorVersion, desc_.generator->name, exact(desc_.generator->scale));
+    for (const auto& [k, v] : desc_.generator->options) geometry_key_ += fmt::format(";{}={}", k, exact(v));
+  }
+  geometry_key_ += fmt::format(";noise={};seed={}", exact(render_.depth_noise), render_.noise_seed);
+  if (mesh_ && !desc_.generator) {
+    // Imported geometry: the hash covers the mesh itself.
+    std::string bytes(reinterpret_cast<const char*>(mesh_->positions.data()), mesh_->positions.size() * sizeof(glm::vec3));
+    bytes.append(reinterpret_cast<const char*>(mesh_->triangles.data()), mesh_->triangles.size() * sizeof(glm::uvec3));
+    bytes.append(reinterpret_cast<const char*>(mesh_->colors.data()), mesh_->colors.size() * sizeof(glm::vec3));
+    geometry_key_ += ";mesh=" + hash_hex(bytes);
+  }
+}
+
+Scene Scene::from_generator(const GeneratorSpec& spec) {
+  GeneratedScene g = scenes::generate(spec);
+  return Scene(std::move(g.desc), std::make_shared<const Mesh>(std::move(g.mesh)), g.render);
+}
+
+Scene Scene::from_file(const std::string& path) {
+  SceneDesc d = load_scene_file(path);
+  if (!d.generator) return Scene(std::move(d));
+  GeneratedScene g;
+  try {
+    g = scenes::generate(*d.generator);
+  } catch (const SceneError& e) {
+    throw SceneError(fmt::format("{}: {}", path, e.what()));
+  }
+  // The file's own layout wins where it has one.
+  if (!d.images.empty()) {
+    g.desc.images = std::move(d.images);
+    g.desc.cells = std::move(d.cells);
+  } else if (!d.cells.empty()) {
+    throw SceneError(fmt::format("{}: cells: listed without images; cells name the file's own images", path));
+  }
+  if (!d.paths.empty()) g.desc.paths = std::move(d.paths);
+  g.desc.name = d.name;
+  g.desc.origin = d.origin;
+  g.desc.width = d.width;
+  g.desc.height = d.height;
+  g.desc.fov_deg = d.fov_deg;
+  return Scene(std::move(g.desc), std::make_shared<const Mesh>(std::move(g.mesh)), g.render);
+}
+
+Scene Scene::open(const std::string& name_or_file, double scale, const std::map<std::string, double>& options) {
+  if (find_generator(name_or_file)) return from_generator({name_or_file, scale, options});
+  if (fs::exists(name_or_file)) return from_file(name_or_file);
+  std::string names;
+  for (const auto& g : generator_list()) names += (names.empty() ? "" : ", ") + g.name;
+  throw SceneError(fmt::format("{}: no such scene file or generator; expected a scene file (YAML) or one of {}",
+                               name_or_file, names));
+}
+
+ibrw::Camera Scene::image_camera(std::size_t i) const {
+  const ImageSpec& s = desc_.images.at(i);
+  if (s.camera) return *s.camera;
+  return read_depth_image_camera(s.file);
+}
+
+std::string Scene::image_key(std::size_t i) const {
+  const ibrw::Camera c = *desc_.images.at(i).camera;
+  const auto& k = c.intrinsics();
+  std::string key = fmt::format("{};camera={}x{};k={},{},{},{};c={},{},{};r=", geometry_key_, c.width(), c.height(),
+                                exact(k.fx), exact(k.fy), exact(k.cx), exact(k.cy), exact(c.center().x),
+                                exact(c.center().y), exact(c.center().z));
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) key += exact(c.rotation()[a][b]) + ",";
+  return key;
+}
+
+fs::path Scene::cache_path(std::size_t i) const {
+  const ImageSpec& s = desc_.images.at(i);
+  if (!s.file.empty() || !mesh_) return {};
+  return scene_cache_dir() / fmt::format("{}-{}-{}.exr", desc_.name, s.name, hash_hex(image_key(i)));
+}
+
+bool Scene::cached(std::size_t i) const {
+  const auto p = cache_path(i);
+  return !p.empty() && fs::exists(p);
+}
+
+const RayCaster& Scene::caster() const {
+  // Called with mutex_ held.
+  if (!caster_) caster_ = std::make_shared<RayCaster>(*mesh_);
+  return *caster_;
+}
+
+std::shared_ptr<const ibrw::DepthImage> Scene::image(std::size_t i) const {
+  const ImageSpec& s = desc_.images.at(i);
+  std::lock_guard<std::mutex> lock(*mutex_);
+  if (auto held = loaded_[i].lock()) return held;
+  std::shared_ptr<const ibrw::DepthImage> img;
+  if (!s.file.empty()) {
+    img = std::make_shared<const ibrw::DepthImage>(read_depth_image(s.file));
+  } else {
+    if (!mesh_ || !s.camera)
+      throw SceneError(fmt::format("{}: image {}: no file and no geometry to ray cast it from", desc_.origin, s.name));
+    const fs::path cache = cache_path(i);
+    if (fs::exists(cache)) {
+      img = std::make_shared<const ibrw::DepthImage>(read_depth_image(cache.string()));
+    } else {
+      auto made = std::make_shared<ibrw::DepthImage>(caster().render(*s.camera, render_));
+      write_depth_image(cache.string(), *made);
+      img = made;
+    }
+  }
+  loaded_[i] = img;
+  return img;
+}
+
+std::optional<std::size_t> Scene::cell_of(const glm::dvec3& p) const {
+  for (std::size_t c = 0; c < desc_.cells.size(); ++c)
+    if (desc_.cells[c].contains(p)) return c;
+  return std::nullopt;
+}
+
+std::vector<std::size_t> Scene::images_for(const glm::dvec3& eye) const {
+  if (desc_.cells.empty()) {
+    std::vector<std::size_t> all(desc_.images.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    return all;
+  }
+  const auto c = cell_of(eye);
+  if (!c) return {};
+  return desc_.cells[*c].images;
+}
+
+const CameraPath& Scene::path(const std::string& name) const {
+  if (const auto* p = desc_.find_path(name)) return *p;
+  std::string names;
+  for (const auto& p : desc_.paths) names += (names.empty() ? "" : ", ") + p.name;
+  throw SceneError(fmt::format("{}: no path named '{}'; expected one of {}", desc_.origin, name,
+                               names.empty() ? "(the scene has no paths)" : names));
+}
+
+std::vector<ibrw::Camera> Scene::path_cameras(const std::string& name, double rate_hz) const {
+  return scenes::path_cameras(desc_, path(name), rate_hz);
+}
+
+std::vector<std::size_t> Scene::cells_visited(const std::string& name, double rate_hz) const {
+  std::vector<std::size_t> cells;
+  for (const auto& cam : path_cameras(name, rate_hz))
+    if (const auto c = cell_of(cam.center()); c && std::find(cells.begin(), cells.end(), *c) == cells.end())
+      cells.push_back(*c);
+  return cells;
+}
+
+ibrw::DepthImage Scene::ground_truth(const ibrw::Camera& camera) const {
+  if (!mesh_) throw SceneError(fmt::format("{}: no geometry, so no ground truth (the scene is images only)", desc_.origin));
+  std::lock_guard<std::mutex> lock(*mutex_);
+  RenderOptions exact_depth;  // the truth has no range-finder noise
+  exact_depth.threads = render_.threads;
+  return caster().render(camera, exact_depth);
+}
+
+void Scene::generate(const std::vector<std::size_t>& images, const std::function<void(std::size_t, std::size_t)>& progress) const {
+  std::size_t done = 0;
+  for (auto i : images) {
+    if (!cached(i)) image(i);
+    if (progress) progress(++done, images.size());
+  }
+}
+
+}  // namespace we::scenes

@@ -1,0 +1,83 @@
+// A scene as the host and renderer use it: its layout, its reference images made (or read) on
+// first use and cached on disk by a hash of their inputs, the cell of a camera, the cameras of a
+// path, and ground truth for any camera.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/ibrw/image.hpp"
+#include "scenes/generators.hpp"
+#include "scenes/raycaster.hpp"
+#include "scenes/scene_file.hpp"
+
+namespace we::scenes {
+
+// The cache folder of generated images: $WARPENGINE_CACHE/scenes, or ~/.cache/warpengine-sim/scenes.
+std::filesystem::path scene_cache_dir();
+
+// 64-bit FNV-1a of `text`, as 16 hex digits.
+std::string hash_hex(const std::string& text);
+
+class Scene {
+ public:
+  // A built-in generator by name (`spec.name`), or a scene file; a scene file that names a generator
+  // takes its geometry (and, where it lists none, its images, cells and paths). Throws SceneError.
+  static Scene open(const std::string& name_or_file, double scale = 1, const std::map<std::string, double>& options = {});
+  static Scene from_generator(const GeneratorSpec& spec);
+  static Scene from_file(const std::string& path);
+  // A scene of ready data (file images) and, optionally, geometry to ray cast.
+  Scene(SceneDesc desc, std::shared_ptr<const Mesh> mesh = nullptr, RenderOptions render = {});
+
+  const SceneDesc& desc() const { return desc_; }
+  const std::string& name() const { return desc_.name; }
+  std::size_t image_count() const { return desc_.images.size(); }
+  const ImageSpec& image_spec(std::size_t i) const { return desc_.images.at(i); }
+
+  // An image's camera without its pixels (for files, from the header).
+  ibrw::Camera image_camera(std::size_t i) const;
+  // An image's pixels: read from its file, or from the cache, or ray cast now (and cached). Held
+  // only as long as a caller holds it, so memory follows what is in use.
+  std::shared_ptr<const ibrw::DepthImage> image(std::size_t i) const;
+  // Where a ray-cast image is cached; empty for file images.
+  std::filesystem::path cache_path(std::size_t i) const;
+  bool cached(std::size_t i) const;
+
+  // The cell containing p (the first listed, where cells touch), if any.
+  std::optional<std::size_t> cell_of(const glm::dvec3& p) const;
+  const Cell& cell(std::size_t c) const { return desc_.cells.at(c); }
+  // The images a camera renders from: its cell's, or every image when the scene has no cells.
+  std::vector<std::size_t> images_for(const glm::dvec3& eye) const;
+
+  const CameraPath& path(const std::string& name) const;  // throws SceneError naming the paths
+  std::vector<ibrw::Camera> path_cameras(const std::string& name, double rate_hz = 30) const;
+  // The cells the path's frames are in, in order of first visit.
+  std::vector<std::size_t> cells_visited(const std::string& name, double rate_hz = 30) const;
+
+  bool has_geometry() const { return mesh_ != nullptr; }
+  // The camera's true image, ray cast (throws SceneError when the scene has no geometry).
+  ibrw::DepthImage ground_truth(const ibrw::Camera& camera) const;
+
+  // Makes (or finds cached) the given images; `progress` is told (done, total) after each.
+  void generate(const std::vector<std::size_t>& images, const std::function<void(std::size_t, std::size_t)>& progress = {}) const;
+
+ private:
+  const RayCaster& caster() const;
+  std::string image_key(std::size_t i) const;
+
+  SceneDesc desc_;
+  std::shared_ptr<const Mesh> mesh_;
+  RenderOptions render_;
+  std::string geometry_key_;  // what the geometry depends on, for the cache's hash
+  mutable std::shared_ptr<std::mutex> mutex_ = std::make_shared<std::mutex>();
+  mutable std::shared_ptr<RayCaster> caster_;  // built on the first ray cast
+  mutable std::map<std::size_t, std::weak_ptr<const ibrw::DepthImage>> loaded_;
+};
+
+}  // namespace we::scenes

@@ -1,0 +1,474 @@
+// Scene files: YAML in, YAML out; every error one line naming the file, line and key.
+#include "scenes/scene_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "model/config/units.hpp"
+#include "scenes/error.hpp"
+
+namespace we::scenes {
+namespace fs = std::filesystem;
+
+std::optional<std::size_t> SceneDesc::find_image(const std::string& n) const {
+  for (std::size_t i = 0; i < images.size(); ++i)
+    if (images[i].name == n) return i;
+  return std::nullopt;
+}
+
+const CameraPath* SceneDesc::find_path(const std::string& n) const {
+  for (const auto& p : paths)
+    if (p.name == n) return &p;
+  return nullptr;
+}
+
+void SceneDesc::add_panorama(const std::string& n, const glm::dvec3& center, int size) {
+  for (std::size_t f = 0; f < ibrw::kCubeFaces.size(); ++f) {
+    const auto face = ibrw::kCubeFaces[f];
+    images.push_back({fmt::format("{}.{}", n, ibrw::cube_face_name(face)), n, static_cast<int>(f), "",
+                      ibrw::cube_face_camera(size, face, center)});
+  }
+}
+
+void SceneDesc::add_image(const std::string& n, const ibrw::Camera& camera) {
+  images.push_back({n, n, -1, "", camera});
+}
+
+ibrw::Camera SceneDesc::output_camera(const glm::dvec3& eye, const glm::dvec3& target) const {
+  return ibrw::Camera::look_at(width, height, fov_deg, eye, target);
+}
+
+void CameraPath::pose(double t, glm::dvec3& eye_out, glm::dvec3& target_out) const {
+  if (kind == Kind::rotation) {
+    const double yaw = glm::radians(yaw_deg + rate_deg_s * std::clamp(t, 0.0, duration_s));
+    const double pitch = glm::radians(pitch_deg);
+    eye_out = eye;
+    target_out = eye + glm::dvec3(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), std::sin(pitch));
+    return;
+  }
+  const double at = keyframes.front().t + std::clamp(t, 0.0, duration());
+  std::size_t k = 0;
+  while (k + 2 < keyframes.size() && keyframes[k + 1].t <= at) ++k;
+  const Keyframe& a = keyframes[k];
+  const Keyframe& b = keyframes[k + 1];
+  const double s = std::clamp((at - a.t) / (b.t - a.t), 0.0, 1.0);
+  eye_out = glm::mix(a.eye, b.eye, s);
+  target_out = glm::mix(a.target, b.target, s);
+}
+
+std::vector<ibrw::Camera> path_cameras(const SceneDesc& scene, const CameraPath& path, double rate_hz) {
+  std::vector<ibrw::Camera> frames;
+  // A small tolerance so that a 2 s path at 30 Hz has 61 frames despite rounding.
+  const auto n = static_cast<long>(std::floor(path.duration() * rate_hz + 1e-9));
+  for (long k = 0; k <= n; ++k) {
+    glm::dvec3 eye, target;
+    path.pose(static_cast<double>(k) / rate_hz, eye, target);
+    frames.push_back(scene.output_camera(eye, target));
+  }
+  return frames;
+}
+
+namespace {
+
+// Reads one YAML document, each error located by the node's line and its key path.
+class Reader {
+ public:
+  Reader(std::string origin, std::string base_dir) : origin_(std::move(origin)), base_(std::move(base_dir)) {}
+
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& what) const {
+    throw SceneError(fmt::format("{}:{}: {}: {}", origin_, n.Mark().line + 1, key, what));
+  }
+
+  void expect_map(const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) const {
+    if (!n.IsMap()) fail(n, key, "expected a map");
+    for (const auto& kv : n) {
+      const auto name = kv.first.as<std::string>();
+      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; })) {
+        std::string list;
+        for (const char* a : allowed) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
+        throw SceneError(fmt::format("{}:{}: {}: unknown key; expected one of {}", origin_, kv.first.Mark().line + 1,
+                                     join(key, name), list));
+      }
+    }
+  }
+
+  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+
+  const YAML::Node required(const YAML::Node& map, const std::string& key, const char* name) const {
+    const YAML::Node n = map[name];
+    if (!n) fail(map, join(key, name), "missing");
+    return n;
+  }
+
+  std::string text(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "expected a text value");
+    return n.Scalar();
+  }
+
+  double quantity(const YAML::Node& n, const std::string& key, config::Dimension d, const char* expected) const {
+    if (!n.IsScalar()) fail(n, key, fmt::format("expected {}", expected));
+    std::string why;
+    const auto v = config::parse_quantity(n.Scalar(), d, why);
+    if (!v || !std::isfinite(*v)) fail(n, key, fmt::format("{}; expected {}", why.empty() ? "not a number" : why, expected));
+    return *v;
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    return quantity(n, key, config::Dimension::none, "a number");
+  }
+
+  double positive(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (!(v > 0)) fail(n, key, fmt::format("{} is not positive; expected a number > 0", v));
+    return v;
+  }
+
+  double angle(const YAML::Node& n, const std::string& key) const {
+    return quantity(n, key, config::Dimension::angle, "an angle such as 70 deg");
+  }
+
+  double seconds(const YAML::Node& n, const std::string& key) const {
+    return quantity(n, key, config::Dimension::time, "a time such as 4 s");
+  }
+
+  std::vector<double> numbers(const YAML::Node& n, const std::string& key, std::size_t count) const {
+    if (!n.IsSequence() || n.size() != count) fail(n, key, fmt::format("expected a list of {} numbers", count));
+    std::vector<double> v;
+    for (std::size_t i = 0; i < count; ++i) v.push_back(number(n[i], fmt::format("{}[{}]", key, i)));
+    return v;
+  }
+
+  glm::dvec3 vec3(const YAML::Node& n, const std::string& key) const {
+    const auto v = numbers(n, key, 3);
+    return {v[0], v[1], v[2]};
+  }
+
+  int size_value(const YAML::Node& n, const std::string& key) const {
+    const double v = number(n, key);
+    if (v != std::floor(v) || v < 1 || v > 65536) fail(n, key, fmt::format("{} is not a size; expected a whole number 1 to 65536", v));
+    return static_cast<int>(v);
+  }
+
+  // [w, h] or one number for a square.
+  void size2(const YAML::Node& n, const std::string& key, int& w, int& h) const {
+    if (n.IsSequence()) {
+      if (n.size() != 2) fail(n, key, "expected [width, height] or one size");
+      w = size_value(n[0], key + "[0]");
+      h = size_value(n[1], key + "[1]");
+    } else {
+      w = h = size_value(n, key);
+    }
+  }
+
+  std::string path(const YAML::Node& n, const std::string& key) const {
+    const fs::path p = text(n, key);
+    return p.is_absolute() || base_.empty() ? p.string() : (fs::path(base_) / p).string();
+  }
+
+  void resolution(const YAML::Node& n, const std::string& key, int& w, int& h) const {
+    std::string t = text(n, key);
+    std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (t == "vga") w = 720, h = 486;
+    else if (t == "xvga") w = 1280, h = 1024;
+    else if (t == "hdtv") w = 2000, h = 1000;
+    else {
+      std::istringstream in(t);
+      char x = 0, extra = 0;
+      if (!(in >> w >> x >> h) || x != 'x' || (in >> extra) || w < 1 || h < 1 || w > 16384 || h > 16384)
+        fail(n, key, fmt::format("'{}' is not a resolution; expected VGA, XVGA, HDTV or WxH", n.Scalar()));
+    }
+  }
+
+  ibrw::Camera camera(const YAML::Node& n, const std::string& key) const {
+    int w = 0, h = 0;
+    size2(required(n, key, "size"), join(key, "size"), w, h);
+    if (n["intrinsics"] || n["rotation"] || n["center"]) {
+      expect_map(n, key, {"size", "intrinsics", "rotation", "center"});
+      const auto k = numbers(required(n, key, "intrinsics"), join(key, "intrinsics"), 4);
+      const auto r = numbers(required(n, key, "rotation"), join(key, "rotation"), 9);
+      const glm::dvec3 c = vec3(required(n, key, "center"), join(key, "center"));
+      if (!(k[0] > 0) || !(k[1] > 0)) fail(n["intrinsics"], join(key, "intrinsics"), "expected positive focal lengths [fx, fy, cx, cy]");
+      glm::dmat3 rot;
+      for (int row = 0; row < 3; ++row)
+        for (int col = 0; col < 3; ++col) rot[col][row] = r[3 * row + col];
+      const glm::dmat3 e = rot * glm::transpose(rot) - glm::dmat3(1.0);
+      double err = 0;
+      for (int i = 0; i < 3; ++i) err = std::max({err, std::abs(e[i][0]), std::abs(e[i][1]), std::abs(e[i][2])});
+      if (err > 1e-6) fail(n["rotation"], join(key, "rotation"), "not a rotation; expected 9 numbers, the rows of an orthonormal matrix");
+      return ibrw::Camera(w, h, ibrw::Intrinsics{k[0], k[1], k[2], k[3]}, rot, c);
+    }
+    expect_map(n, key, {"size", "fov", "eye", "target", "up"});
+    const double fov = angle(required(n, key, "fov"), join(key, "fov"));
+    if (fov <= 0 || fov >= 180) fail(n["fov"], join(key, "fov"), fmt::format("{} deg; expected 1 deg to 179 deg", fov));
+    const glm::dvec3 eye = vec3(required(n, key, "eye"), join(key, "eye"));
+    const glm::dvec3 target = vec3(required(n, key, "target"), join(key, "target"));
+    const glm::dvec3 up = n["up"] ? vec3(n["up"], join(key, "up")) : glm::dvec3(0, 0, 1);
+    if (glm::length(target - eye) == 0) fail(n["target"], join(key, "target"), "equals eye; expected a point to look at");
+    return ibrw::Camera::look_at(w, h, fov, eye, target, up);
+  }
+
+  void image(SceneDesc& s, const YAML::Node& n, const std::string& key) const {
+    expect_map(n, key, {"name", "file", "camera", "panorama"});
+    const std::string name = text(required(n, key, "name"), join(key, "name"));
+    const int kinds = (n["camera"] || n["file"] ? 1 : 0) + (n["panorama"] ? 1 : 0);
+    if (kinds != 1) fail(n, key, "expected a file, a camera, or a panorama (one of them)");
+    if (const auto pano = n["panorama"]) {
+      const std::string pk = join(key, "panorama");
+      expect_map(pano, pk, {"center", "size", "file"});
+      if (pano["file"]) {
+        const std::string pattern = path(pano["file"], join(pk, "file"));
+        if (pattern.find("{face}") == std::string::npos)
+          fail(pano["file"], join(pk, "file"), "expected a file pattern with {face} (px, nx, py, ny, pz, nz)");
+        for (std::size_t f = 0; f < ibrw::kCubeFaces.size(); ++f) {
+          std::string file = pattern;
+          file.replace(file.find("{face}"), 6, ibrw::cube_face_name(ibrw::kCubeFaces[f]));
+          s.images.push_back({fmt::format("{}.{}", name, ibrw::cube_face_name(ibrw::kCubeFaces[f])), name,
+                              static_cast<int>(f), file, std::nullopt});
+        }
+        if (pano["center"] && pano["size"]) {
+          const glm::dvec3 c = vec3(pano["center"], join(pk, "center"));
+          const int size = size_value(pano["size"], join(pk, "size"));
+          for (std::size_t f = 0; f < 6; ++f) s.images[s.images.size() - 6 + f].camera = ibrw::cube_face_camera(size, ibrw::kCubeFaces[f], c);
+        }
+      } else {
+        s.add_panorama(name, vec3(required(pano, pk, "center"), join(pk, "center")),
+                       size_value(required(pano, pk, "size"), join(pk, "size")));
+      }
+      return;
+    }
+    ImageSpec spec{name, name, -1, "", std::nullopt};
+    if (n["file"]) spec.file = path(n["file"], join(key, "file"));
+    if (n["camera"]) spec.camera = camera(n["camera"], join(key, "camera"));
+    s.images.push_back(spec);
+  }
+
+  void cell(SceneDesc& s, const YAML::Node& n, const std::string& key) const {
+    expect_map(n, key, {"name", "min", "max", "images"});
+    Cell c;
+    c.name = n["name"] ? text(n["name"], join(key, "name")) : fmt::format("cell{}", s.cells.size());
+    c.lo = vec3(required(n, key, "min"), join(key, "min"));
+    c.hi = vec3(required(n, key, "max"), join(key, "max"));
+    if (c.lo.x > c.hi.x || c.lo.y > c.hi.y || c.lo.z > c.hi.z) fail(n["max"], join(key, "max"), "below min; expected max >= min on every axis");
+    const YAML::Node imgs = required(n, key, "images");
+    if (!imgs.IsSequence() || imgs.size() == 0) fail(imgs, join(key, "images"), "expected a list of image or panorama names");
+    for (std::size_t i = 0; i < imgs.size(); ++i) {
+      const std::string ik = fmt::format("{}[{}]", join(key, "images"), i);
+      const std::string name = text(imgs[i], ik);
+      bool found = false;
+      for (std::size_t j = 0; j < s.images.size(); ++j)
+        if (s.images[j].name == name || s.images[j].group == name) c.images.push_back(j), found = true;
+      if (!found) fail(imgs[i], ik, fmt::format("no image or panorama named '{}'", name));
+    }
+    s.cells.push_back(std::move(c));
+  }
+
+  void camera_path(SceneDesc& s, const YAML::Node& n, const std::string& key) const {
+    expect_map(n, key, {"name", "keyframes", "rotation"});
+    CameraPath p;
+    p.name = text(required(n, key, "name"), join(key, "name"));
+    if (s.find_path(p.name)) fail(n["name"], join(key, "name"), fmt::format("a second path named '{}'; expected unique names", p.name));
+    if (static_cast<bool>(n["keyframes"]) == static_cast<bool>(n["rotation"])) fail(n, key, "expected keyframes or rotation (one of them)");
+    if (const auto kf = n["keyframes"]) {
+      const std::string kk = join(key, "keyframes");
+      if (!kf.IsSequence() || kf.size() < 2) fail(kf, kk, "expected a list of at least two keyframes");
+      for (std::size_t i = 0; i < kf.size(); ++i) {
+        const std::string ek = fmt::format("{}[{}]", kk, i);
+        expect_map(kf[i], ek, {"t", "eye", "target"});
+        Keyframe k{seconds(required(kf[i], ek, "t"), join(ek, "t")), vec3(required(kf[i], ek, "eye"), join(ek, "eye")),
+                   vec3(required(kf[i], ek, "target"), join(ek, "target"))};
+        if (!p.keyframes.empty() && !(k.t > p.keyframes.back().t))
+          fail(kf[i]["t"], join(ek, "t"), fmt::format("{} s is not after the previous keyframe's {} s; expected increasing times", k.t, p.keyframes.back().t));
+        if (glm::length(k.target - k.eye) == 0) fail(kf[i]["target"], join(ek, "target"), "equals eye; expected a point to look at");
+        p.keyframes.push_back(k);
+      }
+    } else {
+      const auto r = n["rotation"];
+      const std::string rk = join(key, "rotation");
+      expect_map(r, rk, {"eye", "rate", "duration", "yaw", "pitch"});
+      p.kind = CameraPath::Kind::rotation;
+      p.eye = vec3(required(r, rk, "eye"), join(rk, "eye"));
+      if (r["rate"]) {
+        std::string t = text(r["rate"], join(rk, "rate"));
+        const auto slash = t.rfind("/s");
+        if (slash == std::string::npos || slash + 2 != t.size()) fail(r["rate"], join(rk, "rate"), "expected an angular rate such as 90 deg/s");
+        std::string why;
+        const auto v = config::parse_quantity(t.substr(0, slash), config::Dimension::angle, why);
+        if (!v) fail(r["rate"], join(rk, "rate"), fmt::format("{}; expected an angular rate such as 90 deg/s", why));
+        p.rate_deg_s = *v;
+      }
+      if (r["duration"]) p.duration_s = seconds(r["duration"], join(rk, "duration"));
+      if (!(p.duration_s > 0)) fail(r["duration"], join(rk, "duration"), "expected a positive time");
+      if (r["yaw"]) p.yaw_deg = angle(r["yaw"], join(rk, "yaw"));
+      if (r["pitch"]) p.pitch_deg = angle(r["pitch"], join(rk, "pitch"));
+      if (std::abs(p.pitch_deg) >= 90) fail(r["pitch"], join(rk, "pitch"), "expected a pitch between -90 deg and 90 deg");
+    }
+    s.paths.push_back(std::move(p));
+  }
+
+  SceneDesc scene(const YAML::Node& root) const {
+    expect_map(root, "", {"name", "generator", "output", "images", "cells", "paths"});
+    SceneDesc s;
+    s.origin = origin_;
+    s.name = root["name"] ? text(root["name"], "name") : fs::path(origin_).stem().string();
+    if (const auto g = root["generator"]) {
+      if (!g.IsMap()) fail(g, "generator", "expected a map: name, scale and the generator's options");
+      GeneratorSpec spec;
+      for (const auto& kv : g) {
+        const auto k = kv.first.as<std::string>();
+        if (k == "name") spec.name = text(kv.second, "generator.name");
+        else if (k == "scale") spec.scale = positive(kv.second, "generator.scale");
+        else spec.options[k] = number(kv.second, "generator." + k);
+      }
+      if (spec.name.empty()) fail(g, "generator.name", "missing");
+      s.generator = spec;
+    }
+    if (const auto o = root["output"]) {
+      expect_map(o, "output", {"resolution", "fov"});
+      if (o["resolution"]) resolution(o["resolution"], "output.resolution", s.width, s.height);
+      if (o["fov"]) {
+        s.fov_deg = angle(o["fov"], "output.fov");
+        if (s.fov_deg < 1 || s.fov_deg > 179) fail(o["fov"], "output.fov", fmt::format("{} deg; expected 1 deg to 179 deg", s.fov_deg));
+      }
+    }
+    const auto list = [&](const char* name, auto&& each) {
+      const auto n = root[name];
+      if (!n) return;
+      if (!n.IsSequence()) fail(n, name, "expected a list");
+      for (std::size_t i = 0; i < n.size(); ++i) each(n[i], fmt::format("{}[{}]", name, i));
+    };
+    std::set<std::string> names;
+    list("images", [&](const YAML::Node& n, const std::string& key) {
+      image(s, n, key);
+      if (!names.insert(s.images.back().group).second) fail(n["name"], join(key, "name"), fmt::format("a second image named '{}'; expected unique names", s.images.back().group));
+    });
+    list("cells", [&](const YAML::Node& n, const std::string& key) { cell(s, n, key); });
+    list("paths", [&](const YAML::Node& n, const std::string& key) { camera_path(s, n, key); });
+    if (s.images.empty() && !s.generator) fail(root, "images", "missing; expected reference images (or a generator)");
+    return s;
+  }
+
+ private:
+  std::string origin_, base_;
+};
+
+// Numbers with every digit needed to read back the same double.
+std::string exact(double v) { return fmt::format("{:.17g}", v); }
+
+void emit_vec(YAML::Emitter& out, const glm::dvec3& v) {
+  out << YAML::Flow << YAML::BeginSeq << exact(v.x) << exact(v.y) << exact(v.z) << YAML::EndSeq;
+}
+
+std::string relative_to(const std::string& file, const std::string& base) {
+  if (base.empty()) return file;
+  const auto rel = fs::path(file).lexically_relative(base);
+  return rel.empty() || *rel.begin() == ".." ? file : rel.string();
+}
+
+void emit_camera(YAML::Emitter& out, const ibrw::Camera& c) {
+  const auto& k = c.intrinsics();
+  out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "size" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.width() << c.height() << YAML::EndSeq;
+  out << YAML::Key << "intrinsics" << YAML::Value << YAML::Flow << YAML::BeginSeq << exact(k.fx) << exact(k.fy)
+      << exact(k.cx) << exact(k.cy) << YAML::EndSeq;
+  out << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) out << exact(c.rotation()[col][row]);
+  out << YAML::EndSeq << YAML::Key << "center" << YAML::Value;
+  emit_vec(out, c.center());
+  out << YAML::EndMap;
+}
+
+}  // namespace
+
+SceneDesc parse_scene_yaml(const std::string& text, const std::string& origin, const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw SceneError(fmt::format("{}:{}: malformed YAML: {}", origin, e.mark.line + 1, e.msg));
+  }
+  return Reader(origin, base_dir).scene(root);
+}
+
+SceneDesc load_scene_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(fmt::format("{}: cannot open scene file", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene_yaml(text.str(), path, fs::path(path).parent_path().string());
+}
+
+std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << s.name;
+  if (s.generator) {
+    out << YAML::Key << "generator" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "name" << YAML::Value << s.generator->name << YAML::Key << "scale" << YAML::Value
+        << exact(s.generator->scale);
+    for (const auto& [k, v] : s.generator->options) out << YAML::Key << k << YAML::Value << exact(v);
+    out << YAML::EndMap;
+  }
+  out << YAML::Key << "output" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "resolution"
+      << YAML::Value << fmt::format("{}x{}", s.width, s.height) << YAML::Key << "fov" << YAML::Value
+      << fmt::format("{} deg", exact(s.fov_deg)) << YAML::EndMap;
+  // Every image as its own camera (panorama faces too), so that any camera reads back exactly.
+  out << YAML::Key << "images" << YAML::Value << YAML::BeginSeq;
+  for (const auto& im : s.images) {
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << im.name;
+    if (!im.file.empty()) out << YAML::Key << "file" << YAML::Value << relative_to(im.file, base_dir);
+    if (im.camera) emit_camera(out, *im.camera);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  if (!s.cells.empty()) {
+    out << YAML::Key << "cells" << YAML::Value << YAML::BeginSeq;
+    for (const auto& c : s.cells) {
+      out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name << YAML::Key << "min" << YAML::Value;
+      emit_vec(out, c.lo);
+      out << YAML::Key << "max" << YAML::Value;
+      emit_vec(out, c.hi);
+      out << YAML::Key << "images" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+      for (auto i : c.images) out << s.images[i].name;
+      out << YAML::EndSeq << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
+  if (!s.paths.empty()) {
+    out << YAML::Key << "paths" << YAML::Value << YAML::BeginSeq;
+    for (const auto& p : s.paths) {
+      out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << p.name;
+      if (p.kind == CameraPath::Kind::rotation) {
+        out << YAML::Key << "rotation" << YAML::Value << YAML::BeginMap << YAML::Key << "eye" << YAML::Value;
+        emit_vec(out, p.eye);
+        out << YAML::Key << "rate" << YAML::Value << fmt::format("{} deg/s", exact(p.rate_deg_s)) << YAML::Key
+            << "duration" << YAML::Value << fmt::format("{} s", exact(p.duration_s)) << YAML::Key << "yaw"
+            << YAML::Value << fmt::format("{} deg", exact(p.yaw_deg)) << YAML::Key << "pitch" << YAML::Value
+            << fmt::format("{} deg", exact(p.pitch_deg)) << YAML::EndMap;
+      } else {
+        out << YAML::Key << "keyframes" << YAML::Value << YAML::BeginSeq;
+        for (const auto& k : p.keyframes) {
+          out << YAML::Flow << YAML::BeginMap << YAML::Key << "t" << YAML::Value << fmt::format("{} s", exact(k.t))
+              << YAML::Key << "eye" << YAML::Value;
+          emit_vec(out, k.eye);
+          out << YAML::Key << "target" << YAML::Value;
+          emit_vec(out, k.target);
+          out << YAML::EndMap;
+        }
+        out << YAML::EndSeq;
+      }
+      out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace we::scenes

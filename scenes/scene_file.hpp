@@ -1,0 +1,93 @@
+// What a scene is, as data: its reference images (single cameras or cube panoramas), the
+// viewing-volume cells with the images used inside each, camera paths, the output's resolution and
+// field of view; read from and written to scene files (YAML). Format: scenes/README.md.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "model/ibrw/camera.hpp"
+
+namespace we::scenes {
+
+struct ImageSpec {
+  std::string name;   // unique; a panorama's faces are "<panorama>.px", ".nx", ... (cube_face_name)
+  std::string group;  // the panorama's name for its faces; the image's own name otherwise
+  int face = -1;      // index into ibrw::kCubeFaces for a panorama face, -1 otherwise
+  std::string file;   // an EXR depth image (resolved path), or empty: ray cast from the scene's geometry
+  std::optional<ibrw::Camera> camera;  // always known for ray-cast images; for files, from the header
+};
+
+// A box of the viewing volume and the reference images a camera inside it renders from.
+struct Cell {
+  std::string name;
+  glm::dvec3 lo{0.0}, hi{0.0};
+  std::vector<std::size_t> images;  // indices into SceneDesc::images
+  bool contains(const glm::dvec3& p) const {
+    return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
+  }
+};
+
+struct Keyframe {
+  double t = 0;  // seconds
+  glm::dvec3 eye{0.0}, target{0.0, 1.0, 0.0};
+};
+
+// `keyframes`: eye and target interpolated linearly between keyframes (the paper's `typ`);
+// `rotation`: a camera turning about the vertical at `eye` at a constant rate (the paper's `rot`).
+struct CameraPath {
+  enum class Kind { keyframes, rotation };
+  std::string name;
+  Kind kind = Kind::keyframes;
+  std::vector<Keyframe> keyframes;
+  glm::dvec3 eye{0.0};
+  double rate_deg_s = 90, duration_s = 4, yaw_deg = 0, pitch_deg = 0;
+
+  double duration() const { return kind == Kind::rotation ? duration_s : keyframes.back().t - keyframes.front().t; }
+  // Eye and target at time t seconds from the start (clamped to the path).
+  void pose(double t, glm::dvec3& eye_out, glm::dvec3& target_out) const;
+};
+
+// A built-in generator and its parameters; the scene's geometry comes from it.
+struct GeneratorSpec {
+  std::string name;
+  double scale = 1;                       // reference-image resolution factor (1: the output's rate)
+  std::map<std::string, double> options;  // generator-specific (scenes/README.md)
+};
+
+struct SceneDesc {
+  std::string name;
+  std::string origin;  // the scene file, or "generator NAME"
+  std::optional<GeneratorSpec> generator;
+  int width = 720, height = 486;  // output resolution
+  double fov_deg = 70;            // output horizontal field of view
+  std::vector<ImageSpec> images;
+  std::vector<Cell> cells;
+  std::vector<CameraPath> paths;
+
+  std::optional<std::size_t> find_image(const std::string& name) const;
+  const CameraPath* find_path(const std::string& name) const;
+  // Appends the six faces of a cube panorama (ray cast: `size` x `size` at `center`).
+  void add_panorama(const std::string& name, const glm::dvec3& center, int size);
+  void add_image(const std::string& name, const ibrw::Camera& camera);
+  // The output camera at eye looking at target.
+  ibrw::Camera output_camera(const glm::dvec3& eye, const glm::dvec3& target) const;
+};
+
+// Reads a scene file. Throws SceneError "file:line: key: what is wrong; expected ...".
+SceneDesc load_scene_file(const std::string& path);
+// The same from text; `origin` names it in errors, relative image files resolve against `base_dir`.
+SceneDesc parse_scene_yaml(const std::string& text, const std::string& origin, const std::string& base_dir);
+
+// The scene as a scene file; image files are written relative to `base_dir` where under it.
+// load_scene_file reads it back to the same cameras, bit for bit (17 significant digits).
+std::string to_yaml(const SceneDesc& scene, const std::string& base_dir);
+
+// Frames of a path at `rate_hz` (the first at t = 0, the last at or before its end).
+std::vector<ibrw::Camera> path_cameras(const SceneDesc& scene, const CameraPath& path, double rate_hz = 30);
+
+}  // namespace we::scenes

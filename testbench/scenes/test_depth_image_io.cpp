@@ -1,0 +1,222 @@
+// Depth-image EXR I/O: exact round trips, the camera in the header, and every bad input.
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+#include <catch2/catch.hpp>
+
+#include <Imath/half.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+#include <stb/stb_image.h>
+
+#include "scenes/depth_image_io.hpp"
+#include "scenes/error.hpp"
+#include "test_util.hpp"
+
+using namespace we;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// A small image with a camera off the axes and a principal point off centre.
+ibrw::DepthImage sample_image(int w = 24, int h = 16) {
+  ibrw::DepthImage img;
+  ibrw::Camera base = ibrw::Camera::look_at(w, h, 63, {3.2, -7.5, 2.1}, {0.4, 1.3, 0.8});
+  ibrw::Intrinsics k = base.intrinsics();
+  k.cx += 1.37;
+  k.cy -= 0.61;
+  k.fy *= 1.01;
+  img.camera = ibrw::Camera(w, h, k, base.rotation(), base.center());
+  img.color = ibrw::Image(w, h);
+  img.depth.resize(static_cast<std::size_t>(w) * h);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      img.color.at(i, j) = {0.013f * i, 0.7f - 0.02f * j, 0.3333f};
+      img.depth[static_cast<std::size_t>(j) * w + i] = (i + j) % 7 == 0 ? std::numeric_limits<float>::infinity()
+                                                                         : 1.0f + 0.1234567f * i + 0.01f * j;
+    }
+  scenes::round_to_half(img.color);
+  return img;
+}
+
+struct BadFile {
+  bool z = true, camera = true, subsample_r = false;
+  float depth0 = 2;
+};
+
+// Writes an EXR by hand, with whatever is wrong with it.
+void write_exr(const std::string& path, const BadFile& b, int w = 8, int h = 8) {
+  Imf::Header header(w, h);
+  header.channels().insert("R", b.subsample_r ? Imf::Channel(Imf::HALF, 2, 2) : Imf::Channel(Imf::HALF));
+  header.channels().insert("G", Imf::Channel(Imf::HALF));
+  header.channels().insert("B", Imf::Channel(Imf::HALF));
+  if (b.z) header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+  if (b.camera) {
+    Imf::addWorldToCamera(header, Imath::M44f());
+    Imf::addWorldToNDC(header, Imath::M44f(0.5f, 0, 0, 0, 0, -0.5f, 0, 0, 0.5f, 0.5f, 0, 1, 0, 0, 1, 0));
+  }
+  std::vector<Imath::half> c(static_cast<std::size_t>(w) * h, Imath::half(0.5f));
+  std::vector<float> z(static_cast<std::size_t>(w) * h, 2.0f);
+  z[5] = b.depth0;
+  Imf::FrameBuffer fb;
+  const std::size_t hs = sizeof(Imath::half);
+  fb.insert("R", b.subsample_r ? Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), hs, hs * w, 2, 2)
+                                : Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), hs, hs * w));
+  fb.insert("G", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), hs, hs * w));
+  fb.insert("B", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), hs, hs * w));
+  if (b.z) fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), sizeof(float) * w));
+  Imf::OutputFile out(path.c_str(), header);
+  out.setFrameBuffer(fb);
+  out.writePixels(h);
+}
+
+}  // namespace
+
+TEST_CASE("depth images read back bit for bit", "[scenes][exr]") {
+  scenes::test::TempDir dir;
+  const auto img = sample_image();
+  const std::string path = dir.file("a.exr");
+  scenes::write_depth_image(path, img);
+  const auto back = scenes::read_depth_image(path);
+  REQUIRE(back.width() == img.width());
+  REQUIRE(back.height() == img.height());
+  CHECK(std::memcmp(back.color.rgb.data(), img.color.rgb.data(), img.color.rgb.size() * sizeof(glm::vec3)) == 0);
+  CHECK(std::memcmp(back.depth.data(), img.depth.data(), img.depth.size() * sizeof(float)) == 0);
+  // No temporary left beside it.
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
+  CHECK(files == 1);
+}
+
+TEST_CASE("a camera read from the header projects a point to the right pixel", "[scenes][exr]") {
+  scenes::test::TempDir dir;
+  const auto img = sample_image(640, 480);
+  scenes::write_depth_image(dir.file("cam.exr"), img);
+  const ibrw::Camera cam = scenes::read_depth_image_camera(dir.file("cam.exr"));
+  for (const glm::dvec3 x : {glm::dvec3(0.4, 1.3, 0.8), glm::dvec3(-2.0, 4.0, 3.5), glm::dvec3(5.0, 9.0, -1.0)}) {
+    const glm::dvec3 want = img.camera.project(x), got = cam.project(x);
+    CHECK(std::abs(got.x - want.x) < 1e-3);
+    CHECK(std::abs(got.y - want.y) < 1e-3);
+    CHECK(std::abs(got.z - want.z) < 1e-9);
+  }
+
+  SECTION("the standard attributes follow OpenEXR's conventions") {
+    Imf::InputFile in(dir.file("cam.exr").c_str());
+    const Imath::M44f w2c = Imf::worldToCamera(in.header()), w2n = Imf::worldToNDC(in.header());
+    const glm::dvec3 x(0.4, 1.3, 0.8);
+    const glm::dvec3 uvz = img.camera.project(x);
+    Imath::V3f ndc, c;
+    w2n.multVecMatrix(Imath::V3f(0.4f, 1.3f, 0.8f), ndc);  // row vector times matrix, then the divide
+    w2c.multVecMatrix(Imath::V3f(0.4f, 1.3f, 0.8f), c);
+    CHECK(ndc.x == Approx(uvz.x / 640).margin(1e-5));  // NDC (0, 0) top left, (1, 1) bottom right
+    CHECK(ndc.y == Approx(uvz.y / 480).margin(1e-5));
+    const glm::dvec3 cc = img.camera.to_camera(x);
+    CHECK(c.x == Approx(cc.x).margin(1e-4));   // right
+    CHECK(c.y == Approx(-cc.y).margin(1e-4));  // OpenEXR camera y is up
+    CHECK(c.z == Approx(cc.z).margin(1e-4));   // forward, positive in front
+  }
+
+  SECTION("a file with only the standard attributes still has its camera") {
+    const Imath::M44f w2c = [&] {
+      Imf::InputFile in(dir.file("cam.exr").c_str());
+      return Imf::worldToCamera(in.header());
+    }();
+    const Imath::M44f w2n = [&] {
+      Imf::InputFile in(dir.file("cam.exr").c_str());
+      return Imf::worldToNDC(in.header());
+    }();
+    Imf::Header header(640, 480);
+    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+    Imf::addWorldToCamera(header, w2c);
+    Imf::addWorldToNDC(header, w2n);
+    std::vector<float> z(640 * 480, 1.0f);
+    Imf::FrameBuffer fb;
+    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 4 * 640));
+    {
+      Imf::OutputFile out(dir.file("std.exr").c_str(), header);
+      out.setFrameBuffer(fb);
+      out.writePixels(480);
+    }
+    const ibrw::Camera std_cam = scenes::read_depth_image_camera(dir.file("std.exr"));
+    const glm::dvec3 x(0.4, 1.3, 0.8);
+    CHECK(std::abs(std_cam.project(x).x - img.camera.project(x).x) < 1e-2);  // float precision
+    CHECK(std::abs(std_cam.project(x).y - img.camera.project(x).y) < 1e-2);
+  }
+}
+
+TEST_CASE("bad depth images are one-line errors naming the file", "[scenes][exr]") {
+  scenes::test::TempDir dir;
+  const auto fails_with = [&](const std::string& name, const std::string& what) {
+    const std::string path = dir.file(name);
+    REQUIRE_THROWS_MATCHES(scenes::read_depth_image(path), scenes::SceneError,
+                           Catch::Matchers::Predicate<scenes::SceneError>(
+                               [&](const scenes::SceneError& e) {
+                                 const std::string m = e.what();
+                                 return m.rfind(path + ": ", 0) == 0 && m.find(what) != std::string::npos &&
+                                        m.find('\n') == std::string::npos;
+                               },
+                               path + ": ... " + what));
+  };
+  SECTION("missing Z") {
+    write_exr(dir.file("noz.exr"), {false});
+    fails_with("noz.exr", "missing channel Z");
+  }
+  SECTION("no camera") {
+    write_exr(dir.file("nocam.exr"), {true, false});
+    fails_with("nocam.exr", "no camera");
+  }
+  SECTION("NaN depth") {
+    write_exr(dir.file("nan.exr"), {true, true, false, std::nanf("")});
+    fails_with("nan.exr", "bad depth nan at pixel (5, 0)");
+  }
+  SECTION("negative depth") {
+    write_exr(dir.file("neg.exr"), {true, true, false, -1.5f});
+    fails_with("neg.exr", "bad depth -1.5 at pixel (5, 0)");
+  }
+  SECTION("channels of different sizes") {
+    write_exr(dir.file("sub.exr"), {true, true, true});
+    fails_with("sub.exr", "channel R is subsampled 2x2");
+  }
+  SECTION("truncated") {
+    scenes::write_depth_image(dir.file("full.exr"), sample_image(64, 64));
+    const auto size = std::filesystem::file_size(dir.file("full.exr"));
+    std::filesystem::copy_file(dir.file("full.exr"), dir.file("cut.exr"));
+    std::filesystem::resize_file(dir.file("cut.exr"), size * 2 / 3);
+    fails_with("cut.exr", "truncated");
+    std::filesystem::resize_file(dir.file("cut.exr"), 100);  // inside the header
+    fails_with("cut.exr", "truncated");
+  }
+  SECTION("not a file") { fails_with("absent.exr", "no such file"); }
+  SECTION("not an EXR") {
+    std::ofstream(dir.file("text.exr")) << "hello";
+    fails_with("text.exr", "not a readable OpenEXR file");
+  }
+}
+
+TEST_CASE("PNG previews are sRGB encoded", "[scenes][png]") {
+  scenes::test::TempDir dir;
+  ibrw::Image img(3, 1);
+  img.at(0, 0) = {0, 0.5f, 1};
+  img.at(1, 0) = {0.22f, 2.0f, -1.0f};  // out of range clamps
+  img.at(2, 0) = {0.0031308f, 0.04f, 0.9f};
+  scenes::write_png(dir.file("p.png"), img);
+  int w = 0, h = 0, n = 0;
+  unsigned char* px = stbi_load(dir.file("p.png").c_str(), &w, &h, &n, 3);
+  REQUIRE(px);
+  CHECK(w == 3);
+  CHECK(h == 1);
+  CHECK(int(px[0]) == 0);
+  CHECK(int(px[1]) == 188);  // sRGB(0.5) = 0.7354
+  CHECK(int(px[2]) == 255);
+  CHECK(int(px[3]) == 129);  // sRGB(0.22) = 0.5064
+  CHECK(int(px[4]) == 255);
+  CHECK(int(px[5]) == 0);
+  stbi_image_free(px);
+  CHECK(scenes::srgb_decode(scenes::srgb_encode(0.3f)) == Approx(0.3f).epsilon(1e-5));
+}
