@@ -33,6 +33,7 @@ tile_cache:
   chips: 1
   bandwidth: 266 MB/s           # 16 pins at 133 MHz
   instruction_share: 0.5        # half kept for warp-array instructions
+  warp_reads: false             # as the paper: only arrivals and forwards use the port
 
 agp:
   bandwidth: 533 MB/s           # AGP 2x; AGP 4x is 1066 MB/s (3.2)
@@ -42,6 +43,16 @@ ring:
   bandwidth: 8 Gb/s             # 8 to 64 Gb/s attainable (3.2)
   hop_latency: 10 ns
   buffer_depth: 4
+
+reconstruction:
+  cycles_per_pixel: 1
+
+frame_buffer:
+  pixel_bytes: 4 B
+
+sim:
+  fidelity: lt                  # analytic | lt | at
+  quantum: 1 us
 
 host:
   mode: vfc                     # vfc | vfcts | oc (3)

@@ -196,6 +196,10 @@ void Config::validate() const {
     throw fail("tile_cache.capacity", fmt::format("{} holds less than one tile ({} B); expected at least {} B",
                                                   format_quantity(real("tile_cache.capacity"), Dimension::size, "B"),
                                                   tile_bytes, tile_bytes));
+  if (real("sim.quantum") >= 1.0 / real("output.rate"))
+    throw fail("sim.quantum", fmt::format("{} is not shorter than a frame ({} at output.rate); expected less",
+                                          format_quantity(real("sim.quantum"), Dimension::time, "ms"),
+                                          format_quantity(1.0 / real("output.rate"), Dimension::time, "ms")));
   const long long chips = integer("tile_cache.chips");
   if (chips != 1 && chips != 2 && chips != 4)
     throw fail("tile_cache.chips", fmt::format("{} chips; expected 1, 2 or 4", chips));

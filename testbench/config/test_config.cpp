@@ -120,6 +120,7 @@ TEST_CASE("config: wrong types, bad units and impossible values are one-line err
       {"region:\n  width: 100\n", "bad.yaml:2: region.width: 100 is not a multiple of tile.size (16)"},
       {"tile_cache:\n  capacity: 1 KiB\n", "bad.yaml:2: tile_cache.capacity: 1024 B holds less than one tile (2048 B)"},
       {"tile_cache:\n  chips: 3\n", "tile_cache.chips: 3 chips; expected 1, 2 or 4"},
+      {"sim:\n  quantum: 40 ms\n", "bad.yaml:2: sim.quantum: 40 ms is not shorter than a frame (33.33333333 ms"},
       {"ring: 8 Gb/s\n", "bad.yaml:1: ring: is a section; expected a map of its keys"},
       {"nodes:\n  count: 4\n", "bad.yaml:1: nodes: expected a integer value, not a map"},
       {"nodes: [4\n", "bad.yaml:"},

@@ -1,0 +1,36 @@
+// What the engine measured in a frame: per node, per link, and the frame as a whole. Times in
+// seconds (doubles), counts in tiles and subsamples.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace we::model {
+
+struct NodeFrameStats {
+  std::uint64_t tiles = 0;          // tiles warped (a tile in two regions counts twice)
+  std::uint64_t subsamples = 0;
+  std::uint64_t regions = 0;
+  double warp_s = 0;                // warp array busy
+  double stall_tile_s = 0;          // waiting for a tile to arrive
+  double stall_cache_s = 0;         // waiting for the tile-cache port
+  double stall_buffer_s = 0;        // waiting for the reconstruction buffer (double buffer full)
+  double finish_s = 0;              // last region handed to the reconstruction buffer, from frame start
+  double tile_cache_busy_s = 0;
+  double reconstruction_busy_s = 0;
+};
+
+struct FrameStats {
+  int frame = 0;
+  double frame_time_s = 0;          // frame start to the frame buffer's swap
+  std::vector<NodeFrameStats> nodes;
+  std::uint64_t host_tiles = 0, peer_tiles = 0;
+  double agp_busy_s = 0;
+  std::uint64_t agp_bytes = 0;
+  double ring_busiest_link_s = 0;   // busy time of the busiest ring link
+  std::uint64_t ring_bytes = 0;     // bytes over all ring links (a byte counts once a hop)
+  std::string bottleneck;           // the resource with the most busy time in the frame
+};
+
+}  // namespace we::model

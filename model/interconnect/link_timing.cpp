@@ -1,0 +1,18 @@
+// Transfer timing with and without contention.
+#include "model/interconnect/link_timing.hpp"
+
+namespace we::model {
+
+sc_core::sc_time LinkTiming::pass(sc_core::sc_time head, std::uint64_t bytes) {
+  const sc_core::sc_time ser = serialization(bytes);
+  if (contended_) {
+    if (free_at_ > head) head = free_at_;
+    free_at_ = head + ser;
+  }
+  busy_ += ser;
+  bytes_ += bytes;
+  ++transfers_;
+  return head + latency_;
+}
+
+}  // namespace we::model

@@ -1,0 +1,78 @@
+// The node's render loop.
+#include "model/node/node.hpp"
+
+#include <unordered_set>
+
+namespace we::model {
+
+Node::Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, int frame_buffer_stop, bool contended,
+           bool decoupled)
+    : sc_module(name),
+      tile_bytes_(static_cast<std::uint64_t>(cfg.integer("tile.size") * cfg.integer("tile.size") *
+                                             cfg.real("tile.sample_bytes"))),
+      region_pixels_(static_cast<std::uint64_t>(cfg.integer("region.width") * cfg.integer("region.height"))),
+      warp_reads_(cfg.flag("tile_cache.warp_reads")),
+      cache_("tile_cache", cfg, contended),
+      ni_("network_interface", stop, tile_bytes_, cache_),
+      warp_("warp_array", cfg),
+      rb_("reconstruction_buffer", cfg, ni_, frame_buffer_stop, decoupled),
+      decoupled_(decoupled) {
+  SC_HAS_PROCESS(Node);
+  SC_THREAD(run);
+}
+
+void Node::start(const host::NodeJob& job, int frame, NodeFrameStats& stats) {
+  job_ = &job;
+  frame_ = frame;
+  stats_ = &stats;
+  start_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void Node::run() {
+  Timeline time(decoupled_);
+  for (;;) {
+    time.sync();
+    sc_core::wait(start_);
+    const sc_core::sc_time frame_start = sc_core::sc_time_stamp();
+    const sc_core::sc_time cache_busy0 = cache_.port().busy(), rb_busy0 = rb_.busy();
+    NodeFrameStats& st = *stats_;
+    std::unordered_set<host::TileId> incoming;
+    for (const auto& d : job_->deliveries)
+      if (d.source != host::TileSource::cache) incoming.insert(d.tile);
+
+    for (const auto& region : job_->regions) {
+      for (const auto& tile : region.tiles) {
+        if (incoming.count(tile.tile)) {
+          sc_core::sc_time at;
+          while (!ni_.arrival(tile.tile, at)) {
+            time.sync();
+            sc_core::wait(ni_.tile_arrived());
+          }
+          if (at > time.now()) {
+            st.stall_tile_s += (at - time.now()).to_seconds();
+            time.advance_to(at);
+          }
+        }
+        if (warp_reads_) {  // the warp array loads the tile through the shared tile-cache port
+          const sc_core::sc_time loaded = cache_.access(time.now(), tile_bytes_);
+          st.stall_cache_s += (loaded - time.now()).to_seconds();
+          time.advance_to(loaded);
+        }
+        const sc_core::sc_time w = warp_.time(tile);
+        st.warp_s += w.to_seconds();
+        time.advance(w);
+        ++st.tiles;
+        st.subsamples += tile.subsamples;
+      }
+      const sc_core::sc_time go = rb_.take({region.region.value, frame_, region_pixels_, {}}, time.now());
+      st.stall_buffer_s += (go - time.now()).to_seconds();
+      time.advance_to(go);
+      ++st.regions;
+    }
+    st.finish_s = (time.now() - frame_start).to_seconds();
+    st.tile_cache_busy_s = (cache_.port().busy() - cache_busy0).to_seconds();
+    st.reconstruction_busy_s = (rb_.busy() - rb_busy0).to_seconds();
+  }
+}
+
+}  // namespace we::model

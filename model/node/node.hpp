@@ -1,0 +1,49 @@
+// A WarpEngine node (paper 2.4, Fig. 3): network interface, tile cache, warp array, region
+// accumulator and reconstruction buffer. Its thread renders the frame's regions in order: each
+// tile waits until it is in the tile cache, is read by the warp array and warped; at a region's
+// end the accumulator swaps its double-buffered warpbuffer into the reconstruction buffer.
+#pragma once
+
+#include <systemc>
+
+#include "host/stream.hpp"
+#include "model/config/config.hpp"
+#include "model/engine_stats.hpp"
+#include "model/node/network_interface.hpp"
+#include "model/node/reconstruction_buffer.hpp"
+#include "model/node/tile_cache.hpp"
+#include "model/node/warp_array.hpp"
+
+namespace we::model {
+
+class Node : public sc_core::sc_module {
+ public:
+  Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, int frame_buffer_stop, bool contended,
+       bool decoupled);
+
+  NetworkInterface& network_interface() { return ni_; }
+  TileCache& tile_cache() { return cache_; }
+  const WarpArray& warp_array() const { return warp_; }
+  ReconstructionBuffer& reconstruction_buffer() { return rb_; }
+
+  // Starts a frame at the current simulation time; the job must live until the frame ends.
+  void start(const host::NodeJob& job, int frame, NodeFrameStats& stats);
+
+ private:
+  void run();
+
+  std::uint64_t tile_bytes_;
+  std::uint64_t region_pixels_;
+  bool warp_reads_;
+  TileCache cache_;
+  NetworkInterface ni_;
+  WarpArray warp_;
+  ReconstructionBuffer rb_;
+  bool decoupled_;
+  const host::NodeJob* job_ = nullptr;
+  NodeFrameStats* stats_ = nullptr;
+  int frame_ = 0;
+  sc_core::sc_event start_;
+};
+
+}  // namespace we::model

@@ -1,0 +1,90 @@
+// Building the engine, per-frame link accounting, and the bottleneck of each frame.
+#include "model/warp_engine.hpp"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace we::model {
+namespace {
+
+bool is_contended(const config::Config& cfg) { return cfg.choice("sim.fidelity") == "at"; }
+
+}  // namespace
+
+WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
+                       const std::vector<host::FrameJob>& frames)
+    : sc_module(name),
+      contended_(is_contended(cfg)),
+      ring_("ring", static_cast<int>(cfg.integer("nodes")) + 2, cfg.real("ring.bandwidth"),
+            sc_core::sc_time(cfg.real("ring.hop_latency"), sc_core::SC_SEC), contended_),
+      agp_("agp", LinkTiming(cfg.real("agp.bandwidth"), sc_core::sc_time(cfg.real("agp.latency"), sc_core::SC_SEC),
+                             contended_)),
+      fb_("frame_buffer") {
+  const int n = static_cast<int>(cfg.integer("nodes"));
+  const bool decoupled = !contended_;
+  std::vector<Node*> raw;
+  for (int i = 0; i < n; ++i) {
+    nodes_.push_back(std::make_unique<Node>(fmt::format("node_{}", i).c_str(), cfg, i + 1, n + 1, contended_, decoupled));
+    raw.push_back(nodes_.back().get());
+  }
+  for (const auto& f : frames)
+    if (static_cast<int>(f.nodes.size()) != n)
+      throw std::invalid_argument(fmt::format("frame {} has work for {} nodes; the engine has {}", f.frame,
+                                              f.nodes.size(), n));
+  host_ = std::make_unique<HostPort>("host_port", cfg, raw, fb_, frames, stats_, decoupled,
+                                     [this](FrameStats& st) { frame_done(st); });
+  host_->to_agp.bind(agp_.from_host);
+  agp_.to_ring.bind(ring_.stop(0).inject);
+  for (int i = 0; i < n; ++i) {
+    ring_.stop(i + 1).eject.bind(nodes_[static_cast<std::size_t>(i)]->network_interface().from_ring);
+    nodes_[static_cast<std::size_t>(i)]->network_interface().to_ring.bind(ring_.stop(i + 1).inject);
+  }
+  ring_.stop(n + 1).eject.bind(fb_.from_ring);
+  ring_busy0_.assign(static_cast<std::size_t>(ring_.stops()), sc_core::SC_ZERO_TIME);
+}
+
+void WarpEngine::frame_done(FrameStats& st) {
+  st.agp_busy_s = (agp_.timing().busy() - agp_busy0_).to_seconds();
+  st.agp_bytes = agp_.timing().bytes() - agp_bytes0_;
+  agp_busy0_ = agp_.timing().busy();
+  agp_bytes0_ = agp_.timing().bytes();
+  std::uint64_t ring_bytes = 0;
+  for (int i = 0; i < ring_.stops(); ++i) {
+    const LinkTiming& l = ring_.stop(i).link();
+    st.ring_busiest_link_s = std::max(st.ring_busiest_link_s, (l.busy() - ring_busy0_[static_cast<std::size_t>(i)]).to_seconds());
+    ring_busy0_[static_cast<std::size_t>(i)] = l.busy();
+    ring_bytes += l.bytes();
+  }
+  st.ring_bytes = ring_bytes - ring_bytes0_;
+  ring_bytes0_ = ring_bytes;
+
+  // The bottleneck: the resource busy longest in the frame.
+  double worst = st.agp_busy_s;
+  st.bottleneck = "agp";
+  if (st.ring_busiest_link_s > worst) worst = st.ring_busiest_link_s, st.bottleneck = "ring";
+  for (std::size_t i = 0; i < st.nodes.size(); ++i) {
+    const auto& nd = st.nodes[i];
+    if (nd.warp_s > worst) worst = nd.warp_s, st.bottleneck = fmt::format("node_{}.warp_array", i);
+    if (nd.tile_cache_busy_s > worst) worst = nd.tile_cache_busy_s, st.bottleneck = fmt::format("node_{}.tile_cache", i);
+    if (nd.reconstruction_busy_s > worst)
+      worst = nd.reconstruction_busy_s, st.bottleneck = fmt::format("node_{}.reconstruction_buffer", i);
+  }
+  if (worst == 0) st.bottleneck = "none";
+}
+
+std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames) {
+  const std::string fidelity = cfg.choice("sim.fidelity");
+  if (fidelity != "lt" && fidelity != "at")
+    throw std::invalid_argument(fmt::format("sim.fidelity '{}' is not simulated by the SystemC engine", fidelity));
+  tlm::tlm_global_quantum::instance().set(sc_core::sc_time(cfg.real("sim.quantum"), sc_core::SC_SEC));
+  WarpEngine engine("warpengine", cfg, frames);
+  sc_core::sc_start();
+  if (engine.stats().size() != frames.size() ||
+      (!engine.stats().empty() && engine.stats().back().frame_time_s == 0 && !frames.back().nodes.empty() &&
+       frames.back().regions > 0))
+    throw std::runtime_error("the engine stopped before every frame completed (deadlock?)");
+  return engine.stats();
+}
+
+}  // namespace we::model

@@ -1,0 +1,55 @@
+// The WarpEngine top (paper Fig. 3): N nodes, the host port with its AGP link, and the frame
+// buffer on one ring. It only builds and binds; the parts own time, buffers and contention.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <systemc>
+
+#include "host/stream.hpp"
+#include "model/config/config.hpp"
+#include "model/engine_stats.hpp"
+#include "model/frame_buffer.hpp"
+#include "model/host_port.hpp"
+#include "model/interconnect/agp_link.hpp"
+#include "model/interconnect/ring.hpp"
+#include "model/node/node.hpp"
+
+namespace we::model {
+
+class WarpEngine : public sc_core::sc_module {
+ public:
+  // Ring stops: 0 the host port, 1..nodes the nodes, nodes + 1 the frame buffer.
+  WarpEngine(sc_core::sc_module_name name, const config::Config& cfg, const std::vector<host::FrameJob>& frames);
+
+  const std::vector<FrameStats>& stats() const { return stats_; }
+  Ring& ring() { return ring_; }
+  AgpLink& agp() { return agp_; }
+  Node& node(int i) { return *nodes_[static_cast<std::size_t>(i)]; }
+  int nodes() const { return static_cast<int>(nodes_.size()); }
+  FrameBuffer& frame_buffer() { return fb_; }
+  const sc_core::sc_event& done() const { return host_->done(); }
+
+ private:
+  void frame_done(FrameStats& st);
+
+  bool contended_;
+  Ring ring_;
+  AgpLink agp_;
+  FrameBuffer fb_;
+  std::vector<std::unique_ptr<Node>> nodes_;
+  std::vector<FrameStats> stats_;
+  std::unique_ptr<HostPort> host_;
+  // Counters at the start of the current frame, to report per-frame link figures.
+  sc_core::sc_time agp_busy0_;
+  std::uint64_t agp_bytes0_ = 0;
+  std::vector<sc_core::sc_time> ring_busy0_;
+  std::uint64_t ring_bytes0_ = 0;
+};
+
+// Runs the frames through the engine at the config's sim.fidelity ("lt" or "at") and returns the
+// stats. Elaborates and simulates: once a process (a SystemC kernel does not restart).
+std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames);
+
+}  // namespace we::model

@@ -1,0 +1,141 @@
+// The engine against the cycle model and the link formulas, frame by frame.
+#include <catch2/catch.hpp>
+
+#include "model/warp_engine.hpp"
+
+using namespace we::model;
+using we::config::Config;
+using we::host::FrameJob;
+using we::host::NodeJob;
+using we::host::RegionId;
+using we::host::TileDelivery;
+using we::host::TileId;
+using we::host::TileJob;
+using we::host::TileSource;
+
+namespace {
+
+Config config(int nodes, const char* fidelity) {
+  Config c;
+  c.set("nodes=" + std::to_string(nodes));
+  c.set(std::string("sim.fidelity=") + fidelity);
+  return c;
+}
+
+// A frame in which node n renders `regions_per_node[n]` regions of `tiles` tiles each, the tiles
+// from `source` (cache: already resident), each with n = 8 subsamples a sample.
+FrameJob frame(const std::vector<int>& regions_per_node, int tiles, TileSource source, int frame_no = 0) {
+  FrameJob f;
+  f.frame = frame_no;
+  std::uint16_t next = 0;
+  int region = 0;
+  for (std::size_t n = 0; n < regions_per_node.size(); ++n) {
+    NodeJob nj;
+    for (int r = 0; r < regions_per_node[n]; ++r) {
+      we::host::RegionJob rj{RegionId(region++), {}};
+      for (int t = 0; t < tiles; ++t) {
+        const TileId id{static_cast<std::uint32_t>(n), next++, 0, 0};
+        rj.tiles.push_back(TileJob{id, 256, 8 * 256});
+        if (source != TileSource::cache) nj.deliveries.push_back(TileDelivery{id, source, {}});
+      }
+      nj.regions.push_back(rj);
+    }
+    f.nodes.push_back(nj);
+  }
+  f.regions = region;
+  return f;
+}
+
+double seconds(double cycles) { return sc_core::sc_time(cycles / 300e6, sc_core::SC_SEC).to_seconds(); }
+
+}  // namespace
+
+TEST_CASE("engine: a tile costs exactly the cycle model's 2000 + n x 256 cycles at lt", "[engine][cycles]") {
+  const auto stats = simulate(config(1, "lt"), {frame({1}, 20, TileSource::cache)});
+  REQUIRE(stats.size() == 1);
+  const auto& n = stats[0].nodes[0];
+  CHECK(n.tiles == 20);
+  CHECK(n.warp_s == Approx(20 * seconds(2000 + 8 * 256)).epsilon(1e-12));
+  CHECK(n.stall_tile_s == 0);
+  // The frame: 20 tiles, then the region's filter (128 x 128 pixels at 1 cycle each) and its
+  // 64 KB of pixels over one ring hop to the frame buffer.
+  const double expected = 20 * seconds(4048) + seconds(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9;
+  CHECK(stats[0].frame_time_s == Approx(expected).epsilon(1e-9));
+  CHECK(stats[0].bottleneck == "node_0.warp_array");
+}
+
+TEST_CASE("engine: a tile from the host arrives after AGP, the ring's hops and the tile-cache write", "[engine][links]") {
+  // Node 2 of 3 (ring stop 3) gets one tile from the host: AGP latency and 2 KB at 533 MB/s, three
+  // hops of 10 ns and 2 KB at 1 GB/s on the ring, then 2 KB into the tile cache at 133 MB/s.
+  const auto stats = simulate(config(3, "lt"), {frame({0, 0, 1}, 1, TileSource::host)});
+  const double arrival = 1e-6 + 2048 / 533e6 + 3 * 10e-9 + 2048 / 1e9 + 2048 / 133e6;
+  CHECK(stats[0].nodes[2].stall_tile_s == Approx(arrival).epsilon(1e-6));
+  CHECK(stats[0].host_tiles == 1);
+  CHECK(stats[0].agp_bytes == 2048);
+}
+
+TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine][fidelity]") {
+  // One node whose regions are far apart in time and a 64 Gb/s ring, so no two transfers ever
+  // share a link or port. Two engines in one kernel must not interfere: both run side by side.
+  const std::vector<FrameJob> frames = {frame({3}, 6, TileSource::cache, 0), frame({2}, 9, TileSource::cache, 1)};
+  Config lt = config(1, "lt"), at = config(1, "at");
+  lt.set("ring.bandwidth=64 Gb/s");
+  at.set("ring.bandwidth=64 Gb/s");
+  tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
+  WarpEngine a("lt_engine", lt, frames), b("at_engine", at, frames);
+  sc_core::sc_start();
+  REQUIRE(a.stats().size() == 2);
+  REQUIRE(b.stats().size() == 2);
+  for (std::size_t f = 0; f < 2; ++f) {
+    CHECK(a.stats()[f].frame_time_s == b.stats()[f].frame_time_s);
+    CHECK(a.stats()[f].nodes[0].finish_s == b.stats()[f].nodes[0].finish_s);
+    CHECK(a.stats()[f].nodes[0].warp_s == b.stats()[f].nodes[0].warp_s);
+  }
+}
+
+TEST_CASE("engine: at is slower than lt when the AGP link is contended", "[engine][fidelity]") {
+  const std::vector<FrameJob> frames = {frame({2, 2, 2, 2}, 40, TileSource::host)};
+  tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
+  WarpEngine a("lt_engine", config(4, "lt"), frames), b("at_engine", config(4, "at"), frames);
+  sc_core::sc_start();
+  CHECK(b.stats()[0].frame_time_s > a.stats()[0].frame_time_s);
+}
+
+TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and names the host link", "[engine][links]") {
+  // 8 nodes x 300 new tiles: 2400 x 2 KB at 533 MB/s is 9.2 ms on AGP, against 300 x 13.5 us =
+  // 4 ms of warping and 300 x 15.4 us = 4.6 ms of tile-cache writes a node: the host link sets the pace.
+  const auto stats = simulate(config(8, "at"), {frame({1, 1, 1, 1, 1, 1, 1, 1}, 300, TileSource::host)});
+  CHECK(stats[0].bottleneck == "agp");
+  CHECK(stats[0].frame_time_s >= 2400 * 2048 / 533e6);
+  CHECK(stats[0].agp_busy_s == Approx(2400 * 2048 / 533e6).epsilon(1e-6));
+}
+
+TEST_CASE("engine: more nodes than regions leave the spares idle", "[engine][nodes]") {
+  const auto stats = simulate(config(8, "lt"), {frame({1, 1, 1, 0, 0, 0, 0, 0}, 2, TileSource::cache)});
+  CHECK(stats[0].nodes[0].tiles == 2);
+  CHECK(stats[0].nodes[7].tiles == 0);
+  CHECK(stats[0].nodes[7].warp_s == 0);
+  CHECK(stats[0].frame_time_s > 0);
+}
+
+TEST_CASE("engine: 1 node and 128 nodes both run", "[engine][nodes]") {
+  std::vector<int> one_each(128, 1);
+  tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
+  std::vector<FrameJob> small = {frame({5}, 3, TileSource::host)};
+  std::vector<FrameJob> big = {frame(one_each, 2, TileSource::host)};
+  WarpEngine a("one", config(1, "at"), small), b("many", config(128, "at"), big);
+  sc_core::sc_start();
+  CHECK(a.stats()[0].nodes[0].tiles == 15);
+  CHECK(b.stats()[0].nodes[127].tiles == 2);
+  CHECK(b.stats()[0].host_tiles == 256);
+}
+
+TEST_CASE("engine: peers forward tiles they hold, over the ring, not AGP", "[engine][links]") {
+  FrameJob f = frame({0, 1}, 4, TileSource::peer);
+  for (auto& d : f.nodes[1].deliveries) d.from = we::host::NodeId(0);
+  const auto stats = simulate(config(2, "lt"), {f});
+  CHECK(stats[0].peer_tiles == 4);
+  CHECK(stats[0].host_tiles == 0);
+  CHECK(stats[0].agp_bytes == 4 * kForwardRequestBytes);
+  CHECK(stats[0].nodes[1].tiles == 4);
+}
