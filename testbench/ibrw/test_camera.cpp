@@ -5,7 +5,7 @@
 
 using namespace we::ibrw;
 
-TEST_CASE("camera: look_at projects known points where a pinhole puts them", "[ibrw][camera]") {
+TEST_CASE("ibrw camera: look_at projects known points where a pinhole puts them", "[ibrw][camera]") {
   const Camera cam = Camera::look_at(640, 480, 90.0, {0, 0, 0}, {1, 0, 0});
   CHECK(cam.intrinsics().fx == Approx(320));
   // On the view axis: the image centre, depth 5.
@@ -23,7 +23,7 @@ TEST_CASE("camera: look_at projects known points where a pinhole puts them", "[i
   CHECK(cam.hfov_deg() == Approx(90));
 }
 
-TEST_CASE("camera: unproject inverts project, with view-axis depth", "[ibrw][camera]") {
+TEST_CASE("ibrw camera: unproject inverts project, with view-axis depth", "[ibrw][camera]") {
   const Camera cam = Camera::look_at(320, 200, 70.0, {1, 2, 3}, {4, -1, 2.5});
   for (double u : {0.0, 17.5, 160.0, 319.9})
     for (double v : {0.0, 99.5, 200.0})
@@ -37,7 +37,7 @@ TEST_CASE("camera: unproject inverts project, with view-axis depth", "[ibrw][cam
       }
 }
 
-TEST_CASE("camera: the six cube faces cover every direction once", "[ibrw][camera]") {
+TEST_CASE("ibrw camera: the six cube faces cover every direction once", "[ibrw][camera]") {
   // Each direction projects inside exactly one face (ties on edges aside).
   const glm::dvec3 c{0.5, -2, 1};
   for (const glm::dvec3 d : {glm::dvec3(1, 0.2, 0.3), glm::dvec3(-0.1, -1, 0.5), glm::dvec3(0.2, 0.3, 1),

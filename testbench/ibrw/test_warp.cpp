@@ -18,7 +18,7 @@ glm::dvec3 project_through_world(const Camera& ref, const Camera& des, double u,
 
 }  // namespace
 
-TEST_CASE("warp: incremental tile warp equals the direct warp within 1e-4 px", "[ibrw][warp]") {
+TEST_CASE("ibrw warp: incremental tile warp equals the direct warp within 1e-4 px", "[ibrw][warp]") {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-1, 1);
   for (int trial = 0; trial < 50; ++trial) {
@@ -44,7 +44,7 @@ TEST_CASE("warp: incremental tile warp equals the direct warp within 1e-4 px", "
   }
 }
 
-TEST_CASE("warp: known 3D points land where Camera::project puts them, in pixels and locations", "[ibrw][warp]") {
+TEST_CASE("ibrw warp: known 3D points land where Camera::project puts them, in pixels and locations", "[ibrw][warp]") {
   const Camera ref = Camera::look_at(640, 480, 80, {0, 0, 1.5}, {10, 2, 0.5});
   const Camera des = Camera::look_at(720, 486, 70, {1.0, -0.7, 1.8}, {8, 4, 0});
   for (double scale : {1.0, 2.0}) {
@@ -63,7 +63,7 @@ TEST_CASE("warp: known 3D points land where Camera::project puts them, in pixels
   }
 }
 
-TEST_CASE("warp: sky (disparity 0) warps by rotation alone", "[ibrw][warp]") {
+TEST_CASE("ibrw warp: sky (disparity 0) warps by rotation alone", "[ibrw][warp]") {
   const Camera ref = Camera::look_at(256, 256, 90, {0, 0, 0}, {1, 0, 0.2});
   // Far translation, same orientation as a rotation of the reference: a direction lands where a
   // camera at the reference centre with the desired orientation puts it.
@@ -87,7 +87,7 @@ TEST_CASE("warp: sky (disparity 0) warps by rotation alone", "[ibrw][warp]") {
   CHECK(disparity_of(std::numeric_limits<float>::infinity()) == 0);
 }
 
-TEST_CASE("warp: epipole inside the image and points behind the desired camera", "[ibrw][warp]") {
+TEST_CASE("ibrw warp: epipole inside the image and points behind the desired camera", "[ibrw][warp]") {
   // The desired camera moves 3 units straight ahead: its centre projects to the reference image's
   // centre (the epipole), samples nearer than 3 units are behind it and rejected, the rest warp
   // away from the epipole, and nothing is NaN.
