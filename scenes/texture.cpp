@@ -41,7 +41,7 @@ glm::vec3 base_color(Material m, const glm::vec3& p, const glm::vec3& n) {
     case Material::checker: {
       const int c = static_cast<int>(std::floor(uv.x * 2.0f) + std::floor(uv.y * 2.0f)) & 1;
       const float g = 0.8f + 0.2f * fbm(8.0f * p, 11);
-      return (c ? glm::vec3(0.85f, 0.3f, 0.2f) : glm::vec3(0.2f, 0.4f, 0.85f)) * g;
+      return (c ? glm::vec3(0.9f, 0.55f, 0.2f) : glm::vec3(0.15f, 0.25f, 0.6f)) * g;
     }
     case Material::brick: {
       if (vertical(n) && window_at(uv)) return window_color(uv);

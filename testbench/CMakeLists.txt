@@ -9,7 +9,7 @@ add_custom_target(we_build_info ALL
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 
 we_library(we_cli
-  SOURCES cli/app.cpp cli/run_folder.cpp cli/cmd_config.cpp cli/cmd_cost.cpp
+  SOURCES cli/app.cpp cli/run_folder.cpp cli/cmd_config.cpp cli/cmd_cost.cpp cli/cmd_scene.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
   DEPS we_config we_analytic we_ibrw we_scenes CLI11::CLI11 fmt::fmt)
 add_dependencies(we_cli we_build_info)

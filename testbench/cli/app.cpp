@@ -43,6 +43,7 @@ int run(int argc, char** argv) {
                                                 b.build_type));
   add_config_commands(app);
   add_cost_command(app, argc, argv);
+  add_scene_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
