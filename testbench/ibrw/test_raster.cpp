@@ -1,0 +1,240 @@
+// Forward rasterization: interpolation factors, offsets, the z-test, disocclusion and n.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <vector>
+
+#include "model/ibrw/raster.hpp"
+#include "model/ibrw/warpbuffer.hpp"
+#include "synthetic.hpp"
+
+using namespace we::ibrw;
+using we::ibrw::test::render_analytic;
+
+namespace {
+
+// Records every subsample (global position, rounded to the 16th the warpbuffer keeps) span by span.
+struct RecordingSink {
+  struct Sub {
+    double x, y;
+    float z;
+  };
+  int ox = -4096, oy = -4096, w = 8192, h = 8192;
+  std::vector<std::vector<Sub>> spans;
+  int x0() const { return ox; }
+  int y0() const { return oy; }
+  int width() const { return w; }
+  int height() const { return h; }
+  template <class Ch>
+  void span(Ch p, const Ch& d, int n, bool) {
+    spans.emplace_back();
+    for (int k = 0; k < n; ++k, p += d)
+      spans.back().push_back({ox + (p.x >> 16) + ((p.x >> 12) & 15) / 16.0, oy + (p.y >> 16) + ((p.y >> 12) & 15) / 16.0, p.z});
+  }
+  std::size_t count() const {
+    std::size_t n = 0;
+    for (auto& s : spans) n += s.size();
+    return n;
+  }
+};
+
+DepthImage flat_wall(int size, float z, glm::vec3 color = {0.5f, 0.5f, 0.5f}) {
+  DepthImage im;
+  im.camera = Camera::look_at(size, size, 90, {0, 0, 0}, {1, 0, 0});
+  im.color = Image(size, size);
+  for (auto& c : im.color.rgb) c = color;
+  im.depth.assign(std::size_t(size) * size, z);
+  return im;
+}
+
+}  // namespace
+
+TEST_CASE("ibrw raster: identity warp at 2x2 makes 4 subsamples a sample, on pixel centres and midpoints",
+          "[ibrw][raster]") {
+  const DepthImage ref = flat_wall(64, 3.f);
+  KernelParams p;
+  TileRasterizer r(p);
+  const TileWarpCounts c = r.warp(ref, {16, 16, 16}, WarpTransform::between(ref.camera, ref.camera, 2));
+  CHECK(c.samples == 256);
+  CHECK(c.subsamples == 4 * 256);
+  RecordingSink sink;
+  r.rasterize(sink);
+  REQUIRE(sink.count() == 4 * 256);
+  // Sample (i, j) is at locations (2i + 1, 2j + 1); the other three at +1 along u, v or both.
+  for (auto& s : sink.spans)
+    for (auto& sub : s) {
+      CHECK(sub.x == std::floor(sub.x));
+      CHECK(sub.y == std::floor(sub.y));
+      CHECK(sub.x >= 33);
+      CHECK(sub.x <= 33 + 31);
+    }
+}
+
+TEST_CASE("ibrw raster: consecutive subsamples are at most one location apart, at their exact positions",
+          "[ibrw][raster]") {
+  // A magnifying, rotating view of a slanted wall: each quad's subsamples must be within a
+  // location of the next along a row and of the one below, and each must sit where bilinear
+  // interpolation of the corners (projected independently with Camera::project) puts it.
+  DepthImage ref = flat_wall(64, 3.f);
+  for (int j = 0; j < 64; ++j)
+    for (int i = 0; i < 64; ++i) ref.depth[std::size_t(j) * 64 + i] = float(3.0 + 0.01 * i + 0.005 * j);
+  const Camera des = Camera::look_at(320, 240, 90, {0.8, 0.3, 0.2}, {3, -0.2, 0.1}, {0.1, 0.2, 1});
+  KernelParams p;
+  p.max_edge_locations = 32;
+  TileRasterizer r(p);
+  const TileCoord tile{24, 24, 16};
+  const WarpTransform w = WarpTransform::between(ref.camera, des, 2);
+  const TileWarpCounts counts = r.warp(ref, tile, w);
+  RecordingSink sink;
+  r.rasterize(sink);
+  CHECK(std::int64_t(sink.count()) == counts.subsamples);
+  const double n = double(counts.subsamples) / counts.samples;
+  CHECK(n > 9);  // magnified: more than the identity's 4
+  // Spans come quad by quad, nv spans of nu; walk quads in the same order.
+  std::size_t span = 0;
+  double worst_step = 0, worst_pos = 0;
+  for (int b = 0; b < 16; ++b)
+    for (int a = 0; a < 16; ++a) {
+      const int i = tile.i0 + a, j = tile.j0 + b;
+      auto corner = [&](int di, int dj) {
+        const glm::dvec3 q = des.project(ref.camera.unproject(i + di + 0.5, j + dj + 0.5, ref.z(i + di, j + dj)));
+        return glm::dvec2(2 * q.x, 2 * q.y);
+      };
+      const glm::dvec2 c00 = corner(0, 0), c10 = corner(1, 0), c01 = corner(0, 1), c11 = corner(1, 1);
+      auto cheb = [](glm::dvec2 d) { return std::max(std::fabs(d.x), std::fabs(d.y)); };
+      const int nu = int(std::ceil(std::max(cheb(c10 - c00), cheb(c11 - c01)) - 1e-6));
+      const int nv = int(std::ceil(std::max(cheb(c01 - c00), cheb(c11 - c10)) - 1e-6));
+      for (int l = 0; l < nv; ++l, ++span) {
+        REQUIRE(span < sink.spans.size());
+        REQUIRE(int(sink.spans[span].size()) == nu);
+        for (int k = 0; k < nu; ++k) {
+          const double s = double(k) / nu, t = double(l) / nv;
+          const glm::dvec2 exact = (1 - t) * ((1 - s) * c00 + s * c10) + t * ((1 - s) * c01 + s * c11);
+          const auto& sub = sink.spans[span][std::size_t(k)];
+          worst_pos = std::max(worst_pos, cheb(glm::dvec2(sub.x, sub.y) - exact));
+          if (k > 0) {
+            const auto& prev = sink.spans[span][std::size_t(k - 1)];
+            worst_step = std::max(worst_step, cheb(glm::dvec2(sub.x - prev.x, sub.y - prev.y)));
+          }
+          if (l > 0) {
+            const auto& above = sink.spans[span - 1][std::size_t(k)];
+            worst_step = std::max(worst_step, cheb(glm::dvec2(sub.x - above.x, sub.y - above.y)));
+          }
+        }
+      }
+    }
+  CHECK(span == sink.spans.size());
+  // One location, plus the 1/16 rounding of the kept offsets at each end.
+  CHECK(worst_step <= 1.0 + 1.0 / 16 + 1e-9);
+  // Rounding to the kept 16th, plus the fixed-point forward differences' drift (a few 1000ths).
+  CHECK(worst_pos <= 1.0 / 32 + 1.0 / 256);
+}
+
+TEST_CASE("ibrw raster: foreground and background are not connected across a disocclusion", "[ibrw][raster]") {
+  // Left half of the tile at depth 2, right half at depth 8; moving the camera left opens a gap
+  // between them. No subsample may land in the gap on the tile's middle row.
+  DepthImage ref = flat_wall(64, 8.f);
+  for (int j = 0; j < 64; ++j)
+    for (int i = 0; i < 24; ++i) ref.depth[std::size_t(j) * 64 + i] = 2.f;
+  const Camera des = Camera::look_at(64, 64, 90, {0, -0.5, 0}, {1, -0.5, 0});  // moving right: the near half moves left
+  KernelParams p;
+  TileRasterizer r(p);
+  r.warp(ref, {16, 16, 16}, WarpTransform::between(ref.camera, des, 2));
+  RecordingSink sink;
+  r.rasterize(sink);
+  // The foreground's last sample (i = 23) and the background's first (i = 24) on row j = 24.
+  const double fg = 2 * des.project(ref.camera.unproject(23.5, 24.5, 2)).x;
+  const double bg = 2 * des.project(ref.camera.unproject(24.5, 24.5, 8)).x;
+  const double row_y = 2 * des.project(ref.camera.unproject(23.5, 24.5, 2)).y;
+  REQUIRE(bg - fg > 4);  // a gap of several locations
+  int in_gap = 0, on_row = 0;
+  for (auto& s : sink.spans)
+    for (auto& sub : s) {
+      if (std::fabs(sub.y - row_y) > 0.5) continue;
+      ++on_row;
+      if (sub.x > fg + 0.5 && sub.x < bg - 0.5) ++in_gap;
+    }
+  CHECK(on_row > 0);
+  CHECK(in_gap == 0);
+  // Without the disocclusion test the gap would be bridged: the threshold is what keeps it open.
+  KernelParams bridged = p;
+  bridged.max_disparity_step = 1.0;
+  TileRasterizer rb(bridged);
+  rb.warp(ref, {16, 16, 16}, WarpTransform::between(ref.camera, des, 2));
+  RecordingSink sink_b;
+  rb.rasterize(sink_b);
+  int bridged_in_gap = 0;
+  for (auto& s : sink_b.spans)
+    for (auto& sub : s)
+      if (std::fabs(sub.y - row_y) <= 0.5 && sub.x > fg + 0.5 && sub.x < bg - 0.5) ++bridged_in_gap;
+  CHECK(bridged_in_gap > 0);
+}
+
+TEST_CASE("ibrw raster: the z-test keeps the nearer surface whatever the order", "[ibrw][raster]") {
+  const DepthImage near = flat_wall(64, 2.f, {1, 0, 0}), far = flat_wall(64, 5.f, {0, 0, 1});
+  const WarpTransform w = WarpTransform::between(near.camera, near.camera, 2);
+  KernelParams p;
+  TileRasterizer r(p);
+  const RegionLayout layout = RegionLayout::of(64, 64, p, 32, 32);
+  Warpbuffer a, b;
+  layout.prepare(a, 0, 0);
+  layout.prepare(b, 0, 0);
+  r.warp(near, {0, 0, 16}, w);
+  r.rasterize(a);
+  r.warp(far, {0, 0, 16}, w);
+  r.rasterize(a);
+  r.rasterize(b);
+  r.warp(near, {0, 0, 16}, w);
+  r.rasterize(b);
+  int red = 0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      REQUIRE(a.payload(x, y) == b.payload(x, y));
+      REQUIRE(a.inv_z(x, y) == b.inv_z(x, y));
+      if (!a.empty_at(x, y) && SubsamplePayload::color(a.payload(x, y)).r == 1.f) ++red;
+    }
+  CHECK(red > 30 * 30);
+}
+
+TEST_CASE("ibrw raster: a tile lands identically in every region it meets", "[ibrw][raster]") {
+  // Rasterize one tile into four small regions and into one big warpbuffer: every location agrees.
+  const test::Scene scene = test::ground_plane();
+  const Camera cam = Camera::look_at(64, 64, 80, {0, 0, 2}, {3, 0, 0});
+  const DepthImage ref = render_analytic(scene, cam, 3.0);
+  const Camera des = Camera::look_at(64, 64, 60, {0.2, 0.1, 1.9}, {3, 0.2, 0});
+  KernelParams p;
+  TileRasterizer r(p);
+  const WarpTransform w = WarpTransform::between(ref.camera, des, 2);
+  const RegionLayout small = RegionLayout::of(64, 64, p, 8, 8), big = RegionLayout::of(64, 64, p, 64, 64);
+  Warpbuffer whole;
+  big.prepare(whole, 0, 0);
+  r.warp(ref, {16, 32, 16}, w);
+  r.rasterize(whole);
+  std::int64_t arrivals = 0;
+  for (int ry = 0; ry < small.rows(); ++ry)
+    for (int rx = 0; rx < small.columns(); ++rx) {
+      Warpbuffer part;
+      small.prepare(part, rx, ry);
+      r.rasterize(part);
+      arrivals += part.arrivals();
+      for (int y = 0; y < part.height(); ++y)
+        for (int x = 0; x < part.width(); ++x) {
+          const int gx = part.x0() + x - whole.x0(), gy = part.y0() + y - whole.y0();
+          REQUIRE(part.inv_z(x, y) == whole.inv_z(gx, gy));
+          if (!part.empty_at(x, y)) REQUIRE(part.payload(x, y) == whole.payload(gx, gy));
+        }
+    }
+  CHECK(arrivals == whole.arrivals());
+  CHECK(arrivals > 0);
+}
+
+TEST_CASE("ibrw raster: the splat baseline makes one subsample a sample", "[ibrw][raster]") {
+  const DepthImage ref = flat_wall(64, 3.f);
+  KernelParams p;
+  p.reconstruction = Reconstruction::splat;
+  TileRasterizer r(p);
+  const Camera des = Camera::look_at(64, 64, 50, {0, 0, 0}, {1, 0, 0});
+  const TileWarpCounts c = r.warp(ref, {16, 16, 16}, WarpTransform::between(ref.camera, des, 2));
+  CHECK(c.samples == 256);
+  CHECK(c.subsamples == 256);
+}
