@@ -20,17 +20,14 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
     d_.resize(n);
     warped_.resize(n);
     corners_.resize(n);
-    quads_.resize(n);
   }
   const int width = ref.width(), height = ref.height();
-  ni_ = std::max(0, std::min(tile.size, width - tile.i0));
-  nj_ = std::max(0, std::min(tile.size, height - tile.j0));
+  records_.clear();
+  const int ni = std::max(0, std::min(tile.size, width - tile.i0));
+  const int nj = std::max(0, std::min(tile.size, height - tile.j0));
   fw_ = std::max(0, std::min(tile.size + 1, width - tile.i0));
   fh_ = std::max(0, std::min(tile.size + 1, height - tile.j0));
-  if (ni_ == 0 || nj_ == 0) {
-    ni_ = nj_ = 0;
-    return counts;
-  }
+  if (ni == 0 || nj == 0) return counts;
 
   for (int b = 0; b < fh_; ++b)
     for (int a = 0; a < fw_; ++a) d_[std::size_t(b) * stride_ + a] = disparity_of(ref.z(tile.i0 + a, tile.j0 + b));
@@ -45,12 +42,10 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
       c.x = p.x;
       c.y = p.y;
       c.inv_z = static_cast<float>(p.inv_z);
-      // 8-bit colour as the tile's 8-byte samples keep it; +1/2 so that >> 16 rounds.
+      // 8-bit colour as the tile's 8-byte samples keep it; +1/2 so that >> 13 rounds.
       const glm::vec3 rgb = glm::clamp(ref.color.at(tile.i0 + a, tile.j0 + b), glm::vec3(0.f), glm::vec3(1.f));
-      auto fix = [](float v) { return static_cast<std::int32_t>(std::lround((v * 255.0f + 0.5f) * 65536.0f)) - 1; };
-      c.r = fix(rgb.r);
-      c.g = fix(rgb.g);
-      c.b = fix(rgb.b);
+      auto fix = [](float v) { return std::int64_t((v * 255.0f + 0.5f) * 8192.0f + 0.5f) - 1; };  // v >= 0
+      c.rgb = fix(rgb.r) | fix(rgb.g) << 21 | fix(rgb.b) << 42;
     }
 
   const bool splat = params_.reconstruction == Reconstruction::splat;
@@ -59,18 +54,17 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
   // An edge of exactly k locations (the identity warp at 2x2: k = 2) must give k, not k + 1, when
   // rounding leaves it a hair longer.
   auto factor = [](double len) { return std::clamp(static_cast<int>(std::ceil(len - 1e-6)), 1, 255); };
-  for (int b = 0; b < nj_; ++b)
-    for (int a = 0; a < ni_; ++a) {
-      Quad& q = quads_[std::size_t(b) * stride_ + a];
-      q = Quad{};
+  records_.reserve(std::size_t(2 * ni * nj));
+  for (int b = 0; b < nj; ++b)
+    for (int a = 0; a < ni; ++a) {
       if (mask && !mask[b * tile.size + a]) continue;
       const std::size_t k = std::size_t(b) * stride_ + a;
       const Corner& c00 = corners_[k];
       if (!c00.valid) continue;
       ++counts.samples;
-      q.flags = kSample;
       if (splat) {
         counts.subsamples += 1;
+        add_record(c00, c00, c00, c00, 1, 1, 0);
         continue;
       }
       const bool has_right = a + 1 < fw_, has_down = b + 1 < fh_;
@@ -90,24 +84,77 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
         const Corner& c11 = corners_[k + stride_ + 1];
         const double bottom = length(corners_[k + stride_], c11), rightside = length(corners_[k + 1], c11);
         if (bottom <= max_edge && rightside <= max_edge) {
-          q.flags = kQuad;
-          q.nu = static_cast<std::uint8_t>(factor(std::max(top, bottom)));
-          q.nv = static_cast<std::uint8_t>(factor(std::max(left, rightside)));
-          counts.subsamples += q.nu * q.nv;
+          const int nu = factor(std::max(top, bottom)), nv = factor(std::max(left, rightside));
+          counts.subsamples += nu * nv;
+          add_record(c00, corners_[k + 1], corners_[k + stride_], c11, nu, nv, 0);
           continue;
         }
       }
-      if (right) {
-        q.flags |= kRight;
-        q.nu = static_cast<std::uint8_t>(factor(top));
-      }
-      if (down) {
-        q.flags |= kDown;
-        q.nv = static_cast<std::uint8_t>(factor(left));
-      }
-      counts.subsamples += (right ? q.nu : 1) + (down ? q.nv - 1 : 0);
+      // Unconnected quad: the top edge (or the sample alone), then the left edge below the sample.
+      const int nu = right ? factor(top) : 1, nv = down ? factor(left) : 1;
+      counts.subsamples += nu + nv - 1;
+      add_record(c00, right ? corners_[k + 1] : c00, c00, right ? corners_[k + 1] : c00, nu, 1, 0);
+      if (down) add_record(c00, c00, corners_[k + stride_], corners_[k + stride_], 1, nv, 1);
     }
   return counts;
+}
+
+void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corner& c01, const Corner& c11, int nu,
+                                int nv, int first_row) {
+  // Corners so far out that no screen is near are never drawn (and would not fit the fixed point).
+  constexpr double kFar = double(1 << 24);
+  const double x_lo = std::min(std::min(c00.x, c10.x), std::min(c01.x, c11.x));
+  const double x_hi = std::max(std::max(c00.x, c10.x), std::max(c01.x, c11.x));
+  const double y_lo = std::min(std::min(c00.y, c10.y), std::min(c01.y, c11.y));
+  const double y_hi = std::max(std::max(c00.y, c10.y), std::max(c01.y, c11.y));
+  if (x_lo < -kFar || y_lo < -kFar || x_hi > kFar || y_hi > kFar) return;
+  Record r;
+  r.ox = std::int32_t(std::floor(c00.x));
+  r.oy = std::int32_t(std::floor(c00.y));
+  r.x_lo = float(x_lo - r.ox);
+  r.x_hi = float(x_hi - r.ox);
+  r.y_lo = float(y_lo - r.oy);
+  r.y_hi = float(y_hi - r.oy);
+  auto fixed = [](double v) { return std::int32_t(std::floor(v * 65536.0 + 0.5)) + (1 << 11); };
+  auto channels = [&](const Corner& c) {
+    SubsampleChannels s;
+    s.x = fixed(c.x - r.ox);
+    s.y = fixed(c.y - r.oy);
+    s.rgb = c.rgb;
+    s.z = c.inv_z;
+    return s;
+  };
+  const SubsampleChannels p00 = channels(c00), p10 = channels(c10), p01 = channels(c01), p11 = channels(c11);
+  const float iu = recip_[nu], iv = recip_[nv], iuv = iu * iv;
+  auto scale = [](std::int64_t v, float f) { return std::int32_t(float(v) * f); };
+  // Packed colour: difference the three fields apart, scale each, pack the signed results back.
+  auto field = [](std::int64_t rgb, int k) { return (rgb >> (21 * k)) & ((1 << 21) - 1); };
+  auto rgb_scaled = [&](std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d, float f) {
+    std::int64_t out = 0;
+    for (int k = 0; k < 3; ++k)
+      out += std::int64_t(scale((field(a, k) - field(b, k)) - (field(c, k) - field(d, k)), f)) * (std::int64_t(1) << (21 * k));
+    return out;
+  };
+  r.dl.x = scale(p01.x - p00.x, iv);
+  r.dl.y = scale(p01.y - p00.y, iv);
+  r.dl.rgb = rgb_scaled(p01.rgb, p00.rgb, 0, 0, iv);
+  r.dl.z = (p01.z - p00.z) * iv;
+  r.step.x = scale(p10.x - p00.x, iu);
+  r.step.y = scale(p10.y - p00.y, iu);
+  r.step.rgb = rgb_scaled(p10.rgb, p00.rgb, 0, 0, iu);
+  r.step.z = (p10.z - p00.z) * iu;
+  r.dstep.x = scale(std::int64_t(p11.x - p01.x) - (p10.x - p00.x), iuv);
+  r.dstep.y = scale(std::int64_t(p11.y - p01.y) - (p10.y - p00.y), iuv);
+  r.dstep.rgb = rgb_scaled(p11.rgb, p01.rgb, p10.rgb, p00.rgb, iuv);
+  r.dstep.z = ((p11.z - p01.z) - (p10.z - p00.z)) * iuv;
+  r.start = p00;
+  r.nu = nu;
+  r.nv = nv - first_row;
+  for (int l = 0; l < first_row; ++l) {
+    r.start += r.dl;
+    r.step += r.dstep;
+  }
+  records_.push_back(r);
 }
 
 }  // namespace we::ibrw

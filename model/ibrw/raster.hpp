@@ -30,17 +30,18 @@
 
 namespace we::ibrw {
 
-// What one subsample carries while it is interpolated: position (16.16 locations from the sink's
-// origin, biased by 1/32 so that >> 16 and >> 12 round it to the nearest 16th), 8.16 colour and 1/z.
+// What one subsample carries while it is interpolated: position in 16.16 locations from an integer
+// origin (biased by 1/32 so that >> 16 and >> 12 round it to the nearest 16th), colour as three
+// 8.13 fixed-point fields of 21 bits in one integer (they stay in [0, 256) so one add steps all
+// three: the sum of the fields is exact integer arithmetic), and 1/z.
 struct SubsampleChannels {
-  std::int32_t x = 0, y = 0, r = 0, g = 0, b = 0;
+  std::int32_t x = 0, y = 0;
+  std::int64_t rgb = 0;
   float z = 0;
   SubsampleChannels& operator+=(const SubsampleChannels& o) {
     x += o.x;
     y += o.y;
-    r += o.r;
-    g += o.g;
-    b += o.b;
+    rgb += o.rgb;
     z += o.z;
     return *this;
   }
@@ -64,7 +65,8 @@ class TileRasterizer {
                       const std::uint8_t* mask = nullptr);
 
   // Rasterizes the last warped tile into a sink: anything with x0(), y0(), width(), height() (its
-  // extent in global locations) and span(p, d, n, checked) (Warpbuffer is the real one).
+  // extent in global locations) and span<checked>(p, d, n), n subsamples from p stepping by d,
+  // `checked` when some may fall outside (Warpbuffer is the real one).
   template <class Sink>
   void rasterize(Sink& sink) const;
 
@@ -72,7 +74,7 @@ class TileRasterizer {
   struct Corner {
     double x = 0, y = 0;  // desired warpbuffer locations
     float inv_z = 0;
-    std::int32_t r = 0, g = 0, b = 0;  // 8.16 fixed, rounded on output
+    std::int64_t rgb = 0;  // SubsampleChannels' packed 8.13 colour
     bool valid = false;
   };
   int footprint_width() const { return fw_; }
@@ -80,102 +82,47 @@ class TileRasterizer {
   const Corner& corner(int a, int b) const { return corners_[std::size_t(b) * stride_ + a]; }
 
  private:
-  enum : std::uint8_t { kSample = 1, kRight = 2, kDown = 4, kQuad = 8 };
-  struct Quad {
-    std::uint8_t flags = 0, nu = 1, nv = 1;
+  // One grid of subsamples set up at warp time, so that rasterizing into a region only steps it:
+  // nv rows of nu; the row start moves by dl, the step along a row changes by dstep (bilinear
+  // interpolation as forward differences). A connected quad is one record; an unconnected one is
+  // its top edge (or the sample alone) and its left edge below the sample.
+  struct Record {
+    std::int32_t ox = 0, oy = 0;             // integer location the channels are relative to
+    float x_lo = 0, y_lo = 0, x_hi = 0, y_hi = 0;  // its corners' bounds, relative to (ox, oy)
+    SubsampleChannels start, dl, step, dstep;
+    int nu = 1, nv = 1;
   };
 
-  template <class Sink>
-  void grid(Sink& sink, const Corner& c00, const Corner& c10, const Corner& c01, const Corner& c11, int nu, int nv,
-            int l0, bool checked) const;
+  void add_record(const Corner& c00, const Corner& c10, const Corner& c01, const Corner& c11, int nu, int nv,
+                  int first_row);
 
   KernelParams params_;
-  int stride_ = 0, fw_ = 0, fh_ = 0, ni_ = 0, nj_ = 0;
+  int stride_ = 0, fw_ = 0, fh_ = 0;
   std::vector<double> d_;
   std::vector<WarpedPoint> warped_;
   std::vector<Corner> corners_;
-  std::vector<Quad> quads_;  // per owned sample, row-major, stride_
+  std::vector<Record> records_;
   float recip_[256];
 };
 
-namespace detail {
-inline std::int32_t to_fixed(double v) { return static_cast<std::int32_t>(std::floor(v * 65536.0 + 0.5)); }
-constexpr std::int32_t kRoundBias = 1 << 11;  // 1/32 location
-// Positions beyond this many locations from the sink are never converted to fixed point.
-constexpr double kMaxLocal = 16384.0;
-}  // namespace detail
-
-template <class Sink>
-void TileRasterizer::grid(Sink& sink, const Corner& c00, const Corner& c10, const Corner& c01, const Corner& c11,
-                          int nu, int nv, int l0, bool checked) const {
-  // Bilinear interpolation as forward differences: the row start moves along the left edge, and
-  // the step along a row changes by a constant from row to row.
-  const double ox = sink.x0(), oy = sink.y0();
-  auto channels = [&](const Corner& c) {
-    SubsampleChannels s;
-    s.x = detail::to_fixed(c.x - ox) + detail::kRoundBias;
-    s.y = detail::to_fixed(c.y - oy) + detail::kRoundBias;
-    s.r = c.r;
-    s.g = c.g;
-    s.b = c.b;
-    s.z = c.inv_z;
-    return s;
-  };
-  const SubsampleChannels p00 = channels(c00), p10 = channels(c10), p01 = channels(c01), p11 = channels(c11);
-  const float iu = recip_[nu], iv = recip_[nv], iuv = iu * iv;
-  auto diff = [](std::int32_t a, std::int32_t b, float f) { return static_cast<std::int32_t>(float(a - b) * f); };
-  SubsampleChannels left = p00, dl, step, dstep;
-  dl.x = diff(p01.x, p00.x, iv);
-  dl.y = diff(p01.y, p00.y, iv);
-  dl.r = diff(p01.r, p00.r, iv);
-  dl.g = diff(p01.g, p00.g, iv);
-  dl.b = diff(p01.b, p00.b, iv);
-  dl.z = (p01.z - p00.z) * iv;
-  step.x = diff(p10.x, p00.x, iu);
-  step.y = diff(p10.y, p00.y, iu);
-  step.r = diff(p10.r, p00.r, iu);
-  step.g = diff(p10.g, p00.g, iu);
-  step.b = diff(p10.b, p00.b, iu);
-  step.z = (p10.z - p00.z) * iu;
-  dstep.x = static_cast<std::int32_t>(float((p11.x - p01.x) - (p10.x - p00.x)) * iuv);
-  dstep.y = static_cast<std::int32_t>(float((p11.y - p01.y) - (p10.y - p00.y)) * iuv);
-  dstep.r = static_cast<std::int32_t>(float((p11.r - p01.r) - (p10.r - p00.r)) * iuv);
-  dstep.g = static_cast<std::int32_t>(float((p11.g - p01.g) - (p10.g - p00.g)) * iuv);
-  dstep.b = static_cast<std::int32_t>(float((p11.b - p01.b) - (p10.b - p00.b)) * iuv);
-  dstep.z = ((p11.z - p01.z) - (p10.z - p00.z)) * iuv;
-  for (int l = 0; l < nv; ++l, left += dl, step += dstep)
-    if (l >= l0) sink.span(left, step, nu, checked);
-}
-
 template <class Sink>
 void TileRasterizer::rasterize(Sink& sink) const {
-  const double w = sink.width(), h = sink.height(), ox = sink.x0(), oy = sink.y0();
-  constexpr double pad = 0.125;  // well beyond fixed-point stray
-  for (int b = 0; b < nj_; ++b)
-    for (int a = 0; a < ni_; ++a) {
-      const Quad q = quads_[std::size_t(b) * stride_ + a];
-      if (!q.flags) continue;
-      const Corner& c00 = corner(a, b);
-      const Corner& c10 = (q.flags & (kRight | kQuad)) ? corner(a + 1, b) : c00;
-      const Corner& c01 = (q.flags & (kDown | kQuad)) ? corner(a, b + 1) : c00;
-      const Corner& c11 = (q.flags & kQuad) ? corner(a + 1, b + 1) : c00;
-      const double x_lo = std::fmin(std::fmin(c00.x, c10.x), std::fmin(c01.x, c11.x)) - ox;
-      const double x_hi = std::fmax(std::fmax(c00.x, c10.x), std::fmax(c01.x, c11.x)) - ox;
-      const double y_lo = std::fmin(std::fmin(c00.y, c10.y), std::fmin(c01.y, c11.y)) - oy;
-      const double y_hi = std::fmax(std::fmax(c00.y, c10.y), std::fmax(c01.y, c11.y)) - oy;
-      if (x_hi < -pad || y_hi < -pad || x_lo >= w + pad || y_lo >= h + pad) continue;
-      if (x_lo < -detail::kMaxLocal || y_lo < -detail::kMaxLocal || x_hi > detail::kMaxLocal ||
-          y_hi > detail::kMaxLocal)
-        continue;  // cannot happen for a sink of sane size: edges are at most max_edge_locations
-      const bool checked = !(x_lo >= pad && y_lo >= pad && x_hi < w - pad && y_hi < h - pad);
-      if (q.flags & kQuad) {
-        grid(sink, c00, c10, c01, c11, q.nu, q.nv, 0, checked);
-        continue;
-      }
-      // Unconnected quad: the top edge (or the sample alone), then the left edge below the sample.
-      grid(sink, c00, c10, c00, c10, (q.flags & kRight) ? q.nu : 1, 1, 0, checked);
-      if (q.flags & kDown) grid(sink, c00, c00, c01, c01, 1, q.nv, 1, checked);
+  const float w = float(sink.width()), h = float(sink.height());
+  constexpr float pad = 0.125f;  // well beyond the fixed-point stray
+  for (const Record& r : records_) {
+    const std::int64_t dx = std::int64_t(r.ox) - sink.x0(), dy = std::int64_t(r.oy) - sink.y0();
+    const float x_lo = float(dx) + r.x_lo, x_hi = float(dx) + r.x_hi;
+    const float y_lo = float(dy) + r.y_lo, y_hi = float(dy) + r.y_hi;
+    if (x_hi < -pad || y_hi < -pad || x_lo >= w + pad || y_lo >= h + pad) continue;
+    SubsampleChannels left = r.start, step = r.step;
+    left.x += std::int32_t(dx) * 65536;  // small here: the record meets the sink
+    left.y += std::int32_t(dy) * 65536;
+    if (x_lo >= pad && y_lo >= pad && x_hi < w - pad && y_hi < h - pad) {
+      for (int l = 0; l < r.nv; ++l, left += r.dl, step += r.dstep) sink.template span<false>(left, step, r.nu);
+    } else {
+      for (int l = 0; l < r.nv; ++l, left += r.dl, step += r.dstep) sink.template span<true>(left, step, r.nu);
     }
+  }
 }
 
 }  // namespace we::ibrw

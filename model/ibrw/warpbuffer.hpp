@@ -49,8 +49,8 @@ class Warpbuffer {
 
   // The rasterizer's sink interface: n subsamples from `p`, stepping by `d` (fixed point, see
   // raster.hpp); `checked` when some may fall outside.
-  template <class Channels>
-  void span(Channels p, const Channels& d, int n, bool checked);
+  template <bool checked, class Channels>
+  void span(Channels p, const Channels& d, int n);
 
  private:
   int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;
@@ -81,20 +81,23 @@ struct RegionLayout {
   void prepare(Warpbuffer& wb, int rx, int ry) const;
 };
 
-template <class Channels>
-void Warpbuffer::span(Channels p, const Channels& d, int n, bool checked) {
+template <bool checked, class Channels>
+void Warpbuffer::span(Channels p, const Channels& d, int n) {
   float* const z = inv_z_.data();
   std::uint32_t* const pay = payload_.data();
   const unsigned w = unsigned(width_), h = unsigned(height_);
   std::int64_t arrived = 0;
   for (int k = 0; k < n; ++k, p += d) {
     const int lx = p.x >> 16, ly = p.y >> 16;
-    if (checked && (unsigned(lx) >= w || unsigned(ly) >= h)) continue;
+    if constexpr (checked)
+      if (unsigned(lx) >= w || unsigned(ly) >= h) continue;
     const std::size_t i = std::size_t(ly) * w + unsigned(lx);
     ++arrived;
     if (p.z > z[i]) {
       z[i] = p.z;
-      pay[i] = SubsamplePayload::pack(p.r >> 16, p.g >> 16, p.b >> 16, (p.x >> 12) & 15, (p.y >> 12) & 15);
+      // The three 8.13 colour fields to 8 bits each, and the offsets' 16ths.
+      pay[i] = std::uint32_t(((p.rgb >> 13) & 0xFF) | ((p.rgb >> 26) & 0xFF00) | ((p.rgb >> 39) & 0xFF0000)) |
+               std::uint32_t((p.x >> 12) & 15) << 24 | std::uint32_t((p.y >> 12) & 15) << 28;
     }
   }
   arrivals_ += arrived;

@@ -44,8 +44,8 @@ struct CheckSink {
   int y0() const { return oy; }
   int width() const { return w; }
   int height() const { return h; }
-  template <class Ch>
-  void span(Ch p, const Ch& d, int n, bool) {
+  template <bool, class Ch>
+  void span(Ch p, const Ch& d, int n) {
     if (every) {
       for (int k = 0; k < n; ++k, p += d) check->location((p.x >> 16) + ox, (p.y >> 16) + oy);
       return;

@@ -25,8 +25,8 @@ struct RecordingSink {
   int y0() const { return oy; }
   int width() const { return w; }
   int height() const { return h; }
-  template <class Ch>
-  void span(Ch p, const Ch& d, int n, bool) {
+  template <bool, class Ch>
+  void span(Ch p, const Ch& d, int n) {
     spans.emplace_back();
     for (int k = 0; k < n; ++k, p += d)
       spans.back().push_back({ox + (p.x >> 16) + ((p.x >> 12) & 15) / 16.0, oy + (p.y >> 16) + ((p.y >> 12) & 15) / 16.0, p.z});
