@@ -3,6 +3,6 @@ find_package(OpenEXR 3 REQUIRED)
 find_package(embree 3 REQUIRED)
 
 we_library(we_scenes
-  SOURCES atomic_file.cpp depth_image_io.cpp mesh.cpp texture.cpp raycaster.cpp scene_file.cpp
-          generators.cpp scene.cpp stb_impl.cpp
+  SOURCES atomic_file.cpp depth_image_io.cpp mesh.cpp texture.cpp raycaster.cpp yaml_reader.cpp scene_file.cpp
+          generators.cpp import.cpp scene.cpp stb_impl.cpp
   DEPS we_ibrw we_config OpenEXR::OpenEXR embree yaml-cpp fmt::fmt)

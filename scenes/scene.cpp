@@ -82,8 +82,33 @@ Scene Scene::from_file(const std::string& path) {
   return Scene(std::move(g.desc), std::make_shared<const Mesh>(std::move(g.mesh)), g.render);
 }
 
+Scene Scene::from_mesh(const std::string& path, const MeshLayout& layout, bool y_up) {
+  auto mesh = std::make_shared<const Mesh>(read_mesh(path, y_up));
+  SceneDesc d = mesh_scene_layout(*mesh, fs::path(path).stem().string(), layout);
+  d.origin = path;
+  return Scene(std::move(d), std::move(mesh));
+}
+
 Scene Scene::open(const std::string& name_or_file, double scale, const std::map<std::string, double>& options) {
   if (find_generator(name_or_file)) return from_generator({name_or_file, scale, options});
+  if (is_mesh_file(name_or_file)) {
+    MeshLayout l;
+    l.scale = scale;
+    bool y_up = false;
+    for (const auto& [k, v] : options) {
+      if (k == "images" && v >= 1 && v <= 64) l.images = static_cast<int>(v);
+      else if (k == "distance" && v > 1) l.distance = v;
+      else if (k == "elevation" && std::abs(v) < 90) l.elevation = v;
+      else if (k == "top") l.top = v != 0;
+      else if (k == "size" && v >= 1 && v <= 65536) l.size = static_cast<int>(v);
+      else if (k == "y_up") y_up = v != 0;
+      else
+        throw SceneError(fmt::format("{}: option {}={}: unknown or out of range; expected images (1 to 64), distance "
+                                     "(> 1 radii), elevation (deg), top (0 or 1), size (pixels), y_up (0 or 1)",
+                                     name_or_file, k, v));
+    }
+    return from_mesh(name_or_file, l, y_up);
+  }
   if (fs::exists(name_or_file)) return from_file(name_or_file);
   std::string names;
   for (const auto& g : generator_list()) names += (names.empty() ? "" : ", ") + g.name;
@@ -94,7 +119,7 @@ Scene Scene::open(const std::string& name_or_file, double scale, const std::map<
 ibrw::Camera Scene::image_camera(std::size_t i) const {
   const ImageSpec& s = desc_.images.at(i);
   if (s.camera) return *s.camera;
-  return read_depth_image_camera(s.file);
+  return is_rgbd_frame(s.file) ? read_rgbd_camera(s.file) : read_depth_image_camera(s.file);
 }
 
 std::string Scene::image_key(std::size_t i) const {
@@ -131,7 +156,7 @@ std::shared_ptr<const ibrw::DepthImage> Scene::image(std::size_t i) const {
   if (auto held = loaded_[i].lock()) return held;
   std::shared_ptr<const ibrw::DepthImage> img;
   if (!s.file.empty()) {
-    img = std::make_shared<const ibrw::DepthImage>(read_depth_image(s.file));
+    img = std::make_shared<const ibrw::DepthImage>(is_rgbd_frame(s.file) ? read_rgbd_frame(s.file) : read_depth_image(s.file));
   } else {
     if (!mesh_ || !s.camera)
       throw SceneError(fmt::format("{}: image {}: no file and no geometry to ray cast it from", desc_.origin, s.name));

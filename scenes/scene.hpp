@@ -14,6 +14,7 @@
 
 #include "model/ibrw/image.hpp"
 #include "scenes/generators.hpp"
+#include "scenes/import.hpp"
 #include "scenes/raycaster.hpp"
 #include "scenes/scene_file.hpp"
 
@@ -27,11 +28,14 @@ std::string hash_hex(const std::string& text);
 
 class Scene {
  public:
-  // A built-in generator by name (`spec.name`), or a scene file; a scene file that names a generator
-  // takes its geometry (and, where it lists none, its images, cells and paths). Throws SceneError.
+  // A built-in generator by name, a mesh file (.ply, .obj; options images, distance, elevation, top,
+  // y_up, size), or a scene file; a scene file that names a generator takes its geometry (and,
+  // where it lists none, its images, cells and paths). Throws SceneError.
   static Scene open(const std::string& name_or_file, double scale = 1, const std::map<std::string, double>& options = {});
   static Scene from_generator(const GeneratorSpec& spec);
   static Scene from_file(const std::string& path);
+  // A mesh (PLY, OBJ) with reference images placed around it (import.hpp's MeshLayout).
+  static Scene from_mesh(const std::string& path, const MeshLayout& layout = {}, bool y_up = false);
   // A scene of ready data (file images) and, optionally, geometry to ray cast.
   Scene(SceneDesc desc, std::shared_ptr<const Mesh> mesh = nullptr, RenderOptions render = {});
 

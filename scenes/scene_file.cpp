@@ -13,6 +13,7 @@
 
 #include "model/config/units.hpp"
 #include "scenes/error.hpp"
+#include "scenes/yaml_reader.hpp"
 
 namespace we::scenes {
 namespace fs = std::filesystem;
@@ -77,100 +78,10 @@ std::vector<ibrw::Camera> path_cameras(const SceneDesc& scene, const CameraPath&
 
 namespace {
 
-// Reads one YAML document, each error located by the node's line and its key path.
-class Reader {
+// Reads one scene file, each error located by the node's line and its key path.
+class Reader : public YamlReader {
  public:
-  Reader(std::string origin, std::string base_dir) : origin_(std::move(origin)), base_(std::move(base_dir)) {}
-
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& what) const {
-    throw SceneError(fmt::format("{}:{}: {}: {}", origin_, n.Mark().line + 1, key, what));
-  }
-
-  void expect_map(const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) const {
-    if (!n.IsMap()) fail(n, key, "expected a map");
-    for (const auto& kv : n) {
-      const auto name = kv.first.as<std::string>();
-      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; })) {
-        std::string list;
-        for (const char* a : allowed) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
-        throw SceneError(fmt::format("{}:{}: {}: unknown key; expected one of {}", origin_, kv.first.Mark().line + 1,
-                                     join(key, name), list));
-      }
-    }
-  }
-
-  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
-
-  const YAML::Node required(const YAML::Node& map, const std::string& key, const char* name) const {
-    const YAML::Node n = map[name];
-    if (!n) fail(map, join(key, name), "missing");
-    return n;
-  }
-
-  std::string text(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a text value");
-    return n.Scalar();
-  }
-
-  double quantity(const YAML::Node& n, const std::string& key, config::Dimension d, const char* expected) const {
-    if (!n.IsScalar()) fail(n, key, fmt::format("expected {}", expected));
-    std::string why;
-    const auto v = config::parse_quantity(n.Scalar(), d, why);
-    if (!v || !std::isfinite(*v)) fail(n, key, fmt::format("{}; expected {}", why.empty() ? "not a number" : why, expected));
-    return *v;
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    return quantity(n, key, config::Dimension::none, "a number");
-  }
-
-  double positive(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (!(v > 0)) fail(n, key, fmt::format("{} is not positive; expected a number > 0", v));
-    return v;
-  }
-
-  double angle(const YAML::Node& n, const std::string& key) const {
-    return quantity(n, key, config::Dimension::angle, "an angle such as 70 deg");
-  }
-
-  double seconds(const YAML::Node& n, const std::string& key) const {
-    return quantity(n, key, config::Dimension::time, "a time such as 4 s");
-  }
-
-  std::vector<double> numbers(const YAML::Node& n, const std::string& key, std::size_t count) const {
-    if (!n.IsSequence() || n.size() != count) fail(n, key, fmt::format("expected a list of {} numbers", count));
-    std::vector<double> v;
-    for (std::size_t i = 0; i < count; ++i) v.push_back(number(n[i], fmt::format("{}[{}]", key, i)));
-    return v;
-  }
-
-  glm::dvec3 vec3(const YAML::Node& n, const std::string& key) const {
-    const auto v = numbers(n, key, 3);
-    return {v[0], v[1], v[2]};
-  }
-
-  int size_value(const YAML::Node& n, const std::string& key) const {
-    const double v = number(n, key);
-    if (v != std::floor(v) || v < 1 || v > 65536) fail(n, key, fmt::format("{} is not a size; expected a whole number 1 to 65536", v));
-    return static_cast<int>(v);
-  }
-
-  // [w, h] or one number for a square.
-  void size2(const YAML::Node& n, const std::string& key, int& w, int& h) const {
-    if (n.IsSequence()) {
-      if (n.size() != 2) fail(n, key, "expected [width, height] or one size");
-      w = size_value(n[0], key + "[0]");
-      h = size_value(n[1], key + "[1]");
-    } else {
-      w = h = size_value(n, key);
-    }
-  }
-
-  std::string path(const YAML::Node& n, const std::string& key) const {
-    const fs::path p = text(n, key);
-    return p.is_absolute() || base_.empty() ? p.string() : (fs::path(base_) / p).string();
-  }
+  using YamlReader::YamlReader;
 
   void resolution(const YAML::Node& n, const std::string& key, int& w, int& h) const {
     std::string t = text(n, key);
@@ -195,13 +106,8 @@ class Reader {
       const auto r = numbers(required(n, key, "rotation"), join(key, "rotation"), 9);
       const glm::dvec3 c = vec3(required(n, key, "center"), join(key, "center"));
       if (!(k[0] > 0) || !(k[1] > 0)) fail(n["intrinsics"], join(key, "intrinsics"), "expected positive focal lengths [fx, fy, cx, cy]");
-      glm::dmat3 rot;
-      for (int row = 0; row < 3; ++row)
-        for (int col = 0; col < 3; ++col) rot[col][row] = r[3 * row + col];
-      const glm::dmat3 e = rot * glm::transpose(rot) - glm::dmat3(1.0);
-      double err = 0;
-      for (int i = 0; i < 3; ++i) err = std::max({err, std::abs(e[i][0]), std::abs(e[i][1]), std::abs(e[i][2])});
-      if (err > 1e-6) fail(n["rotation"], join(key, "rotation"), "not a rotation; expected 9 numbers, the rows of an orthonormal matrix");
+      const glm::dmat3 rot = matrix_by_rows(r, 3);
+      if (orthonormality_error(rot) > 1e-6) fail(n["rotation"], join(key, "rotation"), "not a rotation; expected 9 numbers, the rows of an orthonormal matrix");
       return ibrw::Camera(w, h, ibrw::Intrinsics{k[0], k[1], k[2], k[3]}, rot, c);
     }
     expect_map(n, key, {"size", "fov", "eye", "target", "up"});
@@ -354,8 +260,6 @@ class Reader {
     return s;
   }
 
- private:
-  std::string origin_, base_;
 };
 
 // Numbers with every digit needed to read back the same double.
@@ -388,21 +292,11 @@ void emit_camera(YAML::Emitter& out, const ibrw::Camera& c) {
 }  // namespace
 
 SceneDesc parse_scene_yaml(const std::string& text, const std::string& origin, const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw SceneError(fmt::format("{}:{}: malformed YAML: {}", origin, e.mark.line + 1, e.msg));
-  }
-  return Reader(origin, base_dir).scene(root);
+  return Reader(origin, base_dir).scene(load_yaml(text, origin));
 }
 
 SceneDesc load_scene_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(fmt::format("{}: cannot open scene file", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene_yaml(text.str(), path, fs::path(path).parent_path().string());
+  return Reader(path, fs::path(path).parent_path().string()).scene(load_yaml_file(path, "scene file"));
 }
 
 std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
