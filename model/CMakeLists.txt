@@ -5,7 +5,7 @@ add_subdirectory(ibrw)
 
 # The SystemC model.
 we_library(we_engine
-  SOURCES interconnect/link_timing.cpp interconnect/ring.cpp interconnect/agp_link.cpp
+  SOURCES interconnect/link_timing.cpp interconnect/link_trace.cpp interconnect/ring.cpp interconnect/agp_link.cpp
           node/tile_cache.cpp node/warp_array.cpp node/network_interface.cpp node/reconstruction_buffer.cpp
           node/node.cpp frame_buffer.cpp host_port.cpp warp_engine.cpp
   DEPS we_config we_host SystemC::systemc fmt::fmt)

@@ -2,6 +2,7 @@
 #include "model/host_port.hpp"
 
 #include <algorithm>
+#include <string>
 
 #include "model/interconnect/timeline.hpp"
 
@@ -19,6 +20,11 @@ HostPort::HostPort(sc_core::sc_module_name name, const config::Config& cfg, std:
   SC_THREAD(run);
 }
 
+void HostPort::trace(sc_core::sc_trace_file* file) {
+  tracing_ = true;
+  sc_core::sc_trace(file, frame_, std::string(name()) + ".frame");
+}
+
 void HostPort::run() {
   Timeline time(decoupled_);
   for (const auto& job : frames_) {
@@ -28,6 +34,7 @@ void HostPort::run() {
     st.frame = job.frame;
     st.nodes.resize(nodes_.size());
     fb_.expect(job.frame, job.regions);
+    if (tracing_) frame_.write(job.frame);
     for (std::size_t n = 0; n < nodes_.size(); ++n) {
       nodes_[n]->network_interface().new_frame();
       nodes_[n]->start(job.nodes[n], job.frame, st.nodes[n]);
@@ -69,6 +76,7 @@ void HostPort::run() {
     st.frame_time_s = (sc_core::sc_time_stamp() - start).to_seconds();
     if (on_frame_) on_frame_(st);
   }
+  finished_ = true;
   done_.notify(sc_core::SC_ZERO_TIME);
 }
 

@@ -25,6 +25,8 @@ class HostPort : public sc_core::sc_module {
            const std::function<void(FrameStats&)>& on_frame);
 
   const sc_core::sc_event& done() const { return done_; }
+  bool finished() const { return finished_; }
+  void trace(sc_core::sc_trace_file* file);
 
  private:
   void run();
@@ -38,6 +40,9 @@ class HostPort : public sc_core::sc_module {
   double agp_seconds_per_byte_;
   std::function<void(FrameStats&)> on_frame_;
   sc_core::sc_event done_;
+  bool finished_ = false;
+  bool tracing_ = false;
+  sc_core::sc_signal<int> frame_{"frame"};
 };
 
 // Bytes of the host's request that a node forward a tile to a peer.

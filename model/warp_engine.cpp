@@ -1,6 +1,7 @@
 // Building the engine, per-frame link accounting, and the bottleneck of each frame.
 #include "model/warp_engine.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -44,6 +45,23 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
   ring_busy0_.assign(static_cast<std::size_t>(ring_.stops()), sc_core::SC_ZERO_TIME);
 }
 
+void WarpEngine::trace(sc_core::sc_trace_file* file) {
+  host_->trace(file);
+  for (auto& n : nodes_) n->trace(file);
+  auto add = [&](LinkTiming& link, const std::string& name) {
+    std::string module = name + "_trace";
+    std::replace(module.begin(), module.end(), '.', '_');  // module names may not hold dots
+    link_traces_.push_back(std::make_unique<LinkTrace>(module.c_str(), file, name + ".busy"));
+    link.set_trace(link_traces_.back().get());
+  };
+  // One VCD scope a part, as the module hierarchy: warpengine.agp, warpengine.ring.link_0_1, ...
+  const std::string top = name();
+  add(agp_.timing(), top + ".agp");
+  for (int i = 0; i < ring_.stops(); ++i)
+    add(ring_.stop(i).link(), fmt::format("{}.ring.link_{}_{}", top, i, (i + 1) % ring_.stops()));
+  for (auto& n : nodes_) add(n->tile_cache().port(), std::string(n->name()) + ".tile_cache");
+}
+
 void WarpEngine::frame_done(FrameStats& st) {
   st.agp_busy_s = (agp_.timing().busy() - agp_busy0_).to_seconds();
   st.agp_bytes = agp_.timing().bytes() - agp_bytes0_;
@@ -73,17 +91,23 @@ void WarpEngine::frame_done(FrameStats& st) {
   if (worst == 0) st.bottleneck = "none";
 }
 
-std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames) {
+std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames,
+                                 const std::string& vcd_path) {
   const std::string fidelity = cfg.choice("sim.fidelity");
   if (fidelity != "lt" && fidelity != "at")
     throw std::invalid_argument(fmt::format("sim.fidelity '{}' is not simulated by the SystemC engine", fidelity));
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(cfg.real("sim.quantum"), sc_core::SC_SEC));
   WarpEngine engine("warpengine", cfg, frames);
+  sc_core::sc_trace_file* vcd = nullptr;
+  if (!vcd_path.empty()) {
+    vcd = sc_core::sc_create_vcd_trace_file(vcd_path.c_str());
+    vcd->set_time_unit(1, sc_core::SC_PS);  // the kernel's resolution: every change at its true time
+    engine.trace(vcd);
+  }
   sc_core::sc_start();
-  if (engine.stats().size() != frames.size() ||
-      (!engine.stats().empty() && engine.stats().back().frame_time_s == 0 && !frames.back().nodes.empty() &&
-       frames.back().regions > 0))
-    throw std::runtime_error("the engine stopped before every frame completed (deadlock?)");
+  if (vcd) sc_core::sc_close_vcd_trace_file(vcd);
+  if (!engine.finished())
+    throw std::runtime_error(fmt::format("the engine stopped after {} of {} frames (deadlock?)", engine.stats().size(), frames.size()));
   return engine.stats();
 }
 

@@ -13,6 +13,7 @@
 #include "model/frame_buffer.hpp"
 #include "model/host_port.hpp"
 #include "model/interconnect/agp_link.hpp"
+#include "model/interconnect/link_trace.hpp"
 #include "model/interconnect/ring.hpp"
 #include "model/node/node.hpp"
 
@@ -30,6 +31,11 @@ class WarpEngine : public sc_core::sc_module {
   int nodes() const { return static_cast<int>(nodes_.size()); }
   FrameBuffer& frame_buffer() { return fb_; }
   const sc_core::sc_event& done() const { return host_->done(); }
+  bool finished() const { return host_->finished(); }
+
+  // Traces every node's state, region and tile, every link's busy and the frame number into
+  // `file`; call before the simulation starts.
+  void trace(sc_core::sc_trace_file* file);
 
  private:
   void frame_done(FrameStats& st);
@@ -41,6 +47,7 @@ class WarpEngine : public sc_core::sc_module {
   std::vector<std::unique_ptr<Node>> nodes_;
   std::vector<FrameStats> stats_;
   std::unique_ptr<HostPort> host_;
+  std::vector<std::unique_ptr<LinkTrace>> link_traces_;
   // Counters at the start of the current frame, to report per-frame link figures.
   sc_core::sc_time agp_busy0_;
   std::uint64_t agp_bytes0_ = 0;
@@ -50,6 +57,8 @@ class WarpEngine : public sc_core::sc_module {
 
 // Runs the frames through the engine at the config's sim.fidelity ("lt" or "at") and returns the
 // stats. Elaborates and simulates: once a process (a SystemC kernel does not restart).
-std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames);
+// With `vcd_path` (without its .vcd) the run is traced there.
+std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames,
+                                 const std::string& vcd_path = {});
 
 }  // namespace we::model

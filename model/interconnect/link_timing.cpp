@@ -1,6 +1,8 @@
 // Transfer timing with and without contention.
 #include "model/interconnect/link_timing.hpp"
 
+#include "model/interconnect/link_trace.hpp"
+
 namespace we::model {
 
 sc_core::sc_time LinkTiming::pass(sc_core::sc_time head, std::uint64_t bytes) {
@@ -9,6 +11,7 @@ sc_core::sc_time LinkTiming::pass(sc_core::sc_time head, std::uint64_t bytes) {
     if (free_at_ > head) head = free_at_;
     free_at_ = head + ser;
   }
+  if (trace_) trace_->busy(head, head + ser);
   busy_ += ser;
   bytes_ += bytes;
   ++transfers_;

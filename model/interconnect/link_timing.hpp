@@ -9,6 +9,8 @@
 
 namespace we::model {
 
+class LinkTrace;
+
 class LinkTiming {
  public:
   LinkTiming() = default;
@@ -30,7 +32,8 @@ class LinkTiming {
   const sc_core::sc_time& busy() const { return busy_; }
   std::uint64_t bytes() const { return bytes_; }
   std::uint64_t transfers() const { return transfers_; }
-  void reset_counters() { busy_ = sc_core::SC_ZERO_TIME, bytes_ = 0, transfers_ = 0; }
+  // Reports every transfer's busy interval to `trace` (nullptr: none, the default).
+  void set_trace(LinkTrace* trace) { trace_ = trace; }
 
  private:
   double seconds_per_byte_ = 0;
@@ -40,6 +43,7 @@ class LinkTiming {
   sc_core::sc_time busy_ = sc_core::SC_ZERO_TIME;
   std::uint64_t bytes_ = 0;
   std::uint64_t transfers_ = 0;
+  LinkTrace* trace_ = nullptr;
 };
 
 }  // namespace we::model

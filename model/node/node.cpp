@@ -1,6 +1,8 @@
 // The node's render loop.
 #include "model/node/node.hpp"
 
+#include <algorithm>
+#include <string>
 #include <unordered_set>
 
 namespace we::model {
@@ -21,18 +23,37 @@ Node::Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, in
   SC_THREAD(run);
 }
 
+void Node::trace(sc_core::sc_trace_file* file) {
+  tracing_ = true;
+  const std::string prefix = name();
+  sc_core::sc_trace(file, state_, prefix + ".state");
+  sc_core::sc_trace(file, region_, prefix + ".region");
+  sc_core::sc_trace(file, tile_, prefix + ".tile");
+}
+
+void Node::set_state(Timeline& time, State s, int region, int tile) {
+  if (!tracing_) return;
+  time.sync();  // a traced change lands at its true time; untraced runs keep their decoupling
+  state_.write(static_cast<int>(s));
+  region_.write(region);
+  tile_.write(tile);
+}
+
 void Node::start(const host::NodeJob& job, int frame, NodeFrameStats& stats) {
   job_ = &job;
   frame_ = frame;
   stats_ = &stats;
+  started_ = true;
   start_.notify(sc_core::SC_ZERO_TIME);
 }
 
 void Node::run() {
   Timeline time(decoupled_);
   for (;;) {
+    set_state(time, State::idle, -1, -1);
     time.sync();
-    sc_core::wait(start_);
+    while (!started_) sc_core::wait(start_);
+    started_ = false;
     const sc_core::sc_time frame_start = sc_core::sc_time_stamp();
     const sc_core::sc_time cache_busy0 = cache_.port().busy(), rb_busy0 = rb_.busy();
     NodeFrameStats& st = *stats_;
@@ -41,8 +62,11 @@ void Node::run() {
       if (d.source != host::TileSource::cache) incoming.insert(d.tile);
 
     for (const auto& region : job_->regions) {
+      int index = 0;
       for (const auto& tile : region.tiles) {
+        const int rid = region.region.value, tid = index++;
         if (incoming.count(tile.tile)) {
+          set_state(time, State::wait_tile, rid, tid);
           sc_core::sc_time at;
           while (!ni_.arrival(tile.tile, at)) {
             time.sync();
@@ -54,16 +78,23 @@ void Node::run() {
           }
         }
         if (warp_reads_) {  // the warp array loads the tile through the shared tile-cache port
+          set_state(time, State::stall_cache, rid, tid);
           const sc_core::sc_time loaded = cache_.access(time.now(), tile_bytes_);
           st.stall_cache_s += (loaded - time.now()).to_seconds();
           time.advance_to(loaded);
         }
+        // Warping, then outputting the subsamples: one rounding a tile, so the two phases add up.
         const sc_core::sc_time w = warp_.time(tile);
+        const sc_core::sc_time warping = std::min(w, warp_.cycles_time(warp_.warp_cycles()));
         st.warp_s += w.to_seconds();
-        time.advance(w);
+        set_state(time, State::warping, rid, tid);
+        time.advance(warping);
+        set_state(time, State::output, rid, tid);
+        time.advance(w - warping);
         ++st.tiles;
         st.subsamples += tile.subsamples;
       }
+      set_state(time, State::stall_buffer, region.region.value, -1);
       const sc_core::sc_time go = rb_.take({region.region.value, frame_, region_pixels_, {}}, time.now());
       st.stall_buffer_s += (go - time.now()).to_seconds();
       time.advance_to(go);

@@ -26,11 +26,18 @@ class Node : public sc_core::sc_module {
   const WarpArray& warp_array() const { return warp_; }
   ReconstructionBuffer& reconstruction_buffer() { return rb_; }
 
+  // What the node is doing, as traced (VCD `state`).
+  enum class State : int { idle = 0, wait_tile = 1, warping = 2, output = 3, stall_cache = 4, stall_buffer = 5 };
+
+  // Adds state, region and tile to the trace; call before the simulation starts.
+  void trace(sc_core::sc_trace_file* file);
+
   // Starts a frame at the current simulation time; the job must live until the frame ends.
   void start(const host::NodeJob& job, int frame, NodeFrameStats& stats);
 
  private:
   void run();
+  void set_state(Timeline& time, State s, int region, int tile);
 
   std::uint64_t tile_bytes_;
   std::uint64_t region_pixels_;
@@ -44,6 +51,9 @@ class Node : public sc_core::sc_module {
   NodeFrameStats* stats_ = nullptr;
   int frame_ = 0;
   sc_core::sc_event start_;
+  bool started_ = false;  // a start that came while the thread was not yet waiting is not lost
+  bool tracing_ = false;
+  sc_core::sc_signal<int> state_{"state"}, region_{"region"}, tile_{"tile"};
 };
 
 }  // namespace we::model

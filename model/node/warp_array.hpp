@@ -17,6 +17,7 @@ class WarpArray : public sc_core::sc_module {
   WarpArray(sc_core::sc_module_name name, const config::Config& cfg);
 
   std::uint64_t cycles(const host::TileJob& t) const;
+  std::uint64_t warp_cycles() const { return warp_cycles_; }
   // Rounded to the kernel's time resolution once a tile, not once a cycle.
   sc_core::sc_time time(const host::TileJob& t) const { return cycles_time(cycles(t)); }
   sc_core::sc_time cycles_time(std::uint64_t cycles) const {

@@ -1,6 +1,7 @@
 // The engine against the cycle model and the link formulas, frame by frame.
 #include <catch2/catch.hpp>
 
+#include "common/process.hpp"
 #include "model/warp_engine.hpp"
 
 using namespace we::model;
@@ -138,4 +139,21 @@ TEST_CASE("engine: peers forward tiles they hold, over the ring, not AGP", "[eng
   CHECK(stats[0].host_tiles == 0);
   CHECK(stats[0].agp_bytes == 4 * kForwardRequestBytes);
   CHECK(stats[0].nodes[1].tiles == 4);
+}
+
+TEST_CASE("engine: the VCD trace has every node's state, the links and the frame number", "[engine][trace]") {
+  we::test::TempDir dir;
+  const std::string base = (dir.path / "trace").string();
+  const auto stats = simulate(config(2, "lt"), {frame({1, 1}, 3, TileSource::host, 0), frame({1, 1}, 3, TileSource::cache, 1)},
+                              base);
+  REQUIRE(stats.size() == 2);
+  const std::string vcd = we::test::slurp(base + ".vcd");
+  // Scopes follow the module hierarchy: warpengine.node_0.state is `state` in scope node_0.
+  for (const char* s : {"$scope module warpengine $end", "$scope module node_1 $end", "state [31:0]", "region [31:0]",
+                        "tile [31:0]", "$scope module agp $end", "$scope module link_0_1 $end", "frame [31:0]",
+                        "$scope module tile_cache $end", "busy"}) {
+    INFO(s);
+    CHECK_THAT(vcd, Catch::Contains(s));
+  }
+  CHECK_THAT(vcd, Catch::Contains("$enddefinitions"));
 }

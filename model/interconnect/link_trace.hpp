@@ -1,0 +1,28 @@
+// A link's busy signal for the VCD trace. Link timing is computed, not stepped, so each transfer's
+// busy interval is queued as two edges and a method replays them at their times. Exists only when
+// tracing is on: an untraced link pays nothing.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include <systemc>
+
+namespace we::model {
+
+class LinkTrace : public sc_core::sc_module {
+ public:
+  LinkTrace(sc_core::sc_module_name name, sc_core::sc_trace_file* file, const std::string& signal_name);
+
+  // The link is busy over [start, end) (absolute times, not before now).
+  void busy(const sc_core::sc_time& start, const sc_core::sc_time& end);
+
+ private:
+  void replay();
+  sc_core::sc_signal<bool> busy_;
+  sc_core::sc_event_queue edges_event_;
+  std::multimap<sc_core::sc_time, int> edges_;  // +1 at a start, -1 at an end
+  int active_ = 0;
+};
+
+}  // namespace we::model
