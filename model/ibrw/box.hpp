@@ -32,3 +32,14 @@ WarpbufferBox frustum_box(const TileFrustum& f, const WarpTransform& w, const Ke
                           int height_locations);
 
 }  // namespace we::ibrw
+
+namespace we::ibrw {
+
+// The box of a whole tile (or of one segment's mask): frustum_box of tile_frustum.
+inline WarpbufferBox tile_box(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                              const KernelParams& params, int width_locations, int height_locations,
+                              const std::uint8_t* mask = nullptr) {
+  return frustum_box(tile_frustum(ref, tile, params, mask), w, params, width_locations, height_locations);
+}
+
+}  // namespace we::ibrw

@@ -33,17 +33,23 @@ struct BoxCheck {
   std::int64_t affected_area() const { return bx1 > bx0 ? std::int64_t(bx1 - bx0) * (by1 - by0) : 0; }
 };
 
-// A rasterizer sink covering the image plus a margin. `every` visits each subsample; otherwise
-// only both ends of each span, which bound it exactly: positions step by integer adds, so the last
-// one is p + (n - 1) d (the cheap per-tile check).
-struct CheckSink {
-  BoxCheck* check;
-  int ox, oy, w, h;
-  bool every;
+// The extent part of the rasterizer's sink interface, in global warpbuffer locations.
+struct SinkExtent {
+  int ox = 0, oy = 0, w = 0, h = 0;
   int x0() const { return ox; }
   int y0() const { return oy; }
   int width() const { return w; }
   int height() const { return h; }
+};
+
+// A rasterizer sink covering the image plus a margin. `every` visits each subsample; otherwise
+// only both ends of each span, which bound it exactly: positions step by integer adds, so the last
+// one is p + (n - 1) d (the cheap per-tile check).
+struct CheckSink : SinkExtent {
+  CheckSink(BoxCheck* c, int x, int y, int width, int height, bool all)
+      : SinkExtent{x, y, width, height}, check(c), every(all) {}
+  BoxCheck* check;
+  bool every;
   template <bool, class Ch>
   void span(Ch p, const Ch& d, int n) {
     if (every) {

@@ -13,6 +13,7 @@
 #include "model/ibrw/raster.hpp"
 #include "model/ibrw/tile.hpp"
 #include "box_check.hpp"
+#include "synthetic.hpp"
 
 using namespace we::ibrw;
 
@@ -229,4 +230,41 @@ TEST_CASE("ibrw box: a tile wholly behind the desired camera is culled", "[ibrw]
   CHECK(b.x0 >= int(std::floor(2 * c0.x)) - 1);
   CHECK(b.x1 >= int(std::floor(2 * c1.x)) + 1);
   CHECK(b.x1 <= int(std::floor(2 * c1.x)) + 2);
+}
+
+TEST_CASE("ibrw box: looseness on a textured ground plane seen from a nearby camera", "[ibrw][box]") {
+  // A realistic case beside the adversarial ones: every tile of a ground-plane reference image,
+  // desired view a small step away; how much bigger the box is than what the tile really affects.
+  const test::Scene scene = test::ground_plane();
+  const DepthImage ref = test::render_analytic(scene, Camera::look_at(256, 192, 90, {0, 0, 3}, {3, 0, 0}), 0.5);
+  const Camera des = Camera::look_at(256, 192, 70, {0.3, 0.2, 2.8}, {3.2, 0.3, 0});
+  const KernelParams p;
+  TileRasterizer r(p);
+  const WarpTransform w = WarpTransform::between(ref.camera, des, p.supersampling);
+  const int width = des.width() * 2, height = des.height() * 2;
+  double sum = 0;
+  int n = 0;
+  std::int64_t bad = 0;
+  for (int j0 = 0; j0 < ref.height(); j0 += 16)
+    for (int i0 = 0; i0 < ref.width(); i0 += 16) {
+      const TileCoord tile{i0, j0, 16};
+      BoxCheck check;
+      check.box = frustum_box(tile_frustum(ref, tile, p), w, p, width, height);
+      check.width = width;
+      check.height = height;
+      r.warp(ref, tile, w);
+      CheckSink sink{&check, -2, -2, width + 4, height + 4, true};
+      r.rasterize(sink);
+      bad += check.violations;
+      if (check.affected_area() > 0 && check.box.x0 > 0 && check.box.y0 > 0 && check.box.x1 < width &&
+          check.box.y1 < height) {  // wholly on screen: clipping does not flatter the ratio
+        sum += double(check.box.area()) / double(check.affected_area());
+        ++n;
+      }
+    }
+  std::printf("ground plane, small view change: mean box area / area affected %.3f over %d tiles on screen\n",
+              sum / n, n);
+  CHECK(bad == 0);
+  CHECK(n > 50);
+  CHECK(sum / n < 2.0);
 }

@@ -6,6 +6,7 @@
 
 #include "model/ibrw/raster.hpp"
 #include "model/ibrw/warpbuffer.hpp"
+#include "box_check.hpp"
 #include "synthetic.hpp"
 
 using namespace we::ibrw;
@@ -14,17 +15,13 @@ using we::ibrw::test::render_analytic;
 namespace {
 
 // Records every subsample (global position, rounded to the 16th the warpbuffer keeps) span by span.
-struct RecordingSink {
+struct RecordingSink : test::SinkExtent {
   struct Sub {
     double x, y;
     float z;
   };
-  int ox = -4096, oy = -4096, w = 8192, h = 8192;
+  RecordingSink() : SinkExtent{-4096, -4096, 8192, 8192} {}
   std::vector<std::vector<Sub>> spans;
-  int x0() const { return ox; }
-  int y0() const { return oy; }
-  int width() const { return w; }
-  int height() const { return h; }
   template <bool, class Ch>
   void span(Ch p, const Ch& d, int n) {
     spans.emplace_back();
