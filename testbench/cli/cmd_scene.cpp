@@ -54,7 +54,7 @@ class Progress {
  public:
   explicit Progress(std::string what) : what_(std::move(what)), start_(std::chrono::steady_clock::now()) {}
   ~Progress() {
-    if (shown_) std::fputc('\n', stderr);
+    if (shown_ && !ended_) std::fputc('\n', stderr);
   }
   void operator()(std::size_t done, std::size_t total) {
     const double s = seconds();
@@ -62,6 +62,7 @@ class Progress {
     if (!shown_ && done == total && s < 2) return;
     shown_ = true;
     fmt::print(stderr, "\r{}: {}/{} ({:.0f}%), {:.1f} s", what_, done, total, 100.0 * done / std::max<std::size_t>(total, 1), s);
+    if (done == total) std::fputc('\n', stderr), ended_ = true;  // before the result goes to stdout
     std::fflush(stderr);
   }
   double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
@@ -69,7 +70,7 @@ class Progress {
  private:
   std::string what_;
   std::chrono::steady_clock::time_point start_;
-  bool shown_ = false;
+  bool shown_ = false, ended_ = false;
 };
 
 // The images of the cells a path visits (every image when the scene has no cells).

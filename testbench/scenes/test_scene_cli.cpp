@@ -1,0 +1,76 @@
+// `warpengine-sim scene ...` as a user meets it: list, info, generate (with a scene folder that
+// reads back), truth, and one-line errors with exit code 2.
+#include <algorithm>
+
+#include <catch2/catch.hpp>
+
+#include "common/process.hpp"
+#include "scenes/depth_image_io.hpp"
+#include "scenes/scene.hpp"
+#include "test_util.hpp"
+
+using Catch::Matchers::Contains;
+using we::test::run_process;
+
+namespace {
+const std::string sim = WE_SIM_EXE;
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+}  // namespace
+
+TEST_CASE("scene list and info", "[scenes][cli]") {
+  we::scenes::test::TempDir dir;
+  auto r = run_process(sim + " scene list");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("town") && Contains("helicopter") && Contains("room") && Contains("sphere"));
+  r = run_process(sim + " scene info town --scale 0.03 --option blocks=2");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("images 108 (18 cameras or panoramas)") && Contains("cells 4") && Contains("rot"));
+}
+
+TEST_CASE("scene generate makes a path's cells and writes a scene folder that reads back", "[scenes][cli]") {
+  we::scenes::test::TempDir dir;
+  const std::string out = dir.file("town");
+  auto r = run_process(sim + " scene generate town --scale 0.03 --option blocks=2 --path rot -o " + out);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("48 images ready"));
+  const auto s = we::scenes::Scene::open(out + "/scene.yaml");
+  REQUIRE(s.image_count() == 108);
+  const auto gen = we::scenes::Scene::open("town", 0.03, {{"blocks", 2}});
+  std::size_t files = 0;
+  for (std::size_t i = 0; i < s.image_count(); ++i) {
+    if (s.image_spec(i).file.empty()) continue;  // not on the path: left to the generator
+    ++files;
+    const auto a = s.image(i), b = gen.image(i);  // the folder's copy and the cache's
+    CHECK(a->depth == b->depth);
+    CHECK(a->color.rgb == b->color.rgb);
+  }
+  CHECK(files == 48);
+  r = run_process(sim + " scene info " + out + "/scene.yaml");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("48 ready"));  // the folder's files; the rest are made when first used
+}
+
+TEST_CASE("scene truth writes EXR and PNG of a path's frame or of a camera", "[scenes][cli]") {
+  we::scenes::test::TempDir dir;
+  auto r = run_process(sim + " scene truth sphere --frame 3 -o " + dir.file("t"));
+  REQUIRE(r.exit_code == 0);
+  const auto img = we::scenes::read_depth_image(dir.file("t/truth.exr"));
+  CHECK(img.width() == 720);
+  CHECK(std::filesystem::exists(dir.file("t/truth.png")));
+  r = run_process(sim + " scene truth step --eye 0,0,0 --target 0,1,0 -o " + dir.file("e"));
+  REQUIRE(r.exit_code == 0);
+  CHECK(we::scenes::read_depth_image(dir.file("e/truth.exr")).z(100, 243) == Approx(3));
+}
+
+TEST_CASE("scene errors are one line and exit code 2", "[scenes][cli]") {
+  we::scenes::test::TempDir dir;
+  for (const std::string& args : std::vector<std::string>{"info castle", "info town --option blocks",
+                                   "truth sphere --frame 999 -o " + dir.file("x"),
+                                   "truth sphere --path nowhere -o " + dir.file("x"), "info sphere --option sides=3"}) {
+    const auto r = run_process(sim + " scene " + args);
+    CHECK(r.exit_code == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Contains("warpengine-sim: error: "));
+  }
+  CHECK_FALSE(std::filesystem::exists(dir.file("x")));
+}
