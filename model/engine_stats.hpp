@@ -33,4 +33,8 @@ struct FrameStats {
   std::string bottleneck;           // the resource with the most busy time in the frame
 };
 
+// Sets st.bottleneck: the resource busy longest in the frame ("agp", "ring",
+// "node_K.warp_array", "node_K.tile_cache", "node_K.reconstruction_buffer", or "none").
+void name_bottleneck(FrameStats& st);
+
 }  // namespace we::model

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "model/analytic_engine.hpp"
+
 namespace we::model {
 namespace {
 
@@ -43,6 +45,8 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
   }
   ring_.stop(n + 1).eject.bind(fb_.from_ring);
   ring_busy0_.assign(static_cast<std::size_t>(ring_.stops()), sc_core::SC_ZERO_TIME);
+  cache_busy0_.assign(nodes_.size(), sc_core::SC_ZERO_TIME);
+  rb_busy0_.assign(nodes_.size(), sc_core::SC_ZERO_TIME);
 }
 
 void WarpEngine::trace(sc_core::sc_trace_file* file) {
@@ -76,26 +80,22 @@ void WarpEngine::frame_done(FrameStats& st) {
   }
   st.ring_bytes = ring_bytes - ring_bytes0_;
   ring_bytes0_ = ring_bytes;
-
-  // The bottleneck: the resource busy longest in the frame.
-  double worst = st.agp_busy_s;
-  st.bottleneck = "agp";
-  if (st.ring_busiest_link_s > worst) worst = st.ring_busiest_link_s, st.bottleneck = "ring";
-  for (std::size_t i = 0; i < st.nodes.size(); ++i) {
-    const auto& nd = st.nodes[i];
-    if (nd.warp_s > worst) worst = nd.warp_s, st.bottleneck = fmt::format("node_{}.warp_array", i);
-    if (nd.tile_cache_busy_s > worst) worst = nd.tile_cache_busy_s, st.bottleneck = fmt::format("node_{}.tile_cache", i);
-    if (nd.reconstruction_busy_s > worst)
-      worst = nd.reconstruction_busy_s, st.bottleneck = fmt::format("node_{}.reconstruction_buffer", i);
+  // Tile caches serve forwards and reconstruction buffers filter after their node's own work is
+  // done: both are counted when the frame is.
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const sc_core::sc_time busy = nodes_[i]->tile_cache().port().busy(), rb = nodes_[i]->reconstruction_buffer().busy();
+    st.nodes[i].tile_cache_busy_s = (busy - cache_busy0_[i]).to_seconds();
+    st.nodes[i].reconstruction_busy_s = (rb - rb_busy0_[i]).to_seconds();
+    cache_busy0_[i] = busy;
+    rb_busy0_[i] = rb;
   }
-  if (worst == 0) st.bottleneck = "none";
+
+  name_bottleneck(st);
 }
 
 std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames,
                                  const std::string& vcd_path) {
-  const std::string fidelity = cfg.choice("sim.fidelity");
-  if (fidelity != "lt" && fidelity != "at")
-    throw std::invalid_argument(fmt::format("sim.fidelity '{}' is not simulated by the SystemC engine", fidelity));
+  if (cfg.choice("sim.fidelity") == "analytic") return simulate_analytic(cfg, frames);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(cfg.real("sim.quantum"), sc_core::SC_SEC));
   WarpEngine engine("warpengine", cfg, frames);
   sc_core::sc_trace_file* vcd = nullptr;

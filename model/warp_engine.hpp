@@ -53,10 +53,12 @@ class WarpEngine : public sc_core::sc_module {
   std::uint64_t agp_bytes0_ = 0;
   std::vector<sc_core::sc_time> ring_busy0_;
   std::uint64_t ring_bytes0_ = 0;
+  std::vector<sc_core::sc_time> cache_busy0_, rb_busy0_;
 };
 
-// Runs the frames through the engine at the config's sim.fidelity ("lt" or "at") and returns the
-// stats. Elaborates and simulates: once a process (a SystemC kernel does not restart).
+// Runs the frames through the engine at the config's sim.fidelity and returns the stats. At lt and
+// at it elaborates and simulates: once a process (a SystemC kernel does not restart); analytic
+// runs no kernel (and writes no trace).
 // With `vcd_path` (without its .vcd) the run is traced there.
 std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames,
                                  const std::string& vcd_path = {});

@@ -55,7 +55,6 @@ void Node::run() {
     while (!started_) sc_core::wait(start_);
     started_ = false;
     const sc_core::sc_time frame_start = sc_core::sc_time_stamp();
-    const sc_core::sc_time cache_busy0 = cache_.port().busy(), rb_busy0 = rb_.busy();
     NodeFrameStats& st = *stats_;
     std::unordered_set<host::TileId> incoming;
     for (const auto& d : job_->deliveries)
@@ -67,15 +66,14 @@ void Node::run() {
         const int rid = region.region.value, tid = index++;
         if (incoming.count(tile.tile)) {
           set_state(time, State::wait_tile, rid, tid);
+          const sc_core::sc_time before = time.now();
           sc_core::sc_time at;
           while (!ni_.arrival(tile.tile, at)) {
             time.sync();
             sc_core::wait(ni_.tile_arrived());
           }
-          if (at > time.now()) {
-            st.stall_tile_s += (at - time.now()).to_seconds();
-            time.advance_to(at);
-          }
+          time.advance_to(at);
+          st.stall_tile_s += (time.now() - before).to_seconds();
         }
         if (warp_reads_) {  // the warp array loads the tile through the shared tile-cache port
           set_state(time, State::stall_cache, rid, tid);
@@ -101,8 +99,6 @@ void Node::run() {
       ++st.regions;
     }
     st.finish_s = (time.now() - frame_start).to_seconds();
-    st.tile_cache_busy_s = (cache_.port().busy() - cache_busy0).to_seconds();
-    st.reconstruction_busy_s = (rb_.busy() - rb_busy0).to_seconds();
   }
 }
 

@@ -12,14 +12,10 @@ ReconstructionBuffer::ReconstructionBuffer(sc_core::sc_module_name name, const c
   SC_THREAD(run);
 }
 
-sc_core::sc_time ReconstructionBuffer::filter_time(std::uint64_t pixels) const {
-  return sc_core::sc_time(static_cast<double>(pixels) * cycles_per_pixel_ / clock_hz_, sc_core::SC_SEC);
-}
-
 sc_core::sc_time ReconstructionBuffer::take(const FinishedRegion& r, sc_core::sc_time at) {
   // The accumulator waits for the buffer half the filter still reads.
   const sc_core::sc_time start = at > free_at_ ? at : free_at_;
-  free_at_ = start + filter_time(r.pixels);
+  free_at_ = start + filter_time(r.pixels, cycles_per_pixel_, clock_hz_);
   FinishedRegion q = r;
   q.ready = start;
   pending_.push_back(q);  // only the hand-over: the timing is in free_at_
@@ -34,7 +30,7 @@ void ReconstructionBuffer::run() {
     const FinishedRegion r = pending_.front();
     pending_.pop_front();
     time.advance_to(r.ready);
-    const sc_core::sc_time f = filter_time(r.pixels);
+    const sc_core::sc_time f = filter_time(r.pixels, cycles_per_pixel_, clock_hz_);
     busy_ += f;
     time.advance(f);
     RingRoute route;

@@ -21,6 +21,11 @@ struct FinishedRegion {
   sc_core::sc_time ready;  // absolute time the accumulator swapped it out
 };
 
+// Time to filter `pixels` pixels at `cycles_per_pixel` cycles of the warp-array clock.
+inline sc_core::sc_time filter_time(std::uint64_t pixels, double cycles_per_pixel, double clock_hz) {
+  return sc_core::sc_time(static_cast<double>(pixels) * cycles_per_pixel / clock_hz, sc_core::SC_SEC);
+}
+
 class ReconstructionBuffer : public sc_core::sc_module {
  public:
   ReconstructionBuffer(sc_core::sc_module_name name, const config::Config& cfg, NetworkInterface& ni,
@@ -30,7 +35,6 @@ class ReconstructionBuffer : public sc_core::sc_module {
   // `at` if the previous region is still being filtered: the double buffer is full).
   sc_core::sc_time take(const FinishedRegion& r, sc_core::sc_time at);
 
-  sc_core::sc_time filter_time(std::uint64_t pixels) const;
   const sc_core::sc_time& busy() const { return busy_; }
 
  private:

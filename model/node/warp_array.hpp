@@ -12,11 +12,14 @@
 
 namespace we::model {
 
-class WarpArray : public sc_core::sc_module {
+// The cycle model alone, shared by the module and the analytic fidelity.
+class CycleModel {
  public:
-  WarpArray(sc_core::sc_module_name name, const config::Config& cfg);
-
-  std::uint64_t cycles(const host::TileJob& t) const;
+  explicit CycleModel(const config::Config& cfg);
+  std::uint64_t cycles(const host::TileJob& t) const {
+    // Rounded up: a partial cycle is a whole one.
+    return warp_cycles_ + (t.subsamples * output_cycles_ + tile_samples_ - 1) / tile_samples_;
+  }
   std::uint64_t warp_cycles() const { return warp_cycles_; }
   // Rounded to the kernel's time resolution once a tile, not once a cycle.
   sc_core::sc_time time(const host::TileJob& t) const { return cycles_time(cycles(t)); }
@@ -25,10 +28,21 @@ class WarpArray : public sc_core::sc_module {
   }
 
  private:
-  std::uint64_t warp_cycles_;
-  std::uint64_t output_cycles_;
-  std::uint64_t tile_samples_;
+  std::uint64_t warp_cycles_, output_cycles_, tile_samples_;
   double clock_hz_;
+};
+
+class WarpArray : public sc_core::sc_module {
+ public:
+  WarpArray(sc_core::sc_module_name name, const config::Config& cfg) : sc_module(name), model_(cfg) {}
+
+  std::uint64_t cycles(const host::TileJob& t) const { return model_.cycles(t); }
+  std::uint64_t warp_cycles() const { return model_.warp_cycles(); }
+  sc_core::sc_time time(const host::TileJob& t) const { return model_.time(t); }
+  sc_core::sc_time cycles_time(std::uint64_t cycles) const { return model_.cycles_time(cycles); }
+
+ private:
+  CycleModel model_;
 };
 
 }  // namespace we::model

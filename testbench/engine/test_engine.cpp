@@ -87,10 +87,42 @@ TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine]
   sc_core::sc_start();
   REQUIRE(a.stats().size() == 2);
   REQUIRE(b.stats().size() == 2);
+  Config an = lt;
+  an.set("sim.fidelity=analytic");
+  const auto c = simulate(an, frames);
   for (std::size_t f = 0; f < 2; ++f) {
     CHECK(a.stats()[f].frame_time_s == b.stats()[f].frame_time_s);
+    CHECK(a.stats()[f].frame_time_s == c[f].frame_time_s);
     CHECK(a.stats()[f].nodes[0].finish_s == b.stats()[f].nodes[0].finish_s);
-    CHECK(a.stats()[f].nodes[0].warp_s == b.stats()[f].nodes[0].warp_s);
+    CHECK(a.stats()[f].nodes[0].finish_s == c[f].nodes[0].finish_s);
+    CHECK(a.stats()[f].nodes[0].warp_s == c[f].nodes[0].warp_s);
+    CHECK(a.stats()[f].bottleneck == c[f].bottleneck);
+  }
+}
+
+TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and peers included", "[engine][fidelity]") {
+  FrameJob mixed = frame({2, 1, 2}, 5, TileSource::host, 0);
+  for (auto& d : mixed.nodes[2].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::host::NodeId(0)};
+  const std::vector<FrameJob> frames = {mixed, frame({1, 2, 1}, 3, TileSource::cache, 1)};
+  Config lt = config(3, "lt"), an = config(3, "analytic");
+  const auto c = simulate(an, frames);
+  tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
+  WarpEngine a("lt_engine", lt, frames);
+  sc_core::sc_start();
+  REQUIRE(c.size() == 2);
+  for (std::size_t f = 0; f < 2; ++f) {
+    INFO("frame " << f);
+    CHECK(a.stats()[f].frame_time_s == c[f].frame_time_s);
+    CHECK(a.stats()[f].host_tiles == c[f].host_tiles);
+    CHECK(a.stats()[f].peer_tiles == c[f].peer_tiles);
+    CHECK(a.stats()[f].agp_bytes == c[f].agp_bytes);
+    CHECK(a.stats()[f].ring_bytes == c[f].ring_bytes);
+    for (std::size_t n = 0; n < 3; ++n) {
+      CHECK(a.stats()[f].nodes[n].finish_s == c[f].nodes[n].finish_s);
+      CHECK(a.stats()[f].nodes[n].stall_tile_s == Approx(c[f].nodes[n].stall_tile_s).margin(1e-15));
+      CHECK(a.stats()[f].nodes[n].tile_cache_busy_s == Approx(c[f].nodes[n].tile_cache_busy_s));
+      CHECK(a.stats()[f].nodes[n].reconstruction_busy_s == Approx(c[f].nodes[n].reconstruction_busy_s));
+    }
   }
 }
 
