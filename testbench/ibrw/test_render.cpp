@@ -109,3 +109,24 @@ TEST_CASE("ibrw render: deterministic byte for byte, whatever the thread count",
   CHECK(a.stats.subsamples == c.stats.subsamples);
   CHECK(a.stats.arrivals == c.stats.arrivals);
 }
+
+TEST_CASE("ibrw render: rendering tile segments (VFCTS) gives the same image", "[ibrw][render]") {
+  // Every owned sample belongs to one segment and draws the same quads, so the image is the same
+  // but for the order of equal-depth writes; segments whose box is off the image are culled, so
+  // fewer samples are warped (the point of VFCTS).
+  const test::Scene step = test::two_depth_step();
+  const DepthImage ref = render_analytic(step, Camera::look_at(256, 192, 90, {0, 0, 0}, {1, 0, 0}), kPeriod);
+  const Camera des = Camera::look_at(256, 192, 70, {0.3, -0.4, 0.1}, {1.3, -0.4, 0.1});
+  RenderParams p;
+  p.region_width = p.region_height = 64;
+  const RenderResult whole = render_golden({&ref}, des, p);
+  p.segments = true;
+  const RenderResult segs = render_golden({&ref}, des, p);
+  std::printf("two-depth step: %lld tiles in %lld bin entries; %lld segments in %lld bin entries\n",
+              (long long)whole.stats.primitives, (long long)whole.stats.bin_entries, (long long)segs.stats.primitives,
+              (long long)segs.stats.bin_entries);
+  CHECK(segs.stats.primitives > whole.stats.primitives);
+  CHECK(segs.stats.samples <= whole.stats.samples);
+  CHECK(segs.stats.subsamples <= whole.stats.subsamples);
+  CHECK(psnr(segs.image, whole.image) > 50);
+}
