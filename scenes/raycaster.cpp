@@ -64,42 +64,56 @@ ibrw::DepthImage RayCaster::render(const ibrw::Camera& cam, const RenderOptions&
   out.depth.assign(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
   const glm::dvec3 c = cam.center();
 
+  // One ray from the camera through image point (u, v): the hit's colour and view-axis depth (the
+  // ray's view-axis component is 1, so the hit distance is the depth).
+  auto cast = [&](RTCIntersectContext& ctx, double u, double v, glm::vec3& color) -> float {
+    const glm::dvec3 d = cam.ray(u, v);
+    RTCRayHit rh{};
+    rh.ray.org_x = static_cast<float>(c.x);
+    rh.ray.org_y = static_cast<float>(c.y);
+    rh.ray.org_z = static_cast<float>(c.z);
+    rh.ray.dir_x = static_cast<float>(d.x);
+    rh.ray.dir_y = static_cast<float>(d.y);
+    rh.ray.dir_z = static_cast<float>(d.z);
+    rh.ray.tnear = 0;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = ~0u;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(embree_->scene, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+      color = sky(d);
+      return std::numeric_limits<float>::infinity();
+    }
+    const glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+    const Material m = mesh_.materials[rh.hit.primID];
+    if (m == Material::vertex_color && !mesh_.colors.empty()) {
+      const auto& t = mesh_.triangles[rh.hit.primID];
+      const float a = rh.hit.u, b = rh.hit.v;
+      color = light((1 - a - b) * mesh_.colors[t[0]] + a * mesh_.colors[t[1]] + b * mesh_.colors[t[2]], n);
+    } else {
+      color = shade(m, glm::vec3(c) + rh.ray.tfar * glm::vec3(d), n);
+    }
+    return rh.ray.tfar;
+  };
+
+  const int ss = std::max(1, options.samples);
   auto row = [&](int j) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     for (int i = 0; i < w; ++i) {
-      // The ray's view-axis component is 1, so the hit distance t is the view-axis depth.
-      const glm::dvec3 d = cam.ray(i + 0.5, j + 0.5);
-      RTCRayHit rh{};
-      rh.ray.org_x = static_cast<float>(c.x);
-      rh.ray.org_y = static_cast<float>(c.y);
-      rh.ray.org_z = static_cast<float>(c.z);
-      rh.ray.dir_x = static_cast<float>(d.x);
-      rh.ray.dir_y = static_cast<float>(d.y);
-      rh.ray.dir_z = static_cast<float>(d.z);
-      rh.ray.tnear = 0;
-      rh.ray.tfar = std::numeric_limits<float>::infinity();
-      rh.ray.mask = ~0u;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(embree_->scene, &ctx, &rh);
       const std::size_t p = static_cast<std::size_t>(j) * w + i;
-      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-        out.color.rgb[p] = sky(d);
-        continue;
+      float z = cast(ctx, i + 0.5, j + 0.5, out.color.rgb[p]);
+      if (ss > 1) {
+        glm::vec3 sum(0.0f), sub;
+        for (int b = 0; b < ss; ++b)
+          for (int a = 0; a < ss; ++a) {
+            cast(ctx, i + (a + 0.5) / ss, j + (b + 0.5) / ss, sub);
+            sum += sub;
+          }
+        out.color.rgb[p] = sum / static_cast<float>(ss * ss);
       }
-      const glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
-      const glm::vec3 x = glm::vec3(c) + rh.ray.tfar * glm::vec3(d);
-      const Material m = mesh_.materials[rh.hit.primID];
-      if (m == Material::vertex_color && !mesh_.colors.empty()) {
-        const auto& t = mesh_.triangles[rh.hit.primID];
-        const float u = rh.hit.u, v = rh.hit.v;
-        out.color.rgb[p] = light((1 - u - v) * mesh_.colors[t[0]] + u * mesh_.colors[t[1]] + v * mesh_.colors[t[2]], n);
-      } else {
-        out.color.rgb[p] = shade(m, x, n);
-      }
-      float z = rh.ray.tfar;
-      if (options.depth_noise > 0) {
+      if (std::isfinite(z) && options.depth_noise > 0) {
         // Box-Muller from two per-pixel hashes: the same noise every time the image is made.
         const float u1 = std::max(hash01(i, j, 1, options.noise_seed), 1e-7f);
         const float u2 = hash01(i, j, 2, options.noise_seed);

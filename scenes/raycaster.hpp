@@ -16,6 +16,9 @@ struct RenderOptions {
   double depth_noise = 0;
   std::uint32_t noise_seed = 0;
   int threads = 0;  // 0: all cores
+  // Colour from samples x samples stratified rays a pixel (antialiasing, for ground truth); depth
+  // always from the ray through the pixel centre, the sample a reference image holds.
+  int samples = 1;
 };
 
 class RayCaster {

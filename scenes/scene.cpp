@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 // Bump when generators, textures or the ray caster change what they make: old cache entries then
 // simply stop matching.
-constexpr const char* kGeneratorVersion = "scenes-v2";
+constexpr const char* kGeneratorVersion = "scenes-v3";
 
 std::string exact(double v) { return fmt::format("{:.17g}", v); }
 }  // namespace
@@ -162,8 +162,13 @@ std::shared_ptr<const ibrw::DepthImage> Scene::image(std::size_t i) const {
       throw SceneError(fmt::format("{}: image {}: no file and no geometry to ray cast it from", desc_.origin, s.name));
     const fs::path cache = cache_path(i);
     if (fs::exists(cache)) {
-      img = std::make_shared<const ibrw::DepthImage>(read_depth_image(cache.string()));
-    } else {
+      try {
+        img = std::make_shared<const ibrw::DepthImage>(read_depth_image(cache.string()));
+      } catch (const SceneError&) {
+        // A damaged cache entry (a disk filled up, a crash outside our atomic writes): make it again.
+      }
+    }
+    if (!img) {
       auto made = std::make_shared<ibrw::DepthImage>(caster().render(*s.camera, render_));
       write_depth_image(cache.string(), *made);
       img = made;
@@ -210,11 +215,12 @@ std::vector<std::size_t> Scene::cells_visited(const std::string& name, double ra
   return cells;
 }
 
-ibrw::DepthImage Scene::ground_truth(const ibrw::Camera& camera) const {
+ibrw::DepthImage Scene::ground_truth(const ibrw::Camera& camera, int samples) const {
   if (!mesh_) throw SceneError(fmt::format("{}: no geometry, so no ground truth (the scene is images only)", desc_.origin));
   std::lock_guard<std::mutex> lock(*mutex_);
   RenderOptions exact_depth;  // the truth has no range-finder noise
   exact_depth.threads = render_.threads;
+  exact_depth.samples = samples;
   return caster().render(camera, exact_depth);
 }
 

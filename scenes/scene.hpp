@@ -65,8 +65,9 @@ class Scene {
   std::vector<std::size_t> cells_visited(const std::string& name, double rate_hz = 30) const;
 
   bool has_geometry() const { return mesh_ != nullptr; }
-  // The camera's true image, ray cast (throws SceneError when the scene has no geometry).
-  ibrw::DepthImage ground_truth(const ibrw::Camera& camera) const;
+  // The camera's true image, ray cast, its colour from samples x samples rays a pixel (depth from
+  // the centre ray). Throws SceneError when the scene has no geometry.
+  ibrw::DepthImage ground_truth(const ibrw::Camera& camera, int samples = 1) const;
 
   // Makes (or finds cached) the given images; `progress` is told (done, total) after each.
   void generate(const std::vector<std::size_t>& images, const std::function<void(std::size_t, std::size_t)>& progress = {}) const;

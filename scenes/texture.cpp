@@ -45,9 +45,10 @@ glm::vec3 base_color(Material m, const glm::vec3& p, const glm::vec3& n) {
     }
     case Material::brick: {
       if (vertical(n) && window_at(uv)) return window_color(uv);
-      const float row = std::floor(uv.y / 0.075f);
-      const float u = uv.x / 0.25f + 0.5f * (static_cast<int>(row) & 1);
-      const bool mortar = fract(uv.y / 0.075f) < 0.15f || fract(u) < 0.06f;
+      // Large facing bricks (0.15 m courses): finer ones alias at VGA from across a street.
+      const float row = std::floor(uv.y / 0.15f);
+      const float u = uv.x / 0.45f + 0.5f * (static_cast<int>(row) & 1);
+      const bool mortar = fract(uv.y / 0.15f) < 0.12f || fract(u) < 0.05f;
       const float h = hash01(static_cast<int>(std::floor(u)), static_cast<int>(row), 3);
       return mortar ? glm::vec3(0.7f, 0.68f, 0.62f) : glm::vec3(0.55f + 0.2f * h, 0.22f + 0.08f * h, 0.15f);
     }

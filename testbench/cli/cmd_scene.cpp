@@ -182,6 +182,7 @@ void add_scene_commands(CLI::App& app) {
     SceneOptions scene;
     std::string path = "typ";
     int frame = 0;
+    int samples = 1;
     bool all_frames = false;
     std::string eye, target;
     std::string out;
@@ -191,6 +192,8 @@ void add_scene_commands(CLI::App& app) {
   add_scene_options(*truth_cmd, truth->scene);
   truth_cmd->add_option("-p,--path", truth->path, "the path whose frame to render (default typ)");
   truth_cmd->add_option("-f,--frame", truth->frame, "the frame of the path (30 Hz, from 0)")->check(CLI::NonNegativeNumber);
+  truth_cmd->add_option("--supersample", truth->samples, "N x N rays a pixel for colour (antialiasing); depth from the centre ray")
+      ->check(CLI::Range(1, 16));
   truth_cmd->add_flag("--all-frames", truth->all_frames, "every frame of the path, as frames/NNNN.exr and .png");
   truth_cmd->add_option("--eye", truth->eye, "a camera at X,Y,Z instead of a path's frame (with --target)");
   truth_cmd->add_option("--target", truth->target, "the point the --eye camera looks at, X,Y,Z");
@@ -216,7 +219,7 @@ void add_scene_commands(CLI::App& app) {
     RunFolder folder(truth->out);
     Progress progress(fmt::format("ground truth of {}", s.name()));
     for (std::size_t k = 0; k < cams.size(); ++k) {
-      const auto img = s.ground_truth(cams[k]);
+      const auto img = s.ground_truth(cams[k], truth->samples);
       const std::string stem = cams.size() == 1 && !truth->all_frames ? "truth" : fmt::format("frames/{:04d}", k);
       scenes::write_depth_image(folder.path(stem + ".exr").string(), img);
       scenes::write_png(folder.path(stem + ".png").string(), img.color);

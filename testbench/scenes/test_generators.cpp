@@ -119,6 +119,11 @@ TEST_CASE("ground truth of a reference camera is that reference image", "[scenes
   const auto view = s.ground_truth(frame);
   CHECK(view.width() == 720);
   CHECK(view.height() == 486);
+  // Supersampled: the colour is filtered, the depth still the centre ray's.
+  const auto smooth = s.ground_truth(frame, 3);
+  CHECK(std::memcmp(smooth.depth.data(), view.depth.data(), view.depth.size() * sizeof(float)) == 0);
+  CHECK(smooth.color.rgb != view.color.rgb);
+  CHECK(texture_spread(smooth) < texture_spread(view));
   scenes::write_depth_image(dir.file("truth.exr"), view);
   scenes::write_png(dir.file("truth.png"), view.color);
   CHECK(same_pixels(scenes::read_depth_image(dir.file("truth.exr")), view));
