@@ -1,6 +1,6 @@
 # Tests of the functional IBRW kernels (plain C++, no SystemC kernel).
 we_test(test_ibrw SOURCES test_camera.cpp test_warp.cpp test_box.cpp test_raster.cpp test_render.cpp test_segment.cpp
-          test_metrics.cpp DEPS we_ibrw)
+          test_metrics.cpp test_reconstruct.cpp DEPS we_ibrw)
 
 # Kernel micro-benchmarks (run by hand or by scripts/bench; not a CTest test).
 find_package(benchmark QUIET)
