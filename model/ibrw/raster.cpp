@@ -45,6 +45,9 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
       // 8-bit colour as the tile's 8-byte samples keep it; +1/2 so that >> 13 rounds.
       const glm::vec3 rgb = glm::clamp(ref.color.at(tile.i0 + a, tile.j0 + b), glm::vec3(0.f), glm::vec3(1.f));
       auto fix = [](float v) { return std::int64_t((v * 255.0f + 0.5f) * 8192.0f + 0.5f) - 1; };  // v >= 0
+      c.channel[0] = std::int32_t(fix(rgb.r));
+      c.channel[1] = std::int32_t(fix(rgb.g));
+      c.channel[2] = std::int32_t(fix(rgb.b));
       c.rgb = fix(rgb.r) | fix(rgb.g) << 21 | fix(rgb.b) << 42;
     }
 
@@ -127,25 +130,26 @@ void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corn
   const SubsampleChannels p00 = channels(c00), p10 = channels(c10), p01 = channels(c01), p11 = channels(c11);
   const float iu = recip_[nu], iv = recip_[nv], iuv = iu * iv;
   auto scale = [](std::int64_t v, float f) { return std::int32_t(float(v) * f); };
-  // Packed colour: difference the three fields apart, scale each, pack the signed results back.
-  auto field = [](std::int64_t rgb, int k) { return (rgb >> (21 * k)) & ((1 << 21) - 1); };
-  auto rgb_scaled = [&](std::int64_t a, std::int64_t b, std::int64_t c, std::int64_t d, float f) {
+  // Packed colour: difference the three channels apart, scale each, pack the signed results back.
+  auto rgb_scaled = [&](const Corner& a, const Corner& b, const Corner* c, const Corner* d, float f) {
     std::int64_t out = 0;
-    for (int k = 0; k < 3; ++k)
-      out += std::int64_t(scale((field(a, k) - field(b, k)) - (field(c, k) - field(d, k)), f)) * (std::int64_t(1) << (21 * k));
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t v = std::int64_t(a.channel[k] - b.channel[k]) - (c ? c->channel[k] - d->channel[k] : 0);
+      out += std::int64_t(scale(v, f)) * (std::int64_t(1) << (21 * k));
+    }
     return out;
   };
   r.dl.x = scale(p01.x - p00.x, iv);
   r.dl.y = scale(p01.y - p00.y, iv);
-  r.dl.rgb = rgb_scaled(p01.rgb, p00.rgb, 0, 0, iv);
+  r.dl.rgb = rgb_scaled(c01, c00, nullptr, nullptr, iv);
   r.dl.z = (p01.z - p00.z) * iv;
   r.step.x = scale(p10.x - p00.x, iu);
   r.step.y = scale(p10.y - p00.y, iu);
-  r.step.rgb = rgb_scaled(p10.rgb, p00.rgb, 0, 0, iu);
+  r.step.rgb = rgb_scaled(c10, c00, nullptr, nullptr, iu);
   r.step.z = (p10.z - p00.z) * iu;
   r.dstep.x = scale(std::int64_t(p11.x - p01.x) - (p10.x - p00.x), iuv);
   r.dstep.y = scale(std::int64_t(p11.y - p01.y) - (p10.y - p00.y), iuv);
-  r.dstep.rgb = rgb_scaled(p11.rgb, p01.rgb, p10.rgb, p00.rgb, iuv);
+  r.dstep.rgb = rgb_scaled(c11, c01, &c10, &c00, iuv);
   r.dstep.z = ((p11.z - p01.z) - (p10.z - p00.z)) * iuv;
   r.start = p00;
   r.nu = nu;

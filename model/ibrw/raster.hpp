@@ -74,7 +74,8 @@ class TileRasterizer {
   struct Corner {
     double x = 0, y = 0;  // desired warpbuffer locations
     float inv_z = 0;
-    std::int64_t rgb = 0;  // SubsampleChannels' packed 8.13 colour
+    std::int64_t rgb = 0;          // SubsampleChannels' packed 8.13 colour
+    std::int32_t channel[3] = {};  // the same, unpacked, for the setup's differences
     bool valid = false;
   };
   int footprint_width() const { return fw_; }

@@ -2,6 +2,7 @@
 #include "model/ibrw/tile.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "model/ibrw/warp.hpp"
 
@@ -22,7 +23,13 @@ TileFrustum tile_frustum(const DepthImage& ref, const TileCoord& tile, const Ker
     j_lo = std::min(j_lo, j);
     j_hi = std::max(j_hi, j);
   };
-  auto disp = [&](int i, int j) { return disparity_of(ref.z(i, j)); };
+  // Disparities of the footprint once (each is read by up to four primitives).
+  const int fw = std::min(tile.size + 1, w - tile.i0), fh = std::min(tile.size + 1, h - tile.j0);
+  thread_local std::vector<double> footprint;
+  footprint.resize(std::size_t(std::max(fw, 0)) * std::size_t(std::max(fh, 0)));
+  for (int b = 0; b < fh; ++b)
+    for (int a = 0; a < fw; ++a) footprint[std::size_t(b) * fw + a] = disparity_of(ref.z(tile.i0 + a, tile.j0 + b));
+  auto disp = [&](int i, int j) { return footprint[std::size_t(j - tile.j0) * fw + (i - tile.i0)]; };
   for (int b = 0; b < nj; ++b)
     for (int a = 0; a < ni; ++a) {
       if (mask && !mask[b * tile.size + a]) continue;

@@ -9,6 +9,7 @@
 // is thus rasterized by exactly one tile, and each tile's box covers its apron as well.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include "model/ibrw/image.hpp"
@@ -28,8 +29,8 @@ inline bool disparities_connect(double d0, double d1, double max_step) {
   return hi - lo <= max_step * hi;
 }
 inline bool disparities_connect(double d0, double d1, double d2, double d3, double max_step) {
-  const double lo = std::fmin(std::fmin(d0, d1), std::fmin(d2, d3));
-  const double hi = std::fmax(std::fmax(d0, d1), std::fmax(d2, d3));
+  const double lo = std::min(std::min(d0, d1), std::min(d2, d3));  // never NaN: see disparity_of
+  const double hi = std::max(std::max(d0, d1), std::max(d2, d3));
   return hi - lo <= max_step * hi;
 }
 

@@ -59,8 +59,8 @@ void set_counters(benchmark::State& state, std::int64_t samples, std::int64_t su
   state.counters["samples/s"] = Counter(double(samples), Counter::kIsRate);
   state.counters["subsamples/s"] = Counter(double(subsamples), Counter::kIsRate);
   state.counters["subsamples/s/thread"] = Counter(double(subsamples), Counter::kIsRate | Counter::kAvgThreads);
-  state.counters["n"] = setup().n;
-  state.counters["tiles"] = double(setup().tiles.size());
+  state.counters["n"] = Counter(setup().n, Counter::kAvgThreads);
+  state.counters["tiles"] = Counter(double(setup().tiles.size()), Counter::kAvgThreads);
 }
 
 // The warp array's whole job on a region's bin: warp each tile, rasterize it into the warpbuffer.

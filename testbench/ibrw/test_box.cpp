@@ -23,11 +23,22 @@ using test::BoxCheck;
 using test::CheckSink;
 constexpr float kSky = std::numeric_limits<float>::infinity();
 
-glm::dvec3 random_unit(std::mt19937& rng) {
-  std::normal_distribution<double> N;
+// SplitMix64: a million trials draw ~10^8 numbers, and std::mt19937 with its distributions was a
+// fifth of this test's time.
+struct Rng {
+  std::uint64_t state;
+  double operator()() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  }
+};
+
+glm::dvec3 random_unit(Rng& rng) {
   glm::dvec3 v;
-  do v = {N(rng), N(rng), N(rng)};
-  while (glm::length(v) < 1e-6);
+  do v = {2 * rng() - 1, 2 * rng() - 1, 2 * rng() - 1};
+  while (glm::length(v) > 1 || glm::length(v) < 1e-3);
   return glm::normalize(v);
 }
 
@@ -42,7 +53,7 @@ struct Trial {
 
 class TrialMaker {
  public:
-  explicit TrialMaker(unsigned seed) : rng_(seed) {
+  explicit TrialMaker(unsigned seed) : rng_{seed} {
     trial_.ref.color = Image(kMax, kMax);
     trial_.ref.depth.assign(std::size_t(kMax) * kMax, 1.f);
   }
@@ -50,7 +61,7 @@ class TrialMaker {
   Trial& next(int kind, int tile_size) {
     Trial& t = trial_;
     t.kind = kind;
-    std::uniform_real_distribution<double> U(0, 1);
+    auto U = [](Rng& r) { return r(); };
     const int rw = 16 + int(U(rng_) * (kMax - 16)), rh = 16 + int(U(rng_) * (kMax - 16));
     t.ref.color.width = rw;  // the buffers stay kMax x kMax; only this view of them changes
     t.ref.color.height = rh;
@@ -115,7 +126,7 @@ class TrialMaker {
 
  private:
   static constexpr int kMax = 320;
-  std::mt19937 rng_;
+  Rng rng_;
   Trial trial_;
 };
 
