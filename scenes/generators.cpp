@@ -22,8 +22,11 @@ double option(const GeneratorSpec& spec, const std::string& key) {
   return it != spec.options.end() ? it->second : info->options.at(key);
 }
 
-SceneDesc base_desc(const GeneratorSpec& spec) {
+SceneDesc base_desc(const GeneratorSpec& spec, int width, int height, double fov_deg) {
   SceneDesc d;
+  d.width = width;
+  d.height = height;
+  d.fov_deg = fov_deg;  // before the images: they sample at the output's rate
   d.name = spec.name;
   d.origin = "generator " + spec.name;
   d.generator = spec;
@@ -69,11 +72,11 @@ void add_walk(SceneDesc& d, const std::vector<dvec3>& points, double speed, doub
 constexpr float kPitch = 40, kBlock = 30;
 constexpr double kStreet0 = -5;
 
-GeneratedScene town(const GeneratorSpec& spec) {
+GeneratedScene town(const GeneratorSpec& spec, SceneDesc base) {
   const int n = static_cast<int>(option(spec, "blocks"));
   const double cell_height = option(spec, "cell_height");
   if (n < 1 || n > 64) throw SceneError(fmt::format("generator town: blocks {}: expected 1 to 64", n));
-  GeneratedScene g{base_desc(spec), {}, {}};
+  GeneratedScene g{std::move(base), {}, {}};
   Mesh& m = g.mesh;
   const float extent = n * kPitch;
   m.add_quad({-10, -10, 0}, {extent, -10, 0}, {extent, extent, 0}, {-10, extent, 0}, Material::asphalt);
@@ -121,8 +124,8 @@ GeneratedScene town(const GeneratorSpec& spec) {
 }
 
 // ---- helicopter: the Kamov's analog -----------------------------------------------------------
-GeneratedScene helicopter(const GeneratorSpec& spec) {
-  GeneratedScene g{base_desc(spec), {}, {}};
+GeneratedScene helicopter(const GeneratorSpec& spec, SceneDesc base) {
+  GeneratedScene g{std::move(base), {}, {}};
   Mesh& m = g.mesh;
   m.add_quad({-150, -150, 0}, {150, -150, 0}, {150, 150, 0}, {-150, 150, 0}, Material::grass);
   const float hz = 1.2f;  // hovering: the skids clear the ground
@@ -172,8 +175,8 @@ GeneratedScene helicopter(const GeneratorSpec& spec) {
 }
 
 // ---- room: the reading room's analog ----------------------------------------------------------
-GeneratedScene room(const GeneratorSpec& spec) {
-  GeneratedScene g{base_desc(spec), {}, {}};
+GeneratedScene room(const GeneratorSpec& spec, SceneDesc base) {
+  GeneratedScene g{std::move(base), {}, {}};
   g.render.depth_noise = option(spec, "noise");
   g.render.noise_seed = 7;
   Mesh& m = g.mesh;
@@ -236,8 +239,8 @@ GeneratedScene room(const GeneratorSpec& spec) {
 
 // ---- unit scenes ------------------------------------------------------------------------------
 // One image from `eye` at `target`, one cell around the eye, a short sideways path.
-GeneratedScene unit(const GeneratorSpec& spec, Mesh mesh, const dvec3& eye, const dvec3& target) {
-  GeneratedScene g{base_desc(spec), std::move(mesh), {}};
+GeneratedScene unit(const GeneratorSpec& spec, SceneDesc base, Mesh mesh, const dvec3& eye, const dvec3& target) {
+  GeneratedScene g{std::move(base), std::move(mesh), {}};
   SceneDesc& d = g.desc;
   const int size = size_for(d, spec);
   d.add_image("ref", ibrw::Camera::look_at(size, size, 90, eye, target));
@@ -251,39 +254,39 @@ GeneratedScene unit(const GeneratorSpec& spec, Mesh mesh, const dvec3& eye, cons
   return g;
 }
 
-GeneratedScene plane(const GeneratorSpec& spec) {
+GeneratedScene plane(const GeneratorSpec& spec, SceneDesc base) {
   Mesh m;
   m.add_quad({-50, -50, 0}, {50, -50, 0}, {50, 50, 0}, {-50, 50, 0}, Material::checker);
-  return unit(spec, std::move(m), {0, -4, 3}, {0, 2, 0});
+  return unit(spec, std::move(base), std::move(m), {0, -4, 3}, {0, 2, 0});
 }
 
-GeneratedScene box(const GeneratorSpec& spec) {
+GeneratedScene box(const GeneratorSpec& spec, SceneDesc base) {
   Mesh m;
   m.add_box({-1, -1, -1}, {1, 1, 1}, Material::checker);
-  return unit(spec, std::move(m), {2.5, -4, 2}, {0, 0, 0});
+  return unit(spec, std::move(base), std::move(m), {2.5, -4, 2}, {0, 0, 0});
 }
 
-GeneratedScene step(const GeneratorSpec& spec) {
+GeneratedScene step(const GeneratorSpec& spec, SceneDesc base) {
   Mesh m;  // facing the camera: the left half at depth 3, the right half at depth 6
   m.add_quad({-10, 3, -10}, {0, 3, -10}, {0, 3, 10}, {-10, 3, 10}, Material::checker);
   m.add_quad({0, 6, -10}, {10, 6, -10}, {10, 6, 10}, {0, 6, 10}, Material::checker);
-  return unit(spec, std::move(m), {0, 0, 0}, {0, 1, 0});
+  return unit(spec, std::move(base), std::move(m), {0, 0, 0}, {0, 1, 0});
 }
 
-GeneratedScene sphere(const GeneratorSpec& spec) {
+GeneratedScene sphere(const GeneratorSpec& spec, SceneDesc base) {
   Mesh m;
   m.add_ellipsoid({0, 0, 0}, vec3(1), 64, Material::checker);
-  return unit(spec, std::move(m), {0, -4, 0}, {0, 0, 0});
+  return unit(spec, std::move(base), std::move(m), {0, -4, 0}, {0, 0, 0});
 }
 
-GeneratedScene sky(const GeneratorSpec& spec) {
+GeneratedScene sky(const GeneratorSpec& spec, SceneDesc base) {
   Mesh m;  // a ground and a box, seen level: the top half of the view is sky
   m.add_quad({-50, -50, 0}, {50, -50, 0}, {50, 50, 0}, {-50, 50, 0}, Material::checker);
   m.add_box({-1, 4, 0}, {1, 6, 1.5f}, Material::brick);
-  return unit(spec, std::move(m), {0, 0, 1}, {0, 5, 1});
+  return unit(spec, std::move(base), std::move(m), {0, 0, 1}, {0, 5, 1});
 }
 
-using Builder = GeneratedScene (*)(const GeneratorSpec&);
+using Builder = GeneratedScene (*)(const GeneratorSpec&, SceneDesc);
 
 const std::map<std::string, Builder>& builders() {
   static const std::map<std::string, Builder> b{{"town", town},     {"helicopter", helicopter}, {"room", room},
@@ -325,7 +328,7 @@ int reference_size(double scale, int width, double fov_deg) {
   return std::max(16, 16 * static_cast<int>(std::lround(scale * rate / 16)));
 }
 
-GeneratedScene generate(const GeneratorSpec& spec) {
+GeneratedScene generate(const GeneratorSpec& spec, int width, int height, double fov_deg) {
   const auto* info = find_generator(spec.name);
   if (!info) {
     std::string names;
@@ -341,7 +344,7 @@ GeneratedScene generate(const GeneratorSpec& spec) {
     }
   if (!(spec.scale > 0) || spec.scale > 16)
     throw SceneError(fmt::format("generator {}: scale {}: expected a factor above 0 and at most 16", spec.name, spec.scale));
-  return builders().at(spec.name)(spec);
+  return builders().at(spec.name)(spec, base_desc(spec, width, height, fov_deg));
 }
 
 }  // namespace we::scenes

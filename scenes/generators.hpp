@@ -27,9 +27,10 @@ struct GeneratorInfo {
 const std::vector<GeneratorInfo>& generator_list();
 const GeneratorInfo* find_generator(const std::string& name);
 
-// Builds a scene's mesh and layout (no ray casting: that is Scene's, on first use).
-// Throws SceneError for an unknown generator or option.
-GeneratedScene generate(const GeneratorSpec& spec);
+// Builds a scene's mesh and layout (no ray casting: that is Scene's, on first use), for an output
+// of width x height pixels and horizontal field of view fov_deg (the reference images sample at its
+// rate). Throws SceneError for an unknown generator or option.
+GeneratedScene generate(const GeneratorSpec& spec, int width = 720, int height = 486, double fov_deg = 70);
 
 // The side of a cube face that samples at the output's rate (2 f for a w-wide image of horizontal
 // field of view fov: 1028 for VGA at 70 degrees), times `scale`, rounded to a multiple of 16 (whole

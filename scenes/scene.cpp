@@ -62,7 +62,7 @@ Scene Scene::from_file(const std::string& path) {
   if (!d.generator) return Scene(std::move(d));
   GeneratedScene g;
   try {
-    g = scenes::generate(*d.generator);
+    g = scenes::generate(*d.generator, d.width, d.height, d.fov_deg);
   } catch (const SceneError& e) {
     throw SceneError(fmt::format("{}: {}", path, e.what()));
   }
@@ -76,9 +76,6 @@ Scene Scene::from_file(const std::string& path) {
   if (!d.paths.empty()) g.desc.paths = std::move(d.paths);
   g.desc.name = d.name;
   g.desc.origin = d.origin;
-  g.desc.width = d.width;
-  g.desc.height = d.height;
-  g.desc.fov_deg = d.fov_deg;
   return Scene(std::move(g.desc), std::make_shared<const Mesh>(std::move(g.mesh)), g.render);
 }
 

@@ -1,7 +1,9 @@
-// A user's data through the golden renderer (model/ibrw): an imported mesh and an imported RGB-D
-// frame each render to an image close to the truth.
+// Scenes through the golden renderer (model/ibrw): a town frame from its cell's panoramas, an
+// imported mesh and an imported RGB-D frame each render to an image close to the truth. These tie
+// the scenes' conventions (cube faces, depth, EXR cameras) to the kernels'.
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 
 #include <catch2/catch.hpp>
 
@@ -14,6 +16,32 @@
 
 using namespace we;
 using namespace we::scenes::test;
+
+TEST_CASE("a town frame renders from its cell's eight panoramas close to the truth", "[scenes][town][golden]") {
+  TempDir dir;
+  // A small output, so that the panoramas sample at its rate while the test stays quick.
+  std::ofstream(dir.file("town.yaml")) << "generator: {name: town, scale: 1, blocks: 2}\n"
+                                          "output: {resolution: 96x64, fov: 70 deg}\n";
+  const auto s = scenes::Scene::open(dir.file("town.yaml"));
+  REQUIRE(s.image_camera(0).width() == 144);  // 2 f = 137 at 96 pixels and 70 degrees, in whole tiles
+  const auto frames = s.path_cameras("typ");
+  for (const std::size_t f : {std::size_t{40}, frames.size() - 1}) {  // a street, and after the corner
+    const auto& cam = frames[f];
+    std::vector<std::shared_ptr<const ibrw::DepthImage>> held;
+    std::vector<const ibrw::DepthImage*> refs;
+    for (auto i : s.images_for(cam.center())) {
+      held.push_back(s.image(i));
+      refs.push_back(held.back().get());
+    }
+    REQUIRE(refs.size() == 48);
+    const auto out = ibrw::render_golden(refs, cam, {});
+    const auto truth = s.ground_truth(cam);
+    const double p = ibrw::psnr(out.image, truth.color);
+    INFO("frame " << f << ": PSNR " << p << " dB, holes " << out.stats.hole_fraction);
+    CHECK(p > 20);
+    CHECK(out.stats.hole_fraction < 0.02);
+  }
+}
 
 TEST_CASE("an imported mesh renders through the golden path", "[scenes][import][golden]") {
   TempDir dir;
