@@ -130,3 +130,39 @@ TEST_CASE("ibrw render: rendering tile segments (VFCTS) gives the same image", "
   CHECK(segs.stats.subsamples <= whole.stats.subsamples);
   CHECK(psnr(segs.image, whole.image) > 50);
 }
+
+TEST_CASE("ibrw render: a second reference image fills the disocclusion of the first", "[ibrw][render]") {
+  const test::Scene step = test::two_depth_step();
+  const DepthImage left = render_analytic(step, Camera::look_at(256, 192, 90, {0, 0.5, 0}, {1, 0.5, 0}), kPeriod);
+  const DepthImage right = render_analytic(step, Camera::look_at(256, 192, 90, {0, -0.8, 0}, {1, -0.8, 0}), kPeriod);
+  const Camera des = Camera::look_at(256, 192, 70, {0.3, -0.3, 0.1}, {1.3, -0.3, 0.1});
+  const Image truth = render_analytic(step, des, kPeriod).color;
+  RenderParams p;
+  const RenderResult one = render_golden({&left}, des, p), both = render_golden({&left, &right}, des, p);
+  report("two-depth step, one reference", one, truth);
+  report("two-depth step, two references", both, truth);
+  CHECK(one.stats.hole_pixels > 0);
+  CHECK(both.stats.hole_fraction < 0.2 * one.stats.hole_fraction);
+  CHECK(psnr(both.image, truth) > psnr(one.image, truth));
+}
+
+TEST_CASE("ibrw render: a view across the six faces of a cube panorama", "[ibrw][render]") {
+  // References are the six 90-degree faces around one centre; the desired view, a step away,
+  // looks across face edges (down and to the side), so tiles of three faces meet in it. Faces of
+  // 320 samples a side sample at least at the output's rate (as the paper's panoramas do); at 192
+  // they undersample this view's texture and the loss is sampling, not the kernels (about 34 dB).
+  const test::Scene scene = test::ground_plane();
+  const glm::dvec3 c{0, 0, 2};
+  std::vector<DepthImage> faces;
+  for (CubeFace f : kCubeFaces) faces.push_back(render_analytic(scene, cube_face_camera(320, f, c), kPeriod));
+  std::vector<const DepthImage*> refs;
+  for (const auto& f : faces) refs.push_back(&f);
+  const Camera des = Camera::look_at(200, 150, 70, c + glm::dvec3(0.1, 0.1, -0.1), c + glm::dvec3(1, 1, -1.2));
+  const Image truth = render_analytic(scene, des, kPeriod).color;
+  RenderParams p;
+  p.region_width = p.region_height = 64;
+  const RenderResult r = render_golden(refs, des, p);
+  report("cube panorama, across face edges", r, truth);
+  CHECK(psnr(r.image, truth) >= 35);
+  CHECK(r.stats.hole_fraction < 0.001);
+}
