@@ -111,14 +111,19 @@ void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corn
   const double y_lo = std::min(std::min(c00.y, c10.y), std::min(c01.y, c11.y));
   const double y_hi = std::max(std::max(c00.y, c10.y), std::max(c01.y, c11.y));
   if (x_lo < -kFar || y_lo < -kFar || x_hi > kFar || y_hi > kFar) return;
-  Record r;
-  r.ox = std::int32_t(std::floor(c00.x));
-  r.oy = std::int32_t(std::floor(c00.y));
+  // floor for values known to fit (std::floor is a slow emulation on baseline x86-64).
+  auto ifloor = [](double v) {
+    const std::int32_t i = std::int32_t(v);
+    return i - std::int32_t(v < double(i));
+  };
+  Record& r = records_.emplace_back();  // built in place: copying a record cost more than filling it
+  r.ox = ifloor(c00.x);
+  r.oy = ifloor(c00.y);
   r.x_lo = float(x_lo - r.ox);
   r.x_hi = float(x_hi - r.ox);
   r.y_lo = float(y_lo - r.oy);
   r.y_hi = float(y_hi - r.oy);
-  auto fixed = [](double v) { return std::int32_t(std::floor(v * 65536.0 + 0.5)) + (1 << 11); };
+  auto fixed = [&](double v) { return ifloor(v * 65536.0 + 0.5) + (1 << 11); };
   auto channels = [&](const Corner& c) {
     SubsampleChannels s;
     s.x = fixed(c.x - r.ox);
@@ -158,7 +163,6 @@ void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corn
     r.start += r.dl;
     r.step += r.dstep;
   }
-  records_.push_back(r);
 }
 
 }  // namespace we::ibrw
