@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -11,12 +13,16 @@
 
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFloatVectorAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfMatrixAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfTestFile.h>
+#include <OpenEXR/ImfTiledInputFile.h>
+#include <OpenEXR/ImfTiledOutputFile.h>
 #include <stb/stb_image_write.h>
 
 #include "scenes/atomic_file.hpp"
@@ -27,6 +33,7 @@ namespace {
 
 constexpr const char* kExactWorldToCamera = "weWorldToCamera";
 constexpr const char* kIntrinsics = "weIntrinsics";
+constexpr const char* kTileDepthRange = "weTileDepthRange";
 
 // OpenEXR's camera space has y up where ours has y down: F = diag(1, -1, 1) maps one to the other.
 constexpr double kFlip[3] = {1, -1, 1};
@@ -88,6 +95,19 @@ void camera_pose(const Imath::M44d& m, glm::dmat3& rotation, glm::dvec3& center)
   center = -(glm::transpose(rotation) * t);
 }
 
+// A frame buffer of R, G, B and Z floats into `rgb` and `z`, `stride` pixels a row, whose first
+// element is file pixel `origin` (row * stride + column, in data-window coordinates).
+Imf::FrameBuffer rgbz_frame_buffer(glm::vec3* rgb, float* z, std::ptrdiff_t origin, int stride) {
+  Imf::FrameBuffer fb;
+  char* c = reinterpret_cast<char*>(rgb - origin);  // OpenEXR addresses slices from pixel (0, 0)
+  const std::size_t px = sizeof(glm::vec3);
+  fb.insert("R", Imf::Slice(Imf::FLOAT, c, px, px * stride));
+  fb.insert("G", Imf::Slice(Imf::FLOAT, c + sizeof(float), px, px * stride));
+  fb.insert("B", Imf::Slice(Imf::FLOAT, c + 2 * sizeof(float), px, px * stride));
+  fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z - origin), sizeof(float), sizeof(float) * stride));
+  return fb;
+}
+
 std::string fail(const std::string& path, const std::string& what) { return fmt::format("{}: {}", path, what); }
 
 ibrw::Camera camera_from_header(const std::string& path, const Imf::Header& header, int width, int height) {
@@ -144,6 +164,22 @@ void round_to_half(ibrw::Image& image) {
     for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(Imath::half(c[k]));
 }
 
+std::vector<float> tile_depth_ranges(const ibrw::DepthImage& image, int tile) {
+  const int w = image.width(), h = image.height();
+  const int nx = (w + tile - 1) / tile, ny = (h + tile - 1) / tile;
+  std::vector<float> r;
+  r.reserve(2 * static_cast<std::size_t>(nx) * ny);
+  for (int ty = 0; ty < ny; ++ty)
+    for (int tx = 0; tx < nx; ++tx) {
+      float lo = std::numeric_limits<float>::infinity(), hi = 0;
+      for (int j = ty * tile; j < std::min(h, (ty + 1) * tile); ++j)
+        for (int i = tx * tile; i < std::min(w, (tx + 1) * tile); ++i) lo = std::min(lo, image.z(i, j)), hi = std::max(hi, image.z(i, j));
+      r.push_back(lo);
+      r.push_back(hi);
+    }
+  return r;
+}
+
 void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
   const int w = image.width(), h = image.height();
   const std::size_t n = static_cast<std::size_t>(w) * h;
@@ -159,6 +195,8 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
 
   Imf::Header header(w, h);
   header.compression() = Imf::ZIP_COMPRESSION;  // lossless, for half and float alike
+  // Tiled like the engine's tiles, so that a reader loads only the tiles it selects.
+  header.setTileDescription(Imf::TileDescription(kFileTile, kFileTile, Imf::ONE_LEVEL));
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::HALF));
   header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
   const Imath::M44d w2c = world_to_camera(image.camera);
@@ -166,6 +204,7 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
   Imf::addWorldToNDC(header, Imath::M44f(world_to_ndc(image.camera)));
   header.insert(kExactWorldToCamera, Imf::M44dAttribute(w2c));
   header.insert(kIntrinsics, Imf::M33dAttribute(intrinsics_matrix(image.camera)));
+  header.insert(kTileDepthRange, Imf::FloatVectorAttribute(tile_depth_ranges(image, kFileTile)));
 
   Imf::FrameBuffer fb;
   const std::size_t px = 3 * sizeof(Imath::half);
@@ -177,9 +216,9 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
                             sizeof(float), sizeof(float) * w));
   const auto tmp = temporary_beside(path);
   try {
-    Imf::OutputFile out(tmp.c_str(), header);
+    Imf::TiledOutputFile out(tmp.c_str(), header);
     out.setFrameBuffer(fb);
-    out.writePixels(h);
+    out.writeTiles(0, out.numXTiles() - 1, 0, out.numYTiles() - 1);
   } catch (const std::exception& e) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
@@ -188,22 +227,43 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
   commit_file(tmp, path);
 }
 
-ibrw::Camera read_depth_image_camera(const std::string& path) {
-  return with_exr_errors(path, [&] {
-    Imf::InputFile in(path.c_str());
-    const auto& dw = in.header().dataWindow();
-    return camera_from_header(path, in.header(), dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1);
-  });
-}
+ibrw::Camera read_depth_image_camera(const std::string& path) { return DepthImageReader(path).camera(); }
 
 ibrw::DepthImage read_depth_image(const std::string& path) {
-  return with_exr_errors(path, [&] {
-    Imf::InputFile in(path.c_str());
-    const Imf::Header& header = in.header();
-    const auto& dw = header.dataWindow();
+  const DepthImageReader reader(path);
+  PixelWindow all = reader.read(0, 0, reader.width(), reader.height());
+  ibrw::DepthImage img;
+  img.camera = reader.camera();
+  img.color = std::move(all.color);
+  img.depth = std::move(all.depth);
+  return img;
+}
+
+// ---- DepthImageReader --------------------------------------------------------------------------
+
+struct DepthImageReader::File {
+  std::unique_ptr<Imf::InputFile> scanlines;    // any EXR
+  std::unique_ptr<Imf::TiledInputFile> tiles;   // a tiled one: windows read tile by tile
+  Imath::Box2i data_window;
+};
+
+DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_(std::make_unique<File>()) {
+  with_exr_errors(path, [&] {
+    bool tiled = false;
+    if (!Imf::isOpenExrFile(path.c_str(), tiled)) throw SceneError(fail(path, "not a readable OpenEXR file (truncated or corrupt?): no OpenEXR magic number"));
+    const Imf::Header* header = nullptr;
+    if (tiled) {
+      file_->tiles = std::make_unique<Imf::TiledInputFile>(path.c_str());
+      header = &file_->tiles->header();
+    } else {
+      file_->scanlines = std::make_unique<Imf::InputFile>(path.c_str());
+      header = &file_->scanlines->header();
+    }
+    file_->data_window = header->dataWindow();
+    const auto& dw = file_->data_window;
     const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
     for (const char* c : {"R", "G", "B", "Z"}) {
-      const Imf::Channel* ch = header.channels().findChannel(c);
+      const Imf::Channel* ch = header->channels().findChannel(c);
       if (!ch)
         throw SceneError(fail(path, fmt::format("missing channel {}; expected R, G, B (colour) and Z (depth)", c)));
       if (ch->xSampling != 1 || ch->ySampling != 1)
@@ -211,34 +271,101 @@ ibrw::DepthImage read_depth_image(const std::string& path) {
                                                 "expected every channel at full resolution",
                                                 c, ch->xSampling, ch->ySampling)));
     }
-    ibrw::DepthImage img;
-    img.camera = camera_from_header(path, header, w, h);
-    if (!in.isComplete()) throw SceneError(fail(path, "truncated: some of its scanlines are missing"));
-
-    const std::size_t n = static_cast<std::size_t>(w) * h;
-    img.color = ibrw::Image(w, h);
-    img.depth.assign(n, 0.0f);
-    // Slices are addressed relative to the data window's origin.
-    const std::ptrdiff_t origin = static_cast<std::ptrdiff_t>(dw.min.y) * w + dw.min.x;
-    Imf::FrameBuffer fb;
-    char* rgb = reinterpret_cast<char*>(img.color.rgb.data() - origin);
-    const std::size_t px = sizeof(glm::vec3);
-    fb.insert("R", Imf::Slice(Imf::FLOAT, rgb, px, px * w));
-    fb.insert("G", Imf::Slice(Imf::FLOAT, rgb + sizeof(float), px, px * w));
-    fb.insert("B", Imf::Slice(Imf::FLOAT, rgb + 2 * sizeof(float), px, px * w));
-    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(img.depth.data() - origin), sizeof(float),
-                              sizeof(float) * w));
-    in.setFrameBuffer(fb);
-    in.readPixels(dw.min.y, dw.max.y);
-
-    for (std::size_t p = 0; p < n; ++p) {
-      const float z = img.depth[p];
-      if (std::isnan(z) || z < 0)
-        throw SceneError(fail(path, fmt::format("bad depth {} at pixel ({}, {}); expected a depth >= 0 or +inf (sky)",
-                                                z, p % w, p / w)));
+    camera_ = camera_from_header(path, *header, w, h);
+    const bool complete = tiled ? file_->tiles->isComplete() : file_->scanlines->isComplete();
+    if (!complete) throw SceneError(fail(path, "truncated: some of its pixels are missing"));
+    if (const auto* a = header->findTypedAttribute<Imf::FloatVectorAttribute>(kTileDepthRange)) {
+      const int nx = (w + kFileTile - 1) / kFileTile, ny = (h + kFileTile - 1) / kFileTile;
+      if (tiled && header->tileDescription().xSize == kFileTile && header->tileDescription().ySize == kFileTile &&
+          a->value().size() == 2 * static_cast<std::size_t>(nx) * ny) {
+        ranges_ = a->value();
+        range_tile_ = kFileTile;
+      }
     }
-    return img;
+    return 0;
   });
+}
+
+DepthImageReader::DepthImageReader(std::shared_ptr<const ibrw::DepthImage> image)
+    : path_("(in memory)"), memory_(std::move(image)), camera_(memory_->camera) {
+  range_tile_ = kFileTile;
+  ranges_ = tile_depth_ranges(*memory_, kFileTile);
+}
+
+DepthImageReader::~DepthImageReader() = default;
+
+glm::vec2 DepthImageReader::depth_range(int tx, int ty) const {
+  const int nx = (width() + range_tile_ - 1) / range_tile_;
+  const std::size_t k = 2 * (static_cast<std::size_t>(ty) * nx + tx);
+  return {ranges_.at(k), ranges_.at(k + 1)};
+}
+
+PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
+  // Clip to the image.
+  const int x1 = std::min(width(), x0 + w), y1 = std::min(height(), y0 + h);
+  x0 = std::max(0, x0), y0 = std::max(0, y0);
+  PixelWindow out;
+  out.x0 = x0;
+  out.y0 = y0;
+  const int ww = std::max(0, x1 - x0), wh = std::max(0, y1 - y0);
+  out.color = ibrw::Image(ww, wh);
+  out.depth.assign(static_cast<std::size_t>(ww) * wh, 0.0f);
+  if (ww == 0 || wh == 0) return out;
+  if (memory_) {
+    for (int j = 0; j < wh; ++j)
+      for (int i = 0; i < ww; ++i) {
+        out.color.at(i, j) = memory_->color.at(x0 + i, y0 + j);
+        out.depth[static_cast<std::size_t>(j) * ww + i] = memory_->z(x0 + i, y0 + j);
+      }
+    return out;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);  // one file position: one read at a time
+  with_exr_errors(path_, [&] {
+    const auto& dw = file_->data_window;
+    const int fy0 = dw.min.y + y0;
+    // The window out of a buffer `stride` pixels wide whose pixel (dx, dy) is the window's (0, 0).
+    auto copy_out = [&](const std::vector<glm::vec3>& c, const std::vector<float>& z, int stride, int dx, int dy) {
+      for (int j = 0; j < wh; ++j)
+        for (int i = 0; i < ww; ++i) {
+          const std::size_t q = static_cast<std::size_t>(dy + j) * stride + dx + i;
+          out.color.at(i, j) = c[q];
+          out.depth[static_cast<std::size_t>(j) * ww + i] = z[q];
+        }
+    };
+    if (file_->tiles) {
+      // Only the tiles covering the window. OpenEXR writes whole tiles into the frame buffer, so
+      // they go into a buffer of whole tiles and the window is copied out.
+      const auto& td = file_->tiles->header().tileDescription();
+      const int tx0 = x0 / static_cast<int>(td.xSize), tx1 = (x1 - 1) / static_cast<int>(td.xSize);
+      const int ty0 = y0 / static_cast<int>(td.ySize), ty1 = (y1 - 1) / static_cast<int>(td.ySize);
+      const int bx0 = tx0 * static_cast<int>(td.xSize), by0 = ty0 * static_cast<int>(td.ySize);
+      const int bw = std::min(width(), (tx1 + 1) * static_cast<int>(td.xSize)) - bx0;
+      const int bh = std::min(height(), (ty1 + 1) * static_cast<int>(td.ySize)) - by0;
+      std::vector<glm::vec3> c(static_cast<std::size_t>(bw) * bh);
+      std::vector<float> z(c.size());
+      const std::ptrdiff_t bo = static_cast<std::ptrdiff_t>(dw.min.y + by0) * bw + dw.min.x + bx0;
+      const Imf::FrameBuffer tb = rgbz_frame_buffer(c.data(), z.data(), bo, bw);
+      file_->tiles->setFrameBuffer(tb);
+      file_->tiles->readTiles(tx0, tx1, ty0, ty1);
+      copy_out(c, z, bw, x0 - bx0, y0 - by0);
+    } else {
+      // Scanline files come a row at a time: read the window's rows whole, keep its columns.
+      std::vector<glm::vec3> c(static_cast<std::size_t>(width()) * wh);
+      std::vector<float> z(c.size());
+      const Imf::FrameBuffer rb = rgbz_frame_buffer(c.data(), z.data(), static_cast<std::ptrdiff_t>(fy0) * width() + dw.min.x, width());
+      file_->scanlines->setFrameBuffer(rb);
+      file_->scanlines->readPixels(fy0, dw.min.y + y1 - 1);
+      copy_out(c, z, width(), x0, 0);
+    }
+    return 0;
+  });
+  for (std::size_t p = 0; p < out.depth.size(); ++p) {
+    const float z = out.depth[p];
+    if (std::isnan(z) || z < 0)
+      throw SceneError(fail(path_, fmt::format("bad depth {} at pixel ({}, {}); expected a depth >= 0 or +inf (sky)", z,
+                                               x0 + static_cast<int>(p % ww), y0 + static_cast<int>(p / ww))));
+  }
+  return out;
 }
 
 float srgb_encode(float x) {

@@ -1,7 +1,9 @@
 // Reading and writing reference depth images (OpenEXR) and colour previews (PNG).
 //
 // EXR layout: channels R, G, B (half, linear) and Z (float, view-axis depth, +inf = no surface), one
-// scanline part, ZIP (lossless). The camera is in the header twice: the standard OpenEXR attributes
+// part tiled in 16 x 16 tiles (the engine's), ZIP (lossless), and each tile's depth range in the
+// header (`weTileDepthRange`, float vector: min, max a tile, row-major), so that tile selection needs
+// no pixels and a run loads only the tiles it selects. Scanline files are read too. The camera is in the header twice: the standard OpenEXR attributes
 // `worldToCamera` and `worldToNDC` (M44f, row vectors, camera space left-handed with y up, NDC (0,0)
 // the display window's top-left corner and (1,1) its bottom-right), for other tools; and exactly, in
 // double precision, as `weWorldToCamera` (M44d, same convention) and `weIntrinsics` (M33d: K, the
@@ -9,7 +11,10 @@
 // takes the exact attributes when present and falls back to the standard ones.
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "model/ibrw/camera.hpp"
 #include "model/ibrw/image.hpp"
@@ -27,6 +32,55 @@ ibrw::DepthImage read_depth_image(const std::string& path);
 
 // Only the camera of a depth image (reads the header, not the pixels). Throws SceneError.
 ibrw::Camera read_depth_image_camera(const std::string& path);
+
+// A window of a depth image: colour and depth of [x0, x0 + width) x [y0, y0 + height).
+struct PixelWindow {
+  int x0 = 0, y0 = 0;
+  ibrw::Image color;
+  std::vector<float> depth;  // same layout as color.rgb
+  // Window-relative pixel (i, j), i.e. image pixel (x0 + i, y0 + j).
+  float z(int i, int j) const { return depth[static_cast<std::size_t>(j) * color.width + i]; }
+};
+
+// Random access to a depth image: opening reads and checks the header (the camera and the tiles'
+// depth ranges); pixels are read only for the windows asked for, and only the file's tiles that
+// cover them. Thread-safe; reads are serialized.
+class DepthImageReader {
+ public:
+  explicit DepthImageReader(const std::string& path);  // throws SceneError
+  explicit DepthImageReader(std::shared_ptr<const ibrw::DepthImage> image);  // an image in memory
+  ~DepthImageReader();
+  DepthImageReader(const DepthImageReader&) = delete;
+  DepthImageReader& operator=(const DepthImageReader&) = delete;
+
+  const ibrw::Camera& camera() const { return camera_; }
+  int width() const { return camera_.width(); }
+  int height() const { return camera_.height(); }
+
+  // The side of the tiles whose depth ranges are known without reading pixels (16), or 0.
+  int range_tile() const { return range_tile_; }
+  // (min, max) depth of tile (tx, ty) of range_tile() pixels (+inf for sky); needs range_tile() > 0.
+  glm::vec2 depth_range(int tx, int ty) const;
+
+  // The window clipped to the image; its depths validated (NaN or negative is a SceneError).
+  PixelWindow read(int x0, int y0, int width, int height) const;
+
+ private:
+  struct File;
+  std::string path_;
+  std::unique_ptr<File> file_;
+  std::shared_ptr<const ibrw::DepthImage> memory_;
+  ibrw::Camera camera_;
+  std::vector<float> ranges_;
+  int range_tile_ = 0;
+  mutable std::mutex mutex_;
+};
+
+// The tile side of the files write_depth_image writes, and of their depth ranges.
+constexpr int kFileTile = 16;
+
+// (min, max) depth of every tile x tile block, row-major, as written in the header.
+std::vector<float> tile_depth_ranges(const ibrw::DepthImage& image, int tile);
 
 // The colour rounded to half precision, as write_depth_image stores it (so an image made in memory
 // and the one read back compare equal bit for bit).

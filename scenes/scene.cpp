@@ -147,32 +147,53 @@ const RayCaster& Scene::caster() const {
   return *caster_;
 }
 
+std::shared_ptr<const ibrw::DepthImage> Scene::made_locked(std::size_t i) const {
+  const ImageSpec& s = desc_.images.at(i);
+  if (!mesh_ || !s.camera)
+    throw SceneError(fmt::format("{}: image {}: no file and no geometry to ray cast it from", desc_.origin, s.name));
+  const fs::path cache = cache_path(i);
+  if (fs::exists(cache)) {
+    try {
+      return std::make_shared<const ibrw::DepthImage>(read_depth_image(cache.string()));
+    } catch (const SceneError&) {
+      // A damaged cache entry (a disk filled up, a crash outside our atomic writes): make it again.
+    }
+  }
+  auto made = std::make_shared<ibrw::DepthImage>(caster().render(*s.camera, render_));
+  write_depth_image(cache.string(), *made);
+  return made;
+}
+
 std::shared_ptr<const ibrw::DepthImage> Scene::image(std::size_t i) const {
   const ImageSpec& s = desc_.images.at(i);
   std::lock_guard<std::mutex> lock(*mutex_);
   if (auto held = loaded_[i].lock()) return held;
   std::shared_ptr<const ibrw::DepthImage> img;
-  if (!s.file.empty()) {
-    img = std::make_shared<const ibrw::DepthImage>(is_rgbd_frame(s.file) ? read_rgbd_frame(s.file) : read_depth_image(s.file));
-  } else {
-    if (!mesh_ || !s.camera)
-      throw SceneError(fmt::format("{}: image {}: no file and no geometry to ray cast it from", desc_.origin, s.name));
-    const fs::path cache = cache_path(i);
-    if (fs::exists(cache)) {
-      try {
-        img = std::make_shared<const ibrw::DepthImage>(read_depth_image(cache.string()));
-      } catch (const SceneError&) {
-        // A damaged cache entry (a disk filled up, a crash outside our atomic writes): make it again.
-      }
-    }
-    if (!img) {
-      auto made = std::make_shared<ibrw::DepthImage>(caster().render(*s.camera, render_));
-      write_depth_image(cache.string(), *made);
-      img = made;
-    }
-  }
+  if (s.file.empty()) img = made_locked(i);
+  else img = std::make_shared<const ibrw::DepthImage>(is_rgbd_frame(s.file) ? read_rgbd_frame(s.file) : read_depth_image(s.file));
   loaded_[i] = img;
   return img;
+}
+
+std::shared_ptr<const DepthImageReader> Scene::reader(std::size_t i) const {
+  const ImageSpec& s = desc_.images.at(i);
+  std::lock_guard<std::mutex> lock(*mutex_);
+  if (auto held = readers_[i].lock()) return held;
+  std::shared_ptr<const DepthImageReader> r;
+  if (!s.file.empty() && is_rgbd_frame(s.file)) {
+    r = std::make_shared<const DepthImageReader>(std::make_shared<const ibrw::DepthImage>(read_rgbd_frame(s.file)));
+  } else if (!s.file.empty()) {
+    r = std::make_shared<const DepthImageReader>(s.file);
+  } else {
+    if (!fs::exists(cache_path(i))) made_locked(i);  // made, written, and let go
+    try {
+      r = std::make_shared<const DepthImageReader>(cache_path(i).string());
+    } catch (const SceneError&) {
+      r = std::make_shared<const DepthImageReader>(made_locked(i));  // damaged entry: made again, kept in memory
+    }
+  }
+  readers_[i] = r;
+  return r;
 }
 
 std::optional<std::size_t> Scene::cell_of(const glm::dvec3& p) const {
@@ -224,7 +245,10 @@ ibrw::DepthImage Scene::ground_truth(const ibrw::Camera& camera, int samples) co
 void Scene::generate(const std::vector<std::size_t>& images, const std::function<void(std::size_t, std::size_t)>& progress) const {
   std::size_t done = 0;
   for (auto i : images) {
-    if (!cached(i)) image(i);
+    if (desc_.images.at(i).file.empty() && !cached(i)) {  // files are there already
+      std::lock_guard<std::mutex> lock(*mutex_);
+      made_locked(i);
+    }
     if (progress) progress(++done, images.size());
   }
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "model/ibrw/image.hpp"
+#include "scenes/depth_image_io.hpp"
 #include "scenes/generators.hpp"
 #include "scenes/import.hpp"
 #include "scenes/raycaster.hpp"
@@ -49,6 +50,10 @@ class Scene {
   // An image's pixels: read from its file, or from the cache, or ray cast now (and cached). Held
   // only as long as a caller holds it, so memory follows what is in use.
   std::shared_ptr<const ibrw::DepthImage> image(std::size_t i) const;
+  // Random access to an image's tiles, with each 16 x 16 tile's depth range from the header, so a
+  // run loads only the tiles it selects (a ray-cast image is made and cached first). Held only as
+  // long as a caller holds it.
+  std::shared_ptr<const DepthImageReader> reader(std::size_t i) const;
   // Where a ray-cast image is cached; empty for file images.
   std::filesystem::path cache_path(std::size_t i) const;
   bool cached(std::size_t i) const;
@@ -74,6 +79,8 @@ class Scene {
 
  private:
   const RayCaster& caster() const;
+  // A ray-cast image from the cache, or made now and cached; with mutex_ held.
+  std::shared_ptr<const ibrw::DepthImage> made_locked(std::size_t i) const;
   std::string image_key(std::size_t i) const;
 
   SceneDesc desc_;
@@ -83,6 +90,7 @@ class Scene {
   mutable std::shared_ptr<std::mutex> mutex_ = std::make_shared<std::mutex>();
   mutable std::shared_ptr<RayCaster> caster_;  // built on the first ray cast
   mutable std::map<std::size_t, std::weak_ptr<const ibrw::DepthImage>> loaded_;
+  mutable std::map<std::size_t, std::weak_ptr<const DepthImageReader>> readers_;
 };
 
 }  // namespace we::scenes

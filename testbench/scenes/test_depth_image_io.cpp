@@ -2,7 +2,9 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <array>
 #include <limits>
+#include <memory>
 
 #include <catch2/catch.hpp>
 
@@ -13,6 +15,7 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfTestFile.h>
 #include <stb/stb_image.h>
 
 #include "scenes/depth_image_io.hpp"
@@ -132,12 +135,12 @@ TEST_CASE("a camera read from the header projects a point to the right pixel", "
       return Imf::worldToNDC(in.header());
     }();
     Imf::Header header(640, 480);
-    header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+    for (const char* c : {"R", "G", "B", "Z"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
     Imf::addWorldToCamera(header, w2c);
     Imf::addWorldToNDC(header, w2n);
     std::vector<float> z(640 * 480, 1.0f);
     Imf::FrameBuffer fb;
-    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 4 * 640));
+    for (const char* c : {"R", "G", "B", "Z"}) fb.insert(c, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 4 * 640));
     {
       Imf::OutputFile out(dir.file("std.exr").c_str(), header);
       out.setFrameBuffer(fb);
@@ -219,4 +222,51 @@ TEST_CASE("PNG previews are sRGB encoded", "[scenes][png]") {
   CHECK(int(px[5]) == 0);
   stbi_image_free(px);
   CHECK(scenes::srgb_decode(scenes::srgb_encode(0.3f)) == Approx(0.3f).epsilon(1e-5));
+}
+
+TEST_CASE("windows of a depth image read only what they need, equal to the whole", "[scenes][exr][tiles]") {
+  scenes::test::TempDir dir;
+  const auto img = sample_image(70, 45);  // partial tiles on the right and bottom
+  scenes::write_depth_image(dir.file("t.exr"), img);
+  CHECK(Imf::isTiledOpenExrFile(dir.file("t.exr").c_str()));
+  write_exr(dir.file("scan.exr"), {});  // a scanline file, 8 x 8
+  const auto scan_all = scenes::read_depth_image(dir.file("scan.exr"));
+  const scenes::DepthImageReader tiled(dir.file("t.exr")), scan(dir.file("scan.exr"));
+  const scenes::DepthImageReader memory(std::make_shared<const ibrw::DepthImage>(img));
+  const auto same = [](const scenes::PixelWindow& w, const ibrw::DepthImage& all) {
+    for (int j = 0; j < w.color.height; ++j)
+      for (int i = 0; i < w.color.width; ++i)
+        if (std::memcmp(&w.color.at(i, j), &all.color.at(w.x0 + i, w.y0 + j), sizeof(glm::vec3)) != 0 ||
+            std::memcmp(&w.depth[static_cast<std::size_t>(j) * w.color.width + i], &all.depth[static_cast<std::size_t>(w.y0 + j) * all.width() + w.x0 + i], 4) != 0)
+          return false;
+    return true;
+  };
+  for (const auto& [x, y, w, h] : std::vector<std::array<int, 4>>{{0, 0, 16, 16}, {16, 32, 16, 13}, {5, 7, 30, 20}, {64, 32, 6, 13}, {60, 40, 50, 50}, {0, 0, 70, 45}}) {
+    const auto a = tiled.read(x, y, w, h), b = memory.read(x, y, w, h);
+    INFO("window " << x << ", " << y << ", " << w << " x " << h);
+    CHECK(a.color.width == std::min(w, 70 - x));
+    CHECK(a.color.height == std::min(h, 45 - y));
+    CHECK(same(a, img));
+    CHECK(same(b, img));
+  }
+  CHECK(same(scan.read(2, 3, 4, 4), scan_all));
+  // Each tile's depth range is in the header: selection needs no pixels.
+  REQUIRE(tiled.range_tile() == 16);
+  for (int ty = 0; ty < 3; ++ty)
+    for (int tx = 0; tx < 5; ++tx) {
+      float lo = std::numeric_limits<float>::infinity(), hi = 0;
+      for (int j = ty * 16; j < std::min(45, ty * 16 + 16); ++j)
+        for (int i = tx * 16; i < std::min(70, tx * 16 + 16); ++i) lo = std::min(lo, img.z(i, j)), hi = std::max(hi, img.z(i, j));
+      CHECK(tiled.depth_range(tx, ty) == glm::vec2(lo, hi));
+      CHECK(memory.depth_range(tx, ty) == glm::vec2(lo, hi));
+    }
+  CHECK(scan.range_tile() == 0);
+}
+
+TEST_CASE("a bad depth is found in the window that holds it", "[scenes][exr][tiles]") {
+  scenes::test::TempDir dir;
+  write_exr(dir.file("nan.exr"), {true, true, false, std::nanf("")});  // pixel (5, 0)
+  const scenes::DepthImageReader r(dir.file("nan.exr"));  // the header is fine
+  CHECK(r.read(0, 2, 8, 6).depth.size() == 48);
+  REQUIRE_THROWS_WITH(r.read(4, 0, 4, 4), dir.file("nan.exr") + ": bad depth nan at pixel (5, 0); expected a depth >= 0 or +inf (sky)");
 }

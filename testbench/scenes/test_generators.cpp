@@ -105,6 +105,14 @@ TEST_CASE("generated images are cached and read back bit for bit", "[scenes][gen
   CHECK(again.cached(0));
   CHECK(same_pixels(*again.image(0), *made));
   CHECK(s.image(0) == made);  // held by a caller: the same object
+  // Tile by tile from the cache, the same pixels.
+  const auto tiles = s.reader(0);
+  const auto window = tiles->read(16, 16, 16, 16);
+  CHECK(window.z(3, 4) == made->z(19, 20));
+  CHECK(tiles->depth_range(1, 1).x <= window.z(3, 4));
+  const auto fresh = scenes::Scene::open("sphere", kTiny);
+  CHECK(fresh.reader(0)->width() == 48);  // made and cached on the way
+  CHECK(fresh.cached(0));
   const auto other = scenes::Scene::open("box", 2 * kTiny);
   CHECK_FALSE(other.cached(0));
   CHECK(other.cache_path(0) != s.cache_path(0));

@@ -133,6 +133,7 @@ TEST_CASE("an RGB-D frame becomes a reference image with its camera", "[scenes][
   std::ofstream(dir.file("s.yaml")) << "images:\n  - name: kinect\n    file: frame.yaml\n";
   const auto s = scenes::Scene::from_file(dir.file("s.yaml"));
   CHECK(s.image(0)->z(3, 5) == 2.5f);
+  CHECK(s.reader(0)->read(3, 5, 1, 1).depth.at(0) == 2.5f);
   CHECK(s.image_camera(0).intrinsics().fy == 31);
 }
 
