@@ -45,17 +45,26 @@ ring:
   buffer_depth: 4
 
 reconstruction:
+  method: forward               # forward rasterization with offsets (2.4) | splat
   cycles_per_pixel: 1
 
 frame_buffer:
   pixel_bytes: 4 B
 
 sim:
+  detail: image                 # image | counts | predicted
+  trace: true                   # trace.vcd
+  frames: 0                     # 0: the whole path
   fidelity: lt                  # analytic | lt | at
   quantum: 1 us
 
+scene:
+  name: town                    # the Eurotown analog (3)
+  path: typ
+  scale: 1                      # reference images at the output's sampling rate
+
 host:
-  mode: vfc                     # vfc | vfcts | oc (3)
+  mode: vfc                     # vfc | vfcts (3)
   segments: 8                   # up to 8 depth segments a tile
   allocation: static            # regions interleaved over nodes (3.2)
   imbalance_bound: 1.2

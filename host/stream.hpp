@@ -14,6 +14,7 @@ namespace we::host {
 // One tile rendered into one region: its cost inputs for the warp array.
 struct TileJob {
   TileId tile;
+  std::uint32_t primitive = 0;     // index into the frame's primitives (the host's selection)
   std::uint32_t samples = 256;     // samples of the tile (or segment) that the warp array warps
   std::uint32_t subsamples = 0;    // subsamples it generates in this region (measured or predicted)
 };
@@ -28,10 +29,41 @@ struct NodeJob {
   std::vector<RegionJob> regions;        // rendered in this order
 };
 
+// The functional work of a region at the `image` detail: the node calls it when the region's
+// last tile is warped (it takes no simulated time; the cycle model has already charged it).
+class RegionRenderer {
+ public:
+  virtual ~RegionRenderer() = default;
+  virtual void render(int node, const RegionJob& region) = 0;
+};
+
 struct FrameJob {
   int frame = 0;
   std::vector<NodeJob> nodes;  // one a node
   int regions = 0;             // regions in the frame; the frame buffer swaps when all have arrived
+  RegionRenderer* renderer = nullptr;  // set at the image detail
+};
+
+// Where the engine's host port gets its frames: one at a time, so a long path never holds more
+// than the frame in flight. next() returns null when the path is done; the job stays valid until
+// the engine reports the frame done. (FrameStats is the engine's; the host sees only its time.)
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual const FrameJob* next() = 0;
+  virtual void done(const FrameJob& job, double frame_time_s) = 0;
+};
+
+// A fixed list of frames.
+class FrameList final : public FrameSource {
+ public:
+  explicit FrameList(const std::vector<FrameJob>& frames) : frames_(frames) {}
+  const FrameJob* next() override { return next_ < frames_.size() ? &frames_[next_++] : nullptr; }
+  void done(const FrameJob&, double) override {}
+
+ private:
+  const std::vector<FrameJob>& frames_;
+  std::size_t next_ = 0;
 };
 
 }  // namespace we::host

@@ -18,7 +18,7 @@ sc_time seconds(double s) { return sc_time(s, sc_core::SC_SEC); }
 
 }  // namespace
 
-std::vector<FrameStats> simulate_analytic(const config::Config& cfg, const std::vector<host::FrameJob>& frames) {
+std::vector<FrameStats> simulate_analytic(const config::Config& cfg, host::FrameSource& frames) {
   const int nodes = static_cast<int>(cfg.integer("nodes"));
   const int stops = nodes + 2, fb_stop = nodes + 1;
   const CycleModel cycles(cfg);
@@ -42,7 +42,8 @@ std::vector<FrameStats> simulate_analytic(const config::Config& cfg, const std::
 
   std::vector<FrameStats> out;
   sc_time t0 = sc_core::SC_ZERO_TIME;
-  for (const auto& job : frames) {
+  while (const host::FrameJob* next = frames.next()) {
+    const host::FrameJob& job = *next;
     FrameStats st;
     st.frame = job.frame;
     st.nodes.resize(static_cast<std::size_t>(nodes));
@@ -126,6 +127,11 @@ std::vector<FrameStats> simulate_analytic(const config::Config& cfg, const std::
     const sc_time end = std::max(swap, host_t);  // the next frame starts when both are done
     st.frame_time_s = (end - t0).to_seconds();
     name_bottleneck(st);
+    // The image detail's functional work, region by region in each node's order, as the nodes do.
+    if (job.renderer)
+      for (int n = 0; n < nodes; ++n)
+        for (const auto& region : job.nodes[static_cast<std::size_t>(n)].regions) job.renderer->render(n, region);
+    frames.done(job, st.frame_time_s);
     out.push_back(std::move(st));
     t0 = end;
   }

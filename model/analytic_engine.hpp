@@ -13,6 +13,6 @@
 
 namespace we::model {
 
-std::vector<FrameStats> simulate_analytic(const config::Config& cfg, const std::vector<host::FrameJob>& frames);
+std::vector<FrameStats> simulate_analytic(const config::Config& cfg, host::FrameSource& frames);
 
 }  // namespace we::model

@@ -9,7 +9,7 @@
 namespace we::model {
 
 HostPort::HostPort(sc_core::sc_module_name name, const config::Config& cfg, std::vector<Node*> nodes,
-                   FrameBuffer& fb, const std::vector<host::FrameJob>& frames, std::vector<FrameStats>& stats,
+                   FrameBuffer& fb, host::FrameSource& frames, std::vector<FrameStats>& stats,
                    bool decoupled, const std::function<void(FrameStats&)>& on_frame)
     : sc_module(name), to_agp("to_agp"), nodes_(std::move(nodes)), fb_(fb), frames_(frames), stats_(stats),
       decoupled_(decoupled),
@@ -27,7 +27,11 @@ void HostPort::trace(sc_core::sc_trace_file* file) {
 
 void HostPort::run() {
   Timeline time(decoupled_);
-  for (const auto& job : frames_) {
+  while (const host::FrameJob* next = frames_.next()) {
+    const host::FrameJob& job = *next;
+    if (job.nodes.size() != nodes_.size())
+      SC_REPORT_FATAL("warpengine/host_port", ("a frame has work for " + std::to_string(job.nodes.size()) +
+                                               " nodes; the engine has " + std::to_string(nodes_.size())).c_str());
     time.sync();
     const sc_core::sc_time start = sc_core::sc_time_stamp();
     FrameStats& st = stats_.emplace_back();
@@ -37,7 +41,7 @@ void HostPort::run() {
     if (tracing_) frame_.write(job.frame);
     for (std::size_t n = 0; n < nodes_.size(); ++n) {
       nodes_[n]->network_interface().new_frame();
-      nodes_[n]->start(job.nodes[n], job.frame, st.nodes[n]);
+      nodes_[n]->start(job.nodes[n], job.frame, job.renderer, st.nodes[n]);
     }
 
     // Round robin over the nodes, so every node gets its first tiles early. The host's DMA streams
@@ -75,6 +79,7 @@ void HostPort::run() {
     if (fb_.swap_time() > sc_core::sc_time_stamp()) sc_core::wait(fb_.swap_time() - sc_core::sc_time_stamp());
     st.frame_time_s = (sc_core::sc_time_stamp() - start).to_seconds();
     if (on_frame_) on_frame_(st);
+    frames_.done(job, st.frame_time_s);
   }
   finished_ = true;
   done_.notify(sc_core::SC_ZERO_TIME);

@@ -21,7 +21,7 @@ class HostPort : public sc_core::sc_module {
   tlm_utils::simple_initiator_socket<HostPort> to_agp;
 
   HostPort(sc_core::sc_module_name name, const config::Config& cfg, std::vector<Node*> nodes, FrameBuffer& fb,
-           const std::vector<host::FrameJob>& frames, std::vector<FrameStats>& stats, bool decoupled,
+           host::FrameSource& frames, std::vector<FrameStats>& stats, bool decoupled,
            const std::function<void(FrameStats&)>& on_frame);
 
   const sc_core::sc_event& done() const { return done_; }
@@ -33,7 +33,7 @@ class HostPort : public sc_core::sc_module {
 
   std::vector<Node*> nodes_;
   FrameBuffer& fb_;
-  const std::vector<host::FrameJob>& frames_;
+  host::FrameSource& frames_;
   std::vector<FrameStats>& stats_;
   bool decoupled_;
   std::uint64_t tile_bytes_;

@@ -16,7 +16,7 @@ bool is_contended(const config::Config& cfg) { return cfg.choice("sim.fidelity")
 }  // namespace
 
 WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
-                       const std::vector<host::FrameJob>& frames)
+                       host::FrameSource& frames)
     : sc_module(name),
       contended_(is_contended(cfg)),
       ring_("ring", static_cast<int>(cfg.integer("nodes")) + 2, cfg.real("ring.bandwidth"),
@@ -31,10 +31,6 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
     nodes_.push_back(std::make_unique<Node>(fmt::format("node_{}", i).c_str(), cfg, i + 1, n + 1, contended_, decoupled));
     raw.push_back(nodes_.back().get());
   }
-  for (const auto& f : frames)
-    if (static_cast<int>(f.nodes.size()) != n)
-      throw std::invalid_argument(fmt::format("frame {} has work for {} nodes; the engine has {}", f.frame,
-                                              f.nodes.size(), n));
   host_ = std::make_unique<HostPort>("host_port", cfg, raw, fb_, frames, stats_, decoupled,
                                      [this](FrameStats& st) { frame_done(st); });
   host_->to_agp.bind(agp_.from_host);
@@ -95,6 +91,11 @@ void WarpEngine::frame_done(FrameStats& st) {
 
 std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames,
                                  const std::string& vcd_path) {
+  host::FrameList list(frames);
+  return simulate(cfg, list, vcd_path);
+}
+
+std::vector<FrameStats> simulate(const config::Config& cfg, host::FrameSource& frames, const std::string& vcd_path) {
   if (cfg.choice("sim.fidelity") == "analytic") return simulate_analytic(cfg, frames);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(cfg.real("sim.quantum"), sc_core::SC_SEC));
   WarpEngine engine("warpengine", cfg, frames);
@@ -107,7 +108,7 @@ std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<ho
   sc_core::sc_start();
   if (vcd) sc_core::sc_close_vcd_trace_file(vcd);
   if (!engine.finished())
-    throw std::runtime_error(fmt::format("the engine stopped after {} of {} frames (deadlock?)", engine.stats().size(), frames.size()));
+    throw std::runtime_error(fmt::format("the engine stopped after {} frames with work left (deadlock?)", engine.stats().size()));
   return engine.stats();
 }
 

@@ -22,7 +22,7 @@ namespace we::model {
 class WarpEngine : public sc_core::sc_module {
  public:
   // Ring stops: 0 the host port, 1..nodes the nodes, nodes + 1 the frame buffer.
-  WarpEngine(sc_core::sc_module_name name, const config::Config& cfg, const std::vector<host::FrameJob>& frames);
+  WarpEngine(sc_core::sc_module_name name, const config::Config& cfg, host::FrameSource& frames);
 
   const std::vector<FrameStats>& stats() const { return stats_; }
   Ring& ring() { return ring_; }
@@ -60,6 +60,7 @@ class WarpEngine : public sc_core::sc_module {
 // at it elaborates and simulates: once a process (a SystemC kernel does not restart); analytic
 // runs no kernel (and writes no trace).
 // With `vcd_path` (without its .vcd) the run is traced there.
+std::vector<FrameStats> simulate(const config::Config& cfg, host::FrameSource& frames, const std::string& vcd_path = {});
 std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames,
                                  const std::string& vcd_path = {});
 

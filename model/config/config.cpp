@@ -145,6 +145,10 @@ void Config::assign(const ParamSpec& p, const std::string& text, const std::stri
       v.text = text;
       break;
     }
+    case ParamType::text:
+      if (text.empty()) throw fail("an empty value");
+      v.text = text;
+      break;
     case ParamType::resolution: {
       const auto r = parse_resolution(text);
       if (!r) throw fail(fmt::format("'{}' is not a resolution", text));
@@ -173,6 +177,7 @@ long long Config::integer(std::string_view key) const {
 double Config::real(std::string_view key) const { return at(key, ParamType::real).number; }
 bool Config::flag(std::string_view key) const { return at(key, ParamType::boolean).number != 0; }
 const std::string& Config::choice(std::string_view key) const { return at(key, ParamType::choice).text; }
+const std::string& Config::text(std::string_view key) const { return at(key, ParamType::text).text; }
 Resolution Config::resolution(std::string_view key) const { return at(key, ParamType::resolution).size; }
 
 const std::string& Config::source(std::string_view key) const {
@@ -214,6 +219,7 @@ std::string Config::value_text(std::string_view key) const {
     case ParamType::real: return format_quantity(v.number, p->dim, p->unit);
     case ParamType::boolean: return v.number != 0 ? "true" : "false";
     case ParamType::choice:
+    case ParamType::text:
     case ParamType::resolution: return v.text;
   }
   return {};

@@ -44,6 +44,7 @@ class Config {
   double real(std::string_view key) const;
   bool flag(std::string_view key) const;
   const std::string& choice(std::string_view key) const;
+  const std::string& text(std::string_view key) const;
   Resolution resolution(std::string_view key) const;
 
   // Where the value came from: "default", "--set", or "file:line".

@@ -65,17 +65,32 @@ const std::vector<ParamSpec> kTable = {
      "latency of one ring hop, stop to stop", ""},
     {"ring.buffer_depth", T::integer, "4", D::none, "", 1, 1024, {},
      "tiles a ring stop can buffer before it back-pressures its upstream link", ""},
+    {"reconstruction.method", T::choice, "forward", D::none, "", 0, 0, "forward|splat",
+     "forward rasterization with subsample offsets (the WarpEngine's), or the one-location splat baseline", "2.4"},
     {"reconstruction.cycles_per_pixel", T::real, "1", D::none, "", 0.01, 1000, {},
      "reconstruction-buffer cycles (warp-array clock) to filter one output pixel of a region", ""},
     {"frame_buffer.pixel_bytes", T::real, "4 B", D::size, "B", 1, 64, {},
      "bytes a finished pixel takes on its way to the frame buffer", ""},
+    {"sim.detail", T::choice, "image", D::none, "", 0, 0, "image|counts|predicted",
+     "functional work: render the frame, count every tile's subsamples only, or predict them (n = warp_array.subsamples)",
+     ""},
+    {"sim.trace", T::boolean, "true", D::none, "", 0, 0, {}, "write trace.vcd (node states, link busy, frame) at lt and at",
+     ""},
+    {"sim.frames", T::integer, "0", D::none, "", 0, 1e6, {}, "frames of the path to simulate, from its start (0: all)",
+     ""},
     {"sim.fidelity", T::choice, "lt", D::none, "", 0, 0, "analytic|lt|at",
      "engine timing: closed form per node, TLM loosely timed (no contention), or with contention on links and ports",
      ""},
     {"sim.quantum", T::real, "1 us", D::time, "us", 1e-12, 1, {},
      "temporal-decoupling quantum of the lt fidelity (shorter: closer to at ordering, slower)", ""},
-    {"host.mode", T::choice, "vfc", D::none, "", 0, 0, "vfc|vfcts|oc",
-     "tile selection: view-frustum culling, with tile segmentation, or with occlusion culling", "3"},
+    {"scene.name", T::text, "town", D::none, "", 0, 0, {},
+     "built-in scene (town, helicopter, room, plane, box, step, sphere, sky), scene file, or mesh (.ply, .obj)", "3"},
+    {"scene.path", T::text, "typ", D::none, "", 0, 0, {}, "camera path of the scene (typ: a walk, rot: 90 degrees a second)",
+     "3.2"},
+    {"scene.scale", T::real, "1", D::none, "", 0.001, 4, {},
+     "reference-image resolution factor (1: sampled at the output's rate, as in the paper)", "3.1"},
+    {"host.mode", T::choice, "vfc", D::none, "", 0, 0, "vfc|vfcts",
+     "tile selection: view-frustum culling, or view-frustum culling of tile segments", "3"},
     {"host.segments", T::integer, "8", D::none, "", 1, 8, {},
      "most depth segments a tile is split into (vfcts, oc)", "3"},
     {"host.allocation", T::choice, "static", D::none, "", 0, 0, "static|greedy|quasi_static",
@@ -149,6 +164,7 @@ std::string_view type_name(const ParamSpec& p) {
     case T::boolean: return "boolean";
     case T::choice: return "choice";
     case T::resolution: return "resolution";
+    case T::text: return "text";
   }
   return "";
 }
@@ -163,6 +179,7 @@ std::string valid_values(const ParamSpec& p) {
       return s;
     }
     case T::boolean: return "true or false";
+    case T::text: return "a name or a path";
     case T::resolution: return fmt::format("VGA, XVGA, HDTV or WxH (each 1 to {:g})", p.max);
     case T::integer:
     case T::real:

@@ -16,6 +16,7 @@ enum class ParamType {
   boolean,     // true or false
   choice,      // one of `choices`
   resolution,  // VGA, XVGA, HDTV or WxH
+  text,        // any non-empty string (a name or a path)
 };
 
 struct ParamSpec {

@@ -18,7 +18,8 @@ Node::Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, in
       ni_("network_interface", stop, tile_bytes_, cache_),
       warp_("warp_array", cfg),
       rb_("reconstruction_buffer", cfg, ni_, frame_buffer_stop, decoupled),
-      decoupled_(decoupled) {
+      decoupled_(decoupled),
+      index_(stop - 1) {
   SC_HAS_PROCESS(Node);
   SC_THREAD(run);
 }
@@ -39,8 +40,9 @@ void Node::set_state(Timeline& time, State s, int region, int tile) {
   tile_.write(tile);
 }
 
-void Node::start(const host::NodeJob& job, int frame, NodeFrameStats& stats) {
+void Node::start(const host::NodeJob& job, int frame, host::RegionRenderer* renderer, NodeFrameStats& stats) {
   job_ = &job;
+  renderer_ = renderer;
   frame_ = frame;
   stats_ = &stats;
   started_ = true;
@@ -92,6 +94,7 @@ void Node::run() {
         ++st.tiles;
         st.subsamples += tile.subsamples;
       }
+      if (renderer_) renderer_->render(index_, region);  // functional: no simulated time
       set_state(time, State::stall_buffer, region.region.value, -1);
       const sc_core::sc_time go = rb_.take({region.region.value, frame_, region_pixels_, {}}, time.now());
       st.stall_buffer_s += (go - time.now()).to_seconds();

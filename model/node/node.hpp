@@ -33,7 +33,8 @@ class Node : public sc_core::sc_module {
   void trace(sc_core::sc_trace_file* file);
 
   // Starts a frame at the current simulation time; the job must live until the frame ends.
-  void start(const host::NodeJob& job, int frame, NodeFrameStats& stats);
+  // `renderer` (may be null) does each region's functional work at the image detail.
+  void start(const host::NodeJob& job, int frame, host::RegionRenderer* renderer, NodeFrameStats& stats);
 
  private:
   void run();
@@ -48,6 +49,8 @@ class Node : public sc_core::sc_module {
   ReconstructionBuffer rb_;
   bool decoupled_;
   const host::NodeJob* job_ = nullptr;
+  host::RegionRenderer* renderer_ = nullptr;
+  int index_;
   NodeFrameStats* stats_ = nullptr;
   int frame_ = 0;
   sc_core::sc_event start_;

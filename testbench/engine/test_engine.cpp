@@ -36,7 +36,7 @@ FrameJob frame(const std::vector<int>& regions_per_node, int tiles, TileSource s
       we::host::RegionJob rj{RegionId(region++), {}};
       for (int t = 0; t < tiles; ++t) {
         const TileId id{static_cast<std::uint32_t>(n), next++, 0, 0};
-        rj.tiles.push_back(TileJob{id, 256, 8 * 256});
+        rj.tiles.push_back(TileJob{id, 0, 256, 8 * 256});
         if (source != TileSource::cache) nj.deliveries.push_back(TileDelivery{id, source, {}});
       }
       nj.regions.push_back(rj);
@@ -83,7 +83,8 @@ TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine]
   lt.set("ring.bandwidth=64 Gb/s");
   at.set("ring.bandwidth=64 Gb/s");
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  WarpEngine a("lt_engine", lt, frames), b("at_engine", at, frames);
+  we::host::FrameList la(frames), lb(frames);
+  WarpEngine a("lt_engine", lt, la), b("at_engine", at, lb);
   sc_core::sc_start();
   REQUIRE(a.stats().size() == 2);
   REQUIRE(b.stats().size() == 2);
@@ -107,7 +108,8 @@ TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and 
   Config lt = config(3, "lt"), an = config(3, "analytic");
   const auto c = simulate(an, frames);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  WarpEngine a("lt_engine", lt, frames);
+  we::host::FrameList la(frames);
+  WarpEngine a("lt_engine", lt, la);
   sc_core::sc_start();
   REQUIRE(c.size() == 2);
   for (std::size_t f = 0; f < 2; ++f) {
@@ -129,7 +131,8 @@ TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and 
 TEST_CASE("engine: at is slower than lt when the AGP link is contended", "[engine][fidelity]") {
   const std::vector<FrameJob> frames = {frame({2, 2, 2, 2}, 40, TileSource::host)};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  WarpEngine a("lt_engine", config(4, "lt"), frames), b("at_engine", config(4, "at"), frames);
+  we::host::FrameList la(frames), lb(frames);
+  WarpEngine a("lt_engine", config(4, "lt"), la), b("at_engine", config(4, "at"), lb);
   sc_core::sc_start();
   CHECK(b.stats()[0].frame_time_s > a.stats()[0].frame_time_s);
 }
@@ -156,7 +159,8 @@ TEST_CASE("engine: 1 node and 128 nodes both run", "[engine][nodes]") {
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   std::vector<FrameJob> small = {frame({5}, 3, TileSource::host)};
   std::vector<FrameJob> big = {frame(one_each, 2, TileSource::host)};
-  WarpEngine a("one", config(1, "at"), small), b("many", config(128, "at"), big);
+  we::host::FrameList ls(small), lb(big);
+  WarpEngine a("one", config(1, "at"), ls), b("many", config(128, "at"), lb);
   sc_core::sc_start();
   CHECK(a.stats()[0].nodes[0].tiles == 15);
   CHECK(b.stats()[0].nodes[127].tiles == 2);

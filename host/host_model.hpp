@@ -1,0 +1,103 @@
+// The host (paper 2.4): for each desired camera it selects tiles (vfc) or tile segments (vfcts) of
+// the camera's cell's reference images, pre-transforms each to its conservative warpbuffer box,
+// bins the boxes into regions, allocates regions to nodes, asks the tile-cache directory where each
+// node's tiles come from, and writes the frame's job for the engine. It measures the paper's host
+// figures as it goes.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "host/allocation.hpp"
+#include "host/region_grid.hpp"
+#include "host/stream.hpp"
+#include "host/tile_cache_directory.hpp"
+#include "model/config/config.hpp"
+#include "model/ibrw/camera.hpp"
+#include "model/ibrw/image.hpp"
+#include "model/ibrw/params.hpp"
+#include "model/ibrw/tile.hpp"
+#include "scenes/scene.hpp"
+
+namespace we::host {
+
+// The kernels' parameters a config implies (supersampling, tile size, reconstruction).
+ibrw::KernelParams kernel_params(const config::Config& cfg);
+
+// The desired camera of a path camera at the config's output resolution and field of view.
+ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_camera);
+
+// A selected tile or tile segment: what a bin entry points to.
+struct Primitive {
+  std::uint32_t image = 0;              // scene image index
+  ibrw::TileCoord tile;
+  std::uint8_t segment = 0;
+  const std::uint8_t* mask = nullptr;   // segment samples (null: the whole tile)
+  int samples = 0;
+  std::int64_t subsamples = 0;          // generated (counted or predicted)
+};
+
+// The paper's host figures for one frame (section 3.1, appendix 1).
+struct HostFigures {
+  std::size_t selected_primitives = 0;  // tiles (vfc) or segments (vfcts) whose box meets the screen
+  std::size_t selected_tiles = 0;       // distinct tiles among them ("Sel. Tiles")
+  std::size_t binned = 0;               // primitives in all bins, with repeats
+  double overlap = 1;                   // binned / selected_primitives
+  double tiles_per_pixel = 0;           // selected_tiles / output pixels
+  std::size_t rendered_nowhere = 0;     // bin entries with no sample in their region (counted detail)
+  double error_percent = -1;            // rendered_nowhere / binned x 100; -1 when not counted
+  std::size_t host_tiles = 0, peer_tiles = 0, cache_hits = 0;
+  std::int64_t samples = 0, subsamples = 0;
+  double predicted_imbalance = 1;       // busiest / least busy node by predicted cycles
+};
+
+struct HostFrame {
+  FrameJob job;
+  HostFigures figures;
+  ibrw::Camera camera;
+  std::vector<Primitive> primitives;                                 // the frame's selection
+  std::map<std::uint32_t, std::shared_ptr<const ibrw::DepthImage>> images;  // held for the frame
+};
+
+class HostModel {
+ public:
+  HostModel(const config::Config& cfg, const scenes::Scene& scene);
+
+  // Plans frame `frame` for `camera` (already at the output resolution). `count` warps every
+  // selected primitive to count its subsamples and its error; otherwise they are predicted.
+  HostFrame plan(const ibrw::Camera& camera, int frame, bool count);
+
+  const RegionGrid& grid() const { return grid_; }
+
+ private:
+  // An image's tiles (and segments) with their frusta: a preprocess, kept while the image is in use.
+  struct ImageTiles {
+    std::shared_ptr<const ibrw::DepthImage> image;
+    struct Entry {
+      ibrw::TileCoord tile;
+      std::uint8_t segment;
+      int samples;
+      ibrw::TileFrustum frustum;
+      std::vector<std::uint8_t> mask;  // empty for a whole tile
+    };
+    std::vector<Entry> entries;
+  };
+  const ImageTiles& tiles_of(std::uint32_t image);
+
+  const config::Config& cfg_;
+  const scenes::Scene& scene_;
+  ibrw::KernelParams kp_;
+  RegionGrid grid_;
+  bool segments_;
+  int max_segments_;
+  int nodes_;
+  double predicted_n_;
+  std::unique_ptr<Allocator> allocator_;
+  std::vector<NodeId> previous_;
+  TileCacheDirectory directory_;
+  std::map<std::uint32_t, ImageTiles> tiles_;
+};
+
+}  // namespace we::host
