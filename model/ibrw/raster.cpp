@@ -20,9 +20,10 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
     d_.resize(n);
     warped_.resize(n);
     corners_.resize(n);
+    records_.resize(2 * n);  // at most two a sample
   }
   const int width = ref.width(), height = ref.height();
-  records_.clear();
+  nrec_ = 0;
   const int ni = std::max(0, std::min(tile.size, width - tile.i0));
   const int nj = std::max(0, std::min(tile.size, height - tile.j0));
   fw_ = std::max(0, std::min(tile.size + 1, width - tile.i0));
@@ -57,7 +58,6 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
   // An edge of exactly k locations (the identity warp at 2x2: k = 2) must give k, not k + 1, when
   // rounding leaves it a hair longer.
   auto factor = [](double len) { return std::clamp(static_cast<int>(std::ceil(len - 1e-6)), 1, 255); };
-  records_.reserve(std::size_t(2 * ni * nj));
   for (int b = 0; b < nj; ++b)
     for (int a = 0; a < ni; ++a) {
       if (mask && !mask[b * tile.size + a]) continue;
@@ -116,7 +116,7 @@ void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corn
     const std::int32_t i = std::int32_t(v);
     return i - std::int32_t(v < double(i));
   };
-  Record& r = records_.emplace_back();  // built in place: copying a record cost more than filling it
+  Record& r = records_[nrec_++];  // every field is set below: storage reused, never constructed again
   r.ox = ifloor(c00.x);
   r.oy = ifloor(c00.y);
   r.x_lo = float(x_lo - r.ox);

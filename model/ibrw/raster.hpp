@@ -102,7 +102,8 @@ class TileRasterizer {
   std::vector<double> d_;
   std::vector<WarpedPoint> warped_;
   std::vector<Corner> corners_;
-  std::vector<Record> records_;
+  std::vector<Record> records_;  // sized once for the largest tile; the first nrec_ are live
+  std::size_t nrec_ = 0;
   float recip_[256];
 };
 
@@ -110,7 +111,8 @@ template <class Sink>
 void TileRasterizer::rasterize(Sink& sink) const {
   const float w = float(sink.width()), h = float(sink.height());
   constexpr float pad = 0.125f;  // well beyond the fixed-point stray
-  for (const Record& r : records_) {
+  for (std::size_t k = 0; k < nrec_; ++k) {
+    const Record& r = records_[k];
     const std::int64_t dx = std::int64_t(r.ox) - sink.x0(), dy = std::int64_t(r.oy) - sink.y0();
     const float x_lo = float(dx) + r.x_lo, x_hi = float(dx) + r.x_hi;
     const float y_lo = float(dy) + r.y_lo, y_hi = float(dy) + r.y_hi;
