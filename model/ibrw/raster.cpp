@@ -57,7 +57,13 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
   auto length = [](const Corner& p, const Corner& q) { return std::max(std::fabs(p.x - q.x), std::fabs(p.y - q.y)); };
   // An edge of exactly k locations (the identity warp at 2x2: k = 2) must give k, not k + 1, when
   // rounding leaves it a hair longer.
-  auto factor = [](double len) { return std::clamp(static_cast<int>(std::ceil(len - 1e-6)), 1, 255); };
+  // (An integer ceil: std::ceil is a slow emulation on baseline x86-64; len is in [0, 255] here or
+  // the edge is not connected.)
+  auto factor = [](double len) {
+    const double v = std::min(len - 1e-6, 255.0);
+    const int i = static_cast<int>(v);
+    return std::clamp(i + int(v > double(i)), 1, 255);
+  };
   for (int b = 0; b < nj; ++b)
     for (int a = 0; a < ni; ++a) {
       if (mask && !mask[b * tile.size + a]) continue;
