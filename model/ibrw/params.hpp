@@ -16,8 +16,8 @@ struct KernelParams {
   // Two neighbouring samples are connected only if their disparities differ by at most this share
   // of the larger one (depth ratio within 1 / (1 - t)): beyond it they are a disocclusion.
   double max_disparity_step = 0.1;
-  // ... and only if their warped edge is at most this long (Chebyshev, in warpbuffer locations):
-  // a longer edge is a disocclusion seen edge-on, and it bounds the interpolation factors.
+  // ... and only if their warped edge is at most this long (Chebyshev, in warpbuffer locations;
+  // at most 255): a longer edge is a disocclusion seen edge-on, and it bounds the interpolation factors.
   double max_edge_locations = 16;
   // Reconstruction tent radius around a pixel centre, in warpbuffer locations. 1 (half a pixel at
   // 2x2) keeps a pixel's filter inside its own s x s locations, so a region needs no guard band.

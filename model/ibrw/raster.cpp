@@ -53,7 +53,8 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
     }
 
   const bool splat = params_.reconstruction == Reconstruction::splat;
-  const double max_edge = params_.max_edge_locations, t = params_.max_disparity_step;
+  // Factors are bytes and the setup's fixed point assumes short edges: at most 255 locations.
+  const double max_edge = std::min(params_.max_edge_locations, 255.0), t = params_.max_disparity_step;
   auto length = [](const Corner& p, const Corner& q) { return std::max(std::fabs(p.x - q.x), std::fabs(p.y - q.y)); };
   // An edge of exactly k locations (the identity warp at 2x2: k = 2) must give k, not k + 1, when
   // rounding leaves it a hair longer.
@@ -117,19 +118,18 @@ void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corn
   const double y_lo = std::min(std::min(c00.y, c10.y), std::min(c01.y, c11.y));
   const double y_hi = std::max(std::max(c00.y, c10.y), std::max(c01.y, c11.y));
   if (x_lo < -kFar || y_lo < -kFar || x_hi > kFar || y_hi > kFar) return;
-  // floor for values known to fit (std::floor is a slow emulation on baseline x86-64).
-  auto ifloor = [](double v) {
-    const std::int32_t i = std::int32_t(v);
-    return i - std::int32_t(v < double(i));
-  };
+  // floor for values known to lie above -bias: truncating a positive value is floor, and
+  // std::floor is a slow emulation on baseline x86-64.
+  auto ifloor = [](double v, double bias) { return std::int32_t(std::int64_t(v + bias) - std::int64_t(bias)); };
   Record& r = records_[nrec_++];  // every field is set below: storage reused, never constructed again
-  r.ox = ifloor(c00.x);
-  r.oy = ifloor(c00.y);
+  r.ox = ifloor(c00.x, 2 * kFar);
+  r.oy = ifloor(c00.y, 2 * kFar);
   r.x_lo = float(x_lo - r.ox);
   r.x_hi = float(x_hi - r.ox);
   r.y_lo = float(y_lo - r.oy);
   r.y_hi = float(y_hi - r.oy);
-  auto fixed = [&](double v) { return ifloor(v * 65536.0 + 0.5) + (1 << 11); };
+  // Corners are within 2 max_edge_locations (< 512) of c00: 2^26 in 16.16 is 1024 locations.
+  auto fixed = [&](double v) { return ifloor(v * 65536.0 + 0.5, double(1 << 26)) + (1 << 11); };
   auto channels = [&](const Corner& c) {
     SubsampleChannels s;
     s.x = fixed(c.x - r.ox);
