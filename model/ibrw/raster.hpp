@@ -15,8 +15,11 @@
 // splat baseline every sample is one subsample. Subsamples carry bilinear colour and desired 1/z,
 // are z-tested into their location and keep their offset (1/16 location).
 //
-// Arithmetic: positions and colours step in 16.16 fixed point relative to the sink's origin, so a
-// subsample lands identically in every region it reaches; 1/z steps in float.
+// Arithmetic: the quad setup (start, steps, forward differences) is done once at warp time, in
+// 16.16 fixed point relative to an integer location near the quad; rasterizing into a region adds
+// the integer offset to the region's origin, so a subsample lands identically in every region it
+// reaches. Colour steps as packed 8.13 fixed point, 1/z in float. Hot path per subsample: six adds,
+// the location, the z-test and, when it passes, two stores.
 #pragma once
 
 #include <cmath>
