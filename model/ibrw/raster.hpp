@@ -18,7 +18,7 @@
 // Arithmetic: the quad setup (start, steps, forward differences) is done once at warp time, in
 // 16.16 fixed point relative to an integer location near the quad; rasterizing into a region adds
 // the integer offset to the region's origin, so a subsample lands identically in every region it
-// reaches. Colour steps as packed 8.13 fixed point, 1/z in float. Hot path per subsample: six adds,
+// reaches. Colour steps as packed 8.13 fixed point, 1/z in float. Hot path per subsample: four adds,
 // the location, the z-test and, when it passes, two stores.
 #pragma once
 
