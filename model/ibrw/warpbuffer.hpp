@@ -29,7 +29,9 @@ struct SubsamplePayload {
 // The warpbuffer of one region: width x height locations whose top-left is global location (x0, y0)
 // (the region's own locations plus the guard band). Desired 1/z is the z-test key: larger is
 // nearer, sky is 0 and an empty location is kEmpty, so any subsample beats empty and any surface
-// beats sky. Reset reuses the storage: no allocation once it has grown to a region's size.
+// beats sky; equal keys keep the smaller payload. Each location thus keeps the maximum of its
+// subsamples under one total order, and the warpbuffer does not depend on the order in which tiles
+// (or their subsamples) arrive: the engine may take its bins in any order and match the golden model. Reset reuses the storage: no allocation once it has grown to a region's size.
 class Warpbuffer {
  public:
   static constexpr float kEmpty = -1.0f;
@@ -93,11 +95,16 @@ void Warpbuffer::span(Channels p, const Channels& d, int n) {
       if (unsigned(lx) >= w || unsigned(ly) >= h) continue;
     const std::size_t i = std::size_t(ly) * w + unsigned(lx);
     ++arrived;
-    if (p.z > z[i]) {
-      z[i] = p.z;
+    if (p.z >= z[i]) {
       // The three 8.13 colour fields to 8 bits each, and the offsets' 16ths.
-      pay[i] = std::uint32_t(((p.rgb >> 13) & 0xFF) | ((p.rgb >> 26) & 0xFF00) | ((p.rgb >> 39) & 0xFF0000)) |
-               std::uint32_t((p.x >> 12) & 15) << 24 | std::uint32_t((p.y >> 12) & 15) << 28;
+      const std::uint32_t packed =
+          std::uint32_t(((p.rgb >> 13) & 0xFF) | ((p.rgb >> 26) & 0xFF00) | ((p.rgb >> 39) & 0xFF0000)) |
+          std::uint32_t((p.x >> 12) & 15) << 24 | std::uint32_t((p.y >> 12) & 15) << 28;
+      // Equal depths go to the smaller payload: the result is then the same in any arrival order.
+      if (p.z > z[i] || packed < pay[i]) {
+        z[i] = p.z;
+        pay[i] = packed;
+      }
     }
   }
   arrivals_ += arrived;

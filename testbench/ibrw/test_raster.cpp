@@ -1,6 +1,7 @@
 // Forward rasterization: interpolation factors, offsets, the z-test, disocclusion and n.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -234,4 +235,40 @@ TEST_CASE("ibrw raster: the splat baseline makes one subsample a sample", "[ibrw
   const TileWarpCounts c = r.warp(ref, {16, 16, 16}, WarpTransform::between(ref.camera, des, 2));
   CHECK(c.samples == 256);
   CHECK(c.subsamples == 256);
+}
+
+TEST_CASE("ibrw raster: the warpbuffer does not depend on the order tiles arrive in", "[ibrw][raster]") {
+  // Two references of the same wall from two cameras (equal depths where they meet) and a nearer
+  // tile: every order of the three tiles gives the same warpbuffer, bit for bit.
+  DepthImage a = flat_wall(64, 4.f, {1, 0, 0}), b = flat_wall(64, 4.f, {0, 1, 0}), c = flat_wall(64, 2.5f, {0, 0, 1});
+  const Camera des = Camera::look_at(64, 64, 80, {0.2, 0.1, 0.05}, {1.2, 0.15, 0});
+  KernelParams p;
+  const RegionLayout layout = RegionLayout::of(64, 64, p, 64, 64);
+  struct Item {
+    const DepthImage* ref;
+    TileCoord tile;
+  };
+  const Item items[3] = {{&a, {16, 16, 16}}, {&b, {16, 16, 16}}, {&c, {24, 24, 16}}};
+  int order[3] = {0, 1, 2};
+  Warpbuffer first;
+  bool have_first = false;
+  do {
+    TileRasterizer r(p);
+    Warpbuffer wb;
+    layout.prepare(wb, 0, 0);
+    for (int k : order) {
+      r.warp(*items[k].ref, items[k].tile, WarpTransform::between(items[k].ref->camera, des, 2));
+      r.rasterize(wb);
+    }
+    if (!have_first) {
+      first = wb;
+      have_first = true;
+      continue;
+    }
+    for (int y = 0; y < wb.height(); ++y)
+      for (int x = 0; x < wb.width(); ++x) {
+        REQUIRE(wb.inv_z(x, y) == first.inv_z(x, y));
+        REQUIRE(wb.payload(x, y) == first.payload(x, y));
+      }
+  } while (std::next_permutation(order, order + 3));
 }

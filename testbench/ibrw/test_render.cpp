@@ -111,9 +111,9 @@ TEST_CASE("ibrw render: deterministic byte for byte, whatever the thread count",
 }
 
 TEST_CASE("ibrw render: rendering tile segments (VFCTS) gives the same image", "[ibrw][render]") {
-  // Every owned sample belongs to one segment and draws the same quads, so the image is the same
-  // but for the order of equal-depth writes; segments whose box is off the image are culled, so
-  // fewer samples are warped (the point of VFCTS).
+  // Every owned sample belongs to one segment and draws the same quads, and the warpbuffer does not
+  // depend on arrival order, so the image is the same byte for byte; segments whose box is off the
+  // image are culled, so fewer samples are warped (the point of VFCTS).
   const test::Scene step = test::two_depth_step();
   const DepthImage ref = render_analytic(step, Camera::look_at(256, 192, 90, {0, 0, 0}, {1, 0, 0}), kPeriod);
   const Camera des = Camera::look_at(256, 192, 70, {0.3, -0.4, 0.1}, {1.3, -0.4, 0.1});
@@ -128,7 +128,7 @@ TEST_CASE("ibrw render: rendering tile segments (VFCTS) gives the same image", "
   CHECK(segs.stats.primitives > whole.stats.primitives);
   CHECK(segs.stats.samples <= whole.stats.samples);
   CHECK(segs.stats.subsamples <= whole.stats.subsamples);
-  CHECK(psnr(segs.image, whole.image) > 50);
+  CHECK(std::memcmp(segs.image.rgb.data(), whole.image.rgb.data(), whole.image.rgb.size() * sizeof(glm::vec3)) == 0);
 }
 
 TEST_CASE("ibrw render: a second reference image fills the disocclusion of the first", "[ibrw][render]") {
