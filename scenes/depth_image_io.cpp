@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <mutex>
+#include <thread>
 #include <optional>
 #include <vector>
 
@@ -21,6 +23,7 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfTestFile.h>
+#include <OpenEXR/ImfThreading.h>
 #include <OpenEXR/ImfTiledInputFile.h>
 #include <OpenEXR/ImfTiledOutputFile.h>
 #include <stb/stb_image_write.h>
@@ -34,6 +37,7 @@ namespace {
 constexpr const char* kExactWorldToCamera = "weWorldToCamera";
 constexpr const char* kIntrinsics = "weIntrinsics";
 constexpr const char* kTileDepthRange = "weTileDepthRange";
+constexpr int kStorageTile = 64;  // the EXR's own tiles
 
 // OpenEXR's camera space has y up where ours has y down: F = diag(1, -1, 1) maps one to the other.
 constexpr double kFlip[3] = {1, -1, 1};
@@ -106,6 +110,12 @@ Imf::FrameBuffer rgbz_frame_buffer(glm::vec3* rgb, float* z, std::ptrdiff_t orig
   fb.insert("B", Imf::Slice(Imf::FLOAT, c + 2 * sizeof(float), px, px * stride));
   fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z - origin), sizeof(float), sizeof(float) * stride));
   return fb;
+}
+
+// OpenEXR compresses and decompresses tiles on its global thread pool, which starts empty.
+void use_all_cores() {
+  static std::once_flag once;
+  std::call_once(once, [] { Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))); });
 }
 
 std::string fail(const std::string& path, const std::string& what) { return fmt::format("{}: {}", path, what); }
@@ -195,8 +205,9 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
 
   Imf::Header header(w, h);
   header.compression() = Imf::ZIP_COMPRESSION;  // lossless, for half and float alike
-  // Tiled like the engine's tiles, so that a reader loads only the tiles it selects.
-  header.setTileDescription(Imf::TileDescription(kFileTile, kFileTile, Imf::ONE_LEVEL));
+  // Tiled, so that a reader loads only the tiles it selects; 64 x 64 (16 engine tiles) because ZIP
+  // on 16 x 16 tiles is twice as slow and 70% larger.
+  header.setTileDescription(Imf::TileDescription(kStorageTile, kStorageTile, Imf::ONE_LEVEL));
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::HALF));
   header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
   const Imath::M44d w2c = world_to_camera(image.camera);
@@ -204,7 +215,7 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
   Imf::addWorldToNDC(header, Imath::M44f(world_to_ndc(image.camera)));
   header.insert(kExactWorldToCamera, Imf::M44dAttribute(w2c));
   header.insert(kIntrinsics, Imf::M33dAttribute(intrinsics_matrix(image.camera)));
-  header.insert(kTileDepthRange, Imf::FloatVectorAttribute(tile_depth_ranges(image, kFileTile)));
+  header.insert(kTileDepthRange, Imf::FloatVectorAttribute(tile_depth_ranges(image, kRangeTile)));
 
   Imf::FrameBuffer fb;
   const std::size_t px = 3 * sizeof(Imath::half);
@@ -214,6 +225,7 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
   // OpenEXR's Slice takes a mutable pointer even for writing; it does not write through it.
   fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(image.depth.data())),
                             sizeof(float), sizeof(float) * w));
+  use_all_cores();
   const auto tmp = temporary_beside(path);
   try {
     Imf::TiledOutputFile out(tmp.c_str(), header);
@@ -248,6 +260,7 @@ struct DepthImageReader::File {
 };
 
 DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_(std::make_unique<File>()) {
+  use_all_cores();
   with_exr_errors(path, [&] {
     bool tiled = false;
     if (!Imf::isOpenExrFile(path.c_str(), tiled)) throw SceneError(fail(path, "not a readable OpenEXR file (truncated or corrupt?): no OpenEXR magic number"));
@@ -275,11 +288,10 @@ DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_
     const bool complete = tiled ? file_->tiles->isComplete() : file_->scanlines->isComplete();
     if (!complete) throw SceneError(fail(path, "truncated: some of its pixels are missing"));
     if (const auto* a = header->findTypedAttribute<Imf::FloatVectorAttribute>(kTileDepthRange)) {
-      const int nx = (w + kFileTile - 1) / kFileTile, ny = (h + kFileTile - 1) / kFileTile;
-      if (tiled && header->tileDescription().xSize == kFileTile && header->tileDescription().ySize == kFileTile &&
-          a->value().size() == 2 * static_cast<std::size_t>(nx) * ny) {
+      const int nx = (w + kRangeTile - 1) / kRangeTile, ny = (h + kRangeTile - 1) / kRangeTile;
+      if (a->value().size() == 2 * static_cast<std::size_t>(nx) * ny) {
         ranges_ = a->value();
-        range_tile_ = kFileTile;
+        range_tile_ = kRangeTile;
       }
     }
     return 0;
@@ -288,8 +300,8 @@ DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_
 
 DepthImageReader::DepthImageReader(std::shared_ptr<const ibrw::DepthImage> image)
     : path_("(in memory)"), memory_(std::move(image)), camera_(memory_->camera) {
-  range_tile_ = kFileTile;
-  ranges_ = tile_depth_ranges(*memory_, kFileTile);
+  range_tile_ = kRangeTile;
+  ranges_ = tile_depth_ranges(*memory_, kRangeTile);
 }
 
 DepthImageReader::~DepthImageReader() = default;
@@ -341,13 +353,17 @@ PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
       const int bx0 = tx0 * static_cast<int>(td.xSize), by0 = ty0 * static_cast<int>(td.ySize);
       const int bw = std::min(width(), (tx1 + 1) * static_cast<int>(td.xSize)) - bx0;
       const int bh = std::min(height(), (ty1 + 1) * static_cast<int>(td.ySize)) - by0;
-      std::vector<glm::vec3> c(static_cast<std::size_t>(bw) * bh);
-      std::vector<float> z(c.size());
       const std::ptrdiff_t bo = static_cast<std::ptrdiff_t>(dw.min.y + by0) * bw + dw.min.x + bx0;
-      const Imf::FrameBuffer tb = rgbz_frame_buffer(c.data(), z.data(), bo, bw);
-      file_->tiles->setFrameBuffer(tb);
-      file_->tiles->readTiles(tx0, tx1, ty0, ty1);
-      copy_out(c, z, bw, x0 - bx0, y0 - by0);
+      if (bx0 == x0 && by0 == y0 && bw == ww && bh == wh) {  // whole tiles (the whole image): no copy
+        file_->tiles->setFrameBuffer(rgbz_frame_buffer(out.color.rgb.data(), out.depth.data(), bo, bw));
+        file_->tiles->readTiles(tx0, tx1, ty0, ty1);
+      } else {
+        std::vector<glm::vec3> c(static_cast<std::size_t>(bw) * bh);
+        std::vector<float> z(c.size());
+        file_->tiles->setFrameBuffer(rgbz_frame_buffer(c.data(), z.data(), bo, bw));
+        file_->tiles->readTiles(tx0, tx1, ty0, ty1);
+        copy_out(c, z, bw, x0 - bx0, y0 - by0);
+      }
     } else {
       // Scanline files come a row at a time: read the window's rows whole, keep its columns.
       std::vector<glm::vec3> c(static_cast<std::size_t>(width()) * wh);

@@ -1,9 +1,9 @@
 // Reading and writing reference depth images (OpenEXR) and colour previews (PNG).
 //
 // EXR layout: channels R, G, B (half, linear) and Z (float, view-axis depth, +inf = no surface), one
-// part tiled in 16 x 16 tiles (the engine's), ZIP (lossless), and each tile's depth range in the
-// header (`weTileDepthRange`, float vector: min, max a tile, row-major), so that tile selection needs
-// no pixels and a run loads only the tiles it selects. Scanline files are read too. The camera is in the header twice: the standard OpenEXR attributes
+// part tiled in 64 x 64 tiles, ZIP (lossless), and each 16 x 16 tile's depth range in the header
+// (`weTileDepthRange`, float vector: min, max a tile, row-major), so that tile selection needs no
+// pixels and a run loads only the tiles it selects. Scanline files are read too. The camera is in the header twice: the standard OpenEXR attributes
 // `worldToCamera` and `worldToNDC` (M44f, row vectors, camera space left-handed with y up, NDC (0,0)
 // the display window's top-left corner and (1,1) its bottom-right), for other tools; and exactly, in
 // double precision, as `weWorldToCamera` (M44d, same convention) and `weIntrinsics` (M33d: K, the
@@ -43,8 +43,8 @@ struct PixelWindow {
 };
 
 // Random access to a depth image: opening reads and checks the header (the camera and the tiles'
-// depth ranges); pixels are read only for the windows asked for, and only the file's tiles that
-// cover them. Thread-safe; reads are serialized.
+// depth ranges); pixels are read only for the windows asked for, and only the file's (64 x 64)
+// tiles that cover them. Thread-safe; reads are serialized.
 class DepthImageReader {
  public:
   explicit DepthImageReader(const std::string& path);  // throws SceneError
@@ -57,7 +57,7 @@ class DepthImageReader {
   int width() const { return camera_.width(); }
   int height() const { return camera_.height(); }
 
-  // The side of the tiles whose depth ranges are known without reading pixels (16), or 0.
+  // The side of the tiles whose depth ranges are known without reading pixels (kRangeTile), or 0.
   int range_tile() const { return range_tile_; }
   // (min, max) depth of tile (tx, ty) of range_tile() pixels (+inf for sky); needs range_tile() > 0.
   glm::vec2 depth_range(int tx, int ty) const;
@@ -76,8 +76,8 @@ class DepthImageReader {
   mutable std::mutex mutex_;
 };
 
-// The tile side of the files write_depth_image writes, and of their depth ranges.
-constexpr int kFileTile = 16;
+// The side of the tiles whose depth ranges write_depth_image puts in the header (the engine's).
+constexpr int kRangeTile = 16;
 
 // (min, max) depth of every tile x tile block, row-major, as written in the header.
 std::vector<float> tile_depth_ranges(const ibrw::DepthImage& image, int tile);

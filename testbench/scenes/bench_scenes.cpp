@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include "scenes/depth_image_io.hpp"
 #include "scenes/scene.hpp"
 
 namespace {
@@ -49,8 +50,23 @@ void BM_TownCellGenerate(benchmark::State& state) {
   state.counters["rays/s"] = benchmark::Counter(rays, benchmark::Counter::kIsRate);
 }
 
+// Writing and reading back one 1024 x 1024 face (the cache's share of generation).
+void BM_FaceWriteRead(benchmark::State& state) {
+  const Scene town = Scene::open("town", 1);
+  we::scenes::RayCaster caster(we::scenes::generate({"town", 1, {}}).mesh);
+  const auto img = caster.render(town.image_camera(0));
+  const auto file = std::filesystem::temp_directory_path() / ("we-bench-face-" + std::to_string(::getpid()) + ".exr");
+  for (auto _ : state) {
+    we::scenes::write_depth_image(file.string(), img);
+    if (state.range(0)) benchmark::DoNotOptimize(we::scenes::read_depth_image(file.string()).depth.data());
+  }
+  state.counters["MB"] = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
+  std::filesystem::remove(file);
+}
+
 }  // namespace
 
+BENCHMARK(BM_FaceWriteRead)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 // Argument: the scale in hundredths (100: the paper's rate, 1K x 1K faces for VGA at 70 degrees).
 BENCHMARK(BM_TownCellRayCast)->Arg(100)->Arg(25)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_TownCellGenerate)->Arg(100)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
