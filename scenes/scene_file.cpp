@@ -121,7 +121,7 @@ class Reader : public YamlReader {
   }
 
   void image(SceneDesc& s, const YAML::Node& n, const std::string& key) const {
-    expect_map(n, key, {"name", "file", "camera", "panorama"});
+    expect_map(n, key, {"name", "file", "camera", "panorama", "group", "face"});
     const std::string name = text(required(n, key, "name"), join(key, "name"));
     const int kinds = (n["camera"] || n["file"] ? 1 : 0) + (n["panorama"] ? 1 : 0);
     if (kinds != 1) fail(n, key, "expected a file, a camera, or a panorama (one of them)");
@@ -150,6 +150,14 @@ class Reader : public YamlReader {
       return;
     }
     ImageSpec spec{name, name, -1, "", std::nullopt};
+    // A panorama's face written as an image of its own (as `scene generate` does) keeps its panorama.
+    if (n["group"]) spec.group = text(n["group"], join(key, "group"));
+    if (n["face"]) {
+      const std::string f = text(n["face"], join(key, "face"));
+      for (std::size_t k = 0; k < ibrw::kCubeFaces.size(); ++k)
+        if (ibrw::cube_face_name(ibrw::kCubeFaces[k]) == f) spec.face = static_cast<int>(k);
+      if (spec.face < 0) fail(n["face"], join(key, "face"), fmt::format("'{}' is not a cube face; expected px, nx, py, ny, pz or nz", f));
+    }
     if (n["file"]) spec.file = path(n["file"], join(key, "file"));
     if (n["camera"]) spec.camera = camera(n["camera"], join(key, "camera"));
     s.images.push_back(spec);
@@ -251,8 +259,11 @@ class Reader : public YamlReader {
     };
     std::set<std::string> names;
     list("images", [&](const YAML::Node& n, const std::string& key) {
+      const std::size_t before = s.images.size();
       image(s, n, key);
-      if (!names.insert(s.images.back().group).second) fail(n["name"], join(key, "name"), fmt::format("a second image named '{}'; expected unique names", s.images.back().group));
+      for (std::size_t i = before; i < s.images.size(); ++i)
+        if (!names.insert(s.images[i].name).second)
+          fail(n["name"], join(key, "name"), fmt::format("a second image named '{}'; expected unique names", s.images[i].name));
     });
     list("cells", [&](const YAML::Node& n, const std::string& key) { cell(s, n, key); });
     list("paths", [&](const YAML::Node& n, const std::string& key) { camera_path(s, n, key); });
@@ -316,6 +327,8 @@ std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
   out << YAML::Key << "images" << YAML::Value << YAML::BeginSeq;
   for (const auto& im : s.images) {
     out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << im.name;
+    if (im.group != im.name) out << YAML::Key << "group" << YAML::Value << im.group;
+    if (im.face >= 0) out << YAML::Key << "face" << YAML::Value << std::string(ibrw::cube_face_name(ibrw::kCubeFaces[im.face]));
     if (!im.file.empty()) out << YAML::Key << "file" << YAML::Value << relative_to(im.file, base_dir);
     if (im.camera) emit_camera(out, *im.camera);
     out << YAML::EndMap;

@@ -47,7 +47,7 @@ TEST_CASE("scene generate makes a path's cells and writes a scene folder that re
   CHECK(files == 48);
   r = run_process(sim + " scene info " + out + "/scene.yaml");
   CHECK(r.exit_code == 0);
-  CHECK_THAT(r.out, Contains("48 ready"));  // the folder's files; the rest are made when first used
+  CHECK_THAT(r.out, Contains("108 (18 cameras or panoramas)") && Contains("48 ready"));  // the folder's files; the rest are made when first used
 }
 
 TEST_CASE("scene truth writes EXR and PNG of a path's frame or of a camera", "[scenes][cli]") {

@@ -108,6 +108,8 @@ TEST_CASE("a scene written out reads back with the same cameras, bit for bit", "
     CHECK(a.width() == b.width());
   }
   CHECK(back.images[7].file == s.images[7].file);
+  CHECK(back.images[3].group == "scan");  // faces written one by one keep their panorama
+  CHECK(back.images[3].face == 2);
   CHECK(back.cells[1].images == s.cells[1].images);
   CHECK(back.paths.size() == 2);
   CHECK(back.paths[1].rate_deg_s == 90);
