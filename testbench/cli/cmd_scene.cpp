@@ -143,6 +143,7 @@ void add_scene_commands(CLI::App& app) {
     SceneOptions scene;
     std::string path = "typ";
     bool all = false;
+    bool previews = false;
     std::string out;
   };
   auto gen = std::make_shared<GenerateOptions>();
@@ -151,6 +152,7 @@ void add_scene_commands(CLI::App& app) {
   gen_cmd->add_option("-p,--path", gen->path, "the path whose cells to generate (default typ)");
   gen_cmd->add_flag("--all", gen->all, "every image of the scene, not only a path's");
   gen_cmd->add_option("-o,--out", gen->out, "also write a self-contained scene folder: scene.yaml and images/*.exr");
+  gen_cmd->add_flag("--previews", gen->previews, "with --out, a PNG preview beside each image");
   gen_cmd->callback([gen] {
     const auto s = gen->scene.open();
     std::vector<std::size_t> wanted;
@@ -170,7 +172,9 @@ void add_scene_commands(CLI::App& app) {
     for (auto i : wanted) {
       auto& spec = d.images[i];
       const std::string file = folder.path("images/" + spec.name + ".exr").string();
-      scenes::write_depth_image(file, *s.image(i));
+      const auto img = s.image(i);
+      scenes::write_depth_image(file, *img);
+      if (gen->previews) scenes::write_png(folder.path("images/" + spec.name + ".png").string(), img->color);
       spec.file = file;
     }
     folder.write("scene.yaml", scenes::to_yaml(d, base));

@@ -30,9 +30,10 @@ TEST_CASE("scene list and info", "[scenes][cli]") {
 TEST_CASE("scene generate makes a path's cells and writes a scene folder that reads back", "[scenes][cli]") {
   we::scenes::test::TempDir dir;
   const std::string out = dir.file("town");
-  auto r = run_process(sim + " scene generate town --scale 0.03 --option blocks=2 --path rot -o " + out);
+  auto r = run_process(sim + " scene generate town --scale 0.03 --option blocks=2 --path rot --previews -o " + out);
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.out, Contains("48 images ready"));
+  CHECK(std::filesystem::exists(out + "/images/p0_0_0.px.png"));
   const auto s = we::scenes::Scene::open(out + "/scene.yaml");
   REQUIRE(s.image_count() == 108);
   const auto gen = we::scenes::Scene::open("town", 0.03, {{"blocks", 2}});
