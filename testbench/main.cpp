@@ -6,7 +6,12 @@
 
 #include "testbench/cli/app.hpp"
 
-int sc_main(int argc, char* argv[]) { return we::cli::run(argc, argv); }
+int sc_main(int argc, char* argv[]) {
+  // The kernel's informational reports (trace timescale and the like) are not the user's business;
+  // warnings and errors still show.
+  sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
+  return we::cli::run(argc, argv);
+}
 
 int main(int argc, char* argv[]) {
   ::setenv("SC_COPYRIGHT_MESSAGE", "DISABLE", 0);

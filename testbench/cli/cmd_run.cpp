@@ -1,0 +1,132 @@
+// `warpengine-sim run`: the main job. The host plans each frame of the scene's path, the engine
+// simulates it, and the run folder gets the frames, stats.csv, summary.json, trace.vcd, the
+// resolved config and the manifest.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "host/frame_renderer.hpp"
+#include "host/host_model.hpp"
+#include "model/ibrw/metrics.hpp"
+#include "model/warp_engine.hpp"
+#include "scenes/depth_image_io.hpp"
+#include "scenes/scene.hpp"
+#include "testbench/cli/app.hpp"
+#include "testbench/cli/run_folder.hpp"
+#include "testbench/cli/run_stats.hpp"
+
+namespace we::cli {
+namespace {
+
+// Frames of the path, planned by the host one at a time as the engine asks for them; a finished
+// frame's image is written, and compared with ground truth, before the next is planned.
+class PathSource final : public host::FrameSource {
+ public:
+  PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
+             const RunFolder& folder, bool truth)
+      : cfg_(cfg), scene_(scene), cameras_(std::move(cameras)), folder_(folder), host_(cfg, scene),
+        detail_(cfg.choice("sim.detail")), truth_(truth), start_(std::chrono::steady_clock::now()) {}
+
+  const host::FrameJob* next() override {
+    if (next_ >= cameras_.size()) return nullptr;
+    const int k = static_cast<int>(next_++);
+    frame_ = std::make_unique<host::HostFrame>(host_.plan(cameras_[static_cast<std::size_t>(k)], k, detail_ != "predicted"));
+    renderer_.reset();
+    if (detail_ == "image") {
+      renderer_ = std::make_unique<host::FrameRenderer>(cfg_, *frame_);
+      frame_->job.renderer = renderer_.get();
+    }
+    return &frame_->job;
+  }
+
+  void done(const host::FrameJob& job, double) override {
+    FrameRecord r;
+    r.host = frame_->figures;
+    if (renderer_) {
+      const std::string base = fmt::format("frames/{:04d}", job.frame);
+      scenes::write_png(folder_.path(base + ".png").string(), renderer_->image());
+      r.image.hole_fraction = ibrw::hole_fraction(renderer_->holes());
+      if (truth_) {
+        // Supersampled like the warpbuffer, so an aliased truth does not count against a filtered frame.
+        const int ss = static_cast<int>(cfg_.integer("warpbuffer.supersampling"));
+        const ibrw::DepthImage truth = scene_.ground_truth(frame_->camera, ss);
+        r.image.psnr_db = ibrw::psnr(renderer_->image(), truth.color);
+        r.image.ssim = ibrw::ssim(renderer_->image(), truth.color);
+      }
+    }
+    records_.push_back(r);
+    progress();
+  }
+
+  std::vector<FrameRecord>& records() { return records_; }
+
+ private:
+  void progress() {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (s < 2 && next_ < cameras_.size()) return;
+    const double eta = s / double(next_) * double(cameras_.size() - next_);
+    std::fprintf(stderr, "\rwarpengine-sim: frame %zu/%zu, %.1f s, about %.0f s left   ", next_, cameras_.size(), s, eta);
+    if (next_ == cameras_.size()) std::fprintf(stderr, "\n");
+  }
+
+  const config::Config& cfg_;
+  const scenes::Scene& scene_;
+  std::vector<ibrw::Camera> cameras_;
+  const RunFolder& folder_;
+  host::HostModel host_;
+  std::string detail_;
+  bool truth_;
+  std::chrono::steady_clock::time_point start_;
+  std::size_t next_ = 0;
+  std::unique_ptr<host::HostFrame> frame_;
+  std::unique_ptr<host::FrameRenderer> renderer_;
+  std::vector<FrameRecord> records_;
+};
+
+}  // namespace
+
+void add_run_command(CLI::App& app, int argc, char** argv) {
+  struct Options {
+    ConfigOptions config;
+    std::string out = "runs/latest";
+    bool no_truth = false;
+  };
+  auto opts = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("run", "simulate the scene's path through the WarpEngine and write a run folder "
+                                        "(frames, stats.csv, summary.json, trace.vcd, config.yaml, manifest.json)");
+  add_config_options(*cmd, opts->config);
+  cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")->capture_default_str();
+  cmd->add_flag("--no-truth", opts->no_truth, "skip the ground-truth comparison of rendered frames");
+  cmd->callback([opts, argc, argv] {
+    const auto start = std::chrono::steady_clock::now();
+    const config::Config cfg = opts->config.resolve();
+    const scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
+    std::vector<ibrw::Camera> cameras;
+    for (const auto& c : scene.path_cameras(cfg.text("scene.path"), cfg.real("output.rate")))
+      cameras.push_back(host::output_camera(cfg, c));
+    if (const auto limit = static_cast<std::size_t>(cfg.integer("sim.frames")); limit > 0 && cameras.size() > limit)
+      cameras.resize(limit);
+
+    RunFolder folder(opts->out);
+    folder.write("config.yaml", cfg.to_yaml());
+    PathSource source(cfg, scene, cameras, folder, !opts->no_truth);
+    const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
+    const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string());
+    auto& records = source.records();
+    for (std::size_t i = 0; i < records.size() && i < engine.size(); ++i) records[i].engine = engine[i];
+
+    const RunSummary summary = summarize(records);
+    folder.write("stats.csv", stats_csv(records));
+    folder.write("summary.json", summary_json(summary, cfg));
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    folder.write("manifest.json", manifest_json(command_line(argc, argv), wall));
+    const auto& where = folder.commit();
+    fmt::print("{}", summary_table(summary, cfg));
+    fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall, records.empty() ? 0.0 : wall / double(records.size()));
+    fmt::print("outputs: {}\n", where.string());
+  });
+}
+
+}  // namespace we::cli

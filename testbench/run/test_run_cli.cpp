@@ -1,0 +1,72 @@
+// `warpengine-sim run` as a user meets it: the run folder, its files, determinism, bad input.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+#include "common/process.hpp"
+
+using we::test::run_process;
+using we::test::slurp;
+using we::test::TempDir;
+
+namespace {
+const std::string sim = WE_SIM_EXE;
+const std::string small = " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
+                          " --set sim.frames=3";
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+}  // namespace
+
+TEST_CASE("run cli: writes frames, stats, summary, trace, config and manifest", "[run][cli]") {
+  TempDir dir;
+  const auto out = dir.path / "run";
+  const auto r = run_process(sim + " run" + small + " -o " + out.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("sustained fps") && Catch::Contains("overlap factor"));
+  for (const char* f : {"frames/0000.png", "frames/0002.png", "stats.csv", "summary.json", "trace.vcd", "config.yaml",
+                        "manifest.json"}) {
+    INFO(f);
+    CHECK(std::filesystem::exists(out / f));
+  }
+  CHECK(lines(slurp(out / "stats.csv")) == 4);  // header and three frames
+  CHECK_THAT(slurp(out / "summary.json"), Catch::Contains("\"sustained_fps_paper\""));
+  CHECK_THAT(slurp(out / "config.yaml"), Catch::Contains("name: box"));
+}
+
+TEST_CASE("run cli: the same config gives the same stats and frames, byte for byte", "[run][cli][determinism]") {
+  TempDir dir;
+  const auto a = dir.path / "a", b = dir.path / "b";
+  REQUIRE(run_process(sim + " run" + small + " --set sim.fidelity=at -o " + a.string()).exit_code == 0);
+  REQUIRE(run_process(sim + " run --config " + (a / "config.yaml").string() + " -o " + b.string()).exit_code == 0);
+  CHECK(slurp(a / "stats.csv") == slurp(b / "stats.csv"));
+  CHECK(slurp(a / "frames/0001.png") == slurp(b / "frames/0001.png"));
+  CHECK(slurp(a / "trace.vcd").size() > 0);
+}
+
+TEST_CASE("run cli: every fidelity and detail runs and analytic writes no trace", "[run][cli]") {
+  TempDir dir;
+  for (const char* fd : {"analytic predicted", "lt counts", "at image"}) {
+    const std::string f(fd);
+    const auto out = dir.path / f.substr(0, f.find(' '));
+    const auto r = run_process(sim + " run" + small + " --set sim.fidelity=" + f.substr(0, f.find(' ')) +
+                               " --set sim.detail=" + f.substr(f.find(' ') + 1) + " -o " + out.string());
+    INFO(fd << ": " << r.err);
+    CHECK(r.exit_code == 0);
+    CHECK(std::filesystem::exists(out / "stats.csv"));
+  }
+  CHECK_FALSE(std::filesystem::exists(dir.path / "analytic" / "trace.vcd"));
+  CHECK_FALSE(std::filesystem::exists(dir.path / "analytic" / "frames"));
+}
+
+TEST_CASE("run cli: an unknown scene or path is one line, exit 2, and no run folder", "[run][cli][errors]") {
+  TempDir dir;
+  const auto out = dir.path / "run";
+  auto r = run_process(sim + " run --set scene.name=nowhere -o " + out.string());
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_FALSE(std::filesystem::exists(out));
+  r = run_process(sim + " run" + small + " --set scene.path=zigzag -o " + out.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("zigzag"));
+  CHECK(std::filesystem::is_empty(dir.path));
+}
