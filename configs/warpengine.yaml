@@ -42,7 +42,6 @@ agp:
 ring:
   bandwidth: 8 Gb/s             # 8 to 64 Gb/s attainable (3.2)
   hop_latency: 10 ns
-  buffer_depth: 4
 
 reconstruction:
   method: forward               # forward rasterization with offsets (2.4) | splat

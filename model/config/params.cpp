@@ -63,8 +63,6 @@ const std::vector<ParamSpec> kTable = {
      "bandwidth of each ring link between nodes (8 to 64 Gb/s attainable)", "3.2"},
     {"ring.hop_latency", T::real, "10 ns", D::time, "ns", 0, 1, {},
      "latency of one ring hop, stop to stop", ""},
-    {"ring.buffer_depth", T::integer, "4", D::none, "", 1, 1024, {},
-     "tiles a ring stop can buffer before it back-pressures its upstream link", ""},
     {"reconstruction.method", T::choice, "forward", D::none, "", 0, 0, "forward|splat",
      "forward rasterization with subsample offsets (the WarpEngine's), or the one-location splat baseline", "2.4"},
     {"reconstruction.cycles_per_pixel", T::real, "1", D::none, "", 0.01, 1000, {},
