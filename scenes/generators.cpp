@@ -54,15 +54,26 @@ void add_rotation(SceneDesc& d, const dvec3& eye, double yaw_deg = 0) {
   d.paths.push_back(p);
 }
 
-// Keyframes at `speed` scene units a second through `points`, each looking `ahead` along its leg.
-void add_walk(SceneDesc& d, const std::vector<dvec3>& points, double speed, double ahead, double drop = 0.05) {
+// Keyframes at `speed` scene units a second through `points`, looking `ahead` along each leg; at an
+// inner point the camera stops and turns to the next leg in `turn_s` seconds (so that it never
+// stares sideways into a wall halfway down a street).
+void add_walk(SceneDesc& d, const std::vector<dvec3>& points, double speed, double ahead, double drop = 0.05,
+              double turn_s = 1) {
   CameraPath p;
   p.name = "typ";
   double t = 0;
+  const auto look = [&](const dvec3& from, const dvec3& to) { return ahead * (glm::normalize(to - from) - dvec3(0, 0, drop)); };
   for (std::size_t k = 0; k < points.size(); ++k) {
-    const dvec3 dir = glm::normalize(k + 1 < points.size() ? points[k + 1] - points[k] : points[k] - points[k - 1]);
-    if (k > 0) t += glm::length(points[k] - points[k - 1]) / speed;
-    p.keyframes.push_back({t, points[k], points[k] + ahead * (dir - dvec3(0, 0, drop))});
+    if (k == 0) {
+      p.keyframes.push_back({0, points[0], points[0] + look(points[0], points[1])});
+      continue;
+    }
+    t += glm::length(points[k] - points[k - 1]) / speed;
+    p.keyframes.push_back({t, points[k], points[k] + look(points[k - 1], points[k])});
+    if (k + 1 < points.size() && turn_s > 0) {
+      t += turn_s;
+      p.keyframes.push_back({t, points[k], points[k] + look(points[k], points[k + 1])});
+    }
   }
   d.paths.push_back(p);
 }
@@ -167,7 +178,7 @@ GeneratedScene helicopter(const GeneratorSpec& spec, SceneDesc base) {
     const double a = 2 * M_PI * k / 8 + M_PI / 8;
     orbit.push_back(center + dvec3(1.1 * dist * std::cos(a), 1.1 * dist * std::sin(a), 1.5));
   }
-  add_walk(d, orbit, 6, 1);
+  add_walk(d, orbit, 6, 1, 0.05, 0);  // an orbit: no stops
   // The orbit's targets: the helicopter, not the direction of travel.
   for (auto& k : d.paths.back().keyframes) k.target = center;
   add_rotation(d, center + dvec3(1.1 * dist, 0, 1.5), 180);

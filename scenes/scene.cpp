@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 // Bump when generators, textures or the ray caster change what they make: old cache entries then
 // simply stop matching.
-constexpr const char* kGeneratorVersion = "scenes-v3";
+constexpr const char* kGeneratorVersion = "scenes-v4";
 
 std::string exact(double v) { return fmt::format("{:.17g}", v); }
 }  // namespace

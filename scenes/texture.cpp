@@ -112,13 +112,14 @@ glm::vec3 base_color(Material m, const glm::vec3& p, const glm::vec3& n) {
 }  // namespace
 
 float hash01(std::int32_t x, std::int32_t y, std::int32_t z, std::uint32_t seed) {
-  std::uint32_t h = seed * 0x9E3779B9u;
-  for (std::uint32_t v : {static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(z)}) {
-    h ^= v + 0x7F4A7C15u + (h << 6) + (h >> 2);
-    h *= 0x85EBCA6Bu;
-    h ^= h >> 13;
-  }
-  h *= 0xC2B2AE35u;
+  // Coordinates folded by large odd multipliers, then a two-round integer finalizer (lowbias32):
+  // cheap, since textures call it two dozen times a ray, and well mixed in every bit.
+  std::uint32_t h = static_cast<std::uint32_t>(x) * 0x8DA6B343u ^ static_cast<std::uint32_t>(y) * 0xD8163841u ^
+                    static_cast<std::uint32_t>(z) * 0xCB1AB31Fu ^ seed * 0x9E3779B9u;
+  h ^= h >> 16;
+  h *= 0x7FEB352Du;
+  h ^= h >> 15;
+  h *= 0x846CA68Bu;
   h ^= h >> 16;
   return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
 }
