@@ -81,7 +81,7 @@ void write_exr(const std::string& path, const BadFile& b, int w = 8, int h = 8) 
 
 }  // namespace
 
-TEST_CASE("depth images read back bit for bit", "[scenes][exr]") {
+TEST_CASE("scenes: depth images read back bit for bit", "[scenes][exr]") {
   scenes::test::TempDir dir;
   const auto img = sample_image();
   const std::string path = dir.file("a.exr");
@@ -97,7 +97,7 @@ TEST_CASE("depth images read back bit for bit", "[scenes][exr]") {
   CHECK(files == 1);
 }
 
-TEST_CASE("a camera read from the header projects a point to the right pixel", "[scenes][exr]") {
+TEST_CASE("scenes: a camera read from the header projects a point to the right pixel", "[scenes][exr]") {
   scenes::test::TempDir dir;
   const auto img = sample_image(640, 480);
   scenes::write_depth_image(dir.file("cam.exr"), img);
@@ -153,7 +153,7 @@ TEST_CASE("a camera read from the header projects a point to the right pixel", "
   }
 }
 
-TEST_CASE("bad depth images are one-line errors naming the file", "[scenes][exr]") {
+TEST_CASE("scenes: bad depth images are one-line errors naming the file", "[scenes][exr]") {
   scenes::test::TempDir dir;
   const auto fails_with = [&](const std::string& name, const std::string& what) {
     const std::string path = dir.file(name);
@@ -202,7 +202,7 @@ TEST_CASE("bad depth images are one-line errors naming the file", "[scenes][exr]
   }
 }
 
-TEST_CASE("PNG previews are sRGB encoded", "[scenes][png]") {
+TEST_CASE("scenes: PNG previews are sRGB encoded", "[scenes][png]") {
   scenes::test::TempDir dir;
   ibrw::Image img(3, 1);
   img.at(0, 0) = {0, 0.5f, 1};
@@ -224,7 +224,7 @@ TEST_CASE("PNG previews are sRGB encoded", "[scenes][png]") {
   CHECK(scenes::srgb_decode(scenes::srgb_encode(0.3f)) == Approx(0.3f).epsilon(1e-5));
 }
 
-TEST_CASE("windows of a depth image read only what they need, equal to the whole", "[scenes][exr][tiles]") {
+TEST_CASE("scenes: windows of a depth image read only what they need, equal to the whole", "[scenes][exr][tiles]") {
   scenes::test::TempDir dir;
   const auto img = sample_image(70, 45);  // partial tiles on the right and bottom
   scenes::write_depth_image(dir.file("t.exr"), img);
@@ -263,7 +263,7 @@ TEST_CASE("windows of a depth image read only what they need, equal to the whole
   CHECK(scan.range_tile() == 0);
 }
 
-TEST_CASE("a bad depth is found in the window that holds it", "[scenes][exr][tiles]") {
+TEST_CASE("scenes: a bad depth is found in the window that holds it", "[scenes][exr][tiles]") {
   scenes::test::TempDir dir;
   write_exr(dir.file("nan.exr"), {true, true, false, std::nanf("")});  // pixel (5, 0)
   const scenes::DepthImageReader r(dir.file("nan.exr"));  // the header is fine

@@ -44,7 +44,7 @@ int sky_pixels(const ibrw::DepthImage& img) {
 
 }  // namespace
 
-TEST_CASE("reference images sample at the output's rate", "[scenes][generators]") {
+TEST_CASE("scenes: reference images sample at the output's rate", "[scenes][generators]") {
   CHECK(scenes::reference_size(1, 720, 70) == 1024);  // VGA at 70 degrees: 1K x 1K faces
   CHECK(scenes::reference_size(kTiny, 720, 70) == 48);
   CHECK(scenes::reference_size(0.001, 720, 70) == 16);
@@ -53,7 +53,7 @@ TEST_CASE("reference images sample at the output's rate", "[scenes][generators]"
   CHECK_FALSE(town.cached(0));
 }
 
-TEST_CASE("unit scenes have the depths their geometry says", "[scenes][generators]") {
+TEST_CASE("scenes: unit scenes have the depths their geometry says", "[scenes][generators]") {
   scenes::test::TempDir dir;
   SECTION("step: depth 3 on the left, 6 on the right") {
     const auto s = scenes::Scene::open("step", kTiny);
@@ -91,7 +91,7 @@ TEST_CASE("unit scenes have the depths their geometry says", "[scenes][generator
   }
 }
 
-TEST_CASE("generated images are cached and read back bit for bit", "[scenes][generators][cache]") {
+TEST_CASE("scenes: generated images are cached and read back bit for bit", "[scenes][generators][cache]") {
   scenes::test::TempDir dir;
   const auto s = scenes::Scene::open("box", kTiny);
   const auto made = s.image(0);
@@ -118,7 +118,7 @@ TEST_CASE("generated images are cached and read back bit for bit", "[scenes][gen
   CHECK(other.cache_path(0) != s.cache_path(0));
 }
 
-TEST_CASE("ground truth of a reference camera is that reference image", "[scenes][generators][truth]") {
+TEST_CASE("scenes: ground truth of a reference camera is that reference image", "[scenes][generators][truth]") {
   scenes::test::TempDir dir;
   const auto s = scenes::Scene::open("sky", kTiny);
   const auto truth = s.ground_truth(s.image_camera(0));
@@ -137,7 +137,7 @@ TEST_CASE("ground truth of a reference camera is that reference image", "[scenes
   CHECK(same_pixels(scenes::read_depth_image(dir.file("truth.exr")), view));
 }
 
-TEST_CASE("town: panoramas on a 3D grid, a cell between 8, a neighbour shares 4", "[scenes][generators][town]") {
+TEST_CASE("scenes: town: panoramas on a 3D grid, a cell between 8, a neighbour shares 4", "[scenes][generators][town]") {
   scenes::test::TempDir dir;
   const auto s = scenes::Scene::open("town", 0.03, {{"blocks", 3}});
   const auto& d = s.desc();
@@ -179,7 +179,7 @@ TEST_CASE("town: panoramas on a 3D grid, a cell between 8, a neighbour shares 4"
   CHECK(texture_spread(*face) > 0.02);
 }
 
-TEST_CASE("helicopter: eight images around it and one from above", "[scenes][generators][helicopter]") {
+TEST_CASE("scenes: helicopter: eight images around it and one from above", "[scenes][generators][helicopter]") {
   scenes::test::TempDir dir;
   const auto s = scenes::Scene::open("helicopter", kTiny);
   REQUIRE(s.image_count() == 9);
@@ -200,7 +200,7 @@ TEST_CASE("helicopter: eight images around it and one from above", "[scenes][gen
   for (const auto& f : s.path_cameras("typ")) CHECK(s.cell_of(f.center()));
 }
 
-TEST_CASE("room: two panoramas, range-finder noise on depth only when asked", "[scenes][generators][room]") {
+TEST_CASE("scenes: room: two panoramas, range-finder noise on depth only when asked", "[scenes][generators][room]") {
   scenes::test::TempDir dir;
   const auto clean = scenes::Scene::open("room", 0.03);
   const auto noisy = scenes::Scene::open("room", 0.03, {{"noise", 0.01}});
@@ -223,7 +223,7 @@ TEST_CASE("room: two panoramas, range-finder noise on depth only when asked", "[
   CHECK(std::memcmp(truth.depth.data(), a->depth.data(), a->depth.size() * sizeof(float)) == 0);
 }
 
-TEST_CASE("a scene file can name a generator and keep its own layout", "[scenes][generators][file]") {
+TEST_CASE("scenes: a scene file can name a generator and keep its own layout", "[scenes][generators][file]") {
   scenes::test::TempDir dir;
   std::ofstream(dir.file("s.yaml")) << "name: mine\ngenerator: {name: sphere, scale: 0.05}\n"
                                        "output: {resolution: 64x48, fov: 50 deg}\n"

@@ -17,7 +17,7 @@
 using namespace we;
 using namespace we::scenes::test;
 
-TEST_CASE("a town frame renders from its cell's eight panoramas close to the truth", "[scenes][town][golden]") {
+TEST_CASE("scenes: a town frame renders from its cell's eight panoramas close to the truth", "[scenes][town][golden]") {
   TempDir dir;
   // A small output, so that the panoramas sample at its rate while the test stays quick.
   std::ofstream(dir.file("town.yaml")) << "generator: {name: town, scale: 1, blocks: 2}\n"
@@ -43,7 +43,7 @@ TEST_CASE("a town frame renders from its cell's eight panoramas close to the tru
   }
 }
 
-TEST_CASE("an imported mesh renders through the golden path", "[scenes][import][golden]") {
+TEST_CASE("scenes: an imported mesh renders through the golden path", "[scenes][import][golden]") {
   TempDir dir;
   write_ply_ascii(dir.file("cube.ply"));
   const auto s = scenes::Scene::open(dir.file("cube.ply"), 1, {{"images", 8}, {"size", 192}});
@@ -72,7 +72,7 @@ TEST_CASE("an imported mesh renders through the golden path", "[scenes][import][
   CHECK(p > 30);
 }
 
-TEST_CASE("an imported RGB-D frame renders through the golden path", "[scenes][import][rgbd][golden]") {
+TEST_CASE("scenes: an imported RGB-D frame renders through the golden path", "[scenes][import][rgbd][golden]") {
   TempDir dir;
   write_rgbd(dir);
   const auto frame = scenes::read_rgbd_frame(dir.file("frame.yaml"));

@@ -45,7 +45,7 @@ void write_ply_binary(const std::string& path, bool big, bool truncate = false) 
 
 }  // namespace
 
-TEST_CASE("PLY meshes, ASCII and binary in either byte order, read the same", "[scenes][import]") {
+TEST_CASE("scenes: PLY meshes, ASCII and binary in either byte order, read the same", "[scenes][import]") {
   scenes::test::TempDir dir;
   write_ply_ascii(dir.file("a.ply"));
   write_ply_binary(dir.file("le.ply"), false);
@@ -64,7 +64,7 @@ TEST_CASE("PLY meshes, ASCII and binary in either byte order, read the same", "[
   }
 }
 
-TEST_CASE("an imported mesh becomes a scene with images around it", "[scenes][import]") {
+TEST_CASE("scenes: an imported mesh becomes a scene with images around it", "[scenes][import]") {
   scenes::test::TempDir dir;
   write_ply_ascii(dir.file("cube.ply"));
   const auto s = scenes::Scene::open(dir.file("cube.ply"), 1, {{"images", 6}, {"size", 32}});
@@ -80,7 +80,7 @@ TEST_CASE("an imported mesh becomes a scene with images around it", "[scenes][im
   REQUIRE_THROWS_WITH(scenes::Scene::open(dir.file("cube.ply"), 1, {{"sides", 3}}), Contains("option sides=3: unknown"));
 }
 
-TEST_CASE("OBJ meshes: polygons, negative indices, vertex colours or a colour field", "[scenes][import]") {
+TEST_CASE("scenes: OBJ meshes: polygons, negative indices, vertex colours or a colour field", "[scenes][import]") {
   scenes::test::TempDir dir;
   std::ofstream(dir.file("c.obj")) << "# quad\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0 0 0 1\nv 0 1 0 1 1 1\nvn 0 0 1\n"
                                       "f 1//1 2//1 3//1 4//1\nf -4 -2 -1\n";
@@ -96,7 +96,7 @@ TEST_CASE("OBJ meshes: polygons, negative indices, vertex colours or a colour fi
   CHECK(up.positions[3] == glm::vec3(0, 0, 1));  // +y up turned to +z up
 }
 
-TEST_CASE("bad meshes are errors naming the file", "[scenes][import]") {
+TEST_CASE("scenes: bad meshes are errors naming the file", "[scenes][import]") {
   scenes::test::TempDir dir;
   std::ofstream(dir.file("bad.obj")) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 7\n";
   REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("bad.obj")), dir.file("bad.obj") + ":4: f: vertex index 6 out of range (3 vertices)");
@@ -110,7 +110,7 @@ TEST_CASE("bad meshes are errors naming the file", "[scenes][import]") {
   REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("empty.obj")), Contains("no faces"));
 }
 
-TEST_CASE("an RGB-D frame becomes a reference image with its camera", "[scenes][import][rgbd]") {
+TEST_CASE("scenes: an RGB-D frame becomes a reference image with its camera", "[scenes][import][rgbd]") {
   scenes::test::TempDir dir;
   write_rgbd(dir);
   const auto img = scenes::read_rgbd_frame(dir.file("frame.yaml"));
@@ -137,7 +137,7 @@ TEST_CASE("an RGB-D frame becomes a reference image with its camera", "[scenes][
   CHECK(s.image_camera(0).intrinsics().fy == 31);
 }
 
-TEST_CASE("bad RGB-D frames are errors naming the file and key", "[scenes][import][rgbd]") {
+TEST_CASE("scenes: bad RGB-D frames are errors naming the file and key", "[scenes][import][rgbd]") {
   scenes::test::TempDir dir;
   SECTION("colour and depth of different sizes") {
     write_rgbd(dir, "", 30);

@@ -17,7 +17,7 @@ const std::string sim = WE_SIM_EXE;
 std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 }  // namespace
 
-TEST_CASE("scene list and info", "[scenes][cli]") {
+TEST_CASE("scenes: scene list and info", "[scenes][cli]") {
   we::scenes::test::TempDir dir;
   auto r = run_process(sim + " scene list");
   CHECK(r.exit_code == 0);
@@ -27,7 +27,7 @@ TEST_CASE("scene list and info", "[scenes][cli]") {
   CHECK_THAT(r.out, Contains("images 108 (18 cameras or panoramas)") && Contains("cells 4") && Contains("rot"));
 }
 
-TEST_CASE("scene generate makes a path's cells and writes a scene folder that reads back", "[scenes][cli]") {
+TEST_CASE("scenes: scene generate makes a path's cells and writes a scene folder that reads back", "[scenes][cli]") {
   we::scenes::test::TempDir dir;
   const std::string out = dir.file("town");
   auto r = run_process(sim + " scene generate town --scale 0.03 --option blocks=2 --path rot --previews -o " + out);
@@ -51,7 +51,7 @@ TEST_CASE("scene generate makes a path's cells and writes a scene folder that re
   CHECK_THAT(r.out, Contains("108 (18 cameras or panoramas)") && Contains("48 ready"));  // the folder's files; the rest are made when first used
 }
 
-TEST_CASE("scene truth writes EXR and PNG of a path's frame or of a camera", "[scenes][cli]") {
+TEST_CASE("scenes: scene truth writes EXR and PNG of a path's frame or of a camera", "[scenes][cli]") {
   we::scenes::test::TempDir dir;
   auto r = run_process(sim + " scene truth sphere --frame 3 -o " + dir.file("t"));
   REQUIRE(r.exit_code == 0);
@@ -63,7 +63,7 @@ TEST_CASE("scene truth writes EXR and PNG of a path's frame or of a camera", "[s
   CHECK(we::scenes::read_depth_image(dir.file("e/truth.exr")).z(100, 243) == Approx(3));
 }
 
-TEST_CASE("scene errors are one line and exit code 2", "[scenes][cli]") {
+TEST_CASE("scenes: scene errors are one line and exit code 2", "[scenes][cli]") {
   we::scenes::test::TempDir dir;
   for (const std::string& args : std::vector<std::string>{"info castle", "info town --option blocks",
                                    "truth sphere --frame 999 -o " + dir.file("x"),

@@ -54,7 +54,7 @@ std::string error_of(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("a scene file describes images, panoramas, cells and paths", "[scenes][file]") {
+TEST_CASE("scenes: a scene file describes images, panoramas, cells and paths", "[scenes][file]") {
   const auto s = parse(kScene);
   CHECK(s.name == "demo");
   CHECK(s.width == 320);
@@ -74,7 +74,7 @@ TEST_CASE("a scene file describes images, panoramas, cells and paths", "[scenes]
   CHECK(s.images[2].camera->forward().x == Approx(-1));  // the nx face
 }
 
-TEST_CASE("paths are sampled at 30 Hz: keyframes and the 90-degree-a-second rotation", "[scenes][file]") {
+TEST_CASE("scenes: paths are sampled at 30 Hz: keyframes and the 90-degree-a-second rotation", "[scenes][file]") {
   const auto s = parse(kScene);
   const auto typ = scenes::path_cameras(s, *s.find_path("typ"));
   REQUIRE(typ.size() == 61);  // 2 s at 30 Hz, both ends
@@ -91,7 +91,7 @@ TEST_CASE("paths are sampled at 30 Hz: keyframes and the 90-degree-a-second rota
   for (const auto& c : rot) CHECK(c.center() == glm::dvec3(1, 1, 1));
 }
 
-TEST_CASE("a scene written out reads back with the same cameras, bit for bit", "[scenes][file]") {
+TEST_CASE("scenes: a scene written out reads back with the same cameras, bit for bit", "[scenes][file]") {
   scenes::test::TempDir dir;
   auto s = parse(kScene);
   s.images[7].file = dir.file("images/disk.exr");
@@ -117,7 +117,7 @@ TEST_CASE("a scene written out reads back with the same cameras, bit for bit", "
   CHECK(back.width == 320);
 }
 
-TEST_CASE("scene-file errors name the file, line and key", "[scenes][file]") {
+TEST_CASE("scenes: scene-file errors name the file, line and key", "[scenes][file]") {
   CHECK(error_of("name: x\nimagez: []\n") == "s.yaml:2: imagez: unknown key; expected one of name, generator, output, images, cells, paths");
   CHECK(error_of("images:\n  - name: a\n    camera: {size: 8, fov: 70 deg, eye: [0, 0], target: [1, 0, 0]}\n") ==
         "s.yaml:3: images[0].camera.eye: expected a list of 3 numbers");
@@ -145,6 +145,6 @@ TEST_CASE("scene-file errors name the file, line and key", "[scenes][file]") {
   CHECK(error_of("images:\n  - name: a\n") == "s.yaml:2: images[0]: expected a file, a camera, or a panorama (one of them)");
 }
 
-TEST_CASE("a scene file that cannot be opened says so", "[scenes][file]") {
+TEST_CASE("scenes: a scene file that cannot be opened says so", "[scenes][file]") {
   REQUIRE_THROWS_WITH(scenes::load_scene_file("/nonexistent/s.yaml"), "/nonexistent/s.yaml: cannot open scene file");
 }
