@@ -106,7 +106,10 @@ Scene Scene::open(const std::string& name_or_file, double scale, const std::map<
     }
     return from_mesh(name_or_file, l, y_up);
   }
-  if (fs::exists(name_or_file)) return from_file(name_or_file);
+  // A folder `scene generate --out` wrote stands for its scene.yaml.
+  if (fs::is_directory(name_or_file) && fs::exists(fs::path(name_or_file) / "scene.yaml"))
+    return from_file((fs::path(name_or_file) / "scene.yaml").string());
+  if (fs::is_regular_file(name_or_file)) return from_file(name_or_file);
   std::string names;
   for (const auto& g : generator_list()) names += (names.empty() ? "" : ", ") + g.name;
   throw SceneError(fmt::format("{}: no such scene file or generator; expected a scene file (YAML) or one of {}",

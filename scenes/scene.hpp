@@ -30,7 +30,7 @@ std::string hash_hex(const std::string& text);
 class Scene {
  public:
   // A built-in generator by name, a mesh file (.ply, .obj; options images, distance, elevation, top,
-  // y_up, size), or a scene file; a scene file that names a generator takes its geometry (and,
+  // y_up, size), a scene file, or a folder holding scene.yaml; a scene file that names a generator takes its geometry (and,
   // where it lists none, its images, cells and paths). Throws SceneError.
   static Scene open(const std::string& name_or_file, double scale = 1, const std::map<std::string, double>& options = {});
   static Scene from_generator(const GeneratorSpec& spec);

@@ -46,7 +46,7 @@ TEST_CASE("scenes: scene generate makes a path's cells and writes a scene folder
     CHECK(a->color.rgb == b->color.rgb);
   }
   CHECK(files == 48);
-  r = run_process(sim + " scene info " + out + "/scene.yaml");
+  r = run_process(sim + " scene info " + out);  // the folder stands for its scene.yaml
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Contains("108 (18 cameras or panoramas)") && Contains("48 ready"));  // the folder's files; the rest are made when first used
 }
