@@ -70,3 +70,16 @@ TEST_CASE("run cli: an unknown scene or path is one line, exit 2, and no run fol
   CHECK_THAT(r.err, Catch::Contains("zigzag"));
   CHECK(std::filesystem::is_empty(dir.path));
 }
+
+TEST_CASE("host cli: the efficiency and communication tables for each mode", "[host][cli]") {
+  TempDir dir;
+  const auto out = dir.path / "host";
+  auto r = run_process(sim + " host" + small + " --modes vfc,vfcts -o " + out.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("Efficiency") && Catch::Contains("Communication") && Catch::Contains("vfcts"));
+  CHECK(lines(slurp(out / "host.csv")) == 1 + 2 * 3);  // header, two modes of three frames
+  r = run_process(sim + " host" + small + " --modes vfc,occlusion");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("host.mode: 'occlusion' is not one of the choices"));
+}

@@ -1,0 +1,111 @@
+// `warpengine-sim host`: the host alone along a path, no engine: the paper's section 3.1 table
+// (selected tiles, overlap, error) and appendix 1's communication table, for each selection mode.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "host/host_model.hpp"
+#include "scenes/scene.hpp"
+#include "testbench/cli/app.hpp"
+#include "testbench/cli/run_folder.hpp"
+
+namespace we::cli {
+namespace {
+
+struct ModeFigures {
+  std::string mode;
+  double selected = 0, tiles_per_pixel = 0, overlap = 0, error = 0;
+  double host_mean = 0, host_max = 0, peer_mean = 0, peer_max = 0;
+};
+
+}  // namespace
+
+void add_host_command(CLI::App& app, int argc, char** argv) {
+  struct Options {
+    ConfigOptions config;
+    std::vector<std::string> modes = {"vfc", "vfcts"};
+    std::string out;
+  };
+  auto opts = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("host", "the host alone along the scene's path: the paper's efficiency table "
+                                         "(section 3.1) and communication table (appendix 1) for each selection mode");
+  add_config_options(*cmd, opts->config);
+  cmd->add_option("--modes", opts->modes, "selection modes to compare")->delimiter(',')->capture_default_str();
+  cmd->add_option("-o,--out", opts->out, "also write host.csv (a row a frame and mode), config.yaml, manifest.json here");
+  cmd->callback([opts, argc, argv] {
+    const auto start = std::chrono::steady_clock::now();
+    const config::Config base = opts->config.resolve();
+    for (const auto& m : opts->modes) {
+      config::Config probe = base;
+      probe.set("host.mode=" + m);  // an unknown mode is the config's usual one-line error
+    }
+    const scenes::Scene scene = scenes::Scene::open(base.text("scene.name"), base.real("scene.scale"));
+    std::vector<ibrw::Camera> cameras;
+    for (const auto& c : scene.path_cameras(base.text("scene.path"), base.real("output.rate")))
+      cameras.push_back(host::output_camera(base, c));
+    if (const auto limit = static_cast<std::size_t>(base.integer("sim.frames")); limit > 0 && cameras.size() > limit)
+      cameras.resize(limit);
+
+    std::string csv = "mode,frame,selected_tiles,selected_primitives,tiles_per_pixel,binned,overlap,error_pct,host_tiles,"
+                      "peer_tiles,cache_hits\n";
+    std::vector<ModeFigures> table;
+    const std::size_t total = cameras.size() * opts->modes.size();
+    std::size_t done = 0;
+    for (const auto& m : opts->modes) {
+      config::Config cfg = base;
+      cfg.set("host.mode=" + m);
+      host::HostModel host(cfg, scene);
+      ModeFigures f;
+      f.mode = m;
+      for (std::size_t k = 0; k < cameras.size(); ++k) {
+        const host::HostFigures h = host.plan(cameras[k], static_cast<int>(k), true).figures;
+        csv += fmt::format("{},{},{},{},{:.6f},{},{:.6f},{:.4f},{},{},{}\n", m, k, h.selected_tiles, h.selected_primitives,
+                           h.tiles_per_pixel, h.binned, h.overlap, h.error_percent, h.host_tiles, h.peer_tiles, h.cache_hits);
+        f.selected += double(h.selected_tiles);
+        f.tiles_per_pixel += h.tiles_per_pixel;
+        f.overlap += h.overlap;
+        f.error += h.error_percent;
+        f.host_mean += double(h.host_tiles);
+        f.peer_mean += double(h.peer_tiles);
+        f.host_max = std::max(f.host_max, double(h.host_tiles));
+        f.peer_max = std::max(f.peer_max, double(h.peer_tiles));
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (s > 2) std::fprintf(stderr, "\rwarpengine-sim: %s frame %zu/%zu, %.0f s  ", m.c_str(), ++done, total, s);
+      }
+      const double n = cameras.empty() ? 1.0 : double(cameras.size());
+      f.selected /= n, f.tiles_per_pixel /= n, f.overlap /= n, f.error /= n, f.host_mean /= n, f.peer_mean /= n;
+      table.push_back(f);
+    }
+    if (done) std::fprintf(stderr, "\n");
+
+    std::string text = fmt::format("{} along '{}', {} frames, {}x{} output, {}x{}-pixel regions, {} nodes ({} allocation)\n\n",
+                                   base.text("scene.name"), base.text("scene.path"), cameras.size(),
+                                   base.resolution("output.resolution").width, base.resolution("output.resolution").height,
+                                   base.integer("region.width"), base.integer("region.height"), base.integer("nodes"),
+                                   base.choice("host.allocation"));
+    text += "Efficiency (paper 3.1; means over the path)\n";
+    text += fmt::format("  {:<8} {:>12} {:>14} {:>9} {:>10}\n", "mode", "sel. tiles", "tiles/pixel", "overlap", "error %");
+    for (const auto& f : table)
+      text += fmt::format("  {:<8} {:>12.0f} {:>14.4f} {:>9.3f} {:>10.2f}\n", f.mode, f.selected, f.tiles_per_pixel,
+                          f.overlap, f.error);
+    text += fmt::format("\nCommunication (paper appendix 1; tiles a frame, {} cache policy)\n", base.choice("host.cache_policy"));
+    text += fmt::format("  {:<8} {:>10} {:>10} {:>11} {:>11}\n", "mode", "host avg", "host max", "nodes avg", "nodes max");
+    for (const auto& f : table)
+      text += fmt::format("  {:<8} {:>10.0f} {:>10.0f} {:>11.0f} {:>11.0f}\n", f.mode, f.host_mean, f.host_max, f.peer_mean,
+                          f.peer_max);
+    fmt::print("{}", text);
+    if (opts->out.empty()) return;
+    RunFolder folder(opts->out);
+    folder.write("host.txt", text);
+    folder.write("host.csv", csv);
+    folder.write("config.yaml", base.to_yaml());
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    folder.write("manifest.json", manifest_json(command_line(argc, argv), wall));
+    fmt::print(stderr, "warpengine-sim: wrote {}\n", folder.commit().string());
+  });
+}
+
+}  // namespace we::cli
