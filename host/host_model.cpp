@@ -29,6 +29,15 @@ ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_c
                       path_camera.rotation(), path_camera.center());
 }
 
+std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::Scene& scene) {
+  std::vector<ibrw::Camera> cameras;
+  for (const auto& c : scene.path_cameras(cfg.text("scene.path"), cfg.real("output.rate")))
+    cameras.push_back(output_camera(cfg, c));
+  if (const auto limit = static_cast<std::size_t>(cfg.integer("sim.frames")); limit > 0 && cameras.size() > limit)
+    cameras.resize(limit);
+  return cameras;
+}
+
 HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)
     : cfg_(cfg), scene_(scene), kp_(kernel_params(cfg)), grid_(RegionGrid::from_config(cfg)),
       segments_(cfg.choice("host.mode") == "vfcts"), max_segments_(static_cast<int>(cfg.integer("host.segments"))),

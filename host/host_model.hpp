@@ -29,6 +29,9 @@ ibrw::KernelParams kernel_params(const config::Config& cfg);
 // The desired camera of a path camera at the config's output resolution and field of view.
 ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_camera);
 
+// The desired cameras of the config's scene.path at output.rate, cut to sim.frames (0: all).
+std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::Scene& scene);
+
 // A selected tile or tile segment: what a bin entry points to.
 struct Primitive {
   std::uint32_t image = 0;              // scene image index

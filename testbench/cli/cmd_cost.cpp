@@ -36,10 +36,7 @@ void add_cost_command(CLI::App& app, int argc, char** argv) {
     RunFolder folder(opts->out);
     folder.write("cost.txt", text);
     folder.write("cost.json", json);
-    folder.write("config.yaml", cfg.to_yaml());
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    folder.write("manifest.json", manifest_json(command_line(argc, argv), wall));
-    fmt::print(stderr, "warpengine-sim: wrote {}\n", folder.commit().string());
+    fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(folder, cfg, command_line(argc, argv), start).string());
   });
 }
 

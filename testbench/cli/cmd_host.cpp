@@ -43,11 +43,7 @@ void add_host_command(CLI::App& app, int argc, char** argv) {
       probe.set("host.mode=" + m);  // an unknown mode is the config's usual one-line error
     }
     const scenes::Scene scene = scenes::Scene::open(base.text("scene.name"), base.real("scene.scale"));
-    std::vector<ibrw::Camera> cameras;
-    for (const auto& c : scene.path_cameras(base.text("scene.path"), base.real("output.rate")))
-      cameras.push_back(host::output_camera(base, c));
-    if (const auto limit = static_cast<std::size_t>(base.integer("sim.frames")); limit > 0 && cameras.size() > limit)
-      cameras.resize(limit);
+    const std::vector<ibrw::Camera> cameras = host::output_path(base, scene);
 
     std::string csv = "mode,frame,selected_tiles,selected_primitives,tiles_per_pixel,binned,overlap,error_pct,host_tiles,"
                       "peer_tiles,cache_hits\n";
@@ -101,10 +97,7 @@ void add_host_command(CLI::App& app, int argc, char** argv) {
     RunFolder folder(opts->out);
     folder.write("host.txt", text);
     folder.write("host.csv", csv);
-    folder.write("config.yaml", base.to_yaml());
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    folder.write("manifest.json", manifest_json(command_line(argc, argv), wall));
-    fmt::print(stderr, "warpengine-sim: wrote {}\n", folder.commit().string());
+    fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(folder, base, command_line(argc, argv), start).string());
   });
 }
 

@@ -103,14 +103,9 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const config::Config cfg = opts->config.resolve();
     const scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
-    std::vector<ibrw::Camera> cameras;
-    for (const auto& c : scene.path_cameras(cfg.text("scene.path"), cfg.real("output.rate")))
-      cameras.push_back(host::output_camera(cfg, c));
-    if (const auto limit = static_cast<std::size_t>(cfg.integer("sim.frames")); limit > 0 && cameras.size() > limit)
-      cameras.resize(limit);
+    const std::vector<ibrw::Camera> cameras = host::output_path(cfg, scene);
 
     RunFolder folder(opts->out);
-    folder.write("config.yaml", cfg.to_yaml());
     PathSource source(cfg, scene, cameras, folder, !opts->no_truth);
     const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
     const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string());
@@ -120,9 +115,8 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     const RunSummary summary = summarize(records);
     folder.write("stats.csv", stats_csv(records));
     folder.write("summary.json", summary_json(summary, cfg));
+    const auto& where = finish(folder, cfg, command_line(argc, argv), start);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    folder.write("manifest.json", manifest_json(command_line(argc, argv), wall));
-    const auto& where = folder.commit();
     fmt::print("{}", summary_table(summary, cfg));
     fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall, records.empty() ? 0.0 : wall / double(records.size()));
     fmt::print("outputs: {}\n", where.string());

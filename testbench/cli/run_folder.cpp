@@ -65,6 +65,14 @@ const fs::path& RunFolder::commit() {
   return target_;
 }
 
+const fs::path& finish(RunFolder& folder, const config::Config& cfg, const std::string& command_line,
+                       std::chrono::steady_clock::time_point start) {
+  folder.write("config.yaml", cfg.to_yaml());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  folder.write("manifest.json", manifest_json(command_line, wall));
+  return folder.commit();
+}
+
 std::string json_quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {

@@ -3,8 +3,11 @@
 // leaves the earlier folder untouched and no half-written results.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <string>
+
+#include "model/config/config.hpp"
 
 namespace we::cli {
 
@@ -35,6 +38,11 @@ class RunFolder {
 // The manifest beside every result: program, version, git revision, SystemC, compiler, command
 // line, start time (UTC) and wall time in seconds, as JSON.
 std::string manifest_json(const std::string& command_line, double wall_time_s);
+
+// Writes config.yaml (the resolved config) and manifest.json (wall time from `start`) into the
+// folder, and commits it. Returns the target.
+const std::filesystem::path& finish(RunFolder& folder, const config::Config& cfg, const std::string& command_line,
+                                    std::chrono::steady_clock::time_point start);
 
 // JSON string literal for `s`.
 std::string json_quote(const std::string& s);
