@@ -45,6 +45,7 @@ int sky_pixels(const ibrw::DepthImage& img) {
 }  // namespace
 
 TEST_CASE("scenes: reference images sample at the output's rate", "[scenes][generators]") {
+  scenes::test::TempDir dir;  // a private cache: the user's may hold the town already
   CHECK(scenes::reference_size(1, 720, 70) == 1024);  // VGA at 70 degrees: 1K x 1K faces
   CHECK(scenes::reference_size(kTiny, 720, 70) == 48);
   CHECK(scenes::reference_size(0.001, 720, 70) == 16);
