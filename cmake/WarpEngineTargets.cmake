@@ -36,5 +36,7 @@ function(we_test name)
   target_link_libraries(${name} PRIVATE ${runner} ${A_DEPS})
   catch_discover_tests(${name}
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
-    PROPERTIES ENVIRONMENT "SC_COPYRIGHT_MESSAGE=DISABLE;WE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    # Tests make their scenes in the build tree, never in the user's cache. (One variable only:
+    # catch_discover_tests splits a property's value at semicolons. The runners silence SystemC's banner.)
+    PROPERTIES ENVIRONMENT "WARPENGINE_CACHE=${PROJECT_BINARY_DIR}/test-cache")
 endfunction()
