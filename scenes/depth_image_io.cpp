@@ -190,18 +190,24 @@ std::vector<float> tile_depth_ranges(const ibrw::DepthImage& image, int tile) {
   return r;
 }
 
-void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
-  const int w = image.width(), h = image.height();
+namespace {
+
+// Writes colour, the camera and, when `with_depth` is given (the same image), Z and its per-tile
+// ranges: one writer for reference images and for frames.
+void write_exr(const std::string& path, const ibrw::Camera& camera, const ibrw::Image& color,
+               const ibrw::DepthImage* with_depth) {
+  const std::vector<float>* depth = with_depth ? &with_depth->depth : nullptr;
+  const int w = color.width, h = color.height;
   const std::size_t n = static_cast<std::size_t>(w) * h;
-  if (w <= 0 || h <= 0 || image.color.rgb.size() != n || image.depth.size() != n)
+  if (w <= 0 || h <= 0 || color.rgb.size() != n || (depth && depth->size() != n))
     throw SceneError(fail(path, fmt::format("cannot write a {}x{} image with {} colours and {} depths", w, h,
-                                            image.color.rgb.size(), image.depth.size())));
-  if (image.camera.width() != w || image.camera.height() != h)
-    throw SceneError(fail(path, fmt::format("camera is {}x{} but the image is {}x{}", image.camera.width(),
-                                            image.camera.height(), w, h)));
+                                            color.rgb.size(), depth ? depth->size() : 0)));
+  if (camera.width() != w || camera.height() != h)
+    throw SceneError(fail(path, fmt::format("camera is {}x{} but the image is {}x{}", camera.width(),
+                                            camera.height(), w, h)));
   std::vector<Imath::half> rgb(3 * n);
   for (std::size_t p = 0; p < n; ++p)
-    for (int k = 0; k < 3; ++k) rgb[3 * p + k] = Imath::half(image.color.rgb[p][k]);
+    for (int k = 0; k < 3; ++k) rgb[3 * p + k] = Imath::half(color.rgb[p][k]);
 
   Imf::Header header(w, h);
   header.compression() = Imf::ZIP_COMPRESSION;  // lossless, for half and float alike
@@ -209,22 +215,24 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
   // on 16 x 16 tiles is twice as slow and 70% larger.
   header.setTileDescription(Imf::TileDescription(kStorageTile, kStorageTile, Imf::ONE_LEVEL));
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::HALF));
-  header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
-  const Imath::M44d w2c = world_to_camera(image.camera);
+  if (depth) header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+  const Imath::M44d w2c = world_to_camera(camera);
   Imf::addWorldToCamera(header, Imath::M44f(w2c));
-  Imf::addWorldToNDC(header, Imath::M44f(world_to_ndc(image.camera)));
+  Imf::addWorldToNDC(header, Imath::M44f(world_to_ndc(camera)));
   header.insert(kExactWorldToCamera, Imf::M44dAttribute(w2c));
-  header.insert(kIntrinsics, Imf::M33dAttribute(intrinsics_matrix(image.camera)));
-  header.insert(kTileDepthRange, Imf::FloatVectorAttribute(tile_depth_ranges(image, kRangeTile)));
+  header.insert(kIntrinsics, Imf::M33dAttribute(intrinsics_matrix(camera)));
 
   Imf::FrameBuffer fb;
   const std::size_t px = 3 * sizeof(Imath::half);
   const char* names[3] = {"R", "G", "B"};
   for (int k = 0; k < 3; ++k)
     fb.insert(names[k], Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgb.data() + k), px, px * w));
-  // OpenEXR's Slice takes a mutable pointer even for writing; it does not write through it.
-  fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(image.depth.data())),
-                            sizeof(float), sizeof(float) * w));
+  if (depth) {
+    header.insert(kTileDepthRange, Imf::FloatVectorAttribute(tile_depth_ranges(*with_depth, kRangeTile)));
+    // OpenEXR's Slice takes a mutable pointer even for writing; it does not write through it.
+    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(depth->data())),
+                              sizeof(float), sizeof(float) * w));
+  }
   use_all_cores();
   const auto tmp = temporary_beside(path);
   try {
@@ -237,6 +245,16 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
     throw SceneError(fail(path, fmt::format("cannot write: {}", e.what())));
   }
   commit_file(tmp, path);
+}
+
+}  // namespace
+
+void write_depth_image(const std::string& path, const ibrw::DepthImage& image) {
+  write_exr(path, image.camera, image.color, &image);
+}
+
+void write_color_image(const std::string& path, const ibrw::Camera& camera, const ibrw::Image& image) {
+  write_exr(path, camera, image, nullptr);
 }
 
 ibrw::Camera read_depth_image_camera(const std::string& path) { return DepthImageReader(path).camera(); }

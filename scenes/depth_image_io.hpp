@@ -25,6 +25,9 @@ namespace we::scenes {
 // then a rename. Throws SceneError.
 void write_depth_image(const std::string& path, const ibrw::DepthImage& image);
 
+// A rendered frame: colour and the camera, no Z (reading it as a depth image fails on the missing Z).
+void write_color_image(const std::string& path, const ibrw::Camera& camera, const ibrw::Image& image);
+
 // Reads and validates a depth image: R, G, B and Z present, all full resolution, a camera whose size
 // matches the data window, no NaN or negative depth, the file complete. Throws SceneError naming the
 // file and what is wrong.

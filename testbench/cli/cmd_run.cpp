@@ -47,6 +47,7 @@ class PathSource final : public host::FrameSource {
     if (renderer_) {
       const std::string base = fmt::format("frames/{:04d}", job.frame);
       scenes::write_png(folder_.path(base + ".png").string(), renderer_->image());
+      scenes::write_color_image(folder_.path(base + ".exr").string(), frame_->camera, renderer_->image());
       r.image.hole_fraction = ibrw::hole_fraction(renderer_->holes());
       if (truth_) {
         // Supersampled like the warpbuffer, so an aliased truth does not count against a filtered frame.

@@ -23,7 +23,7 @@ TEST_CASE("run cli: writes frames, stats, summary, trace, config and manifest", 
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("sustained fps") && Catch::Contains("overlap factor"));
-  for (const char* f : {"frames/0000.png", "frames/0002.png", "stats.csv", "summary.json", "trace.vcd", "config.yaml",
+  for (const char* f : {"frames/0000.png", "frames/0002.png", "frames/0002.exr", "stats.csv", "summary.json", "trace.vcd", "config.yaml",
                         "manifest.json"}) {
     INFO(f);
     CHECK(std::filesystem::exists(out / f));

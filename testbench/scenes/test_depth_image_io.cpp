@@ -270,3 +270,16 @@ TEST_CASE("scenes: a bad depth is found in the window that holds it", "[scenes][
   CHECK(r.read(0, 2, 8, 6).depth.size() == 48);
   REQUIRE_THROWS_WITH(r.read(4, 0, 4, 4), dir.file("nan.exr") + ": bad depth nan at pixel (5, 0); expected a depth >= 0 or +inf (sky)");
 }
+
+TEST_CASE("scenes: a rendered frame is written with its camera and no Z", "[scenes][exr]") {
+  scenes::test::TempDir dir;
+  const auto img = sample_image();
+  const std::string path = dir.file("frame.exr");
+  scenes::write_color_image(path, img.camera, img.color);
+  Imf::InputFile in(path.c_str());
+  CHECK(in.header().channels().findChannel("R") != nullptr);
+  CHECK(in.header().channels().findChannel("Z") == nullptr);
+  const auto cam = scenes::read_depth_image_camera(path);
+  CHECK(cam.intrinsics().cx == Approx(img.camera.intrinsics().cx));
+  CHECK_THROWS_WITH(scenes::read_depth_image(path), Contains(path) && Contains("Z"));
+}
