@@ -1,0 +1,278 @@
+#!/usr/bin/env python3
+"""Writes summary.json and summary.md of one scripts/bench results folder (its only argument).
+
+Every number comes from that folder's files: bench_ibrw.json and bench_scenes.json (Google Benchmark),
+runs/<case>.measure.json (wall time and peak resident memory measured around the process) and
+runs/<case>/{manifest,summary}.json (the run's own figures). Targets are issue 8's; a figure whose
+measurement is missing is reported as not measured, never estimated.
+"""
+import json
+import os
+import statistics
+import sys
+
+res = sys.argv[1]
+
+
+def load(*parts):
+    path = os.path.join(res, *parts)
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+machine = load("machine.json") or {}
+quick = bool(machine.get("quick"))
+
+# --- Google Benchmark results: per run_name, the iterations' counters; median, min, max. --------------
+
+
+def bench_runs(doc):
+    runs = {}
+    for b in (doc or {}).get("benchmarks", []):
+        if b.get("run_type", "iteration") != "iteration" or b.get("error_occurred"):
+            continue
+        runs.setdefault(b.get("run_name", b["name"]), []).append(b)
+    return runs
+
+
+ibrw = load("bench_ibrw.json")
+scenes = load("bench_scenes.json")
+ibrw_runs = bench_runs(ibrw)
+scene_runs = bench_runs(scenes)
+TO_S = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+
+
+def stat(runs, name, key):
+    """Median, min, max and count of a counter (or 'real_time_s') over a benchmark's repetitions."""
+    rs = runs.get(name)
+    if not rs:
+        return None
+    if key == "real_time_s":
+        vals = [r["real_time"] * TO_S[r.get("time_unit", "ns")] for r in rs]
+    else:
+        vals = [r[key] for r in rs if key in r]
+    if not vals:
+        return None
+    return {"median": statistics.median(vals), "min": min(vals), "max": max(vals), "count": len(vals)}
+
+
+# --- Whole runs. -------------------------------------------------------------------------------------
+
+CASES = ["startup"] + [f"{f}-{d}" for f in ("analytic", "lt", "at") for d in ("predicted", "counts", "image")] + [
+    "long-lt-image", "hdtv-lt-image"]
+runs = {}
+for name in CASES:
+    meas = load("runs", name + ".measure.json")
+    man = load("runs", name, "manifest.json")
+    summ = load("runs", name, "summary.json")
+    if not (meas and man and summ) or meas.get("rc") != 0:
+        continue
+    args = open(os.path.join(res, "runs", name + ".args")).read().strip()
+    frames = summ["frames"]
+    runs[name] = {
+        "args": args,
+        "fidelity": summ.get("fidelity"),
+        "detail": summ.get("detail"),
+        "frames": frames,
+        "wall_time_s": man["wall_time_s"],
+        "wall_s_per_frame": man["wall_time_s"] / frames,
+        "process_wall_s": meas["wall_s"],
+        "peak_rss_MiB": meas["peak_rss_MiB"],
+        "sustained_fps_paper": summ.get("sustained_fps_paper"),
+        "sustained_fps_modeled": summ.get("sustained_fps_modeled"),
+        "worst_frame_bottleneck": summ.get("worst_frame_bottleneck"),
+        "mean_overlap": summ.get("mean_overlap"),
+        "mean_n": summ.get("mean_n"),
+        "mean_selected_tiles": summ.get("mean_selected_tiles"),
+    }
+startup = runs.get("startup", {}).get("wall_time_s")
+for name, r in runs.items():
+    # The work beyond the fixed start-up (opening the scene, loading the cell's images), a frame.
+    if name != "startup" and startup is not None:
+        r["beyond_startup_s_per_frame"] = max(r["wall_time_s"] - startup, 0.0) / r["frames"]
+
+# --- Figures and targets. ----------------------------------------------------------------------------
+
+figures = []
+
+
+def figure(name, value, unit, target=None, op=None, bound=None, note=None, judge=True):
+    """One figure; with op ('>=', '<=', '<') and bound, whether it meets its target (None: not judged)."""
+    met = None
+    if value is not None and op is not None and judge:
+        met = {"≥": value >= bound, "≤": value <= bound, "<": value < bound}[op]
+    figures.append({"figure": name, "value": value, "unit": unit,
+                    "target": f"{op} {target if target is not None else bound}" if op else None,
+                    "met": met, "note": note})
+
+
+def ratio(num, den, key="wall_s_per_frame"):
+    a, b = runs.get(num, {}).get(key), runs.get(den, {}).get(key)
+    return a / b if a is not None and b else None
+
+
+def note_beyond(num, den):
+    r = ratio(num, den, "beyond_startup_s_per_frame")
+    return None if r is None else f"beyond start-up: {r:.2f}x"
+
+
+rast1 = stat(ibrw_runs, "BM_Rasterize/real_time/threads:1", "subsamples/s")
+rast2 = stat(ibrw_runs, "BM_Rasterize/real_time/threads:2", "subsamples/s")
+n_bench = stat(ibrw_runs, "BM_Rasterize/real_time/threads:1", "n")
+figure("forward rasterization, 1 thread (median)", rast1 and rast1["median"] / 1e6, "M subsamples/s a core",
+       op="≥", bound=300, note=n_bench and f"n = {n_bench['median']:.2f} subsamples a sample")
+figure("forward rasterization, 2 threads over 1", rast1 and rast2 and rast2["median"] / rast1["median"], "x",
+       op="≥", bound=1.8)
+figure("golden renderer over llvmpipe", None, "x", op="≥", bound=6,
+       note="not measured: no llvmpipe peer and no golden-renderer command yet")
+lt_img = ratio("lt-image", "analytic-image")
+figure("lt + image over analytic + image", lt_img, "x (wall time a frame)", op="≤", bound=1.2,
+       note="analytic + image stands in for the golden renderer: the same host planning, kernels and frames, "
+            "no SystemC engine; " + (note_beyond("lt-image", "analytic-image") or ""))
+figure("at + image over analytic + image", ratio("at-image", "analytic-image"), "x (wall time a frame)", op="≤",
+       bound=2, note="as above; " + (note_beyond("at-image", "analytic-image") or ""))
+figure("analytic + predicted speed-up over lt + image", ratio("lt-image", "analytic-predicted"),
+       "x (wall time a frame)", op="≥", bound=50, note=note_beyond("lt-image", "analytic-predicted"))
+for f in ("analytic", "lt", "at"):
+    figure(f"counts speed-up over image, at {f}", ratio(f"{f}-image", f"{f}-counts"), "x (wall time a frame)",
+           op="≥", bound=5, note=note_beyond(f"{f}-image", f"{f}-counts"))
+long_run = runs.get("long-lt-image")
+figure("town, VGA, 4 nodes, typ at lt + image: wall time", long_run and long_run["wall_time_s"], "s",
+       op="<", bound=120,
+       judge=bool(long_run and long_run["frames"] == 300 and float(machine.get("scale", 0)) == 1.0),
+       note=(f"{long_run['frames']} frames at scale {machine.get('scale')}" + (
+           "" if long_run["frames"] == 300 and float(machine.get("scale", 0)) == 1.0
+           else "; not the target's case (300 frames, scale 1): not judged")) if long_run
+       else "not measured: run scripts/bench --long")
+hdtv = runs.get("hdtv-lt-image")
+figure("town at HDTV, lt + image: peak resident memory", hdtv and hdtv["peak_rss_MiB"], "MiB", op="<", bound=4096,
+       judge=bool(hdtv) and not quick,
+       note=(f"{hdtv['frames']} frames, scene.scale {machine.get('scale')} (the VGA-rate cache)"
+             + ("; --quick: not judged" if quick else "")) if hdtv else "not measured: run scripts/bench --long")
+figure("callgrind instructions a sample and a subsample", None, "instructions", note="not measured yet (issue 8)")
+
+# --- Tables. -----------------------------------------------------------------------------------------
+
+
+def fmt(v, digits=3):
+    if v is None:
+        return "not measured"
+    if isinstance(v, str):
+        return v
+    a = abs(v)
+    if a >= 1000:
+        return f"{v:,.0f}"
+    if a >= 100:
+        return f"{v:.0f}" if digits <= 3 else f"{v:.1f}"
+    if a >= 10:
+        return f"{v:.1f}"
+    if a >= 1:
+        return f"{v:.2f}"
+    return f"{v:.3g}"
+
+
+KERNELS = [
+    ("BM_Rasterize", "forward rasterization (tiles warped beforehand)", [("subsamples/s", 1e6, "M subsamples/s"),
+                                                                         ("samples/s", 1e6, "M samples/s")]),
+    ("BM_WarpAndRasterize", "warp and forward rasterization (a region's bin)", [("subsamples/s", 1e6, "M subsamples/s"),
+                                                                               ("samples/s", 1e6, "M samples/s")]),
+    ("BM_Warp", "warp alone (footprint, quad setup)", [("samples/s", 1e6, "M samples/s")]),
+    ("BM_Reconstruct", "reconstruction of a 128x128 region", [("pixels/s", 1e6, "M pixels/s")]),
+]
+kernel_rows = []
+for bm, what, keys in KERNELS:
+    for threads in (1, 2):
+        name = f"{bm}/real_time/threads:{threads}"
+        for key, div, unit in keys:
+            s = stat(ibrw_runs, name, key)
+            if s is None:
+                continue
+            kernel_rows.append({"benchmark": name, "what": what, "threads": threads, "unit": unit,
+                                "median": s["median"] / div, "min": s["min"] / div, "max": s["max"] / div,
+                                "repetitions": s["count"]})
+
+SCENE = [
+    ("BM_FaceWriteRead/0/real_time", "write one 1024x1024 face (EXR)", None),
+    ("BM_FaceWriteRead/1/real_time", "write and read back one face", None),
+    ("BM_TownCellRayCast/100/iterations:1/real_time", "ray cast the town's first cell, scale 1 (48 faces)", "rays/s"),
+    ("BM_TownCellRayCast/25/iterations:1/real_time", "ray cast the town's first cell, scale 0.25", "rays/s"),
+    ("BM_TownCellGenerate/100/iterations:1/real_time", "generate the first cell, scale 1, into a fresh cache", "rays/s"),
+]
+scene_rows = []
+for name, what, rate in SCENE:
+    t = stat(scene_runs, name, "real_time_s")
+    if t is None:
+        continue
+    row = {"benchmark": name, "what": what, "time_s": t["median"]}
+    if rate:
+        r = stat(scene_runs, name, rate)
+        row["M_rays_per_s"] = r and r["median"] / 1e6
+    scene_rows.append(row)
+
+summary = {"machine": machine, "figures": figures, "kernels": kernel_rows, "scenes": scene_rows, "runs": runs}
+with open(os.path.join(res, "summary.json"), "w") as f:
+    json.dump(summary, f, indent=2)
+
+# --- summary.md. ------------------------------------------------------------------------------------
+
+md = []
+mode = "--quick" if quick else "full"
+md.append(f"# warpengine-sim benchmarks, {machine.get('stamp')} ({mode}{', --long' if machine.get('long') else ''})")
+md.append("")
+md.append(f"git {machine.get('git_revision')}{' (uncommitted changes in the tree)' if machine.get('git_dirty') else ''}; "
+          f"{machine.get('host')}: {machine.get('cores')} cores, {machine.get('cpu')}; "
+          f"load average {machine.get('load_start')} at the start, {machine.get('load_end')} at the end. "
+          f"Kernel benchmarks: median of {machine.get('repetitions')} repetitions. Whole runs: the town along typ, "
+          f"VGA, 4 nodes, scene.scale {machine.get('scale')}, {machine.get('frames')} frames, sim.trace=false, --no-truth.")
+md.append("")
+md.append("## Targets (issue 8)")
+md.append("")
+md.append("| figure | measured | unit | target | met | note |")
+md.append("|---|---|---|---|---|---|")
+for fg in figures:
+    met = {True: "yes", False: "**no**", None: "-"}[fg["met"]]
+    md.append(f"| {fg['figure']} | {fmt(fg['value'])} | {fg['unit']} | {fg['target'] or '-'} | {met} | {fg['note'] or ''} |")
+judged = [fg for fg in figures if fg["met"] is not None]
+md.append("")
+md.append(f"{sum(fg['met'] for fg in judged)} of {len(judged)} judged targets met; "
+          f"{sum(fg['value'] is None for fg in figures)} figures not measured by this run.")
+md.append("")
+md.append("## Kernels (bench_ibrw)")
+md.append("")
+md.append("| benchmark | threads | median | min | max | unit |")
+md.append("|---|---|---|---|---|---|")
+for k in kernel_rows:
+    md.append(f"| {k['what']} | {k['threads']} | {fmt(k['median'])} | {fmt(k['min'])} | {fmt(k['max'])} | {k['unit']} |")
+md.append("")
+md.append("Rates of 2 threads are totals over both threads.")
+md.append("")
+md.append("## Scene generation (bench_scenes, once each)")
+md.append("")
+md.append("| benchmark | time (s) | M rays/s |")
+md.append("|---|---|---|")
+for s in scene_rows:
+    md.append(f"| {s['what']} | {fmt(s['time_s'])} | {fmt(s.get('M_rays_per_s')) if 'M_rays_per_s' in s else '-'} |")
+md.append("")
+md.append("## Whole runs (warpengine-sim run)")
+md.append("")
+md.append("Wall time from the run's manifest.json (wall_time_s), a frame = wall time / summary.json frames; "
+          "beyond start-up subtracts the 1-frame analytic + predicted run's wall time (opening the scene, "
+          "loading the cell's images) first. Peak memory: the process's maximum resident set.")
+md.append("")
+md.append("| case | frames | wall (s) | s a frame | s a frame beyond start-up | peak (MiB) | sustained fps (paper) "
+          "| sustained fps (modeled) | mean overlap | mean n |")
+md.append("|---|---|---|---|---|---|---|---|---|---|")
+for name, r in runs.items():
+    md.append(f"| {name} | {r['frames']} | {fmt(r['wall_time_s'])} | {fmt(r['wall_s_per_frame'])} | "
+              f"{fmt(r.get('beyond_startup_s_per_frame')) if name != 'startup' else '-'} | {fmt(r['peak_rss_MiB'])} | "
+              f"{fmt(r['sustained_fps_paper'])} | {fmt(r['sustained_fps_modeled'])} | {fmt(r['mean_overlap'])} | "
+              f"{fmt(r['mean_n'])} |")
+missing = [c for c in CASES[:10] if c not in runs]
+if missing:
+    md.append("")
+    md.append("Missing (failed or not run): " + ", ".join(missing))
+md.append("")
+with open(os.path.join(res, "summary.md"), "w") as f:
+    f.write("\n".join(md))
