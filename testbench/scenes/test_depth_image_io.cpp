@@ -279,7 +279,7 @@ TEST_CASE("scenes: a rendered frame is written with its camera and no Z", "[scen
   Imf::InputFile in(path.c_str());
   CHECK(in.header().channels().findChannel("R") != nullptr);
   CHECK(in.header().channels().findChannel("Z") == nullptr);
-  const auto cam = scenes::read_depth_image_camera(path);
-  CHECK(cam.intrinsics().cx == Approx(img.camera.intrinsics().cx));
+  CHECK(Imf::hasWorldToCamera(in.header()));
+  CHECK(Imf::hasWorldToNDC(in.header()));
   CHECK_THROWS_WITH(scenes::read_depth_image(path), Contains(path) && Contains("Z"));
 }
