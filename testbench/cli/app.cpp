@@ -46,6 +46,7 @@ int run(int argc, char** argv) {
   add_scene_commands(app);
   add_run_command(app, argc, argv);
   add_host_command(app, argc, argv);
+  add_render_command(app, argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -29,6 +29,7 @@ void add_cost_command(CLI::App& app, int argc, char** argv);
 void add_scene_commands(CLI::App& app);
 void add_run_command(CLI::App& app, int argc, char** argv);
 void add_host_command(CLI::App& app, int argc, char** argv);
+void add_render_command(CLI::App& app, int argc, char** argv);
 
 // Parses and runs; returns the process exit code.
 int run(int argc, char** argv);

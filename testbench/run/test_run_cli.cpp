@@ -83,3 +83,23 @@ TEST_CASE("host cli: the efficiency and communication tables for each mode", "[h
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("host.mode: 'occlusion' is not one of the choices"));
 }
+
+TEST_CASE("render cli: one golden frame with its quality figures, forward beating splat", "[render][cli]") {
+  TempDir dir;
+  const std::string opts = " --scene step --set scene.scale=0.2 --set output.resolution=160x108 --frame 10";
+  auto r = run_process(sim + " render" + opts + " -o " + (dir.path / "fwd").string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  for (const char* f : {"render.exr", "render.png", "truth.png", "render.txt", "manifest.json"}) {
+    INFO(f);
+    CHECK(std::filesystem::exists(dir.path / "fwd" / f));
+  }
+  CHECK_THAT(r.out, Catch::Contains("PSNR") && Catch::Contains("n = "));
+  auto psnr = [](const std::string& out) { return std::stod(out.substr(out.find("PSNR ") + 5)); };
+  const auto s = run_process(sim + " render" + opts + " --set reconstruction.method=splat -o " + (dir.path / "splat").string());
+  REQUIRE(s.exit_code == 0);
+  CHECK(psnr(r.out) > psnr(s.out));
+  r = run_process(sim + " render --scene step --set scene.scale=0.2 --frame 100000");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("--frame 100000"));
+}

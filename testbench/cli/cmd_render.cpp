@@ -1,0 +1,93 @@
+// `warpengine-sim render`: one frame by the golden renderer, the kernels without the architecture,
+// from the reference images of the camera's cell; written as EXR and PNG and measured against the
+// ray-cast ground truth.
+#include <chrono>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "host/host_model.hpp"
+#include "model/ibrw/metrics.hpp"
+#include "model/ibrw/render.hpp"
+#include "scenes/depth_image_io.hpp"
+#include "scenes/scene.hpp"
+#include "testbench/cli/app.hpp"
+#include "testbench/cli/run_folder.hpp"
+
+namespace we::cli {
+
+void add_render_command(CLI::App& app, int argc, char** argv) {
+  struct Options {
+    ConfigOptions config;
+    std::string scene, path, out = "runs/render";
+    int frame = 0;
+    std::vector<double> eye, target;
+  };
+  auto opts = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("render", "render one frame with the golden renderer (no architecture) and compare "
+                                           "it with the ground truth");
+  add_config_options(*cmd, opts->config);
+  cmd->add_option("--scene", opts->scene, "the scene (sets scene.name)");
+  cmd->add_option("--path", opts->path, "the camera path (sets scene.path)");
+  cmd->add_option("--frame", opts->frame, "frame of the path, from 0")->check(CLI::NonNegativeNumber);
+  auto* eye = cmd->add_option("--eye", opts->eye, "a camera given directly: its centre X,Y,Z")->delimiter(',')->expected(3);
+  cmd->add_option("--target", opts->target, "... and the point it looks at X,Y,Z")->delimiter(',')->expected(3)->needs(eye);
+  eye->needs("--target");
+  cmd->add_option("-o,--out", opts->out, "output folder (render.exr, render.png, truth.png, config.yaml, manifest.json)")
+      ->capture_default_str();
+  cmd->callback([opts, argc, argv] {
+    const auto start = std::chrono::steady_clock::now();
+    ConfigOptions co = opts->config;
+    if (!opts->scene.empty()) co.sets.insert(co.sets.begin(), "scene.name=" + opts->scene);
+    if (!opts->path.empty()) co.sets.insert(co.sets.begin(), "scene.path=" + opts->path);
+    const config::Config cfg = co.resolve();
+    const scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
+    ibrw::Camera camera;
+    if (!opts->eye.empty()) {
+      const auto res = cfg.resolution("output.resolution");
+      camera = ibrw::Camera::look_at(res.width, res.height, cfg.real("output.fov"),
+                                     {opts->eye[0], opts->eye[1], opts->eye[2]},
+                                     {opts->target[0], opts->target[1], opts->target[2]});
+    } else {
+      const auto path = scene.path_cameras(cfg.text("scene.path"), cfg.real("output.rate"));
+      if (opts->frame >= static_cast<int>(path.size()))
+        throw std::invalid_argument(fmt::format("--frame {}: path '{}' has frames 0 to {}", opts->frame,
+                                                cfg.text("scene.path"), path.size() - 1));
+      camera = host::output_camera(cfg, path[static_cast<std::size_t>(opts->frame)]);
+    }
+
+    std::vector<std::shared_ptr<const ibrw::DepthImage>> held;
+    std::vector<const ibrw::DepthImage*> refs;
+    for (std::size_t i : scene.images_for(camera.center())) {
+      held.push_back(scene.image(i));
+      refs.push_back(held.back().get());
+    }
+    ibrw::RenderParams rp;
+    rp.kernel = host::kernel_params(cfg);
+    rp.region_width = static_cast<int>(cfg.integer("region.width"));
+    rp.region_height = static_cast<int>(cfg.integer("region.height"));
+    rp.segments = cfg.choice("host.mode") == "vfcts";
+    rp.max_segments = static_cast<int>(cfg.integer("host.segments"));
+    rp.threads = 2;  // any count gives the same image
+    const ibrw::RenderResult r = ibrw::render_golden(refs, camera, rp);
+    const int ss = static_cast<int>(cfg.integer("warpbuffer.supersampling"));
+    const ibrw::DepthImage truth = scene.ground_truth(camera, ss);
+
+    RunFolder folder(opts->out);
+    scenes::write_color_image(folder.path("render.exr").string(), camera, r.image);
+    scenes::write_png(folder.path("render.png").string(), r.image);
+    scenes::write_png(folder.path("truth.png").string(), truth.color);
+    const std::string text = fmt::format(
+        "{} {} reference images, {} reconstruction, {}x{}\n"
+        "  PSNR {:.2f} dB, SSIM {:.4f}, holes {:.4f} of the pixels (against the ray-cast truth, {}x{} rays a pixel)\n"
+        "  {} primitives, {} bin entries, {} samples, {} subsamples, n = {:.2f} subsamples a sample\n",
+        cfg.text("scene.name"), refs.size(), cfg.choice("reconstruction.method"), camera.width(), camera.height(),
+        ibrw::psnr(r.image, truth.color), ibrw::ssim(r.image, truth.color), r.stats.hole_fraction, ss, ss,
+        r.stats.primitives, r.stats.bin_entries, r.stats.samples, r.stats.subsamples, r.stats.n);
+    folder.write("render.txt", text);
+    fmt::print("{}", text);
+    fmt::print("outputs: {}\n", finish(folder, cfg, command_line(argc, argv), start).string());
+  });
+}
+
+}  // namespace we::cli
