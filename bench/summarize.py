@@ -124,7 +124,10 @@ n_bench = stat(ibrw_runs, "BM_Rasterize/real_time/threads:1", "n")
 figure("forward rasterization, 1 thread (median)", rast1 and rast1["median"] / 1e6, "M subsamples/s a core",
        op="≥", bound=300, note=n_bench and f"n = {n_bench['median']:.2f} subsamples a sample")
 figure("forward rasterization, 2 threads over 1", rast1 and rast2 and rast2["median"] / rast1["median"], "x",
-       op="≥", bound=1.8)
+       op="≥", bound=1.8,
+       note=rast2 and f"medians; 2 threads: {rast2['median'] / 1e6:.0f} M subsamples/s in all "
+                      f"(min {rast2['min'] / 1e6:.0f}, max {rast2['max'] / 1e6:.0f}): both cores, so the "
+                      f"machine's other load shows here first")
 figure("golden renderer over llvmpipe", None, "x", op="≥", bound=6,
        note="not measured: no llvmpipe peer and no golden-renderer command yet")
 lt_img = ratio("lt-image", "analytic-image")
