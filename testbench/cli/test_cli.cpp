@@ -97,3 +97,17 @@ TEST_CASE("cli: a failing run leaves an earlier output folder untouched", "[cli]
   CHECK(run_process(sim + " cost --set nodes=-3 --out " + out.string()).exit_code == 2);
   CHECK(we::test::slurp(out / "config.yaml") == before);
 }
+
+TEST_CASE("bootstrap: a wrong tarball, a missing compiler or prefix is refused in one line", "[cli][bootstrap]") {
+  TempDir dir;
+  const std::string env = "WARPENGINE_SKIP_APT=1 WARPENGINE_CACHE=" + dir.path.string() + " ";
+  auto r = run_process(env + "WARPENGINE_SYSTEMC_TARBALL=/etc/hostname scripts/bootstrap");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("error: checksum mismatch for /etc/hostname"));
+  r = run_process(env + "CXX=no-such-compiler scripts/bootstrap");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("error: no C++ compiler 'no-such-compiler'"));
+  r = run_process(env + "WARPENGINE_SYSTEMC_PREFIX=/nonexistent scripts/bootstrap");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("has no lib/cmake/SystemCLanguage"));
+}
