@@ -5,13 +5,13 @@
 
 #include "common/process.hpp"
 
+using we::test::lines;
 using we::test::run_process;
 using we::test::TempDir;
 
 namespace {
 const std::string sim = WE_SIM_EXE;
 
-std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 }  // namespace
 
 TEST_CASE("cli: --help lists the subcommands, --version names SystemC", "[cli]") {

@@ -1,6 +1,7 @@
 // Runs a command line in a shell, as a user would, and captures what it printed and its exit code.
 #pragma once
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -25,6 +26,9 @@ inline std::string slurp(const std::filesystem::path& p) {
   s << in.rdbuf();
   return s.str();
 }
+
+// Lines in what a command printed: an error is one line.
+inline std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 
 inline ProcessResult run_process(const std::string& command) {
   const auto dir = std::filesystem::temp_directory_path();

@@ -5,6 +5,7 @@
 
 #include "common/process.hpp"
 
+using we::test::lines;
 using we::test::run_process;
 using we::test::slurp;
 using we::test::TempDir;
@@ -13,7 +14,6 @@ namespace {
 const std::string sim = WE_SIM_EXE;
 const std::string small = " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
                           " --set sim.frames=3";
-std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 }  // namespace
 
 TEST_CASE("run cli: writes frames, stats, summary, trace, config and manifest", "[run][cli]") {

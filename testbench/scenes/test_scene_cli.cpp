@@ -10,11 +10,11 @@
 #include "test_util.hpp"
 
 using Catch::Matchers::Contains;
+using we::test::lines;
 using we::test::run_process;
 
 namespace {
 const std::string sim = WE_SIM_EXE;
-std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 }  // namespace
 
 TEST_CASE("scenes: scene list and info", "[scenes][cli]") {
