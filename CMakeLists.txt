@@ -2,6 +2,14 @@
 cmake_minimum_required(VERSION 3.22)
 project(warpengine-sim VERSION 0.1.0 LANGUAGES C CXX)
 
+# ccache, when present, keyed on paths relative to the source tree so that several checkouts (and CI
+# reruns) share one cache.
+find_program(WE_CCACHE ccache)
+if(WE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
+      ${WE_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(SystemCCache)     # finds SystemC (bootstrap's cache) and takes its C++ standard
 include(WarpEngineTargets) # we_library / we_test helpers, warnings, sanitizers
