@@ -27,6 +27,7 @@ warp_array:
 
 region_accumulator:
   sample_processors: 4          # (2.4)
+  subsample_cycles: 4           # a processor resolves a subsample in 4 cycles: 4 keep up with the warp array
 
 tile_cache:
   capacity: 256 Mbit            # one SDRAM chip: 16 Ktiles (3.2)

@@ -7,5 +7,6 @@ add_subdirectory(ibrw)
 we_library(we_engine
   SOURCES interconnect/link_timing.cpp interconnect/link_trace.cpp interconnect/ring.cpp interconnect/agp_link.cpp
           node/tile_cache.cpp node/warp_array.cpp node/network_interface.cpp node/reconstruction_buffer.cpp
+          node/subsample_spread.cpp node/region_accumulator.cpp
           node/node.cpp frame_buffer.cpp host_port.cpp warp_engine.cpp engine_stats.cpp analytic_engine.cpp
   DEPS we_config we_host SystemC::systemc fmt::fmt)

@@ -15,6 +15,8 @@ void name_bottleneck(FrameStats& st) {
     if (nd.tile_cache_busy_s > worst) worst = nd.tile_cache_busy_s, st.bottleneck = fmt::format("node_{}.tile_cache", i);
     if (nd.reconstruction_busy_s > worst)
       worst = nd.reconstruction_busy_s, st.bottleneck = fmt::format("node_{}.reconstruction_buffer", i);
+    if (nd.sample_processor_busy_s > worst)
+      worst = nd.sample_processor_busy_s, st.bottleneck = fmt::format("node_{}.region_accumulator", i);
   }
   if (worst == 0) st.bottleneck = "none";
 }

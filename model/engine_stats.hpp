@@ -16,9 +16,11 @@ struct NodeFrameStats {
   double stall_tile_s = 0;          // waiting for a tile to arrive
   double stall_cache_s = 0;         // waiting for the tile-cache port
   double stall_buffer_s = 0;        // waiting for the reconstruction buffer (double buffer full)
+  double stall_bank_s = 0;          // outputting subsamples, waiting for a busy sample processor (at)
   double finish_s = 0;              // last region handed to the reconstruction buffer, from frame start
   double tile_cache_busy_s = 0;
   double reconstruction_busy_s = 0;
+  double sample_processor_busy_s = 0;  // the busiest sample processor's busy time (at; 0 elsewhere)
 };
 
 struct FrameStats {
@@ -34,7 +36,8 @@ struct FrameStats {
 };
 
 // Sets st.bottleneck: the resource busy longest in the frame ("agp", "ring",
-// "node_K.warp_array", "node_K.tile_cache", "node_K.reconstruction_buffer", or "none").
+// "node_K.warp_array", "node_K.tile_cache", "node_K.reconstruction_buffer",
+// "node_K.region_accumulator" (its busiest sample processor), or "none").
 void name_bottleneck(FrameStats& st);
 
 }  // namespace we::model

@@ -16,7 +16,7 @@ bool is_contended(const config::Config& cfg) { return cfg.choice("sim.fidelity")
 }  // namespace
 
 WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
-                       host::FrameSource& frames)
+                       host::FrameSource& frames, SubsampleSpread* spread)
     : sc_module(name),
       contended_(is_contended(cfg)),
       ring_("ring", static_cast<int>(cfg.integer("nodes")) + 2, cfg.real("ring.bandwidth"),
@@ -29,6 +29,7 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
   std::vector<Node*> raw;
   for (int i = 0; i < n; ++i) {
     nodes_.push_back(std::make_unique<Node>(fmt::format("node_{}", i).c_str(), cfg, i + 1, n + 1, contended_, decoupled));
+    nodes_.back()->region_accumulator().set_spread(spread);
     raw.push_back(nodes_.back().get());
   }
   host_ = std::make_unique<HostPort>("host_port", cfg, raw, fb_, frames, stats_, decoupled,
@@ -95,10 +96,11 @@ std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<ho
   return simulate(cfg, list, vcd_path);
 }
 
-std::vector<FrameStats> simulate(const config::Config& cfg, host::FrameSource& frames, const std::string& vcd_path) {
+std::vector<FrameStats> simulate(const config::Config& cfg, host::FrameSource& frames, const std::string& vcd_path,
+                                 SubsampleSpread* spread) {
   if (cfg.choice("sim.fidelity") == "analytic") return simulate_analytic(cfg, frames);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(cfg.real("sim.quantum"), sc_core::SC_SEC));
-  WarpEngine engine("warpengine", cfg, frames);
+  WarpEngine engine("warpengine", cfg, frames, spread);
   sc_core::sc_trace_file* vcd = nullptr;
   if (!vcd_path.empty()) {
     vcd = sc_core::sc_create_vcd_trace_file(vcd_path.c_str());

@@ -22,7 +22,10 @@ namespace we::model {
 class WarpEngine : public sc_core::sc_module {
  public:
   // Ring stops: 0 the host port, 1..nodes the nodes, nodes + 1 the frame buffer.
-  WarpEngine(sc_core::sc_module_name name, const config::Config& cfg, host::FrameSource& frames);
+  // `spread` (may be null: subsamples spread evenly) tells the region accumulators at `at` where
+  // each tile's subsamples land; it must answer for the frame the source last handed out.
+  WarpEngine(sc_core::sc_module_name name, const config::Config& cfg, host::FrameSource& frames,
+             SubsampleSpread* spread = nullptr);
 
   const std::vector<FrameStats>& stats() const { return stats_; }
   Ring& ring() { return ring_; }
@@ -59,8 +62,9 @@ class WarpEngine : public sc_core::sc_module {
 // Runs the frames through the engine at the config's sim.fidelity and returns the stats. At lt and
 // at it elaborates and simulates: once a process (a SystemC kernel does not restart); analytic
 // runs no kernel (and writes no trace).
-// With `vcd_path` (without its .vcd) the run is traced there.
-std::vector<FrameStats> simulate(const config::Config& cfg, host::FrameSource& frames, const std::string& vcd_path = {});
+// With `vcd_path` (without its .vcd) the run is traced there; `spread` as for WarpEngine.
+std::vector<FrameStats> simulate(const config::Config& cfg, host::FrameSource& frames, const std::string& vcd_path = {},
+                                 SubsampleSpread* spread = nullptr);
 std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames,
                                  const std::string& vcd_path = {});
 

@@ -43,7 +43,10 @@ const std::vector<ParamSpec> kTable = {
     {"warp_array.subsamples", T::real, "8", D::none, "", 1, 256, {},
      "subsamples a sample (n) assumed where they are predicted, not measured", "1.2, 3.3"},
     {"region_accumulator.sample_processors", T::integer, "4", D::none, "", 1, 64, {},
-     "sample processors resolving visibility in the warpbuffer", "2.4"},
+     "sample processors resolving visibility in the warpbuffer (its locations interleaved over them)", "2.4"},
+    {"region_accumulator.subsample_cycles", T::integer, "4", D::none, "", 1, 1e4, {},
+     "cycles (warp-array clock) a sample processor takes to resolve one subsample; at 4 with 4 processors they "
+     "keep up with the warp array's subsample a cycle when the subsamples spread evenly (at fidelity)", "2.4"},
     {"tile_cache.capacity", T::real, "256 Mbit", D::size, "Mbit", 1, kBig, {},
      "storage of one tile-cache chip (256 Mbit SDRAM holds 16 Ktiles of 2 KB)", "3.2"},
     {"tile_cache.chips", T::integer, "1", D::none, "", 1, 4, {},

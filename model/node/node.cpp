@@ -18,6 +18,7 @@ Node::Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, in
       ni_("network_interface", stop, tile_bytes_, cache_),
       warp_("warp_array", cfg),
       rb_("reconstruction_buffer", cfg, ni_, frame_buffer_stop, decoupled),
+      acc_("region_accumulator", cfg, rb_, contended),
       decoupled_(decoupled),
       index_(stop - 1) {
   SC_HAS_PROCESS(Node);
@@ -58,11 +59,13 @@ void Node::run() {
     started_ = false;
     const sc_core::sc_time frame_start = sc_core::sc_time_stamp();
     NodeFrameStats& st = *stats_;
+    acc_.new_frame();
     std::unordered_set<host::TileId> incoming;
     for (const auto& d : job_->deliveries)
       if (d.source != host::TileSource::cache) incoming.insert(d.tile);
 
     for (const auto& region : job_->regions) {
+      acc_.begin(region);
       int index = 0;
       for (const auto& tile : region.tiles) {
         const int rid = region.region.value, tid = index++;
@@ -91,17 +94,26 @@ void Node::run() {
         time.advance(warping);
         set_state(time, State::output, rid, tid);
         time.advance(w - warping);
+        // The output phase lasts until the busiest sample processor has resolved its share.
+        const std::uint64_t resolve = acc_.resolve_cycles(static_cast<std::size_t>(tid), tile);
+        if (resolve > warp_.cycles(tile) - warp_.warp_cycles()) {
+          const sc_core::sc_time stall = warp_.cycles_time(warp_.warp_cycles() + resolve) - w;
+          set_state(time, State::stall_bank, rid, tid);
+          st.stall_bank_s += stall.to_seconds();
+          time.advance(stall);
+        }
         ++st.tiles;
         st.subsamples += tile.subsamples;
       }
       if (renderer_) renderer_->render(index_, region);  // functional: no simulated time
       set_state(time, State::stall_buffer, region.region.value, -1);
-      const sc_core::sc_time go = rb_.take({region.region.value, frame_, region_pixels_, {}}, time.now());
+      const sc_core::sc_time go = acc_.swap({region.region.value, frame_, region_pixels_, {}}, time.now());
       st.stall_buffer_s += (go - time.now()).to_seconds();
       time.advance_to(go);
       ++st.regions;
     }
     st.finish_s = (time.now() - frame_start).to_seconds();
+    st.sample_processor_busy_s = warp_.cycles_time(acc_.busiest_cycles()).to_seconds();
   }
 }
 

@@ -1,7 +1,8 @@
 // A WarpEngine node (paper 2.4, Fig. 3): network interface, tile cache, warp array, region
 // accumulator and reconstruction buffer. Its thread renders the frame's regions in order: each
-// tile waits until it is in the tile cache, is read by the warp array and warped; at a region's
-// end the accumulator swaps its double-buffered warpbuffer into the reconstruction buffer.
+// tile waits until it is in the tile cache, is read by the warp array, warped, and its subsamples
+// output to the region accumulator's sample processors (waiting for a busy one at `at`); at a
+// region's end the accumulator swaps its double-buffered warpbuffer into the reconstruction buffer.
 #pragma once
 
 #include <systemc>
@@ -11,6 +12,7 @@
 #include "model/engine_stats.hpp"
 #include "model/node/network_interface.hpp"
 #include "model/node/reconstruction_buffer.hpp"
+#include "model/node/region_accumulator.hpp"
 #include "model/node/tile_cache.hpp"
 #include "model/node/warp_array.hpp"
 
@@ -25,9 +27,18 @@ class Node : public sc_core::sc_module {
   TileCache& tile_cache() { return cache_; }
   const WarpArray& warp_array() const { return warp_; }
   ReconstructionBuffer& reconstruction_buffer() { return rb_; }
+  RegionAccumulator& region_accumulator() { return acc_; }
 
   // What the node is doing, as traced (VCD `state`).
-  enum class State : int { idle = 0, wait_tile = 1, warping = 2, output = 3, stall_cache = 4, stall_buffer = 5 };
+  enum class State : int {
+    idle = 0,
+    wait_tile = 1,
+    warping = 2,
+    output = 3,
+    stall_cache = 4,
+    stall_buffer = 5,
+    stall_bank = 6,  // outputting, waiting for a busy sample processor
+  };
 
   // Adds state, region and tile to the trace; call before the simulation starts.
   void trace(sc_core::sc_trace_file* file);
@@ -47,6 +58,7 @@ class Node : public sc_core::sc_module {
   NetworkInterface ni_;
   WarpArray warp_;
   ReconstructionBuffer rb_;
+  RegionAccumulator acc_;
   bool decoupled_;
   const host::NodeJob* job_ = nullptr;
   host::RegionRenderer* renderer_ = nullptr;

@@ -27,13 +27,17 @@ class PathSource final : public host::FrameSource {
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
              const RunFolder& folder, bool truth)
       : cfg_(cfg), scene_(scene), cameras_(std::move(cameras)), folder_(folder), host_(cfg, scene),
-        detail_(cfg.choice("sim.detail")), truth_(truth), start_(std::chrono::steady_clock::now()) {}
+        detail_(cfg.choice("sim.detail")), truth_(truth), start_(std::chrono::steady_clock::now()) {
+    // At `at` the sample processors' loads follow the frame's real subsamples where the detail warps tiles.
+    if (cfg.choice("sim.fidelity") == "at" && detail_ != "predicted") spread_ = std::make_unique<model::HostFrameSpread>(cfg);
+  }
 
   const host::FrameJob* next() override {
     if (next_ >= cameras_.size()) return nullptr;
     const int k = static_cast<int>(next_++);
     frame_ = std::make_unique<host::HostFrame>(host_.plan(cameras_[static_cast<std::size_t>(k)], k, detail_ != "predicted"));
     renderer_.reset();
+    if (spread_) spread_->set_frame(*frame_);
     if (detail_ == "image") {
       renderer_ = std::make_unique<host::FrameRenderer>(cfg_, *frame_);
       frame_->job.renderer = renderer_.get();
@@ -62,6 +66,7 @@ class PathSource final : public host::FrameSource {
   }
 
   std::vector<FrameRecord>& records() { return records_; }
+  model::SubsampleSpread* spread() { return spread_.get(); }
 
  private:
   void progress() {
@@ -83,6 +88,7 @@ class PathSource final : public host::FrameSource {
   std::size_t next_ = 0;
   std::unique_ptr<host::HostFrame> frame_;
   std::unique_ptr<host::FrameRenderer> renderer_;
+  std::unique_ptr<model::HostFrameSpread> spread_;
   std::vector<FrameRecord> records_;
 };
 
@@ -109,7 +115,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     RunFolder folder(opts->out);
     PathSource source(cfg, scene, cameras, folder, !opts->no_truth);
     const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
-    const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string());
+    const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
     auto& records = source.records();
     for (std::size_t i = 0; i < records.size() && i < engine.size(); ++i) records[i].engine = engine[i];
 

@@ -1,0 +1,94 @@
+// Where a region's subsamples land among the region accumulator's sample processors (paper 2.4):
+// the warpbuffer's locations are interleaved over the processors, and a tile's subsamples load
+// each processor by how many of them fall on its locations. Plain C++: no SystemC.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "host/host_model.hpp"
+#include "host/stream.hpp"
+#include "model/config/config.hpp"
+#include "model/ibrw/raster.hpp"
+#include "model/ibrw/warp.hpp"
+#include "model/ibrw/warpbuffer.hpp"
+
+namespace we::model {
+
+// The interleaving of warpbuffer locations over P sample processors: an a x b block repeated over
+// the warpbuffer (a x b = P, b the largest divisor of P not above its square root), so with four
+// processors and 2x2 supersampling a pixel's four locations sit on four different processors.
+class WarpbufferBanks {
+ public:
+  explicit WarpbufferBanks(int processors);
+  int processors() const { return a_ * b_; }
+  // The processor of global warpbuffer location (x, y).
+  int of(int x, int y) const { return mod(x, a_) + a_ * mod(y, b_); }
+
+ private:
+  static int mod(int v, int m) { return ((v % m) + m) % m; }
+  int a_ = 1, b_ = 1;
+};
+
+// A tile's subsamples per sample processor, indexed by processor.
+using BankLoad = std::vector<std::uint64_t>;
+
+// A rasterizer sink (see TileRasterizer::rasterize) that counts, per processor, the subsamples
+// reaching one region's warpbuffer instead of storing them.
+class BankCounter {
+ public:
+  BankCounter(const WarpbufferBanks& banks, int x0, int y0, int width, int height)
+      : banks_(banks), x0_(x0), y0_(y0), width_(width), height_(height) {}
+  int x0() const { return x0_; }
+  int y0() const { return y0_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Zeroes the counts for the next tile.
+  void clear(BankLoad& load) const { load.assign(static_cast<std::size_t>(banks_.processors()), 0); }
+  void count_into(BankLoad* load) { load_ = load; }
+
+  template <bool checked, class Channels>
+  void span(Channels p, const Channels& d, int n) {
+    for (int k = 0; k < n; ++k, p += d) {
+      const int lx = p.x >> 16, ly = p.y >> 16;  // as Warpbuffer::span places a subsample
+      if constexpr (checked)
+        if (unsigned(lx) >= unsigned(width_) || unsigned(ly) >= unsigned(height_)) continue;
+      ++(*load_)[static_cast<std::size_t>(banks_.of(x0_ + lx, y0_ + ly))];
+    }
+  }
+
+ private:
+  const WarpbufferBanks& banks_;
+  int x0_, y0_, width_, height_;
+  BankLoad* load_ = nullptr;
+};
+
+// Where each tile of a region puts its subsamples: known where the detail warps tiles (image,
+// counts). Without one the engine assumes them spread evenly over the processors.
+class SubsampleSpread {
+ public:
+  virtual ~SubsampleSpread() = default;
+  // out[k][p]: the subsamples of the region's k-th tile (bin order) that reach processor p.
+  virtual void spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) = 0;
+};
+
+// The real spread of the host's current frame: each tile is warped again with the kernels and
+// rasterized into a counter the size of the region's warpbuffer (its guard band included).
+class HostFrameSpread final : public SubsampleSpread {
+ public:
+  explicit HostFrameSpread(const config::Config& cfg);
+  // The frame whose regions spread() is asked about next; it must live while they are.
+  void set_frame(const host::HostFrame& frame);
+  void spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) override;
+
+ private:
+  ibrw::KernelParams kp_;
+  int region_width_, region_height_;
+  ibrw::TileRasterizer raster_;
+  const host::HostFrame* frame_ = nullptr;
+  ibrw::RegionLayout layout_;
+  std::map<std::uint32_t, ibrw::WarpTransform> transforms_;
+};
+
+}  // namespace we::model

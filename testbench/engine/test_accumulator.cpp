@@ -1,0 +1,170 @@
+// The region accumulator's sample processors against closed forms: an even spread costs nothing,
+// one busy processor serializes the tile's subsamples; the host frame's real spread is what the
+// warpbuffer receives.
+#include <catch2/catch.hpp>
+
+#include <numeric>
+
+#include "host/host_model.hpp"
+#include "model/warp_engine.hpp"
+#include "scenes/scene.hpp"
+
+using namespace we::model;
+using we::config::Config;
+using we::host::FrameJob;
+using we::host::NodeJob;
+using we::host::RegionId;
+using we::host::TileId;
+using we::host::TileJob;
+
+namespace {
+
+Config config(const char* fidelity) {
+  Config c;
+  c.set("nodes=1");
+  c.set(std::string("sim.fidelity=") + fidelity);
+  return c;
+}
+
+// One node, one region of `tiles` resident tiles of 8 x 256 subsamples each.
+std::vector<FrameJob> one_region(int tiles) {
+  FrameJob f;
+  NodeJob nj;
+  we::host::RegionJob rj{RegionId(0), {}};
+  for (int t = 0; t < tiles; ++t) rj.tiles.push_back(TileJob{TileId{0, std::uint16_t(t), 0, 0}, 0, 256, 8 * 256});
+  nj.regions.push_back(rj);
+  f.nodes.push_back(nj);
+  f.regions = 1;
+  return {f};
+}
+
+// Every tile's subsamples split over the processors by fixed weights.
+struct FixedSpread final : SubsampleSpread {
+  std::vector<double> weights;
+  void spread(const we::host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) override {
+    REQUIRE(static_cast<int>(weights.size()) == banks.processors());
+    const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
+    out.clear();
+    for (const auto& t : region.tiles) {
+      BankLoad l;
+      for (double w : weights) l.push_back(static_cast<std::uint64_t>(double(t.subsamples) * w / sum));
+      out.push_back(l);
+    }
+  }
+};
+
+double cycles_s(double cycles) { return sc_core::sc_time(cycles / 300e6, sc_core::SC_SEC).to_seconds(); }
+
+// The region's filter (128 x 128 pixels at 1 cycle each) and its 64 KB over one hop to the frame buffer.
+double region_tail_s() { return cycles_s(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9; }
+
+}  // namespace
+
+TEST_CASE("region accumulator: locations interleave over the sample processors in blocks", "[engine][accumulator]") {
+  const WarpbufferBanks four(4);
+  CHECK(four.processors() == 4);
+  // A pixel's 2x2 locations (2x2 supersampling) fall on four different processors.
+  CHECK(four.of(0, 0) == 0);
+  CHECK(four.of(1, 0) == 1);
+  CHECK(four.of(0, 1) == 2);
+  CHECK(four.of(1, 1) == 3);
+  CHECK(four.of(2, 2) == 0);
+  CHECK(four.of(-1, -1) == 3);  // the guard band left of and above the screen
+  const WarpbufferBanks eight(8), seven(7), one(1);
+  CHECK(eight.of(3, 1) == 7);
+  CHECK(eight.of(4, 0) == 0);
+  CHECK(seven.of(6, 5) == 6);
+  CHECK(one.of(5, 9) == 0);
+}
+
+TEST_CASE("region accumulator: an even spread costs no stall, and analytic, lt and at agree exactly",
+          "[engine][accumulator][fidelity]") {
+  const auto frames = one_region(20);
+  FixedSpread even;
+  even.weights = {1, 1, 1, 1};
+  tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
+  we::host::FrameList la(frames), lb(frames);
+  WarpEngine lt("lt_engine", config("lt"), la), at("at_engine", config("at"), lb, &even);
+  sc_core::sc_start();
+  const auto an = simulate(config("analytic"), frames);
+  REQUIRE(at.stats().size() == 1);
+  const auto& a = at.stats()[0];
+  CHECK(a.nodes[0].stall_bank_s == 0);
+  CHECK(a.frame_time_s == lt.stats()[0].frame_time_s);
+  CHECK(a.frame_time_s == an[0].frame_time_s);
+  CHECK(a.frame_time_s == Approx(20 * cycles_s(2000 + 8 * 256) + region_tail_s()).epsilon(1e-9));
+  // Each processor resolved a quarter of the subsamples at 4 cycles each: the warp array's output time.
+  const auto& acc = at.node(0).region_accumulator();
+  for (int p = 0; p < 4; ++p) CHECK(acc.processor(p).subsamples() == 20 * 512);
+  CHECK(a.nodes[0].sample_processor_busy_s == Approx(cycles_s(20 * 2048)).epsilon(1e-12));
+  CHECK(a.bottleneck == "node_0.warp_array");
+}
+
+TEST_CASE("region accumulator: subsamples all on one processor cost subsamples x subsample_cycles",
+          "[engine][accumulator]") {
+  FixedSpread one;
+  one.weights = {1, 0, 0, 0};
+  const auto jobs = one_region(20);
+  we::host::FrameList frames(jobs);
+  const auto st = simulate(config("at"), frames, {}, &one);
+  REQUIRE(st.size() == 1);
+  // A tile: 2000 warp cycles, then 2048 subsamples through one processor at 4 cycles each.
+  CHECK(st[0].frame_time_s == Approx(20 * cycles_s(2000 + 2048 * 4) + region_tail_s()).epsilon(1e-9));
+  CHECK(st[0].nodes[0].stall_bank_s == Approx(20 * cycles_s(2048 * 4 - 2048)).epsilon(1e-9));
+  CHECK(st[0].nodes[0].warp_s == Approx(20 * cycles_s(2000 + 2048)).epsilon(1e-12));  // the cycle model's part
+  CHECK(st[0].bottleneck == "node_0.region_accumulator");
+}
+
+TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[engine][accumulator]") {
+  FixedSpread one;
+  one.weights = {1, 0, 0, 0};
+  const auto jobs = one_region(5);
+  we::host::FrameList frames(jobs);
+  const auto st = simulate(config("lt"), frames, {}, &one);
+  CHECK(st[0].nodes[0].stall_bank_s == 0);
+  CHECK(st[0].frame_time_s == Approx(5 * cycles_s(4048) + region_tail_s()).epsilon(1e-9));
+}
+
+TEST_CASE("region accumulator: the host frame's spread counts what each region's warpbuffer receives",
+          "[engine][accumulator][host]") {
+  Config cfg;
+  cfg.set("scene.name=town");
+  cfg.set("scene.scale=0.1");
+  cfg.set("output.resolution=200x136");
+  cfg.set("nodes=2");
+  const auto scene = we::scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
+  we::host::HostModel host(cfg, scene);
+  const auto cams = we::host::output_path(cfg, scene);
+  const we::host::HostFrame frame = host.plan(cams.front(), 0, true);
+  HostFrameSpread spread(cfg);
+  spread.set_frame(frame);
+  const WarpbufferBanks banks(4);
+  const auto kp = we::host::kernel_params(cfg);
+  const auto layout = we::ibrw::RegionLayout::of(frame.camera.width(), frame.camera.height(), kp);
+  we::ibrw::TileRasterizer raster(kp);
+  we::ibrw::Warpbuffer wb;
+  std::uint64_t total = 0;
+  BankLoad sums(4, 0);
+  for (const auto& nj : frame.job.nodes)
+    for (const auto& region : nj.regions) {
+      std::vector<BankLoad> loads;
+      spread.spread(region, banks, loads);
+      REQUIRE(loads.size() == region.tiles.size());
+      for (std::size_t k = 0; k < region.tiles.size(); ++k) {
+        // The same tile into the region's real warpbuffer: it counts every subsample that lands.
+        const auto& p = frame.primitives[region.tiles[k].primitive];
+        const auto& img = *frame.images.at(p.image);
+        layout.prepare(wb, region.region.value % layout.columns(), region.region.value / layout.columns());
+        raster.warp(img, p.tile, we::ibrw::WarpTransform::between(img.camera, frame.camera, kp.supersampling), p.mask);
+        raster.rasterize(wb);
+        const std::uint64_t got = std::accumulate(loads[k].begin(), loads[k].end(), std::uint64_t{0});
+        CHECK(got == static_cast<std::uint64_t>(wb.arrivals()));
+        CHECK(got <= region.tiles[k].subsamples);  // a region sees at most the tile's subsamples
+        total += got;
+        for (int b = 0; b < 4; ++b) sums[std::size_t(b)] += loads[k][std::size_t(b)];
+      }
+    }
+  REQUIRE(total > 10000);
+  // The town's subsamples spread nearly evenly, as the paper expects (2.2): every processor within 10 %.
+  for (int b = 0; b < 4; ++b) CHECK(double(sums[std::size_t(b)]) == Approx(double(total) / 4).epsilon(0.1));
+}
