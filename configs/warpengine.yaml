@@ -43,6 +43,7 @@ agp:
 ring:
   bandwidth: 8 Gb/s             # 8 to 64 Gb/s attainable (3.2)
   hop_latency: 10 ns
+  buffer_depth: 8               # transactions a stop holds for its outgoing link (at)
 
 reconstruction:
   method: forward               # forward rasterization with offsets (2.4) | splat

@@ -20,7 +20,8 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
     : sc_module(name),
       contended_(is_contended(cfg)),
       ring_("ring", static_cast<int>(cfg.integer("nodes")) + 2, cfg.real("ring.bandwidth"),
-            sc_core::sc_time(cfg.real("ring.hop_latency"), sc_core::SC_SEC), contended_),
+            sc_core::sc_time(cfg.real("ring.hop_latency"), sc_core::SC_SEC), contended_,
+            static_cast<int>(cfg.integer("ring.buffer_depth"))),
       agp_("agp", LinkTiming(cfg.real("agp.bandwidth"), sc_core::sc_time(cfg.real("agp.latency"), sc_core::SC_SEC),
                              contended_)),
       fb_("frame_buffer") {
@@ -36,6 +37,7 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
                                      [this](FrameStats& st) { frame_done(st); });
   host_->to_agp.bind(agp_.from_host);
   agp_.to_ring.bind(ring_.stop(0).inject);
+  ring_.stop(0).set_inject_feeder(&agp_.timing());  // a full host stop holds AGP
   for (int i = 0; i < n; ++i) {
     ring_.stop(i + 1).eject.bind(nodes_[static_cast<std::size_t>(i)]->network_interface().from_ring);
     nodes_[static_cast<std::size_t>(i)]->network_interface().to_ring.bind(ring_.stop(i + 1).inject);

@@ -22,6 +22,12 @@ class LinkTiming {
   // several links adds each link's latency but serializes once).
   sc_core::sc_time pass(sc_core::sc_time head, std::uint64_t bytes);
 
+  // The far end could not take the last transfer until `wait` after its head arrived (a full
+  // buffer): the link stays busy that much longer, so transfers behind it wait too (at `at`).
+  void stretch_last(const sc_core::sc_time& wait) {
+    if (contended_) free_at_ += wait;
+  }
+
   // A transfer over this link alone: when its last byte arrives.
   sc_core::sc_time transfer(sc_core::sc_time start, std::uint64_t bytes) { return pass(start, bytes) + serialization(bytes); }
 
@@ -29,6 +35,7 @@ class LinkTiming {
     return sc_core::sc_time(static_cast<double>(bytes) * seconds_per_byte_, sc_core::SC_SEC);
   }
   const sc_core::sc_time& latency() const { return latency_; }
+  bool contended() const { return contended_; }
   const sc_core::sc_time& busy() const { return busy_; }
   std::uint64_t bytes() const { return bytes_; }
   std::uint64_t transfers() const { return transfers_; }

@@ -193,3 +193,59 @@ TEST_CASE("engine: the VCD trace has every node's state, the links and the frame
   }
   CHECK_THAT(vcd, Catch::Contains("$enddefinitions"));
 }
+
+namespace {
+
+// Head-of-line blocking on the ring: node 1 (stop 2) renders 2M costly host tiles while it
+// forwards M tiles each to nodes 2 and 4 and the host sends M tiles through it to node 3, so its
+// outgoing link carries 1.5 times what the links into it do while that lasts. A deep stop 2 keeps
+// the through traffic in its buffer and node 1's own tiles flow; a stop of depth 1 holds the link
+// into it, and node 1's tiles queue behind the blocked ones.
+std::vector<FrameJob> head_of_line_frame(int m) {
+  FrameJob f;
+  f.nodes.resize(5);
+  std::uint16_t next = 0;
+  auto region = [&](int node, int tiles, std::uint32_t subsamples, TileSource source) {
+    we::host::RegionJob rj{RegionId(f.regions++), {}};
+    for (int t = 0; t < tiles; ++t) {
+      const TileId id{static_cast<std::uint32_t>(node), next++, 0, 0};
+      rj.tiles.push_back(TileJob{id, 0, 256, subsamples});
+      f.nodes[static_cast<std::size_t>(node)].deliveries.push_back(TileDelivery{id, source, we::host::NodeId(1)});
+    }
+    f.nodes[static_cast<std::size_t>(node)].regions.push_back(rj);
+  };
+  region(1, 2 * m, 16 * 256, TileSource::host);
+  region(3, m, 256, TileSource::host);
+  region(2, m, 256, TileSource::peer);
+  region(4, m, 256, TileSource::peer);
+  return {f};
+}
+
+Config saturated_ring(int depth) {
+  Config c = config(5, "at");
+  c.set("ring.bandwidth=2 Gb/s");
+  c.set("tile_cache.bandwidth=100 GB/s");
+  c.set("ring.buffer_depth=" + std::to_string(depth));
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("engine: ring stops of depth 1 under saturation finish the frame, later than deep ones", "[engine][ring]") {
+  const auto frames = head_of_line_frame(60);
+  tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
+  we::host::FrameList la(frames), lb(frames);
+  WarpEngine shallow("shallow", saturated_ring(1), la), deep("deep", saturated_ring(1000), lb);
+  sc_core::sc_start();
+  REQUIRE(shallow.finished());  // no deadlock: every region reached the frame buffer
+  REQUIRE(deep.finished());
+  REQUIRE(shallow.stats().size() == 1);
+  const double s = shallow.stats()[0].frame_time_s, d = deep.stats()[0].frame_time_s;
+  // Measured: 3.02 ms against 2.77 ms; node 1 warps 120 tiles of 20.3 us, so about 2.44 ms is its floor.
+  CHECK(shallow.frame_buffer().swaps() == 1);
+  CHECK(s > 1.05 * d);
+  CHECK(shallow.ring().stop(2).blocked() > sc_core::SC_ZERO_TIME);
+  CHECK(deep.ring().stop(2).blocked() == sc_core::SC_ZERO_TIME);
+  // Same work either way: the same bytes crossed the ring.
+  CHECK(shallow.stats()[0].ring_bytes == deep.stats()[0].ring_bytes);
+}

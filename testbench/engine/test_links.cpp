@@ -46,7 +46,7 @@ struct RingBench {
   Ring ring;
   Source src{"src"};
   std::vector<std::unique_ptr<Sink>> sinks;
-  RingBench(int stops, bool contended) : ring("ring", stops, 1e9, sc_time(10, SC_NS), contended) {
+  RingBench(int stops, bool contended) : ring("ring", stops, 1e9, sc_time(10, SC_NS), contended, 8) {
     src.out.bind(ring.stop(0).inject);
     for (int i = 0; i < stops; ++i) {
       sinks.push_back(std::make_unique<Sink>(("sink_" + std::to_string(i)).c_str()));
