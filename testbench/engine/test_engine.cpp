@@ -3,6 +3,7 @@
 
 #include "common/process.hpp"
 #include "model/warp_engine.hpp"
+#include "testbench/cli/run_stats.hpp"
 
 using namespace we::model;
 using we::config::Config;
@@ -137,13 +138,29 @@ TEST_CASE("engine: at is slower than lt when the AGP link is contended", "[engin
   CHECK(b.stats()[0].frame_time_s > a.stats()[0].frame_time_s);
 }
 
-TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and names the host link", "[engine][links]") {
+TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and the summary names the host link",
+          "[engine][links]") {
   // 8 nodes x 300 new tiles: 2400 x 2 KB at 533 MB/s is 9.2 ms on AGP, against 300 x 13.5 us =
-  // 4 ms of warping and 300 x 15.4 us = 4.6 ms of tile-cache writes a node: the host link sets the pace.
-  const auto stats = simulate(config(8, "at"), {frame({1, 1, 1, 1, 1, 1, 1, 1}, 300, TileSource::host)});
-  CHECK(stats[0].bottleneck == "agp");
-  CHECK(stats[0].frame_time_s >= 2400 * 2048 / 533e6);
-  CHECK(stats[0].agp_busy_s == Approx(2400 * 2048 / 533e6).epsilon(1e-6));
+  // 4 ms of warping and 300 x 15.4 us = 4.6 ms of tile-cache writes a node: the host link sets the
+  // pace. The frame before renders the same regions from tiles already cached.
+  const std::vector<int> one_each(8, 1);
+  const auto stats = simulate(config(8, "at"), {frame(one_each, 300, TileSource::cache, 0),
+                                                frame(one_each, 300, TileSource::host, 1)});
+  REQUIRE(stats.size() == 2);
+  CHECK(stats[0].bottleneck == "node_0.warp_array");
+  // Warping, then eight regions' 64 KB of pixels queueing on the ring to the frame buffer.
+  CHECK(stats[0].frame_time_s == Approx(300 * seconds(4048) + seconds(128 * 128) + 8 * 128 * 128 * 4 / 1e9).epsilon(0.01));
+  CHECK(stats[1].bottleneck == "agp");
+  CHECK(stats[1].frame_time_s >= 2400 * 2048 / 533e6);
+  CHECK(stats[1].frame_time_s > 1.9 * stats[0].frame_time_s);  // stretched: the same work took about twice as long
+  CHECK(stats[1].agp_busy_s == Approx(2400 * 2048 / 533e6).epsilon(1e-6));
+  // The run's summary: the worst frame is the transition, and its bottleneck the host link.
+  std::vector<we::cli::FrameRecord> records(2);
+  for (std::size_t f = 0; f < 2; ++f) records[f].engine = stats[f];
+  const auto summary = we::cli::summarize(records);
+  CHECK(summary.worst_frame == 1);
+  CHECK(summary.worst_bottleneck == "agp");
+  CHECK_THAT(we::cli::summary_table(summary, config(8, "at")), Catch::Contains("1 / agp"));
 }
 
 TEST_CASE("engine: more nodes than regions leave the spares idle", "[engine][nodes]") {
