@@ -55,6 +55,7 @@ frame_buffer:
 sim:
   detail: image                 # image | counts | predicted
   trace: true                   # trace.vcd
+  trace_level: regions          # regions | tiles (per-tile states and link busy: large)
   frames: 0                     # 0: the whole path
   fidelity: lt                  # analytic | lt | at
   quantum: 1 us

@@ -48,9 +48,10 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
   rb_busy0_.assign(nodes_.size(), sc_core::SC_ZERO_TIME);
 }
 
-void WarpEngine::trace(sc_core::sc_trace_file* file) {
+void WarpEngine::trace(sc_core::sc_trace_file* file, bool tiles) {
   host_->trace(file);
-  for (auto& n : nodes_) n->trace(file);
+  for (auto& n : nodes_) n->trace(file, tiles);
+  if (!tiles) return;  // links change a transfer at a time: a tile's detail
   auto add = [&](LinkTiming& link, const std::string& name) {
     std::string module = name + "_trace";
     std::replace(module.begin(), module.end(), '.', '_');  // module names may not hold dots
@@ -107,7 +108,7 @@ std::vector<FrameStats> simulate(const config::Config& cfg, host::FrameSource& f
   if (!vcd_path.empty()) {
     vcd = sc_core::sc_create_vcd_trace_file(vcd_path.c_str());
     vcd->set_time_unit(1, sc_core::SC_PS);  // the kernel's resolution: every change at its true time
-    engine.trace(vcd);
+    engine.trace(vcd, cfg.choice("sim.trace_level") == "tiles");
   }
   sc_core::sc_start();
   if (vcd) sc_core::sc_close_vcd_trace_file(vcd);

@@ -36,9 +36,9 @@ class WarpEngine : public sc_core::sc_module {
   const sc_core::sc_event& done() const { return host_->done(); }
   bool finished() const { return host_->finished(); }
 
-  // Traces every node's state, region and tile, every link's busy and the frame number into
-  // `file`; call before the simulation starts.
-  void trace(sc_core::sc_trace_file* file);
+  // Traces every node's state and region and the frame number into `file`, and with `tiles` each
+  // node's per-tile states and tile index and every link's busy; call before the simulation starts.
+  void trace(sc_core::sc_trace_file* file, bool tiles);
 
  private:
   void frame_done(FrameStats& st);
@@ -62,7 +62,7 @@ class WarpEngine : public sc_core::sc_module {
 // Runs the frames through the engine at the config's sim.fidelity and returns the stats. At lt and
 // at it elaborates and simulates: once a process (a SystemC kernel does not restart); analytic
 // runs no kernel (and writes no trace).
-// With `vcd_path` (without its .vcd) the run is traced there; `spread` as for WarpEngine.
+// With `vcd_path` (without its .vcd) the run is traced there at sim.trace_level; `spread` as for WarpEngine.
 std::vector<FrameStats> simulate(const config::Config& cfg, host::FrameSource& frames, const std::string& vcd_path = {},
                                  SubsampleSpread* spread = nullptr);
 std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<host::FrameJob>& frames,

@@ -80,6 +80,10 @@ const std::vector<ParamSpec> kTable = {
      ""},
     {"sim.trace", T::boolean, "true", D::none, "", 0, 0, {}, "write trace.vcd (node states, link busy, frame) at lt and at",
      ""},
+    {"sim.trace_level", T::choice, "regions", D::none, "", 0, 0, "regions|tiles",
+     "trace.vcd's detail: each node's state and region a region at a time, or also every tile's states and every "
+     "link transfer's busy (large on long paths)",
+     ""},
     {"sim.frames", T::integer, "0", D::none, "", 0, 1e6, {}, "frames of the path to simulate, from its start (0: all)",
      ""},
     {"sim.fidelity", T::choice, "lt", D::none, "", 0, 0, "analytic|lt|at",

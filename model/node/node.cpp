@@ -25,20 +25,21 @@ Node::Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, in
   SC_THREAD(run);
 }
 
-void Node::trace(sc_core::sc_trace_file* file) {
+void Node::trace(sc_core::sc_trace_file* file, bool tiles) {
   tracing_ = true;
+  tracing_tiles_ = tiles;
   const std::string prefix = name();
   sc_core::sc_trace(file, state_, prefix + ".state");
   sc_core::sc_trace(file, region_, prefix + ".region");
-  sc_core::sc_trace(file, tile_, prefix + ".tile");
+  if (tiles) sc_core::sc_trace(file, tile_, prefix + ".tile");
 }
 
-void Node::set_state(Timeline& time, State s, int region, int tile) {
-  if (!tracing_) return;
+void Node::set_state(Timeline& time, State s, int region, int tile, bool per_tile) {
+  if (!tracing_ || (per_tile && !tracing_tiles_)) return;
   time.sync();  // a traced change lands at its true time; untraced runs keep their decoupling
   state_.write(static_cast<int>(s));
   region_.write(region);
-  tile_.write(tile);
+  if (tracing_tiles_) tile_.write(tile);
 }
 
 void Node::start(const host::NodeJob& job, int frame, host::RegionRenderer* renderer, NodeFrameStats& stats) {
@@ -53,7 +54,7 @@ void Node::start(const host::NodeJob& job, int frame, host::RegionRenderer* rend
 void Node::run() {
   Timeline time(decoupled_);
   for (;;) {
-    set_state(time, State::idle, -1, -1);
+    set_state(time, State::idle, -1, -1, false);
     time.sync();
     while (!started_) sc_core::wait(start_);
     started_ = false;
@@ -66,6 +67,7 @@ void Node::run() {
 
     for (const auto& region : job_->regions) {
       acc_.begin(region);
+      set_state(time, State::warping, region.region.value, -1, false);  // the region, as a whole
       int index = 0;
       for (const auto& tile : region.tiles) {
         const int rid = region.region.value, tid = index++;
@@ -106,7 +108,7 @@ void Node::run() {
         st.subsamples += tile.subsamples;
       }
       if (renderer_) renderer_->render(index_, region);  // functional: no simulated time
-      set_state(time, State::stall_buffer, region.region.value, -1);
+      set_state(time, State::stall_buffer, region.region.value, -1, false);
       const sc_core::sc_time go = acc_.swap({region.region.value, frame_, region_pixels_, {}}, time.now());
       st.stall_buffer_s += (go - time.now()).to_seconds();
       time.advance_to(go);

@@ -40,8 +40,9 @@ class Node : public sc_core::sc_module {
     stall_bank = 6,  // outputting, waiting for a busy sample processor
   };
 
-  // Adds state, region and tile to the trace; call before the simulation starts.
-  void trace(sc_core::sc_trace_file* file);
+  // Adds state and region to the trace, and with `tiles` every tile's states and its index (a
+  // change a tile instead of a region); call before the simulation starts.
+  void trace(sc_core::sc_trace_file* file, bool tiles);
 
   // Starts a frame at the current simulation time; the job must live until the frame ends.
   // `renderer` (may be null) does each region's functional work at the image detail.
@@ -49,7 +50,8 @@ class Node : public sc_core::sc_module {
 
  private:
   void run();
-  void set_state(Timeline& time, State s, int region, int tile);
+  // A traced state change; one of a tile's (`per_tile`) only when tiles are traced.
+  void set_state(Timeline& time, State s, int region, int tile, bool per_tile = true);
 
   std::uint64_t tile_bytes_;
   std::uint64_t region_pixels_;
@@ -67,7 +69,7 @@ class Node : public sc_core::sc_module {
   int frame_ = 0;
   sc_core::sc_event start_;
   bool started_ = false;  // a start that came while the thread was not yet waiting is not lost
-  bool tracing_ = false;
+  bool tracing_ = false, tracing_tiles_ = false;
   sc_core::sc_signal<int> state_{"state"}, region_{"region"}, tile_{"tile"};
 };
 

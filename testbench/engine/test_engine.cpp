@@ -194,11 +194,13 @@ TEST_CASE("engine: peers forward tiles they hold, over the ring, not AGP", "[eng
   CHECK(stats[0].nodes[1].tiles == 4);
 }
 
-TEST_CASE("engine: the VCD trace has every node's state, the links and the frame number", "[engine][trace]") {
+TEST_CASE("engine: the VCD trace at tiles level has every node's state and tile, the links and the frame number",
+          "[engine][trace]") {
   we::test::TempDir dir;
   const std::string base = (dir.path / "trace").string();
-  const auto stats = simulate(config(2, "lt"), {frame({1, 1}, 3, TileSource::host, 0), frame({1, 1}, 3, TileSource::cache, 1)},
-                              base);
+  Config cfg = config(2, "lt");
+  cfg.set("sim.trace_level=tiles");
+  const auto stats = simulate(cfg, {frame({1, 1}, 3, TileSource::host, 0), frame({1, 1}, 3, TileSource::cache, 1)}, base);
   REQUIRE(stats.size() == 2);
   const std::string vcd = we::test::slurp(base + ".vcd");
   // Scopes follow the module hierarchy: warpengine.node_0.state is `state` in scope node_0.
@@ -209,6 +211,39 @@ TEST_CASE("engine: the VCD trace has every node's state, the links and the frame
     CHECK_THAT(vcd, Catch::Contains(s));
   }
   CHECK_THAT(vcd, Catch::Contains("$enddefinitions"));
+}
+
+TEST_CASE("engine: the regions-level trace keeps states and regions, drops tiles and links, and is smaller",
+          "[engine][trace]") {
+  we::test::TempDir dir;
+  const std::vector<FrameJob> frames = {frame({2, 2, 2}, 20, TileSource::host, 0), frame({2, 2, 2}, 20, TileSource::cache, 1)};
+  tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
+  std::vector<std::unique_ptr<WarpEngine>> engines;
+  std::vector<std::unique_ptr<we::host::FrameList>> lists;
+  std::vector<sc_core::sc_trace_file*> files;
+  for (const char* level : {"off", "regions", "tiles"}) {
+    lists.push_back(std::make_unique<we::host::FrameList>(frames));
+    engines.push_back(std::make_unique<WarpEngine>(level, config(3, "lt"), *lists.back()));
+    if (std::string(level) == "off") continue;
+    files.push_back(sc_core::sc_create_vcd_trace_file((dir.path / level).string().c_str()));
+    engines.back()->trace(files.back(), std::string(level) == "tiles");
+  }
+  sc_core::sc_start();
+  for (auto* f : files) sc_core::sc_close_vcd_trace_file(f);
+  // Tracing changes no figure: untraced, region-traced and tile-traced runs agree exactly.
+  for (std::size_t f = 0; f < 2; ++f)
+    for (std::size_t e = 1; e < 3; ++e) {
+      CHECK(engines[e]->stats()[f].frame_time_s == engines[0]->stats()[f].frame_time_s);
+      for (std::size_t n = 0; n < 3; ++n) CHECK(engines[e]->stats()[f].nodes[n].finish_s == engines[0]->stats()[f].nodes[n].finish_s);
+    }
+  const std::string regions = we::test::slurp((dir.path / "regions.vcd").string());
+  const std::string tiles = we::test::slurp((dir.path / "tiles.vcd").string());
+  CHECK_THAT(regions, Catch::Contains("state [31:0]"));
+  CHECK_THAT(regions, Catch::Contains("region [31:0]"));
+  CHECK_THAT(regions, Catch::Contains("frame [31:0]"));
+  CHECK_THAT(regions, !Catch::Contains("tile [31:0]"));
+  CHECK_THAT(regions, !Catch::Contains("busy"));
+  CHECK(regions.size() * 5 < tiles.size());
 }
 
 namespace {
