@@ -25,6 +25,8 @@ struct FrameRecord {
 // Busiest / least busy node, over the nodes with at least one region (spare nodes idle by design).
 double imbalance_by_tiles(const model::FrameStats& f);
 double imbalance_by_time(const model::FrameStats& f);
+// The longest any node's warp array waited for busy sample processors in the frame, seconds (at only).
+double longest_bank_stall_s(const model::FrameStats& f);
 // The busiest node's warp-array time in the frame, seconds.
 double busiest_warp_s(const model::FrameStats& f);
 

@@ -5,9 +5,12 @@
 
 #include <numeric>
 
+#include <fmt/format.h>
+
 #include "host/host_model.hpp"
 #include "model/warp_engine.hpp"
 #include "scenes/scene.hpp"
+#include "testbench/cli/run_stats.hpp"
 
 using namespace we::model;
 using we::config::Config;
@@ -113,6 +116,11 @@ TEST_CASE("region accumulator: subsamples all on one processor cost subsamples x
   CHECK(st[0].nodes[0].stall_bank_s == Approx(20 * cycles_s(2048 * 4 - 2048)).epsilon(1e-9));
   CHECK(st[0].nodes[0].warp_s == Approx(20 * cycles_s(2000 + 2048)).epsilon(1e-12));  // the cycle model's part
   CHECK(st[0].bottleneck == "node_0.region_accumulator");
+  // stats.csv's bank_stall_ms is that stall, in ms.
+  std::vector<we::cli::FrameRecord> records(1);
+  records[0].engine = st[0];
+  CHECK(we::cli::longest_bank_stall_s(st[0]) == st[0].nodes[0].stall_bank_s);
+  CHECK_THAT(we::cli::stats_csv(records), Catch::Contains(fmt::format(",{:.6f}\n", st[0].nodes[0].stall_bank_s * 1e3)));
 }
 
 TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[engine][accumulator]") {
