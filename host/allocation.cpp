@@ -23,23 +23,87 @@ class StaticInterleaved final : public Allocator {
   }
 };
 
+// The hottest remaining piece to the least busy node, ties to the lowest index; returns the
+// busiest node's load.
+double greedy_assign(const std::vector<double>& cycles, int nodes, std::vector<NodeId>& out) {
+  std::vector<std::size_t> order(cycles.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cycles[a] > cycles[b]; });
+  std::vector<double> load(static_cast<std::size_t>(nodes), 0.0);
+  out.assign(order.size(), NodeId(0));
+  for (std::size_t r : order) {
+    const auto n = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+    out[r] = NodeId(static_cast<int>(n));
+    load[n] += cycles[r];
+  }
+  return load.empty() ? 0.0 : *std::max_element(load.begin(), load.end());
+}
+
 // Each frame the hottest remaining region goes to the least busy node (paper 3.3).
 class Greedy final : public Allocator {
  public:
   const char* name() const override { return "greedy"; }
   std::vector<NodeId> allocate(const AllocationInput& in) override {
-    std::vector<std::size_t> order(in.region_cycles.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return in.region_cycles[a] > in.region_cycles[b]; });
-    std::vector<double> load(static_cast<std::size_t>(in.nodes), 0.0);
-    std::vector<NodeId> out(order.size());
-    for (std::size_t r : order) {
-      const auto n = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
-      out[r] = NodeId(static_cast<int>(n));
-      load[n] += in.region_cycles[r];
-    }
+    std::vector<NodeId> out;
+    greedy_assign(in.region_cycles, in.nodes, out);
     return out;
+  }
+};
+
+// Greedy, then, while it lowers the busiest node's load, the costliest whole region of the busiest
+// node is cut into its quadrants and the pieces dealt out greedily again. A region costs more cut
+// (tiles meeting two quadrants are warped twice), so only bottlenecks are worth cutting; the rest
+// stay whole and keep the overlap factor down.
+class Split final : public Allocator {
+ public:
+  const char* name() const override { return "split"; }
+  std::vector<NodeId> allocate(const AllocationInput& in) override {
+    std::vector<NodeId> first(in.region_cycles.size());
+    for (const WorkUnit& u : allocate_units(in))
+      if (u.quadrant <= 0) first[static_cast<std::size_t>(u.region.value)] = u.node;
+    return first;
+  }
+  std::vector<WorkUnit> allocate_units(const AllocationInput& in) override {
+    const std::size_t regions = in.region_cycles.size();
+    std::vector<bool> cut(regions, false);
+    auto pieces = [&] {
+      std::vector<WorkUnit> units;
+      for (std::size_t r = 0; r < regions; ++r) {
+        if (!cut[r]) units.push_back({RegionId(static_cast<int>(r)), -1, NodeId(0), in.region_cycles[r]});
+        else
+          for (int q = 0; q < 4; ++q) units.push_back({RegionId(static_cast<int>(r)), q, NodeId(0), in.quadrant_cycles[r][static_cast<std::size_t>(q)]});
+      }
+      return units;
+    };
+    auto assign = [&](std::vector<WorkUnit>& units) {
+      std::vector<double> cycles;
+      for (const auto& u : units) cycles.push_back(u.cycles);
+      std::vector<NodeId> node;
+      const double peak = greedy_assign(cycles, in.nodes, node);
+      for (std::size_t k = 0; k < units.size(); ++k) units[k].node = node[k];
+      return peak;
+    };
+    std::vector<WorkUnit> best = pieces();
+    double peak = assign(best);
+    if (in.quadrant_cycles.size() != regions) return best;
+    for (std::size_t round = 0; round < regions; ++round) {
+      std::vector<double> load(static_cast<std::size_t>(in.nodes), 0.0);
+      for (const auto& u : best) load[static_cast<std::size_t>(u.node.value)] += u.cycles;
+      const int hi = static_cast<int>(std::max_element(load.begin(), load.end()) - load.begin());
+      std::size_t bottleneck = regions;
+      for (const auto& u : best)
+        if (u.node.value == hi && u.quadrant < 0 &&
+            (bottleneck == regions || u.cycles > in.region_cycles[bottleneck]))
+          bottleneck = static_cast<std::size_t>(u.region.value);
+      if (bottleneck == regions) break;
+      cut[bottleneck] = true;
+      std::vector<WorkUnit> trial = pieces();
+      const double trial_peak = assign(trial);
+      if (!(trial_peak < peak)) break;  // cutting no longer helps: the last cut is undone
+      best = std::move(trial);
+      peak = trial_peak;
+    }
+    return best;
   }
 };
 
@@ -80,6 +144,20 @@ class QuasiStatic final : public Allocator {
 
 }  // namespace
 
+std::vector<WorkUnit> Allocator::allocate_units(const AllocationInput& in) {
+  const std::vector<NodeId> node = allocate(in);
+  std::vector<WorkUnit> units;
+  for (std::size_t r = 0; r < node.size(); ++r) units.push_back({RegionId(static_cast<int>(r)), -1, node[r], in.region_cycles[r]});
+  return units;
+}
+
+double predicted_imbalance(const std::vector<WorkUnit>& units, int nodes) {
+  std::vector<double> cycles;
+  std::vector<NodeId> node;
+  for (const auto& u : units) cycles.push_back(u.cycles), node.push_back(u.node);
+  return predicted_imbalance(cycles, node, nodes);
+}
+
 std::vector<double> node_loads(const std::vector<double>& region_cycles, const std::vector<NodeId>& node_of, int nodes) {
   std::vector<double> load(static_cast<std::size_t>(nodes), 0.0);
   for (std::size_t r = 0; r < region_cycles.size(); ++r) load[static_cast<std::size_t>(node_of[r].value)] += region_cycles[r];
@@ -98,6 +176,7 @@ std::unique_ptr<Allocator> make_allocator(const std::string& name, const config:
   if (name == "static") return std::make_unique<StaticInterleaved>();
   if (name == "greedy") return std::make_unique<Greedy>();
   if (name == "quasi_static") return std::make_unique<QuasiStatic>(cfg.real("host.imbalance_bound"));
+  if (name == "split") return std::make_unique<Split>();
   throw std::invalid_argument(fmt::format("host.allocation: '{}' is not an allocation policy", name));
 }
 

@@ -8,6 +8,9 @@ FrameRenderer::FrameRenderer(const config::Config& cfg, const HostFrame& frame)
       layout_(ibrw::RegionLayout::of(frame.camera.width(), frame.camera.height(), kp_,
                                      static_cast<int>(cfg.integer("region.width")),
                                      static_cast<int>(cfg.integer("region.height")))),
+      quadrants_(ibrw::RegionLayout::of(frame.camera.width(), frame.camera.height(), kp_,
+                                        static_cast<int>(cfg.integer("region.width")) / 2,
+                                        static_cast<int>(cfg.integer("region.height")) / 2)),
       image_(frame.camera.width(), frame.camera.height()),
       holes_(static_cast<std::size_t>(frame.camera.width()) * frame.camera.height(), 0) {
   for (const auto& [index, img] : frame.images)
@@ -18,14 +21,17 @@ FrameRenderer::FrameRenderer(const config::Config& cfg, const HostFrame& frame)
 
 void FrameRenderer::render(int node, const RegionJob& region) {
   PerNode& n = nodes_[static_cast<std::size_t>(node)];
-  const int rx = region.region.value % layout_.columns(), ry = region.region.value / layout_.columns();
-  layout_.prepare(n.wb, rx, ry);
+  const int q = region.quadrant;
+  const ibrw::RegionLayout& layout = q < 0 ? layout_ : quadrants_;
+  int rx = region.region.value % layout_.columns(), ry = region.region.value / layout_.columns();
+  if (q >= 0) rx = 2 * rx + q % 2, ry = 2 * ry + q / 2;
+  layout.prepare(n.wb, rx, ry);
   for (const TileJob& t : region.tiles) {
     const Primitive& p = frame_.primitives[t.primitive];
     n.raster.warp(*frame_.images.at(p.image), p.tile, transforms_.at(p.image), p.mask);
     n.raster.rasterize(n.wb);
   }
-  hole_pixels_ += n.recon.reconstruct(n.wb, layout_, rx, ry, image_, &holes_).hole_pixels;
+  hole_pixels_ += n.recon.reconstruct(n.wb, layout, rx, ry, image_, &holes_).hole_pixels;
 }
 
 }  // namespace we::host

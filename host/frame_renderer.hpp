@@ -32,6 +32,7 @@ class FrameRenderer final : public RegionRenderer {
   const HostFrame& frame_;
   ibrw::KernelParams kp_;
   ibrw::RegionLayout layout_;
+  ibrw::RegionLayout quadrants_;  // half-size regions: a split region's quarters
   std::map<std::uint32_t, ibrw::WarpTransform> transforms_;
   std::vector<PerNode> nodes_;
   ibrw::Image image_;

@@ -2,7 +2,9 @@
 #include "host/host_model.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <unordered_set>
 
 #include "model/analytic/cost.hpp"
@@ -40,34 +42,102 @@ std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::S
 
 HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)
     : cfg_(cfg), scene_(scene), kp_(kernel_params(cfg)), grid_(RegionGrid::from_config(cfg)),
-      segments_(cfg.choice("host.mode") == "vfcts"), max_segments_(static_cast<int>(cfg.integer("host.segments"))),
+      selector_(make_tile_selector(cfg.choice("host.mode"), cfg, kp_)), max_segments_(static_cast<int>(cfg.integer("host.segments"))),
       nodes_(static_cast<int>(cfg.integer("nodes"))), predicted_n_(cfg.real("warp_array.subsamples")),
       allocator_(make_allocator(cfg.choice("host.allocation"), cfg)),
+      quadrants_(cfg.choice("host.allocation") == "split" && cfg.integer("region.width") % 2 == 0 &&
+                         cfg.integer("region.height") % 2 == 0
+                     ? std::optional<RegionGrid>(RegionGrid(grid_.width(), grid_.height(), grid_.region_width() / 2,
+                                                            grid_.region_height() / 2))
+                     : std::nullopt),
       directory_(nodes_, parse_cache_policy(cfg.choice("host.cache_policy")),
                  static_cast<std::size_t>(static_cast<double>(cfg.integer("tile_cache.chips")) *
                                           cfg.real("tile_cache.capacity") /
                                           (static_cast<double>(kp_.tile_size * kp_.tile_size) *
                                            cfg.real("tile.sample_bytes")))) {}
 
-const HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
-  auto it = tiles_.find(image);
-  if (it != tiles_.end()) return it->second;
+namespace {
+// Pixels are read in blocks of the reference images' EXR tiles (depth_image_io.hpp), each once.
+constexpr int kBlock = 64;
+}  // namespace
+
+HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
+  auto found = tiles_.find(image);
+  if (found != tiles_.end()) return found->second;
   ImageTiles t;
-  t.image = scene_.image(image);
-  const ibrw::DepthImage& ref = *t.image;
-  for (int j0 = 0; j0 < ref.height(); j0 += kp_.tile_size)
-    for (int i0 = 0; i0 < ref.width(); i0 += kp_.tile_size) {
-      const ibrw::TileCoord tile{i0, j0, kp_.tile_size};
-      if (!segments_) {
-        const int samples = std::min(kp_.tile_size, ref.width() - i0) * std::min(kp_.tile_size, ref.height() - j0);
-        t.entries.push_back({tile, 0, samples, ibrw::tile_frustum(ref, tile, kp_), {}});
-        continue;
+  t.reader = scene_.reader(image);
+  const scenes::DepthImageReader& r = *t.reader;
+  const int ts = kp_.tile_size, W = r.width(), H = r.height();
+  t.tiles_x = (W + ts - 1) / ts;
+  t.tiles_y = (H + ts - 1) / ts;
+  const auto n = static_cast<std::size_t>(t.tiles_x) * static_cast<std::size_t>(t.tiles_y);
+  t.entries.resize(n);
+  t.prepared.assign(n, 0);
+  t.block_loaded.assign(static_cast<std::size_t>((W + kBlock - 1) / kBlock) * static_cast<std::size_t>((H + kBlock - 1) / kBlock), 0);
+  if (r.range_tile() == ts) {
+    // The frustum of everything the tile can write, footprint and apron included, from the header's
+    // depth ranges of the tile and of the three tiles its apron reaches into: it holds tile_frustum's
+    // (of any segment), so its box holds theirs, and a tile whose bound misses the view is never read.
+    t.bound.resize(n);
+    for (int ty = 0; ty < t.tiles_y; ++ty)
+      for (int tx = 0; tx < t.tiles_x; ++tx) {
+        float lo = std::numeric_limits<float>::infinity(), hi = 0;
+        for (int b = ty; b <= std::min(ty + 1, t.tiles_y - 1); ++b)
+          for (int a = tx; a <= std::min(tx + 1, t.tiles_x - 1); ++a) {
+            const glm::vec2 range = r.depth_range(a, b);
+            lo = std::min(lo, range.x), hi = std::max(hi, range.y);
+          }
+        const int i0 = tx * ts, j0 = ty * ts;
+        ibrw::TileFrustum& f = t.bound[static_cast<std::size_t>(ty) * t.tiles_x + tx];
+        f.u0 = i0 + 0.5, f.u1 = std::min(i0 + ts, W - 1) + 0.5;
+        f.v0 = j0 + 0.5, f.v1 = std::min(j0 + ts, H - 1) + 0.5;
+        f.d_min = ibrw::disparity_of(hi);
+        f.d_max = ibrw::disparity_of(lo);
       }
-      std::uint8_t seg = 0;
-      for (ibrw::TileSegment& s : ibrw::segment_tile(ref, tile, kp_, max_segments_))
-        t.entries.push_back({tile, seg++, s.samples, s.frustum, std::move(s.mask)});
-    }
+  }
   return tiles_.emplace(image, std::move(t)).first->second;
+}
+
+const std::vector<HostModel::ImageTiles::Entry>& HostModel::prepare(ImageTiles& it, int tx, int ty) {
+  const std::size_t k = static_cast<std::size_t>(ty) * it.tiles_x + tx;
+  if (it.prepared[k]) return it.entries[k];
+  const scenes::DepthImageReader& r = *it.reader;
+  const int ts = kp_.tile_size, W = r.width(), H = r.height(), i0 = tx * ts, j0 = ty * ts;
+  if (!it.image) {
+    auto img = std::make_shared<ibrw::DepthImage>();
+    img->camera = r.camera();
+    img->color = ibrw::Image(W, H);
+    img->depth.assign(static_cast<std::size_t>(W) * H, 0.f);
+    it.image = std::move(img);
+  }
+  // The footprint: the tile and its one-sample apron.
+  const int blocks_x = (W + kBlock - 1) / kBlock;
+  for (int by = j0 / kBlock; by <= std::min(j0 + ts, H - 1) / kBlock; ++by)
+    for (int bx = i0 / kBlock; bx <= std::min(i0 + ts, W - 1) / kBlock; ++bx) {
+      std::uint8_t& loaded = it.block_loaded[static_cast<std::size_t>(by) * blocks_x + bx];
+      if (loaded) continue;
+      const scenes::PixelWindow win = r.read(bx * kBlock, by * kBlock, kBlock, kBlock);
+      for (int j = 0; j < win.color.height; ++j)
+        for (int i = 0; i < win.color.width; ++i) {
+          const std::size_t at = static_cast<std::size_t>(win.y0 + j) * W + win.x0 + i;
+          it.image->color.rgb[at] = win.color.at(i, j);
+          it.image->depth[at] = win.z(i, j);
+        }
+      loaded = 1;
+    }
+  const ibrw::DepthImage& ref = *it.image;
+  const ibrw::TileCoord tile{i0, j0, ts};
+  auto& entries = it.entries[k];
+  if (!selector_->segments()) {
+    const int samples = std::min(ts, W - i0) * std::min(ts, H - j0);
+    entries.push_back({0, samples, ibrw::tile_frustum(ref, tile, kp_), {}});
+  } else {
+    std::uint8_t seg = 0;
+    for (ibrw::TileSegment& s : ibrw::segment_tile(ref, tile, kp_, max_segments_))
+      entries.push_back({seg++, s.samples, s.frustum, std::move(s.mask)});
+  }
+  it.prepared[k] = 1;
+  return entries;
 }
 
 HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
@@ -82,27 +152,45 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   for (auto it = tiles_.begin(); it != tiles_.end();)
     it = std::find(images.begin(), images.end(), it->first) == images.end() ? tiles_.erase(it) : std::next(it);
 
-  // 2-3. Selection and pre-transformation: a primitive is selected when its box meets the screen.
+  // 2-3. Pre-transformation and selection: every primitive whose box meets the screen is a
+  // candidate; the selector (host.mode) chooses among them.
   const int W = grid_.width(), H = grid_.height();
+  std::vector<Candidate> candidates;
+  std::vector<std::pair<std::uint32_t, std::uint8_t>> origin;  // image and segment of a candidate
+  std::vector<ibrw::WarpTransform> transforms;
+  transforms.reserve(images.size());
+  for (std::uint32_t image : images) {
+    ImageTiles& it = tiles_of(image);
+    transforms.push_back(ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling));
+    const ibrw::WarpTransform& w = transforms.back();
+    for (int ty = 0; ty < it.tiles_y; ++ty)
+      for (int tx = 0; tx < it.tiles_x; ++tx) {
+        if (!it.bound.empty() && ibrw::frustum_box(it.bound[static_cast<std::size_t>(ty) * it.tiles_x + tx], w, kp_, W, H).empty())
+          continue;  // nothing of it can reach the view: its pixels are not read
+        for (const auto& e : prepare(it, tx, ty)) {
+          const ibrw::WarpbufferBox b = ibrw::frustum_box(e.frustum, w, kp_, W, H);
+          if (b.empty()) continue;
+          const ibrw::TileCoord tile{tx * kp_.tile_size, ty * kp_.tile_size, kp_.tile_size};
+          candidates.push_back({it.image.get(), &w, tile, e.mask.empty() ? nullptr : e.mask.data(), e.samples, e.frustum, b});
+          origin.emplace_back(image, e.segment);
+        }
+      }
+    if (it.image) hf.images[image] = it.image;
+  }
   std::vector<ScreenBox> boxes;
   std::unordered_set<std::uint64_t> distinct_tiles;
   ibrw::TileRasterizer raster(kp_);
-  for (std::uint32_t image : images) {
-    const ImageTiles& it = tiles_of(image);
-    hf.images[image] = it.image;
-    const ibrw::WarpTransform w = ibrw::WarpTransform::between(it.image->camera, camera, kp_.supersampling);
-    for (const auto& e : it.entries) {
-      const ibrw::WarpbufferBox b = ibrw::frustum_box(e.frustum, w, kp_, W, H);
-      if (b.empty()) continue;
-      Primitive p{image, e.tile, e.segment, e.mask.empty() ? nullptr : e.mask.data(), e.samples, 0};
-      if (count) p.subsamples = raster.warp(*it.image, e.tile, w, p.mask).subsamples;
-      else p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * e.samples));
-      hf.primitives.push_back(p);
-      boxes.push_back({double(b.x0), double(b.y0), double(b.x1), double(b.y1)});
-      distinct_tiles.insert(TileId{image, std::uint16_t(e.tile.i0 / kp_.tile_size), std::uint16_t(e.tile.j0 / kp_.tile_size), 0}.key());
-      fig.samples += p.samples;
-      fig.subsamples += p.subsamples;
-    }
+  for (std::size_t k : selector_->select(candidates, W, H)) {
+    const Candidate& c = candidates[k];
+    const std::uint32_t image = origin[k].first;
+    Primitive p{image, c.tile, origin[k].second, c.mask, c.samples, 0};
+    if (count) p.subsamples = raster.warp(*c.ref, c.tile, *c.warp, p.mask).subsamples;
+    else p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * c.samples));
+    hf.primitives.push_back(p);
+    boxes.push_back({double(c.box.x0), double(c.box.y0), double(c.box.x1), double(c.box.y1)});
+    distinct_tiles.insert(TileId{image, std::uint16_t(c.tile.i0 / kp_.tile_size), std::uint16_t(c.tile.j0 / kp_.tile_size), 0}.key());
+    fig.samples += p.samples;
+    fig.subsamples += p.subsamples;
   }
   fig.selected_primitives = hf.primitives.size();
   fig.selected_tiles = distinct_tiles.size();
@@ -139,26 +227,49 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   const double warp_cycles = static_cast<double>(cfg_.integer("warp_array.warp_cycles"));
   const double output_cycles = static_cast<double>(cfg_.integer("warp_array.output_cycles"));
   const double tile_samples = double(kp_.tile_size) * kp_.tile_size;
+  auto bin_cycles = [&](const std::vector<std::uint32_t>& bin) {
+    double c = 0;
+    for (std::uint32_t pi : bin)
+      c += analytic::tile_cycles(double(hf.primitives[pi].subsamples) / tile_samples, warp_cycles, output_cycles);
+    return c;
+  };
   AllocationInput in;
   in.nodes = nodes_;
   in.previous = previous_;
-  in.region_cycles.assign(static_cast<std::size_t>(grid_.regions()), 0.0);
-  for (int r = 0; r < grid_.regions(); ++r)
-    for (std::uint32_t pi : bins.tiles[static_cast<std::size_t>(r)])
-      in.region_cycles[static_cast<std::size_t>(r)] +=
-          analytic::tile_cycles(double(hf.primitives[pi].subsamples) / tile_samples, warp_cycles, output_cycles);
-  const std::vector<NodeId> node_of = allocator_->allocate(in);
-  previous_ = node_of;
-  fig.predicted_imbalance = predicted_imbalance(in.region_cycles, node_of, nodes_);
+  for (int r = 0; r < grid_.regions(); ++r) in.region_cycles.push_back(bin_cycles(bins.tiles[static_cast<std::size_t>(r)]));
+  // Quadrant q of region (c, r) is region (2c + q % 2, 2r + q / 2) of the half-size grid, when it exists.
+  Bins quadrant_bins;
+  auto quadrant_of = [&](int region, int q) {
+    const int c = 2 * (region % grid_.columns()) + q % 2, r = 2 * (region / grid_.columns()) + q / 2;
+    return c < quadrants_->columns() && r < quadrants_->rows() ? r * quadrants_->columns() + c : -1;
+  };
+  if (quadrants_) {
+    quadrant_bins = bin_tiles(*quadrants_, boxes);
+    for (int r = 0; r < grid_.regions(); ++r) {
+      std::array<double, 4> q{};
+      for (int k = 0; k < 4; ++k)
+        if (const int f = quadrant_of(r, k); f >= 0) q[static_cast<std::size_t>(k)] = bin_cycles(quadrant_bins.tiles[static_cast<std::size_t>(f)]);
+      in.quadrant_cycles.push_back(q);
+    }
+  }
+  const std::vector<WorkUnit> units = allocator_->allocate_units(in);
+  previous_.assign(static_cast<std::size_t>(grid_.regions()), NodeId(0));
+  for (const WorkUnit& u : units)
+    if (u.quadrant <= 0) previous_[static_cast<std::size_t>(u.region.value)] = u.node;
+  fig.predicted_imbalance = predicted_imbalance(units, nodes_);
 
   // 6. The directory: each node's distinct tiles, in the order its regions first use them.
   hf.job.nodes.resize(static_cast<std::size_t>(nodes_));
   std::vector<std::vector<TileId>> needs(static_cast<std::size_t>(nodes_));
   std::vector<std::unordered_set<std::uint64_t>> seen(static_cast<std::size_t>(nodes_));
-  for (int r = 0; r < grid_.regions(); ++r) {
-    const auto n = static_cast<std::size_t>(node_of[static_cast<std::size_t>(r)].value);
-    RegionJob rj{RegionId(r), {}};
-    for (std::uint32_t pi : bins.tiles[static_cast<std::size_t>(r)]) {
+  hf.job.regions = 0;
+  for (const WorkUnit& u : units) {
+    const auto n = static_cast<std::size_t>(u.node.value);
+    const int fine = u.quadrant < 0 ? -1 : quadrant_of(u.region.value, u.quadrant);
+    if (u.quadrant >= 0 && fine < 0) continue;  // a quadrant past the screen's edge
+    RegionJob rj{u.region, {}, u.quadrant};
+    for (std::uint32_t pi : u.quadrant < 0 ? bins.tiles[static_cast<std::size_t>(u.region.value)]
+                                           : quadrant_bins.tiles[static_cast<std::size_t>(fine)]) {
       const Primitive& p = hf.primitives[pi];
       const TileId id{p.image, std::uint16_t(p.tile.i0 / kp_.tile_size), std::uint16_t(p.tile.j0 / kp_.tile_size), 0};
       // Segments travel and are cached as their whole tile: the engine waits for the tile.
@@ -166,8 +277,8 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
       if (seen[n].insert(id.key()).second) needs[n].push_back(id);
     }
     hf.job.nodes[n].regions.push_back(std::move(rj));
+    ++hf.job.regions;
   }
-  hf.job.regions = grid_.regions();
   const FrameTraffic traffic = directory_.resolve_frame(needs);
   fig.host_tiles = traffic.host_tiles;
   fig.peer_tiles = traffic.peer_tiles;

@@ -1,5 +1,5 @@
-// The host (paper 2.4): for each desired camera it selects tiles (vfc) or tile segments (vfcts) of
-// the camera's cell's reference images, pre-transforms each to its conservative warpbuffer box,
+// The host (paper 2.4): for each desired camera it selects tiles or tile segments of the camera's
+// cell's reference images (tile_selection.hpp: vfc, vfcts, oc), pre-transforms each to its conservative warpbuffer box,
 // bins the boxes into regions, allocates regions to nodes, asks the tile-cache directory where each
 // node's tiles come from, and writes the frame's job for the engine. It measures the paper's host
 // figures as it goes.
@@ -8,12 +8,14 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "host/allocation.hpp"
 #include "host/region_grid.hpp"
 #include "host/stream.hpp"
 #include "host/tile_cache_directory.hpp"
+#include "host/tile_selection.hpp"
 #include "model/config/config.hpp"
 #include "model/ibrw/camera.hpp"
 #include "model/ibrw/image.hpp"
@@ -44,7 +46,7 @@ struct Primitive {
 
 // The paper's host figures for one frame (section 3.1, appendix 1).
 struct HostFigures {
-  std::size_t selected_primitives = 0;  // tiles (vfc) or segments (vfcts) whose box meets the screen
+  std::size_t selected_primitives = 0;  // tiles (vfc) or segments (vfcts, oc) the selection keeps
   std::size_t selected_tiles = 0;       // distinct tiles among them ("Sel. Tiles")
   std::size_t binned = 0;               // primitives in all bins, with repeats
   double overlap = 1;                   // binned / selected_primitives
@@ -75,29 +77,39 @@ class HostModel {
   const RegionGrid& grid() const { return grid_; }
 
  private:
-  // An image's tiles (and segments) with their frusta: a preprocess, kept while the image is in use.
+  // An image as the host holds it while it is in the cell: its reader (the header: camera and each
+  // tile's depth range), and the pixels of the tiles selection has needed so far, read block by block
+  // into a full-size image (blocks never needed hold nothing but zeros, and an image no tile of
+  // which was ever needed is never allocated). Each needed tile's segments and frusta are kept.
   struct ImageTiles {
-    std::shared_ptr<const ibrw::DepthImage> image;
+    std::shared_ptr<const scenes::DepthImageReader> reader;
+    std::shared_ptr<ibrw::DepthImage> image;  // null until a tile is needed
+    int tiles_x = 0, tiles_y = 0;
+    std::vector<ibrw::TileFrustum> bound;     // a tile's frustum from the header (empty: not known)
+    std::vector<std::uint8_t> block_loaded;   // per kBlock x kBlock block of pixels
     struct Entry {
-      ibrw::TileCoord tile;
       std::uint8_t segment;
       int samples;
       ibrw::TileFrustum frustum;
       std::vector<std::uint8_t> mask;  // empty for a whole tile
     };
-    std::vector<Entry> entries;
+    std::vector<std::vector<Entry>> entries;  // per tile, once its pixels are in
+    std::vector<std::uint8_t> prepared;       // per tile: entries made
   };
-  const ImageTiles& tiles_of(std::uint32_t image);
+  ImageTiles& tiles_of(std::uint32_t image);
+  // The tile's pixels (its footprint, apron included) read in, and its segments and frusta made.
+  const std::vector<ImageTiles::Entry>& prepare(ImageTiles& it, int tx, int ty);
 
   const config::Config& cfg_;
   const scenes::Scene& scene_;
   ibrw::KernelParams kp_;
   RegionGrid grid_;
-  bool segments_;
+  std::unique_ptr<TileSelector> selector_;
   int max_segments_;
   int nodes_;
   double predicted_n_;
   std::unique_ptr<Allocator> allocator_;
+  std::optional<RegionGrid> quadrants_;  // the half-size grid whose regions are quadrants (split)
   std::vector<NodeId> previous_;
   TileCacheDirectory directory_;
   std::map<std::uint32_t, ImageTiles> tiles_;

@@ -22,6 +22,7 @@ struct TileJob {
 struct RegionJob {
   RegionId region;
   std::vector<TileJob> tiles;
+  int quadrant = -1;  // -1: the whole region; 0..3: its top-left, top-right, bottom-left, bottom-right quarter
 };
 
 struct NodeJob {
@@ -40,7 +41,7 @@ class RegionRenderer {
 struct FrameJob {
   int frame = 0;
   std::vector<NodeJob> nodes;  // one a node
-  int regions = 0;             // regions in the frame; the frame buffer swaps when all have arrived
+  int regions = 0;             // region jobs in the frame; the frame buffer swaps when all have arrived
   RegionRenderer* renderer = nullptr;  // set at the image detail
 };
 

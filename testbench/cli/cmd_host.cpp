@@ -26,7 +26,7 @@ struct ModeFigures {
 void add_host_command(CLI::App& app, int argc, char** argv) {
   struct Options {
     ConfigOptions config;
-    std::vector<std::string> modes = {"vfc", "vfcts"};
+    std::vector<std::string> modes = {"vfc", "vfcts", "oc"};
     std::string out;
   };
   auto opts = std::make_shared<Options>();

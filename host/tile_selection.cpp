@@ -1,0 +1,242 @@
+// The selection policies: view-frustum culling of tiles or segments, and occlusion culling with
+// coincident-tile arbitration on top of the segments.
+#include "host/tile_selection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "model/ibrw/raster.hpp"
+
+namespace we::host {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// vfc and vfcts: every candidate (its box meets the screen).
+class FrustumCulling final : public TileSelector {
+ public:
+  explicit FrustumCulling(bool segments) : segments_(segments) {}
+  const char* name() const override { return segments_ ? "vfcts" : "vfc"; }
+  bool segments() const override { return segments_; }
+  std::vector<std::size_t> select(const std::vector<Candidate>& candidates, int, int) override {
+    std::vector<std::size_t> all(candidates.size());
+    std::iota(all.begin(), all.end(), 0);
+    return all;
+  }
+
+ private:
+  bool segments_;
+};
+
+// A candidate as an occluder: the outline of its warped footprint, the farthest depth of its
+// samples, and how far its sampling rate is from one sample a desired pixel.
+struct Occluder {
+  std::vector<double> xs, ys;
+  double far = kInf;
+  double badness = kInf;  // |ln(desired pixels a reference sample)|; +inf when not an occluder
+};
+
+// The candidate warped; an occluder only when it is a whole tile that the rasterizer draws as one
+// closed sheet: every footprint sample in front and not sky, every quad connected and no warped
+// edge longer than max_edge_locations (so no quad falls apart into edges and points).
+Occluder as_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibrw::KernelParams& kp) {
+  Occluder o;
+  const ibrw::DepthImage& ref = *c.ref;
+  const int ni = std::min(c.tile.size, ref.width() - c.tile.i0), nj = std::min(c.tile.size, ref.height() - c.tile.j0);
+  if (c.samples < ni * nj) return o;  // a part of a tile spanning several surfaces
+  raster.warp(ref, c.tile, *c.warp, c.mask);
+  const int fw = raster.footprint_width(), fh = raster.footprint_height();
+  if (fw < 2 || fh < 2) return o;
+  double far = 0;
+  for (int b = 0; b < fh; ++b)
+    for (int a = 0; a < fw; ++a) {
+      const auto& k = raster.corner(a, b);
+      if (!k.valid || !(k.inv_z > 0)) return o;
+      far = std::max(far, 1.0 / static_cast<double>(k.inv_z));
+    }
+  far *= 1 + 1e-6;  // 1/z is single precision: never nearer than the surface
+  auto chebyshev = [](const ibrw::TileRasterizer::Corner& p, const ibrw::TileRasterizer::Corner& q) {
+    return std::max(std::abs(p.x - q.x), std::abs(p.y - q.y));
+  };
+  auto disparity = [&](int a, int b) { return ibrw::disparity_of(ref.z(c.tile.i0 + a, c.tile.j0 + b)); };
+  for (int b = 0; b + 1 < fh; ++b)
+    for (int a = 0; a + 1 < fw; ++a) {
+      if (!ibrw::disparities_connect(disparity(a, b), disparity(a + 1, b), disparity(a, b + 1), disparity(a + 1, b + 1),
+                                     kp.max_disparity_step))
+        return o;
+      const auto &c00 = raster.corner(a, b), &c10 = raster.corner(a + 1, b), &c01 = raster.corner(a, b + 1),
+                 &c11 = raster.corner(a + 1, b + 1);
+      if (std::max({chebyshev(c00, c10), chebyshev(c01, c11), chebyshev(c00, c01), chebyshev(c10, c11)}) >
+          kp.max_edge_locations)
+        return o;
+    }
+  // The outline, clockwise in the image: top row, right column, bottom row, left column.
+  auto push = [&](int a, int b) {
+    o.xs.push_back(raster.corner(a, b).x);
+    o.ys.push_back(raster.corner(a, b).y);
+  };
+  for (int a = 0; a < fw; ++a) push(a, 0);
+  for (int b = 1; b < fh; ++b) push(fw - 1, b);
+  for (int a = fw - 2; a >= 0; --a) push(a, fh - 1);
+  for (int b = fh - 2; b >= 1; --b) push(0, b);
+  double area = 0;
+  for (std::size_t k = 0, n = o.xs.size(); k < n; ++k) {
+    const std::size_t l = (k + 1) % n;
+    area += o.xs[k] * o.ys[l] - o.xs[l] * o.ys[k];
+  }
+  const double s = c.warp->scale;
+  const double pixels_a_sample = std::abs(0.5 * area) / (s * s) / (double(fw - 1) * (fh - 1));
+  o.far = far;
+  o.badness = pixels_a_sample > 0 ? std::abs(std::log(pixels_a_sample)) : kInf;
+  return o;
+}
+
+class OcclusionCulling final : public TileSelector {
+ public:
+  OcclusionCulling(const ibrw::KernelParams& kp, int divisor, double coincidence)
+      : kp_(kp), divisor_(divisor), coincidence_(coincidence), raster_(kp) {}
+  const char* name() const override { return "oc"; }
+  bool segments() const override { return true; }
+
+  std::vector<std::size_t> select(const std::vector<Candidate>& cands, int width, int height) override {
+    const std::size_t n = cands.size();
+    std::vector<double> nearest(n);
+    for (std::size_t i = 0; i < n; ++i) nearest[i] = nearest_depth(cands[i].frustum, *cands[i].warp);
+    OcclusionBuffer buffer(width, height, divisor_ * kp_.supersampling);
+
+    // 1. Front to back by nearest point: culled when hidden; kept ones occlude what follows.
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return nearest[a] < nearest[b]; });
+    std::vector<std::size_t> kept;
+    std::vector<Occluder> occluders;
+    for (std::size_t i : order) {
+      if (buffer.hidden(cands[i].box, nearest[i])) continue;
+      Occluder o = as_occluder(cands[i], raster_, kp_);
+      if (std::isfinite(o.badness)) buffer.fill(o.xs, o.ys, o.far);
+      kept.push_back(i);
+      occluders.push_back(std::move(o));
+    }
+
+    // 2. Coincident tiles: best sampled first; a candidate whose box is covered by what is already
+    // kept at its own depth (within the tolerance) shows the same surface again, and goes.
+    std::vector<std::size_t> by_rate(kept.size());
+    std::iota(by_rate.begin(), by_rate.end(), 0);
+    std::stable_sort(by_rate.begin(), by_rate.end(), [&](std::size_t a, std::size_t b) {
+      return occluders[a].badness < occluders[b].badness;
+    });
+    buffer.clear();
+    std::vector<std::size_t> out;
+    for (std::size_t k : by_rate) {
+      const std::size_t i = kept[k];
+      const double limit = std::isfinite(nearest[i]) ? nearest[i] + coincidence_ * std::abs(nearest[i]) : nearest[i];
+      if (buffer.hidden(cands[i].box, limit)) continue;
+      const Occluder& o = occluders[k];
+      if (std::isfinite(o.badness)) buffer.fill(o.xs, o.ys, o.far);
+      out.push_back(i);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  ibrw::KernelParams kp_;
+  int divisor_;
+  double coincidence_;
+  ibrw::TileRasterizer raster_;
+};
+
+}  // namespace
+
+double nearest_depth(const ibrw::TileFrustum& f, const ibrw::WarpTransform& w) {
+  // Depth is h.z / d = c(u, v) / d + b.z, c affine in (u, v): for each d its extremes are at the
+  // rectangle's corners, and for each corner it is monotonic in d, so the minimum is at a corner
+  // of the frustum's box.
+  double best = kInf;
+  for (double u : {f.u0, f.u1})
+    for (double v : {f.v0, f.v1}) {
+      const double c = w.A[0][2] * u + w.A[1][2] * v + w.A[2][2];
+      if (f.d_min <= 0 && c <= 0) return -kInf;  // a point at infinity at or behind the camera's plane
+      if (f.d_max > 0) best = std::min(best, c / f.d_max + w.b.z);
+      if (f.d_min > 0) best = std::min(best, c / f.d_min + w.b.z);
+    }
+  return best;
+}
+
+OcclusionBuffer::OcclusionBuffer(int width, int height, int cell)
+    : width_(width), height_(height), cell_(cell), cols_((width + cell - 1) / cell), rows_((height + cell - 1) / cell),
+      words_((static_cast<std::size_t>(width) + 63) / 64), bits_(words_ * static_cast<std::size_t>(height), 0),
+      depth_(static_cast<std::size_t>(cols_) * rows_, 0.0) {}
+
+void OcclusionBuffer::clear() {
+  std::fill(bits_.begin(), bits_.end(), 0);
+  std::fill(depth_.begin(), depth_.end(), 0.0);
+}
+
+void OcclusionBuffer::fill(const std::vector<double>& xs, const std::vector<double>& ys, double depth) {
+  const std::size_t n = xs.size();
+  if (n < 3) return;
+  const auto [ylo, yhi] = std::minmax_element(ys.begin(), ys.end());
+  const int y0 = std::max(0, static_cast<int>(std::ceil(*ylo - 0.5)));
+  const int y1 = std::min(height_ - 1, static_cast<int>(std::floor(*yhi - 0.5)));
+  std::vector<std::pair<double, int>> crossings;
+  for (int y = y0; y <= y1; ++y) {
+    // Scanline through the location centres of row y: the edges it crosses (half-open in y), in x.
+    const double py = y + 0.5;
+    crossings.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t l = (k + 1) % n;
+      if ((ys[k] <= py) == (ys[l] <= py)) continue;
+      crossings.emplace_back(xs[k] + (py - ys[k]) * (xs[l] - xs[k]) / (ys[l] - ys[k]), ys[l] > ys[k] ? 1 : -1);
+    }
+    std::sort(crossings.begin(), crossings.end());
+    int winding = 0;
+    for (std::size_t k = 0; k + 1 < crossings.size(); ++k) {
+      winding += crossings[k].second;
+      if (winding == 0) continue;
+      // Columns whose centre x + 0.5 is in [xa, xb).
+      const int xa = std::max(0, static_cast<int>(std::ceil(crossings[k].first - 0.5)));
+      const int xb = std::min(width_, static_cast<int>(std::ceil(crossings[k + 1].first - 0.5)));
+      if (xa >= xb) continue;
+      std::uint64_t* row = &bits_[static_cast<std::size_t>(y) * words_];
+      for (int x = xa; x < xb; ++x) row[x >> 6] |= std::uint64_t{1} << (x & 63);
+      double* cells = &depth_[static_cast<std::size_t>(y / cell_) * cols_];
+      for (int c = xa / cell_; c <= (xb - 1) / cell_; ++c) cells[c] = std::max(cells[c], depth);
+    }
+  }
+}
+
+bool OcclusionBuffer::hidden(const ibrw::WarpbufferBox& box, double limit) const {
+  const int x0 = std::max(0, box.x0), x1 = std::min(width_, box.x1);
+  const int y0 = std::max(0, box.y0), y1 = std::min(height_, box.y1);
+  if (x0 >= x1 || y0 >= y1) return true;
+  for (int r = y0 / cell_; r <= (y1 - 1) / cell_; ++r)
+    for (int c = x0 / cell_; c <= (x1 - 1) / cell_; ++c)
+      if (!(depth_[static_cast<std::size_t>(r) * cols_ + c] < limit)) return false;
+  for (int y = y0; y < y1; ++y) {
+    const std::uint64_t* row = &bits_[static_cast<std::size_t>(y) * words_];
+    for (int w = x0 >> 6; w <= (x1 - 1) >> 6; ++w) {
+      const int lo = std::max(x0, w * 64) - w * 64, hi = std::min(x1, w * 64 + 64) - w * 64;  // bits [lo, hi)
+      const std::uint64_t want = (hi == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << hi) - 1) & ~((std::uint64_t{1} << lo) - 1);
+      if ((row[w] & want) != want) return false;
+    }
+  }
+  return true;
+}
+
+std::unique_ptr<TileSelector> make_tile_selector(const std::string& mode, const config::Config& cfg,
+                                                 const ibrw::KernelParams& kp) {
+  if (mode == "vfc") return std::make_unique<FrustumCulling>(false);
+  if (mode == "vfcts") return std::make_unique<FrustumCulling>(true);
+  if (mode == "oc")
+    return std::make_unique<OcclusionCulling>(kp, static_cast<int>(cfg.integer("host.oc_divisor")),
+                                              cfg.real("host.oc_coincidence"));
+  throw std::invalid_argument(fmt::format("host.mode: '{}' is not a selection mode", mode));
+}
+
+}  // namespace we::host
