@@ -97,8 +97,9 @@ const std::vector<ParamSpec> kTable = {
      "relative depth within which a segment covered by a better-sampled one counts as the same surface (oc)", "3"},
     {"host.segments", T::integer, "8", D::none, "", 1, 8, {},
      "most depth segments a tile is split into (vfcts, oc)", "3"},
-    {"host.allocation", T::choice, "static", D::none, "", 0, 0, "static|greedy|quasi_static",
-     "region-to-node allocation: interleaved, greedy every frame, or quasi-static (moves regions only past a bound)",
+    {"host.allocation", T::choice, "static", D::none, "", 0, 0, "static|greedy|quasi_static|split",
+     "region-to-node allocation: interleaved, greedy every frame, quasi-static (moves regions only past a bound), or "
+     "greedy with only the bottleneck regions cut into quadrants",
      "3.2, 3.3"},
     {"host.imbalance_bound", T::real, "1.2", D::none, "", 1, 100, {},
      "predicted busiest/least-busy ratio above which quasi-static allocation reassigns regions", ""},

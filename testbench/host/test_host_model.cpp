@@ -1,0 +1,112 @@
+// The host along a small town's paths: split regions render the frame of whole ones, a cell
+// transition is the peak of host-to-engine traffic, and rotation raises node-to-node traffic
+// (the paper's appendix 2).
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstring>
+
+#include "host/frame_renderer.hpp"
+#include "host/host_model.hpp"
+#include "scenes/scene.hpp"
+
+using namespace we;
+
+namespace {
+
+config::Config small_town(const char* path) {
+  config::Config c;
+  c.set("scene.name=town");
+  c.set("scene.scale=0.1");
+  c.set("output.resolution=200x136");
+  c.set(std::string("scene.path=") + path);
+  return c;
+}
+
+const scenes::Scene& town() {
+  static const scenes::Scene s = scenes::Scene::open("town", 0.1);
+  return s;
+}
+
+struct Frame {
+  ibrw::Image image;
+  std::vector<std::uint8_t> holes;
+};
+
+Frame render(const config::Config& cfg, const host::HostFrame& frame) {
+  host::FrameRenderer r(cfg, frame);
+  for (std::size_t n = 0; n < frame.job.nodes.size(); ++n)
+    for (const auto& region : frame.job.nodes[n].regions) r.render(static_cast<int>(n), region);
+  return {r.image(), r.holes()};
+}
+
+}  // namespace
+
+// Hole filling stays inside the piece a node reconstructs (reconstruct.hpp), so a filled hole on a
+// quadrant's inner edge may differ; every other pixel is the same, bit for bit.
+TEST_CASE("host: split regions render the frame whole regions do, but for holes on the cuts", "[host][allocation]") {
+  config::Config whole = small_town("typ");
+  whole.set("region.width=64");
+  whole.set("region.height=64");
+  whole.set("nodes=8");
+  config::Config split = whole;
+  split.set("host.allocation=split");
+  whole.set("host.allocation=greedy");
+  const auto cameras = host::output_path(whole, town());
+  host::HostModel a(whole, town()), b(split, town());
+  std::size_t quarters = 0;
+  for (std::size_t k = 0; k < cameras.size(); k += cameras.size() / 4) {
+    const host::HostFrame fa = a.plan(cameras[k], static_cast<int>(k), true);
+    const host::HostFrame fb = b.plan(cameras[k], static_cast<int>(k), true);
+    for (const auto& node : fb.job.nodes)
+      for (const auto& r : node.regions) quarters += r.quadrant >= 0;
+    CHECK(fb.figures.predicted_imbalance <= fa.figures.predicted_imbalance);
+    const Frame ra = render(whole, fa), rb = render(split, fb);
+    REQUIRE(ra.image.rgb.size() == rb.image.rgb.size());
+    CHECK(ra.holes == rb.holes);
+    std::size_t differ = 0, differ_not_hole = 0;
+    for (std::size_t p = 0; p < ra.image.rgb.size(); ++p)
+      if (std::memcmp(&ra.image.rgb[p], &rb.image.rgb[p], sizeof(glm::vec3)) != 0) ++differ, differ_not_hole += !rb.holes[p];
+    INFO(differ << " pixels differ");
+    CHECK(differ_not_hole == 0);
+  }
+  CHECK(quarters > 0);  // something was cut, so the comparison means something
+}
+
+TEST_CASE("host: a cell transition is the peak of host-to-engine traffic", "[host][traffic]") {
+  const config::Config cfg = small_town("typ");
+  const auto cameras = host::output_path(cfg, town());
+  host::HostModel h(cfg, town());
+  std::vector<std::size_t> host_tiles;
+  std::vector<bool> transition;
+  std::optional<std::size_t> cell;
+  for (std::size_t k = 0; k < cameras.size(); ++k) {
+    host_tiles.push_back(h.plan(cameras[k], static_cast<int>(k), false).figures.host_tiles);
+    const auto c = town().cell_of(cameras[k].center());
+    transition.push_back(k > 0 && c != cell);
+    cell = c;
+  }
+  REQUIRE(std::count(transition.begin(), transition.end(), true) >= 1);
+  // After the first frame (which loads everything), the busiest frame for AGP is a transition.
+  const auto peak = static_cast<std::size_t>(std::max_element(host_tiles.begin() + 1, host_tiles.end()) - host_tiles.begin());
+  std::string where;
+  for (std::size_t k = 0; k < transition.size(); ++k)
+    if (transition[k]) where += std::to_string(k) + ": " + std::to_string(host_tiles[k]) + " ";
+  INFO("peak " << host_tiles[peak] << " tiles at frame " << peak << " of " << cameras.size() << "; transitions " << where);
+  CHECK(transition[peak]);
+}
+
+TEST_CASE("host: a 90-degree-a-second rotation raises node-to-node traffic over the walk", "[host][traffic]") {
+  auto mean_peer = [](const char* path) {
+    const config::Config cfg = small_town(path);
+    auto cameras = host::output_path(cfg, town());
+    cameras.resize(std::min<std::size_t>(cameras.size(), 60));
+    host::HostModel h(cfg, town());
+    double sum = 0;
+    for (std::size_t k = 0; k < cameras.size(); ++k) sum += double(h.plan(cameras[k], static_cast<int>(k), false).figures.peer_tiles);
+    return sum / double(cameras.size());
+  };
+  const double typ = mean_peer("typ"), rot = mean_peer("rot");
+  INFO("peer tiles a frame: typ " << typ << ", rot " << rot);
+  CHECK(rot > typ);
+}
