@@ -169,25 +169,22 @@ double nearest_depth(const ibrw::TileFrustum& f, const ibrw::WarpTransform& w) {
 }
 
 OcclusionBuffer::OcclusionBuffer(int width, int height, int cell)
-    : width_(width), height_(height), cell_(cell), cols_((width + cell - 1) / cell), rows_((height + cell - 1) / cell),
-      words_((static_cast<std::size_t>(width) + 63) / 64), bits_(words_ * static_cast<std::size_t>(height), 0),
-      depth_(static_cast<std::size_t>(cols_) * rows_, 0.0) {}
+    : cell_(cell), cols_((width + cell - 1) / cell), rows_((height + cell - 1) / cell),
+      depth_(static_cast<std::size_t>(cols_) * rows_, kInf) {}
 
-void OcclusionBuffer::clear() {
-  std::fill(bits_.begin(), bits_.end(), 0);
-  std::fill(depth_.begin(), depth_.end(), 0.0);
-}
+void OcclusionBuffer::clear() { std::fill(depth_.begin(), depth_.end(), kInf); }
 
 void OcclusionBuffer::fill(const std::vector<double>& xs, const std::vector<double>& ys, double depth) {
   const std::size_t n = xs.size();
   if (n < 3) return;
+  const double s = cell_;
   const auto [ylo, yhi] = std::minmax_element(ys.begin(), ys.end());
-  const int y0 = std::max(0, static_cast<int>(std::ceil(*ylo - 0.5)));
-  const int y1 = std::min(height_ - 1, static_cast<int>(std::floor(*yhi - 0.5)));
+  const int r0 = std::max(0, static_cast<int>(std::ceil(*ylo / s - 0.5)));
+  const int r1 = std::min(rows_ - 1, static_cast<int>(std::floor(*yhi / s - 0.5)));
   std::vector<std::pair<double, int>> crossings;
-  for (int y = y0; y <= y1; ++y) {
-    // Scanline through the location centres of row y: the edges it crosses (half-open in y), in x.
-    const double py = y + 0.5;
+  for (int r = r0; r <= r1; ++r) {
+    // Scanline through row r's samples: the edges it crosses (half-open in y), in x.
+    const double py = (r + 0.5) * s;
     crossings.clear();
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t l = (k + 1) % n;
@@ -196,36 +193,25 @@ void OcclusionBuffer::fill(const std::vector<double>& xs, const std::vector<doub
     }
     std::sort(crossings.begin(), crossings.end());
     int winding = 0;
+    double* row = &depth_[static_cast<std::size_t>(r) * cols_];
     for (std::size_t k = 0; k + 1 < crossings.size(); ++k) {
       winding += crossings[k].second;
       if (winding == 0) continue;
-      // Columns whose centre x + 0.5 is in [xa, xb).
-      const int xa = std::max(0, static_cast<int>(std::ceil(crossings[k].first - 0.5)));
-      const int xb = std::min(width_, static_cast<int>(std::ceil(crossings[k + 1].first - 0.5)));
-      if (xa >= xb) continue;
-      std::uint64_t* row = &bits_[static_cast<std::size_t>(y) * words_];
-      for (int x = xa; x < xb; ++x) row[x >> 6] |= std::uint64_t{1} << (x & 63);
-      double* cells = &depth_[static_cast<std::size_t>(y / cell_) * cols_];
-      for (int c = xa / cell_; c <= (xb - 1) / cell_; ++c) cells[c] = std::max(cells[c], depth);
+      // Samples whose centre (c + 0.5) s is in [xa, xb).
+      const int ca = std::max(0, static_cast<int>(std::ceil(crossings[k].first / s - 0.5)));
+      const int cb = std::min(cols_, static_cast<int>(std::ceil(crossings[k + 1].first / s - 0.5)));
+      for (int c = ca; c < cb; ++c) row[c] = std::min(row[c], depth);
     }
   }
 }
 
 bool OcclusionBuffer::hidden(const ibrw::WarpbufferBox& box, double limit) const {
-  const int x0 = std::max(0, box.x0), x1 = std::min(width_, box.x1);
-  const int y0 = std::max(0, box.y0), y1 = std::min(height_, box.y1);
-  if (x0 >= x1 || y0 >= y1) return true;
-  for (int r = y0 / cell_; r <= (y1 - 1) / cell_; ++r)
-    for (int c = x0 / cell_; c <= (x1 - 1) / cell_; ++c)
+  if (box.empty()) return true;
+  const int c0 = std::max(0, box.x0 / cell_), c1 = std::min(cols_ - 1, (box.x1 - 1) / cell_);
+  const int r0 = std::max(0, box.y0 / cell_), r1 = std::min(rows_ - 1, (box.y1 - 1) / cell_);
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c)
       if (!(depth_[static_cast<std::size_t>(r) * cols_ + c] < limit)) return false;
-  for (int y = y0; y < y1; ++y) {
-    const std::uint64_t* row = &bits_[static_cast<std::size_t>(y) * words_];
-    for (int w = x0 >> 6; w <= (x1 - 1) >> 6; ++w) {
-      const int lo = std::max(x0, w * 64) - w * 64, hi = std::min(x1, w * 64 + 64) - w * 64;  // bits [lo, hi)
-      const std::uint64_t want = (hi == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << hi) - 1) & ~((std::uint64_t{1} << lo) - 1);
-      if ((row[w] & want) != want) return false;
-    }
-  }
   return true;
 }
 

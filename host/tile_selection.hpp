@@ -4,7 +4,7 @@
 //   vfcts  the same on tile segments (a tile spanning several surfaces is split by depth);
 //   oc     vfcts, then occlusion culling: segments approximated by quads rendered front to back
 //          into a low-resolution depth buffer of the desired view, a segment culled when every
-//          location of its box is already covered by something nearer than its nearest point; then
+//          buffer sample in its box is already covered by something nearer than its nearest point; then
 //          coincident-tile arbitration: where the same surface is in several reference images,
 //          the segment whose sampling rate is closest to the desired image's (one sample a
 //          pixel) is kept and the others culled.
@@ -55,30 +55,25 @@ std::unique_ptr<TileSelector> make_tile_selector(const std::string& mode, const 
 // culling compares with.
 double nearest_depth(const ibrw::TileFrustum& f, const ibrw::WarpTransform& w);
 
-// The occlusion-culling depth buffer of the desired view: which warpbuffer locations something
-// covers (their centres, as the warpbuffer samples), and, at low resolution (cells of `cell` x
-// `cell` locations), the farthest depth of whatever covers locations of the cell. A box is hidden
-// behind depth z when every location in it is covered and every cell it meets is below z: no
-// surface rendered from then on in the box can show unless nearer than z.
+// The occlusion-culling depth buffer of the desired view, at low resolution: one sample at the
+// centre of every `cell` x `cell` block of warpbuffer locations, holding the least farthest depth
+// of the occluders that cover it (+inf: none). A box is hidden behind depth z when every sample of
+// the blocks it meets is below z: nothing in it can show unless nearer than z (at the samples).
 class OcclusionBuffer {
  public:
   OcclusionBuffer(int width, int height, int cell);
   void clear();
-  // Covers the location centres the closed polygon (warpbuffer locations, nonzero winding) encloses,
-  // at depth `depth` (the farthest of the polygon's surface).
+  // The samples the closed polygon (warpbuffer locations, nonzero winding) encloses take
+  // min(sample, depth), `depth` being the farthest of the polygon's surface.
   void fill(const std::vector<double>& xs, const std::vector<double>& ys, double depth);
-  // True when every location of the box is covered and every cell it meets is below `limit`.
   bool hidden(const ibrw::WarpbufferBox& box, double limit) const;
-  bool covered(int x, int y) const {
-    return (bits_[static_cast<std::size_t>(y) * words_ + static_cast<std::size_t>(x >> 6)] >> (x & 63)) & 1u;
-  }
-  double depth(int x, int y) const { return depth_[static_cast<std::size_t>(y / cell_) * cols_ + x / cell_]; }
+  int columns() const { return cols_; }
+  int rows() const { return rows_; }
+  double at(int c, int r) const { return depth_[static_cast<std::size_t>(r) * cols_ + c]; }
 
  private:
-  int width_, height_, cell_, cols_, rows_;
-  std::size_t words_;
-  std::vector<std::uint64_t> bits_;  // a row of words_ words a location row
-  std::vector<double> depth_;        // a cell's farthest covering depth (0: nothing)
+  int cell_, cols_, rows_;
+  std::vector<double> depth_;
 };
 
 }  // namespace we::host

@@ -91,8 +91,8 @@ const std::vector<ParamSpec> kTable = {
      "tile selection: view-frustum culling, the same on tile segments, or segments with occlusion culling and "
      "coincident-tile arbitration",
      "3"},
-    {"host.oc_divisor", T::integer, "4", D::none, "", 1, 64, {},
-     "desired pixels along a side of one cell of the occlusion-culling depth buffer (oc)", "3"},
+    {"host.oc_divisor", T::integer, "2", D::none, "", 1, 64, {},
+     "desired pixels along a side of the block one sample of the occlusion-culling depth buffer stands for (oc)", "3"},
     {"host.oc_coincidence", T::real, "0.05", D::none, "", 0, 1, {},
      "relative depth within which a segment covered by a better-sampled one counts as the same surface (oc)", "3"},
     {"host.segments", T::integer, "8", D::none, "", 1, 8, {},

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "host/host_model.hpp"
@@ -72,30 +73,32 @@ bool keeps_visible(const Views& v, const std::vector<std::size_t>& selected, std
 
 }  // namespace
 
-TEST_CASE("tile selection: the occlusion buffer covers location centres inside a polygon", "[host][selection]") {
-  OcclusionBuffer b(64, 32, 8);
-  // A square from (4, 4) to (20, 20): centres 4.5 .. 19.5 are in, 3.5 and 20.5 out.
+TEST_CASE("tile selection: the occlusion buffer covers the samples inside a polygon", "[host][selection]") {
+  OcclusionBuffer b(64, 32, 4);  // samples at 2, 6, 10, ... locations
+  CHECK(b.columns() == 16);
+  CHECK(b.rows() == 8);
+  // A square from (4, 4) to (20, 20): samples at 6 .. 18 are in, 2 and 22 out.
   b.fill({4, 20, 20, 4}, {4, 4, 20, 20}, 10.0);
-  CHECK(b.covered(4, 4));
-  CHECK(b.covered(19, 19));
-  CHECK_FALSE(b.covered(3, 10));
-  CHECK_FALSE(b.covered(20, 10));
-  CHECK(b.depth(10, 10) == 10.0);
+  CHECK(b.at(1, 1) == 10.0);
+  CHECK(b.at(4, 4) == 10.0);
+  CHECK(std::isinf(b.at(0, 1)));  // nothing covers it
+  CHECK(std::isinf(b.at(5, 1)));
   CHECK(b.hidden({4, 4, 20, 20}, 10.5));
   CHECK_FALSE(b.hidden({4, 4, 20, 20}, 10.0));  // not nearer than the box
-  CHECK_FALSE(b.hidden({4, 4, 21, 20}, 100));   // one column uncovered
-  // The same square wound the other way covers the same; a nearer second fill keeps the farthest.
-  OcclusionBuffer c(64, 32, 8);
+  CHECK_FALSE(b.hidden({4, 4, 21, 20}, 100));   // reaches the uncovered column of samples at 22
+  // Wound the other way it covers the same; a nearer fill over it wins where it covers.
+  OcclusionBuffer c(64, 32, 4);
   c.fill({4, 4, 20, 20}, {4, 20, 20, 4}, 10.0);
-  CHECK(c.covered(10, 10));
+  CHECK(c.at(2, 2) == 10.0);
   c.fill({0, 64, 64, 0}, {0, 0, 32, 32}, 5.0);
-  CHECK(c.hidden({0, 0, 64, 32}, 10.5));
-  CHECK_FALSE(c.hidden({0, 0, 64, 32}, 9.0));  // the cells under the square are as far as 10
-  CHECK(c.hidden({40, 0, 64, 32}, 9.0));       // cells away from it are at 5
+  CHECK(c.hidden({0, 0, 64, 32}, 5.5));
+  CHECK(c.at(2, 2) == 5.0);
+  c.fill({0, 64, 64, 0}, {0, 0, 32, 32}, 50.0);  // a farther one changes nothing
+  CHECK(c.hidden({0, 0, 64, 32}, 5.5));
   c.clear();
-  CHECK_FALSE(c.covered(10, 10));
+  CHECK_FALSE(c.hidden({0, 0, 4, 4}, 1e300));
   // Two triangles sharing an edge leave no crack between them.
-  OcclusionBuffer d(64, 64, 8);
+  OcclusionBuffer d(64, 64, 1);
   d.fill({0, 64, 0}, {0, 0, 64}, 1.0);
   d.fill({64, 64, 0}, {0, 64, 64}, 1.0);
   CHECK(d.hidden({0, 0, 64, 64}, 2.0));
