@@ -33,13 +33,22 @@ class FrustumCulling final : public TileSelector {
   bool segments_;
 };
 
-// A candidate as an occluder: the outline of its warped footprint, the farthest depth of its
-// samples, and how far its sampling rate is from one sample a desired pixel.
+// A candidate as an occluder: its warped footprint as quads of kQuad x kQuad samples (outline and
+// farthest depth of each), and how far its sampling rate is from one sample a desired pixel.
+constexpr int kQuad = 4;
+
 struct Occluder {
-  std::vector<double> xs, ys;
-  double far = kInf;
+  struct Quad {
+    std::vector<double> xs, ys;
+    double far = kInf;
+  };
+  std::vector<Quad> quads;
   double badness = kInf;  // |ln(desired pixels a reference sample)|; +inf when not an occluder
 };
+
+void fill(OcclusionBuffer& buffer, const Occluder& o) {
+  for (const auto& q : o.quads) buffer.fill(q.xs, q.ys, q.far);
+}
 
 // The candidate warped; an occluder only when it is a whole tile that the rasterizer draws as one
 // closed sheet: every footprint sample in front and not sky, every quad connected and no warped
@@ -52,14 +61,11 @@ Occluder as_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibr
   raster.warp(ref, c.tile, *c.warp, c.mask);
   const int fw = raster.footprint_width(), fh = raster.footprint_height();
   if (fw < 2 || fh < 2) return o;
-  double far = 0;
   for (int b = 0; b < fh; ++b)
     for (int a = 0; a < fw; ++a) {
       const auto& k = raster.corner(a, b);
       if (!k.valid || !(k.inv_z > 0)) return o;
-      far = std::max(far, 1.0 / static_cast<double>(k.inv_z));
     }
-  far *= 1 + 1e-6;  // 1/z is single precision: never nearer than the surface
   auto chebyshev = [](const ibrw::TileRasterizer::Corner& p, const ibrw::TileRasterizer::Corner& q) {
     return std::max(std::abs(p.x - q.x), std::abs(p.y - q.y));
   };
@@ -75,23 +81,35 @@ Occluder as_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibr
           kp.max_edge_locations)
         return o;
     }
-  // The outline, clockwise in the image: top row, right column, bottom row, left column.
-  auto push = [&](int a, int b) {
-    o.xs.push_back(raster.corner(a, b).x);
-    o.ys.push_back(raster.corner(a, b).y);
-  };
-  for (int a = 0; a < fw; ++a) push(a, 0);
-  for (int b = 1; b < fh; ++b) push(fw - 1, b);
-  for (int a = fw - 2; a >= 0; --a) push(a, fh - 1);
-  for (int b = fh - 2; b >= 1; --b) push(0, b);
+  // Each quad's outline, clockwise in the image (top row, right column, bottom row, left column);
+  // quads share their edges, so together they leave no crack.
   double area = 0;
-  for (std::size_t k = 0, n = o.xs.size(); k < n; ++k) {
-    const std::size_t l = (k + 1) % n;
-    area += o.xs[k] * o.ys[l] - o.xs[l] * o.ys[k];
-  }
+  for (int qb = 0; qb + 1 < fh; qb += kQuad)
+    for (int qa = 0; qa + 1 < fw; qa += kQuad) {
+      const int a1 = std::min(qa + kQuad, fw - 1), b1 = std::min(qb + kQuad, fh - 1);
+      Occluder::Quad q;
+      double far = 0;
+      auto push = [&](int a, int b) {
+        const auto& k = raster.corner(a, b);
+        q.xs.push_back(k.x);
+        q.ys.push_back(k.y);
+        far = std::max(far, 1.0 / static_cast<double>(k.inv_z));
+      };
+      for (int a = qa; a <= a1; ++a) push(a, qb);
+      for (int b = qb + 1; b <= b1; ++b) push(a1, b);
+      for (int a = a1 - 1; a >= qa; --a) push(a, b1);
+      for (int b = b1 - 1; b > qb; --b) push(qa, b);
+      for (int b = qb + 1; b < b1; ++b)  // the inner samples bound the depth too
+        for (int a = qa + 1; a < a1; ++a) far = std::max(far, 1.0 / static_cast<double>(raster.corner(a, b).inv_z));
+      q.far = far * (1 + 1e-6);  // 1/z is single precision: never nearer than the surface
+      for (std::size_t k = 0, n = q.xs.size(); k < n; ++k) {
+        const std::size_t l = (k + 1) % n;
+        area += q.xs[k] * q.ys[l] - q.xs[l] * q.ys[k];
+      }
+      o.quads.push_back(std::move(q));
+    }
   const double s = c.warp->scale;
   const double pixels_a_sample = std::abs(0.5 * area) / (s * s) / (double(fw - 1) * (fh - 1));
-  o.far = far;
   o.badness = pixels_a_sample > 0 ? std::abs(std::log(pixels_a_sample)) : kInf;
   return o;
 }
@@ -118,7 +136,7 @@ class OcclusionCulling final : public TileSelector {
     for (std::size_t i : order) {
       if (buffer.hidden(cands[i].box, nearest[i])) continue;
       Occluder o = as_occluder(cands[i], raster_, kp_);
-      if (std::isfinite(o.badness)) buffer.fill(o.xs, o.ys, o.far);
+      fill(buffer, o);
       kept.push_back(i);
       occluders.push_back(std::move(o));
     }
@@ -137,7 +155,7 @@ class OcclusionCulling final : public TileSelector {
       const double limit = std::isfinite(nearest[i]) ? nearest[i] + coincidence_ * std::abs(nearest[i]) : nearest[i];
       if (buffer.hidden(cands[i].box, limit)) continue;
       const Occluder& o = occluders[k];
-      if (std::isfinite(o.badness)) buffer.fill(o.xs, o.ys, o.far);
+      fill(buffer, o);
       out.push_back(i);
     }
     std::sort(out.begin(), out.end());

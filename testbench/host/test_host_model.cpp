@@ -8,6 +8,7 @@
 
 #include "host/frame_renderer.hpp"
 #include "host/host_model.hpp"
+#include "model/ibrw/metrics.hpp"
 #include "scenes/scene.hpp"
 
 using namespace we;
@@ -109,4 +110,32 @@ TEST_CASE("host: a 90-degree-a-second rotation raises node-to-node traffic over 
   const double typ = mean_peer("typ"), rot = mean_peer("rot");
   INFO("peer tiles a frame: typ " << typ << ", rot " << rot);
   CHECK(rot > typ);
+}
+
+TEST_CASE("host: oc selects far fewer tiles than vfc on the town, and its frames stay close", "[host][selection]") {
+  // Reference images sampled at the output's rate (scale 1 is 720 pixels wide), as oc's sampling
+  // arbitration assumes; the first cell's frames only.
+  config::Config vfc;
+  vfc.set("scene.name=town");
+  vfc.set("scene.scale=0.25");
+  vfc.set("output.resolution=180x122");
+  config::Config oc = vfc;
+  oc.set("host.mode=oc");
+  const scenes::Scene scene = scenes::Scene::open("town", 0.25);
+  const auto cameras = host::output_path(vfc, scene);
+  host::HostModel a(vfc, scene), b(oc, scene);
+  double tiles_vfc = 0, tiles_oc = 0;
+  for (std::size_t k = 0; k < 30; k += 10) {
+    REQUIRE(scene.cell_of(cameras[k].center()) == scene.cell_of(cameras[0].center()));
+    const host::HostFrame fa = a.plan(cameras[k], static_cast<int>(k), true);
+    const host::HostFrame fb = b.plan(cameras[k], static_cast<int>(k), true);
+    tiles_vfc += double(fa.figures.selected_tiles);
+    tiles_oc += double(fb.figures.selected_tiles);
+    const double db = ibrw::psnr(render(oc, fb).image, render(vfc, fa).image);
+    INFO("frame " << k << ": " << fa.figures.selected_tiles << " -> " << fb.figures.selected_tiles << " tiles, PSNR of oc against vfc " << db << " dB");
+    CHECK(db > 30);
+  }
+  // At this scale 0.62 (the full-size town: 0.44, host/README.md); vfcts alone selects all but a few.
+  INFO("tiles vfc " << tiles_vfc << ", oc " << tiles_oc);
+  CHECK(tiles_oc < 0.7 * tiles_vfc);
 }
