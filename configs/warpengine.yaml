@@ -63,8 +63,10 @@ scene:
   scale: 1                      # reference images at the output's sampling rate
 
 host:
-  mode: vfc                     # vfc | vfcts (3)
+  mode: vfc                     # vfc | vfcts | oc (3)
   segments: 8                   # up to 8 depth segments a tile
-  allocation: static            # regions interleaved over nodes (3.2)
+  oc_divisor: 2                 # oc: one depth-buffer sample a 2x2-pixel block
+  oc_coincidence: 0.05          # oc: within 5% of its depth a covered segment shows the same surface
+  allocation: static            # regions interleaved over nodes (3.2); or greedy, quasi_static, split
   imbalance_bound: 1.2
   cache_policy: drop_unused     # a tile not used in a frame is dropped (3.2)

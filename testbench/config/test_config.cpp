@@ -115,7 +115,7 @@ TEST_CASE("config: wrong types, bad units and impossible values are one-line err
       {"ring:\n  bandwidth: 8 furlongs\n", "bad.yaml:2: ring.bandwidth: 'furlongs' is not a bandwidth unit"},
       {"ring:\n  bandwidth: -1 Gb/s\n", "bad.yaml:2: ring.bandwidth: -1 Gb/s is out of range"},
       {"warp_array:\n  clock: 300 MB/s\n", "'MB/s' is not a frequency unit"},
-      {"host:\n  mode: fast\n", "bad.yaml:2: host.mode: 'fast' is not one of the choices; expected vfc or vfcts"},
+      {"host:\n  mode: fast\n", "bad.yaml:2: host.mode: 'fast' is not one of the choices; expected vfc, vfcts or oc"},
       {"output:\n  resolution: big\n", "output.resolution: 'big' is not a resolution"},
       {"region:\n  width: 100\n", "bad.yaml:2: region.width: 100 is not a multiple of tile.size (16)"},
       {"tile_cache:\n  capacity: 1 KiB\n", "bad.yaml:2: tile_cache.capacity: 1024 B holds less than one tile (2048 B)"},
