@@ -135,7 +135,7 @@ TEST_CASE("host: oc selects far fewer tiles than vfc on the town, and its frames
     INFO("frame " << k << ": " << fa.figures.selected_tiles << " -> " << fb.figures.selected_tiles << " tiles, PSNR of oc against vfc " << db << " dB");
     CHECK(db > 30);
   }
-  // At this scale 0.62 (the full-size town: 0.44, host/README.md); vfcts alone selects all but a few.
+  // At this scale 0.62 (the full-size town: 0.40, host/README.md); vfcts alone selects all but a few.
   INFO("tiles vfc " << tiles_vfc << ", oc " << tiles_oc);
   CHECK(tiles_oc < 0.7 * tiles_vfc);
 }
