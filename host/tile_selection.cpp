@@ -1,0 +1,246 @@
+// The selection policies: view-frustum culling of tiles or segments, and occlusion culling with
+// coincident-tile arbitration on top of the segments.
+#include "host/tile_selection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "model/ibrw/raster.hpp"
+
+namespace we::host {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// vfc and vfcts: every candidate (its box meets the screen).
+class FrustumCulling final : public TileSelector {
+ public:
+  explicit FrustumCulling(bool segments) : segments_(segments) {}
+  const char* name() const override { return segments_ ? "vfcts" : "vfc"; }
+  bool segments() const override { return segments_; }
+  std::vector<std::size_t> select(const std::vector<Candidate>& candidates, int, int) override {
+    std::vector<std::size_t> all(candidates.size());
+    std::iota(all.begin(), all.end(), 0);
+    return all;
+  }
+
+ private:
+  bool segments_;
+};
+
+// A candidate as an occluder: its warped footprint as quads of kQuad x kQuad samples (outline and
+// farthest depth of each), and how far its sampling rate is from one sample a desired pixel.
+constexpr int kQuad = 4;
+
+struct Occluder {
+  struct Quad {
+    std::vector<double> xs, ys;
+    double far = kInf;
+  };
+  std::vector<Quad> quads;
+  double badness = kInf;  // |ln(desired pixels a reference sample)|; +inf when not an occluder
+};
+
+void fill(OcclusionBuffer& buffer, const Occluder& o) {
+  for (const auto& q : o.quads) buffer.fill(q.xs, q.ys, q.far);
+}
+
+// The candidate warped; an occluder only when it is a whole tile that the rasterizer draws as one
+// closed sheet: every footprint sample in front and not sky, every quad connected and no warped
+// edge longer than max_edge_locations (so no quad falls apart into edges and points).
+Occluder as_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibrw::KernelParams& kp) {
+  Occluder o;
+  const ibrw::DepthImage& ref = *c.ref;
+  const int ni = std::min(c.tile.size, ref.width() - c.tile.i0), nj = std::min(c.tile.size, ref.height() - c.tile.j0);
+  if (c.samples < ni * nj) return o;  // a part of a tile spanning several surfaces
+  raster.warp(ref, c.tile, *c.warp, c.mask);
+  const int fw = raster.footprint_width(), fh = raster.footprint_height();
+  if (fw < 2 || fh < 2) return o;
+  for (int b = 0; b < fh; ++b)
+    for (int a = 0; a < fw; ++a) {
+      const auto& k = raster.corner(a, b);
+      if (!k.valid || !(k.inv_z > 0)) return o;
+    }
+  auto chebyshev = [](const ibrw::TileRasterizer::Corner& p, const ibrw::TileRasterizer::Corner& q) {
+    return std::max(std::abs(p.x - q.x), std::abs(p.y - q.y));
+  };
+  auto disparity = [&](int a, int b) { return ibrw::disparity_of(ref.z(c.tile.i0 + a, c.tile.j0 + b)); };
+  for (int b = 0; b + 1 < fh; ++b)
+    for (int a = 0; a + 1 < fw; ++a) {
+      if (!ibrw::disparities_connect(disparity(a, b), disparity(a + 1, b), disparity(a, b + 1), disparity(a + 1, b + 1),
+                                     kp.max_disparity_step))
+        return o;
+      const auto &c00 = raster.corner(a, b), &c10 = raster.corner(a + 1, b), &c01 = raster.corner(a, b + 1),
+                 &c11 = raster.corner(a + 1, b + 1);
+      if (std::max({chebyshev(c00, c10), chebyshev(c01, c11), chebyshev(c00, c01), chebyshev(c10, c11)}) >
+          kp.max_edge_locations)
+        return o;
+    }
+  // Each quad's outline, clockwise in the image (top row, right column, bottom row, left column);
+  // quads share their edges, so together they leave no crack.
+  double area = 0;
+  for (int qb = 0; qb + 1 < fh; qb += kQuad)
+    for (int qa = 0; qa + 1 < fw; qa += kQuad) {
+      const int a1 = std::min(qa + kQuad, fw - 1), b1 = std::min(qb + kQuad, fh - 1);
+      Occluder::Quad q;
+      double far = 0;
+      auto push = [&](int a, int b) {
+        const auto& k = raster.corner(a, b);
+        q.xs.push_back(k.x);
+        q.ys.push_back(k.y);
+        far = std::max(far, 1.0 / static_cast<double>(k.inv_z));
+      };
+      for (int a = qa; a <= a1; ++a) push(a, qb);
+      for (int b = qb + 1; b <= b1; ++b) push(a1, b);
+      for (int a = a1 - 1; a >= qa; --a) push(a, b1);
+      for (int b = b1 - 1; b > qb; --b) push(qa, b);
+      for (int b = qb + 1; b < b1; ++b)  // the inner samples bound the depth too
+        for (int a = qa + 1; a < a1; ++a) far = std::max(far, 1.0 / static_cast<double>(raster.corner(a, b).inv_z));
+      q.far = far * (1 + 1e-6);  // 1/z is single precision: never nearer than the surface
+      for (std::size_t k = 0, n = q.xs.size(); k < n; ++k) {
+        const std::size_t l = (k + 1) % n;
+        area += q.xs[k] * q.ys[l] - q.xs[l] * q.ys[k];
+      }
+      o.quads.push_back(std::move(q));
+    }
+  const double s = c.warp->scale;
+  const double pixels_a_sample = std::abs(0.5 * area) / (s * s) / (double(fw - 1) * (fh - 1));
+  o.badness = pixels_a_sample > 0 ? std::abs(std::log(pixels_a_sample)) : kInf;
+  return o;
+}
+
+class OcclusionCulling final : public TileSelector {
+ public:
+  OcclusionCulling(const ibrw::KernelParams& kp, int divisor, double coincidence)
+      : kp_(kp), divisor_(divisor), coincidence_(coincidence), raster_(kp) {}
+  const char* name() const override { return "oc"; }
+  bool segments() const override { return true; }
+
+  std::vector<std::size_t> select(const std::vector<Candidate>& cands, int width, int height) override {
+    const std::size_t n = cands.size();
+    std::vector<double> nearest(n);
+    for (std::size_t i = 0; i < n; ++i) nearest[i] = nearest_depth(cands[i].frustum, *cands[i].warp);
+    OcclusionBuffer buffer(width, height, divisor_ * kp_.supersampling);
+
+    // 1. Front to back by nearest point: culled when hidden; kept ones occlude what follows.
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return nearest[a] < nearest[b]; });
+    std::vector<std::size_t> kept;
+    std::vector<Occluder> occluders;
+    for (std::size_t i : order) {
+      if (buffer.hidden(cands[i].box, nearest[i])) continue;
+      Occluder o = as_occluder(cands[i], raster_, kp_);
+      fill(buffer, o);
+      kept.push_back(i);
+      occluders.push_back(std::move(o));
+    }
+
+    // 2. Coincident tiles: best sampled first; a candidate whose box is covered by what is already
+    // kept at its own depth (within the tolerance) shows the same surface again, and goes.
+    std::vector<std::size_t> by_rate(kept.size());
+    std::iota(by_rate.begin(), by_rate.end(), 0);
+    std::stable_sort(by_rate.begin(), by_rate.end(), [&](std::size_t a, std::size_t b) {
+      return occluders[a].badness < occluders[b].badness;
+    });
+    buffer.clear();
+    std::vector<std::size_t> out;
+    for (std::size_t k : by_rate) {
+      const std::size_t i = kept[k];
+      const double limit = std::isfinite(nearest[i]) ? nearest[i] + coincidence_ * std::abs(nearest[i]) : nearest[i];
+      if (buffer.hidden(cands[i].box, limit)) continue;
+      const Occluder& o = occluders[k];
+      fill(buffer, o);
+      out.push_back(i);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  ibrw::KernelParams kp_;
+  int divisor_;
+  double coincidence_;
+  ibrw::TileRasterizer raster_;
+};
+
+}  // namespace
+
+double nearest_depth(const ibrw::TileFrustum& f, const ibrw::WarpTransform& w) {
+  // Depth is h.z / d = c(u, v) / d + b.z, c affine in (u, v): for each d its extremes are at the
+  // rectangle's corners, and for each corner it is monotonic in d, so the minimum is at a corner
+  // of the frustum's box.
+  double best = kInf;
+  for (double u : {f.u0, f.u1})
+    for (double v : {f.v0, f.v1}) {
+      const double c = w.A[0][2] * u + w.A[1][2] * v + w.A[2][2];
+      if (f.d_min <= 0 && c <= 0) return -kInf;  // a point at infinity at or behind the camera's plane
+      if (f.d_max > 0) best = std::min(best, c / f.d_max + w.b.z);
+      if (f.d_min > 0) best = std::min(best, c / f.d_min + w.b.z);
+    }
+  return best;
+}
+
+OcclusionBuffer::OcclusionBuffer(int width, int height, int cell)
+    : cell_(cell), cols_((width + cell - 1) / cell), rows_((height + cell - 1) / cell),
+      depth_(static_cast<std::size_t>(cols_) * rows_, kInf) {}
+
+void OcclusionBuffer::clear() { std::fill(depth_.begin(), depth_.end(), kInf); }
+
+void OcclusionBuffer::fill(const std::vector<double>& xs, const std::vector<double>& ys, double depth) {
+  const std::size_t n = xs.size();
+  if (n < 3) return;
+  const double s = cell_;
+  const auto [ylo, yhi] = std::minmax_element(ys.begin(), ys.end());
+  const int r0 = std::max(0, static_cast<int>(std::ceil(*ylo / s - 0.5)));
+  const int r1 = std::min(rows_ - 1, static_cast<int>(std::floor(*yhi / s - 0.5)));
+  std::vector<std::pair<double, int>> crossings;
+  for (int r = r0; r <= r1; ++r) {
+    // Scanline through row r's samples: the edges it crosses (half-open in y), in x.
+    const double py = (r + 0.5) * s;
+    crossings.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t l = (k + 1) % n;
+      if ((ys[k] <= py) == (ys[l] <= py)) continue;
+      crossings.emplace_back(xs[k] + (py - ys[k]) * (xs[l] - xs[k]) / (ys[l] - ys[k]), ys[l] > ys[k] ? 1 : -1);
+    }
+    std::sort(crossings.begin(), crossings.end());
+    int winding = 0;
+    double* row = &depth_[static_cast<std::size_t>(r) * cols_];
+    for (std::size_t k = 0; k + 1 < crossings.size(); ++k) {
+      winding += crossings[k].second;
+      if (winding == 0) continue;
+      // Samples whose centre (c + 0.5) s is in [xa, xb).
+      const int ca = std::max(0, static_cast<int>(std::ceil(crossings[k].first / s - 0.5)));
+      const int cb = std::min(cols_, static_cast<int>(std::ceil(crossings[k + 1].first / s - 0.5)));
+      for (int c = ca; c < cb; ++c) row[c] = std::min(row[c], depth);
+    }
+  }
+}
+
+bool OcclusionBuffer::hidden(const ibrw::WarpbufferBox& box, double limit) const {
+  if (box.empty()) return true;
+  const int c0 = std::max(0, box.x0 / cell_), c1 = std::min(cols_ - 1, (box.x1 - 1) / cell_);
+  const int r0 = std::max(0, box.y0 / cell_), r1 = std::min(rows_ - 1, (box.y1 - 1) / cell_);
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c)
+      if (!(depth_[static_cast<std::size_t>(r) * cols_ + c] < limit)) return false;
+  return true;
+}
+
+std::unique_ptr<TileSelector> make_tile_selector(const std::string& mode, const config::Config& cfg,
+                                                 const ibrw::KernelParams& kp) {
+  if (mode == "vfc") return std::make_unique<FrustumCulling>(false);
+  if (mode == "vfcts") return std::make_unique<FrustumCulling>(true);
+  if (mode == "oc")
+    return std::make_unique<OcclusionCulling>(kp, static_cast<int>(cfg.integer("host.oc_divisor")),
+                                              cfg.real("host.oc_coincidence"));
+  throw std::invalid_argument(fmt::format("host.mode: '{}' is not a selection mode", mode));
+}
+
+}  // namespace we::host
