@@ -22,10 +22,12 @@ function(we_library name)
   target_link_libraries(${name} PUBLIC ${A_DEPS})
 endfunction()
 
-# we_test(NAME SOURCES ... DEPS ... [SYSTEMC]): a Catch2 test binary whose test cases CTest runs one
-# process each. SYSTEMC tests run inside sc_main (a SystemC kernel cannot be restarted in-process).
+# we_test(NAME SOURCES ... DEPS ... [SYSTEMC] [LABELS label]): a Catch2 test binary whose test
+# cases CTest runs one process each. SYSTEMC tests run inside sc_main (a SystemC kernel cannot be
+# restarted in-process). LABELS gives every case a CTest label (`ctest -L stability`); one label only,
+# since catch_discover_tests splits a property's value at semicolons.
 function(we_test name)
-  cmake_parse_arguments(A "SYSTEMC" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(A "SYSTEMC" "LABELS" "SOURCES;DEPS" ${ARGN})
   if(A_SYSTEMC)
     set(runner we_test_main_systemc)
   else()
@@ -34,9 +36,13 @@ function(we_test name)
   add_executable(${name} ${A_SOURCES})
   target_compile_options(${name} PRIVATE ${WE_WARNINGS})
   target_link_libraries(${name} PRIVATE ${runner} ${A_DEPS})
+  set(labels)
+  if(A_LABELS)
+    set(labels LABELS "${A_LABELS}")
+  endif()
   catch_discover_tests(${name}
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
     # Tests make their scenes in the build tree, never in the user's cache. (One variable only:
     # catch_discover_tests splits a property's value at semicolons. The runners silence SystemC's banner.)
-    PROPERTIES ENVIRONMENT "WARPENGINE_CACHE=${PROJECT_BINARY_DIR}/test-cache")
+    PROPERTIES ENVIRONMENT "WARPENGINE_CACHE=${PROJECT_BINARY_DIR}/test-cache" ${labels})
 endfunction()

@@ -1,0 +1,138 @@
+"""A sweep's results: one row a point (results.csv, results.sqlite) from its run folders.
+
+A point is finished when its run folder OUT/runs/ID exists: `warpengine-sim run` assembles the folder
+under a staging name and renames it into place only when complete. A failed point leaves
+OUT/logs/ID.failed (exit code and last error line) and no run folder.
+"""
+import csv
+
+import json
+import os
+import sqlite3
+
+import yaml
+
+RUN_FILES = ("summary.json", "stats.csv", "config.yaml", "manifest.json")
+
+
+def finished(run_dir):
+    return all(os.path.isfile(os.path.join(run_dir, f)) for f in RUN_FILES)
+
+
+def flatten(tree, prefix=""):
+    out = {}
+    for k, v in tree.items():
+        name = f"{prefix}.{k}" if prefix else str(k)
+        if isinstance(v, dict):
+            out.update(flatten(v, name))
+        elif isinstance(v, bool):
+            out[name] = "true" if v else "false"
+        else:
+            out[name] = v
+    return out
+
+
+def read_frames(run_dir):
+    with open(os.path.join(run_dir, "stats.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def point_row(point_id, label, run_dir):
+    """The figures of a finished point: summary.json, wall time, mean frame time, resolved config."""
+    with open(os.path.join(run_dir, "summary.json")) as f:
+        row = {"point": point_id, "label": label, "status": "ok", "error": ""}
+        row.update(json.load(f))
+    with open(os.path.join(run_dir, "manifest.json")) as f:
+        manifest = json.load(f)
+    frames = read_frames(run_dir)
+    row["wall_time_s"] = manifest.get("wall_time_s", 0.0)
+    row["wall_per_frame_s"] = row["wall_time_s"] / len(frames) if frames else 0.0
+    times = [float(r["frame_time_ms"]) for r in frames]
+    row["mean_frame_time_ms"] = sum(times) / len(times) if times else 0.0
+    for k in ("fidelity_auto_choice", "fidelity_auto_error_pct"):
+        if k in manifest:
+            row[k] = manifest[k]
+    with open(os.path.join(run_dir, "config.yaml")) as f:
+        cfg = flatten(yaml.safe_load(f) or {})
+    for k, v in cfg.items():
+        row["cfg." + k] = v
+    return row, frames
+
+
+def failed_row(point_id, label, overrides, reason):
+    row = {"point": point_id, "label": label, "status": "failed", "error": reason}
+    for k, v in overrides:
+        row["cfg." + k] = v
+    return row
+
+
+def _atomic(path, write):
+    tmp = f"{path}.partial-{os.getpid()}"
+    if os.path.exists(tmp):
+        os.remove(tmp)
+    write(tmp)
+    os.replace(tmp, path)
+
+
+def _columns(rows):
+    cols = []
+    for r in rows:
+        for k in r:
+            if k not in cols:
+                cols.append(k)
+    first = [c for c in cols if not c.startswith("cfg.")]
+    return first + sorted(c for c in cols if c.startswith("cfg."))
+
+
+def write_tables(out_dir, rows, frames):
+    """results.csv (a row a point) and results.sqlite (tables points and frames), atomically."""
+    cols = _columns(rows)
+
+    def csv_out(tmp):
+        with open(tmp, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=cols, restval="")
+            w.writeheader()
+            w.writerows(rows)
+
+    def db_out(tmp):
+        db = sqlite3.connect(tmp)
+        q = lambda c: '"' + c.replace('"', '""') + '"'
+        db.execute(f"CREATE TABLE points ({', '.join(q(c) for c in cols)})")
+        db.executemany(f"INSERT INTO points VALUES ({', '.join('?' for _ in cols)})",
+                       [[_sql(r.get(c)) for c in cols] for r in rows])
+        fcols = []
+        for fr in frames.values():
+            for r in fr:
+                for k in r:
+                    if k not in fcols:
+                        fcols.append(k)
+                break
+        if fcols:
+            db.execute(f"CREATE TABLE frames (point, {', '.join(q(c) for c in fcols)})")
+            for pid, fr in sorted(frames.items()):
+                db.executemany(f"INSERT INTO frames VALUES (?, {', '.join('?' for _ in fcols)})",
+                               [[pid] + [_sql(r.get(c)) for c in fcols] for r in fr])
+        db.commit()
+        db.close()
+
+    _atomic(os.path.join(out_dir, "results.csv"), csv_out)
+    _atomic(os.path.join(out_dir, "results.sqlite"), db_out)
+
+
+def _sql(v):
+    """Numbers as numbers, everything else as text."""
+    if v is None or isinstance(v, (int, float)):
+        return v
+    if isinstance(v, bool):
+        return int(v)
+    s = str(v)
+    try:
+        return int(s)
+    except ValueError:
+        pass
+    try:
+        return float(s)
+    except ValueError:
+        return s
+
+

@@ -1,0 +1,244 @@
+"""scripts/sweep: runs a sweep file's points with warpengine-sim, resumably, and tabulates them.
+
+    sweep.py SIM SWEEP.yaml [-j N] [--out DIR] [--set KEY=VALUE...] [--emit slurm] [--merge DIR...]
+
+OUT (default results/NAME) holds runs/ID (each point's run folder), logs/ID.log, logs/ID.failed,
+points.json (every point: id, label, overrides, command), results.csv and results.sqlite.
+"""
+import argparse
+import json
+import os
+import shlex
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+from weexp import results
+from weexp.sweepfile import Sweep, SweepError
+
+
+def config_keys(sim):
+    """Every config key: the first word of each line of `warpengine-sim config list`."""
+    out = subprocess.run([sim, "config", "list"], check=True, capture_output=True, text=True).stdout
+    return {line.split()[0] for line in out.splitlines() if line.strip()}
+
+
+class Progress:
+    """One status line on stderr: done, failed, running, elapsed time and ETA."""
+
+    def __init__(self, total, skipped):
+        self.total, self.done, self.failed, self.running = total, skipped, 0, 0
+        self.start, self.ran = time.monotonic(), 0
+        self.tty = sys.stderr.isatty()
+        self.lock = threading.Lock()
+
+    def update(self, started=0, finished=0, failed=0, label=""):
+        with self.lock:
+            self.running += started - finished - failed
+            self.done += finished
+            self.failed += failed
+            self.ran += finished + failed
+            el = time.monotonic() - self.start
+            left = self.total - self.done - self.failed
+            eta = f"{el / self.ran * left:.0f} s" if self.ran else "?"
+            width = 30
+            n = (self.done + self.failed) * width // max(1, self.total)
+            bar = "#" * n + "-" * (width - n)
+            line = (f"[{bar}] {self.done}/{self.total} done, {self.failed} failed, {self.running} running, "
+                    f"{el:.0f} s, ETA {eta}")
+            if self.tty:
+                sys.stderr.write("\r" + line + "   ")
+            elif finished or failed:
+                sys.stderr.write(f"{line}  ({'failed' if failed else 'done'}: {label})\n")
+            sys.stderr.flush()
+
+    def end(self):
+        if self.tty:
+            sys.stderr.write("\n")
+
+
+class Runner:
+    def __init__(self, sim, out, jobs):
+        self.sim, self.out, self.jobs = sim, out, jobs
+        self.live = set()
+        self.lock = threading.Lock()
+        self.stopping = False
+
+    def run_point(self, p, progress):
+        if self.stopping:
+            return
+        log_path = os.path.join(self.out, "logs", p.id + ".log")
+        failed_path = os.path.join(self.out, "logs", p.id + ".failed")
+        if os.path.exists(failed_path):
+            os.remove(failed_path)
+        progress.update(started=1)
+        with open(log_path, "w") as log:
+            proc = subprocess.Popen([self.sim] + p.args + ["-o", os.path.join(self.out, "runs", p.id)],
+                                    stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+            with self.lock:
+                self.live.add(proc)
+            rc = proc.wait()
+            with self.lock:
+                self.live.discard(proc)
+        if self.stopping:
+            progress.update(finished=0, failed=0, started=-1)
+            return
+        if rc == 0 and results.finished(os.path.join(self.out, "runs", p.id)):
+            progress.update(finished=1, label=p.label)
+            return
+        with open(log_path) as f:
+            lines = [l.strip() for l in f.read().replace("\r", "\n").splitlines() if l.strip()]
+        reason = lines[-1] if lines else f"exit code {rc}"
+        with open(failed_path, "w") as f:
+            json.dump({"exit_code": rc, "error": reason}, f)
+        progress.update(failed=1, label=f"{p.label}: {reason}")
+
+    def stop(self, *_):
+        self.stopping = True
+        with self.lock:
+            for proc in self.live:
+                proc.terminate()
+
+
+def tabulate(out, points):
+    rows, frames = [], {}
+    for p in points:
+        run_dir = os.path.join(out, "runs", p.id)
+        if results.finished(run_dir):
+            row, fr = results.point_row(p.id, p.label, run_dir)
+            rows.append(row)
+            frames[p.id] = fr
+            continue
+        failed = os.path.join(out, "logs", p.id + ".failed")
+        if os.path.exists(failed):
+            with open(failed) as f:
+                rows.append(results.failed_row(p.id, p.label, p.overrides, json.load(f)["error"]))
+    results.write_tables(out, rows, frames)
+    return rows
+
+
+def write_points(out, sweep, sim):
+    data = [{"id": p.id, "label": p.label, "overrides": p.overrides, "command": [sim] + p.args} for p in sweep.points]
+    tmp = os.path.join(out, f"points.json.partial-{os.getpid()}")
+    with open(tmp, "w") as f:
+        json.dump({"sweep": os.path.abspath(sweep.path), "name": sweep.name, "points": data}, f, indent=1)
+    os.replace(tmp, os.path.join(out, "points.json"))
+
+
+def emit_slurm(out, sweep, sim):
+    """A Slurm job array: task K runs point K into OUT/runs/ID unless it is finished."""
+    out_abs = os.path.abspath(out)
+    cases = []
+    for i, p in enumerate(sweep.points):
+        cases.append(f"  {i}) id={p.id}; args=({shlex.join(p.args)}) ;;")
+    script = f"""#!/bin/bash
+# Slurm job array of sweep '{sweep.name}' ({len(sweep.points)} points), written by scripts/sweep --emit slurm.
+# Submit: sbatch {out_abs}/sweep.slurm   Then tabulate: scripts/sweep {os.path.abspath(sweep.path)} --out {out_abs}
+# (finished points are not run again; folders of several machines: scripts/sweep ... --merge DIR...).
+#SBATCH --job-name=we-{sweep.name}
+#SBATCH --array=0-{len(sweep.points) - 1}
+#SBATCH --cpus-per-task=1
+#SBATCH --output={out_abs}/logs/slurm-%A_%a.log
+set -euo pipefail
+sim=${{WARPENGINE_SIM:-{sim}}}
+case $SLURM_ARRAY_TASK_ID in
+{chr(10).join(cases)}
+  *) echo "no point $SLURM_ARRAY_TASK_ID" >&2; exit 2 ;;
+esac
+[ -f "{out_abs}/runs/$id/manifest.json" ] && exit 0
+exec "$sim" "${{args[@]}}" -o "{out_abs}/runs/$id"
+"""
+    path = os.path.join(out, "sweep.slurm")
+    with open(path + ".partial", "w") as f:
+        f.write(script)
+    os.chmod(path + ".partial", 0o755)
+    os.replace(path + ".partial", path)
+    return path
+
+
+def merge(out, sweep, dirs):
+    """Copies the finished run folders of other machines' result folders that OUT lacks."""
+    ids = {p.id for p in sweep.points}
+    copied = 0
+    for d in dirs:
+        runs = os.path.join(d, "runs")
+        if not os.path.isdir(runs):
+            raise SweepError(f"{d}: --merge: expected a sweep result folder (with runs/)")
+        for name in sorted(os.listdir(runs)):
+            src, dst = os.path.join(runs, name), os.path.join(out, "runs", name)
+            if name in ids and results.finished(src) and not results.finished(dst):
+                tmp = f"{dst}.partial-{os.getpid()}"
+                shutil.rmtree(tmp, ignore_errors=True)
+                shutil.copytree(src, tmp)
+                os.replace(tmp, dst)
+                copied += 1
+    return copied
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(prog="scripts/sweep", description=__doc__.split("\n")[0])
+    ap.add_argument("sim")
+    ap.add_argument("sweep")
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--out")
+    ap.add_argument("--emit", choices=["slurm"])
+    ap.add_argument("--merge", nargs="+", metavar="DIR")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    a = ap.parse_args(argv)
+    if a.jobs < 1:
+        ap.error("-j: expected a positive number of parallel runs")
+    try:
+        if not os.path.isfile(a.sweep):
+            raise SweepError(f"{a.sweep}: sweep file: expected an existing file")
+        sweep = Sweep(a.sweep, config_keys(a.sim), a.set)
+        out = a.out or os.path.join(os.environ.get("WE_ROOT", "."), "results", sweep.name)
+        for sub in ("runs", "logs"):
+            os.makedirs(os.path.join(out, sub), exist_ok=True)
+        write_points(out, sweep, a.sim)
+        if a.emit == "slurm":
+            print(f"sweep: {len(sweep.points)} points; job array: {emit_slurm(out, sweep, a.sim)}")
+            return 0
+        if a.merge:
+            n = merge(out, sweep, a.merge)
+            rows = tabulate(out, sweep.points)
+            missing = len(sweep.points) - sum(r["status"] == "ok" for r in rows)
+            print(f"sweep: merged {n} run folders; {len(sweep.points) - missing}/{len(sweep.points)} points finished; "
+                  f"results: {os.path.join(out, 'results.csv')}")
+            return 0
+    except SweepError as e:
+        print(f"sweep: error: {e}", file=sys.stderr)
+        return 2
+    # Runs killed earlier leave staging folders; their points run again.
+    for name in os.listdir(os.path.join(out, "runs")):
+        if ".partial-" in name or ".old-" in name:
+            shutil.rmtree(os.path.join(out, "runs", name), ignore_errors=True)
+    todo = [p for p in sweep.points if not results.finished(os.path.join(out, "runs", p.id))]
+    skipped = len(sweep.points) - len(todo)
+    print(f"sweep: {sweep.name}: {len(sweep.points)} points, {skipped} finished already, {len(todo)} to run, "
+          f"{a.jobs} at a time; out: {out}", file=sys.stderr)
+    runner = Runner(a.sim, out, a.jobs)
+    signal.signal(signal.SIGTERM, runner.stop)
+    signal.signal(signal.SIGINT, runner.stop)
+    progress = Progress(len(sweep.points), skipped)
+    with ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        for f in [pool.submit(runner.run_point, p, progress) for p in todo]:
+            f.result()
+    progress.end()
+    rows = tabulate(out, sweep.points)
+    if runner.stopping:
+        print("sweep: interrupted; finished points are kept, run again to resume", file=sys.stderr)
+        return 130
+    failed = [r for r in rows if r["status"] == "failed"]
+    for r in failed:
+        print(f"sweep: failed: {r['label']}: {r['error']}", file=sys.stderr)
+    print(f"sweep: {len(rows) - len(failed)} finished, {len(failed)} failed; results: "
+          f"{os.path.join(out, 'results.csv')}, {os.path.join(out, 'results.sqlite')}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
