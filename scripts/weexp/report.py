@@ -1,0 +1,480 @@
+"""scripts/report: REPORT.md and PNG plots from sweep results, the paper's numbers beside ours.
+
+    report.py [RESULTS...] [--out DIR] [--stability DIR] [--sim EXE] [--no-frames]
+
+RESULTS are sweep result folders (default: every results/*/ with a results.sqlite). Each table is
+filled from the sweep of its name (configs/paper/NAME.yaml); a sweep not run leaves its section
+saying so. --stability: the stability suite's records (default build/*/stability). --sim: the
+simulator, to render a few frames beside their ground truth (skipped without it).
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import sqlite3
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from weexp import paper  # noqa: E402
+
+FIDELITIES = ["analytic", "lt", "at"]
+DETAILS = ["predicted", "counts", "image"]
+
+
+def load(folders):
+    """{sweep name: ([point rows], {point id: [frame rows]})}."""
+    out = {}
+    for d in folders:
+        db_path = os.path.join(d, "results.sqlite")
+        pts = os.path.join(d, "points.json")
+        if not os.path.isfile(db_path):
+            continue
+        name = json.load(open(pts))["name"] if os.path.isfile(pts) else os.path.basename(os.path.normpath(d))
+        db = sqlite3.connect(db_path)
+        db.row_factory = sqlite3.Row
+        rows = [dict(r) for r in db.execute("SELECT * FROM points")]
+        frames = {}
+        if db.execute("SELECT name FROM sqlite_master WHERE name='frames'").fetchone():
+            for r in db.execute("SELECT * FROM frames ORDER BY point, frame"):
+                frames.setdefault(r["point"], []).append(dict(r))
+        db.close()
+        prev = out.get(name, ([], {}))
+        out[name] = (prev[0] + rows, {**prev[1], **frames})
+    return out
+
+
+def ok(rows):
+    return [r for r in rows if r.get("status") == "ok"]
+
+
+def cfg(r, key):
+    v = r.get("cfg." + key)
+    return "" if v is None else str(v)
+
+
+def num(v, fmt="{:.3f}"):
+    if v is None or v == "" or (isinstance(v, float) and (math.isnan(v) or v < 0 and fmt != "{:+.1f}")):
+        return "n/a"
+    return fmt.format(v)
+
+
+def table(head, rows):
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def find(rows, **want):
+    for r in rows:
+        if all(cfg(r, k.replace("__", ".")) == str(v) for k, v in want.items()):
+            return r
+    return None
+
+
+def failed_note(rows):
+    bad = [r for r in rows if r.get("status") != "ok"]
+    if not bad:
+        return ""
+    return "Points that failed: " + "; ".join(f"`{r['label']}` ({r['error']})" for r in bad) + ".\n\n"
+
+
+def sizes_note(rows):
+    r = ok(rows)
+    if not r:
+        return ""
+    scales = sorted({cfg(x, "scene.scale") for x in r})
+    frames = sorted({str(x.get("frames")) for x in r})
+    return (f"Ours: scene.scale {', '.join(scales)}, {', '.join(frames)} frames a point "
+            f"(the paper: reference images at the output's sampling rate, scale 1, and whole paths).\n\n")
+
+
+class Report:
+    def __init__(self, data, out):
+        self.data, self.out, self.md = data, out, []
+
+    def sweep(self, name):
+        return self.data.get(name, ([], {}))
+
+    def section(self, title, name, intro):
+        self.md.append(f"## {title}\n\n{intro}\n\n")
+        rows, _ = self.sweep(name)
+        if not rows:
+            self.md.append(f"Not run: `scripts/sweep configs/paper/{name}.yaml` (ours: n/a).\n\n")
+            return []
+        self.md.append(sizes_note(rows) + failed_note(rows))
+        return ok(rows)
+
+    def plot(self, fig, name, caption):
+        path = os.path.join(self.out, name)
+        tmp = path + ".partial.png"
+        fig.savefig(tmp, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        os.replace(tmp, path)
+        self.md.append(f"![{caption}]({name})\n\n*{caption}*\n\n")
+
+    # ---- the paper's tables ---------------------------------------------------------------------
+    def efficiency(self):
+        rows = self.section("Efficiency (section 3.1, first table)", "efficiency",
+                            "Selected tiles a frame, overlap factor (bin entries / distinct primitives) and error "
+                            "(% of bin entries none of whose samples warp into the region), VGA, 128x128 regions.")
+        body = []
+        for (scene, mode), (sel, ov, err) in paper.EFFICIENCY.items():
+            r = find(rows, scene__name=scene, host__mode=mode)
+            body.append([paper.SCENES[scene], mode, sel, num(r and r["mean_selected_tiles"], "{:.0f}"), f"{ov:.3f}",
+                         num(r and r["mean_overlap"]), f"{err:.2f}", num(r and r["mean_error_pct"], "{:.2f}")])
+        self.md.append(table(["scene", "mode", "sel. tiles paper", "ours", "overlap paper", "ours", "error % paper", "ours"], body))
+        self.md.append("\nWhy they differ: our scenes are procedural analogs of Eurotown, the Kamov and the reading "
+                       "room (other geometry, other reference-image layout), sampled at a lower rate and over the "
+                       "first frames of the path only; a lower sampling rate makes tiles project larger, which raises "
+                       "overlap and lowers the tile count by about scale squared.\n\n")
+
+    def resolution(self):
+        rows = self.section("Overlap against resolution (section 3.1, second table)", "resolution",
+                            "The town at VGA, XVGA and HDTV: selected tiles, tiles a pixel, overlap and error.")
+        body = []
+        for (res, mode), (sel, tpp, ov, err) in paper.RESOLUTION.items():
+            r = find(rows, output__resolution=res, host__mode=mode)
+            body.append([res, mode, sel, num(r and r["mean_selected_tiles"], "{:.0f}"), f"{tpp:.4f}",
+                         num(r and r["mean_tiles_per_pixel"], "{:.4f}"), f"{ov:.3f}", num(r and r["mean_overlap"]),
+                         f"{err:.2f}", num(r and r["mean_error_pct"], "{:.2f}")])
+        self.md.append(table(["res", "mode", "sel. tiles paper", "ours", "tiles/pixel paper", "ours", "overlap paper",
+                              "ours", "error % paper", "ours"], body))
+        self.md.append("\nWhy they differ: tiles a pixel scales with scene.scale squared (ours is below 1), and the "
+                       "paper's path for this table is another, shorter one; the invariance of overlap with "
+                       "resolution is the figure to compare.\n\n")
+
+    def _comm(self, rows, keyed, key_cols, lookup):
+        body = []
+        for key, (ha, hm, na, nm) in keyed.items():
+            r = lookup(rows, key)
+            body.append(list(key_cols(key)) + [ha, num(r and r["mean_host_tiles"], "{:.0f}"), hm,
+                                               num(r and r["max_host_tiles"], "{:.0f}"), na,
+                                               num(r and r["mean_peer_tiles"], "{:.0f}"), nm,
+                                               num(r and r["max_peer_tiles"], "{:.0f}")])
+        return body
+
+    def appendix1(self):
+        rows = self.section("Communication along typ (appendix 1)", "appendix1",
+                            "Tiles a frame from the host over AGP and node to node over the ring, mean and max; VGA, "
+                            "4 nodes, static interleaved allocation, a tile dropped when unused for a frame.")
+        body = self._comm(rows, paper.APPENDIX1, lambda k: (paper.SCENES[k[0]], k[1]),
+                          lambda rs, k: find(rs, scene__name=k[0], host__mode=k[1]))
+        self.md.append(table(["scene", "mode", "host avg paper", "ours", "host max paper", "ours", "nodes avg paper",
+                              "ours", "nodes max paper", "ours"], body))
+        self.md.append("\nWhy they differ: the paper's path is whole (its maxima include cell transitions, and its "
+                       "Eurotown figures leave the transitions out); ours is the first frames of our analog's path at "
+                       "a lower sampling rate, so fewer and larger tiles move.\n\n")
+
+    def appendix2(self):
+        rows = self.section("Communication by resolution, typ and rot (appendix 2)", "appendix2",
+                            "The town: tiles a frame, host and node to node, mean and max, for a typical walk and a "
+                            "90 deg/s rotation.")
+        body = self._comm(rows, paper.APPENDIX2, lambda k: k,
+                          lambda rs, k: find(rs, output__resolution=k[0], scene__path=k[1], host__mode=k[2]))
+        self.md.append(table(["res", "path", "mode", "host avg paper", "ours", "host max paper", "ours",
+                              "nodes avg paper", "ours", "nodes max paper", "ours"], body))
+        self.md.append("\nWhy they differ: as for appendix 1; rot's node-to-node traffic grows with the turn, and a "
+                       "prefix of the path sees only part of the turn.\n\n")
+
+    def _lb(self, rows, keyed, key_cols, lookup):
+        body = []
+        for key, (it, itm, fps) in keyed.items():
+            r = lookup(rows, key)
+            body.append(list(key_cols(key)) + [it, num(r and r["mean_imbalance_tiles"], "{:.2f}"), itm,
+                                               num(r and r["mean_imbalance_time"], "{:.2f}"), fps,
+                                               num(r and r["sustained_fps_paper"], "{:.1f}")])
+        return body
+
+    def loadbalance(self):
+        rows = self.section("Load balance (section 3.3, first table)", "loadbalance",
+                            "Busiest / least busy node by tiles and by warp-array time (means over frames), and the "
+                            "sustained fps: 1 / the busiest warp array in the worst frame; VGA, static allocation.")
+        body = self._lb(rows, paper.LOADBALANCE, lambda k: (paper.SCENES[k[0]], k[1], k[2]),
+                        lambda rs, k: find(rs, scene__name=k[0], host__mode=k[1], nodes=k[2]))
+        self.md.append(table(["scene", "mode", "nodes", "imb. tiles paper", "ours", "imb. time paper", "ours",
+                              "fps paper", "ours"], body))
+        self.md.append("\nWhy they differ: the imbalance depends on where each scene's tiles fall on screen, and "
+                       "our analogs place them differently; the fps follows the tile count, which our lower "
+                       "sampling rate divides by about scale squared (so ours run faster).\n\n")
+        if rows:
+            self.fps_plot(rows)
+        rows = self.section("Load balance at higher resolutions (section 3.3, second table)", "loadbalance_hires",
+                            "The town at XVGA and HDTV, static allocation.")
+        body = self._lb(rows, paper.LOADBALANCE_HIRES, lambda k: k,
+                        lambda rs, k: find(rs, output__resolution=k[0], host__mode=k[1], nodes=k[2]))
+        self.md.append(table(["res", "mode", "nodes", "imb. tiles paper", "ours", "imb. time paper", "ours",
+                              "fps paper", "ours"], body))
+        self.md.append("\nWhy they differ: as for the VGA table.\n\n")
+
+    def fps_plot(self, rows):
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for scene in paper.SCENES:
+            for mode in ("vfc", "oc"):
+                pts = sorted((int(cfg(r, "nodes")), r["sustained_fps_paper"]) for r in rows
+                             if cfg(r, "scene.name") == scene and cfg(r, "host.mode") == mode)
+                if pts:
+                    ax.plot(*zip(*pts), marker="o", label=f"{scene} {mode}")
+        ax.set_xlabel("nodes")
+        ax.set_ylabel("sustained fps (frames/s, busiest warp array)")
+        ax.set_yscale("log")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+        self.plot(fig, "fps_vs_nodes.png", "Sustained fps against nodes (loadbalance sweep), VGA, static allocation")
+
+    def allocation(self):
+        rows = self.section("Load imbalance against nodes, by allocation policy", "allocation",
+                            "The town at VGA (vfc): time imbalance (busiest / least busy warp array, mean over "
+                            "frames) and node-to-node tiles for static, greedy and quasi-static allocation.")
+        if not rows:
+            return
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+        for pol in ("static", "greedy", "quasi_static"):
+            pts = sorted((int(cfg(r, "nodes")), r["mean_imbalance_time"], r["mean_peer_tiles"]) for r in rows
+                         if cfg(r, "host.allocation") == pol)
+            if pts:
+                n, imb, peer = zip(*pts)
+                a1.plot(n, imb, marker="o", label=pol)
+                a2.plot(n, peer, marker="o", label=pol)
+        a1.set_xlabel("nodes")
+        a1.set_ylabel("load imbalance by time (ratio)")
+        a2.set_xlabel("nodes")
+        a2.set_ylabel("node-to-node tiles a frame (mean)")
+        for a in (a1, a2):
+            a.legend()
+            a.grid(alpha=0.3)
+        self.plot(fig, "imbalance_vs_nodes.png", "Load imbalance and node-to-node tiles against nodes, per allocation policy")
+
+    def greedy(self):
+        rows = self.section("Greedy allocation (section 3.3)", "greedy",
+                            "The town at HDTV, oc: greedy allocation every frame against static interleaving. The "
+                            "paper quotes the worst frame's time imbalance; ours is the mean over frames.")
+        body = []
+        for nodes, (imb, fps) in paper.GREEDY.items():
+            for pol in ("greedy", "static"):
+                r = find(rows, nodes=nodes, host__allocation=pol)
+                pimb, pfps = (f"{imb:.3f}", fps) if pol == "greedy" else ("", "")
+                pmax = f"{paper.GREEDY_MAX_PEER_TILES}" if pol == "greedy" else ""
+                body.append([nodes, pol, pimb, num(r and r["mean_imbalance_time"], "{:.3f}"), pfps,
+                             num(r and r["sustained_fps_paper"], "{:.1f}"), num(r and r["sustained_fps_modeled"], "{:.1f}"),
+                             pmax, num(r and r["max_peer_tiles"], "{:.0f}")])
+        self.md.append(table(["nodes", "allocation", "time imb. paper", "ours", "fps paper", "ours (warp array)",
+                              "ours (modeled)", "max node-to-node paper", "ours"], body))
+        self.md.append("\nWhy they differ: our HDTV town is sampled at a quarter of the rate and run for a few "
+                       "frames; the paper's maximum node-to-node figure is over its whole path. The modeled fps "
+                       "includes the ring and AGP, which the paper's figure leaves out.\n\n")
+
+    def regions(self):
+        rows = self.section("Region size", "regions",
+                            "128x128, 128x64 and 64x64 regions on the town at VGA: overlap, time imbalance, "
+                            "sustained fps (both measures) and PSNR against the ray-cast ground truth.")
+        if not rows:
+            return
+        body = []
+        for r in sorted(rows, key=lambda r: (cfg(r, "host.mode"), int(cfg(r, "nodes")), -int(cfg(r, "region.width")) * int(cfg(r, "region.height")))):
+            body.append([f"{cfg(r, 'region.width')}x{cfg(r, 'region.height')}", cfg(r, "nodes"), cfg(r, "host.mode"),
+                         num(r["mean_overlap"]), num(r["mean_imbalance_time"], "{:.2f}"),
+                         num(r["sustained_fps_paper"], "{:.1f}"), num(r["sustained_fps_modeled"], "{:.1f}"),
+                         num(r["mean_psnr_dB"], "{:.2f}")])
+        self.md.append(table(["region", "nodes", "mode", "overlap", "imb. time", "fps (warp array)", "fps (modeled)",
+                              "PSNR dB"], body))
+        self.md.append("\nThe paper gives no numbers for smaller regions; it expects 128x64 to keep overlap "
+                       "reasonable and to raise the frame rate of many-node systems.\n\n")
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for mode in sorted({cfg(r, "host.mode") for r in rows}):
+            pts = sorted({(int(cfg(r, "region.width")) * int(cfg(r, "region.height")), r["mean_overlap"]) for r in rows
+                          if cfg(r, "host.mode") == mode and cfg(r, "nodes") == cfg(rows[0], "nodes")})
+            if pts:
+                ax.plot(*zip(*pts), marker="o", label=mode)
+        ax.set_xlabel("region area (pixels)")
+        ax.set_ylabel("overlap factor (bin entries / primitives)")
+        ax.set_xscale("log", base=2)
+        ax.legend()
+        ax.grid(alpha=0.3)
+        self.plot(fig, "overlap_vs_region.png", "Overlap factor against region size (town, VGA)")
+
+    # ---- along the path, frames ------------------------------------------------------------------
+    def communication_plot(self):
+        self.md.append("## Communication along the path\n\n")
+        found = False
+        for name in ("appendix2", "appendix1"):
+            rows, frames = self.sweep(name)
+            rows = [r for r in ok(rows) if cfg(r, "scene.name") == "town" and cfg(r, "host.mode") == "vfc"
+                    and cfg(r, "output.resolution") in ("VGA", "")]
+            if not rows:
+                continue
+            fig, ax = plt.subplots(figsize=(8, 4))
+            for r in rows:
+                fr = frames.get(r["point"], [])
+                if not fr:
+                    continue
+                k = [f["frame"] for f in fr]
+                path = cfg(r, "scene.path")
+                ax.plot(k, [f["host_tiles"] for f in fr], label=f"{path}: host tiles")
+                ax.plot(k, [f["peer_tiles"] for f in fr], "--", label=f"{path}: node-to-node tiles")
+            ax.set_xlabel("frame")
+            ax.set_ylabel("tiles a frame")
+            ax.set_yscale("symlog")
+            ax.legend(fontsize=8)
+            ax.grid(alpha=0.3)
+            self.plot(fig, "communication_along_path.png",
+                      f"Tiles a frame along the path, town, VGA, vfc ({name} sweep): a cell transition is a spike of "
+                      f"host tiles; the rotation keeps node-to-node traffic high")
+            found = True
+            break
+        if not found:
+            self.md.append("Not run: `scripts/sweep configs/paper/appendix2.yaml`.\n\n")
+
+    def frames(self, sim):
+        self.md.append("## Rendered frames beside their ground truth\n\n")
+        if not sim:
+            self.md.append("Skipped (--no-frames, or no simulator built).\n\n")
+            return
+        cells = []
+        for scene in paper.SCENES:
+            d = os.path.join(self.out, f"frame_{scene}")
+            r = subprocess.run([sim, "render", "--scene", scene, "--frame", "0", "--set", "scene.scale=0.5", "-o", d],
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                self.md.append(f"{scene}: render failed: {r.stderr.strip().splitlines()[-1:]}\n\n")
+                continue
+            psnr = next((l for l in r.stdout.splitlines() if "PSNR" in l), "").strip()
+            cells.append([scene, f"![{scene}](frame_{scene}/render.png)", f"![{scene} truth](frame_{scene}/truth.png)", psnr])
+        if cells:
+            self.md.append("Frame 0 of typ, VGA, scene.scale 0.5, by the golden renderer (the engine's frames equal it "
+                           "byte for byte), and the ray-cast ground truth.\n\n")
+            self.md.append(table(["scene", "WarpEngine", "ground truth", "quality"], cells))
+            self.md.append("\n")
+
+    # ---- speed against accuracy ------------------------------------------------------------------
+    def speed_accuracy(self):
+        self.md.append("## Speed against accuracy\n\n### 1. The simulator's dial: fidelity and detail\n\n")
+        rows, frames = self.sweep("fidelity")
+        rows = ok(rows)
+        if not rows:
+            self.md.append("Not run: `scripts/sweep configs/paper/fidelity.yaml -j 1`.\n\n")
+        else:
+            self.md.append(sizes_note(rows))
+            self.md.append("Frame-time error: mean over frames of |frame time - at+image's| / at+image's frame time, %. "
+                           "Wall time a frame: the run's wall time (manifest.json) / its frames, start-up included.\n\n")
+            fig, ax = plt.subplots(figsize=(7, 4.5))
+            markers = {"analytic": "o", "lt": "s", "at": "^"}
+            colors = {"predicted": "C0", "counts": "C1", "image": "C2"}
+            body = []
+            for scene in sorted({cfg(r, "scene.name") for r in rows}):
+                ref = find(rows, scene__name=scene, sim__fidelity="at", sim__detail="image")
+                if not ref:
+                    continue
+                tref = [f["frame_time_ms"] for f in frames.get(ref["point"], [])]
+                for r in rows:
+                    if cfg(r, "scene.name") != scene:
+                        continue
+                    t = [f["frame_time_ms"] for f in frames.get(r["point"], [])]
+                    errs = [abs(a - b) / b * 100 for a, b in zip(t, tref) if b > 0]
+                    err = sum(errs) / len(errs) if errs else float("nan")
+                    fid, det = cfg(r, "sim.fidelity"), cfg(r, "sim.detail")
+                    ax.scatter(max(r["wall_per_frame_s"], 1e-4), max(err, 1e-4), marker=markers.get(fid, "x"),
+                               color=colors.get(det, "k"))
+                    body.append([scene, fid, det, f"{r['wall_per_frame_s']:.3f}", f"{err:.3f}"])
+            for fid, m in markers.items():
+                ax.scatter([], [], marker=m, color="gray", label=fid)
+            for det, c in colors.items():
+                ax.scatter([], [], marker="s", color=c, label=det)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel("simulation wall time a frame (s)")
+            ax.set_ylabel("frame-time error against at + image (%, 1e-4: exact)")
+            ax.legend(fontsize=8)
+            ax.grid(alpha=0.3)
+            self.plot(fig, "speed_vs_accuracy_sim.png", "Simulation wall time a frame against frame-time error, every "
+                                                         "fidelity (marker) and detail (colour), every scene")
+            self.md.append(table(["scene", "fidelity", "detail", "wall s a frame", "frame-time error %"], body) + "\n")
+        self.md.append("### 2. The architecture's trade-off: modeled fps against image quality\n\n")
+        pts = []
+        for name, (rows, _) in self.data.items():
+            for r in ok(rows):
+                p = r.get("mean_psnr_dB")
+                if p is not None and p >= 0:
+                    pts.append((r, name))
+        if not pts:
+            self.md.append("No point rendered against ground truth: `scripts/sweep configs/paper/regions.yaml` (image "
+                           "detail, with truth).\n\n")
+            return
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for r, name in pts:
+            lab = f"{cfg(r, 'host.mode')}, {cfg(r, 'nodes')} nodes, {cfg(r, 'region.width')}x{cfg(r, 'region.height')}"
+            ax.scatter(r["sustained_fps_modeled"], r["mean_psnr_dB"],
+                       marker={"vfc": "o", "vfcts": "s", "oc": "^"}.get(cfg(r, "host.mode"), "x"))
+            ax.annotate(lab, (r["sustained_fps_modeled"], r["mean_psnr_dB"]), fontsize=6)
+        ax.set_xscale("log")
+        ax.set_xlabel("modeled sustained fps (frames/s, every bottleneck)")
+        ax.set_ylabel("mean PSNR against ground truth (dB)")
+        ax.grid(alpha=0.3)
+        self.plot(fig, "fps_vs_psnr.png", "Modeled fps against PSNR for host modes, node counts and region sizes")
+
+    # ---- stability -------------------------------------------------------------------------------
+    def stability(self, folders):
+        self.md.append("## Where methods fail (the stability suite)\n\n")
+        recs = []
+        for d in folders:
+            for p in sorted(glob.glob(os.path.join(d, "*.json"))):
+                recs.append(json.load(open(p)))
+        if not recs:
+            self.md.append("No records: `ctest --test-dir build/default -L stability` writes them.\n\n")
+            return
+        self.md.append("Each case ran to completion with finite figures and complete outputs; what it measured:\n\n")
+        body = [[r["case"], r["what"], ", ".join(f"{k} {v:.4g}" for k, v in r["figures"].items())] for r in recs]
+        self.md.append(table(["case", "what", "figures"], body) + "\n")
+
+    def write(self):
+        tmp = os.path.join(self.out, "REPORT.md.partial")
+        with open(tmp, "w") as f:
+            f.write("# WarpEngine: the paper's experiments, reproduced\n\n"
+                    "Paper: Popescu et al., \"Sort-First Parallelism for Image-Based Rendering\"; its numbers are "
+                    "copied from its tables (section named in each heading). Figures: README.md's Outputs section "
+                    "defines each (units, definitions). Results from `scripts/sweep configs/paper/*.yaml`.\n\n")
+            f.write("".join(self.md))
+        os.replace(tmp, os.path.join(self.out, "REPORT.md"))
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(prog="scripts/report", description=__doc__.split("\n")[0])
+    ap.add_argument("results", nargs="*")
+    root = os.environ.get("WE_ROOT", ".")
+    ap.add_argument("--out", default=os.path.join(root, "results", "report"))
+    ap.add_argument("--stability", nargs="*")
+    ap.add_argument("--sim")
+    ap.add_argument("--no-frames", action="store_true")
+    a = ap.parse_args(argv)
+    folders = a.results or sorted(os.path.dirname(p) for p in glob.glob(os.path.join(root, "results", "*", "results.sqlite")))
+    for d in folders:
+        if not os.path.isfile(os.path.join(d, "results.sqlite")):
+            print(f"report: error: {d}: expected a sweep result folder (with results.sqlite)", file=sys.stderr)
+            return 2
+    stab = a.stability if a.stability is not None else sorted(glob.glob(os.path.join(root, "build", "*", "stability")))
+    os.makedirs(a.out, exist_ok=True)
+    rep = Report(load(folders), a.out)
+    rep.efficiency()
+    rep.resolution()
+    rep.appendix1()
+    rep.appendix2()
+    rep.communication_plot()
+    rep.loadbalance()
+    rep.allocation()
+    rep.greedy()
+    rep.regions()
+    rep.speed_accuracy()
+    rep.frames(None if a.no_frames else a.sim)
+    rep.stability(stab)
+    rep.write()
+    print(f"report: {os.path.join(a.out, 'REPORT.md')} ({len(folders)} result folders)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,158 @@
+// scripts/sweep and scripts/report as a user meets them, on a unit scene: a sweep's points and
+// results table, resuming skips finished points, a killed sweep loses only its running points, a
+// bad sweep file is one line with file:line, a Slurm array and merged folders, the report's tables.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/process.hpp"
+
+using we::test::lines;
+using we::test::run_process;
+using we::test::slurp;
+using we::test::TempDir;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string sweep = std::string("WARPENGINE_SIM=") + WE_SIM_EXE + " " + WE_SOURCE_DIR + "/scripts/sweep";
+const std::string report = std::string("WARPENGINE_SIM=") + WE_SIM_EXE + " " + WE_SOURCE_DIR + "/scripts/report";
+
+// A sweep of the box: 2 frames, nodes 1 to 3 (a range) x two modes; `extra` appended to its set.
+fs::path write_sweep(const fs::path& dir, const std::string& name, int frames = 2, const std::string& modes = "[vfc, vfcts]") {
+  const fs::path p = dir / (name + ".yaml");
+  std::ofstream(p) << "name: " << name << "\nset:\n  scene.name: box\n  scene.scale: 0.1\n  output.resolution: 160x108\n"
+                   << "  sim.frames: " << frames << "\n  sim.trace: false\naxes:\n  nodes: {from: 1, to: 3, step: 1}\n"
+                   << "  host.mode: " << modes << "\nrun_args: [--no-truth]\n";
+  return p;
+}
+
+int complete_runs(const fs::path& runs) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(runs))
+    if (e.path().filename().string().find('.') == std::string::npos && fs::exists(e.path() / "manifest.json")) ++n;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("sweep: runs every point and tabulates figures beside the resolved config", "[sweep]") {
+  TempDir d;
+  const auto f = write_sweep(d.path, "tiny");
+  const auto out = d.path / "out";
+  const auto r = run_process(sweep + " " + f.string() + " -j 2 --out " + out.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(complete_runs(out / "runs") == 6);
+  const std::string csv = slurp(out / "results.csv");
+  CHECK(lines(csv) == 7);  // header and six points
+  CHECK_THAT(csv, Catch::Contains("sustained_fps_modeled") && Catch::Contains("cfg.nodes") &&
+                      Catch::Contains("cfg.ring.bandwidth") && Catch::Contains("nodes=3 host.mode=vfcts"));
+  const auto q = run_process("sqlite3 " + (out / "results.sqlite").string() +
+                             " 'SELECT COUNT(*), MAX(\"cfg.nodes\") FROM points; SELECT COUNT(*) FROM frames;'");
+  if (q.exit_code == 0) CHECK(q.out == "6|3\n12\n");
+  // Resumed: every point is finished, none runs again.
+  const std::string manifest = slurp(fs::directory_iterator(out / "runs")->path() / "manifest.json");
+  const auto again = run_process(sweep + " " + f.string() + " --out " + out.string());
+  CHECK(again.exit_code == 0);
+  CHECK_THAT(again.err, Catch::Contains("6 finished already, 0 to run"));
+  CHECK(slurp(fs::directory_iterator(out / "runs")->path() / "manifest.json") == manifest);
+}
+
+TEST_CASE("sweep: a killed sweep keeps its finished points and resumes with the rest", "[sweep]") {
+  TempDir d;
+  const auto f = write_sweep(d.path, "slow", 8);
+  const auto out = d.path / "out";
+  // Kill the sweep (SIGTERM) as soon as its first point is in place.
+  const auto r = run_process(sweep + " " + f.string() + " -j 1 --out " + out.string() + " & pid=$!; " +
+                             "until ls " + (out / "runs").string() + " 2>/dev/null | grep -qv partial; do sleep 0.05; done; "
+                             "kill -TERM $pid; wait $pid; echo rc=$?");
+  CHECK_THAT(r.out, Catch::Contains("rc=130"));
+  const int kept = complete_runs(out / "runs");
+  REQUIRE(kept >= 1);
+  REQUIRE(kept < 6);
+  const auto again = run_process(sweep + " " + f.string() + " -j 2 --out " + out.string());
+  INFO(again.err);
+  CHECK(again.exit_code == 0);
+  CHECK_THAT(again.err, Catch::Contains(std::to_string(kept) + " finished already, " + std::to_string(6 - kept) + " to run"));
+  CHECK(complete_runs(out / "runs") == 6);
+  for (const auto& e : fs::directory_iterator(out / "runs")) CHECK(e.path().filename().string().find("partial") == std::string::npos);
+}
+
+TEST_CASE("sweep: a failing point is reported as failed and the others run", "[sweep]") {
+  TempDir d;
+  const auto f = write_sweep(d.path, "mixed", 2, "[vfc, nonsense]");
+  const auto out = d.path / "out";
+  const auto r = run_process(sweep + " " + f.string() + " --out " + out.string());
+  CHECK(r.exit_code == 1);
+  CHECK(complete_runs(out / "runs") == 3);
+  const std::string csv = slurp(out / "results.csv");
+  CHECK(lines(csv) == 7);
+  CHECK_THAT(csv, Catch::Contains(",failed,") && Catch::Contains("nonsense"));
+  CHECK_THAT(r.err, Catch::Contains("failed: nodes=1 host.mode=nonsense"));
+}
+
+TEST_CASE("sweep: a bad sweep file is one line naming file, line and key, exit 2", "[sweep][errors]") {
+  TempDir d;
+  const auto f = d.path / "bad.yaml";
+  for (const auto& [text, want] : std::vector<std::pair<std::string, std::string>>{
+           {"set:\n  sim.frames: 2\naxes:\n  nodez: [1, 2]\n", "bad.yaml:4: nodez: expected a config key"},
+           {"axes:\n  nodes: {from: 1, to: 3}\n", "bad.yaml:2: nodes: expected a list of values or a range"},
+           {"axes:\n  nodes: []\n", "bad.yaml:2: nodes: expected a non-empty list"},
+           {"axis:\n  nodes: [1]\n", "bad.yaml:1: axis: expected one of"},
+           {"zip:\n  - {nodes: [1, 2], host.mode: [vfc]}\n", "bad.yaml:2: zip: expected lists of equal length"},
+           {"axes: [1, 2\n", "bad.yaml:2: sweep file: expected YAML"}}) {
+    std::ofstream(f) << text;
+    const auto r = run_process(sweep + " " + f.string() + " --out " + (d.path / "out").string());
+    INFO(text);
+    CHECK(r.exit_code == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains(want));
+    CHECK_FALSE(fs::exists(d.path / "out"));
+  }
+}
+
+TEST_CASE("sweep: a Slurm job array of the points, and merging two machines' folders", "[sweep]") {
+  TempDir d;
+  const auto f = write_sweep(d.path, "split");
+  const auto a = d.path / "a", b = d.path / "b", all = d.path / "all";
+  auto r = run_process(sweep + " " + f.string() + " --emit slurm --out " + a.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string job = slurp(a / "sweep.slurm");
+  CHECK_THAT(job, Catch::Contains("#SBATCH --array=0-5") && Catch::Contains("SLURM_ARRAY_TASK_ID"));
+  CHECK(complete_runs(a / "runs") == 0);
+  // Two "machines" run the array's tasks 0-2 and 3-5; a merge puts them together.
+  for (int k = 0; k < 6; ++k) {
+    const auto dir = k < 3 ? a : b;
+    fs::create_directories(dir / "runs");
+    fs::create_directories(dir / "logs");
+    r = run_process("sed 's|" + a.string() + "/runs|" + dir.string() + "/runs|g' " + (a / "sweep.slurm").string() + " > " +
+                    (dir / "task.sh").string() + " && SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " WARPENGINE_SIM=" + WE_SIM_EXE +
+                    " bash " + (dir / "task.sh").string());
+    CHECK(r.exit_code == 0);
+  }
+  CHECK(complete_runs(a / "runs") == 3);
+  CHECK(complete_runs(b / "runs") == 3);
+  r = run_process(sweep + " " + f.string() + " --merge " + a.string() + " " + b.string() + " --out " + all.string());
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("merged 6 run folders; 6/6 points finished"));
+  CHECK(lines(slurp(all / "results.csv")) == 7);
+}
+
+TEST_CASE("report: the paper's tables beside a sweep's results, and plots", "[sweep][report]") {
+  TempDir d;
+  const auto f = write_sweep(d.path, "regions");
+  const auto out = d.path / "out";
+  REQUIRE(run_process(sweep + " " + f.string() + " --out " + out.string()).exit_code == 0);
+  const auto r = run_process(report + " " + out.string() + " --out " + (d.path / "report").string() + " --no-frames --stability");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string md = slurp(d.path / "report" / "REPORT.md");
+  // Every paper table is there with the paper's numbers; the sweeps not given say how to run them.
+  CHECK_THAT(md, Catch::Contains("17056") && Catch::Contains("49890") && Catch::Contains("23077") &&
+                     Catch::Contains("10.62") && Catch::Contains("1.031") &&
+                     Catch::Contains("Not run: `scripts/sweep configs/paper/efficiency.yaml`"));
+  CHECK_THAT(md, Catch::Contains("## Region size") && Catch::Contains("overlap_vs_region.png"));
+  CHECK(fs::file_size(d.path / "report" / "overlap_vs_region.png") > 1000);
+  CHECK(run_process(report + " " + (d.path / "nothing").string()).exit_code == 2);
+}
