@@ -1,0 +1,20 @@
+# Section 3.3's greedy allocation (the hottest region to the least busy node, every frame) on the
+# town at HDTV in oc mode, 16 and 32 nodes, against static interleaving: time imbalance, sustained
+# fps and the node-to-node storm (the paper: at most 26,594 tiles a frame). At fidelity at, so that
+# the ring's contention shows in the frame time.
+# Sized to run here in minutes: scene.scale 0.25 and the first 4 frames.
+name: greedy
+base: ../warpengine.yaml
+set:
+  scene.name: town
+  output.resolution: HDTV
+  host.mode: oc
+  scene.scale: 0.25
+  sim.frames: 4
+  sim.fidelity: at
+  sim.detail: counts
+  sim.trace: false
+axes:
+  nodes: [16, 32]
+  host.allocation: [greedy, static]
+run_args: [--no-truth]

@@ -1,0 +1,18 @@
+# Section 3.3's second load-balance table: the town at XVGA on 16 and 30 nodes and at HDTV on 16 and
+# 32 nodes, vfc and oc, static allocation.
+# Sized to run here in minutes: scene.scale 0.25 and the first 4 frames.
+name: loadbalance_hires
+base: ../warpengine.yaml
+set:
+  scene.name: town
+  scene.scale: 0.25
+  sim.frames: 4
+  sim.fidelity: analytic
+  sim.detail: counts
+  sim.trace: false
+axes:
+  host.mode: [vfc, oc]
+zip:
+  - output.resolution: [XVGA, XVGA, HDTV, HDTV]
+    nodes: [16, 30, 16, 32]
+run_args: [--no-truth]
