@@ -3,6 +3,7 @@
 // resolved config and the manifest.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include "scenes/depth_image_io.hpp"
 #include "scenes/scene.hpp"
 #include "testbench/cli/app.hpp"
+#include "testbench/cli/fidelity_auto.hpp"
 #include "testbench/cli/run_folder.hpp"
 #include "testbench/cli/run_stats.hpp"
 
@@ -102,7 +104,17 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
   cmd->add_flag("--no-truth", opts->no_truth, "skip the ground-truth comparison of rendered frames");
   cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
-    const config::Config cfg = opts->config.resolve();
+    const config::Config asked = opts->config.resolve();
+    // sim.fidelity auto: calibrate, then run at the choice; config.yaml keeps `auto`, the manifest the choice.
+    config::Config cfg = asked;
+    std::string manifest_extra;
+    if (asked.choice("sim.fidelity") == "auto") {
+      const FidelityChoice c = choose_fidelity(asked, std::filesystem::read_symlink("/proc/self/exe").string());
+      cfg.set("sim.fidelity=" + c.fidelity);
+      manifest_extra = c.manifest_fields(asked.real("sim.auto_bound"));
+      fmt::print(stderr, "warpengine-sim: sim.fidelity auto chose {} ({:.3f}% frame-time error against at on {} frames)\n",
+                 c.fidelity, c.error_pct, c.frames);
+    }
     const scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
     const std::vector<ibrw::Camera> cameras = host::output_path(cfg, scene);
 
@@ -116,7 +128,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     const RunSummary summary = summarize(records);
     folder.write("stats.csv", stats_csv(records));
     folder.write("summary.json", summary_json(summary, cfg));
-    const auto& where = finish(folder, cfg, command_line(argc, argv), start);
+    const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fmt::print("{}", summary_table(summary, cfg));
     fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall, records.empty() ? 0.0 : wall / double(records.size()));

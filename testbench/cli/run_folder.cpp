@@ -66,10 +66,10 @@ const fs::path& RunFolder::commit() {
 }
 
 const fs::path& finish(RunFolder& folder, const config::Config& cfg, const std::string& command_line,
-                       std::chrono::steady_clock::time_point start) {
+                       std::chrono::steady_clock::time_point start, const std::string& manifest_extra) {
   folder.write("config.yaml", cfg.to_yaml());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  folder.write("manifest.json", manifest_json(command_line, wall));
+  folder.write("manifest.json", manifest_json(command_line, wall, manifest_extra));
   return folder.commit();
 }
 
@@ -89,7 +89,7 @@ std::string json_quote(const std::string& s) {
   return out + "\"";
 }
 
-std::string manifest_json(const std::string& command_line, double wall_time_s) {
+std::string manifest_json(const std::string& command_line, double wall_time_s, const std::string& extra) {
   const auto& b = build_info();
   const std::time_t now = std::time(nullptr);
   char started[32];
@@ -99,10 +99,10 @@ std::string manifest_json(const std::string& command_line, double wall_time_s) {
   return fmt::format(
       "{{\n  \"program\": \"warpengine-sim\",\n  \"version\": {},\n  \"git_revision\": {},\n"
       "  \"systemc_version\": {},\n  \"compiler\": {},\n  \"cxx_standard\": {},\n  \"build_type\": {},\n"
-      "  \"command_line\": {},\n  \"finished_utc\": {},\n  \"host\": {},\n  \"wall_time_s\": {:.3f}\n}}\n",
+      "  \"command_line\": {},\n  \"finished_utc\": {},\n  \"host\": {},\n{}  \"wall_time_s\": {:.3f}\n}}\n",
       json_quote(b.version), json_quote(b.git_revision), json_quote(b.systemc_version), json_quote(b.compiler),
       json_quote(b.cxx_standard), json_quote(b.build_type), json_quote(command_line), json_quote(started),
-      json_quote(host), wall_time_s);
+      json_quote(host), extra, wall_time_s);
 }
 
 }  // namespace we::cli

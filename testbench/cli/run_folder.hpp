@@ -36,13 +36,14 @@ class RunFolder {
 };
 
 // The manifest beside every result: program, version, git revision, SystemC, compiler, command
-// line, start time (UTC) and wall time in seconds, as JSON.
-std::string manifest_json(const std::string& command_line, double wall_time_s);
+// line, start time (UTC) and wall time in seconds, as JSON. `extra` holds more fields, each a
+// `  "key": value,\n` line (what `sim.fidelity: auto` chose).
+std::string manifest_json(const std::string& command_line, double wall_time_s, const std::string& extra = {});
 
 // Writes config.yaml (the resolved config) and manifest.json (wall time from `start`) into the
 // folder, and commits it. Returns the target.
 const std::filesystem::path& finish(RunFolder& folder, const config::Config& cfg, const std::string& command_line,
-                                    std::chrono::steady_clock::time_point start);
+                                    std::chrono::steady_clock::time_point start, const std::string& manifest_extra = {});
 
 // JSON string literal for `s`.
 std::string json_quote(const std::string& s);
