@@ -54,7 +54,8 @@ sim:
   detail: image                 # image | counts | predicted
   trace: true                   # trace.vcd
   frames: 0                     # 0: the whole path
-  fidelity: lt                  # analytic | lt | at
+  fidelity: lt                  # analytic | lt | at | auto
+  auto_bound: 2                 # auto: the cheapest within 2 % of at's frame times
   quantum: 1 us
 
 scene:
