@@ -302,7 +302,7 @@ class Report:
     def communication_plot(self):
         self.md.append("## Communication along the path\n\n")
         found = False
-        for name in ("appendix2", "appendix1"):
+        for name in ("communication", "appendix2", "appendix1"):
             rows, frames = self.sweep(name)
             rows = [r for r in ok(rows) if cfg(r, "scene.name") == "town" and cfg(r, "host.mode") == "vfc"
                     and cfg(r, "output.resolution") in ("VGA", "")]
@@ -328,7 +328,7 @@ class Report:
             found = True
             break
         if not found:
-            self.md.append("Not run: `scripts/sweep configs/paper/appendix2.yaml`.\n\n")
+            self.md.append("Not run: `scripts/sweep configs/paper/communication.yaml`.\n\n")
 
     def frames(self, sim):
         self.md.append("## Rendered frames beside their ground truth\n\n")
