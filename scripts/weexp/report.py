@@ -131,8 +131,10 @@ class Report:
         self.md.append(table(["scene", "mode", "sel. tiles paper", "ours", "overlap paper", "ours", "error % paper", "ours"], body))
         self.md.append("\nWhy they differ: our scenes are procedural analogs of Eurotown, the Kamov and the reading "
                        "room (other geometry, other reference-image layout), sampled at a lower rate and over the "
-                       "first frames of the path only; a lower sampling rate makes tiles project larger, which raises "
-                       "overlap and lowers the tile count by about scale squared.\n\n")
+                       "first frames of the path only. A tile's count goes with the reference images' samples, so at "
+                       "scene.scale s a point selects about s squared of what scale 1 would (expected, not measured "
+                       "here); each tile covers about 1/s squared times as many pixels on screen, which raises overlap "
+                       "and error. oc points fail while the host has no occlusion culling.\n\n")
 
     def resolution(self):
         rows = self.section("Overlap against resolution (section 3.1, second table)", "resolution",
@@ -200,8 +202,8 @@ class Report:
         self.md.append(table(["scene", "mode", "nodes", "imb. tiles paper", "ours", "imb. time paper", "ours",
                               "fps paper", "ours"], body))
         self.md.append("\nWhy they differ: the imbalance depends on where each scene's tiles fall on screen, and "
-                       "our analogs place them differently; the fps follows the tile count, which our lower "
-                       "sampling rate divides by about scale squared (so ours run faster).\n\n")
+                       "our analogs place them differently; the fps follows the busiest node's tiles, about scale "
+                       "squared of scale 1's, so at scene.scale below 1 ours run faster than the paper's would.\n\n")
         if rows:
             self.fps_plot(rows)
         rows = self.section("Load balance at higher resolutions (section 3.3, second table)", "loadbalance_hires",
