@@ -8,6 +8,7 @@ import csv
 
 import json
 import os
+import re
 import sqlite3
 
 import yaml
@@ -41,7 +42,9 @@ def point_row(point_id, label, run_dir):
     """The figures of a finished point: summary.json, wall time, mean frame time, resolved config."""
     with open(os.path.join(run_dir, "summary.json")) as f:
         row = {"point": point_id, "label": label, "status": "ok", "error": ""}
-        row.update(json.load(f))
+        # An imbalance over a node with no work is infinite: C++ writes inf or nan, which JSON lacks.
+        text = re.sub(r"(?<=: )(-?)(inf|nan)\b", lambda m: m.group(1) + "Infinity" if m.group(2) == "inf" else "NaN", f.read())
+        row.update(json.loads(text))
     with open(os.path.join(run_dir, "manifest.json")) as f:
         manifest = json.load(f)
     frames = read_frames(run_dir)

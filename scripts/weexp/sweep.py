@@ -77,13 +77,18 @@ class Runner:
             os.remove(failed_path)
         progress.update(started=1)
         with open(log_path, "w") as log:
-            proc = subprocess.Popen([self.sim] + p.args + ["-o", os.path.join(self.out, "runs", p.id)],
-                                    stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
-            with self.lock:
-                self.live.add(proc)
-            rc = proc.wait()
-            with self.lock:
-                self.live.discard(proc)
+            try:
+                proc = subprocess.Popen([self.sim] + p.args + ["-o", os.path.join(self.out, "runs", p.id)],
+                                        stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+            except OSError as e:  # the simulator vanished or is being relinked: this point fails, the rest go on
+                log.write(f"{self.sim}: cannot run: {e.strerror}\n")
+                rc = -1
+            else:
+                with self.lock:
+                    self.live.add(proc)
+                rc = proc.wait()
+                with self.lock:
+                    self.live.discard(proc)
         if self.stopping:
             progress.update(finished=0, failed=0, started=-1)
             return

@@ -3,6 +3,7 @@
 // bad sweep file is one line with file:line, a Slurm array and merged folders, the report's tables.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -155,4 +156,24 @@ TEST_CASE("report: the paper's tables beside a sweep's results, and plots", "[sw
   CHECK_THAT(md, Catch::Contains("## Region size") && Catch::Contains("overlap_vs_region.png"));
   CHECK(fs::file_size(d.path / "report" / "overlap_vs_region.png") > 1000);
   CHECK(run_process(report + " " + (d.path / "nothing").string()).exit_code == 2);
+}
+
+TEST_CASE("sweep: zip groups move together, combine: zip zips every axis, --set overrides every point", "[sweep]") {
+  TempDir d;
+  const auto f = d.path / "z.yaml";
+  const auto points = [&](const std::string& text, const std::string& more = "") {
+    std::ofstream(f) << text;
+    const auto r = run_process(sweep + " " + f.string() + " --emit slurm --out " + (d.path / "out").string() + more);
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    return slurp(d.path / "out" / "points.json");
+  };
+  // A product of one axis (2 values) and one zip group (3 pairs): 6 points.
+  std::string p = points("axes:\n  host.mode: [vfc, vfcts]\nzip:\n  - {region.width: [128, 128, 64], region.height: [128, 64, 64]}\n");
+  CHECK_THAT(p, Catch::Contains("host.mode=vfcts region.width=64 region.height=64"));
+  CHECK(std::count(p.begin(), p.end(), '{') == 7);  // the file and six points
+  // combine: zip: 3 points, the i-th value of every axis together.
+  p = points("combine: zip\naxes:\n  nodes: [1, 2, 3]\n  scene.path: [typ, rot, typ]\n", " --set sim.frames=2");
+  CHECK(std::count(p.begin(), p.end(), '{') == 4);
+  CHECK_THAT(p, Catch::Contains("\"label\": \"nodes=2 scene.path=rot\"") && Catch::Contains("sim.frames=2"));
 }
