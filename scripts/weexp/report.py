@@ -384,14 +384,14 @@ class Report:
                                color=colors.get(det, "k"))
                     body.append([scene, fid, det, f"{r['wall_per_frame_s']:.3f}", f"{err:.3f}"])
             for fid, m in markers.items():
-                ax.scatter([], [], marker=m, color="gray", label=fid)
+                ax.scatter([], [], marker=m, color="gray", label=f"fidelity {fid}")
             for det, c in colors.items():
-                ax.scatter([], [], marker="s", color=c, label=det)
+                ax.plot([], [], color=c, linewidth=6, label=f"detail {det}")
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_xlabel("simulation wall time a frame (s)")
             ax.set_ylabel("frame-time error against at + image (%, 1e-4: exact)")
-            ax.legend(fontsize=8)
+            ax.legend(fontsize=8, loc="center right")
             ax.grid(alpha=0.3)
             self.plot(fig, "speed_vs_accuracy_sim.png", "Simulation wall time a frame against frame-time error, every "
                                                          "fidelity (marker) and detail (colour), every scene")
