@@ -407,17 +407,42 @@ class Report:
             self.md.append("No point rendered against ground truth: `scripts/sweep configs/paper/regions.yaml` (image "
                            "detail, with truth).\n\n")
             return
-        fig, ax = plt.subplots(figsize=(7, 4.5))
+        keys = ["host.mode", "nodes", "region.width", "region.height", "scene.scale", "reconstruction.method"]
+        varying = [k for k in keys if len({cfg(r, k) for r, _ in pts}) > 1]
+        fig, ax = plt.subplots(figsize=(8, 5))
+        groups = {}
         for r, name in pts:
-            lab = f"{cfg(r, 'host.mode')}, {cfg(r, 'nodes')} nodes, {cfg(r, 'region.width')}x{cfg(r, 'region.height')}"
-            ax.scatter(r["sustained_fps_modeled"], r["mean_psnr_dB"],
-                       marker={"vfc": "o", "vfcts": "s", "oc": "^"}.get(cfg(r, "host.mode"), "x"))
-            ax.annotate(lab, (r["sustained_fps_modeled"], r["mean_psnr_dB"]), fontsize=6)
+            groups.setdefault((name, cfg(r, "reconstruction.method"), cfg(r, "scene.scale")), []).append(r)
+        body = []
+        for (name, method, scale), rs in sorted(groups.items()):
+            ax.scatter([r["sustained_fps_modeled"] for r in rs], [r["mean_psnr_dB"] for r in rs],
+                       label=f"{name}: {method}, scale {scale}", alpha=0.8)
+            for r in rs:
+                body.append([name] + [cfg(r, k) for k in varying] +
+                            [f"{r['sustained_fps_modeled']:.1f}", f"{r['mean_psnr_dB']:.2f}"])
         ax.set_xscale("log")
         ax.set_xlabel("modeled sustained fps (frames/s, every bottleneck)")
         ax.set_ylabel("mean PSNR against ground truth (dB)")
+        ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
-        self.plot(fig, "fps_vs_psnr.png", "Modeled fps against PSNR for host modes, node counts and region sizes")
+        self.plot(fig, "fps_vs_psnr.png", "Modeled fps against PSNR for host modes, node counts, region sizes, "
+                                          "sampling rates and reconstructions (points of one colour differ in mode, "
+                                          "nodes or region size)")
+        spread = {}
+        for r, name in pts:
+            spread.setdefault((name, cfg(r, "reconstruction.method"), cfg(r, "scene.scale")), []).append(r["mean_psnr_dB"])
+        same = all(max(v) - min(v) < 0.05 for v in spread.values())
+        if same:
+            self.md.append("Within a colour (one sampling rate and reconstruction), PSNR moves by less than 0.05 dB "
+                           "across host modes, node counts and region sizes: sort-first divides the work, not the "
+                           "image, and vfcts selects the same samples as vfc; only the fps moves.\n\n")
+        means = sorted(sum(v) / len(v) for v in spread.values())
+        if len(means) > 1:
+            self.md.append(f"Across sampling rates and reconstructions mean PSNR spans {means[0]:.2f} to "
+                           f"{means[-1]:.2f} dB.\n\n")
+        else:
+            self.md.append("One sampling rate and reconstruction only: `configs/paper/quality.yaml` varies them.\n\n")
+        self.md.append(table(["sweep"] + varying + ["modeled fps", "PSNR dB"], body) + "\n")
 
     # ---- stability -------------------------------------------------------------------------------
     def stability(self, folders):
