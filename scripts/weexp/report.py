@@ -293,9 +293,11 @@ class Report:
                           if cfg(r, "host.mode") == mode and cfg(r, "nodes") == cfg(rows[0], "nodes")})
             if pts:
                 ax.plot(*zip(*pts), marker="o", label=mode)
-        ax.set_xlabel("region area (pixels)")
-        ax.set_ylabel("overlap factor (bin entries / primitives)")
+        sizes = sorted({(int(cfg(r, "region.width")), int(cfg(r, "region.height"))) for r in rows}, key=lambda wh: wh[0] * wh[1])
         ax.set_xscale("log", base=2)
+        ax.set_xticks([w * h for w, h in sizes], [f"{w}x{h}" for w, h in sizes])
+        ax.set_xlabel("region size (pixels)")
+        ax.set_ylabel("overlap factor (bin entries / primitives)")
         ax.legend()
         ax.grid(alpha=0.3)
         self.plot(fig, "overlap_vs_region.png", "Overlap factor against region size (town, VGA)")
