@@ -1,5 +1,5 @@
 # Section 3.3's greedy allocation (the hottest region to the least busy node, every frame) on the
-# town at HDTV in oc mode, 16 and 32 nodes, against static interleaving: time imbalance, sustained
+# town at HDTV in oc mode (and vfc), 16 and 32 nodes, against static interleaving: time imbalance, sustained
 # fps and the node-to-node storm (the paper: at most 26,594 tiles a frame). At fidelity at, so that
 # the ring's contention shows in the frame time.
 # Sized to run here in minutes: scene.scale 0.25 and the first 4 frames.
@@ -8,13 +8,13 @@ base: ../warpengine.yaml
 set:
   scene.name: town
   output.resolution: HDTV
-  host.mode: oc
   scene.scale: 0.25
   sim.frames: 4
   sim.fidelity: at
   sim.detail: counts
   sim.trace: false
 axes:
+  host.mode: [oc, vfc]              # the paper's is oc; vfc beside it
   nodes: [16, 32]
   host.allocation: [greedy, static]
 run_args: [--no-truth]

@@ -257,15 +257,17 @@ class Report:
                             "The town at HDTV, oc: greedy allocation every frame against static interleaving. The "
                             "paper quotes the worst frame's time imbalance; ours is the mean over frames.")
         body = []
+        modes = sorted({cfg(r, "host.mode") for r in rows}, key=lambda m: m != "oc") or ["oc"]
         for nodes, (imb, fps) in paper.GREEDY.items():
-            for pol in ("greedy", "static"):
-                r = find(rows, nodes=nodes, host__allocation=pol)
-                pimb, pfps = (f"{imb:.3f}", fps) if pol == "greedy" else ("", "")
-                pmax = f"{paper.GREEDY_MAX_PEER_TILES}" if pol == "greedy" else ""
-                body.append([nodes, pol, pimb, num(r and r["mean_imbalance_time"], "{:.3f}"), pfps,
+            for mode, pol in [(m, p) for m in modes for p in ("greedy", "static")]:
+                r = find(rows, nodes=nodes, host__allocation=pol, host__mode=mode)
+                paper_row = pol == "greedy" and mode == "oc"
+                pimb, pfps = (f"{imb:.3f}", fps) if paper_row else ("", "")
+                pmax = f"{paper.GREEDY_MAX_PEER_TILES}" if paper_row else ""
+                body.append([nodes, mode, pol, pimb, num(r and r["mean_imbalance_time"], "{:.3f}"), pfps,
                              num(r and r["sustained_fps_paper"], "{:.1f}"), num(r and r["sustained_fps_modeled"], "{:.1f}"),
                              pmax, num(r and r["max_peer_tiles"], "{:.0f}")])
-        self.md.append(table(["nodes", "allocation", "time imb. paper", "ours", "fps paper", "ours (warp array)",
+        self.md.append(table(["nodes", "mode", "allocation", "time imb. paper", "ours", "fps paper", "ours (warp array)",
                               "ours (modeled)", "max node-to-node paper", "ours"], body))
         self.md.append("\nWhy they differ: our HDTV town is sampled at a quarter of the rate and run for a few "
                        "frames; the paper's maximum node-to-node figure is over its whole path. The modeled fps "
