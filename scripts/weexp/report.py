@@ -81,7 +81,11 @@ def failed_note(rows):
     bad = [r for r in rows if r.get("status") != "ok"]
     if not bad:
         return ""
-    return "Points that failed: " + "; ".join(f"`{r['label']}` ({r['error']})" for r in bad) + ".\n\n"
+    by_error = {}
+    for r in bad:
+        by_error.setdefault(r["error"], []).append(r["label"])
+    return "".join(f"{len(labels)} point{'s' if len(labels) > 1 else ''} failed (`{labels[0]}`"
+                   f"{' and others' if len(labels) > 1 else ''}): {err}\n\n" for err, labels in by_error.items())
 
 
 def sizes_note(rows):
@@ -171,7 +175,8 @@ class Report:
                               "ours", "nodes max paper", "ours"], body))
         self.md.append("\nWhy they differ: the paper's path is whole (its maxima include cell transitions, and its "
                        "Eurotown figures leave the transitions out); ours is the first frames of our analog's path at "
-                       "a lower sampling rate, so fewer and larger tiles move.\n\n")
+                       "a lower sampling rate, so fewer and larger tiles move, and our maxima include frame 0, when "
+                       "every tile the frame needs comes from the host (the paper's do not appear to).\n\n")
 
     def appendix2(self):
         rows = self.section("Communication by resolution, typ and rot (appendix 2)", "appendix2",
