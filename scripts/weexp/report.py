@@ -262,7 +262,7 @@ class Report:
                             "The town at HDTV, oc: greedy allocation every frame against static interleaving. The "
                             "paper quotes the worst frame's time imbalance; ours is the mean over frames.")
         body = []
-        modes = sorted({cfg(r, "host.mode") for r in rows}, key=lambda m: m != "oc") or ["oc"]
+        modes = ["oc"] + sorted({cfg(r, "host.mode") for r in rows} - {"oc"})  # the paper's rows always
         for nodes, (imb, fps) in paper.GREEDY.items():
             for mode, pol in [(m, p) for m in modes for p in ("greedy", "static")]:
                 r = find(rows, nodes=nodes, host__allocation=pol, host__mode=mode)
