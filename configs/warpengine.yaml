@@ -57,7 +57,8 @@ sim:
   trace: true                   # trace.vcd
   trace_level: regions          # regions | tiles (per-tile states and link busy: large)
   frames: 0                     # 0: the whole path
-  fidelity: lt                  # analytic | lt | at
+  fidelity: lt                  # analytic | lt | at | auto
+  auto_bound: 2                 # auto: the cheapest within 2 % of at's frame times
   quantum: 1 us
 
 scene:
