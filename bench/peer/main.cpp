@@ -1,0 +1,238 @@
+// bench_peer: the golden renderer against the llvmpipe peer (issue 8), frame for frame, in one
+// process. For each chosen frame of the config's scene.path: the golden renderer (render_golden,
+// every core) and the llvmpipe peer (gl_peer.hpp, x2 and msaa4) draw it from the same reference
+// images (Scene::images_for the frame's camera) and the same tile selection; each is timed over
+// --repeat renders after one untimed warm-up, interleaved, and the median is kept. The peer's
+// image is compared with ours (PSNR, SSIM), so the two are known to draw the same thing.
+//
+//   bench_peer [-c FILE] [--set KEY=VALUE]... [--frames N] [--stride K] [--repeat R] -o DIR
+//
+// Writes DIR/peer.json and DIR/peer.md (atomically) and a PNG of each frame by each renderer, and
+// prints peer.md. Bad input: one line on stderr, exit code 2; no llvmpipe: exit code 1.
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "bench/peer/gl_peer.hpp"
+#include "host/host_model.hpp"
+#include "model/config/config.hpp"
+#include "model/ibrw/metrics.hpp"
+#include "model/ibrw/render.hpp"
+#include "scenes/atomic_file.hpp"
+#include "scenes/depth_image_io.hpp"
+#include "scenes/error.hpp"
+#include "scenes/scene.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string env_or(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  return v ? v : fallback;
+}
+
+// JSON string escaping for the few free texts (renderer name, environment).
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+struct PeerMode {
+  const char* name;
+  we::peer::Supersampling ss;
+};
+constexpr PeerMode kModes[] = {{"x2", we::peer::Supersampling::x2}, {"msaa4", we::peer::Supersampling::msaa4}};
+constexpr int kModeCount = 2;
+
+struct FrameResult {
+  int frame = 0;
+  std::size_t images = 0;
+  double golden_s = 0;
+  we::ibrw::RenderStats golden;
+  double peer_s[kModeCount] = {};
+  double psnr_db[kModeCount] = {}, ssim[kModeCount] = {};
+  we::peer::PeerFrameStats peer;
+};
+
+int run(int argc, char** argv) {
+  std::string config_path, out;
+  std::vector<std::string> sets;
+  int frames = 5, stride = 30, repeat = 3;
+  const int threads = std::max(1, int(std::thread::hardware_concurrency()));
+  CLI::App app{"bench_peer: the golden renderer against Mesa's llvmpipe drawing the same reference images as "
+               "triangle meshes, frame for frame"};
+  app.add_option("-c,--config", config_path, "architecture config (YAML); default: the paper's defaults");
+  app.add_option("--set", sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  app.add_option("--frames", frames, "frames to measure")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--stride", stride, "path frames between measured frames (frames 0, K, 2K, ...)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--repeat", repeat, "timed renders of each frame by each renderer (median kept)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("-o,--out", out, "output folder (peer.json, peer.md, PNGs)")->required();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  we::config::Config cfg = config_path.empty() ? we::config::Config() : we::config::Config::load(config_path);
+  for (const auto& s : sets) cfg.set(s);
+  cfg.set("sim.frames=0");  // the whole path; --frames and --stride choose from it
+  cfg.validate();
+  const we::scenes::Scene scene = we::scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
+  const std::vector<we::ibrw::Camera> path = we::host::output_path(cfg, scene);
+  std::vector<int> chosen;
+  for (int k = 0; k < frames && std::size_t(k) * stride < path.size(); ++k) chosen.push_back(k * stride);
+  if (int(chosen.size()) < frames)
+    throw std::invalid_argument(fmt::format("--frames {} --stride {}: path '{}' has only {} frames", frames, stride,
+                                            cfg.text("scene.path"), path.size()));
+
+  we::ibrw::RenderParams rp;
+  rp.kernel = we::host::kernel_params(cfg);
+  rp.region_width = int(cfg.integer("region.width"));
+  rp.region_height = int(cfg.integer("region.height"));
+  rp.segments = cfg.choice("host.mode") == "vfcts";
+  rp.max_segments = int(cfg.integer("host.segments"));
+  rp.threads = threads;
+  const auto res = cfg.resolution("output.resolution");
+  we::peer::GlPeer peer(res.width, res.height, rp.kernel);
+  std::filesystem::create_directories(out);
+
+  std::vector<FrameResult> results;
+  std::vector<std::size_t> loaded;  // scene images the peer holds, in handle order
+  std::vector<std::shared_ptr<const we::ibrw::DepthImage>> held;
+  std::vector<int> handles;
+  for (int f : chosen) {
+    const we::ibrw::Camera& camera = path[std::size_t(f)];
+    const std::vector<std::size_t> ids = scene.images_for(camera.center());
+    if (ids != loaded) {  // a new cell: load and upload its images (untimed)
+      peer.clear_images();
+      held.clear();
+      handles.clear();
+      for (std::size_t i : ids) {
+        held.push_back(scene.image(i));
+        handles.push_back(peer.add_image(*held.back()));
+      }
+      loaded = ids;
+    }
+    std::vector<const we::ibrw::DepthImage*> refs;
+    for (const auto& h : held) refs.push_back(h.get());
+
+    FrameResult r;
+    r.frame = f;
+    r.images = refs.size();
+    std::vector<double> golden_times, peer_times[kModeCount];
+    we::ibrw::RenderResult golden;
+    we::ibrw::Image peer_image[kModeCount];
+    for (int rep = 0; rep <= repeat; ++rep) {  // rep 0 warms both up (llvmpipe compiles its shaders)
+      auto t = Clock::now();
+      golden = we::ibrw::render_golden(refs, camera, rp);
+      if (rep) golden_times.push_back(seconds_since(t));
+      for (int m = 0; m < kModeCount; ++m) {
+        t = Clock::now();
+        r.peer = peer.render(handles, camera, kModes[m].ss);
+        if (rep) peer_times[m].push_back(seconds_since(t));
+        if (rep == repeat) peer_image[m] = peer.read();
+      }
+    }
+    r.golden_s = median(golden_times);
+    r.golden = golden.stats;
+    we::scenes::write_png((std::filesystem::path(out) / fmt::format("frame{:04d}-golden.png", f)).string(), golden.image);
+    for (int m = 0; m < kModeCount; ++m) {
+      r.peer_s[m] = median(peer_times[m]);
+      r.psnr_db[m] = we::ibrw::psnr(golden.image, peer_image[m]);
+      r.ssim[m] = we::ibrw::ssim(golden.image, peer_image[m]);
+      we::scenes::write_png(
+          (std::filesystem::path(out) / fmt::format("frame{:04d}-llvmpipe-{}.png", f, kModes[m].name)).string(),
+          peer_image[m]);
+    }
+    results.push_back(r);
+    std::cerr << fmt::format("bench_peer: frame {}: golden {:.1f} ms, llvmpipe x2 {:.1f} ms, msaa4 {:.1f} ms\n", f,
+                             1e3 * r.golden_s, 1e3 * r.peer_s[0], 1e3 * r.peer_s[1]);
+  }
+
+  // peer.json: every figure of every frame; peer.md: the table.
+  std::string json = "{\n";
+  json += fmt::format("  \"renderer\": {},\n  \"LP_NUM_THREADS\": {},\n  \"GLIBC_TUNABLES\": {},\n", quoted(peer.renderer()),
+                      quoted(env_or("LP_NUM_THREADS", "")), quoted(env_or("GLIBC_TUNABLES", "")));
+  json += fmt::format("  \"scene\": {},\n  \"path\": {},\n  \"scale\": {},\n  \"width\": {},\n  \"height\": {},\n",
+                      quoted(cfg.text("scene.name")), quoted(cfg.text("scene.path")), cfg.real("scene.scale"), res.width,
+                      res.height);
+  json += fmt::format("  \"golden_threads\": {},\n  \"repeat\": {},\n  \"frames\": [\n", threads, repeat);
+  std::string md = fmt::format(
+      "golden renderer ({} threads) against llvmpipe ({}; LP_NUM_THREADS={}), {} {} at {}x{}, scene.scale {}: "
+      "median of {} timed renders a frame after a warm-up. time ratio = golden time / llvmpipe time "
+      "(target: at most 1/6, golden at least 6x faster); PSNR and SSIM of llvmpipe's image against the golden "
+      "renderer's.\n\n",
+      threads, peer.renderer(), env_or("LP_NUM_THREADS", "unset"), cfg.text("scene.name"), cfg.text("scene.path"),
+      res.width, res.height, cfg.real("scene.scale"), repeat);
+  md += "| frame | images | golden (ms) | llvmpipe x2 (ms) | ratio x2 | llvmpipe msaa4 (ms) | ratio msaa4 | target "
+        "| PSNR x2 (dB) | PSNR msaa4 (dB) | SSIM x2 | SSIM msaa4 | tiles golden / llvmpipe | llvmpipe triangles |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const FrameResult& r = results[k];
+    json += fmt::format(
+        "    {{\"frame\": {}, \"images\": {}, \"golden_s\": {:.6f}, \"golden_primitives\": {}, \"golden_samples\": {}, "
+        "\"golden_subsamples\": {}, \"peer_tiles\": {}, \"peer_samples\": {}, \"peer_triangles\": {}, "
+        "\"peer_draw_ranges\": {}",
+        r.frame, r.images, r.golden_s, r.golden.primitives, r.golden.samples, r.golden.subsamples, r.peer.tiles,
+        r.peer.samples, r.peer.triangles, r.peer.draw_ranges);
+    for (int m = 0; m < kModeCount; ++m)
+      json += fmt::format(", \"llvmpipe_{0}_s\": {1:.6f}, \"ratio_{0}\": {2:.6f}, \"psnr_{0}_db\": {3:.3f}, \"ssim_{0}\": {4:.5f}",
+                          kModes[m].name, r.peer_s[m], r.golden_s / r.peer_s[m], r.psnr_db[m], r.ssim[m]);
+    json += k + 1 < results.size() ? "},\n" : "}\n";
+    md += fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.3f} | {:.1f} | {:.3f} | ≤ 0.167 | {:.2f} | {:.2f} | {:.4f} | {:.4f} | {} / {} | {} |\n",
+                      r.frame, r.images, 1e3 * r.golden_s, 1e3 * r.peer_s[0], r.golden_s / r.peer_s[0], 1e3 * r.peer_s[1],
+                      r.golden_s / r.peer_s[1], r.psnr_db[0], r.psnr_db[1], r.ssim[0], r.ssim[1], r.golden.primitives,
+                      r.peer.tiles, r.peer.triangles);
+  }
+  json += "  ]\n}\n";
+  we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.json", json);
+  we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.md", md);
+  std::cout << md;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const we::peer::GlError& e) {
+    std::cerr << "bench_peer: error: " << e.what() << "\n";
+    return 1;
+  } catch (const we::config::ConfigError& e) {  // the user's input: exit code 2
+    std::cerr << "bench_peer: error: " << e.what() << "\n";
+    return 2;
+  } catch (const we::scenes::SceneError& e) {
+    std::cerr << "bench_peer: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "bench_peer: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "bench_peer: error: " << e.what() << "\n";
+    return 1;
+  }
+}
