@@ -3,7 +3,8 @@
 
 Every number comes from that folder's files: bench_ibrw.json and bench_scenes.json (Google Benchmark),
 runs/<case>.measure.json (wall time and peak resident memory measured around the process) and
-runs/<case>/{manifest,summary}.json (the run's own figures). Targets are issue 8's; a figure whose
+runs/<case>/{manifest,summary}.json (the run's own figures), peer/peer.json (bench_peer: the golden
+renderer against llvmpipe, frame for frame). Targets are issue 8's; a figure whose
 measurement is missing is reported as not measured, never estimated.
 """
 import json
@@ -128,8 +129,23 @@ figure("forward rasterization, 2 threads over 1", rast1 and rast2 and rast2["med
        note=rast2 and f"medians; 2 threads: {rast2['median'] / 1e6:.0f} M subsamples/s in all "
                       f"(min {rast2['min'] / 1e6:.0f}, max {rast2['max'] / 1e6:.0f}): both cores, so the "
                       f"machine's other load shows here first")
-figure("golden renderer over llvmpipe", None, "x", op="≥", bound=6,
-       note="not measured: no llvmpipe peer and no golden-renderer command yet")
+peer = load("peer", "peer.json")
+peer_frames = (peer or {}).get("frames", [])
+peer_mode = next((m for m in ("x2", "msaa4") if peer_frames and f"ratio_{m}" in peer_frames[0]), None)
+if peer_mode:
+    ratios = [f[f"ratio_{peer_mode}"] for f in peer_frames]
+    cpu_ratios = [f[f"ratio_{peer_mode}_cpu"] for f in peer_frames]
+    psnrs = [f[f"psnr_{peer_mode}_db"] for f in peer_frames]
+    peer_judged = not quick and float(peer.get("scale", 0)) == 1.0
+    figure(f"golden renderer's time over llvmpipe's ({peer_mode}), worst of {len(ratios)} frames", max(ratios),
+           "x (wall time a frame)", target="1/6 = 0.167", op="≤", bound=1 / 6, judge=peer_judged,
+           note=f"frame for frame: {', '.join(f'{r:.3f}' for r in ratios)} (golden {1 / max(ratios):.2f}x to "
+                f"{1 / min(ratios):.2f}x faster); CPU time: {', '.join(f'{r:.3f}' for r in cpu_ratios)}; "
+                f"PSNR llvmpipe against golden {min(psnrs):.1f} to {max(psnrs):.1f} dB; "
+                f"scene.scale {peer.get('scale')}" + ("" if peer_judged else ", not the target's case: not judged"))
+else:
+    figure("golden renderer's time over llvmpipe's", None, "x (wall time a frame)", target="1/6 = 0.167", op="≤",
+           bound=1 / 6, note="not measured: bench_peer did not run (--no-peer, or no OpenGL/EGL packages)")
 lt_img = ratio("lt-image", "analytic-image")
 figure("lt + image over analytic + image", lt_img, "x (wall time a frame)", op="≤", bound=1.2,
        note="analytic + image stands in for the golden renderer: the same host planning, kernels and frames, "
@@ -214,7 +230,8 @@ for name, what, rate in SCENE:
         row["M_rays_per_s"] = r and r["median"] / 1e6
     scene_rows.append(row)
 
-summary = {"machine": machine, "figures": figures, "kernels": kernel_rows, "scenes": scene_rows, "runs": runs}
+summary = {"machine": machine, "figures": figures, "kernels": kernel_rows, "scenes": scene_rows, "runs": runs,
+           "peer": peer}
 with open(os.path.join(res, "summary.json"), "w") as f:
     json.dump(summary, f, indent=2)
 
@@ -258,6 +275,27 @@ md.append("|---|---|---|")
 for s in scene_rows:
     md.append(f"| {s['what']} | {fmt(s['time_s'])} | {fmt(s.get('M_rays_per_s')) if 'M_rays_per_s' in s else '-'} |")
 md.append("")
+if peer_mode:
+    md.append(f"## Golden renderer against llvmpipe (bench_peer, {peer_mode})")
+    md.append("")
+    md.append(f"{peer['scene']} along {peer['path']} at {peer['width']}x{peer['height']}, scene.scale {peer['scale']}; "
+              f"the golden renderer on {peer['golden_threads']} threads, {peer['renderer']} with LP_NUM_THREADS="
+              f"{peer['LP_NUM_THREADS'] or 'unset'} and GLIBC_TUNABLES={peer['GLIBC_TUNABLES'] or 'unset'}; median of "
+              f"{peer['repeat']} timed renders a frame after a warm-up. Wall: the render call to its image (llvmpipe: "
+              "through glFinish); CPU: the process's user + system time meanwhile, every thread. ratio = golden / "
+              "llvmpipe (target ≤ 0.167). PSNR, SSIM: llvmpipe's image against the golden renderer's. tiles: selected "
+              "by the golden renderer / drawn by llvmpipe.")
+    md.append("")
+    md.append("| frame | golden wall (ms) | llvmpipe wall (ms) | ratio wall | golden CPU (ms) | llvmpipe CPU (ms) "
+              "| ratio CPU | PSNR (dB) | SSIM | tiles | llvmpipe triangles |")
+    md.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    for f in peer_frames:
+        m = peer_mode
+        md.append(f"| {f['frame']} | {fmt(1e3 * f['golden_s'])} | {fmt(1e3 * f[f'llvmpipe_{m}_s'])} | "
+                  f"{f[f'ratio_{m}']:.3f} | {fmt(1e3 * f['golden_cpu_s'])} | {fmt(1e3 * f[f'llvmpipe_{m}_cpu_s'])} | "
+                  f"{f[f'ratio_{m}_cpu']:.3f} | {f[f'psnr_{m}_db']:.2f} | {f[f'ssim_{m}']:.4f} | "
+                  f"{f['golden_primitives']} / {f['peer_tiles']} | {f['peer_triangles']:,} |")
+    md.append("")
 md.append("## Whole runs (warpengine-sim run)")
 md.append("")
 md.append("Wall time from the run's manifest.json (wall_time_s), a frame = wall time / summary.json frames; "

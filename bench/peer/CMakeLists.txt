@@ -12,3 +12,5 @@ we_library(we_peer SOURCES gl_peer.cpp DEPS we_ibrw OpenGL::OpenGL OpenGL::EGL f
 add_executable(bench_peer main.cpp)
 target_compile_options(bench_peer PRIVATE ${WE_WARNINGS})
 target_link_libraries(bench_peer PRIVATE we_peer we_host we_scenes we_config CLI11::CLI11 fmt::fmt Threads::Threads)
+
+we_test(test_peer SOURCES test_peer.cpp DEPS we_peer we_ibrw)

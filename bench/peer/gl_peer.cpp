@@ -10,7 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -126,6 +126,9 @@ void GlPeer::clear_images() {
 }
 
 void GlPeer::make_context() {
+  // Mesa's software rasterizer, llvmpipe, even where a GPU is present (the caller's choice wins).
+  ::setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
+  ::setenv("GALLIUM_DRIVER", "llvmpipe", 0);
   EGLDisplay dpy = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   if (dpy == EGL_NO_DISPLAY) throw GlError("peer: no EGL surfaceless display (is Mesa's libegl-mesa0 installed?)");
   EGLint major = 0, minor = 0;
@@ -141,7 +144,7 @@ void GlPeer::make_context() {
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   renderer_ = r ? r : "";
   if (renderer_.find("llvmpipe") == std::string::npos)
-    throw GlError(fmt::format("peer: the renderer is '{}', not llvmpipe (set LIBGL_ALWAYS_SOFTWARE=1)", renderer_));
+    throw GlError(fmt::format("peer: the renderer is '{}', not llvmpipe", renderer_));
 }
 
 void GlPeer::make_program() {

@@ -14,9 +14,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -36,6 +39,25 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// CPU time of the whole process (every thread: ours and llvmpipe's), user + system, in seconds.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// One timed render: wall and CPU seconds.
+struct Timing {
+  double wall = 0, cpu = 0;
+};
+template <class F>
+Timing timed(F&& f) {
+  const auto t = Clock::now();
+  const double c = cpu_seconds();
+  f();
+  return {seconds_since(t), cpu_seconds() - c};
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -59,19 +81,21 @@ std::string quoted(const std::string& s) {
 }
 
 struct PeerMode {
-  const char* name;
+  std::string name;
   we::peer::Supersampling ss;
 };
-constexpr PeerMode kModes[] = {{"x2", we::peer::Supersampling::x2}, {"msaa4", we::peer::Supersampling::msaa4}};
-constexpr int kModeCount = 2;
+
+struct ModeResult {
+  double wall_s = 0, cpu_s = 0;  // medians
+  double psnr_db = 0, ssim = 0;  // against the golden renderer's image
+};
 
 struct FrameResult {
   int frame = 0;
   std::size_t images = 0;
-  double golden_s = 0;
+  double golden_s = 0, golden_cpu_s = 0;  // medians
   we::ibrw::RenderStats golden;
-  double peer_s[kModeCount] = {};
-  double psnr_db[kModeCount] = {}, ssim[kModeCount] = {};
+  std::vector<ModeResult> modes;
   we::peer::PeerFrameStats peer;
 };
 
@@ -79,6 +103,7 @@ int run(int argc, char** argv) {
   std::string config_path, out;
   std::vector<std::string> sets;
   int frames = 5, stride = 30, repeat = 3;
+  std::string supersampling = "x2";
   const int threads = std::max(1, int(std::thread::hardware_concurrency()));
   CLI::App app{"bench_peer: the golden renderer against Mesa's llvmpipe drawing the same reference images as "
                "triangle meshes, frame for frame"};
@@ -89,6 +114,9 @@ int run(int argc, char** argv) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--repeat", repeat, "timed renders of each frame by each renderer (median kept)")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--supersampling", supersampling,
+                 "llvmpipe's supersampling: x2 (twice the width and height, box-filtered down), msaa4, or both")
+      ->check(CLI::IsMember({"x2", "msaa4", "both"}))->capture_default_str();
   app.add_option("-o,--out", out, "output folder (peer.json, peer.md, PNGs)")->required();
   try {
     app.parse(argc, argv);
@@ -118,6 +146,10 @@ int run(int argc, char** argv) {
   const auto res = cfg.resolution("output.resolution");
   we::peer::GlPeer peer(res.width, res.height, rp.kernel);
   std::filesystem::create_directories(out);
+  std::vector<PeerMode> modes;
+  if (supersampling != "msaa4") modes.push_back({"x2", we::peer::Supersampling::x2});
+  if (supersampling != "x2") modes.push_back({"msaa4", we::peer::Supersampling::msaa4});
+  const std::size_t nm = modes.size();
 
   std::vector<FrameResult> results;
   std::vector<std::size_t> loaded;  // scene images the peer holds, in handle order
@@ -142,34 +174,38 @@ int run(int argc, char** argv) {
     FrameResult r;
     r.frame = f;
     r.images = refs.size();
-    std::vector<double> golden_times, peer_times[kModeCount];
+    std::vector<double> golden_wall, golden_cpu;
+    std::vector<std::vector<double>> peer_wall(nm), peer_cpu(nm);
     we::ibrw::RenderResult golden;
-    we::ibrw::Image peer_image[kModeCount];
+    std::vector<we::ibrw::Image> peer_image(nm);
     for (int rep = 0; rep <= repeat; ++rep) {  // rep 0 warms both up (llvmpipe compiles its shaders)
-      auto t = Clock::now();
-      golden = we::ibrw::render_golden(refs, camera, rp);
-      if (rep) golden_times.push_back(seconds_since(t));
-      for (int m = 0; m < kModeCount; ++m) {
-        t = Clock::now();
-        r.peer = peer.render(handles, camera, kModes[m].ss);
-        if (rep) peer_times[m].push_back(seconds_since(t));
+      const Timing g = timed([&] { golden = we::ibrw::render_golden(refs, camera, rp); });
+      if (rep) golden_wall.push_back(g.wall), golden_cpu.push_back(g.cpu);
+      for (std::size_t m = 0; m < nm; ++m) {
+        const Timing p = timed([&] { r.peer = peer.render(handles, camera, modes[m].ss); });
+        if (rep) peer_wall[m].push_back(p.wall), peer_cpu[m].push_back(p.cpu);
         if (rep == repeat) peer_image[m] = peer.read();
       }
     }
-    r.golden_s = median(golden_times);
+    r.golden_s = median(golden_wall);
+    r.golden_cpu_s = median(golden_cpu);
     r.golden = golden.stats;
     we::scenes::write_png((std::filesystem::path(out) / fmt::format("frame{:04d}-golden.png", f)).string(), golden.image);
-    for (int m = 0; m < kModeCount; ++m) {
-      r.peer_s[m] = median(peer_times[m]);
-      r.psnr_db[m] = we::ibrw::psnr(golden.image, peer_image[m]);
-      r.ssim[m] = we::ibrw::ssim(golden.image, peer_image[m]);
+    std::string line = fmt::format("bench_peer: frame {}: golden {:.1f} ms", f, 1e3 * r.golden_s);
+    for (std::size_t m = 0; m < nm; ++m) {
+      ModeResult mr;
+      mr.wall_s = median(peer_wall[m]);
+      mr.cpu_s = median(peer_cpu[m]);
+      mr.psnr_db = we::ibrw::psnr(golden.image, peer_image[m]);
+      mr.ssim = we::ibrw::ssim(golden.image, peer_image[m]);
       we::scenes::write_png(
-          (std::filesystem::path(out) / fmt::format("frame{:04d}-llvmpipe-{}.png", f, kModes[m].name)).string(),
+          (std::filesystem::path(out) / fmt::format("frame{:04d}-llvmpipe-{}.png", f, modes[m].name)).string(),
           peer_image[m]);
+      line += fmt::format(", llvmpipe {} {:.1f} ms", modes[m].name, 1e3 * mr.wall_s);
+      r.modes.push_back(mr);
     }
     results.push_back(r);
-    std::cerr << fmt::format("bench_peer: frame {}: golden {:.1f} ms, llvmpipe x2 {:.1f} ms, msaa4 {:.1f} ms\n", f,
-                             1e3 * r.golden_s, 1e3 * r.peer_s[0], 1e3 * r.peer_s[1]);
+    std::cerr << line << "\n";
   }
 
   // peer.json: every figure of every frame; peer.md: the table.
@@ -181,31 +217,41 @@ int run(int argc, char** argv) {
                       res.height);
   json += fmt::format("  \"golden_threads\": {},\n  \"repeat\": {},\n  \"frames\": [\n", threads, repeat);
   std::string md = fmt::format(
-      "golden renderer ({} threads) against llvmpipe ({}; LP_NUM_THREADS={}), {} {} at {}x{}, scene.scale {}: "
-      "median of {} timed renders a frame after a warm-up. time ratio = golden time / llvmpipe time "
-      "(target: at most 1/6, golden at least 6x faster); PSNR and SSIM of llvmpipe's image against the golden "
-      "renderer's.\n\n",
-      threads, peer.renderer(), env_or("LP_NUM_THREADS", "unset"), cfg.text("scene.name"), cfg.text("scene.path"),
-      res.width, res.height, cfg.real("scene.scale"), repeat);
-  md += "| frame | images | golden (ms) | llvmpipe x2 (ms) | ratio x2 | llvmpipe msaa4 (ms) | ratio msaa4 | target "
-        "| PSNR x2 (dB) | PSNR msaa4 (dB) | SSIM x2 | SSIM msaa4 | tiles golden / llvmpipe | llvmpipe triangles |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "Golden renderer ({} threads) against llvmpipe ({}; LP_NUM_THREADS={}, GLIBC_TUNABLES={}), {} along {} at "
+      "{}x{}, scene.scale {}: median of {} timed renders a frame after a warm-up. Wall: milliseconds from the call to "
+      "its image (llvmpipe: through glFinish); CPU: the process's user + system CPU milliseconds meanwhile (every "
+      "thread). ratio = golden time / llvmpipe time (target: at most 1/6 = 0.167, the golden renderer at least 6x "
+      "faster). PSNR (dB) and SSIM of llvmpipe's image against the golden renderer's. tiles: primitives the golden "
+      "renderer selected / tiles llvmpipe drew (the same rule: equal when both select alike).\n\n",
+      threads, peer.renderer(), env_or("LP_NUM_THREADS", "unset"), env_or("GLIBC_TUNABLES", "unset"),
+      cfg.text("scene.name"), cfg.text("scene.path"), res.width, res.height, cfg.real("scene.scale"), repeat);
+  std::string head = "| frame | images | golden wall (ms) | golden CPU (ms) |", rule = "|---|---|---|---|";
+  for (const PeerMode& m : modes) {
+    head += fmt::format(" llvmpipe {0} wall (ms) | ratio {0} wall | llvmpipe {0} CPU (ms) | ratio {0} CPU | PSNR {0} (dB) | SSIM {0} |",
+                        m.name);
+    rule += "---|---|---|---|---|---|";
+  }
+  md += head + " target | tiles golden / llvmpipe | llvmpipe triangles |\n" + rule + "---|---|---|\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const FrameResult& r = results[k];
     json += fmt::format(
-        "    {{\"frame\": {}, \"images\": {}, \"golden_s\": {:.6f}, \"golden_primitives\": {}, \"golden_samples\": {}, "
-        "\"golden_subsamples\": {}, \"peer_tiles\": {}, \"peer_samples\": {}, \"peer_triangles\": {}, "
-        "\"peer_draw_ranges\": {}",
-        r.frame, r.images, r.golden_s, r.golden.primitives, r.golden.samples, r.golden.subsamples, r.peer.tiles,
-        r.peer.samples, r.peer.triangles, r.peer.draw_ranges);
-    for (int m = 0; m < kModeCount; ++m)
-      json += fmt::format(", \"llvmpipe_{0}_s\": {1:.6f}, \"ratio_{0}\": {2:.6f}, \"psnr_{0}_db\": {3:.3f}, \"ssim_{0}\": {4:.5f}",
-                          kModes[m].name, r.peer_s[m], r.golden_s / r.peer_s[m], r.psnr_db[m], r.ssim[m]);
+        "    {{\"frame\": {}, \"images\": {}, \"golden_s\": {:.6f}, \"golden_cpu_s\": {:.6f}, \"golden_primitives\": {}, "
+        "\"golden_samples\": {}, \"golden_subsamples\": {}, \"peer_tiles\": {}, \"peer_samples\": {}, "
+        "\"peer_triangles\": {}, \"peer_draw_ranges\": {}",
+        r.frame, r.images, r.golden_s, r.golden_cpu_s, r.golden.primitives, r.golden.samples, r.golden.subsamples,
+        r.peer.tiles, r.peer.samples, r.peer.triangles, r.peer.draw_ranges);
+    md += fmt::format("| {} | {} | {:.1f} | {:.1f} |", r.frame, r.images, 1e3 * r.golden_s, 1e3 * r.golden_cpu_s);
+    for (std::size_t m = 0; m < nm; ++m) {
+      const ModeResult& mr = r.modes[m];
+      json += fmt::format(
+          ", \"llvmpipe_{0}_s\": {1:.6f}, \"llvmpipe_{0}_cpu_s\": {2:.6f}, \"ratio_{0}\": {3:.6f}, \"ratio_{0}_cpu\": {4:.6f}, "
+          "\"psnr_{0}_db\": {5:.3f}, \"ssim_{0}\": {6:.5f}",
+          modes[m].name, mr.wall_s, mr.cpu_s, r.golden_s / mr.wall_s, r.golden_cpu_s / mr.cpu_s, mr.psnr_db, mr.ssim);
+      md += fmt::format(" {:.1f} | {:.3f} | {:.1f} | {:.3f} | {:.2f} | {:.4f} |", 1e3 * mr.wall_s, r.golden_s / mr.wall_s,
+                        1e3 * mr.cpu_s, r.golden_cpu_s / mr.cpu_s, mr.psnr_db, mr.ssim);
+    }
     json += k + 1 < results.size() ? "},\n" : "}\n";
-    md += fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.3f} | {:.1f} | {:.3f} | ≤ 0.167 | {:.2f} | {:.2f} | {:.4f} | {:.4f} | {} / {} | {} |\n",
-                      r.frame, r.images, 1e3 * r.golden_s, 1e3 * r.peer_s[0], r.golden_s / r.peer_s[0], 1e3 * r.peer_s[1],
-                      r.golden_s / r.peer_s[1], r.psnr_db[0], r.psnr_db[1], r.ssim[0], r.ssim[1], r.golden.primitives,
-                      r.peer.tiles, r.peer.triangles);
+    md += fmt::format(" ≤ 0.167 | {} / {} | {} |\n", r.golden.primitives, r.peer.tiles, r.peer.triangles);
   }
   json += "  ]\n}\n";
   we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.json", json);
