@@ -1,11 +1,13 @@
 // bench_peer: the golden renderer against the llvmpipe peer (issue 8), frame for frame, in one
 // process. For each chosen frame of the config's scene.path: the golden renderer (render_golden,
-// every core) and the llvmpipe peer (gl_peer.hpp, x2 and msaa4) draw it from the same reference
-// images (Scene::images_for the frame's camera) and the same tile selection; each is timed over
-// --repeat renders after one untimed warm-up, interleaved, and the median is kept. The peer's
-// image is compared with ours (PSNR, SSIM), so the two are known to draw the same thing.
+// every core) and the llvmpipe peer (gl_peer.hpp; --supersampling x2, msaa4 or both) draw it from
+// the same reference images (Scene::images_for the frame's camera) and the same tile selection; each
+// is timed (wall, process CPU, minor page faults) over --repeat renders after one untimed warm-up,
+// interleaved, and the median is kept. The peer's image is compared with ours (PSNR, SSIM), so the
+// two are known to draw the same thing. Loading the images and uploading the meshes is untimed.
 //
-//   bench_peer [-c FILE] [--set KEY=VALUE]... [--frames N] [--stride K] [--repeat R] -o DIR
+//   bench_peer [-c FILE] [--set KEY=VALUE]... [--frames N] [--stride K] [--repeat R]
+//              [--supersampling x2|msaa4|both] -o DIR
 //
 // Writes DIR/peer.json and DIR/peer.md (atomically) and a PNG of each frame by each renderer, and
 // prints peer.md. Bad input: one line on stderr, exit code 2; no llvmpipe: exit code 1.
@@ -40,23 +42,29 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// CPU time of the whole process (every thread: ours and llvmpipe's), user + system, in seconds.
-double cpu_seconds() {
+// The whole process's (every thread: ours and llvmpipe's) CPU time, user + system, in seconds, and
+// its minor page faults (pages touched for the first time since they were mapped).
+struct Usage {
+  double cpu = 0, faults = 0;
+};
+Usage usage() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return {double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec),
+          double(u.ru_minflt)};
 }
 
-// One timed render: wall and CPU seconds.
+// One timed render: wall and CPU seconds, minor page faults.
 struct Timing {
-  double wall = 0, cpu = 0;
+  double wall = 0, cpu = 0, faults = 0;
 };
 template <class F>
 Timing timed(F&& f) {
   const auto t = Clock::now();
-  const double c = cpu_seconds();
+  const Usage u = usage();
   f();
-  return {seconds_since(t), cpu_seconds() - c};
+  const Usage v = usage();
+  return {seconds_since(t), v.cpu - u.cpu, v.faults - u.faults};
 }
 
 double median(std::vector<double> v) {
@@ -86,14 +94,14 @@ struct PeerMode {
 };
 
 struct ModeResult {
-  double wall_s = 0, cpu_s = 0;  // medians
+  double wall_s = 0, cpu_s = 0, faults = 0;  // medians
   double psnr_db = 0, ssim = 0;  // against the golden renderer's image
 };
 
 struct FrameResult {
   int frame = 0;
   std::size_t images = 0;
-  double golden_s = 0, golden_cpu_s = 0;  // medians
+  double golden_s = 0, golden_cpu_s = 0, golden_faults = 0;  // medians
   we::ibrw::RenderStats golden;
   std::vector<ModeResult> modes;
   we::peer::PeerFrameStats peer;
@@ -174,21 +182,22 @@ int run(int argc, char** argv) {
     FrameResult r;
     r.frame = f;
     r.images = refs.size();
-    std::vector<double> golden_wall, golden_cpu;
-    std::vector<std::vector<double>> peer_wall(nm), peer_cpu(nm);
+    std::vector<double> golden_wall, golden_cpu, golden_faults;
+    std::vector<std::vector<double>> peer_wall(nm), peer_cpu(nm), peer_faults(nm);
     we::ibrw::RenderResult golden;
     std::vector<we::ibrw::Image> peer_image(nm);
     for (int rep = 0; rep <= repeat; ++rep) {  // rep 0 warms both up (llvmpipe compiles its shaders)
       const Timing g = timed([&] { golden = we::ibrw::render_golden(refs, camera, rp); });
-      if (rep) golden_wall.push_back(g.wall), golden_cpu.push_back(g.cpu);
+      if (rep) golden_wall.push_back(g.wall), golden_cpu.push_back(g.cpu), golden_faults.push_back(g.faults);
       for (std::size_t m = 0; m < nm; ++m) {
         const Timing p = timed([&] { r.peer = peer.render(handles, camera, modes[m].ss); });
-        if (rep) peer_wall[m].push_back(p.wall), peer_cpu[m].push_back(p.cpu);
+        if (rep) peer_wall[m].push_back(p.wall), peer_cpu[m].push_back(p.cpu), peer_faults[m].push_back(p.faults);
         if (rep == repeat) peer_image[m] = peer.read();
       }
     }
     r.golden_s = median(golden_wall);
     r.golden_cpu_s = median(golden_cpu);
+    r.golden_faults = median(golden_faults);
     r.golden = golden.stats;
     we::scenes::write_png((std::filesystem::path(out) / fmt::format("frame{:04d}-golden.png", f)).string(), golden.image);
     std::string line = fmt::format("bench_peer: frame {}: golden {:.1f} ms", f, 1e3 * r.golden_s);
@@ -196,6 +205,7 @@ int run(int argc, char** argv) {
       ModeResult mr;
       mr.wall_s = median(peer_wall[m]);
       mr.cpu_s = median(peer_cpu[m]);
+      mr.faults = median(peer_faults[m]);
       mr.psnr_db = we::ibrw::psnr(golden.image, peer_image[m]);
       mr.ssim = we::ibrw::ssim(golden.image, peer_image[m]);
       we::scenes::write_png(
@@ -220,35 +230,38 @@ int run(int argc, char** argv) {
       "Golden renderer ({} threads) against llvmpipe ({}; LP_NUM_THREADS={}, GLIBC_TUNABLES={}), {} along {} at "
       "{}x{}, scene.scale {}: median of {} timed renders a frame after a warm-up. Wall: milliseconds from the call to "
       "its image (llvmpipe: through glFinish); CPU: the process's user + system CPU milliseconds meanwhile (every "
-      "thread). ratio = golden time / llvmpipe time (target: at most 1/6 = 0.167, the golden renderer at least 6x "
+      "thread); page faults: the process's minor page faults meanwhile (memory touched afresh). ratio = golden time / llvmpipe time (target: at most 1/6 = 0.167, the golden renderer at least 6x "
       "faster). PSNR (dB) and SSIM of llvmpipe's image against the golden renderer's. tiles: primitives the golden "
       "renderer selected / tiles llvmpipe drew (the same rule: equal when both select alike).\n\n",
       threads, peer.renderer(), env_or("LP_NUM_THREADS", "unset"), env_or("GLIBC_TUNABLES", "unset"),
       cfg.text("scene.name"), cfg.text("scene.path"), res.width, res.height, cfg.real("scene.scale"), repeat);
-  std::string head = "| frame | images | golden wall (ms) | golden CPU (ms) |", rule = "|---|---|---|---|";
+  std::string head = "| frame | images | golden wall (ms) | golden CPU (ms) | golden page faults |", rule = "|---|---|---|---|---|";
   for (const PeerMode& m : modes) {
-    head += fmt::format(" llvmpipe {0} wall (ms) | ratio {0} wall | llvmpipe {0} CPU (ms) | ratio {0} CPU | PSNR {0} (dB) | SSIM {0} |",
+    head += fmt::format(" llvmpipe {0} wall (ms) | ratio {0} wall | llvmpipe {0} CPU (ms) | ratio {0} CPU | llvmpipe {0} "
+                        "page faults | PSNR {0} (dB) | SSIM {0} |",
                         m.name);
-    rule += "---|---|---|---|---|---|";
+    rule += "---|---|---|---|---|---|---|";
   }
   md += head + " target | tiles golden / llvmpipe | llvmpipe triangles |\n" + rule + "---|---|---|\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const FrameResult& r = results[k];
     json += fmt::format(
-        "    {{\"frame\": {}, \"images\": {}, \"golden_s\": {:.6f}, \"golden_cpu_s\": {:.6f}, \"golden_primitives\": {}, "
-        "\"golden_samples\": {}, \"golden_subsamples\": {}, \"peer_tiles\": {}, \"peer_samples\": {}, "
-        "\"peer_triangles\": {}, \"peer_draw_ranges\": {}",
-        r.frame, r.images, r.golden_s, r.golden_cpu_s, r.golden.primitives, r.golden.samples, r.golden.subsamples,
-        r.peer.tiles, r.peer.samples, r.peer.triangles, r.peer.draw_ranges);
-    md += fmt::format("| {} | {} | {:.1f} | {:.1f} |", r.frame, r.images, 1e3 * r.golden_s, 1e3 * r.golden_cpu_s);
+        "    {{\"frame\": {}, \"images\": {}, \"golden_s\": {:.6f}, \"golden_cpu_s\": {:.6f}, \"golden_page_faults\": {:.0f}, "
+        "\"golden_primitives\": {}, \"golden_samples\": {}, \"golden_subsamples\": {}, \"peer_tiles\": {}, "
+        "\"peer_samples\": {}, \"peer_triangles\": {}, \"peer_draw_ranges\": {}",
+        r.frame, r.images, r.golden_s, r.golden_cpu_s, r.golden_faults, r.golden.primitives, r.golden.samples,
+        r.golden.subsamples, r.peer.tiles, r.peer.samples, r.peer.triangles, r.peer.draw_ranges);
+    md += fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.0f} |", r.frame, r.images, 1e3 * r.golden_s, 1e3 * r.golden_cpu_s,
+                      r.golden_faults);
     for (std::size_t m = 0; m < nm; ++m) {
       const ModeResult& mr = r.modes[m];
       json += fmt::format(
           ", \"llvmpipe_{0}_s\": {1:.6f}, \"llvmpipe_{0}_cpu_s\": {2:.6f}, \"ratio_{0}\": {3:.6f}, \"ratio_{0}_cpu\": {4:.6f}, "
-          "\"psnr_{0}_db\": {5:.3f}, \"ssim_{0}\": {6:.5f}",
-          modes[m].name, mr.wall_s, mr.cpu_s, r.golden_s / mr.wall_s, r.golden_cpu_s / mr.cpu_s, mr.psnr_db, mr.ssim);
-      md += fmt::format(" {:.1f} | {:.3f} | {:.1f} | {:.3f} | {:.2f} | {:.4f} |", 1e3 * mr.wall_s, r.golden_s / mr.wall_s,
-                        1e3 * mr.cpu_s, r.golden_cpu_s / mr.cpu_s, mr.psnr_db, mr.ssim);
+          "\"psnr_{0}_db\": {5:.3f}, \"ssim_{0}\": {6:.5f}, \"llvmpipe_{0}_page_faults\": {7:.0f}",
+          modes[m].name, mr.wall_s, mr.cpu_s, r.golden_s / mr.wall_s, r.golden_cpu_s / mr.cpu_s, mr.psnr_db, mr.ssim,
+          mr.faults);
+      md += fmt::format(" {:.1f} | {:.3f} | {:.1f} | {:.3f} | {:.0f} | {:.2f} | {:.4f} |", 1e3 * mr.wall_s,
+                        r.golden_s / mr.wall_s, 1e3 * mr.cpu_s, r.golden_cpu_s / mr.cpu_s, mr.faults, mr.psnr_db, mr.ssim);
     }
     json += k + 1 < results.size() ? "},\n" : "}\n";
     md += fmt::format(" ≤ 0.167 | {} / {} | {} |\n", r.golden.primitives, r.peer.tiles, r.peer.triangles);
