@@ -7,12 +7,11 @@
 #include <EGL/eglext.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-
-#include <fmt/format.h>
 
 #include "model/ibrw/box.hpp"
 #include "model/ibrw/warp.hpp"
@@ -91,7 +90,8 @@ GlPeer::GlPeer(int width, int height, const ibrw::KernelParams& params)
   glGenFramebuffers(1, &fbo_out_);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_out_);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_out_);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw GlError("peer: output target incomplete");
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw GlError("peer: output target incomplete");
   glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_GEQUAL);  // window depth is hither / z: larger is nearer; sky (0) passes the cleared 0
@@ -135,12 +135,15 @@ void GlPeer::make_context() {
   if (!eglInitialize(dpy, &major, &minor)) throw GlError("peer: eglInitialize failed on the surfaceless platform");
   display_ = dpy;
   if (!eglBindAPI(EGL_OPENGL_API)) throw GlError("peer: EGL has no desktop OpenGL");
-  const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                            EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  const EGLint attribs[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   EGLContext ctx = eglCreateContext(dpy, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
-  if (ctx == EGL_NO_CONTEXT) throw GlError(fmt::format("peer: no OpenGL 4.5 core context (EGL error 0x{:x})", eglGetError()));
+  if (ctx == EGL_NO_CONTEXT)
+    throw GlError(fmt::format("peer: no OpenGL 4.5 core context (EGL error 0x{:x})", eglGetError()));
   context_ = ctx;
-  if (!eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) throw GlError("peer: eglMakeCurrent without a surface failed");
+  if (!eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
+    throw GlError("peer: eglMakeCurrent without a surface failed");
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   renderer_ = r ? r : "";
   if (renderer_.find("llvmpipe") == std::string::npos)
@@ -227,12 +230,14 @@ int GlPeer::add_image(const ibrw::DepthImage& ref) {
   glBindBuffer(GL_ARRAY_BUFFER, m->vbo);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertices.size() * sizeof(Vertex)), vertices.data(), GL_STATIC_DRAW);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, u)));
-  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex), reinterpret_cast<const void*>(offsetof(Vertex, rgba)));
+  glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
+                        reinterpret_cast<const void*>(offsetof(Vertex, rgba)));
   glEnableVertexAttribArray(0);
   glEnableVertexAttribArray(1);
   glGenBuffers(1, &m->ibo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m->ibo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)), indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)), indices.data(),
+               GL_STATIC_DRAW);
   glBindVertexArray(0);
   if (glGetError() != GL_NO_ERROR) throw GlError("peer: uploading a mesh failed (out of memory?)");
   meshes_.push_back(std::move(m));

@@ -38,9 +38,9 @@ struct GlError : std::runtime_error {
 
 // What one frame drew.
 struct PeerFrameStats {
-  std::int64_t tiles = 0;      // tiles drawn (non-empty box)
-  std::int64_t samples = 0;    // their samples (tile size squared each, clipped at the image edge)
-  std::int64_t triangles = 0;  // their connected triangles
+  std::int64_t tiles = 0;        // tiles drawn (non-empty box)
+  std::int64_t samples = 0;      // their samples (tile size squared each, clipped at the image edge)
+  std::int64_t triangles = 0;    // their connected triangles
   std::int64_t draw_ranges = 0;  // runs of consecutive tiles, one glMultiDrawElements entry each
 };
 

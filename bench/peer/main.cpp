@@ -11,6 +11,10 @@
 //
 // Writes DIR/peer.json and DIR/peer.md (atomically) and a PNG of each frame by each renderer, and
 // prints peer.md. Bad input: one line on stderr, exit code 2; no llvmpipe: exit code 1.
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -21,16 +25,12 @@
 #include <thread>
 #include <vector>
 
-#include <sys/resource.h>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
 #include "bench/peer/gl_peer.hpp"
 #include "host/host_model.hpp"
 #include "model/config/config.hpp"
 #include "model/ibrw/metrics.hpp"
 #include "model/ibrw/render.hpp"
+#include "model/ibrw/tile.hpp"
 #include "scenes/atomic_file.hpp"
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
@@ -95,13 +95,15 @@ struct PeerMode {
 
 struct ModeResult {
   double wall_s = 0, cpu_s = 0, faults = 0;  // medians
-  double psnr_db = 0, ssim = 0;  // against the golden renderer's image
+  double psnr_db = 0, ssim = 0;              // against the golden renderer's image
 };
 
 struct FrameResult {
   int frame = 0;
   std::size_t images = 0;
   double golden_s = 0, golden_cpu_s = 0, golden_faults = 0;  // medians
+  double frusta_s = 0;  // CPU seconds: every tile frustum of the frame's images, one thread
+  std::int64_t frusta_tiles = 0;
   we::ibrw::RenderStats golden;
   std::vector<ModeResult> modes;
   we::peer::PeerFrameStats peer;
@@ -113,18 +115,22 @@ int run(int argc, char** argv) {
   int frames = 5, stride = 30, repeat = 3;
   std::string supersampling = "x2";
   const int threads = std::max(1, int(std::thread::hardware_concurrency()));
-  CLI::App app{"bench_peer: the golden renderer against Mesa's llvmpipe drawing the same reference images as "
-               "triangle meshes, frame for frame"};
+  CLI::App app{
+      "bench_peer: the golden renderer against Mesa's llvmpipe drawing the same reference images as "
+      "triangle meshes, frame for frame"};
   app.add_option("-c,--config", config_path, "architecture config (YAML); default: the paper's defaults");
   app.add_option("--set", sets, "override one key, KEY=VALUE (repeatable)")->take_all();
   app.add_option("--frames", frames, "frames to measure")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--stride", stride, "path frames between measured frames (frames 0, K, 2K, ...)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--repeat", repeat, "timed renders of each frame by each renderer (median kept)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--supersampling", supersampling,
                  "llvmpipe's supersampling: x2 (twice the width and height, box-filtered down), msaa4, or both")
-      ->check(CLI::IsMember({"x2", "msaa4", "both"}))->capture_default_str();
+      ->check(CLI::IsMember({"x2", "msaa4", "both"}))
+      ->capture_default_str();
   app.add_option("-o,--out", out, "output folder (peer.json, peer.md, PNGs)")->required();
   try {
     app.parse(argc, argv);
@@ -163,6 +169,8 @@ int run(int argc, char** argv) {
   std::vector<std::size_t> loaded;  // scene images the peer holds, in handle order
   std::vector<std::shared_ptr<const we::ibrw::DepthImage>> held;
   std::vector<int> handles;
+  double frusta_s = 0;
+  std::int64_t frusta_tiles = 0;  // tiles with a non-empty frustum
   for (int f : chosen) {
     const we::ibrw::Camera& camera = path[std::size_t(f)];
     const std::vector<std::size_t> ids = scene.images_for(camera.center());
@@ -175,6 +183,16 @@ int run(int argc, char** argv) {
         handles.push_back(peer.add_image(*held.back()));
       }
       loaded = ids;
+      // What render_golden does each frame on one thread before its region threads start: every
+      // tile's frustum (the peer makes them once, in add_image). Timed here once a cell, for reading
+      // the golden renderer's time.
+      frusta_tiles = 0;
+      frusta_s = timed([&] {
+                   for (const auto& h : held)
+                     for (int j0 = 0; j0 < h->height(); j0 += rp.kernel.tile_size)
+                       for (int i0 = 0; i0 < h->width(); i0 += rp.kernel.tile_size)
+                         frusta_tiles += !we::ibrw::tile_frustum(*h, {i0, j0, rp.kernel.tile_size}, rp.kernel).empty();
+                 }).cpu;
     }
     std::vector<const we::ibrw::DepthImage*> refs;
     for (const auto& h : held) refs.push_back(h.get());
@@ -182,6 +200,8 @@ int run(int argc, char** argv) {
     FrameResult r;
     r.frame = f;
     r.images = refs.size();
+    r.frusta_s = frusta_s;
+    r.frusta_tiles = frusta_tiles;
     std::vector<double> golden_wall, golden_cpu, golden_faults;
     std::vector<std::vector<double>> peer_wall(nm), peer_cpu(nm), peer_faults(nm);
     we::ibrw::RenderResult golden;
@@ -199,7 +219,8 @@ int run(int argc, char** argv) {
     r.golden_cpu_s = median(golden_cpu);
     r.golden_faults = median(golden_faults);
     r.golden = golden.stats;
-    we::scenes::write_png((std::filesystem::path(out) / fmt::format("frame{:04d}-golden.png", f)).string(), golden.image);
+    we::scenes::write_png((std::filesystem::path(out) / fmt::format("frame{:04d}-golden.png", f)).string(),
+                          golden.image);
     std::string line = fmt::format("bench_peer: frame {}: golden {:.1f} ms", f, 1e3 * r.golden_s);
     for (std::size_t m = 0; m < nm; ++m) {
       ModeResult mr;
@@ -220,53 +241,68 @@ int run(int argc, char** argv) {
 
   // peer.json: every figure of every frame; peer.md: the table.
   std::string json = "{\n";
-  json += fmt::format("  \"renderer\": {},\n  \"LP_NUM_THREADS\": {},\n  \"GLIBC_TUNABLES\": {},\n", quoted(peer.renderer()),
-                      quoted(env_or("LP_NUM_THREADS", "")), quoted(env_or("GLIBC_TUNABLES", "")));
+  json +=
+      fmt::format("  \"renderer\": {},\n  \"LP_NUM_THREADS\": {},\n  \"GLIBC_TUNABLES\": {},\n",
+                  quoted(peer.renderer()), quoted(env_or("LP_NUM_THREADS", "")), quoted(env_or("GLIBC_TUNABLES", "")));
   json += fmt::format("  \"scene\": {},\n  \"path\": {},\n  \"scale\": {},\n  \"width\": {},\n  \"height\": {},\n",
-                      quoted(cfg.text("scene.name")), quoted(cfg.text("scene.path")), cfg.real("scene.scale"), res.width,
-                      res.height);
+                      quoted(cfg.text("scene.name")), quoted(cfg.text("scene.path")), cfg.real("scene.scale"),
+                      res.width, res.height);
   json += fmt::format("  \"golden_threads\": {},\n  \"repeat\": {},\n  \"frames\": [\n", threads, repeat);
   std::string md = fmt::format(
       "Golden renderer ({} threads) against llvmpipe ({}; LP_NUM_THREADS={}, GLIBC_TUNABLES={}), {} along {} at "
       "{}x{}, scene.scale {}: median of {} timed renders a frame after a warm-up. Wall: milliseconds from the call to "
       "its image (llvmpipe: through glFinish); CPU: the process's user + system CPU milliseconds meanwhile (every "
-      "thread); page faults: the process's minor page faults meanwhile (memory touched afresh). ratio = golden time / llvmpipe time (target: at most 1/6 = 0.167, the golden renderer at least 6x "
+      "thread); page faults: the process's minor page faults meanwhile (memory touched afresh). ratio = golden time / "
+      "llvmpipe time (target: at most 1/6 = 0.167, the golden renderer at least 6x "
       "faster). PSNR (dB) and SSIM of llvmpipe's image against the golden renderer's. tiles: primitives the golden "
       "renderer selected / tiles llvmpipe drew (the same rule: equal when both select alike).\n\n",
       threads, peer.renderer(), env_or("LP_NUM_THREADS", "unset"), env_or("GLIBC_TUNABLES", "unset"),
       cfg.text("scene.name"), cfg.text("scene.path"), res.width, res.height, cfg.real("scene.scale"), repeat);
-  std::string head = "| frame | images | golden wall (ms) | golden CPU (ms) | golden page faults |", rule = "|---|---|---|---|---|";
+  std::string head = "| frame | images | golden wall (ms) | golden CPU (ms) | golden page faults |",
+              rule = "|---|---|---|---|---|";
   for (const PeerMode& m : modes) {
-    head += fmt::format(" llvmpipe {0} wall (ms) | ratio {0} wall | llvmpipe {0} CPU (ms) | ratio {0} CPU | llvmpipe {0} "
-                        "page faults | PSNR {0} (dB) | SSIM {0} |",
-                        m.name);
+    head += fmt::format(
+        " llvmpipe {0} wall (ms) | ratio {0} wall | llvmpipe {0} CPU (ms) | ratio {0} CPU | llvmpipe {0} "
+        "page faults | PSNR {0} (dB) | SSIM {0} |",
+        m.name);
     rule += "---|---|---|---|---|---|---|";
   }
   md += head + " target | tiles golden / llvmpipe | llvmpipe triangles |\n" + rule + "---|---|---|\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const FrameResult& r = results[k];
     json += fmt::format(
-        "    {{\"frame\": {}, \"images\": {}, \"golden_s\": {:.6f}, \"golden_cpu_s\": {:.6f}, \"golden_page_faults\": {:.0f}, "
+        "    {{\"frame\": {}, \"images\": {}, \"golden_s\": {:.6f}, \"golden_cpu_s\": {:.6f}, \"golden_page_faults\": "
+        "{:.0f}, "
+        "\"frusta_cpu_s\": {:.6f}, \"frusta_tiles\": {}, "
         "\"golden_primitives\": {}, \"golden_samples\": {}, \"golden_subsamples\": {}, \"peer_tiles\": {}, "
         "\"peer_samples\": {}, \"peer_triangles\": {}, \"peer_draw_ranges\": {}",
-        r.frame, r.images, r.golden_s, r.golden_cpu_s, r.golden_faults, r.golden.primitives, r.golden.samples,
-        r.golden.subsamples, r.peer.tiles, r.peer.samples, r.peer.triangles, r.peer.draw_ranges);
-    md += fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.0f} |", r.frame, r.images, 1e3 * r.golden_s, 1e3 * r.golden_cpu_s,
-                      r.golden_faults);
+        r.frame, r.images, r.golden_s, r.golden_cpu_s, r.golden_faults, r.frusta_s, r.frusta_tiles, r.golden.primitives,
+        r.golden.samples, r.golden.subsamples, r.peer.tiles, r.peer.samples, r.peer.triangles, r.peer.draw_ranges);
+    md += fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.0f} |", r.frame, r.images, 1e3 * r.golden_s,
+                      1e3 * r.golden_cpu_s, r.golden_faults);
     for (std::size_t m = 0; m < nm; ++m) {
       const ModeResult& mr = r.modes[m];
       json += fmt::format(
-          ", \"llvmpipe_{0}_s\": {1:.6f}, \"llvmpipe_{0}_cpu_s\": {2:.6f}, \"ratio_{0}\": {3:.6f}, \"ratio_{0}_cpu\": {4:.6f}, "
+          ", \"llvmpipe_{0}_s\": {1:.6f}, \"llvmpipe_{0}_cpu_s\": {2:.6f}, \"ratio_{0}\": {3:.6f}, \"ratio_{0}_cpu\": "
+          "{4:.6f}, "
           "\"psnr_{0}_db\": {5:.3f}, \"ssim_{0}\": {6:.5f}, \"llvmpipe_{0}_page_faults\": {7:.0f}",
           modes[m].name, mr.wall_s, mr.cpu_s, r.golden_s / mr.wall_s, r.golden_cpu_s / mr.cpu_s, mr.psnr_db, mr.ssim,
           mr.faults);
       md += fmt::format(" {:.1f} | {:.3f} | {:.1f} | {:.3f} | {:.0f} | {:.2f} | {:.4f} |", 1e3 * mr.wall_s,
-                        r.golden_s / mr.wall_s, 1e3 * mr.cpu_s, r.golden_cpu_s / mr.cpu_s, mr.faults, mr.psnr_db, mr.ssim);
+                        r.golden_s / mr.wall_s, 1e3 * mr.cpu_s, r.golden_cpu_s / mr.cpu_s, mr.faults, mr.psnr_db,
+                        mr.ssim);
     }
     json += k + 1 < results.size() ? "},\n" : "}\n";
     md += fmt::format(" ≤ 0.167 | {} / {} | {} |\n", r.golden.primitives, r.peer.tiles, r.peer.triangles);
   }
   json += "  ]\n}\n";
+  md +=
+      "\nCPU time of every tile's frustum of the frame's reference images on one thread (render_golden does this "
+      "serially "
+      "every frame before its region threads start; the peer once an image):";
+  for (const FrameResult& r : results)
+    md += fmt::format(" frame {} {:.1f} ms ({} tiles){}", r.frame, 1e3 * r.frusta_s, r.frusta_tiles,
+                      &r == &results.back() ? ".\n" : ",");
   we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.json", json);
   we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.md", md);
   std::cout << md;

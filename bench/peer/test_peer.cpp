@@ -1,7 +1,6 @@
 // The llvmpipe peer draws what the warp says: checked against closed forms on analytic planes
 // (testbench/ibrw/synthetic.hpp ray casts them; nothing here comes from the peer itself).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "bench/peer/gl_peer.hpp"
