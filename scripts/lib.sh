@@ -31,10 +31,13 @@ we_systemc_prefix() {
   else printf '%s/%s' "$WE_CACHE" "$(we_systemc_key)"; fi
 }
 
-# Configure (once) and build a preset's tree (build/<preset>).
+# Configure (once) and build a preset's tree (build/<preset>): every target, or only the ones given
+# after the preset.
 we_build() {
   local preset=${1:-default}
-  local dir="$WE_ROOT/build/$preset"
+  [ $# -gt 0 ] && shift
+  local dir="$WE_ROOT/build/$preset" only=()
+  [ $# -gt 0 ] && only=(--target "$@")
   if [ ! -f "$dir/CMakeCache.txt" ]; then
     say "configuring ($preset) in $dir"
     mkdir -p "$WE_ROOT/build"
@@ -42,7 +45,7 @@ we_build() {
       || { tail -20 "$WE_ROOT/build/$preset.configure.log" >&2; die "cmake configure failed (log: build/$preset.configure.log)"; }
   fi
   say "building ($preset, $WE_JOBS jobs)"
-  cmake --build "$dir" -j "$WE_JOBS" >"$WE_ROOT/build/$preset.build.log" 2>&1 \
+  cmake --build "$dir" -j "$WE_JOBS" "${only[@]}" >"$WE_ROOT/build/$preset.build.log" 2>&1 \
     || { grep -E 'error|Error' -A5 "$WE_ROOT/build/$preset.build.log" | head -40 >&2; die "build failed ($preset; log: build/$preset.build.log)"; }
 }
 
