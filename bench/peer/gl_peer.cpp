@@ -28,15 +28,49 @@ uniform mat3 A;                      // h = A (u, v, 1) + d b, in render-target 
 uniform vec3 b;
 uniform vec2 size;                   // render target, pixels
 uniform float hither;
-out vec3 rgb;
+out vec3 RGB_OUT;
 void main() {
   vec3 h = A * vec3(uvd.xy, 1.0) + uvd.z * b;
   // x_ndc = 2 x / W - 1, y_ndc = 1 - 2 y / H (image v is down), depth = hither d / h.z = hither / z:
   // the clip test 0 <= z_clip <= w is the hither test h.z >= hither d.
   gl_Position = vec4(2.0 * h.x / size.x - h.z, h.z - 2.0 * h.y / size.y, hither * uvd.z, h.z);
-  rgb = color.rgb;
+  RGB_OUT = color.rgb;
 }
 )";
+
+// The kernels' per-frame disocclusion rule, for the edge-rule variant: a triangle with a corner
+// behind the hither plane, or a warped edge longer than max_edge render-target pixels (Chebyshev),
+// is dropped.
+constexpr const char* kGeometryShader = R"(#version 330 core
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+in vec3 vs_rgb[];
+out vec3 rgb;
+uniform vec2 size;
+uniform float max_edge;
+void main() {
+  vec2 p[3];
+  for (int k = 0; k < 3; ++k) {
+    vec4 c = gl_in[k].gl_Position;
+    if (!(c.w > 0.0) || c.z > c.w) return;
+    p[k] = (c.xy / c.w) * 0.5 * size;
+  }
+  vec2 e0 = abs(p[1] - p[0]), e1 = abs(p[2] - p[1]), e2 = abs(p[0] - p[2]);
+  if (max(max(max(e0.x, e0.y), max(e1.x, e1.y)), max(e2.x, e2.y)) > max_edge) return;
+  for (int k = 0; k < 3; ++k) {
+    gl_Position = gl_in[k].gl_Position;
+    rgb = vs_rgb[k];
+    EmitVertex();
+  }
+  EndPrimitive();
+}
+)";
+
+std::string vertex_shader(const char* rgb_out) {
+  std::string s = kVertexShader;
+  for (std::size_t at; (at = s.find("RGB_OUT")) != std::string::npos;) s.replace(at, 7, rgb_out);
+  return s;
+}
 
 constexpr const char* kFragmentShader = R"(#version 330 core
 in vec3 rgb;
@@ -52,9 +86,10 @@ static_assert(sizeof(Vertex) == 16, "vertex layout");
 
 std::uint8_t to_byte(float c) { return std::uint8_t(std::clamp(c, 0.0f, 1.0f) * 255.0f + 0.5f); }
 
-unsigned compile(GLenum kind, const char* source) {
+unsigned compile(GLenum kind, const std::string& source) {
   const GLuint s = glCreateShader(kind);
-  glShaderSource(s, 1, &source, nullptr);
+  const char* text = source.c_str();
+  glShaderSource(s, 1, &text, nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -81,7 +116,8 @@ struct GlPeer::Mesh {
 GlPeer::GlPeer(int width, int height, const ibrw::KernelParams& params)
     : width_(width), height_(height), params_(params) {
   make_context();
-  make_program();
+  plain_ = make_program(false);
+  edges_ = make_program(true);
   x2_ = make_target(2, 0);
   msaa4_ = make_target(1, 4);
   glGenRenderbuffers(1, &rb_out_);
@@ -109,7 +145,8 @@ GlPeer::~GlPeer() {
   }
   glDeleteRenderbuffers(1, &rb_out_);
   glDeleteFramebuffers(1, &fbo_out_);
-  glDeleteProgram(program_);
+  glDeleteProgram(plain_.id);
+  glDeleteProgram(edges_.id);
   auto dpy = static_cast<EGLDisplay>(display_);
   eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(dpy, static_cast<EGLContext>(context_));
@@ -150,21 +187,24 @@ void GlPeer::make_context() {
     throw GlError(fmt::format("peer: the renderer is '{}', not llvmpipe", renderer_));
 }
 
-void GlPeer::make_program() {
-  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader), fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
-  program_ = glCreateProgram();
-  glAttachShader(program_, vs);
-  glAttachShader(program_, fs);
-  glLinkProgram(program_);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
+GlPeer::Program GlPeer::make_program(bool edge_rule) {
+  std::vector<GLuint> shaders{compile(GL_VERTEX_SHADER, vertex_shader(edge_rule ? "vs_rgb" : "rgb")),
+                              compile(GL_FRAGMENT_SHADER, kFragmentShader)};
+  if (edge_rule) shaders.push_back(compile(GL_GEOMETRY_SHADER, kGeometryShader));
+  Program p;
+  p.id = glCreateProgram();
+  for (GLuint sh : shaders) glAttachShader(p.id, sh);
+  glLinkProgram(p.id);
+  for (GLuint sh : shaders) glDeleteShader(sh);
   GLint ok = 0;
-  glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+  glGetProgramiv(p.id, GL_LINK_STATUS, &ok);
   if (!ok) throw GlError("peer: shader program does not link");
-  loc_a_ = glGetUniformLocation(program_, "A");
-  loc_b_ = glGetUniformLocation(program_, "b");
-  loc_size_ = glGetUniformLocation(program_, "size");
-  loc_hither_ = glGetUniformLocation(program_, "hither");
+  p.a = glGetUniformLocation(p.id, "A");
+  p.b = glGetUniformLocation(p.id, "b");
+  p.size = glGetUniformLocation(p.id, "size");
+  p.hither = glGetUniformLocation(p.id, "hither");
+  p.max_edge = glGetUniformLocation(p.id, "max_edge");
+  return p;
 }
 
 GlPeer::Target GlPeer::make_target(int scale, int samples) const {
@@ -244,7 +284,8 @@ int GlPeer::add_image(const ibrw::DepthImage& ref) {
   return int(meshes_.size()) - 1;
 }
 
-PeerFrameStats GlPeer::render(const std::vector<int>& images, const ibrw::Camera& desired, Supersampling ss) {
+PeerFrameStats GlPeer::render(const std::vector<int>& images, const ibrw::Camera& desired, Supersampling ss,
+                              bool edge_rule) {
   PeerFrameStats stats;
   // Selection in the golden renderer's terms: warpbuffer locations at the kernels' supersampling.
   const ibrw::RegionLayout layout = ibrw::RegionLayout::of(desired.width(), desired.height(), params_);
@@ -255,9 +296,12 @@ PeerFrameStats GlPeer::render(const std::vector<int>& images, const ibrw::Camera
   glClearColor(0, 0, 0, 1);
   glClearDepth(0);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glUseProgram(program_);
-  glUniform2f(loc_size_, float(s * width_), float(s * height_));
-  glUniform1f(loc_hither_, float(params_.hither));
+  const Program& prog = edge_rule ? edges_ : plain_;
+  glUseProgram(prog.id);
+  glUniform2f(prog.size, float(s * width_), float(s * height_));
+  glUniform1f(prog.hither, float(params_.hither));
+  // The kernels' limit is in warpbuffer locations (kernel supersampling a pixel); the target has s.
+  if (edge_rule) glUniform1f(prog.max_edge, float(params_.max_edge_locations * s / params_.supersampling));
   for (int handle : images) {
     const Mesh& m = *meshes_.at(std::size_t(handle));
     const ibrw::WarpTransform select = ibrw::WarpTransform::between(m.camera, desired, params_.supersampling);
@@ -285,8 +329,8 @@ PeerFrameStats GlPeer::render(const std::vector<int>& images, const ibrw::Camera
     float a[9];
     for (int c = 0; c < 3; ++c)
       for (int r = 0; r < 3; ++r) a[c * 3 + r] = float(w.A[c][r]);  // glm and GL are both column-major
-    glUniformMatrix3fv(loc_a_, 1, GL_FALSE, a);
-    glUniform3f(loc_b_, float(w.b.x), float(w.b.y), float(w.b.z));
+    glUniformMatrix3fv(prog.a, 1, GL_FALSE, a);
+    glUniform3f(prog.b, float(w.b.x), float(w.b.y), float(w.b.z));
     glBindVertexArray(m.vao);
     glMultiDrawElements(GL_TRIANGLES, counts_.data(), GL_UNSIGNED_INT, offsets_.data(), GLsizei(counts_.size()));
   }

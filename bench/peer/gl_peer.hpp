@@ -62,8 +62,11 @@ class GlPeer {
 
   // Draws `desired` from the given images (handles of add_image): selects tiles by their box, as the
   // golden renderer does, draws them, filters or resolves to the output size, and waits for it
-  // (glFinish). The result stays on the GPU side until read().
-  PeerFrameStats render(const std::vector<int>& images, const ibrw::Camera& desired, Supersampling ss);
+  // (glFinish). The result stays on the GPU side until read(). With `edge_rule`, a geometry shader
+  // also drops triangles with a warped edge beyond max_edge_locations or a corner behind the hither
+  // plane (the kernels' per-frame rule; not part of the plain peer).
+  PeerFrameStats render(const std::vector<int>& images, const ibrw::Camera& desired, Supersampling ss,
+                        bool edge_rule = false);
 
   // The last frame's output image (linear RGB, row 0 at the top).
   ibrw::Image read() const;
@@ -75,8 +78,13 @@ class GlPeer {
     int scale = 1, samples = 0;
     unsigned fbo = 0, color = 0, depth = 0;
   };
+  // A linked shader program and its uniforms' locations.
+  struct Program {
+    unsigned id = 0;
+    int a = -1, b = -1, size = -1, hither = -1, max_edge = -1;
+  };
   void make_context();
-  void make_program();
+  static Program make_program(bool edge_rule);
   Target make_target(int scale, int samples) const;
 
   int width_, height_;
@@ -84,9 +92,9 @@ class GlPeer {
   std::string renderer_;
   void* display_ = nullptr;
   void* context_ = nullptr;
-  unsigned program_ = 0, fbo_out_ = 0, rb_out_ = 0;
+  unsigned fbo_out_ = 0, rb_out_ = 0;
+  Program plain_, edges_;
   Target x2_, msaa4_;
-  int loc_a_ = -1, loc_b_ = -1, loc_size_ = -1, loc_hither_ = -1;
   std::vector<std::unique_ptr<Mesh>> meshes_;
   // Per frame, reused: the draw ranges of one image.
   std::vector<int> counts_;

@@ -7,7 +7,7 @@
 // two are known to draw the same thing. Loading the images and uploading the meshes is untimed.
 //
 //   bench_peer [-c FILE] [--set KEY=VALUE]... [--frames N] [--stride K] [--repeat R]
-//              [--supersampling x2|msaa4|both] -o DIR
+//              [--supersampling x2|msaa4|both] [--edge-rule] -o DIR
 //
 // Writes DIR/peer.json and DIR/peer.md (atomically) and a PNG of each frame by each renderer, and
 // prints peer.md. Bad input: one line on stderr, exit code 2; no llvmpipe: exit code 1.
@@ -91,6 +91,7 @@ std::string quoted(const std::string& s) {
 struct PeerMode {
   std::string name;
   we::peer::Supersampling ss;
+  bool edge_rule = false;
 };
 
 struct ModeResult {
@@ -114,6 +115,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> sets;
   int frames = 5, stride = 30, repeat = 3;
   std::string supersampling = "x2";
+  bool edge_rule = false;
   const int threads = std::max(1, int(std::thread::hardware_concurrency()));
   CLI::App app{
       "bench_peer: the golden renderer against Mesa's llvmpipe drawing the same reference images as "
@@ -131,6 +133,9 @@ int run(int argc, char** argv) {
                  "llvmpipe's supersampling: x2 (twice the width and height, box-filtered down), msaa4, or both")
       ->check(CLI::IsMember({"x2", "msaa4", "both"}))
       ->capture_default_str();
+  app.add_flag("--edge-rule", edge_rule,
+               "also x2_edges: x2 with a geometry shader dropping triangles whose warped edge exceeds "
+               "max_edge_locations (the kernels' per-frame rule), to see how much of the image difference it is");
   app.add_option("-o,--out", out, "output folder (peer.json, peer.md, PNGs)")->required();
   try {
     app.parse(argc, argv);
@@ -163,6 +168,7 @@ int run(int argc, char** argv) {
   std::vector<PeerMode> modes;
   if (supersampling != "msaa4") modes.push_back({"x2", we::peer::Supersampling::x2});
   if (supersampling != "x2") modes.push_back({"msaa4", we::peer::Supersampling::msaa4});
+  if (edge_rule) modes.push_back({"x2_edges", we::peer::Supersampling::x2, true});
   const std::size_t nm = modes.size();
 
   std::vector<FrameResult> results;
@@ -210,7 +216,7 @@ int run(int argc, char** argv) {
       const Timing g = timed([&] { golden = we::ibrw::render_golden(refs, camera, rp); });
       if (rep) golden_wall.push_back(g.wall), golden_cpu.push_back(g.cpu), golden_faults.push_back(g.faults);
       for (std::size_t m = 0; m < nm; ++m) {
-        const Timing p = timed([&] { r.peer = peer.render(handles, camera, modes[m].ss); });
+        const Timing p = timed([&] { r.peer = peer.render(handles, camera, modes[m].ss, modes[m].edge_rule); });
         if (rep) peer_wall[m].push_back(p.wall), peer_cpu[m].push_back(p.cpu), peer_faults[m].push_back(p.faults);
         if (rep == repeat) peer_image[m] = peer.read();
       }

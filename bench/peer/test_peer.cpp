@@ -129,3 +129,26 @@ TEST_CASE("peer: a turned and tilted camera sees the ray-cast truth of the plane
     for (int i = 2; i < 54; ++i) worst = std::max(worst, max_diff(out.at(i, j), truth.color.at(i, j)));
   CHECK(worst <= 3.0f / 255);
 }
+
+TEST_CASE("peer: the edge rule drops triangles magnified beyond max_edge_locations", "[peer]") {
+  const ibrw::DepthImage ref = ibrw::test::render_analytic(wall(50), camera_at({0, 0, 0}), 40.0);
+  ibrw::KernelParams kp;
+  peer::GlPeer gl(64, 48, kp);
+  const std::vector<int> images{gl.add_image(ref)};
+  // Walking from 5 to 1.5 units of the wall magnifies it 5 / 1.5 = 3.3x: a sample spacing is 6.7
+  // locations at 2x2, under the limit of 16; from 0.5 units it is 10x, 20 locations: over it.
+  for (double y : {3.5, 4.5}) {
+    const ibrw::Camera desired = camera_at({0, y, 0});
+    const double spacing_locations = 2 * 5 / (5 - y);
+    INFO("step " << y << ": " << spacing_locations << " locations a sample");
+    gl.render(images, desired, peer::Supersampling::x2, false);
+    const glm::vec3 plain = gl.read().at(32, 24);
+    gl.render(images, desired, peer::Supersampling::x2, true);
+    const glm::vec3 ruled = gl.read().at(32, 24);
+    CHECK(plain.r + plain.g + plain.b > 0.3f);
+    if (spacing_locations < kp.max_edge_locations)
+      CHECK(ruled == plain);
+    else
+      CHECK(ruled == glm::vec3(0));
+  }
+}
