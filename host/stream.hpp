@@ -23,6 +23,9 @@ struct RegionJob {
   RegionId region;
   std::vector<TileJob> tiles;
   int quadrant = -1;  // -1: the whole region; 0..3: its top-left, top-right, bottom-left, bottom-right quarter
+
+  // Pixels the reconstruction buffer filters and sends for this job, of a whole region's.
+  std::uint64_t pixels(std::uint64_t region_pixels) const { return quadrant < 0 ? region_pixels : region_pixels / 4; }
 };
 
 struct NodeJob {

@@ -25,7 +25,7 @@ std::vector<FrameStats> simulate_analytic(const config::Config& cfg, host::Frame
   const auto tile_bytes = static_cast<std::uint64_t>(cfg.integer("tile.size") * cfg.integer("tile.size") *
                                                      cfg.real("tile.sample_bytes"));
   const auto region_pixels = static_cast<std::uint64_t>(cfg.integer("region.width") * cfg.integer("region.height"));
-  const auto pixel_bytes = static_cast<std::uint64_t>(static_cast<double>(region_pixels) * cfg.real("frame_buffer.pixel_bytes"));
+  const double bytes_per_pixel = cfg.real("frame_buffer.pixel_bytes");
   const double chips = static_cast<double>(cfg.integer("tile_cache.chips"));
   // Uncontended links: each call is an idle link, as at lt.
   LinkTiming agp(cfg.real("agp.bandwidth"), seconds(cfg.real("agp.latency")), false);
@@ -113,7 +113,9 @@ std::vector<FrameStats> simulate_analytic(const config::Config& cfg, host::Frame
         const sc_time start = t > rb_free ? t : rb_free;
         ns.stall_buffer_s += (start - t).to_seconds();
         t = start;
-        const sc_time f = filter_time(region_pixels, cpp, clock);
+        const std::uint64_t pixels = region.pixels(region_pixels);
+        const auto pixel_bytes = static_cast<std::uint64_t>(static_cast<double>(pixels) * bytes_per_pixel);
+        const sc_time f = filter_time(pixels, cpp, clock);
         rb_free = start + f;
         ns.reconstruction_busy_s += f.to_seconds();
         swap = std::max(swap, rb_free + ring_trip(n + 1, fb_stop, pixel_bytes));

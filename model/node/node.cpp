@@ -109,7 +109,7 @@ void Node::run() {
       }
       if (renderer_) renderer_->render(index_, region);  // functional: no simulated time
       set_state(time, State::stall_buffer, region.region.value, -1, false);
-      const sc_core::sc_time go = acc_.swap({region.region.value, frame_, region_pixels_, {}}, time.now());
+      const sc_core::sc_time go = acc_.swap({region.region.value, frame_, region.pixels(region_pixels_), {}}, time.now());
       st.stall_buffer_s += (go - time.now()).to_seconds();
       time.advance_to(go);
       ++st.regions;

@@ -66,6 +66,21 @@ TEST_CASE("engine: a tile costs exactly the cycle model's 2000 + n x 256 cycles 
   CHECK(stats[0].bottleneck == "node_0.warp_array");
 }
 
+TEST_CASE("engine: a split region's quadrant filters and sends a quarter of a region's pixels", "[engine][cycles]") {
+  // host.allocation=split cuts a bottleneck region into quadrants: each is its own job, whose
+  // reconstruction and pixel transfer cover 64 x 64 pixels, at every fidelity.
+  FrameJob f = frame({1}, 20, TileSource::cache);
+  f.nodes[0].regions[0].quadrant = 2;
+  const double expected = 20 * seconds(4048) + seconds(64 * 64) + 10e-9 + 64 * 64 * 4 / 1e9;
+  for (const char* fidelity : {"lt", "analytic"}) {
+    INFO(fidelity);
+    const auto stats = simulate(config(1, fidelity), {f});
+    REQUIRE(stats.size() == 1);
+    CHECK(stats[0].nodes[0].reconstruction_busy_s == Approx(seconds(64 * 64)).epsilon(1e-9));
+    CHECK(stats[0].frame_time_s == Approx(expected).epsilon(1e-9));
+  }
+}
+
 TEST_CASE("engine: a tile from the host arrives after AGP, the ring's hops and the tile-cache write", "[engine][links]") {
   // Node 2 of 3 (ring stop 3) gets one tile from the host: AGP latency and 2 KB at 533 MB/s, three
   // hops of 10 ns and 2 KB at 1 GB/s on the ring, then 2 KB into the tile cache at 133 MB/s.
