@@ -24,6 +24,12 @@ struct KernelParams {
   double filter_radius_locations = 1;
   int hole_fill_passes = 8;  // passes of the hole-filling rule (see reconstruct.hpp)
   Reconstruction reconstruction = Reconstruction::forward;
+  // Visibility between reference images that sample the same surface at different rates: a
+  // subsample's z-test key is its 1/z times 1 - density_bias log2(n_u n_v) (its quad's interpolation
+  // factors), so of two subsamples within about density_bias relative depth per doubling of their
+  // quads' areas, the one from the more densely sampled reference wins. 0 turns it off; the splat
+  // baseline (one subsample a sample) is never biased.
+  double density_bias = 0.01;
 
   // Locations beyond a region's own that its pixels' filters reach: the guard band of a region's
   // warpbuffer, and how far a tile box grows for the filter. Pixel centres sit at (i + 1/2) s.

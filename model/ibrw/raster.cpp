@@ -7,7 +7,11 @@ namespace we::ibrw {
 
 TileRasterizer::TileRasterizer(const KernelParams& params) : params_(params) {
   recip_[0] = 0;
-  for (int n = 1; n < 256; ++n) recip_[n] = 1.0f / float(n);
+  log2_[0] = 0;
+  for (int n = 1; n < 256; ++n) {
+    recip_[n] = 1.0f / float(n);
+    log2_[n] = static_cast<float>(std::log2(double(n)));
+  }
 }
 
 TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
@@ -138,7 +142,13 @@ void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corn
     s.z = c.inv_z;
     return s;
   };
-  const SubsampleChannels p00 = channels(c00), p10 = channels(c10), p01 = channels(c01), p11 = channels(c11);
+  SubsampleChannels p00 = channels(c00), p10 = channels(c10), p01 = channels(c01), p11 = channels(c11);
+  // The z-test key: 1/z pushed back by the quad's magnification (params.hpp, density_bias).
+  const float bias = 1.0f - float(params_.density_bias) * (log2_[nu] + log2_[nv]);
+  p00.z *= bias;
+  p10.z *= bias;
+  p01.z *= bias;
+  p11.z *= bias;
   const float iu = recip_[nu], iv = recip_[nv], iuv = iu * iv;
   auto scale = [](std::int64_t v, float f) { return std::int32_t(float(v) * f); };
   // Packed colour: difference the three channels apart, scale each, pack the signed results back.

@@ -13,7 +13,9 @@
 //   itself: a disocclusion leaves foreground and background unconnected.
 // The far edges of a quad belong to its neighbours, so every subsample is generated once. In the
 // splat baseline every sample is one subsample. Subsamples carry bilinear colour and desired 1/z,
-// are z-tested into their location and keep their offset (1/16 location).
+// are z-tested into their location and keep their offset (1/16 location). The z-test key is 1/z
+// scaled by 1 - density_bias log2(n_u n_v) (params.hpp): where two reference images sample one
+// surface, the denser one's subsamples win instead of whichever interpolation is a hair nearer.
 //
 // Arithmetic: the quad setup (start, steps, forward differences) is done once at warp time, in
 // 16.16 fixed point relative to an integer location near the quad; rasterizing into a region adds
@@ -107,7 +109,7 @@ class TileRasterizer {
   std::vector<Corner> corners_;
   std::vector<Record> records_;  // sized once for the largest tile; the first nrec_ are live
   std::size_t nrec_ = 0;
-  float recip_[256];
+  float recip_[256], log2_[256];  // 1 / n and log2 n of interpolation factors
 };
 
 template <class Sink>
