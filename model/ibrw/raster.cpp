@@ -24,7 +24,10 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
     d_.resize(n);
     warped_.resize(n);
     corners_.resize(n);
-    records_.resize(2 * n);  // at most two a sample
+    // At most two records a sample, rounded up to whole vectors of the widest SIMD target.
+    cap_ = (2 * n + 15) / 16 * 16;
+    ints_.assign(std::size_t(kIntFields) * cap_, 0);
+    floats_.assign(std::size_t(kFloatFields) * cap_, 0.f);
   }
   const int width = ref.width(), height = ref.height();
   nrec_ = 0;
@@ -53,7 +56,6 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
       c.channel[0] = std::int32_t(fix(rgb.r));
       c.channel[1] = std::int32_t(fix(rgb.g));
       c.channel[2] = std::int32_t(fix(rgb.b));
-      c.rgb = fix(rgb.r) | fix(rgb.g) << 21 | fix(rgb.b) << 42;
     }
 
   const bool splat = params_.reconstruction == Reconstruction::splat;
@@ -113,6 +115,8 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
   return counts;
 }
 
+void TileRasterizer::rasterize_reference(Warpbuffer& wb) const { rasterize<Warpbuffer>(wb); }
+
 void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corner& c01, const Corner& c11, int nu,
                                 int nv, int first_row) {
   // Corners so far out that no screen is near are never drawn (and would not fit the fixed point).
@@ -125,20 +129,23 @@ void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corn
   // floor for values known to lie above -bias: truncating a positive value is floor, and
   // std::floor is a slow emulation on baseline x86-64.
   auto ifloor = [](double v, double bias) { return std::int32_t(std::int64_t(v + bias) - std::int64_t(bias)); };
-  Record& r = records_[nrec_++];  // every field is set below: storage reused, never constructed again
-  r.ox = ifloor(c00.x, 2 * kFar);
-  r.oy = ifloor(c00.y, 2 * kFar);
-  r.x_lo = float(x_lo - r.ox);
-  r.x_hi = float(x_hi - r.ox);
-  r.y_lo = float(y_lo - r.oy);
-  r.y_hi = float(y_hi - r.oy);
+  const std::size_t k = nrec_++;
+  const std::int32_t ox = ifloor(c00.x, 2 * kFar), oy = ifloor(c00.y, 2 * kFar);
+  ints_[kOx * cap_ + k] = ox;
+  ints_[kOy * cap_ + k] = oy;
+  floats_[kXlo * cap_ + k] = float(x_lo - ox);
+  floats_[kXhi * cap_ + k] = float(x_hi - ox);
+  floats_[kYlo * cap_ + k] = float(y_lo - oy);
+  floats_[kYhi * cap_ + k] = float(y_hi - oy);
   // Corners are within 2 max_edge_locations (< 512) of c00: 2^26 in 16.16 is 1024 locations.
   auto fixed = [&](double v) { return ifloor(v * 65536.0 + 0.5, double(1 << 26)) + (1 << 11); };
   auto channels = [&](const Corner& c) {
     SubsampleChannels s;
-    s.x = fixed(c.x - r.ox);
-    s.y = fixed(c.y - r.oy);
-    s.rgb = c.rgb;
+    s.x = fixed(c.x - ox);
+    s.y = fixed(c.y - oy);
+    s.r = c.channel[0];
+    s.g = c.channel[1];
+    s.b = c.channel[2];
     s.z = c.inv_z;
     return s;
   };
@@ -151,34 +158,34 @@ void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corn
   p11.z *= bias;
   const float iu = recip_[nu], iv = recip_[nv], iuv = iu * iv;
   auto scale = [](std::int64_t v, float f) { return std::int32_t(float(v) * f); };
-  // Packed colour: difference the three channels apart, scale each, pack the signed results back.
-  auto rgb_scaled = [&](const Corner& a, const Corner& b, const Corner* c, const Corner* d, float f) {
-    std::int64_t out = 0;
-    for (int k = 0; k < 3; ++k) {
-      const std::int64_t v = std::int64_t(a.channel[k] - b.channel[k]) - (c ? c->channel[k] - d->channel[k] : 0);
-      out += std::int64_t(scale(v, f)) * (std::int64_t(1) << (21 * k));
-    }
-    return out;
+  // a - b (- (c - d)), each integer channel scaled by f; z likewise in float.
+  auto diff = [&](const SubsampleChannels& a, const SubsampleChannels& b, const SubsampleChannels* c,
+                  const SubsampleChannels* d, float f) {
+    auto one = [&](std::int32_t SubsampleChannels::*m) {
+      return scale(std::int64_t(a.*m - b.*m) - (c ? std::int64_t(c->*m - d->*m) : 0), f);
+    };
+    SubsampleChannels o;
+    o.x = one(&SubsampleChannels::x);
+    o.y = one(&SubsampleChannels::y);
+    o.r = one(&SubsampleChannels::r);
+    o.g = one(&SubsampleChannels::g);
+    o.b = one(&SubsampleChannels::b);
+    o.z = (c ? (a.z - b.z) - (c->z - d->z) : a.z - b.z) * f;
+    return o;
   };
-  r.dl.x = scale(p01.x - p00.x, iv);
-  r.dl.y = scale(p01.y - p00.y, iv);
-  r.dl.rgb = rgb_scaled(c01, c00, nullptr, nullptr, iv);
-  r.dl.z = (p01.z - p00.z) * iv;
-  r.step.x = scale(p10.x - p00.x, iu);
-  r.step.y = scale(p10.y - p00.y, iu);
-  r.step.rgb = rgb_scaled(c10, c00, nullptr, nullptr, iu);
-  r.step.z = (p10.z - p00.z) * iu;
-  r.dstep.x = scale(std::int64_t(p11.x - p01.x) - (p10.x - p00.x), iuv);
-  r.dstep.y = scale(std::int64_t(p11.y - p01.y) - (p10.y - p00.y), iuv);
-  r.dstep.rgb = rgb_scaled(c11, c01, &c10, &c00, iuv);
-  r.dstep.z = ((p11.z - p01.z) - (p10.z - p00.z)) * iuv;
-  r.start = p00;
-  r.nu = nu;
-  r.nv = nv - first_row;
+  const SubsampleChannels dl = diff(p01, p00, nullptr, nullptr, iv), step0 = diff(p10, p00, nullptr, nullptr, iu);
+  const SubsampleChannels dstep = diff(p11, p01, &p10, &p00, iuv);
+  SubsampleChannels start = p00, step = step0;
   for (int l = 0; l < first_row; ++l) {
-    r.start += r.dl;
-    r.step += r.dstep;
+    start += dl;
+    step += dstep;
   }
+  ints_[kNu * cap_ + k] = nu;
+  ints_[kNv * cap_ + k] = nv - first_row;
+  set_channels(kStart, kStartZ, k, start);
+  set_channels(kDl, kDlZ, k, dl);
+  set_channels(kStep, kStepZ, k, step);
+  set_channels(kDstep, kDstepZ, k, dstep);
 }
 
 }  // namespace we::ibrw

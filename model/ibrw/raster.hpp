@@ -20,8 +20,12 @@
 // Arithmetic: the quad setup (start, steps, forward differences) is done once at warp time, in
 // 16.16 fixed point relative to an integer location near the quad; rasterizing into a region adds
 // the integer offset to the region's origin, so a subsample lands identically in every region it
-// reaches. Colour steps as packed 8.13 fixed point, 1/z in float. Hot path per subsample: four adds,
-// the location, the z-test and, when it passes, two stores.
+// reaches. Colour steps as 8.13 fixed point, 1/z in float. Hot path per subsample: six adds, the
+// location, the z-test and, when it passes, two stores. The SIMD path (raster_simd.cpp) runs one
+// record a lane: lanes step their records' rows and columns in lockstep, gather the warpbuffer's
+// keys, and only the subsamples that beat them are stored, one by one with the full test (so two
+// lanes on one location resolve as in the reference). The z-test keeps the maximum under a total
+// order, so the arrival order does not matter and both paths leave the same warpbuffer.
 #pragma once
 
 #include <cmath>
@@ -32,21 +36,25 @@
 #include "model/ibrw/params.hpp"
 #include "model/ibrw/tile.hpp"
 #include "model/ibrw/warp.hpp"
+#include "model/ibrw/warpbuffer.hpp"
 
 namespace we::ibrw {
 
 // What one subsample carries while it is interpolated: position in 16.16 locations from an integer
 // origin (biased by 1/32 so that >> 16 and >> 12 round it to the nearest 16th), colour as three
-// 8.13 fixed-point fields of 21 bits in one integer (they stay in [0, 256) so one add steps all
-// three: the sum of the fields is exact integer arithmetic), and 1/z.
+// 8.13 fixed-point channels (they stay in [0, 2^21): >> 13 is the 8-bit value), and the z-test key
+// (1/z, see density_bias). Integer channels step exactly; the key steps by float adds in one fixed
+// order, the same in the scalar and the SIMD path.
 struct SubsampleChannels {
   std::int32_t x = 0, y = 0;
-  std::int64_t rgb = 0;
+  std::int32_t r = 0, g = 0, b = 0;
   float z = 0;
   SubsampleChannels& operator+=(const SubsampleChannels& o) {
     x += o.x;
     y += o.y;
-    rgb += o.rgb;
+    r += o.r;
+    g += o.g;
+    b += o.b;
     z += o.z;
     return *this;
   }
@@ -57,6 +65,13 @@ struct TileWarpCounts {
   int samples = 0;
   std::int64_t subsamples = 0;
 };
+
+// An instruction set the SIMD rasterizer is compiled for.
+struct SimdTarget {
+  const char* name;  // AVX3 (AVX-512), AVX2, SSE4, or the baseline's
+};
+// Those this processor runs, best first (the last is the baseline, always there).
+std::vector<SimdTarget> simd_targets();
 
 class TileRasterizer {
  public:
@@ -71,16 +86,20 @@ class TileRasterizer {
 
   // Rasterizes the last warped tile into a sink: anything with x0(), y0(), width(), height() (its
   // extent in global locations) and span<checked>(p, d, n), n subsamples from p stepping by d,
-  // `checked` when some may fall outside (Warpbuffer is the real one).
+  // `checked` when some may fall outside. This is the scalar reference.
   template <class Sink>
   void rasterize(Sink& sink) const;
+  // Into a warpbuffer (the region accumulator): the SIMD path (Highway, the best instruction set
+  // the processor has, chosen at run time, or the named one of simd_targets()), bit for bit the
+  // warpbuffer the reference makes.
+  void rasterize(Warpbuffer& wb, const char* target = nullptr) const;
+  void rasterize_reference(Warpbuffer& wb) const;  // the scalar reference into a warpbuffer
 
   // The warped footprint, for tests and for the counts-only fidelity.
   struct Corner {
     double x = 0, y = 0;  // desired warpbuffer locations
     float inv_z = 0;
-    std::int64_t rgb = 0;          // SubsampleChannels' packed 8.13 colour
-    std::int32_t channel[3] = {};  // the same, unpacked, for the setup's differences
+    std::int32_t channel[3] = {};  // 8.13 fixed-point colour, SubsampleChannels' r, g, b
     bool valid = false;
   };
   int footprint_width() const { return fw_; }
@@ -91,13 +110,35 @@ class TileRasterizer {
   // One grid of subsamples set up at warp time, so that rasterizing into a region only steps it:
   // nv rows of nu; the row start moves by dl, the step along a row changes by dstep (bilinear
   // interpolation as forward differences). A connected quad is one record; an unconnected one is
-  // its top edge (or the sample alone) and its left edge below the sample.
-  struct Record {
-    std::int32_t ox = 0, oy = 0;             // integer location the channels are relative to
-    float x_lo = 0, y_lo = 0, x_hi = 0, y_hi = 0;  // its corners' bounds, relative to (ox, oy)
-    SubsampleChannels start, dl, step, dstep;
-    int nu = 1, nv = 1;
-  };
+  // its top edge (or the sample alone) and its left edge below the sample. Records are stored as
+  // structure of arrays (the SIMD path loads one field of a vector of records at once): integer
+  // field f of record k is ints_[f * cap_ + k], float field f is floats_[f * cap_ + k].
+ public:
+  enum IntField { kOx, kOy, kNu, kNv, kStart, kDl = kStart + 5, kStep = kDl + 5, kDstep = kStep + 5, kIntFields = kDstep + 5 };
+  // (ox, oy): the integer location the channels are relative to; channels x, y, r, g, b.
+  enum FloatField { kXlo, kXhi, kYlo, kYhi, kStartZ, kDlZ, kStepZ, kDstepZ, kFloatFields };
+  // The corners' bounds relative to (ox, oy), and the z channel of start, dl, step, dstep.
+  std::size_t records() const { return nrec_; }
+  std::size_t record_capacity() const { return cap_; }
+  const std::int32_t* record_ints() const { return ints_.data(); }
+  const float* record_floats() const { return floats_.data(); }
+
+ private:
+  SubsampleChannels channels(int int_field, int float_field, std::size_t k) const {
+    const std::int32_t* i = &ints_[std::size_t(int_field) * cap_ + k];
+    return {i[0], i[cap_], i[2 * cap_], i[3 * cap_], i[4 * cap_], floats_[std::size_t(float_field) * cap_ + k]};
+  }
+  void set_channels(int int_field, int float_field, std::size_t k, const SubsampleChannels& c) {
+    std::int32_t* i = &ints_[std::size_t(int_field) * cap_ + k];
+    i[0] = c.x;
+    i[cap_] = c.y;
+    i[2 * cap_] = c.r;
+    i[3 * cap_] = c.g;
+    i[4 * cap_] = c.b;
+    floats_[std::size_t(float_field) * cap_ + k] = c.z;
+  }
+  std::int32_t int_at(int field, std::size_t k) const { return ints_[std::size_t(field) * cap_ + k]; }
+  float float_at(int field, std::size_t k) const { return floats_[std::size_t(field) * cap_ + k]; }
 
   void add_record(const Corner& c00, const Corner& c10, const Corner& c01, const Corner& c11, int nu, int nv,
                   int first_row);
@@ -107,8 +148,9 @@ class TileRasterizer {
   std::vector<double> d_;
   std::vector<WarpedPoint> warped_;
   std::vector<Corner> corners_;
-  std::vector<Record> records_;  // sized once for the largest tile; the first nrec_ are live
-  std::size_t nrec_ = 0;
+  std::vector<std::int32_t> ints_;  // sized once for the largest tile; the first nrec_ of each field are live
+  std::vector<float> floats_;
+  std::size_t cap_ = 0, nrec_ = 0;
   float recip_[256], log2_[256];  // 1 / n and log2 n of interpolation factors
 };
 
@@ -117,18 +159,19 @@ void TileRasterizer::rasterize(Sink& sink) const {
   const float w = float(sink.width()), h = float(sink.height());
   constexpr float pad = 0.125f;  // well beyond the fixed-point stray
   for (std::size_t k = 0; k < nrec_; ++k) {
-    const Record& r = records_[k];
-    const std::int64_t dx = std::int64_t(r.ox) - sink.x0(), dy = std::int64_t(r.oy) - sink.y0();
-    const float x_lo = float(dx) + r.x_lo, x_hi = float(dx) + r.x_hi;
-    const float y_lo = float(dy) + r.y_lo, y_hi = float(dy) + r.y_hi;
+    const std::int32_t dx = int_at(kOx, k) - sink.x0(), dy = int_at(kOy, k) - sink.y0();
+    const float x_lo = float(dx) + float_at(kXlo, k), x_hi = float(dx) + float_at(kXhi, k);
+    const float y_lo = float(dy) + float_at(kYlo, k), y_hi = float(dy) + float_at(kYhi, k);
     if (x_hi < -pad || y_hi < -pad || x_lo >= w + pad || y_lo >= h + pad) continue;
-    SubsampleChannels left = r.start, step = r.step;
-    left.x += std::int32_t(dx) * 65536;  // small here: the record meets the sink
-    left.y += std::int32_t(dy) * 65536;
+    SubsampleChannels left = channels(kStart, kStartZ, k), step = channels(kStep, kStepZ, k);
+    const SubsampleChannels dl = channels(kDl, kDlZ, k), dstep = channels(kDstep, kDstepZ, k);
+    left.x += dx * 65536;  // small here: the record meets the sink
+    left.y += dy * 65536;
+    const int nu = int_at(kNu, k), nv = int_at(kNv, k);
     if (x_lo >= pad && y_lo >= pad && x_hi < w - pad && y_hi < h - pad) {
-      for (int l = 0; l < r.nv; ++l, left += r.dl, step += r.dstep) sink.template span<false>(left, step, r.nu);
+      for (int l = 0; l < nv; ++l, left += dl, step += dstep) sink.template span<false>(left, step, nu);
     } else {
-      for (int l = 0; l < r.nv; ++l, left += r.dl, step += r.dstep) sink.template span<true>(left, step, r.nu);
+      for (int l = 0; l < nv; ++l, left += dl, step += dstep) sink.template span<true>(left, step, nu);
     }
   }
 }

@@ -15,6 +15,7 @@ namespace we::ibrw {
 // payload, 8 bytes as in the paper: 8-bit R, G, B and the sub-location offset, 4 bits each axis
 // (1/16 location; the offset is rounded to the nearest 16th, so a subsample sits at location + q/16).
 struct SubsamplePayload {
+  // 8-bit r, g, b (in [0, 256): the rasterizer's channels >> 13) and offsets in 16ths, in [0, 16).
   static std::uint32_t pack(int r, int g, int b, int qx, int qy) {
     return std::uint32_t(r) | std::uint32_t(g) << 8 | std::uint32_t(b) << 16 | std::uint32_t(qx) << 24 |
            std::uint32_t(qy) << 28;
@@ -53,6 +54,11 @@ class Warpbuffer {
   // raster.hpp); `checked` when some may fall outside.
   template <bool checked, class Channels>
   void span(Channels p, const Channels& d, int n);
+
+  // The stores themselves, for the SIMD rasterizer (raster_simd.cpp), which does the same z-test.
+  float* inv_z_data() { return inv_z_.data(); }
+  std::uint32_t* payload_data() { return payload_.data(); }
+  void add_arrivals(std::int64_t n) { arrivals_ += n; }
 
  private:
   int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;
@@ -97,9 +103,8 @@ void Warpbuffer::span(Channels p, const Channels& d, int n) {
     ++arrived;
     if (p.z >= z[i]) {
       // The three 8.13 colour fields to 8 bits each, and the offsets' 16ths.
-      const std::uint32_t packed =
-          std::uint32_t(((p.rgb >> 13) & 0xFF) | ((p.rgb >> 26) & 0xFF00) | ((p.rgb >> 39) & 0xFF0000)) |
-          std::uint32_t((p.x >> 12) & 15) << 24 | std::uint32_t((p.y >> 12) & 15) << 28;
+      const std::uint32_t packed = SubsamplePayload::pack((p.r >> 13) & 0xFF, (p.g >> 13) & 0xFF, (p.b >> 13) & 0xFF,
+                                                          (p.x >> 12) & 15, (p.y >> 12) & 15);
       // Equal depths go to the smaller payload: the result is then the same in any arrival order.
       if (p.z > z[i] || packed < pay[i]) {
         z[i] = p.z;

@@ -1,7 +1,12 @@
-// Google Benchmark of the warp array's kernels: tile warp, forward rasterization into a region's
-// warpbuffer, reconstruction; samples/s and subsamples/s, one thread and two (not a CTest test).
+// Google Benchmark of the warp array's kernels: tile box, tile warp, forward rasterization into a
+// region's warpbuffer (SIMD and the scalar reference), reconstruction; samples/s and subsamples/s,
+// one thread and two (not a CTest test). At exit it prints to stderr what each kernel processed over
+// the whole process ("tally KERNEL samples subsamples pixels"), setup included, which
+// bench/callgrind.py divides the kernels' instruction counts by.
 #include <benchmark/benchmark.h>
 
+#include <atomic>
+#include <cstdio>
 #include <vector>
 
 #include "model/ibrw/box.hpp"
@@ -13,6 +18,23 @@
 using namespace we::ibrw;
 
 namespace {
+
+// What each kernel processed in this process, every call counted (the setup's too).
+struct Tally {
+  std::atomic<std::int64_t> samples{0}, subsamples{0}, pixels{0};
+  void add(std::int64_t a, std::int64_t b, std::int64_t c = 0) {
+    samples += a;
+    subsamples += b;
+    pixels += c;
+  }
+};
+Tally tally_box, tally_warp, tally_rasterize, tally_reference, tally_reconstruct;
+
+TileWarpCounts counted_warp(TileRasterizer& r, const DepthImage& ref, const TileCoord& t, const WarpTransform& w) {
+  const TileWarpCounts c = r.warp(ref, t, w);
+  tally_warp.add(c.samples, c.subsamples);
+  return c;
+}
 
 // A ground plane seen by a 512x512 reference camera and by a desired camera whose first 128x128
 // region the chosen tiles cover: a magnification that gives the paper's n of about 8.
@@ -42,9 +64,10 @@ const Setup& setup() {
         const TileCoord t{i0, j0, 16};
         const WarpbufferBox b = frustum_box(tile_frustum(s.ref, t, s.params), s.w, s.params,
                                             s.layout.width_locations(), s.layout.height_locations());
+        tally_box.add(16 * 16, 0);
         if (b.empty() || b.x1 <= core.x0 || b.x0 >= core.x1 || b.y1 <= core.y0 || b.y0 >= core.y1) continue;
         s.tiles.push_back(t);
-        const TileWarpCounts c = r.warp(s.ref, t, s.w);
+        const TileWarpCounts c = counted_warp(r, s.ref, t, s.w);
         samples += c.samples;
         subsamples += c.subsamples;
       }
@@ -74,8 +97,9 @@ void BM_WarpAndRasterize(benchmark::State& state) {
     s.layout.prepare(wb, 0, 0);
     state.ResumeTiming();
     for (const TileCoord& t : s.tiles) {
-      const TileWarpCounts c = r.warp(s.ref, t, s.w);
+      const TileWarpCounts c = counted_warp(r, s.ref, t, s.w);
       r.rasterize(wb);
+      tally_rasterize.add(c.samples, c.subsamples);
       samples += c.samples;
       subsamples += c.subsamples;
     }
@@ -84,15 +108,18 @@ void BM_WarpAndRasterize(benchmark::State& state) {
   set_counters(state, samples, subsamples);
 }
 
-// Forward rasterization alone: tiles warped beforehand, one rasterizer each.
-void BM_Rasterize(benchmark::State& state) {
+// Forward rasterization alone: tiles warped beforehand, one rasterizer each; the SIMD path, or
+// the scalar reference.
+template <bool simd>
+void rasterize_alone(benchmark::State& state) {
   const Setup& s = setup();
   std::vector<TileRasterizer> warped(s.tiles.size(), TileRasterizer(s.params));
+  std::vector<TileWarpCounts> counts;
   std::int64_t per_pass_samples = 0, per_pass = 0;
   for (std::size_t k = 0; k < s.tiles.size(); ++k) {
-    const TileWarpCounts c = warped[k].warp(s.ref, s.tiles[k], s.w);
-    per_pass_samples += c.samples;
-    per_pass += c.subsamples;
+    counts.push_back(counted_warp(warped[k], s.ref, s.tiles[k], s.w));
+    per_pass_samples += counts.back().samples;
+    per_pass += counts.back().subsamples;
   }
   Warpbuffer wb;
   std::int64_t samples = 0, subsamples = 0;
@@ -100,12 +127,38 @@ void BM_Rasterize(benchmark::State& state) {
     state.PauseTiming();
     s.layout.prepare(wb, 0, 0);
     state.ResumeTiming();
-    for (const TileRasterizer& r : warped) r.rasterize(wb);
+    for (const TileRasterizer& r : warped) {
+      if constexpr (simd)
+        r.rasterize(wb);
+      else
+        r.rasterize_reference(wb);
+    }
+    (simd ? tally_rasterize : tally_reference).add(per_pass_samples, per_pass);
     samples += per_pass_samples;
     subsamples += per_pass;
     benchmark::DoNotOptimize(wb.arrivals());
   }
   set_counters(state, samples, subsamples);
+}
+void BM_Rasterize(benchmark::State& state) { rasterize_alone<true>(state); }
+void BM_RasterizeReference(benchmark::State& state) { rasterize_alone<false>(state); }
+
+// The tile box (frustum_box of a precomputed frustum, the host's per-tile work each frame), over
+// every tile of the reference image: samples/s.
+void BM_Box(benchmark::State& state) {
+  const Setup& s = setup();
+  std::vector<TileFrustum> frusta;
+  for (int j0 = 0; j0 < s.ref.height(); j0 += 16)
+    for (int i0 = 0; i0 < s.ref.width(); i0 += 16) frusta.push_back(tile_frustum(s.ref, {i0, j0, 16}, s.params));
+  const std::int64_t per_pass = std::int64_t(frusta.size()) * 16 * 16;
+  std::int64_t samples = 0;
+  for (auto _ : state) {
+    for (const TileFrustum& f : frusta)
+      benchmark::DoNotOptimize(frustum_box(f, s.w, s.params, s.layout.width_locations(), s.layout.height_locations()));
+    tally_box.add(per_pass, 0);
+    samples += per_pass;
+  }
+  state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
 }
 
 // The warp alone (footprint, quad setup): samples/s.
@@ -115,7 +168,7 @@ void BM_Warp(benchmark::State& state) {
   std::int64_t samples = 0, subsamples = 0;
   for (auto _ : state)
     for (const TileCoord& t : s.tiles) {
-      const TileWarpCounts c = r.warp(s.ref, t, s.w);
+      const TileWarpCounts c = counted_warp(r, s.ref, t, s.w);
       samples += c.samples;
       subsamples += c.subsamples;
     }
@@ -128,14 +181,22 @@ void BM_Reconstruct(benchmark::State& state) {
   TileRasterizer r(s.params);
   Warpbuffer wb;
   s.layout.prepare(wb, 0, 0);
+  std::int64_t region_samples = 0, region_subsamples = 0;
   for (const TileCoord& t : s.tiles) {
-    r.warp(s.ref, t, s.w);
+    const TileWarpCounts c = counted_warp(r, s.ref, t, s.w);
     r.rasterize(wb);
+    tally_rasterize.add(c.samples, c.subsamples);
+    region_samples += c.samples;
+    region_subsamples += c.subsamples;
   }
   RegionReconstructor recon(s.params);
   Image out(s.desired.width(), s.desired.height());
   std::int64_t pixels = 0;
-  for (auto _ : state) pixels += recon.reconstruct(wb, s.layout, 0, 0, out).pixels;
+  for (auto _ : state) {
+    const std::int64_t p = recon.reconstruct(wb, s.layout, 0, 0, out).pixels;
+    tally_reconstruct.add(region_samples, region_subsamples, p);
+    pixels += p;
+  }
   state.counters["pixels/s"] = benchmark::Counter(double(pixels), benchmark::Counter::kIsRate);
 }
 
@@ -143,7 +204,23 @@ void BM_Reconstruct(benchmark::State& state) {
 
 BENCHMARK(BM_WarpAndRasterize)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_Rasterize)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_RasterizeReference)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_Box)->Threads(1)->UseRealTime();
 BENCHMARK(BM_Warp)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_Reconstruct)->Threads(1)->UseRealTime();
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  const std::pair<const char*, Tally*> all[] = {{"box", &tally_box},
+                                                {"warp", &tally_warp},
+                                                {"rasterize", &tally_rasterize},
+                                                {"rasterize_reference", &tally_reference},
+                                                {"reconstruct", &tally_reconstruct}};
+  for (const auto& [name, t] : all)
+    std::fprintf(stderr, "tally %s %lld %lld %lld\n", name, (long long)t->samples.load(), (long long)t->subsamples.load(),
+                 (long long)t->pixels.load());
+  return 0;
+}

@@ -2,7 +2,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
+#include <random>
 #include <vector>
 
 #include "model/ibrw/raster.hpp"
@@ -271,4 +273,61 @@ TEST_CASE("ibrw raster: the warpbuffer does not depend on the order tiles arrive
         REQUIRE(wb.payload(x, y) == first.payload(x, y));
       }
   } while (std::next_permutation(order, order + 3));
+}
+
+TEST_CASE("ibrw raster: the SIMD path leaves the reference's warpbuffer bit for bit, on every target", "[ibrw][raster]") {
+  // Two references of one textured ground plane and of a two-depth step (several references on one
+  // surface make ties and many lanes on one location), random desired cameras from minification to
+  // 8x magnification, and region warpbuffers of odd sizes and offsets so that records straddle them.
+  const test::Scene plane = test::ground_plane(), step = test::two_depth_step();
+  const DepthImage refs[4] = {
+      render_analytic(plane, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5),
+      render_analytic(plane, Camera::look_at(96, 80, 70, {0.3, 0.2, 2.1}, {3, 0.1, 0}), 0.5),
+      render_analytic(step, Camera::look_at(96, 80, 70, {0, 0, 0}, {1, 0, 0}), 0.5),
+      render_analytic(step, Camera::look_at(96, 80, 75, {0.1, 0.3, 0.1}, {1, 0.2, 0}), 0.5)};
+  std::mt19937 rng(20261213);
+  std::uniform_real_distribution<double> U(-1, 1);
+  KernelParams p;
+  std::int64_t compared = 0, stored = 0;
+  for (const SimdTarget& target : simd_targets()) {
+    INFO("target " << target.name);
+    for (int trial = 0; trial < 12; ++trial) {
+      const int pair = trial % 2;  // the planes, or the steps
+      const double fov = 70 / std::pow(8.0, 0.5 + 0.5 * U(rng));
+      const glm::dvec3 eye = pair == 0 ? glm::dvec3(0.2 * U(rng), 0.2 * U(rng), 2 + 0.2 * U(rng))
+                                       : glm::dvec3(0.1 * U(rng), 0.2 * U(rng), 0.1 * U(rng));
+      const glm::dvec3 at = pair == 0 ? glm::dvec3(3, 0.3 * U(rng), 0) : glm::dvec3(1, 0.2 * U(rng), 0.1 * U(rng));
+      const Camera des = Camera::look_at(72, 60, fov, eye, at);
+      Warpbuffer ref_wb, simd_wb;
+      const int x0 = int(40 * U(rng)) + 40, y0 = int(30 * U(rng)) + 30, w = 37 + trial, h = 29 + 2 * trial;
+      ref_wb.reset(x0, y0, w, h);
+      simd_wb.reset(x0, y0, w, h);
+      TileRasterizer r(p);
+      for (int k = 0; k < 2; ++k) {
+        const DepthImage& ref = refs[2 * pair + k];
+        const WarpTransform wt = WarpTransform::between(ref.camera, des, 2);
+        for (int j0 = 0; j0 < ref.height(); j0 += 16)
+          for (int i0 = 0; i0 < ref.width(); i0 += 16) {
+            r.warp(ref, {i0, j0, 16}, wt);
+            r.rasterize_reference(ref_wb);
+            r.rasterize(simd_wb, target.name);
+          }
+      }
+      REQUIRE(simd_wb.arrivals() == ref_wb.arrivals());
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          REQUIRE(std::memcmp(&ref_wb.inv_z_data()[ref_wb.index(x, y)], &simd_wb.inv_z_data()[simd_wb.index(x, y)],
+                              sizeof(float)) == 0);
+          REQUIRE(ref_wb.payload(x, y) == simd_wb.payload(x, y));
+          stored += !ref_wb.empty_at(x, y);
+        }
+      compared += ref_wb.arrivals();
+    }
+  }
+  std::printf("SIMD against scalar: %lld subsamples compared, %lld locations written, targets", (long long)compared,
+              (long long)stored);
+  for (const SimdTarget& t : simd_targets()) std::printf(" %s", t.name);
+  std::printf("\n");
+  CHECK(compared > 100000);
+  CHECK(stored > 10000);
 }

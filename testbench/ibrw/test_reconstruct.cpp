@@ -14,7 +14,9 @@ void put(Warpbuffer& wb, int lx, int ly, int qx, int qy, int r, int g, int b, fl
   SubsampleChannels p;
   p.x = ((lx - wb.x0()) << 16) + (qx << 12);
   p.y = ((ly - wb.y0()) << 16) + (qy << 12);
-  p.rgb = (std::int64_t(r) << 13) | (std::int64_t(g) << 34) | (std::int64_t(b) << 55);
+  p.r = r << 13;
+  p.g = g << 13;
+  p.b = b << 13;
   p.z = inv_z;
   wb.span<true>(p, SubsampleChannels{}, 1);
 }
