@@ -115,6 +115,27 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
   return counts;
 }
 
+TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                                    const std::uint8_t* mask, const RegionGridSpec& grid,
+                                    std::vector<std::uint32_t>& regions) {
+  const TileWarpCounts counts = warp(ref, tile, w, mask);
+  regions.clear();
+  const int ni = std::max(0, std::min(tile.size, ref.width() - tile.i0));
+  const int nj = std::max(0, std::min(tile.size, ref.height() - tile.j0));
+  const int columns = grid.columns();
+  for (int b = 0; b < nj; ++b)
+    for (int a = 0; a < ni; ++a) {
+      if (mask && !mask[b * tile.size + a]) continue;
+      const Corner& c = corners_[std::size_t(b) * stride_ + a];
+      if (!c.valid || !(c.x >= 0 && c.x < grid.width && c.y >= 0 && c.y < grid.height)) continue;
+      const auto r = std::uint32_t(int(c.y) / grid.region_height * columns + int(c.x) / grid.region_width);
+      if (regions.empty() || regions.back() != r) regions.push_back(r);  // neighbours mostly share one
+    }
+  std::sort(regions.begin(), regions.end());
+  regions.erase(std::unique(regions.begin(), regions.end()), regions.end());
+  return counts;
+}
+
 void TileRasterizer::rasterize_reference(Warpbuffer& wb) const { rasterize<Warpbuffer>(wb); }
 
 void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corner& c01, const Corner& c11, int nu,

@@ -73,6 +73,14 @@ struct SimdTarget {
 // Those this processor runs, best first (the last is the baseline, always there).
 std::vector<SimdTarget> simd_targets();
 
+// A screen of width x height warpbuffer locations cut into region_width x region_height regions,
+// row-major, the last column and row partial (RegionLayout's, and the host's RegionGrid).
+struct RegionGridSpec {
+  int width = 0, height = 0;
+  int region_width = 256, region_height = 256;
+  int columns() const { return (width + region_width - 1) / region_width; }
+};
+
 class TileRasterizer {
  public:
   explicit TileRasterizer(const KernelParams& params);
@@ -83,6 +91,14 @@ class TileRasterizer {
   // quads. Storage is the rasterizer's own: nothing is allocated for tiles up to the largest seen.
   TileWarpCounts warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                       const std::uint8_t* mask = nullptr);
+
+  // One warp for the host's counted figures: the counts of warp() and, from the same warped
+  // positions, the regions of `grid` that the tile's own samples (valid, in `mask`) land in, as
+  // sorted, distinct row-major indices in `regions` (cleared first). A bin entry whose region is
+  // not among them is the paper's error (3.1: binned, yet no sample lands there). The tile stays
+  // set up, so rasterize() may follow without warping again.
+  TileWarpCounts warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                      const std::uint8_t* mask, const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
 
   // Rasterizes the last warped tile into a sink: anything with x0(), y0(), width(), height() (its
   // extent in global locations) and span<checked>(p, d, n), n subsamples from p stepping by d,

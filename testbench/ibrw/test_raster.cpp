@@ -331,3 +331,46 @@ TEST_CASE("ibrw raster: the SIMD path leaves the reference's warpbuffer bit for 
   CHECK(compared > 100000);
   CHECK(stored > 10000);
 }
+
+TEST_CASE("ibrw raster: one warp gives the counts and the regions the tile's samples land in", "[ibrw][raster]") {
+  // Against a brute force over every region's rectangle (the host's error rule), for whole tiles
+  // and half-masked ones, on a screen whose last column and row of regions are partial.
+  const test::Scene scene = test::ground_plane();
+  const DepthImage ref = render_analytic(scene, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5);
+  const Camera des = Camera::look_at(100, 70, 60, {0.3, 0.1, 1.9}, {3, 0.2, 0});
+  const WarpTransform w = WarpTransform::between(ref.camera, des, 2);
+  const RegionGridSpec grid{200, 140, 48, 32};
+  KernelParams p;
+  TileRasterizer once(p), plain(p);
+  std::vector<std::uint8_t> half(16 * 16);
+  for (std::size_t k = 0; k < half.size(); ++k) half[k] = (k / 16 + k % 16) % 2;
+  std::vector<std::uint32_t> regions;
+  int hits = 0;
+  const std::uint8_t* const masks[2] = {nullptr, half.data()};
+  for (const std::uint8_t* mask : masks)
+    for (int j0 = 0; j0 < ref.height(); j0 += 16)
+      for (int i0 = 0; i0 < ref.width(); i0 += 16) {
+        const TileCoord tile{i0, j0, 16};
+        const TileWarpCounts c = once.warp(ref, tile, w, mask, grid, regions);
+        const TileWarpCounts d = plain.warp(ref, tile, w, mask);
+        REQUIRE(c.samples == d.samples);
+        REQUIRE(c.subsamples == d.subsamples);
+        std::vector<std::uint32_t> want;
+        for (int ry = 0; ry * grid.region_height < grid.height; ++ry)
+          for (int rx = 0; rx * grid.region_width < grid.width; ++rx) {
+            const int x0 = rx * grid.region_width, x1 = std::min(x0 + grid.region_width, grid.width);
+            const int y0 = ry * grid.region_height, y1 = std::min(y0 + grid.region_height, grid.height);
+            bool lands = false;
+            for (int b = 0; b < 16 && b + j0 < ref.height(); ++b)
+              for (int a = 0; a < 16 && a + i0 < ref.width(); ++a) {
+                if (mask && !mask[b * 16 + a]) continue;
+                const WarpedPoint q = warp_point(w, i0 + a + 0.5, j0 + b + 0.5, disparity_of(ref.z(i0 + a, j0 + b)), p.hither);
+                lands |= q.valid && q.x >= x0 && q.x < x1 && q.y >= y0 && q.y < y1;
+              }
+            if (lands) want.push_back(std::uint32_t(ry * grid.columns() + rx));
+          }
+        REQUIRE(regions == want);
+        hits += int(want.size());
+      }
+  CHECK(hits > 20);
+}
