@@ -177,8 +177,10 @@ def fmt(v, digits=3):
 
 
 KERNELS = [
-    ("BM_Rasterize", "forward rasterization (tiles warped beforehand)", [("subsamples/s", 1e6, "M subsamples/s"),
+    ("BM_Rasterize", "forward rasterization, SIMD (tiles warped beforehand)", [("subsamples/s", 1e6, "M subsamples/s"),
                                                                          ("samples/s", 1e6, "M samples/s")]),
+    ("BM_RasterizeReference", "forward rasterization, scalar reference", [("subsamples/s", 1e6, "M subsamples/s")]),
+    ("BM_Box", "tile box of a precomputed frustum", [("samples/s", 1e6, "M samples/s")]),
     ("BM_WarpAndRasterize", "warp and forward rasterization (a region's bin)", [("subsamples/s", 1e6, "M subsamples/s"),
                                                                                ("samples/s", 1e6, "M samples/s")]),
     ("BM_Warp", "warp alone (footprint, quad setup)", [("samples/s", 1e6, "M samples/s")]),
