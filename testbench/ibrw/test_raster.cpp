@@ -2,7 +2,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
+#include <random>
 #include <vector>
 
 #include "model/ibrw/raster.hpp"
@@ -271,4 +273,104 @@ TEST_CASE("ibrw raster: the warpbuffer does not depend on the order tiles arrive
         REQUIRE(wb.payload(x, y) == first.payload(x, y));
       }
   } while (std::next_permutation(order, order + 3));
+}
+
+TEST_CASE("ibrw raster: the SIMD path leaves the reference's warpbuffer bit for bit, on every target", "[ibrw][raster]") {
+  // Two references of one textured ground plane and of a two-depth step (several references on one
+  // surface make ties and many lanes on one location), random desired cameras from minification to
+  // 8x magnification, and region warpbuffers of odd sizes and offsets so that records straddle them.
+  const test::Scene plane = test::ground_plane(), step = test::two_depth_step();
+  const DepthImage refs[4] = {
+      render_analytic(plane, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5),
+      render_analytic(plane, Camera::look_at(96, 80, 70, {0.3, 0.2, 2.1}, {3, 0.1, 0}), 0.5),
+      render_analytic(step, Camera::look_at(96, 80, 70, {0, 0, 0}, {1, 0, 0}), 0.5),
+      render_analytic(step, Camera::look_at(96, 80, 75, {0.1, 0.3, 0.1}, {1, 0.2, 0}), 0.5)};
+  std::mt19937 rng(20261213);
+  std::uniform_real_distribution<double> U(-1, 1);
+  KernelParams p;
+  std::int64_t compared = 0, stored = 0;
+  for (const SimdTarget& target : simd_targets()) {
+    INFO("target " << target.name);
+    for (int trial = 0; trial < 12; ++trial) {
+      const int pair = trial % 2;  // the planes, or the steps
+      const double fov = 70 / std::pow(8.0, 0.5 + 0.5 * U(rng));
+      const glm::dvec3 eye = pair == 0 ? glm::dvec3(0.2 * U(rng), 0.2 * U(rng), 2 + 0.2 * U(rng))
+                                       : glm::dvec3(0.1 * U(rng), 0.2 * U(rng), 0.1 * U(rng));
+      const glm::dvec3 at = pair == 0 ? glm::dvec3(3, 0.3 * U(rng), 0) : glm::dvec3(1, 0.2 * U(rng), 0.1 * U(rng));
+      const Camera des = Camera::look_at(72, 60, fov, eye, at);
+      Warpbuffer ref_wb, simd_wb;
+      const int x0 = int(40 * U(rng)) + 40, y0 = int(30 * U(rng)) + 30, w = 37 + trial, h = 29 + 2 * trial;
+      ref_wb.reset(x0, y0, w, h);
+      simd_wb.reset(x0, y0, w, h);
+      TileRasterizer r(p);
+      for (int k = 0; k < 2; ++k) {
+        const DepthImage& ref = refs[2 * pair + k];
+        const WarpTransform wt = WarpTransform::between(ref.camera, des, 2);
+        for (int j0 = 0; j0 < ref.height(); j0 += 16)
+          for (int i0 = 0; i0 < ref.width(); i0 += 16) {
+            r.warp(ref, {i0, j0, 16}, wt);
+            r.rasterize_reference(ref_wb);
+            r.rasterize(simd_wb, target.name);
+          }
+      }
+      REQUIRE(simd_wb.arrivals() == ref_wb.arrivals());
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          REQUIRE(std::memcmp(&ref_wb.inv_z_data()[ref_wb.index(x, y)], &simd_wb.inv_z_data()[simd_wb.index(x, y)],
+                              sizeof(float)) == 0);
+          REQUIRE(ref_wb.payload(x, y) == simd_wb.payload(x, y));
+          stored += !ref_wb.empty_at(x, y);
+        }
+      compared += ref_wb.arrivals();
+    }
+  }
+  std::printf("SIMD against scalar: %lld subsamples compared, %lld locations written, targets", (long long)compared,
+              (long long)stored);
+  for (const SimdTarget& t : simd_targets()) std::printf(" %s", t.name);
+  std::printf("\n");
+  CHECK(compared > 100000);
+  CHECK(stored > 10000);
+}
+
+TEST_CASE("ibrw raster: one warp gives the counts and the regions the tile's samples land in", "[ibrw][raster]") {
+  // Against a brute force over every region's rectangle (the host's error rule), for whole tiles
+  // and half-masked ones, on a screen whose last column and row of regions are partial.
+  const test::Scene scene = test::ground_plane();
+  const DepthImage ref = render_analytic(scene, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5);
+  const Camera des = Camera::look_at(100, 70, 60, {0.3, 0.1, 1.9}, {3, 0.2, 0});
+  const WarpTransform w = WarpTransform::between(ref.camera, des, 2);
+  const RegionGridSpec grid{200, 140, 48, 32};
+  KernelParams p;
+  TileRasterizer once(p), plain(p);
+  std::vector<std::uint8_t> half(16 * 16);
+  for (std::size_t k = 0; k < half.size(); ++k) half[k] = (k / 16 + k % 16) % 2;
+  std::vector<std::uint32_t> regions;
+  int hits = 0;
+  const std::uint8_t* const masks[2] = {nullptr, half.data()};
+  for (const std::uint8_t* mask : masks)
+    for (int j0 = 0; j0 < ref.height(); j0 += 16)
+      for (int i0 = 0; i0 < ref.width(); i0 += 16) {
+        const TileCoord tile{i0, j0, 16};
+        const TileWarpCounts c = once.warp(ref, tile, w, mask, grid, regions);
+        const TileWarpCounts d = plain.warp(ref, tile, w, mask);
+        REQUIRE(c.samples == d.samples);
+        REQUIRE(c.subsamples == d.subsamples);
+        std::vector<std::uint32_t> want;
+        for (int ry = 0; ry * grid.region_height < grid.height; ++ry)
+          for (int rx = 0; rx * grid.region_width < grid.width; ++rx) {
+            const int x0 = rx * grid.region_width, x1 = std::min(x0 + grid.region_width, grid.width);
+            const int y0 = ry * grid.region_height, y1 = std::min(y0 + grid.region_height, grid.height);
+            bool lands = false;
+            for (int b = 0; b < 16 && b + j0 < ref.height(); ++b)
+              for (int a = 0; a < 16 && a + i0 < ref.width(); ++a) {
+                if (mask && !mask[b * 16 + a]) continue;
+                const WarpedPoint q = warp_point(w, i0 + a + 0.5, j0 + b + 0.5, disparity_of(ref.z(i0 + a, j0 + b)), p.hither);
+                lands |= q.valid && q.x >= x0 && q.x < x1 && q.y >= y0 && q.y < y1;
+              }
+            if (lands) want.push_back(std::uint32_t(ry * grid.columns() + rx));
+          }
+        REQUIRE(regions == want);
+        hits += int(want.size());
+      }
+  CHECK(hits > 20);
 }
