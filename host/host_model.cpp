@@ -180,11 +180,15 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::vector<ScreenBox> boxes;
   std::unordered_set<std::uint64_t> distinct_tiles;
   ibrw::TileRasterizer raster(kp_);
+  // Counting warps each primitive once: its subsamples, and the regions its own samples land in
+  // (for the error figure below), from the same warp.
+  const ibrw::RegionGridSpec spec{W, H, grid_.region_width(), grid_.region_height()};
+  std::vector<std::vector<std::uint32_t>> landed;
   for (std::size_t k : selector_->select(candidates, W, H)) {
     const Candidate& c = candidates[k];
     const std::uint32_t image = origin[k].first;
     Primitive p{image, c.tile, origin[k].second, c.mask, c.samples, 0};
-    if (count) p.subsamples = raster.warp(*c.ref, c.tile, *c.warp, p.mask).subsamples;
+    if (count) p.subsamples = raster.warp(*c.ref, c.tile, *c.warp, p.mask, spec, landed.emplace_back()).subsamples;
     else p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * c.samples));
     hf.primitives.push_back(p);
     boxes.push_back({double(c.box.x0), double(c.box.y0), double(c.box.x1), double(c.box.y1)});
@@ -203,23 +207,11 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
 
   // Error (paper 3.1): a bin entry whose primitive has no sample landing in that region.
   if (count) {
-    for (int r = 0; r < grid_.regions(); ++r) {
-      const RegionRect rect = grid_.rect(RegionId(r));
+    for (int r = 0; r < grid_.regions(); ++r)
       for (std::uint32_t pi : bins.tiles[static_cast<std::size_t>(r)]) {
-        const Primitive& p = hf.primitives[pi];
-        const ibrw::DepthImage& ref = *hf.images[p.image];
-        raster.warp(ref, p.tile, ibrw::WarpTransform::between(ref.camera, camera, kp_.supersampling), p.mask);
-        bool lands = false;
-        const int nx = std::min(p.tile.size, ref.width() - p.tile.i0), ny = std::min(p.tile.size, ref.height() - p.tile.j0);
-        for (int b = 0; b < ny && !lands; ++b)
-          for (int a = 0; a < nx && !lands; ++a) {
-            if (p.mask && !p.mask[b * p.tile.size + a]) continue;
-            const auto& c = raster.corner(a, b);
-            lands = c.valid && c.x >= rect.x0 && c.x < rect.x1 && c.y >= rect.y0 && c.y < rect.y1;
-          }
-        fig.rendered_nowhere += !lands;
+        const auto& in = landed[pi];
+        fig.rendered_nowhere += !std::binary_search(in.begin(), in.end(), static_cast<std::uint32_t>(r));
       }
-    }
     fig.error_percent = fig.binned ? 100.0 * double(fig.rendered_nowhere) / double(fig.binned) : 0.0;
   }
 
