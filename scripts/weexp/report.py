@@ -138,7 +138,9 @@ class Report:
                        "first frames of the path only. A tile's count goes with the reference images' samples, so at "
                        "scene.scale s a point selects about s squared of what scale 1 would (expected, not measured "
                        "here); each tile covers about 1/s squared times as many pixels on screen, which raises overlap "
-                       "and error. oc points fail while the host has no occlusion culling.\n\n")
+                       "and error. Our oc culls most on the town, whose panoramas see the same facades many times, and "
+                       "little on the Kamov analog, whose nine images around one object see little of the same "
+                       "surface twice.\n\n")
 
     def resolution(self):
         rows = self.section("Overlap against resolution (section 3.1, second table)", "resolution",
