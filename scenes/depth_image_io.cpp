@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -38,6 +39,8 @@ constexpr const char* kExactWorldToCamera = "weWorldToCamera";
 constexpr const char* kIntrinsics = "weIntrinsics";
 constexpr const char* kTileDepthRange = "weTileDepthRange";
 constexpr int kStorageTile = 64;  // the EXR's own tiles
+constexpr int kLargestSide = 65536;       // pixels: the largest image a scene file can declare
+constexpr std::uint64_t kDensestPacking = 1100;  // float bytes a file byte carries at most (deflate: 1032)
 
 // OpenEXR's camera space has y up where ours has y down: F = diag(1, -1, 1) maps one to the other.
 constexpr double kFlip[3] = {1, -1, 1};
@@ -112,10 +115,24 @@ Imf::FrameBuffer rgbz_frame_buffer(glm::vec3* rgb, float* z, std::ptrdiff_t orig
   return fb;
 }
 
-// OpenEXR compresses and decompresses tiles on its global thread pool, which starts empty.
+// OpenEXR compresses and decompresses tiles on its global thread pool, which starts empty. Its
+// header check refuses images (and tiles) past our largest size before allocating for them.
 void use_all_cores() {
   static std::once_flag once;
-  std::call_once(once, [] { Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))); });
+  std::call_once(once, [] {
+    Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    Imf::Header::setMaxImageSize(kLargestSide, kLargestSide);
+    Imf::Header::setMaxTileSize(kLargestSide, kLargestSide);
+  });
+}
+
+const char* pixel_type_name(Imf::PixelType t) {
+  switch (t) {
+    case Imf::HALF: return "half";
+    case Imf::FLOAT: return "float";
+    case Imf::UINT: return "uint";
+    default: return "of an unknown type";
+  }
 }
 
 std::string fail(const std::string& path, const std::string& what) { return fmt::format("{}: {}", path, what); }
@@ -301,7 +318,22 @@ DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_
         throw SceneError(fail(path, fmt::format("channel {} is subsampled {}x{}, so the channels have different sizes; "
                                                 "expected every channel at full resolution",
                                                 c, ch->xSampling, ch->ySampling)));
+      // Depth as half keeps 11 bits (a 1 m step at 2 km): too coarse for the z-test. Integer
+      // channels hold no colour or depth we know how to read.
+      const bool depth = c[0] == 'Z';
+      if (ch->type == Imf::UINT || (depth && ch->type != Imf::FLOAT))
+        throw SceneError(fail(path, fmt::format("channel {} is {}; expected {}", c, pixel_type_name(ch->type),
+                                                depth ? "float (32-bit depth)" : "half or float")));
     }
+    // A header can claim any size. Its float depths alone cannot fit a file this small under any of
+    // OpenEXR's compressions for float channels (deflate, the densest, packs at most about 1032 to
+    // 1; lossy ones pass floats through), so such a file is corrupt: refused before allocating.
+    const std::uint64_t declared = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) * sizeof(float);
+    const std::uintmax_t file_bytes = std::filesystem::file_size(path);
+    if (declared / kDensestPacking > file_bytes)
+      throw SceneError(fail(path, fmt::format("declares {}x{} pixels ({} MB of depth) in a file of {} bytes; "
+                                              "expected a file of at least {} bytes (truncated or corrupt?)",
+                                              w, h, declared / 1000000, file_bytes, declared / kDensestPacking)));
     camera_ = camera_from_header(path, *header, w, h);
     const bool complete = tiled ? file_->tiles->isComplete() : file_->scanlines->isComplete();
     if (!complete) throw SceneError(fail(path, "truncated: some of its pixels are missing"));

@@ -215,6 +215,8 @@ Mesh read_ply(const std::string& path) {
         m.positions.emplace_back(row[px], row[py], row[pz]);
         if (colored) m.colors.push_back(file_color(row[cr], row[cg], row[cb], !e.props[cr].is_float));
       } else if (face) {
+        if (idx.size() < 3)
+          throw SceneError(fmt::format("{}: face {}: {} vertices; expected at least 3", path, r, idx.size()));
         add_polygon(m, idx, fmt::format("{}: face {}", path, r));
       }
     }

@@ -19,6 +19,14 @@ namespace {
 constexpr const char* kGeneratorVersion = "scenes-v4";
 
 std::string exact(double v) { return fmt::format("{:.17g}", v); }
+
+// A file image whose scene file also gives its camera must be that camera's size: the host and
+// the warp array index its pixels by the camera.
+void check_file_size(const ImageSpec& s, const ibrw::Camera& file_camera) {
+  if (s.camera && (s.camera->width() != file_camera.width() || s.camera->height() != file_camera.height()))
+    throw SceneError(fmt::format("{}: is {}x{} but the scene file's camera is {}x{}; expected the same size", s.file,
+                                 file_camera.width(), file_camera.height(), s.camera->width(), s.camera->height()));
+}
 }  // namespace
 
 fs::path scene_cache_dir() {
@@ -174,6 +182,7 @@ std::shared_ptr<const ibrw::DepthImage> Scene::image(std::size_t i) const {
   std::shared_ptr<const ibrw::DepthImage> img;
   if (s.file.empty()) img = made_locked(i);
   else img = std::make_shared<const ibrw::DepthImage>(is_rgbd_frame(s.file) ? read_rgbd_frame(s.file) : read_depth_image(s.file));
+  if (!s.file.empty()) check_file_size(s, img->camera);
   loaded_[i] = img;
   return img;
 }
@@ -195,6 +204,7 @@ std::shared_ptr<const DepthImageReader> Scene::reader(std::size_t i) const {
       r = std::make_shared<const DepthImageReader>(made_locked(i));  // damaged entry: made again, kept in memory
     }
   }
+  if (!s.file.empty()) check_file_size(s, r->camera());
   readers_[i] = r;
   return r;
 }

@@ -40,6 +40,9 @@ class Scene {
   // A scene of ready data (file images) and, optionally, geometry to ray cast.
   Scene(SceneDesc desc, std::shared_ptr<const Mesh> mesh = nullptr, RenderOptions render = {});
 
+  // Worker threads of its ray casting (0: one a core); the images do not depend on it.
+  void set_threads(int threads) { render_.threads = threads; }
+
   const SceneDesc& desc() const { return desc_; }
   const std::string& name() const { return desc_.name; }
   std::size_t image_count() const { return desc_.images.size(); }

@@ -235,7 +235,7 @@ class Reader : public YamlReader {
       if (!g.IsMap()) fail(g, "generator", "expected a map: name, scale and the generator's options");
       GeneratorSpec spec;
       for (const auto& kv : g) {
-        const auto k = kv.first.as<std::string>();
+        const auto k = key_name(kv.first, "generator");
         if (k == "name") spec.name = text(kv.second, "generator.name");
         else if (k == "scale") spec.scale = positive(kv.second, "generator.scale");
         else spec.options[k] = number(kv.second, "generator." + k);

@@ -25,14 +25,18 @@ class YamlReader {
 
   const std::string& origin() const { return origin_; }
 
+  // "origin:line: key: what", without the line where the node has none (an empty document) and
+  // without the key at the top level.
   [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& what) const {
-    throw SceneError(fmt::format("{}:{}: {}: {}", origin_, n.Mark().line + 1, key, what));
+    const int line = n.Mark().line;
+    throw SceneError(fmt::format("{}{}: {}{}", origin_, line >= 0 ? fmt::format(":{}", line + 1) : std::string(),
+                                 key.empty() ? std::string() : key + ": ", what));
   }
 
   void expect_map(const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) const {
-    if (!n.IsMap()) fail(n, key, "expected a map");
+    if (!n.IsMap()) fail(n, key, key.empty() && n.IsNull() ? "expected a map, not an empty document" : "expected a map");
     for (const auto& kv : n) {
-      const auto name = kv.first.as<std::string>();
+      const auto name = key_name(kv.first, key);
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; })) {
         std::string list;
         for (const char* a : allowed) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
@@ -40,6 +44,12 @@ class YamlReader {
                                      join(key, name), list));
       }
     }
+  }
+
+  // A map's key as text; a map or list as a key is an error, not a conversion failure.
+  std::string key_name(const YAML::Node& k, const std::string& key) const {
+    if (!k.IsScalar()) fail(k, key, "expected a key name, not a map or list");
+    return k.Scalar();
   }
 
   static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }

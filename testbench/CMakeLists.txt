@@ -9,7 +9,7 @@ add_custom_target(we_build_info ALL
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 
 we_library(we_cli
-  SOURCES cli/app.cpp cli/run_folder.cpp cli/cmd_config.cpp cli/cmd_cost.cpp cli/cmd_scene.cpp cli/cmd_run.cpp
+  SOURCES cli/app.cpp cli/run_folder.cpp cli/run_memory.cpp cli/cmd_config.cpp cli/cmd_cost.cpp cli/cmd_scene.cpp cli/cmd_run.cpp
           cli/cmd_host.cpp cli/cmd_render.cpp cli/run_stats.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
   DEPS we_config we_analytic we_ibrw we_scenes we_host we_engine CLI11::CLI11 fmt::fmt)
@@ -35,3 +35,4 @@ add_subdirectory(scenes)
 add_subdirectory(host)
 add_subdirectory(engine)
 add_subdirectory(run)
+add_subdirectory(reliability)

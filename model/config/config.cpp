@@ -77,10 +77,13 @@ void Config::merge_yaml(const std::string& text, const std::string& origin) {
   // Walks nested maps; a leaf's dotted path must be a declared key, an inner map's a section.
   auto walk = [&](auto&& self, const YAML::Node& map, const std::string& prefix) -> void {
     for (const auto& kv : map) {
-      const std::string name = kv.first.as<std::string>();
-      const std::string key = prefix.empty() ? name : prefix + "." + name;
       const int line = kv.first.Mark().line + 1;
       const std::string where = fmt::format("{}:{}", origin, line);
+      if (!kv.first.IsScalar())
+        throw ConfigError(fmt::format("{}: {}expected a key name, not a map or list", where,
+                                      prefix.empty() ? "" : prefix + ": "));
+      const std::string name = kv.first.Scalar();
+      const std::string key = prefix.empty() ? name : prefix + "." + name;
       if (const ParamSpec* p = find_param(key)) {
         if (!kv.second.IsScalar())
           throw ConfigError(fmt::format("{}: {}: expected a {} value, not a {}", where, key, type_name(*p),

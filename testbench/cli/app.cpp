@@ -1,8 +1,12 @@
 // Top of the command line: builds the subcommands and turns every user error into one line, exit 2.
 #include "testbench/cli/app.hpp"
 
+#include <algorithm>
+#include <csignal>
+#include <signal.h>
 #include <cstdio>
 #include <exception>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -21,6 +25,35 @@ void add_config_options(CLI::App& cmd, ConfigOptions& opts) {
   cmd.add_option("-c,--config", opts.path, "architecture config (YAML); default: the paper's defaults");
   cmd.add_option("--set", opts.sets, "override one key, KEY=VALUE (repeatable), e.g. --set ring.bandwidth='16 Gb/s'")
       ->take_all();
+}
+
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void on_sigint(int) { g_interrupted = 1; }
+}  // namespace
+
+InterruptScope::InterruptScope() {
+  g_interrupted = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_sigint;
+  sa.sa_flags = SA_RESETHAND;  // the second SIGINT takes the default action
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, nullptr);
+}
+
+InterruptScope::~InterruptScope() { std::signal(SIGINT, SIG_DFL); }
+
+bool interrupted() { return g_interrupted != 0; }
+
+int worker_threads(const config::Config& cfg) {
+  const auto n = static_cast<int>(cfg.integer("sim.threads"));
+  return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+scenes::Scene open_scene(const config::Config& cfg) {
+  scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
+  scene.set_threads(worker_threads(cfg));
+  return scene;
 }
 
 std::string command_line(int argc, char** argv) {
@@ -58,6 +91,9 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "warpengine-sim: error: %s (see --help)\n", e.what());
     return kExitUserError;
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "warpengine-sim: interrupted: %s\n", e.what());
+    return kExitInterrupted;
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "warpengine-sim: error: %s\n", e.what());
     return kExitUserError;

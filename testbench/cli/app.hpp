@@ -2,16 +2,36 @@
 // (a user error is one line on stderr and exit code 2).
 #pragma once
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "model/config/config.hpp"
+#include "scenes/scene.hpp"
 
 namespace we::cli {
 
 constexpr int kExitUserError = 2;
+constexpr int kExitInterrupted = 130;  // the shell's 128 + SIGINT
+
+// A run stopped by SIGINT; what() says what it did not finish. run() prints it and exits 130.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// While one lives, the first SIGINT only asks the work to stop at its next check (interrupted());
+// a second ends the process at once, as if no handler were there.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+};
+bool interrupted();
 
 // --config FILE and --set KEY=VALUE, as every command that reads a config takes them.
 struct ConfigOptions {
@@ -20,6 +40,12 @@ struct ConfigOptions {
   config::Config resolve() const; // throws config::ConfigError
 };
 void add_config_options(CLI::App& cmd, ConfigOptions& opts);
+
+// sim.threads, 0 resolved to one a core.
+int worker_threads(const config::Config& cfg);
+
+// The config's scene (scene.name at scene.scale), ray casting on worker_threads(cfg) threads.
+scenes::Scene open_scene(const config::Config& cfg);
 
 // The command line as typed, for manifests.
 std::string command_line(int argc, char** argv);

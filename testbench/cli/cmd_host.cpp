@@ -42,7 +42,7 @@ void add_host_command(CLI::App& app, int argc, char** argv) {
       config::Config probe = base;
       probe.set("host.mode=" + m);  // an unknown mode is the config's usual one-line error
     }
-    const scenes::Scene scene = scenes::Scene::open(base.text("scene.name"), base.real("scene.scale"));
+    const scenes::Scene scene = open_scene(base);
     const std::vector<ibrw::Camera> cameras = host::output_path(base, scene);
 
     std::string csv = "mode,frame,selected_tiles,selected_primitives,tiles_per_pixel,binned,overlap,error_pct,host_tiles,"

@@ -41,7 +41,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     if (!opts->scene.empty()) co.sets.insert(co.sets.begin(), "scene.name=" + opts->scene);
     if (!opts->path.empty()) co.sets.insert(co.sets.begin(), "scene.path=" + opts->path);
     const config::Config cfg = co.resolve();
-    const scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
+    const scenes::Scene scene = open_scene(cfg);
     ibrw::Camera camera;
     if (!opts->eye.empty()) {
       const auto res = cfg.resolution("output.resolution");
@@ -68,7 +68,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     rp.region_height = static_cast<int>(cfg.integer("region.height"));
     rp.segments = cfg.choice("host.mode") == "vfcts";
     rp.max_segments = static_cast<int>(cfg.integer("host.segments"));
-    rp.threads = 2;  // any count gives the same image
+    rp.threads = worker_threads(cfg);  // any count gives the same image
     const ibrw::RenderResult r = ibrw::render_golden(refs, camera, rp);
     const int ss = static_cast<int>(cfg.integer("warpbuffer.supersampling"));
     const ibrw::DepthImage truth = scene.ground_truth(camera, ss);

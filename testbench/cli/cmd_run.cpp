@@ -3,6 +3,8 @@
 // resolved config and the manifest.
 #include <chrono>
 #include <cstdio>
+#include <exception>
+#include <filesystem>
 #include <memory>
 
 #include <fmt/format.h>
@@ -15,6 +17,7 @@
 #include "scenes/scene.hpp"
 #include "testbench/cli/app.hpp"
 #include "testbench/cli/run_folder.hpp"
+#include "testbench/cli/run_memory.hpp"
 #include "testbench/cli/run_stats.hpp"
 
 namespace we::cli {
@@ -29,19 +32,51 @@ class PathSource final : public host::FrameSource {
       : cfg_(cfg), scene_(scene), cameras_(std::move(cameras)), folder_(folder), host_(cfg, scene),
         detail_(cfg.choice("sim.detail")), truth_(truth), start_(std::chrono::steady_clock::now()) {}
 
+  // An error or a SIGINT ends the path early: no more frames, and finish() says why. (An
+  // exception must not cross the SystemC kernel, which would turn it into a multi-line report.)
   const host::FrameJob* next() override {
-    if (next_ >= cameras_.size()) return nullptr;
-    const int k = static_cast<int>(next_++);
-    frame_ = std::make_unique<host::HostFrame>(host_.plan(cameras_[static_cast<std::size_t>(k)], k, detail_ != "predicted"));
-    renderer_.reset();
-    if (detail_ == "image") {
-      renderer_ = std::make_unique<host::FrameRenderer>(cfg_, *frame_);
-      frame_->job.renderer = renderer_.get();
+    if (next_ >= cameras_.size() || failure_ || interrupted()) return nullptr;
+    try {
+      const int k = static_cast<int>(next_);
+      frame_ = std::make_unique<host::HostFrame>(host_.plan(cameras_[static_cast<std::size_t>(k)], k, detail_ != "predicted"));
+      ++next_;
+      renderer_.reset();
+      if (detail_ == "image") {
+        renderer_ = std::make_unique<host::FrameRenderer>(cfg_, *frame_);
+        frame_->job.renderer = renderer_.get();
+      }
+      return &frame_->job;
+    } catch (...) {
+      failure_ = std::current_exception();
+      return nullptr;
     }
-    return &frame_->job;
   }
 
   void done(const host::FrameJob& job, double) override {
+    try {
+      record(job);
+    } catch (...) {
+      if (!failure_) failure_ = std::current_exception();
+    }
+  }
+
+  // Rethrows the error that ended the path, or throws Interrupted when a SIGINT did.
+  void finish() const {
+    if (shown_ && records_.size() < cameras_.size()) std::fprintf(stderr, "\n");  // end the progress line
+    if (failure_) std::rethrow_exception(failure_);
+    if (records_.size() < cameras_.size())
+      throw Interrupted(fmt::format("{} of {} frames done, {} not simulated; {} not written ({}), its temporary "
+                                    "folder removed",
+                                    records_.size(), cameras_.size(), cameras_.size() - records_.size(),
+                                    folder_.target().string(),
+                                    std::filesystem::exists(folder_.target()) ? "the earlier run there is untouched"
+                                                                              : "there was no earlier run there"));
+  }
+
+  std::vector<FrameRecord>& records() { return records_; }
+
+ private:
+  void record(const host::FrameJob& job) {
     FrameRecord r;
     r.host = frame_->figures;
     if (renderer_) {
@@ -61,12 +96,10 @@ class PathSource final : public host::FrameSource {
     progress();
   }
 
-  std::vector<FrameRecord>& records() { return records_; }
-
- private:
   void progress() {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (s < 2 && next_ < cameras_.size()) return;
+    shown_ = true;
     const double eta = s / double(next_) * double(cameras_.size() - next_);
     std::fprintf(stderr, "\rwarpengine-sim: frame %zu/%zu, %.1f s, about %.0f s left   ", next_, cameras_.size(), s, eta);
     if (next_ == cameras_.size()) std::fprintf(stderr, "\n");
@@ -84,6 +117,8 @@ class PathSource final : public host::FrameSource {
   std::unique_ptr<host::HostFrame> frame_;
   std::unique_ptr<host::FrameRenderer> renderer_;
   std::vector<FrameRecord> records_;
+  std::exception_ptr failure_;
+  bool shown_ = false;  // a progress line is on stderr
 };
 
 }  // namespace
@@ -103,13 +138,16 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
   cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
     const config::Config cfg = opts->config.resolve();
-    const scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
+    const scenes::Scene scene = open_scene(cfg);
     const std::vector<ibrw::Camera> cameras = host::output_path(cfg, scene);
+    refuse_if_too_big(estimate_run_memory(cfg, scene, cameras, !opts->no_truth), available_memory());
 
+    const InterruptScope sigint;
     RunFolder folder(opts->out);
     PathSource source(cfg, scene, cameras, folder, !opts->no_truth);
     const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
     const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string());
+    source.finish();
     auto& records = source.records();
     for (std::size_t i = 0; i < records.size() && i < engine.size(); ++i) records[i].engine = engine[i];
 

@@ -1,0 +1,3 @@
+# A bandwidth in seconds.
+ring:
+  bandwidth: 8 s

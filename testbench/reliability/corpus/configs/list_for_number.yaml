@@ -1,0 +1,2 @@
+# A list where one value belongs.
+nodes: [4, 8]

@@ -1,0 +1,2 @@
+# An unclosed flow list.
+nodes: [4

@@ -1,0 +1,3 @@
+# A map where a key's name belongs.
+? {a: 1}
+: 2

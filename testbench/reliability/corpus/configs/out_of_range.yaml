@@ -1,0 +1,2 @@
+# More nodes than the ring takes.
+nodes: 5000

@@ -1,0 +1,2 @@
+# A section given a value instead of its keys.
+ring: 8 Gb/s

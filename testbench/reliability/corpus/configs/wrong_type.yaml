@@ -1,0 +1,2 @@
+# A word where a whole number belongs.
+nodes: four
