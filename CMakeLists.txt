@@ -11,6 +11,26 @@ if(WE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+# The fuzz preset (clang): only the readers, coverage-instrumented, and their libFuzzer targets.
+# No SystemC, so it needs no clang build of it.
+option(WE_FUZZ "Build only the config, scene, EXR and mesh readers and their libFuzzer targets" OFF)
+if(WE_FUZZ)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  include(WarpEngineTargets)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  find_package(glm REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  find_package(fmt REQUIRED)
+  add_subdirectory(model/config)
+  add_subdirectory(model/ibrw)
+  add_subdirectory(scenes)
+  add_subdirectory(testbench/fuzz)
+  return()
+endif()
+
 include(SystemCCache)     # finds SystemC (bootstrap's cache) and takes its C++ standard
 include(WarpEngineTargets) # we_library / we_test helpers, warnings, sanitizers
 

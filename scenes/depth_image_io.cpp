@@ -5,7 +5,11 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <map>
+#include <cstring>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -169,6 +173,63 @@ ibrw::Camera camera_from_header(const std::string& path, const Imf::Header& head
   return ibrw::Camera(width, height, k, rotation, center);
 }
 
+// Walks the first header's attributes as OpenEXR's C++ reader will, and refuses a header it
+// would read out of step or allocate for past the file's end: OpenEXR 3.1 allocates what an
+// attribute (or a preview, or a string of a list) declares before reading it, so a 400-byte file
+// made it take 1.7 GB (found by fuzzing). Sizes must fit the file; fixed-size types must have
+// their size, a channel list and a string list must end where their size says.
+void check_header(const std::string& path) {
+  static const std::map<std::string, std::int32_t> fixed = {
+      {"box2i", 16}, {"box2f", 16}, {"chromaticities", 32}, {"compression", 1}, {"double", 8}, {"envmap", 1},
+      {"float", 4}, {"int", 4}, {"keycode", 28}, {"lineOrder", 1}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64},
+      {"m44d", 128}, {"rational", 8}, {"tiledesc", 9}, {"timecode", 8}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16},
+      {"v3i", 12}, {"v3f", 12}, {"v3d", 24}, {"deepImageState", 1}};
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t at = 8;  // past the magic number and version
+  auto text = [&](std::string& out) {  // a zero-terminated name
+    const auto end = bytes.find('\0', at);
+    if (end == std::string::npos) return false;
+    out = bytes.substr(at, std::min<std::size_t>(end - at, 256));
+    at = end + 1;
+    return true;
+  };
+  auto int32 = [&](std::size_t where) {
+    std::int32_t v = 0;
+    std::memcpy(&v, bytes.data() + where, 4);
+    return v;
+  };
+  auto bad = [&](const std::string& name, const std::string& type, const std::string& what) {
+    return SceneError(fail(path, fmt::format("not a readable OpenEXR file (truncated or corrupt?): header attribute "
+                                             "'{}' ({}) {}",
+                                             name, type, what)));
+  };
+  for (std::string name, type;;) {
+    if (!text(name)) throw SceneError(fail(path, "truncated: the header ends before its last attribute"));
+    if (name.empty()) return;  // the end of the header
+    if (!text(type) || at + 4 > bytes.size()) throw bad(name, "?", "is cut off by the end of the file");
+    const std::int32_t size = int32(at);
+    at += 4;
+    if (size < 0 || static_cast<std::size_t>(size) > bytes.size() - at)
+      throw bad(name, type, fmt::format("declares {} bytes but {} are left in the file", size, bytes.size() - at));
+    const std::size_t end = at + static_cast<std::size_t>(size);
+    if (const auto f = fixed.find(type); f != fixed.end() && f->second != size)
+      throw bad(name, type, fmt::format("declares {} bytes; expected {}", size, f->second));
+    if (type == "chlist") {  // channels: name, then 16 bytes, until an empty name
+      std::string channel;
+      while (at < end && text(channel) && !channel.empty()) at += 16;
+      if (at != end) throw bad(name, type, "does not end where its size says");
+    } else if (type == "stringvector") {  // strings, each its length then its bytes
+      while (at + 4 <= end && int32(at) >= 0 && at + 4 + static_cast<std::size_t>(int32(at)) <= end) at += 4 + int32(at);
+      if (at != end) throw bad(name, type, "has a string past its end");
+    } else if (type == "preview") {  // width, height, then 4 bytes a pixel
+      const std::uint64_t px = size >= 8 ? std::uint64_t(std::uint32_t(int32(at))) * std::uint32_t(int32(at + 4)) : 0;
+      if (size < 8 || 8 + 4 * px != static_cast<std::uint64_t>(size)) throw bad(name, type, "does not hold its pixels");
+    }
+    at = end;
+  }
+}
+
 // Opens the file, turning OpenEXR's exceptions into one-line errors naming the file.
 template <typename F>
 auto with_exr_errors(const std::string& path, F&& f) {
@@ -299,6 +360,7 @@ DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_
   with_exr_errors(path, [&] {
     bool tiled = false;
     if (!Imf::isOpenExrFile(path.c_str(), tiled)) throw SceneError(fail(path, "not a readable OpenEXR file (truncated or corrupt?): no OpenEXR magic number"));
+    check_header(path);
     const Imf::Header* header = nullptr;
     if (tiled) {
       file_->tiles = std::make_unique<Imf::TiledInputFile>(path.c_str());

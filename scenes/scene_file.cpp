@@ -98,6 +98,7 @@ class Reader : public YamlReader {
   }
 
   ibrw::Camera camera(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsMap()) fail(n, key, "expected a map: size with fov, eye and target, or with intrinsics, rotation and center");
     int w = 0, h = 0;
     size2(required(n, key, "size"), join(key, "size"), w, h);
     if (n["intrinsics"] || n["rotation"] || n["center"]) {

@@ -55,6 +55,7 @@ class YamlReader {
   static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
 
   const YAML::Node required(const YAML::Node& map, const std::string& key, const char* name) const {
+    if (!map.IsMap()) fail(map, key, fmt::format("expected a map with {}", name));  // yaml-cpp throws on a scalar's [name]
     const YAML::Node n = map[name];
     if (!n) fail(map, join(key, name), "missing");
     return n;
