@@ -56,6 +56,7 @@ sim:
   frames: 0                     # 0: the whole path
   fidelity: lt                  # analytic | lt | at
   quantum: 1 us
+  threads: 0                    # ray-casting worker threads, 0: one a core
 
 scene:
   name: town                    # the Eurotown analog (3)
