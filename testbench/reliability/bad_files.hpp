@@ -17,7 +17,6 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
-#include <OpenEXR/ImfPartType.h>
 #include <stb/stb_image_write.h>
 
 #include "common/process.hpp"
@@ -50,12 +49,18 @@ struct ChannelSpec {
 inline void write_exr_channels(const std::filesystem::path& p, const std::vector<ChannelSpec>& channels, float z = 2.0f) {
   const auto good = p.string() + ".good.exr";
   scenes::write_depth_image(good, good_depth_image());
-  Imf::Header header = Imf::InputFile(good.c_str()).header();
-  std::filesystem::remove(good);
-  if (header.hasType()) header.setType(Imf::SCANLINEIMAGE);
-  header.erase("tiles");
-  header.channels() = Imf::ChannelList();
   const int w = 32, h = 32;
+  // A scanline header with the good one's attributes but its tiling and channels (copied one by
+  // one: OpenEXR 3.1's Header::erase leaks the attribute it drops).
+  Imf::Header header(w, h);
+  {
+    const Imf::InputFile in(good.c_str());
+    for (auto a = in.header().begin(); a != in.header().end(); ++a) {
+      const std::string name = a.name();
+      if (name != "tiles" && name != "channels" && name != "type") header.insert(name, a.attribute());
+    }
+  }
+  std::filesystem::remove(good);
   std::vector<std::vector<char>> data;
   Imf::FrameBuffer fb;
   for (const auto& c : channels) {
