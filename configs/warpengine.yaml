@@ -60,6 +60,7 @@ sim:
   fidelity: lt                  # analytic | lt | at | auto
   auto_bound: 2                 # auto: the cheapest within 2 % of at's frame times
   quantum: 1 us
+  threads: 0                    # ray-casting worker threads, 0: one a core
 
 scene:
   name: town                    # the Eurotown analog (3)

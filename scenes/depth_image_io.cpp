@@ -3,8 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <map>
+#include <cstring>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -38,6 +43,8 @@ constexpr const char* kExactWorldToCamera = "weWorldToCamera";
 constexpr const char* kIntrinsics = "weIntrinsics";
 constexpr const char* kTileDepthRange = "weTileDepthRange";
 constexpr int kStorageTile = 64;  // the EXR's own tiles
+constexpr int kLargestSide = 65536;       // pixels: the largest image a scene file can declare
+constexpr std::uint64_t kDensestPacking = 1100;  // float bytes a file byte carries at most (deflate: 1032)
 
 // OpenEXR's camera space has y up where ours has y down: F = diag(1, -1, 1) maps one to the other.
 constexpr double kFlip[3] = {1, -1, 1};
@@ -112,10 +119,24 @@ Imf::FrameBuffer rgbz_frame_buffer(glm::vec3* rgb, float* z, std::ptrdiff_t orig
   return fb;
 }
 
-// OpenEXR compresses and decompresses tiles on its global thread pool, which starts empty.
+// OpenEXR compresses and decompresses tiles on its global thread pool, which starts empty. Its
+// header check refuses images (and tiles) past our largest size before allocating for them.
 void use_all_cores() {
   static std::once_flag once;
-  std::call_once(once, [] { Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))); });
+  std::call_once(once, [] {
+    Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    Imf::Header::setMaxImageSize(kLargestSide, kLargestSide);
+    Imf::Header::setMaxTileSize(kLargestSide, kLargestSide);
+  });
+}
+
+const char* pixel_type_name(Imf::PixelType t) {
+  switch (t) {
+    case Imf::HALF: return "half";
+    case Imf::FLOAT: return "float";
+    case Imf::UINT: return "uint";
+    default: return "of an unknown type";
+  }
 }
 
 std::string fail(const std::string& path, const std::string& what) { return fmt::format("{}: {}", path, what); }
@@ -150,6 +171,63 @@ ibrw::Camera camera_from_header(const std::string& path, const Imf::Header& head
                                             "focal lengths",
                                             k.fx, k.fy, k.cx, k.cy)));
   return ibrw::Camera(width, height, k, rotation, center);
+}
+
+// Walks the first header's attributes as OpenEXR's C++ reader will, and refuses a header it
+// would read out of step or allocate for past the file's end: OpenEXR 3.1 allocates what an
+// attribute (or a preview, or a string of a list) declares before reading it, so a 400-byte file
+// made it take 1.7 GB (found by fuzzing). Sizes must fit the file; fixed-size types must have
+// their size, a channel list and a string list must end where their size says.
+void check_header(const std::string& path) {
+  static const std::map<std::string, std::int32_t> fixed = {
+      {"box2i", 16}, {"box2f", 16}, {"chromaticities", 32}, {"compression", 1}, {"double", 8}, {"envmap", 1},
+      {"float", 4}, {"int", 4}, {"keycode", 28}, {"lineOrder", 1}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64},
+      {"m44d", 128}, {"rational", 8}, {"tiledesc", 9}, {"timecode", 8}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16},
+      {"v3i", 12}, {"v3f", 12}, {"v3d", 24}, {"deepImageState", 1}};
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t at = 8;  // past the magic number and version
+  auto text = [&](std::string& out) {  // a zero-terminated name
+    const auto end = bytes.find('\0', at);
+    if (end == std::string::npos) return false;
+    out = bytes.substr(at, std::min<std::size_t>(end - at, 256));
+    at = end + 1;
+    return true;
+  };
+  auto int32 = [&](std::size_t where) {
+    std::int32_t v = 0;
+    std::memcpy(&v, bytes.data() + where, 4);
+    return v;
+  };
+  auto bad = [&](const std::string& name, const std::string& type, const std::string& what) {
+    return SceneError(fail(path, fmt::format("not a readable OpenEXR file (truncated or corrupt?): header attribute "
+                                             "'{}' ({}) {}",
+                                             name, type, what)));
+  };
+  for (std::string name, type;;) {
+    if (!text(name)) throw SceneError(fail(path, "truncated: the header ends before its last attribute"));
+    if (name.empty()) return;  // the end of the header
+    if (!text(type) || at + 4 > bytes.size()) throw bad(name, "?", "is cut off by the end of the file");
+    const std::int32_t size = int32(at);
+    at += 4;
+    if (size < 0 || static_cast<std::size_t>(size) > bytes.size() - at)
+      throw bad(name, type, fmt::format("declares {} bytes but {} are left in the file", size, bytes.size() - at));
+    const std::size_t end = at + static_cast<std::size_t>(size);
+    if (const auto f = fixed.find(type); f != fixed.end() && f->second != size)
+      throw bad(name, type, fmt::format("declares {} bytes; expected {}", size, f->second));
+    if (type == "chlist") {  // channels: name, then 16 bytes, until an empty name
+      std::string channel;
+      while (at < end && text(channel) && !channel.empty()) at += 16;
+      if (at != end) throw bad(name, type, "does not end where its size says");
+    } else if (type == "stringvector") {  // strings, each its length then its bytes
+      while (at + 4 <= end && int32(at) >= 0 && at + 4 + static_cast<std::size_t>(int32(at)) <= end) at += 4 + int32(at);
+      if (at != end) throw bad(name, type, "has a string past its end");
+    } else if (type == "preview") {  // width, height, then 4 bytes a pixel
+      const std::uint64_t px = size >= 8 ? std::uint64_t(std::uint32_t(int32(at))) * std::uint32_t(int32(at + 4)) : 0;
+      if (size < 8 || 8 + 4 * px != static_cast<std::uint64_t>(size)) throw bad(name, type, "does not hold its pixels");
+    }
+    at = end;
+  }
 }
 
 // Opens the file, turning OpenEXR's exceptions into one-line errors naming the file.
@@ -282,6 +360,7 @@ DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_
   with_exr_errors(path, [&] {
     bool tiled = false;
     if (!Imf::isOpenExrFile(path.c_str(), tiled)) throw SceneError(fail(path, "not a readable OpenEXR file (truncated or corrupt?): no OpenEXR magic number"));
+    check_header(path);
     const Imf::Header* header = nullptr;
     if (tiled) {
       file_->tiles = std::make_unique<Imf::TiledInputFile>(path.c_str());
@@ -301,7 +380,22 @@ DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_
         throw SceneError(fail(path, fmt::format("channel {} is subsampled {}x{}, so the channels have different sizes; "
                                                 "expected every channel at full resolution",
                                                 c, ch->xSampling, ch->ySampling)));
+      // Depth as half keeps 11 bits (a 1 m step at 2 km): too coarse for the z-test. Integer
+      // channels hold no colour or depth we know how to read.
+      const bool depth = c[0] == 'Z';
+      if (ch->type == Imf::UINT || (depth && ch->type != Imf::FLOAT))
+        throw SceneError(fail(path, fmt::format("channel {} is {}; expected {}", c, pixel_type_name(ch->type),
+                                                depth ? "float (32-bit depth)" : "half or float")));
     }
+    // A header can claim any size. Its float depths alone cannot fit a file this small under any of
+    // OpenEXR's compressions for float channels (deflate, the densest, packs at most about 1032 to
+    // 1; lossy ones pass floats through), so such a file is corrupt: refused before allocating.
+    const std::uint64_t declared = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h) * sizeof(float);
+    const std::uintmax_t file_bytes = std::filesystem::file_size(path);
+    if (declared / kDensestPacking > file_bytes)
+      throw SceneError(fail(path, fmt::format("declares {}x{} pixels ({} MB of depth) in a file of {} bytes; "
+                                              "expected a file of at least {} bytes (truncated or corrupt?)",
+                                              w, h, declared / 1000000, file_bytes, declared / kDensestPacking)));
     camera_ = camera_from_header(path, *header, w, h);
     const bool complete = tiled ? file_->tiles->isComplete() : file_->scanlines->isComplete();
     if (!complete) throw SceneError(fail(path, "truncated: some of its pixels are missing"));

@@ -98,6 +98,7 @@ class Reader : public YamlReader {
   }
 
   ibrw::Camera camera(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsMap()) fail(n, key, "expected a map: size with fov, eye and target, or with intrinsics, rotation and center");
     int w = 0, h = 0;
     size2(required(n, key, "size"), join(key, "size"), w, h);
     if (n["intrinsics"] || n["rotation"] || n["center"]) {
@@ -235,7 +236,7 @@ class Reader : public YamlReader {
       if (!g.IsMap()) fail(g, "generator", "expected a map: name, scale and the generator's options");
       GeneratorSpec spec;
       for (const auto& kv : g) {
-        const auto k = kv.first.as<std::string>();
+        const auto k = key_name(kv.first, "generator");
         if (k == "name") spec.name = text(kv.second, "generator.name");
         else if (k == "scale") spec.scale = positive(kv.second, "generator.scale");
         else spec.options[k] = number(kv.second, "generator." + k);
