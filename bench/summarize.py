@@ -287,7 +287,7 @@ if peer_mode:
               "through glFinish); CPU: the process's user + system time meanwhile, every thread. ratio = golden / "
               "llvmpipe (target ≤ 0.167). page faults: llvmpipe's minor page faults a frame (memory touched afresh). "
               "frusta: CPU time of every tile's frustum of the frame's images on one thread, which the golden renderer "
-              "does serially each frame (llvmpipe once an image). PSNR, SSIM: llvmpipe's image against the golden "
+              "does each frame, its images split over its threads (llvmpipe once an image). PSNR, SSIM: llvmpipe's image against the golden "
               "renderer's. tiles: selected by the golden renderer / drawn by llvmpipe.")
     md.append("")
     md.append("| frame | golden wall (ms) | llvmpipe wall (ms) | ratio wall | golden CPU (ms) | llvmpipe CPU (ms) "

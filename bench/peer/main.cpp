@@ -304,8 +304,8 @@ int run(int argc, char** argv) {
   json += "  ]\n}\n";
   md +=
       "\nCPU time of every tile's frustum of the frame's reference images on one thread (render_golden does this "
-      "serially "
-      "every frame before its region threads start; the peer once an image):";
+      "every frame, its reference images split over its threads, before its region threads start; the peer once "
+      "an image):";
   for (const FrameResult& r : results)
     md += fmt::format(" frame {} {:.1f} ms ({} tiles){}", r.frame, 1e3 * r.frusta_s, r.frusta_tiles,
                       &r == &results.back() ? ".\n" : ",");

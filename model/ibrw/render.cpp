@@ -21,6 +21,18 @@ struct Primitive {
   WarpbufferBox box;
 };
 
+// Runs work(t) for t in [0, threads), each on its own thread (in this one when threads is 1).
+template <class Work>
+void run_threads(int threads, const Work& work) {
+  if (threads <= 1) {
+    work(0);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
+  for (auto& th : pool) th.join();
+}
+
 }  // namespace
 
 RenderResult render_golden(const std::vector<const DepthImage*>& refs, const Camera& desired,
@@ -31,28 +43,48 @@ RenderResult render_golden(const std::vector<const DepthImage*>& refs, const Cam
   std::vector<WarpTransform> transforms;
   for (const DepthImage* r : refs) transforms.push_back(WarpTransform::between(r->camera, desired, kp.supersampling));
 
-  // Pre-transformation: every tile's (or segment's) box.
-  std::vector<Primitive> prims;
-  std::vector<std::vector<std::uint8_t>> masks;
-  for (int r = 0; r < int(refs.size()); ++r) {
+  // Pre-transformation: every tile's (or segment's) box. Reference images are independent: each
+  // thread takes every nthreads-th one, and their primitives are joined in image order, so the
+  // selection does not depend on the thread count.
+  struct RefPrimitives {
+    std::vector<Primitive> prims;
+    std::vector<std::vector<std::uint8_t>> masks;  // Primitive::segment indexes these
+  };
+  std::vector<RefPrimitives> per_ref(refs.size());
+  auto pretransform = [&](int r) {
     const DepthImage& ref = *refs[std::size_t(r)];
+    RefPrimitives& out = per_ref[std::size_t(r)];
     for (int j0 = 0; j0 < ref.height(); j0 += kp.tile_size)
       for (int i0 = 0; i0 < ref.width(); i0 += kp.tile_size) {
         const TileCoord tile{i0, j0, kp.tile_size};
         auto add = [&](const TileFrustum& f, int segment) {
           const WarpbufferBox box =
               frustum_box(f, transforms[std::size_t(r)], kp, layout.width_locations(), layout.height_locations());
-          if (!box.empty()) prims.push_back({r, tile, segment, box});
+          if (!box.empty()) out.prims.push_back({r, tile, segment, box});
         };
         if (!params.segments) {
           add(tile_frustum(ref, tile, kp), -1);
           continue;
         }
         for (TileSegment& s : segment_tile(ref, tile, kp, params.max_segments)) {
-          masks.push_back(std::move(s.mask));
-          add(s.frustum, int(masks.size()) - 1);
+          out.masks.push_back(std::move(s.mask));
+          add(s.frustum, int(out.masks.size()) - 1);
         }
       }
+  };
+  const int pre_threads = std::max(1, std::min(params.threads, int(refs.size())));
+  run_threads(pre_threads, [&](int t) {
+    for (int r = t; r < int(refs.size()); r += pre_threads) pretransform(r);
+  });
+  std::vector<Primitive> prims;
+  std::vector<std::vector<std::uint8_t>> masks;
+  for (RefPrimitives& rp : per_ref) {
+    const int offset = int(masks.size());
+    for (Primitive& p : rp.prims) {
+      if (p.segment >= 0) p.segment += offset;
+      prims.push_back(p);
+    }
+    for (auto& m : rp.masks) masks.push_back(std::move(m));
   }
 
   // Binning, in primitive order.
@@ -104,13 +136,7 @@ RenderResult render_golden(const std::vector<const DepthImage*>& refs, const Cam
       me.empty += rc.empty_locations;
     }
   };
-  if (nthreads == 1) {
-    work(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < nthreads; ++t) pool.emplace_back(work, t);
-    for (auto& th : pool) th.join();
-  }
+  run_threads(nthreads, work);
 
   for (std::size_t p = 0; p < prims.size(); ++p)
     for (const PerThread& me : per)

@@ -144,6 +144,16 @@ TEST_CASE("ibrw render: a second reference image fills the disocclusion of the f
   CHECK(one.stats.hole_pixels > 0);
   CHECK(both.stats.hole_fraction < 0.2 * one.stats.hole_fraction);
   CHECK(psnr(both.image, truth) > psnr(one.image, truth));
+
+  // Both images' tile segments, pre-transformed on one thread or split over two: the frame of whole
+  // tiles, byte for byte (a segment must keep its own image's mask).
+  const auto same = [&](const RenderResult& r) {
+    return std::memcmp(r.image.rgb.data(), both.image.rgb.data(), both.image.rgb.size() * sizeof(glm::vec3)) == 0;
+  };
+  p.segments = true;
+  CHECK(same(render_golden({&left, &right}, des, p)));
+  p.threads = 2;
+  CHECK(same(render_golden({&left, &right}, des, p)));
 }
 
 TEST_CASE("ibrw render: a view across the six faces of a cube panorama", "[ibrw][render]") {
@@ -165,4 +175,5 @@ TEST_CASE("ibrw render: a view across the six faces of a cube panorama", "[ibrw]
   report("cube panorama, across face edges", r, truth);
   CHECK(psnr(r.image, truth) >= 35);
   CHECK(r.stats.hole_fraction < 0.001);
+
 }
