@@ -14,6 +14,21 @@
 
 namespace we::host {
 
+// The warpbuffer layouts of a frame's region jobs: whole regions, and the half-size regions whose
+// quarters a split region's quadrant jobs are (host.allocation split).
+struct FrameLayouts {
+  FrameLayouts() = default;
+  FrameLayouts(const config::Config& cfg, const ibrw::Camera& camera, const ibrw::KernelParams& kp);
+  struct Place {
+    const ibrw::RegionLayout& layout;
+    int rx, ry;
+  };
+  // The layout and region coordinates a job renders into.
+  Place place(const RegionJob& job) const;
+
+  ibrw::RegionLayout whole, quadrants;
+};
+
 class FrameRenderer final : public RegionRenderer {
  public:
   FrameRenderer(const config::Config& cfg, const HostFrame& frame);
@@ -31,9 +46,7 @@ class FrameRenderer final : public RegionRenderer {
   };
   const HostFrame& frame_;
   ibrw::KernelParams kp_;
-  ibrw::RegionLayout layout_;
-  ibrw::RegionLayout quadrants_;  // half-size regions: a split region's quarters
-  std::map<std::uint32_t, ibrw::WarpTransform> transforms_;
+  FrameLayouts layouts_;
   std::vector<PerNode> nodes_;
   ibrw::Image image_;
   std::vector<std::uint8_t> holes_;

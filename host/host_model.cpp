@@ -157,12 +157,11 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   const int W = grid_.width(), H = grid_.height();
   std::vector<Candidate> candidates;
   std::vector<std::pair<std::uint32_t, std::uint8_t>> origin;  // image and segment of a candidate
-  std::vector<ibrw::WarpTransform> transforms;
-  transforms.reserve(images.size());
   for (std::uint32_t image : images) {
     ImageTiles& it = tiles_of(image);
-    transforms.push_back(ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling));
-    const ibrw::WarpTransform& w = transforms.back();
+    const ibrw::WarpTransform& w =
+        hf.transforms.emplace(image, ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))
+            .first->second;
     for (int ty = 0; ty < it.tiles_y; ++ty)
       for (int tx = 0; tx < it.tiles_x; ++tx) {
         if (!it.bound.empty() && ibrw::frustum_box(it.bound[static_cast<std::size_t>(ty) * it.tiles_x + tx], w, kp_, W, H).empty())

@@ -64,6 +64,7 @@ struct HostFrame {
   ibrw::Camera camera;
   std::vector<Primitive> primitives;                                 // the frame's selection
   std::map<std::uint32_t, std::shared_ptr<const ibrw::DepthImage>> images;  // held for the frame
+  std::map<std::uint32_t, ibrw::WarpTransform> transforms;  // each image's warp to the desired view
 };
 
 class HostModel {

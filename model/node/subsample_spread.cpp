@@ -9,27 +9,22 @@ WarpbufferBanks::WarpbufferBanks(int processors) {
   a_ = processors / b_;
 }
 
-HostFrameSpread::HostFrameSpread(const config::Config& cfg)
-    : kp_(host::kernel_params(cfg)), region_width_(static_cast<int>(cfg.integer("region.width"))),
-      region_height_(static_cast<int>(cfg.integer("region.height"))), raster_(kp_) {}
+HostFrameSpread::HostFrameSpread(const config::Config& cfg) : cfg_(cfg), kp_(host::kernel_params(cfg)), raster_(kp_) {}
 
 void HostFrameSpread::set_frame(const host::HostFrame& frame) {
   frame_ = &frame;
-  layout_ = ibrw::RegionLayout::of(frame.camera.width(), frame.camera.height(), kp_, region_width_, region_height_);
-  transforms_.clear();
-  for (const auto& [index, img] : frame.images)
-    transforms_.emplace(index, ibrw::WarpTransform::between(img->camera, frame.camera, kp_.supersampling));
+  layouts_ = host::FrameLayouts(cfg_, frame.camera, kp_);
 }
 
 void HostFrameSpread::spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) {
-  const int rx = region.region.value % layout_.columns(), ry = region.region.value / layout_.columns();
-  const ibrw::WarpbufferBox core = layout_.core(rx, ry);
-  const int g = layout_.guard;  // the region's warpbuffer, as RegionLayout::prepare lays it out
+  const host::FrameLayouts::Place at = layouts_.place(region);  // a split region's quadrant has its own
+  const ibrw::WarpbufferBox core = at.layout.core(at.rx, at.ry);
+  const int g = at.layout.guard;  // the region's warpbuffer, as RegionLayout::prepare lays it out
   BankCounter counter(banks, core.x0 - g, core.y0 - g, core.x1 - core.x0 + 2 * g, core.y1 - core.y0 + 2 * g);
   out.resize(region.tiles.size());
   for (std::size_t k = 0; k < region.tiles.size(); ++k) {
     const host::Primitive& p = frame_->primitives[region.tiles[k].primitive];
-    raster_.warp(*frame_->images.at(p.image), p.tile, transforms_.at(p.image), p.mask);
+    raster_.warp(*frame_->images.at(p.image), p.tile, frame_->transforms.at(p.image), p.mask);
     counter.clear(out[k]);
     counter.count_into(&out[k]);
     raster_.rasterize(counter);

@@ -7,6 +7,7 @@
 #include <map>
 #include <vector>
 
+#include "host/frame_renderer.hpp"
 #include "host/host_model.hpp"
 #include "host/stream.hpp"
 #include "model/config/config.hpp"
@@ -83,12 +84,11 @@ class HostFrameSpread final : public SubsampleSpread {
   void spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) override;
 
  private:
+  const config::Config& cfg_;
   ibrw::KernelParams kp_;
-  int region_width_, region_height_;
   ibrw::TileRasterizer raster_;
   const host::HostFrame* frame_ = nullptr;
-  ibrw::RegionLayout layout_;
-  std::map<std::uint32_t, ibrw::WarpTransform> transforms_;
+  host::FrameLayouts layouts_;
 };
 
 }  // namespace we::model

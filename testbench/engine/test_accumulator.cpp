@@ -135,11 +135,16 @@ TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[
 
 TEST_CASE("region accumulator: the host frame's spread counts what each region's warpbuffer receives",
           "[engine][accumulator][host]") {
+  // Split allocation on 4 nodes cuts some of the 2x2 regions into quadrant jobs, each its own
+  // half-size warpbuffer.
+  const std::string allocation = GENERATE(std::string("static"), std::string("split"));
+  INFO(allocation);
   Config cfg;
   cfg.set("scene.name=town");
   cfg.set("scene.scale=0.1");
   cfg.set("output.resolution=200x136");
-  cfg.set("nodes=2");
+  cfg.set(allocation == "split" ? "nodes=4" : "nodes=2");
+  cfg.set("host.allocation=" + allocation);
   const auto scene = we::scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
   we::host::HostModel host(cfg, scene);
   const auto cams = we::host::output_path(cfg, scene);
@@ -149,6 +154,8 @@ TEST_CASE("region accumulator: the host frame's spread counts what each region's
   const WarpbufferBanks banks(4);
   const auto kp = we::host::kernel_params(cfg);
   const auto layout = we::ibrw::RegionLayout::of(frame.camera.width(), frame.camera.height(), kp);
+  const auto quarters = we::ibrw::RegionLayout::of(frame.camera.width(), frame.camera.height(), kp, 64, 64);
+  int quadrant_jobs = 0;
   we::ibrw::TileRasterizer raster(kp);
   we::ibrw::Warpbuffer wb;
   std::uint64_t total = 0;
@@ -158,11 +165,14 @@ TEST_CASE("region accumulator: the host frame's spread counts what each region's
       std::vector<BankLoad> loads;
       spread.spread(region, banks, loads);
       REQUIRE(loads.size() == region.tiles.size());
+      const int rx = region.region.value % layout.columns(), ry = region.region.value / layout.columns(), q = region.quadrant;
+      quadrant_jobs += q >= 0;
       for (std::size_t k = 0; k < region.tiles.size(); ++k) {
         // The same tile into the region's real warpbuffer: it counts every subsample that lands.
         const auto& p = frame.primitives[region.tiles[k].primitive];
         const auto& img = *frame.images.at(p.image);
-        layout.prepare(wb, region.region.value % layout.columns(), region.region.value / layout.columns());
+        if (q < 0) layout.prepare(wb, rx, ry);
+        else quarters.prepare(wb, 2 * rx + q % 2, 2 * ry + q / 2);
         raster.warp(img, p.tile, we::ibrw::WarpTransform::between(img.camera, frame.camera, kp.supersampling), p.mask);
         raster.rasterize(wb);
         const std::uint64_t got = std::accumulate(loads[k].begin(), loads[k].end(), std::uint64_t{0});
@@ -173,6 +183,7 @@ TEST_CASE("region accumulator: the host frame's spread counts what each region's
       }
     }
   REQUIRE(total > 10000);
+  if (allocation == "split") CHECK(quadrant_jobs > 0);
   // The town's subsamples spread nearly evenly, as the paper expects (2.2): every processor within 10 %.
   for (int b = 0; b < 4; ++b) CHECK(double(sums[std::size_t(b)]) == Approx(double(total) / 4).epsilon(0.1));
 }
