@@ -286,18 +286,18 @@ if peer_mode:
               f"{peer['repeat']} timed renders a frame after a warm-up. Wall: the render call to its image (llvmpipe: "
               "through glFinish); CPU: the process's user + system time meanwhile, every thread. ratio = golden / "
               "llvmpipe (target ≤ 0.167). page faults: llvmpipe's minor page faults a frame (memory touched afresh). "
-              "frusta: CPU time of every tile's frustum of the frame's images on one thread, which the golden renderer "
-              "does each frame, its images split over its threads (llvmpipe once an image). PSNR, SSIM: llvmpipe's image against the golden "
+              "prepare: CPU time of preparing the cell's images for the golden renderer (every tile's frustum), once a "
+              "cell and untimed in the frames, as llvmpipe's meshes are built once an image. PSNR, SSIM: llvmpipe's image against the golden "
               "renderer's. tiles: selected by the golden renderer / drawn by llvmpipe.")
     md.append("")
     md.append("| frame | golden wall (ms) | llvmpipe wall (ms) | ratio wall | golden CPU (ms) | llvmpipe CPU (ms) "
-              "| ratio CPU | page faults | frusta (ms) | PSNR (dB) | SSIM | tiles | llvmpipe triangles |")
+              "| ratio CPU | page faults | prepare (ms) | PSNR (dB) | SSIM | tiles | llvmpipe triangles |")
     md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for f in peer_frames:
         m = peer_mode
         md.append(f"| {f['frame']} | {fmt(1e3 * f['golden_s'])} | {fmt(1e3 * f[f'llvmpipe_{m}_s'])} | "
                   f"{f[f'ratio_{m}']:.3f} | {fmt(1e3 * f['golden_cpu_s'])} | {fmt(1e3 * f[f'llvmpipe_{m}_cpu_s'])} | "
-                  f"{f[f'ratio_{m}_cpu']:.3f} | {f[f'llvmpipe_{m}_page_faults']:.0f} | {fmt(1e3 * f['frusta_cpu_s'])} | "
+                  f"{f[f'ratio_{m}_cpu']:.3f} | {f[f'llvmpipe_{m}_page_faults']:.0f} | {fmt(1e3 * f['prepare_cpu_s'])} | "
                   f"{f[f'psnr_{m}_db']:.2f} | {f[f'ssim_{m}']:.4f} | "
                   f"{f['golden_primitives']} / {f['peer_tiles']} | {f['peer_triangles']:,} |")
     md.append("")

@@ -4,7 +4,8 @@
 // the same reference images (Scene::images_for the frame's camera) and the same tile selection; each
 // is timed (wall, process CPU, minor page faults) over --repeat renders after one untimed warm-up,
 // interleaved, and the median is kept. The peer's image is compared with ours (PSNR, SSIM), so the
-// two are known to draw the same thing. Loading the images and uploading the meshes is untimed.
+// two are known to draw the same thing. Loading the images, uploading the meshes and preparing the
+// golden renderer's tiles (retained mode, ibrw::prepare_references) happen once a cell, untimed.
 //
 //   bench_peer [-c FILE] [--set KEY=VALUE]... [--frames N] [--stride K] [--repeat R]
 //              [--supersampling x2|msaa4|both] [--edge-rule] -o DIR
@@ -30,7 +31,6 @@
 #include "model/config/config.hpp"
 #include "model/ibrw/metrics.hpp"
 #include "model/ibrw/render.hpp"
-#include "model/ibrw/tile.hpp"
 #include "scenes/atomic_file.hpp"
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
@@ -103,8 +103,8 @@ struct FrameResult {
   int frame = 0;
   std::size_t images = 0;
   double golden_s = 0, golden_cpu_s = 0, golden_faults = 0;  // medians
-  double frusta_s = 0;  // CPU seconds: every tile frustum of the frame's images, one thread
-  std::int64_t frusta_tiles = 0;
+  double prepare_s = 0;  // CPU seconds: prepare_references of the frame's cell (once a cell, untimed a frame)
+  std::int64_t prepared = 0;  // primitives prepared (tiles or segments with a non-empty frustum)
   we::ibrw::RenderStats golden;
   std::vector<ModeResult> modes;
   we::peer::PeerFrameStats peer;
@@ -175,8 +175,8 @@ int run(int argc, char** argv) {
   std::vector<std::size_t> loaded;  // scene images the peer holds, in handle order
   std::vector<std::shared_ptr<const we::ibrw::DepthImage>> held;
   std::vector<int> handles;
-  double frusta_s = 0;
-  std::int64_t frusta_tiles = 0;  // tiles with a non-empty frustum
+  std::vector<we::ibrw::ReferenceTiles> prepared;  // the golden renderer's retained tiles of the held images
+  double prepare_s = 0;
   for (int f : chosen) {
     const we::ibrw::Camera& camera = path[std::size_t(f)];
     const std::vector<std::size_t> ids = scene.images_for(camera.center());
@@ -189,25 +189,21 @@ int run(int argc, char** argv) {
         handles.push_back(peer.add_image(*held.back()));
       }
       loaded = ids;
-      // What render_golden does each frame on one thread before its region threads start: every
-      // tile's frustum (the peer makes them once, in add_image). Timed here once a cell, for reading
-      // the golden renderer's time.
-      frusta_tiles = 0;
-      frusta_s = timed([&] {
-                   for (const auto& h : held)
-                     for (int j0 = 0; j0 < h->height(); j0 += rp.kernel.tile_size)
-                       for (int i0 = 0; i0 < h->width(); i0 += rp.kernel.tile_size)
-                         frusta_tiles += !we::ibrw::tile_frustum(*h, {i0, j0, rp.kernel.tile_size}, rp.kernel).empty();
-                 }).cpu;
+      // The golden renderer's retained mode, as the peer builds its meshes once an image: every
+      // tile's frustum (or segment's frustum and mask) once a cell, on the render's threads.
+      std::vector<const we::ibrw::DepthImage*> images;
+      for (const auto& h : held) images.push_back(h.get());
+      prepared.clear();
+      prepare_s = timed([&] { prepared = we::ibrw::prepare_references(images, rp); }).cpu;
     }
-    std::vector<const we::ibrw::DepthImage*> refs;
-    for (const auto& h : held) refs.push_back(h.get());
+    std::vector<const we::ibrw::ReferenceTiles*> refs;
+    for (const auto& p : prepared) refs.push_back(&p);
 
     FrameResult r;
     r.frame = f;
     r.images = refs.size();
-    r.frusta_s = frusta_s;
-    r.frusta_tiles = frusta_tiles;
+    r.prepare_s = prepare_s;
+    for (const auto& p : prepared) r.prepared += std::int64_t(p.primitives().size());
     std::vector<double> golden_wall, golden_cpu, golden_faults;
     std::vector<std::vector<double>> peer_wall(nm), peer_cpu(nm), peer_faults(nm);
     we::ibrw::RenderResult golden;
@@ -279,10 +275,10 @@ int run(int argc, char** argv) {
     json += fmt::format(
         "    {{\"frame\": {}, \"images\": {}, \"golden_s\": {:.6f}, \"golden_cpu_s\": {:.6f}, \"golden_page_faults\": "
         "{:.0f}, "
-        "\"frusta_cpu_s\": {:.6f}, \"frusta_tiles\": {}, "
+        "\"prepare_cpu_s\": {:.6f}, \"prepared_primitives\": {}, "
         "\"golden_primitives\": {}, \"golden_samples\": {}, \"golden_subsamples\": {}, \"peer_tiles\": {}, "
         "\"peer_samples\": {}, \"peer_triangles\": {}, \"peer_draw_ranges\": {}",
-        r.frame, r.images, r.golden_s, r.golden_cpu_s, r.golden_faults, r.frusta_s, r.frusta_tiles, r.golden.primitives,
+        r.frame, r.images, r.golden_s, r.golden_cpu_s, r.golden_faults, r.prepare_s, r.prepared, r.golden.primitives,
         r.golden.samples, r.golden.subsamples, r.peer.tiles, r.peer.samples, r.peer.triangles, r.peer.draw_ranges);
     md += fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.0f} |", r.frame, r.images, 1e3 * r.golden_s,
                       1e3 * r.golden_cpu_s, r.golden_faults);
@@ -303,11 +299,10 @@ int run(int argc, char** argv) {
   }
   json += "  ]\n}\n";
   md +=
-      "\nCPU time of every tile's frustum of the frame's reference images on one thread (render_golden does this "
-      "every frame, its reference images split over its threads, before its region threads start; the peer once "
-      "an image):";
+      "\nCPU time of preparing the frame's reference images for the golden renderer (every tile's frustum, or "
+      "segment's frustum and mask; once a cell, untimed in the frames, as llvmpipe's meshes are built once an image):";
   for (const FrameResult& r : results)
-    md += fmt::format(" frame {} {:.1f} ms ({} tiles){}", r.frame, 1e3 * r.frusta_s, r.frusta_tiles,
+    md += fmt::format(" frame {} {:.1f} ms ({} primitives){}", r.frame, 1e3 * r.prepare_s, r.prepared,
                       &r == &results.back() ? ".\n" : ",");
   we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.json", json);
   we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.md", md);

@@ -2,6 +2,8 @@
 #include "model/ibrw/render.hpp"
 
 #include <algorithm>
+#include <memory>
+#include <stdexcept>
 #include <thread>
 
 #include "model/ibrw/box.hpp"
@@ -16,8 +18,7 @@ namespace {
 
 struct Primitive {
   int ref = 0;
-  TileCoord tile;
-  int segment = -1;  // into masks, -1 for the whole tile
+  const ReferenceTiles::Primitive* prepared = nullptr;
   WarpbufferBox box;
 };
 
@@ -33,59 +34,95 @@ void run_threads(int threads, const Work& work) {
   for (auto& th : pool) th.join();
 }
 
+// Runs item(k) for k in [0, n), every threads-th one on each thread.
+template <class Item>
+void split_items(int threads, int n, const Item& item) {
+  const int used = std::max(1, std::min(threads, n));
+  run_threads(used, [&](int t) {
+    for (int k = t; k < n; k += used) item(k);
+  });
+}
+
 }  // namespace
+
+ReferenceTiles::ReferenceTiles(const DepthImage& image, const RenderParams& params)
+    : image_(&image),
+      tile_size_(params.kernel.tile_size),
+      max_segments_(params.max_segments),
+      max_disparity_step_(params.kernel.max_disparity_step),
+      segments_(params.segments) {
+  const KernelParams& kp = params.kernel;
+  for (int j0 = 0; j0 < image.height(); j0 += kp.tile_size)
+    for (int i0 = 0; i0 < image.width(); i0 += kp.tile_size) {
+      const TileCoord tile{i0, j0, kp.tile_size};
+      if (!segments_) {
+        const TileFrustum f = tile_frustum(image, tile, kp);
+        if (!f.empty()) prims_.push_back({tile, -1, f});
+        continue;
+      }
+      const int ni = std::min(kp.tile_size, image.width() - i0), nj = std::min(kp.tile_size, image.height() - j0);
+      for (const TileSegment& s : segment_tile(image, tile, kp, params.max_segments)) {
+        if (s.frustum.empty()) continue;
+        // A segment of all the tile's samples draws as the whole tile: no mask to keep.
+        if (s.samples == ni * nj) {
+          prims_.push_back({tile, -1, s.frustum});
+          continue;
+        }
+        prims_.push_back({tile, int(masks_.size()), s.frustum});
+        masks_.insert(masks_.end(), s.mask.begin(), s.mask.end());
+      }
+    }
+}
+
+bool ReferenceTiles::prepared_for(const RenderParams& params) const {
+  return tile_size_ == params.kernel.tile_size && max_disparity_step_ == params.kernel.max_disparity_step &&
+         segments_ == params.segments && (!segments_ || max_segments_ == params.max_segments);
+}
+
+std::vector<ReferenceTiles> prepare_references(const std::vector<const DepthImage*>& refs, const RenderParams& params) {
+  std::vector<std::unique_ptr<ReferenceTiles>> made(refs.size());
+  split_items(params.threads, int(refs.size()),
+              [&](int r) { made[std::size_t(r)] = std::make_unique<ReferenceTiles>(*refs[std::size_t(r)], params); });
+  std::vector<ReferenceTiles> out;
+  out.reserve(refs.size());
+  for (auto& m : made) out.push_back(std::move(*m));
+  return out;
+}
 
 RenderResult render_golden(const std::vector<const DepthImage*>& refs, const Camera& desired,
                            const RenderParams& params) {
+  const std::vector<ReferenceTiles> prepared = prepare_references(refs, params);
+  std::vector<const ReferenceTiles*> ptrs;
+  for (const ReferenceTiles& p : prepared) ptrs.push_back(&p);
+  return render_golden(ptrs, desired, params);
+}
+
+RenderResult render_golden(const std::vector<const ReferenceTiles*>& refs, const Camera& desired,
+                           const RenderParams& params) {
   const KernelParams& kp = params.kernel;
+  for (const ReferenceTiles* r : refs)
+    if (!r->prepared_for(params))
+      throw std::invalid_argument(
+          "render_golden: a reference image was prepared with another tile size, disocclusion step or segmentation");
   const RegionLayout layout =
       RegionLayout::of(desired.width(), desired.height(), kp, params.region_width, params.region_height);
   std::vector<WarpTransform> transforms;
-  for (const DepthImage* r : refs) transforms.push_back(WarpTransform::between(r->camera, desired, kp.supersampling));
+  for (const ReferenceTiles* r : refs)
+    transforms.push_back(WarpTransform::between(r->image().camera, desired, kp.supersampling));
 
-  // Pre-transformation: every tile's (or segment's) box. Reference images are independent: each
-  // thread takes every nthreads-th one, and their primitives are joined in image order, so the
-  // selection does not depend on the thread count.
-  struct RefPrimitives {
-    std::vector<Primitive> prims;
-    std::vector<std::vector<std::uint8_t>> masks;  // Primitive::segment indexes these
-  };
-  std::vector<RefPrimitives> per_ref(refs.size());
-  auto pretransform = [&](int r) {
-    const DepthImage& ref = *refs[std::size_t(r)];
-    RefPrimitives& out = per_ref[std::size_t(r)];
-    for (int j0 = 0; j0 < ref.height(); j0 += kp.tile_size)
-      for (int i0 = 0; i0 < ref.width(); i0 += kp.tile_size) {
-        const TileCoord tile{i0, j0, kp.tile_size};
-        auto add = [&](const TileFrustum& f, int segment) {
-          const WarpbufferBox box =
-              frustum_box(f, transforms[std::size_t(r)], kp, layout.width_locations(), layout.height_locations());
-          if (!box.empty()) out.prims.push_back({r, tile, segment, box});
-        };
-        if (!params.segments) {
-          add(tile_frustum(ref, tile, kp), -1);
-          continue;
-        }
-        for (TileSegment& s : segment_tile(ref, tile, kp, params.max_segments)) {
-          out.masks.push_back(std::move(s.mask));
-          add(s.frustum, int(out.masks.size()) - 1);
-        }
-      }
-  };
-  const int pre_threads = std::max(1, std::min(params.threads, int(refs.size())));
-  run_threads(pre_threads, [&](int t) {
-    for (int r = t; r < int(refs.size()); r += pre_threads) pretransform(r);
+  // Every prepared primitive's box for this camera. Reference images are independent: each thread
+  // takes every nthreads-th one, and their primitives are joined in image order, so the selection
+  // does not depend on the thread count.
+  std::vector<std::vector<Primitive>> per_ref(refs.size());
+  split_items(params.threads, int(refs.size()), [&](int r) {
+    for (const ReferenceTiles::Primitive& p : refs[std::size_t(r)]->primitives()) {
+      const WarpbufferBox box =
+          frustum_box(p.frustum, transforms[std::size_t(r)], kp, layout.width_locations(), layout.height_locations());
+      if (!box.empty()) per_ref[std::size_t(r)].push_back({r, &p, box});
+    }
   });
   std::vector<Primitive> prims;
-  std::vector<std::vector<std::uint8_t>> masks;
-  for (RefPrimitives& rp : per_ref) {
-    const int offset = int(masks.size());
-    for (Primitive& p : rp.prims) {
-      if (p.segment >= 0) p.segment += offset;
-      prims.push_back(p);
-    }
-    for (auto& m : rp.masks) masks.push_back(std::move(m));
-  }
+  for (const std::vector<Primitive>& rp : per_ref) prims.insert(prims.end(), rp.begin(), rp.end());
 
   // Binning, in primitive order.
   const int cols = layout.columns(), rows = layout.rows();
@@ -126,8 +163,9 @@ RenderResult render_golden(const std::vector<const DepthImage*>& refs, const Cam
       layout.prepare(wb, rx, ry);
       for (std::uint32_t p : bins[std::size_t(region)]) {
         const Primitive& prim = prims[p];
-        const std::uint8_t* mask = prim.segment >= 0 ? masks[std::size_t(prim.segment)].data() : nullptr;
-        me.counts[p] = raster.warp(*refs[std::size_t(prim.ref)], prim.tile, transforms[std::size_t(prim.ref)], mask);
+        const ReferenceTiles& ref = *refs[std::size_t(prim.ref)];
+        me.counts[p] = raster.warp(ref.image(), prim.prepared->tile, transforms[std::size_t(prim.ref)],
+                                   ref.mask(*prim.prepared));
         raster.rasterize(wb);
       }
       me.arrivals += wb.arrivals();

@@ -138,7 +138,8 @@ TEST_CASE("ibrw render: a second reference image fills the disocclusion of the f
   const Camera des = Camera::look_at(256, 192, 70, {0.3, -0.3, 0.1}, {1.3, -0.3, 0.1});
   const Image truth = render_analytic(step, des, kPeriod).color;
   RenderParams p;
-  const RenderResult one = render_golden({&left}, des, p), both = render_golden({&left, &right}, des, p);
+  const std::vector<const DepthImage*> refs{&left, &right};
+  const RenderResult one = render_golden({&left}, des, p), both = render_golden(refs, des, p);
   report("two-depth step, one reference", one, truth);
   report("two-depth step, two references", both, truth);
   CHECK(one.stats.hole_pixels > 0);
@@ -151,9 +152,48 @@ TEST_CASE("ibrw render: a second reference image fills the disocclusion of the f
     return std::memcmp(r.image.rgb.data(), both.image.rgb.data(), both.image.rgb.size() * sizeof(glm::vec3)) == 0;
   };
   p.segments = true;
-  CHECK(same(render_golden({&left, &right}, des, p)));
+  CHECK(same(render_golden(refs, des, p)));
   p.threads = 2;
-  CHECK(same(render_golden({&left, &right}, des, p)));
+  CHECK(same(render_golden(refs, des, p)));
+}
+
+TEST_CASE("ibrw render: references prepared once render every frame as a one-off render does", "[ibrw][render]") {
+  // Retained mode: the tiles' frusta and segment masks are made once an image (on one or two
+  // threads) and reused for desired cameras on either side; each frame must be the one-off
+  // render's byte for byte, stats included. References prepared for other parameters are refused.
+  const test::Scene step = test::two_depth_step();
+  const DepthImage left = render_analytic(step, Camera::look_at(256, 192, 90, {0, 0.5, 0}, {1, 0.5, 0}), kPeriod);
+  const DepthImage right = render_analytic(step, Camera::look_at(256, 192, 90, {0, -0.8, 0}, {1, -0.8, 0}), kPeriod);
+  const std::vector<const DepthImage*> refs{&left, &right};
+  const Camera cams[] = {Camera::look_at(256, 192, 70, {0.3, -0.3, 0.1}, {1.3, -0.3, 0.1}),
+                         Camera::look_at(256, 192, 70, {0.2, 0.6, -0.1}, {1.2, 0.4, 0.0})};
+  for (const bool segments : {false, true}) {
+    RenderParams p;
+    p.region_width = p.region_height = 64;
+    p.segments = segments;
+    for (const int threads : {1, 2}) {
+      p.threads = threads;
+      const std::vector<ReferenceTiles> prepared = prepare_references(refs, p);
+      REQUIRE(prepared.size() == 2);
+      CHECK(&prepared[1].image() == &right);
+      const std::vector<const ReferenceTiles*> ptrs{&prepared[0], &prepared[1]};
+      for (const Camera& des : cams) {
+        const RenderResult once = render_golden(refs, des, p), kept = render_golden(ptrs, des, p);
+        CHECK(std::memcmp(kept.image.rgb.data(), once.image.rgb.data(), once.image.rgb.size() * sizeof(glm::vec3)) == 0);
+        CHECK(kept.holes == once.holes);
+        CHECK(kept.stats.primitives == once.stats.primitives);
+        CHECK(kept.stats.bin_entries == once.stats.bin_entries);
+        CHECK(kept.stats.subsamples == once.stats.subsamples);
+        CHECK(kept.stats.arrivals == once.stats.arrivals);
+      }
+    }
+    RenderParams other = p;
+    other.segments = !segments;
+    const ReferenceTiles l(left, p);
+    CHECK(l.prepared_for(p));
+    CHECK_FALSE(l.prepared_for(other));
+    CHECK_THROWS_AS(render_golden(std::vector<const ReferenceTiles*>{&l}, cams[0], other), std::invalid_argument);
+  }
 }
 
 TEST_CASE("ibrw render: a view across the six faces of a cube panorama", "[ibrw][render]") {
