@@ -24,10 +24,14 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
     d_.resize(n);
     warped_.resize(n);
     corners_.resize(n);
+    far_.resize(n);
     // At most two records a sample, rounded up to whole vectors of the widest SIMD target.
     cap_ = (2 * n + 15) / 16 * 16;
     ints_.assign(std::size_t(kIntFields) * cap_, 0);
     floats_.assign(std::size_t(kFloatFields) * cap_, 0.f);
+    queued_corner_.assign(4 * cap_, 0);
+    queued_scale_.assign(std::size_t(kQueuedScales) * cap_, 0.f);
+    queued_first_row_.assign(cap_, 0);
   }
   const int width = ref.width(), height = ref.height();
   nrec_ = 0;
@@ -49,6 +53,9 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
       if (!p.valid) continue;
       c.x = p.x;
       c.y = p.y;
+      // Corners so far out that no screen is near are never drawn (and would not fit the fixed point).
+      constexpr double kFar = double(1 << 24);
+      far_[k] = p.x < -kFar || p.x > kFar || p.y < -kFar || p.y > kFar;
       c.inv_z = static_cast<float>(p.inv_z);
       // 8-bit colour as the tile's 8-byte samples keep it; +1/2 so that >> 13 rounds.
       const glm::vec3 rgb = glm::clamp(ref.color.at(tile.i0 + a, tile.j0 + b), glm::vec3(0.f), glm::vec3(1.f));
@@ -80,7 +87,7 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
       ++counts.samples;
       if (splat) {
         counts.subsamples += 1;
-        add_record(c00, c00, c00, c00, 1, 1, 0);
+        queue_record(k, k, k, k, 1, 1, 0);
         continue;
       }
       const bool has_right = a + 1 < fw_, has_down = b + 1 < fh_;
@@ -102,16 +109,18 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
         if (bottom <= max_edge && rightside <= max_edge) {
           const int nu = factor(std::max(top, bottom)), nv = factor(std::max(left, rightside));
           counts.subsamples += nu * nv;
-          add_record(c00, corners_[k + 1], corners_[k + stride_], c11, nu, nv, 0);
+          queue_record(k, k + 1, k + stride_, k + stride_ + 1, nu, nv, 0);
           continue;
         }
       }
       // Unconnected quad: the top edge (or the sample alone), then the left edge below the sample.
       const int nu = right ? factor(top) : 1, nv = down ? factor(left) : 1;
       counts.subsamples += nu + nv - 1;
-      add_record(c00, right ? corners_[k + 1] : c00, c00, right ? corners_[k + 1] : c00, nu, 1, 0);
-      if (down) add_record(c00, c00, corners_[k + stride_], corners_[k + stride_], 1, nv, 1);
+      const std::size_t k10 = right ? k + 1 : k;
+      queue_record(k, k10, k, k10, nu, 1, 0);
+      if (down) queue_record(k, k, k + stride_, k + stride_, 1, nv, 1);
     }
+  set_up_records();
   return counts;
 }
 
@@ -138,75 +147,79 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
 
 void TileRasterizer::rasterize_reference(Warpbuffer& wb) const { rasterize<Warpbuffer>(wb); }
 
-void TileRasterizer::add_record(const Corner& c00, const Corner& c10, const Corner& c01, const Corner& c11, int nu,
-                                int nv, int first_row) {
-  // Corners so far out that no screen is near are never drawn (and would not fit the fixed point).
-  constexpr double kFar = double(1 << 24);
-  const double x_lo = std::min(std::min(c00.x, c10.x), std::min(c01.x, c11.x));
-  const double x_hi = std::max(std::max(c00.x, c10.x), std::max(c01.x, c11.x));
-  const double y_lo = std::min(std::min(c00.y, c10.y), std::min(c01.y, c11.y));
-  const double y_hi = std::max(std::max(c00.y, c10.y), std::max(c01.y, c11.y));
-  if (x_lo < -kFar || y_lo < -kFar || x_hi > kFar || y_hi > kFar) return;
-  // floor for values known to lie above -bias: truncating a positive value is floor, and
-  // std::floor is a slow emulation on baseline x86-64.
-  auto ifloor = [](double v, double bias) { return std::int32_t(std::int64_t(v + bias) - std::int64_t(bias)); };
+void TileRasterizer::queue_record(std::size_t k00, std::size_t k10, std::size_t k01, std::size_t k11, int nu, int nv,
+                                  int first_row) {
+  if (far_[k00] | far_[k10] | far_[k01] | far_[k11]) return;
   const std::size_t k = nrec_++;
-  const std::int32_t ox = ifloor(c00.x, 2 * kFar), oy = ifloor(c00.y, 2 * kFar);
-  ints_[kOx * cap_ + k] = ox;
-  ints_[kOy * cap_ + k] = oy;
-  floats_[kXlo * cap_ + k] = float(x_lo - ox);
-  floats_[kXhi * cap_ + k] = float(x_hi - ox);
-  floats_[kYlo * cap_ + k] = float(y_lo - oy);
-  floats_[kYhi * cap_ + k] = float(y_hi - oy);
-  // Corners are within 2 max_edge_locations (< 512) of c00: 2^26 in 16.16 is 1024 locations.
-  auto fixed = [&](double v) { return ifloor(v * 65536.0 + 0.5, double(1 << 26)) + (1 << 11); };
-  auto channels = [&](const Corner& c) {
-    SubsampleChannels s;
-    s.x = fixed(c.x - ox);
-    s.y = fixed(c.y - oy);
-    s.r = c.channel[0];
-    s.g = c.channel[1];
-    s.b = c.channel[2];
-    s.z = c.inv_z;
-    return s;
-  };
-  SubsampleChannels p00 = channels(c00), p10 = channels(c10), p01 = channels(c01), p11 = channels(c11);
-  // The z-test key: 1/z pushed back by the quad's magnification (params.hpp, density_bias).
-  const float bias = 1.0f - float(params_.density_bias) * (log2_[nu] + log2_[nv]);
-  p00.z *= bias;
-  p10.z *= bias;
-  p01.z *= bias;
-  p11.z *= bias;
-  const float iu = recip_[nu], iv = recip_[nv], iuv = iu * iv;
-  auto scale = [](std::int64_t v, float f) { return std::int32_t(float(v) * f); };
-  // a - b (- (c - d)), each integer channel scaled by f; z likewise in float.
-  auto diff = [&](const SubsampleChannels& a, const SubsampleChannels& b, const SubsampleChannels* c,
-                  const SubsampleChannels* d, float f) {
-    auto one = [&](std::int32_t SubsampleChannels::*m) {
-      return scale(std::int64_t(a.*m - b.*m) - (c ? std::int64_t(c->*m - d->*m) : 0), f);
-    };
-    SubsampleChannels o;
-    o.x = one(&SubsampleChannels::x);
-    o.y = one(&SubsampleChannels::y);
-    o.r = one(&SubsampleChannels::r);
-    o.g = one(&SubsampleChannels::g);
-    o.b = one(&SubsampleChannels::b);
-    o.z = (c ? (a.z - b.z) - (c->z - d->z) : a.z - b.z) * f;
-    return o;
-  };
-  const SubsampleChannels dl = diff(p01, p00, nullptr, nullptr, iv), step0 = diff(p10, p00, nullptr, nullptr, iu);
-  const SubsampleChannels dstep = diff(p11, p01, &p10, &p00, iuv);
-  SubsampleChannels start = p00, step = step0;
-  for (int l = 0; l < first_row; ++l) {
-    start += dl;
-    step += dstep;
-  }
+  queued_corner_[0 * cap_ + k] = std::int32_t(k00);
+  queued_corner_[1 * cap_ + k] = std::int32_t(k10);
+  queued_corner_[2 * cap_ + k] = std::int32_t(k01);
+  queued_corner_[3 * cap_ + k] = std::int32_t(k11);
+  // The z-test key's scale: 1/z pushed back by the quad's magnification (params.hpp, density_bias).
+  queued_scale_[kBias * cap_ + k] = 1.0f - float(params_.density_bias) * (log2_[nu] + log2_[nv]);
+  queued_scale_[kIu * cap_ + k] = recip_[nu];
+  queued_scale_[kIv * cap_ + k] = recip_[nv];
+  queued_first_row_[k] = first_row;
   ints_[kNu * cap_ + k] = nu;
   ints_[kNv * cap_ + k] = nv - first_row;
-  set_channels(kStart, kStartZ, k, start);
-  set_channels(kDl, kDlZ, k, dl);
-  set_channels(kStep, kStepZ, k, step);
-  set_channels(kDstep, kDstepZ, k, dstep);
+}
+
+// The scalar reference of the quad setup (raster_simd.cpp's SetUpRecords does it a record a lane).
+void TileRasterizer::set_up_records_reference() {
+  const std::size_t n = nrec_, cap = cap_;
+  const std::int32_t* __restrict corner = queued_corner_.data();
+  const float* __restrict scale = queued_scale_.data();
+  const std::int32_t* __restrict first_row = queued_first_row_.data();
+  std::int32_t* __restrict ints = ints_.data();
+  float* __restrict floats = floats_.data();
+  constexpr double kFar = double(1 << 24);
+  // floor for values known to lie in [-bias, bias): truncating a positive value is floor (into
+  // 32 bits: v + bias < 2^31 here), and std::floor is a slow emulation on baseline x86-64.
+  auto ifloor = [](double v, double bias) { return std::int32_t(v + bias) - std::int32_t(bias); };
+  for (std::size_t k = 0; k < n; ++k) {
+    const Corner &c00 = corners_[std::size_t(corner[0 * cap + k])], &c10 = corners_[std::size_t(corner[1 * cap + k])];
+    const Corner &c01 = corners_[std::size_t(corner[2 * cap + k])], &c11 = corners_[std::size_t(corner[3 * cap + k])];
+    const double x00 = c00.x, y00 = c00.y, x10 = c10.x, y10 = c10.y, x01 = c01.x, y01 = c01.y, x11 = c11.x, y11 = c11.y;
+    const double x_lo = std::min(std::min(x00, x10), std::min(x01, x11));
+    const double x_hi = std::max(std::max(x00, x10), std::max(x01, x11));
+    const double y_lo = std::min(std::min(y00, y10), std::min(y01, y11));
+    const double y_hi = std::max(std::max(y00, y10), std::max(y01, y11));
+    const std::int32_t ox = ifloor(x00, 2 * kFar), oy = ifloor(y00, 2 * kFar);
+    ints[kOx * cap + k] = ox;
+    ints[kOy * cap + k] = oy;
+    floats[kXlo * cap + k] = float(x_lo - ox);
+    floats[kXhi * cap + k] = float(x_hi - ox);
+    floats[kYlo * cap + k] = float(y_lo - oy);
+    floats[kYhi * cap + k] = float(y_hi - oy);
+    // Integer channels x, y, r, g, b of the corners; positions in 16.16 relative to (ox, oy).
+    // Corners are within 2 max_edge_locations (< 512) of c00: 2^26 in 16.16 is 1024 locations.
+    auto fixed = [&](double v, std::int32_t o) { return ifloor((v - o) * 65536.0 + 0.5, double(1 << 26)) + (1 << 11); };
+    const std::int32_t p00[5] = {fixed(x00, ox), fixed(y00, oy), c00.channel[0], c00.channel[1], c00.channel[2]};
+    const std::int32_t p10[5] = {fixed(x10, ox), fixed(y10, oy), c10.channel[0], c10.channel[1], c10.channel[2]};
+    const std::int32_t p01[5] = {fixed(x01, ox), fixed(y01, oy), c01.channel[0], c01.channel[1], c01.channel[2]};
+    const std::int32_t p11[5] = {fixed(x11, ox), fixed(y11, oy), c11.channel[0], c11.channel[1], c11.channel[2]};
+    const float bias = scale[kBias * cap + k], iu = scale[kIu * cap + k], iv = scale[kIv * cap + k], iuv = iu * iv;
+    const float z00 = c00.inv_z * bias, z10 = c10.inv_z * bias, z01 = c01.inv_z * bias, z11 = c11.inv_z * bias;
+    // Forward differences of bilinear interpolation: dl = (p01 - p00) / n_v, step = (p10 - p00) / n_u,
+    // dstep = (p11 - p01 - (p10 - p00)) / (n_u n_v), each integer channel scaled in float and
+    // truncated (the differences stay far inside 32 bits), z in float. The left edge below an
+    // unconnected quad's sample starts one row down.
+    const bool down = first_row[k] != 0;
+    for (int ch = 0; ch < 5; ++ch) {
+      const std::int32_t top = p10[ch] - p00[ch];
+      const std::int32_t dl = std::int32_t(float(p01[ch] - p00[ch]) * iv), step = std::int32_t(float(top) * iu);
+      const std::int32_t dstep = std::int32_t(float((p11[ch] - p01[ch]) - top) * iuv);
+      ints[std::size_t(kStart + ch) * cap + k] = down ? p00[ch] + dl : p00[ch];
+      ints[std::size_t(kDl + ch) * cap + k] = dl;
+      ints[std::size_t(kStep + ch) * cap + k] = down ? step + dstep : step;
+      ints[std::size_t(kDstep + ch) * cap + k] = dstep;
+    }
+    const float dl_z = (z01 - z00) * iv, step_z = (z10 - z00) * iu, dstep_z = ((z11 - z01) - (z10 - z00)) * iuv;
+    floats[kStartZ * cap + k] = down ? z00 + dl_z : z00;
+    floats[kDlZ * cap + k] = dl_z;
+    floats[kStepZ * cap + k] = down ? step_z + dstep_z : step_z;
+    floats[kDstepZ * cap + k] = dstep_z;
+  }
 }
 
 }  // namespace we::ibrw

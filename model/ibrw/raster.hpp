@@ -100,6 +100,11 @@ class TileRasterizer {
   TileWarpCounts warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                       const std::uint8_t* mask, const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
 
+  // Which quad setup warp() runs: nullptr for the best SIMD target (the default), one of
+  // simd_targets() by name, or "reference" for the scalar reference; all set up the same records
+  // bit for bit. Throws std::invalid_argument for a target this processor does not run.
+  void set_warp_target(const char* target);
+
   // Rasterizes the last warped tile into a sink: anything with x0(), y0(), width(), height() (its
   // extent in global locations) and span<checked>(p, d, n), n subsamples from p stepping by d,
   // `checked` when some may fall outside. This is the scalar reference.
@@ -118,6 +123,8 @@ class TileRasterizer {
     std::int32_t channel[3] = {};  // 8.13 fixed-point colour, SubsampleChannels' r, g, b
     bool valid = false;
   };
+  // The SIMD setup gathers corner fields as doubles (x, y) and as 32-bit words (the rest).
+  static constexpr std::size_t kCornerDoubles = 5, kCornerWords = 10, kInvZWord = 4, kChannelWord = 5;
   int footprint_width() const { return fw_; }
   int footprint_height() const { return fh_; }
   const Corner& corner(int a, int b) const { return corners_[std::size_t(b) * stride_ + a]; }
@@ -134,6 +141,7 @@ class TileRasterizer {
   // (ox, oy): the integer location the channels are relative to; channels x, y, r, g, b.
   enum FloatField { kXlo, kXhi, kYlo, kYhi, kStartZ, kDlZ, kStepZ, kDstepZ, kFloatFields };
   // The corners' bounds relative to (ox, oy), and the z channel of start, dl, step, dstep.
+  enum QueuedScale { kBias, kIu, kIv, kQueuedScales };  // a queued record's key scale, 1 / n_u, 1 / n_v
   std::size_t records() const { return nrec_; }
   std::size_t record_capacity() const { return cap_; }
   const std::int32_t* record_ints() const { return ints_.data(); }
@@ -144,26 +152,29 @@ class TileRasterizer {
     const std::int32_t* i = &ints_[std::size_t(int_field) * cap_ + k];
     return {i[0], i[cap_], i[2 * cap_], i[3 * cap_], i[4 * cap_], floats_[std::size_t(float_field) * cap_ + k]};
   }
-  void set_channels(int int_field, int float_field, std::size_t k, const SubsampleChannels& c) {
-    std::int32_t* i = &ints_[std::size_t(int_field) * cap_ + k];
-    i[0] = c.x;
-    i[cap_] = c.y;
-    i[2 * cap_] = c.r;
-    i[3 * cap_] = c.g;
-    i[4 * cap_] = c.b;
-    floats_[std::size_t(float_field) * cap_ + k] = c.z;
-  }
   std::int32_t int_at(int field, std::size_t k) const { return ints_[std::size_t(field) * cap_ + k]; }
   float float_at(int field, std::size_t k) const { return floats_[std::size_t(field) * cap_ + k]; }
 
-  void add_record(const Corner& c00, const Corner& c10, const Corner& c01, const Corner& c11, int nu, int nv,
-                  int first_row);
+  // Queues a record of four footprint corners (indices into corners_) with its interpolation
+  // factors; set_up_records() then computes every queued record's fields at once.
+  void queue_record(std::size_t k00, std::size_t k10, std::size_t k01, std::size_t k11, int nu, int nv,
+                    int first_row);
+  void set_up_records();            // by the target set_warp_target chose (raster_simd.cpp)
+  void set_up_records_reference();  // the scalar reference
 
   KernelParams params_;
+  static constexpr int kBestTarget = -1, kReferenceSetUp = -2;
+  int warp_target_ = kBestTarget;  // or an index into raster_simd.cpp's compiled targets
   int stride_ = 0, fw_ = 0, fh_ = 0;
   std::vector<double> d_;
   std::vector<WarpedPoint> warped_;
   std::vector<Corner> corners_;
+  std::vector<std::uint8_t> far_;  // a footprint corner so far out that no record of it is drawn
+  // Queued records, structure of arrays like ints_ and floats_ (field f of record k at f * cap_ + k),
+  // so that set_up_records() steps through them in lockstep: the corners (indices into corners_;
+  // field q = 0, 1, 2, 3 for c00, c10, c01, c11), the key scale, 1 / n_u, 1 / n_v, the first row.
+  std::vector<std::int32_t> queued_corner_, queued_first_row_;
+  std::vector<float> queued_scale_;
   std::vector<std::int32_t> ints_;  // sized once for the largest tile; the first nrec_ of each field are live
   std::vector<float> floats_;
   std::size_t cap_ = 0, nrec_ = 0;

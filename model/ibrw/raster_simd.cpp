@@ -13,6 +13,7 @@
 
 #include "model/ibrw/raster.hpp"
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -26,12 +27,25 @@ struct Target {
   std::uint32_t* payload;
   std::int32_t x0, y0, width, height;
 };
+// The queued records the quad setup reads, the footprint's corners they index (as doubles and as
+// 32-bit words), and the record fields it writes (raster.hpp).
+struct SetUpArrays {
+  const std::int32_t* corner;
+  const float* scale;
+  const std::int32_t* first_row;
+  const double* corner_doubles;
+  const float* corner_floats;
+  const std::int32_t* corner_ints;
+  std::int32_t* ints;
+  float* floats;
+};
 }  // namespace we::ibrw::simd
 #endif
 
 HWY_BEFORE_NAMESPACE();
 namespace we::ibrw::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+using simd::SetUpArrays;
 using simd::Target;
 
 // Records [0, n) of the arrays (field stride cap) into the warpbuffer; returns the arrivals.
@@ -148,6 +162,83 @@ std::int64_t RasterizeRecords(const std::int32_t* ints, const float* floats, std
   return arrivals;
 }
 
+// The quad setup (TileRasterizer::set_up_records, the scalar reference) of records [0, n), a
+// record a lane: its corners gathered from the footprint, doubles for positions, the same lanes'
+// 32-bit channels in half vectors. Each lane
+// does the reference's operations in its order (std::min(a, b) is Min(b, a): the same operand
+// wins at +0 against -0), so the fields are the reference's bit for bit. The queued arrays and the
+// records hold whole vectors (capacity a multiple of 16), so the last vector runs past n freely.
+void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
+  using T = TileRasterizer;
+  const hn::ScalableTag<double> dd;
+  const hn::Rebind<std::int32_t, decltype(dd)> di;
+  const hn::Rebind<float, decltype(dd)> df;
+  using VD = hn::Vec<decltype(dd)>;
+  using VI = hn::Vec<decltype(di)>;
+  const std::size_t N = hn::Lanes(dd);
+  const VD far2 = hn::Set(dd, 2.0 * double(1 << 24)), fix_bias = hn::Set(dd, double(1 << 26));
+  const VD fix_scale = hn::Set(dd, 65536.0), half = hn::Set(dd, 0.5);
+  const VI far2_i = hn::Set(di, 2 << 24), fix_off = hn::Set(di, (1 << 11) - (1 << 26));
+  using T64 = hn::Rebind<std::int64_t, decltype(dd)>;
+  const T64 d64;
+  const auto five = hn::Set(d64, std::int64_t(T::kCornerDoubles));
+  const VI ten = hn::Set(di, std::int32_t(T::kCornerWords));
+  for (std::size_t k = 0; k < n; k += N) {
+    // Corner q's fields, gathered: its index into the footprint from the queue.
+    VI word[4];
+    hn::Vec<decltype(d64)> dbl[4];
+    for (int q = 0; q < 4; ++q) {
+      const VI idx = hn::LoadU(di, a.corner + std::size_t(q) * cap + k);
+      word[q] = hn::Mul(idx, ten);
+      dbl[q] = hn::Mul(hn::PromoteTo(d64, idx), five);
+    }
+    auto gx = [&](int q) { return hn::GatherIndex(dd, a.corner_doubles, dbl[q]); };
+    auto gy = [&](int q) { return hn::GatherIndex(dd, a.corner_doubles + 1, dbl[q]); };
+    const VD x00 = gx(0), y00 = gy(0), x10 = gx(1), y10 = gy(1), x01 = gx(2), y01 = gy(2), x11 = gx(3), y11 = gy(3);
+    const VD x_lo = hn::Min(hn::Min(x11, x01), hn::Min(x10, x00)), x_hi = hn::Max(hn::Max(x11, x01), hn::Max(x10, x00));
+    const VD y_lo = hn::Min(hn::Min(y11, y01), hn::Min(y10, y00)), y_hi = hn::Max(hn::Max(y11, y01), hn::Max(y10, y00));
+    const VI ox = hn::Sub(hn::DemoteTo(di, hn::Add(x00, far2)), far2_i);
+    const VI oy = hn::Sub(hn::DemoteTo(di, hn::Add(y00, far2)), far2_i);
+    hn::StoreU(ox, di, a.ints + T::kOx * cap + k);
+    hn::StoreU(oy, di, a.ints + T::kOy * cap + k);
+    const VD oxd = hn::PromoteTo(dd, ox), oyd = hn::PromoteTo(dd, oy);
+    hn::StoreU(hn::DemoteTo(df, hn::Sub(x_lo, oxd)), df, a.floats + T::kXlo * cap + k);
+    hn::StoreU(hn::DemoteTo(df, hn::Sub(x_hi, oxd)), df, a.floats + T::kXhi * cap + k);
+    hn::StoreU(hn::DemoteTo(df, hn::Sub(y_lo, oyd)), df, a.floats + T::kYlo * cap + k);
+    hn::StoreU(hn::DemoteTo(df, hn::Sub(y_hi, oyd)), df, a.floats + T::kYhi * cap + k);
+    auto fixed = [&](const VD& v, const VD& o) {
+      return hn::Add(hn::DemoteTo(di, hn::Add(hn::Add(hn::Mul(hn::Sub(v, o), fix_scale), half), fix_bias)), fix_off);
+    };
+    auto colour = [&](int q, int ch) { return hn::GatherIndex(di, a.corner_ints + T::kChannelWord + ch, word[q]); };
+    const VI p00[5] = {fixed(x00, oxd), fixed(y00, oyd), colour(0, 0), colour(0, 1), colour(0, 2)};
+    const VI p10[5] = {fixed(x10, oxd), fixed(y10, oyd), colour(1, 0), colour(1, 1), colour(1, 2)};
+    const VI p01[5] = {fixed(x01, oxd), fixed(y01, oyd), colour(2, 0), colour(2, 1), colour(2, 2)};
+    const VI p11[5] = {fixed(x11, oxd), fixed(y11, oyd), colour(3, 0), colour(3, 1), colour(3, 2)};
+    auto scale = [&](int f) { return hn::LoadU(df, a.scale + std::size_t(f) * cap + k); };
+    const auto bias = scale(T::kBias), iu = scale(T::kIu), iv = scale(T::kIv), iuv = hn::Mul(iu, iv);
+    auto qz = [&](int q) { return hn::Mul(hn::GatherIndex(df, a.corner_floats + T::kInvZWord, word[q]), bias); };
+    const auto z00 = qz(0), z10 = qz(1), z01 = qz(2), z11 = qz(3);
+    const auto down = hn::Ne(hn::LoadU(di, a.first_row + k), hn::Zero(di));
+    for (int ch = 0; ch < 5; ++ch) {
+      const VI top = hn::Sub(p10[ch], p00[ch]);
+      const VI dl = hn::ConvertTo(di, hn::Mul(hn::ConvertTo(df, hn::Sub(p01[ch], p00[ch])), iv));
+      const VI step = hn::ConvertTo(di, hn::Mul(hn::ConvertTo(df, top), iu));
+      const VI dstep = hn::ConvertTo(di, hn::Mul(hn::ConvertTo(df, hn::Sub(hn::Sub(p11[ch], p01[ch]), top)), iuv));
+      hn::StoreU(hn::IfThenElse(down, hn::Add(p00[ch], dl), p00[ch]), di, a.ints + std::size_t(T::kStart + ch) * cap + k);
+      hn::StoreU(dl, di, a.ints + std::size_t(T::kDl + ch) * cap + k);
+      hn::StoreU(hn::IfThenElse(down, hn::Add(step, dstep), step), di, a.ints + std::size_t(T::kStep + ch) * cap + k);
+      hn::StoreU(dstep, di, a.ints + std::size_t(T::kDstep + ch) * cap + k);
+    }
+    const auto fdown = hn::RebindMask(df, down);
+    const auto dl_z = hn::Mul(hn::Sub(z01, z00), iv), step_z = hn::Mul(hn::Sub(z10, z00), iu);
+    const auto dstep_z = hn::Mul(hn::Sub(hn::Sub(z11, z01), hn::Sub(z10, z00)), iuv);
+    hn::StoreU(hn::IfThenElse(fdown, hn::Add(z00, dl_z), z00), df, a.floats + T::kStartZ * cap + k);
+    hn::StoreU(dl_z, df, a.floats + T::kDlZ * cap + k);
+    hn::StoreU(hn::IfThenElse(fdown, hn::Add(step_z, dstep_z), step_z), df, a.floats + T::kStepZ * cap + k);
+    hn::StoreU(dstep_z, df, a.floats + T::kDstepZ * cap + k);
+  }
+}
+
 }  // namespace we::ibrw::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -157,10 +248,12 @@ namespace we::ibrw {
 namespace {
 
 using Kernel = std::int64_t (*)(const std::int32_t*, const float*, std::size_t, std::size_t, simd::Target);
+using SetUp = void (*)(const simd::SetUpArrays&, std::size_t, std::size_t);
 
 struct Compiled {
   SimdTarget target;
   Kernel kernel;
+  SetUp set_up;
   bool supported;
 };
 
@@ -170,25 +263,40 @@ const std::vector<Compiled>& compiled() {
     __builtin_cpu_init();
     std::vector<Compiled> c;
 #if HWY_TARGETS & HWY_AVX3
-    c.push_back({{"AVX3"}, &N_AVX3::RasterizeRecords,
+    c.push_back({{"AVX3"}, &N_AVX3::RasterizeRecords, &N_AVX3::SetUpRecords,
                  __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
                      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2")});
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    c.push_back({{"AVX2"}, &N_AVX2::RasterizeRecords,
+    c.push_back({{"AVX2"}, &N_AVX2::RasterizeRecords, &N_AVX2::SetUpRecords,
                  __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
                      __builtin_cpu_supports("bmi2")});
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    c.push_back({{"SSE4"}, &N_SSE4::RasterizeRecords,
+    c.push_back({{"SSE4"}, &N_SSE4::RasterizeRecords, &N_SSE4::SetUpRecords,
                  __builtin_cpu_supports("sse4.2") && __builtin_cpu_supports("ssse3") &&
                      __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("aes")});
 #endif
-    c.push_back({{hwy::TargetName(HWY_STATIC_TARGET)}, &HWY_STATIC_DISPATCH(RasterizeRecords), true});
+    c.push_back({{hwy::TargetName(HWY_STATIC_TARGET)}, &HWY_STATIC_DISPATCH(RasterizeRecords),
+                 &HWY_STATIC_DISPATCH(SetUpRecords), true});
     return c;
   }();
   return all;
+}
+
+// The best supported target, or the one named (std::invalid_argument when this processor has none
+// of that name; `what` names the caller).
+const Compiled& chosen(const char* target, const char* what) {
+  static const Compiled& best = [] () -> const Compiled& {
+    for (const Compiled& c : compiled())
+      if (c.supported) return c;
+    return compiled().back();
+  }();
+  if (!target) return best;
+  for (const Compiled& c : compiled())
+    if (c.supported && std::string_view(c.target.name) == target) return c;
+  throw std::invalid_argument(std::string(what) + ": no SIMD target " + target + " here");
 }
 
 }  // namespace
@@ -200,19 +308,37 @@ std::vector<SimdTarget> simd_targets() {
   return out;
 }
 
-void TileRasterizer::rasterize(Warpbuffer& wb, const char* target) const {
-  static const Kernel best = [] {
-    for (const Compiled& c : compiled())
-      if (c.supported) return c.kernel;
-    return compiled().back().kernel;
-  }();
-  Kernel kernel = best;
-  if (target) {
-    kernel = nullptr;
-    for (const Compiled& c : compiled())
-      if (c.supported && std::string_view(c.target.name) == target) kernel = c.kernel;
-    if (!kernel) throw std::invalid_argument(std::string("rasterize: no SIMD target ") + target + " here");
+void TileRasterizer::set_warp_target(const char* target) {
+  if (!target) {
+    warp_target_ = kBestTarget;
+  } else if (std::string_view(target) == "reference") {
+    warp_target_ = kReferenceSetUp;
+  } else {
+    warp_target_ = int(&chosen(target, "set_warp_target") - compiled().data());
   }
+}
+
+void TileRasterizer::set_up_records() {
+  if (warp_target_ == kReferenceSetUp) {
+    set_up_records_reference();
+    return;
+  }
+  static const SetUp best = chosen(nullptr, "warp").set_up;
+  const SetUp set_up = warp_target_ == kBestTarget ? best : compiled()[std::size_t(warp_target_)].set_up;
+  static_assert(sizeof(Corner) == kCornerDoubles * sizeof(double) && offsetof(Corner, x) == 0 &&
+                    offsetof(Corner, y) == sizeof(double) && offsetof(Corner, inv_z) == kInvZWord * 4 &&
+                    offsetof(Corner, channel) == kChannelWord * 4,
+                "the SIMD setup's gathers assume this corner layout");
+  const auto* base = reinterpret_cast<const unsigned char*>(corners_.data());
+  set_up({queued_corner_.data(), queued_scale_.data(), queued_first_row_.data(),
+          reinterpret_cast<const double*>(base), reinterpret_cast<const float*>(base),
+          reinterpret_cast<const std::int32_t*>(base), ints_.data(), floats_.data()},
+         cap_, nrec_);
+}
+
+void TileRasterizer::rasterize(Warpbuffer& wb, const char* target) const {
+  static const Kernel best = chosen(nullptr, "rasterize").kernel;
+  const Kernel kernel = target ? chosen(target, "rasterize").kernel : best;
   if (nrec_ == 0 || wb.width() <= 0 || wb.height() <= 0) return;
   const simd::Target t{wb.inv_z_data(), wb.payload_data(), wb.x0(), wb.y0(), wb.width(), wb.height()};
   wb.add_arrivals(kernel(ints_.data(), floats_.data(), cap_, nrec_, t));

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "model/ibrw/raster.hpp"
@@ -330,6 +331,60 @@ TEST_CASE("ibrw raster: the SIMD path leaves the reference's warpbuffer bit for 
   std::printf("\n");
   CHECK(compared > 100000);
   CHECK(stored > 10000);
+}
+
+TEST_CASE("ibrw raster: the SIMD quad setup makes the reference's records bit for bit, on every target", "[ibrw][raster]") {
+  // Textured planes and a two-depth step (disocclusions: edge records, left edges one row down),
+  // random desired cameras from minification to 8x magnification and some behind the plane's
+  // horizon (corners culled), whole tiles and masked ones, forward and splat: every record field of
+  // every target's setup against the scalar reference's, bit for bit.
+  const test::Scene plane = test::ground_plane(), step = test::two_depth_step();
+  const DepthImage refs[2] = {render_analytic(plane, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5),
+                              render_analytic(step, Camera::look_at(96, 80, 70, {0, 0, 0}, {1, 0, 0}), 0.5)};
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> U(-1, 1);
+  std::vector<std::uint8_t> mask(256);
+  for (std::size_t k = 0; k < mask.size(); ++k) mask[k] = k % 3 != 0;
+  std::int64_t records = 0, edge_records = 0;
+  for (const SimdTarget& target : simd_targets()) {
+    INFO("target " << target.name);
+    for (int trial = 0; trial < 16; ++trial) {
+      KernelParams p;
+      if (trial % 4 == 3) p.reconstruction = Reconstruction::splat;
+      const DepthImage& ref = refs[trial % 2];
+      const double fov = 70 / std::pow(8.0, 0.5 + 0.5 * U(rng));
+      const glm::dvec3 eye = trial % 2 == 0 ? glm::dvec3(0.2 * U(rng), 0.2 * U(rng), 2 + 0.2 * U(rng))
+                                            : glm::dvec3(0.1 * U(rng), 0.2 * U(rng), 0.1 * U(rng));
+      const glm::dvec3 at = glm::dvec3(trial % 2 == 0 ? 3 : 1, 0.3 * U(rng), 0.5 * U(rng));
+      const Camera des = Camera::look_at(72, 60, fov, eye, at);
+      const WarpTransform wt = WarpTransform::between(ref.camera, des, 2);
+      TileRasterizer simd(p), scalar(p);
+      simd.set_warp_target(target.name);
+      scalar.set_warp_target("reference");
+      for (int j0 = 0; j0 < ref.height(); j0 += 16)
+        for (int i0 = 0; i0 < ref.width(); i0 += 16)
+          for (const std::uint8_t* m : {static_cast<const std::uint8_t*>(nullptr), static_cast<const std::uint8_t*>(mask.data())}) {
+            const TileWarpCounts a = simd.warp(ref, {i0, j0, 16}, wt, m), b = scalar.warp(ref, {i0, j0, 16}, wt, m);
+            REQUIRE(a.subsamples == b.subsamples);
+            REQUIRE(simd.records() == scalar.records());
+            const std::size_t n = simd.records(), cs = simd.record_capacity(), cr = scalar.record_capacity();
+            for (int f = 0; f < TileRasterizer::kIntFields; ++f)
+              REQUIRE(std::memcmp(simd.record_ints() + f * cs, scalar.record_ints() + f * cr, n * 4) == 0);
+            for (int f = 0; f < TileRasterizer::kFloatFields; ++f)
+              REQUIRE(std::memcmp(simd.record_floats() + f * cs, scalar.record_floats() + f * cr, n * 4) == 0);
+            records += std::int64_t(n);
+            for (std::size_t k = 0; k < n; ++k)
+              edge_records += scalar.record_ints()[TileRasterizer::kNv * cr + k] == 1 ||
+                              scalar.record_ints()[TileRasterizer::kNu * cr + k] == 1;
+          }
+    }
+  }
+  std::printf("SIMD quad setup against scalar: %lld records compared (%lld edges or points)\n", (long long)records,
+              (long long)edge_records);
+  CHECK(records > 20000);
+  CHECK(edge_records > 1000);
+  TileRasterizer r(KernelParams{});
+  CHECK_THROWS_AS(r.set_warp_target("no such target"), std::invalid_argument);
 }
 
 TEST_CASE("ibrw raster: one warp gives the counts and the regions the tile's samples land in", "[ibrw][raster]") {
