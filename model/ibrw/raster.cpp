@@ -22,7 +22,6 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
     stride_ = stride;
     const std::size_t n = std::size_t(stride) * stride;
     d_.resize(n);
-    warped_.resize(n);
     corners_.resize(n);
     far_.resize(n);
     // At most two records a sample, rounded up to whole vectors of the widest SIMD target.
@@ -43,27 +42,27 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
 
   for (int b = 0; b < fh_; ++b)
     for (int a = 0; a < fw_; ++a) d_[std::size_t(b) * stride_ + a] = disparity_of(ref.z(tile.i0 + a, tile.j0 + b));
-  warp_grid(w, tile.i0 + 0.5, tile.j0 + 0.5, fw_, fh_, d_.data(), stride_, params_.hither, warped_.data());
-  for (int b = 0; b < fh_; ++b)
-    for (int a = 0; a < fw_; ++a) {
-      const std::size_t k = std::size_t(b) * stride_ + a;
-      const WarpedPoint& p = warped_[k];
-      Corner& c = corners_[k];
-      c.valid = p.valid;
-      if (!p.valid) continue;
-      c.x = p.x;
-      c.y = p.y;
-      // Corners so far out that no screen is near are never drawn (and would not fit the fixed point).
-      constexpr double kFar = double(1 << 24);
-      far_[k] = p.x < -kFar || p.x > kFar || p.y < -kFar || p.y > kFar;
-      c.inv_z = static_cast<float>(p.inv_z);
-      // 8-bit colour as the tile's 8-byte samples keep it; +1/2 so that >> 13 rounds.
-      const glm::vec3 rgb = glm::clamp(ref.color.at(tile.i0 + a, tile.j0 + b), glm::vec3(0.f), glm::vec3(1.f));
-      auto fix = [](float v) { return std::int64_t((v * 255.0f + 0.5f) * 8192.0f + 0.5f) - 1; };  // v >= 0
-      c.channel[0] = std::int32_t(fix(rgb.r));
-      c.channel[1] = std::int32_t(fix(rgb.g));
-      c.channel[2] = std::int32_t(fix(rgb.b));
-    }
+  warp_grid_each(w, tile.i0 + 0.5, tile.j0 + 0.5, fw_, fh_, d_.data(), stride_, params_.hither,
+                 [&](int a, int b, const WarpedPoint& p) {
+                   const std::size_t k = std::size_t(b) * stride_ + a;
+                   Corner& c = corners_[k];
+                   c.valid = p.valid;
+                   if (!p.valid) return;
+                   c.x = p.x;
+                   c.y = p.y;
+                   // Corners so far out that no screen is near are never drawn (and would not fit the
+                   // fixed point): x or y below -kFar or above kFar.
+                   constexpr double kFar = double(1 << 24);
+                   far_[k] = std::max(std::fabs(p.x), std::fabs(p.y)) > kFar;
+                   c.inv_z = static_cast<float>(p.inv_z);
+                   // 8-bit colour as the tile's 8-byte samples keep it; +1/2 so that >> 13 rounds.
+                   const glm::vec3 rgb =
+                       glm::clamp(ref.color.at(tile.i0 + a, tile.j0 + b), glm::vec3(0.f), glm::vec3(1.f));
+                   auto fix = [](float v) { return std::int64_t((v * 255.0f + 0.5f) * 8192.0f + 0.5f) - 1; };  // v >= 0
+                   c.channel[0] = std::int32_t(fix(rgb.r));
+                   c.channel[1] = std::int32_t(fix(rgb.g));
+                   c.channel[2] = std::int32_t(fix(rgb.b));
+                 });
 
   const bool splat = params_.reconstruction == Reconstruction::splat;
   // Factors are bytes and the setup's fixed point assumes short edges: at most 255 locations.

@@ -167,7 +167,6 @@ class TileRasterizer {
   int warp_target_ = kBestTarget;  // or an index into raster_simd.cpp's compiled targets
   int stride_ = 0, fw_ = 0, fh_ = 0;
   std::vector<double> d_;
-  std::vector<WarpedPoint> warped_;
   std::vector<Corner> corners_;
   std::vector<std::uint8_t> far_;  // a footprint corner so far out that no record of it is drawn
   // Queued records, structure of arrays like ints_ and floats_ (field f of record k at f * cap_ + k),

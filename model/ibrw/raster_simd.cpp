@@ -181,7 +181,7 @@ void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
   const VI far2_i = hn::Set(di, 2 << 24), fix_off = hn::Set(di, (1 << 11) - (1 << 26));
   using T64 = hn::Rebind<std::int64_t, decltype(dd)>;
   const T64 d64;
-  const auto five = hn::Set(d64, std::int64_t(T::kCornerDoubles));
+  const VI five = hn::Set(di, std::int32_t(T::kCornerDoubles));
   const VI ten = hn::Set(di, std::int32_t(T::kCornerWords));
   for (std::size_t k = 0; k < n; k += N) {
     // Corner q's fields, gathered: its index into the footprint from the queue.
@@ -190,7 +190,7 @@ void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
     for (int q = 0; q < 4; ++q) {
       const VI idx = hn::LoadU(di, a.corner + std::size_t(q) * cap + k);
       word[q] = hn::Mul(idx, ten);
-      dbl[q] = hn::Mul(hn::PromoteTo(d64, idx), five);
+      dbl[q] = hn::PromoteTo(d64, hn::Mul(idx, five));
     }
     auto gx = [&](int q) { return hn::GatherIndex(dd, a.corner_doubles, dbl[q]); };
     auto gy = [&](int q) { return hn::GatherIndex(dd, a.corner_doubles + 1, dbl[q]); };
@@ -210,25 +210,26 @@ void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
       return hn::Add(hn::DemoteTo(di, hn::Add(hn::Add(hn::Mul(hn::Sub(v, o), fix_scale), half), fix_bias)), fix_off);
     };
     auto colour = [&](int q, int ch) { return hn::GatherIndex(di, a.corner_ints + T::kChannelWord + ch, word[q]); };
-    const VI p00[5] = {fixed(x00, oxd), fixed(y00, oyd), colour(0, 0), colour(0, 1), colour(0, 2)};
-    const VI p10[5] = {fixed(x10, oxd), fixed(y10, oyd), colour(1, 0), colour(1, 1), colour(1, 2)};
-    const VI p01[5] = {fixed(x01, oxd), fixed(y01, oyd), colour(2, 0), colour(2, 1), colour(2, 2)};
-    const VI p11[5] = {fixed(x11, oxd), fixed(y11, oyd), colour(3, 0), colour(3, 1), colour(3, 2)};
     auto scale = [&](int f) { return hn::LoadU(df, a.scale + std::size_t(f) * cap + k); };
     const auto bias = scale(T::kBias), iu = scale(T::kIu), iv = scale(T::kIv), iuv = hn::Mul(iu, iv);
     auto qz = [&](int q) { return hn::Mul(hn::GatherIndex(df, a.corner_floats + T::kInvZWord, word[q]), bias); };
     const auto z00 = qz(0), z10 = qz(1), z01 = qz(2), z11 = qz(3);
     const auto down = hn::Ne(hn::LoadU(di, a.first_row + k), hn::Zero(di));
-    for (int ch = 0; ch < 5; ++ch) {
-      const VI top = hn::Sub(p10[ch], p00[ch]);
-      const VI dl = hn::ConvertTo(di, hn::Mul(hn::ConvertTo(df, hn::Sub(p01[ch], p00[ch])), iv));
+    auto channel = [&](int ch, const VI& c00, const VI& c10, const VI& c01, const VI& c11) {
+      const VI top = hn::Sub(c10, c00);
+      const VI dl = hn::ConvertTo(di, hn::Mul(hn::ConvertTo(df, hn::Sub(c01, c00)), iv));
       const VI step = hn::ConvertTo(di, hn::Mul(hn::ConvertTo(df, top), iu));
-      const VI dstep = hn::ConvertTo(di, hn::Mul(hn::ConvertTo(df, hn::Sub(hn::Sub(p11[ch], p01[ch]), top)), iuv));
-      hn::StoreU(hn::IfThenElse(down, hn::Add(p00[ch], dl), p00[ch]), di, a.ints + std::size_t(T::kStart + ch) * cap + k);
+      const VI dstep = hn::ConvertTo(di, hn::Mul(hn::ConvertTo(df, hn::Sub(hn::Sub(c11, c01), top)), iuv));
+      hn::StoreU(hn::IfThenElse(down, hn::Add(c00, dl), c00), di, a.ints + std::size_t(T::kStart + ch) * cap + k);
       hn::StoreU(dl, di, a.ints + std::size_t(T::kDl + ch) * cap + k);
       hn::StoreU(hn::IfThenElse(down, hn::Add(step, dstep), step), di, a.ints + std::size_t(T::kStep + ch) * cap + k);
       hn::StoreU(dstep, di, a.ints + std::size_t(T::kDstep + ch) * cap + k);
-    }
+    };
+    channel(0, fixed(x00, oxd), fixed(x10, oxd), fixed(x01, oxd), fixed(x11, oxd));
+    channel(1, fixed(y00, oyd), fixed(y10, oyd), fixed(y01, oyd), fixed(y11, oyd));
+    channel(2, colour(0, 0), colour(1, 0), colour(2, 0), colour(3, 0));
+    channel(3, colour(0, 1), colour(1, 1), colour(2, 1), colour(3, 1));
+    channel(4, colour(0, 2), colour(1, 2), colour(2, 2), colour(3, 2));
     const auto fdown = hn::RebindMask(df, down);
     const auto dl_z = hn::Mul(hn::Sub(z01, z00), iv), step_z = hn::Mul(hn::Sub(z10, z00), iu);
     const auto dstep_z = hn::Mul(hn::Sub(hn::Sub(z11, z01), hn::Sub(z10, z00)), iuv);

@@ -17,16 +17,7 @@ WarpTransform WarpTransform::between(const Camera& reference, const Camera& desi
 
 void warp_grid(const WarpTransform& w, double u0, double v0, int nx, int ny, const double* d, int stride,
                double hither, WarpedPoint* out) {
-  const glm::dvec3 du = w.A[0];  // glm is column-major: A[0] is the first column
-  const glm::dvec3 dv = w.A[1];
-  glm::dvec3 row = w.A * glm::dvec3(u0, v0, 1.0);
-  for (int j = 0; j < ny; ++j, row += dv) {
-    glm::dvec3 ax = row;
-    for (int i = 0; i < nx; ++i, ax += du) {
-      const double di = d[j * stride + i];
-      out[j * stride + i] = finish_warp(ax + di * w.b, di, hither);
-    }
-  }
+  warp_grid_each(w, u0, v0, nx, ny, d, stride, hither, [=](int i, int j, const WarpedPoint& p) { out[j * stride + i] = p; });
 }
 
 }  // namespace we::ibrw

@@ -58,7 +58,22 @@ inline WarpedPoint warp_point(const WarpTransform& w, double u, double v, double
 
 // Incremental form over a grid of nx x ny reference samples whose first sample centre is (u0, v0):
 // along a row h grows by A's first column, from row to row by its second; only d b is per sample.
-// `d` and `out` are row-major with row stride `stride` (>= nx).
+// `d` is row-major with row stride `stride` (>= nx); emit(i, j, p) receives sample (i, j)'s warp.
+template <class Emit>
+void warp_grid_each(const WarpTransform& w, double u0, double v0, int nx, int ny, const double* d, int stride,
+                    double hither, Emit&& emit) {
+  const glm::dvec3 du = w.A[0];  // glm is column-major: A[0] is the first column
+  const glm::dvec3 dv = w.A[1];
+  glm::dvec3 row = w.A * glm::dvec3(u0, v0, 1.0);
+  for (int j = 0; j < ny; ++j, row += dv) {
+    glm::dvec3 ax = row;
+    for (int i = 0; i < nx; ++i, ax += du) {
+      const double di = d[j * stride + i];
+      emit(i, j, finish_warp(ax + di * w.b, di, hither));
+    }
+  }
+}
+// The same into `out` (row stride `stride`).
 void warp_grid(const WarpTransform& w, double u0, double v0, int nx, int ny, const double* d, int stride,
                double hither, WarpedPoint* out);
 
