@@ -19,7 +19,9 @@ using namespace we::ibrw;
 
 namespace {
 
-// What each kernel processed in this process, every call counted (the setup's too).
+// What each kernel processed in this process, every call counted (the setup's too). Threads sum
+// into a LocalTally and add it here once a benchmark run, after the timed loop: an atomic add a tile
+// would put one cache line shared by both threads on the hot path of the two-thread runs.
 struct Tally {
   std::atomic<std::int64_t> samples{0}, subsamples{0}, pixels{0};
   void add(std::int64_t a, std::int64_t b, std::int64_t c = 0) {
@@ -30,9 +32,19 @@ struct Tally {
 };
 Tally tally_box, tally_warp, tally_rasterize, tally_reference, tally_reconstruct;
 
-TileWarpCounts counted_warp(TileRasterizer& r, const DepthImage& ref, const TileCoord& t, const WarpTransform& w) {
+struct LocalTally {
+  std::int64_t samples = 0, subsamples = 0;
+  void add(const TileWarpCounts& c) {
+    samples += c.samples;
+    subsamples += c.subsamples;
+  }
+  void add_to(Tally& t) const { t.add(samples, subsamples); }
+};
+
+TileWarpCounts counted_warp(TileRasterizer& r, const DepthImage& ref, const TileCoord& t, const WarpTransform& w,
+                            LocalTally& warped) {
   const TileWarpCounts c = r.warp(ref, t, w);
-  tally_warp.add(c.samples, c.subsamples);
+  warped.add(c);
   return c;
 }
 
@@ -58,6 +70,7 @@ const Setup& setup() {
     s.layout = RegionLayout::of(s.desired.width(), s.desired.height(), s.params);
     const WarpbufferBox core = s.layout.core(0, 0);
     TileRasterizer r(s.params);
+    LocalTally warped;
     std::int64_t samples = 0, subsamples = 0;
     for (int j0 = 0; j0 < s.ref.height(); j0 += 16)
       for (int i0 = 0; i0 < s.ref.width(); i0 += 16) {
@@ -67,10 +80,11 @@ const Setup& setup() {
         tally_box.add(16 * 16, 0);
         if (b.empty() || b.x1 <= core.x0 || b.x0 >= core.x1 || b.y1 <= core.y0 || b.y0 >= core.y1) continue;
         s.tiles.push_back(t);
-        const TileWarpCounts c = counted_warp(r, s.ref, t, s.w);
+        const TileWarpCounts c = counted_warp(r, s.ref, t, s.w, warped);
         samples += c.samples;
         subsamples += c.subsamples;
       }
+    warped.add_to(tally_warp);
     s.n = double(subsamples) / double(samples);
     return s;
   }();
@@ -91,21 +105,21 @@ void BM_WarpAndRasterize(benchmark::State& state) {
   const Setup& s = setup();
   TileRasterizer r(s.params);  // per thread: its own scratch and warpbuffer
   Warpbuffer wb;
-  std::int64_t samples = 0, subsamples = 0;
+  LocalTally warped, rasterized;
   for (auto _ : state) {
     state.PauseTiming();  // the region accumulator clears on swap, not the warp array
     s.layout.prepare(wb, 0, 0);
     state.ResumeTiming();
     for (const TileCoord& t : s.tiles) {
-      const TileWarpCounts c = counted_warp(r, s.ref, t, s.w);
+      const TileWarpCounts c = counted_warp(r, s.ref, t, s.w, warped);
       r.rasterize(wb);
-      tally_rasterize.add(c.samples, c.subsamples);
-      samples += c.samples;
-      subsamples += c.subsamples;
+      rasterized.add(c);
     }
     benchmark::DoNotOptimize(wb.arrivals());
   }
-  set_counters(state, samples, subsamples);
+  warped.add_to(tally_warp);
+  rasterized.add_to(tally_rasterize);
+  set_counters(state, rasterized.samples, rasterized.subsamples);
 }
 
 // Forward rasterization alone: tiles warped beforehand, one rasterizer each; the SIMD path, or
@@ -114,13 +128,11 @@ template <bool simd>
 void rasterize_alone(benchmark::State& state) {
   const Setup& s = setup();
   std::vector<TileRasterizer> warped(s.tiles.size(), TileRasterizer(s.params));
-  std::vector<TileWarpCounts> counts;
-  std::int64_t per_pass_samples = 0, per_pass = 0;
-  for (std::size_t k = 0; k < s.tiles.size(); ++k) {
-    counts.push_back(counted_warp(warped[k], s.ref, s.tiles[k], s.w));
-    per_pass_samples += counts.back().samples;
-    per_pass += counts.back().subsamples;
-  }
+  LocalTally warp_tally, per_pass_tally;
+  for (std::size_t k = 0; k < s.tiles.size(); ++k)
+    per_pass_tally.add(counted_warp(warped[k], s.ref, s.tiles[k], s.w, warp_tally));
+  warp_tally.add_to(tally_warp);
+  const std::int64_t per_pass_samples = per_pass_tally.samples, per_pass = per_pass_tally.subsamples;
   Warpbuffer wb;
   std::int64_t samples = 0, subsamples = 0;
   for (auto _ : state) {
@@ -133,11 +145,11 @@ void rasterize_alone(benchmark::State& state) {
       else
         r.rasterize_reference(wb);
     }
-    (simd ? tally_rasterize : tally_reference).add(per_pass_samples, per_pass);
     samples += per_pass_samples;
     subsamples += per_pass;
     benchmark::DoNotOptimize(wb.arrivals());
   }
+  (simd ? tally_rasterize : tally_reference).add(samples, subsamples);
   set_counters(state, samples, subsamples);
 }
 void BM_Rasterize(benchmark::State& state) { rasterize_alone<true>(state); }
@@ -155,9 +167,9 @@ void BM_Box(benchmark::State& state) {
   for (auto _ : state) {
     for (const TileFrustum& f : frusta)
       benchmark::DoNotOptimize(frustum_box(f, s.w, s.params, s.layout.width_locations(), s.layout.height_locations()));
-    tally_box.add(per_pass, 0);
     samples += per_pass;
   }
+  tally_box.add(samples, 0);
   state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
 }
 
@@ -165,14 +177,11 @@ void BM_Box(benchmark::State& state) {
 void BM_Warp(benchmark::State& state) {
   const Setup& s = setup();
   TileRasterizer r(s.params);
-  std::int64_t samples = 0, subsamples = 0;
+  LocalTally warped;
   for (auto _ : state)
-    for (const TileCoord& t : s.tiles) {
-      const TileWarpCounts c = counted_warp(r, s.ref, t, s.w);
-      samples += c.samples;
-      subsamples += c.subsamples;
-    }
-  set_counters(state, samples, subsamples);
+    for (const TileCoord& t : s.tiles) counted_warp(r, s.ref, t, s.w, warped);
+  warped.add_to(tally_warp);
+  set_counters(state, warped.samples, warped.subsamples);
 }
 
 // Reconstruction of one region (128 x 128 pixels) from a filled warpbuffer.
@@ -181,22 +190,22 @@ void BM_Reconstruct(benchmark::State& state) {
   TileRasterizer r(s.params);
   Warpbuffer wb;
   s.layout.prepare(wb, 0, 0);
-  std::int64_t region_samples = 0, region_subsamples = 0;
+  LocalTally warped, region;
   for (const TileCoord& t : s.tiles) {
-    const TileWarpCounts c = counted_warp(r, s.ref, t, s.w);
+    region.add(counted_warp(r, s.ref, t, s.w, warped));
     r.rasterize(wb);
-    tally_rasterize.add(c.samples, c.subsamples);
-    region_samples += c.samples;
-    region_subsamples += c.subsamples;
   }
+  warped.add_to(tally_warp);
+  region.add_to(tally_rasterize);
+  const std::int64_t region_samples = region.samples, region_subsamples = region.subsamples;
   RegionReconstructor recon(s.params);
   Image out(s.desired.width(), s.desired.height());
-  std::int64_t pixels = 0;
+  std::int64_t pixels = 0, passes = 0;
   for (auto _ : state) {
-    const std::int64_t p = recon.reconstruct(wb, s.layout, 0, 0, out).pixels;
-    tally_reconstruct.add(region_samples, region_subsamples, p);
-    pixels += p;
+    pixels += recon.reconstruct(wb, s.layout, 0, 0, out).pixels;
+    ++passes;
   }
+  tally_reconstruct.add(passes * region_samples, passes * region_subsamples, pixels);
   state.counters["pixels/s"] = benchmark::Counter(double(pixels), benchmark::Counter::kIsRate);
 }
 
