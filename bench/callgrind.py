@@ -7,8 +7,9 @@ Runs bench_ibrw under valgrind's callgrind once a kernel, collecting only inside
 function (--toggle-collect), on one iteration of its benchmark at one thread, and divides the
 instructions by what the kernel processed over the whole process (bench_ibrw's "tally" lines: the
 benchmark's setup calls count too, as they are collected too). Writes OUT.md atomically. Valgrind
-emulates no AVX-512, so the SIMD rasterizer runs its AVX2 target here; instruction counts are
-deterministic for a given build, which is what makes them regression figures.
+emulates no AVX-512, so the SIMD rasterizer and the warp's SIMD quad setup run their AVX2 target
+here; instruction counts are deterministic for a given build, which is what makes them
+regression figures.
 """
 import os
 import re
@@ -20,6 +21,7 @@ import tempfile
 KERNELS = [
     ("box", "BM_Box", "we::ibrw::frustum_box*", "tile box of a precomputed frustum (per reference-image sample)"),
     ("warp", "BM_Warp/", "we::ibrw::TileRasterizer::warp*", "tile warp and quad setup"),
+    ("count", "BM_Count/", "we::ibrw::TileRasterizer::count*", "tile warp and counts only, no quad setup (`counts` detail)"),
     ("rasterize", "BM_Rasterize/", "we::ibrw::TileRasterizer::rasterize(*", "forward rasterization, SIMD path"),
     ("rasterize_reference", "BM_RasterizeReference/", "we::ibrw::TileRasterizer::rasterize_reference*",
      "forward rasterization, scalar reference"),
@@ -78,7 +80,8 @@ def main():
         "generates (n = subsamples / samples). The bench's case: a ground plane magnified to "
         + (f"n = {n_bench:.2f}" if n_bench else "n = ?") + " subsamples",
         "a sample, the tiles whose boxes meet one 128x128 region. Valgrind emulates no AVX-512, so the",
-        "SIMD rasterizer runs its AVX2 target here. Lower is better; a rise is a regression.",
+        "SIMD rasterizer and the warp's SIMD quad setup run their AVX2 target here. Lower is better; a",
+        "rise is a regression.",
         "",
         f"Build: release preset, git {rev}; {version}.",
         "",

@@ -200,6 +200,7 @@ KERNELS = [
     ("BM_WarpAndRasterize", "warp and forward rasterization (a region's bin)", [("subsamples/s", 1e6, "M subsamples/s"),
                                                                                ("samples/s", 1e6, "M samples/s")]),
     ("BM_Warp", "warp alone (footprint, quad setup)", [("samples/s", 1e6, "M samples/s")]),
+    ("BM_Count", "count-only warp (footprint and counts, no quad setup)", [("samples/s", 1e6, "M samples/s")]),
     ("BM_Reconstruct", "reconstruction of a 128x128 region", [("pixels/s", 1e6, "M pixels/s")]),
 ]
 kernel_rows = []

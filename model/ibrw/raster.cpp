@@ -14,8 +14,9 @@ TileRasterizer::TileRasterizer(const KernelParams& params) : params_(params) {
   }
 }
 
-TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
-                                    const std::uint8_t* mask) {
+template <bool kSetUp>
+TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                                         const std::uint8_t* mask) {
   TileWarpCounts counts;
   const int stride = tile.size + 1;
   if (stride > stride_ || corners_.empty()) {
@@ -50,11 +51,12 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
                    if (!p.valid) return;
                    c.x = p.x;
                    c.y = p.y;
+                   c.inv_z = static_cast<float>(p.inv_z);
+                   if (!kSetUp) return;
                    // Corners so far out that no screen is near are never drawn (and would not fit the
                    // fixed point): x or y below -kFar or above kFar.
                    constexpr double kFar = double(1 << 24);
                    far_[k] = std::max(std::fabs(p.x), std::fabs(p.y)) > kFar;
-                   c.inv_z = static_cast<float>(p.inv_z);
                    // 8-bit colour as the tile's 8-byte samples keep it; +1/2 so that >> 13 rounds.
                    const glm::vec3 rgb =
                        glm::clamp(ref.color.at(tile.i0 + a, tile.j0 + b), glm::vec3(0.f), glm::vec3(1.f));
@@ -86,7 +88,7 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
       ++counts.samples;
       if (splat) {
         counts.subsamples += 1;
-        queue_record(k, k, k, k, 1, 1, 0);
+        if (kSetUp) queue_record(k, k, k, k, 1, 1, 0);
         continue;
       }
       const bool has_right = a + 1 < fw_, has_down = b + 1 < fh_;
@@ -108,25 +110,35 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
         if (bottom <= max_edge && rightside <= max_edge) {
           const int nu = factor(std::max(top, bottom)), nv = factor(std::max(left, rightside));
           counts.subsamples += nu * nv;
-          queue_record(k, k + 1, k + stride_, k + stride_ + 1, nu, nv, 0);
+          if (kSetUp) queue_record(k, k + 1, k + stride_, k + stride_ + 1, nu, nv, 0);
           continue;
         }
       }
       // Unconnected quad: the top edge (or the sample alone), then the left edge below the sample.
       const int nu = right ? factor(top) : 1, nv = down ? factor(left) : 1;
       counts.subsamples += nu + nv - 1;
+      if (!kSetUp) continue;
       const std::size_t k10 = right ? k + 1 : k;
       queue_record(k, k10, k, k10, nu, 1, 0);
       if (down) queue_record(k, k, k + stride_, k + stride_, 1, nv, 1);
     }
-  set_up_records();
+  if (kSetUp) set_up_records();
   return counts;
 }
 
 TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
-                                    const std::uint8_t* mask, const RegionGridSpec& grid,
-                                    std::vector<std::uint32_t>& regions) {
-  const TileWarpCounts counts = warp(ref, tile, w, mask);
+                                    const std::uint8_t* mask) {
+  return warp_tile<true>(ref, tile, w, mask);
+}
+
+TileWarpCounts TileRasterizer::count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                                     const std::uint8_t* mask) {
+  return warp_tile<false>(ref, tile, w, mask);
+}
+
+TileWarpCounts TileRasterizer::landed_regions(const TileWarpCounts& counts, const DepthImage& ref,
+                                              const TileCoord& tile, const std::uint8_t* mask,
+                                              const RegionGridSpec& grid, std::vector<std::uint32_t>& regions) const {
   regions.clear();
   const int ni = std::max(0, std::min(tile.size, ref.width() - tile.i0));
   const int nj = std::max(0, std::min(tile.size, ref.height() - tile.j0));
@@ -142,6 +154,18 @@ TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile
   std::sort(regions.begin(), regions.end());
   regions.erase(std::unique(regions.begin(), regions.end()), regions.end());
   return counts;
+}
+
+TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                                    const std::uint8_t* mask, const RegionGridSpec& grid,
+                                    std::vector<std::uint32_t>& regions) {
+  return landed_regions(warp(ref, tile, w, mask), ref, tile, mask, grid, regions);
+}
+
+TileWarpCounts TileRasterizer::count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                                     const std::uint8_t* mask, const RegionGridSpec& grid,
+                                     std::vector<std::uint32_t>& regions) {
+  return landed_regions(count(ref, tile, w, mask), ref, tile, mask, grid, regions);
 }
 
 void TileRasterizer::rasterize_reference(Warpbuffer& wb) const { rasterize<Warpbuffer>(wb); }

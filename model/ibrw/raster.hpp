@@ -100,6 +100,15 @@ class TileRasterizer {
   TileWarpCounts warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                       const std::uint8_t* mask, const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
 
+  // The same counts (and landed regions) for less: the footprint is warped (corner() gives x, y,
+  // 1/z and validity; not the colour) and the quads are decided and counted, but nothing is set
+  // up, so a rasterize() after it draws nothing. For the host's counted figures and for geometry
+  // (the `counts` detail, occlusion culling), which need no subsample.
+  TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                       const std::uint8_t* mask = nullptr);
+  TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                       const std::uint8_t* mask, const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
+
   // Which quad setup warp() runs: nullptr for the best SIMD target (the default), one of
   // simd_targets() by name, or "reference" for the scalar reference; all set up the same records
   // bit for bit. Throws std::invalid_argument for a target this processor does not run.
@@ -155,6 +164,13 @@ class TileRasterizer {
   std::int32_t int_at(int field, std::size_t k) const { return ints_[std::size_t(field) * cap_ + k]; }
   float float_at(int field, std::size_t k) const { return floats_[std::size_t(field) * cap_ + k]; }
 
+  template <bool kSetUp>
+  TileWarpCounts warp_tile(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                           const std::uint8_t* mask);
+  // The regions the last warped tile's own samples land in (into `regions`); returns `counts`.
+  TileWarpCounts landed_regions(const TileWarpCounts& counts, const DepthImage& ref, const TileCoord& tile,
+                                const std::uint8_t* mask, const RegionGridSpec& grid,
+                                std::vector<std::uint32_t>& regions) const;
   // Queues a record of four footprint corners (indices into corners_) with its interpolation
   // factors; set_up_records() then computes every queued record's fields at once.
   void queue_record(std::size_t k00, std::size_t k10, std::size_t k01, std::size_t k11, int nu, int nv,

@@ -30,7 +30,7 @@ struct Tally {
     pixels += c;
   }
 };
-Tally tally_box, tally_warp, tally_rasterize, tally_reference, tally_reconstruct;
+Tally tally_box, tally_warp, tally_count, tally_rasterize, tally_reference, tally_reconstruct;
 
 struct LocalTally {
   std::int64_t samples = 0, subsamples = 0;
@@ -184,6 +184,17 @@ void BM_Warp(benchmark::State& state) {
   set_counters(state, warped.samples, warped.subsamples);
 }
 
+// The count-only warp (footprint and counts, no quad setup; the `counts` detail's need): samples/s.
+void BM_Count(benchmark::State& state) {
+  const Setup& s = setup();
+  TileRasterizer r(s.params);
+  LocalTally counted;
+  for (auto _ : state)
+    for (const TileCoord& t : s.tiles) counted.add(r.count(s.ref, t, s.w));
+  counted.add_to(tally_count);
+  set_counters(state, counted.samples, counted.subsamples);
+}
+
 // Reconstruction of one region (128 x 128 pixels) from a filled warpbuffer.
 void BM_Reconstruct(benchmark::State& state) {
   const Setup& s = setup();
@@ -216,6 +227,7 @@ BENCHMARK(BM_Rasterize)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_RasterizeReference)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_Box)->Threads(1)->UseRealTime();
 BENCHMARK(BM_Warp)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_Count)->Threads(1)->UseRealTime();
 BENCHMARK(BM_Reconstruct)->Threads(1)->UseRealTime();
 
 int main(int argc, char** argv) {
@@ -225,6 +237,7 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   const std::pair<const char*, Tally*> all[] = {{"box", &tally_box},
                                                 {"warp", &tally_warp},
+                                                {"count", &tally_count},
                                                 {"rasterize", &tally_rasterize},
                                                 {"rasterize_reference", &tally_reference},
                                                 {"reconstruct", &tally_reconstruct}};

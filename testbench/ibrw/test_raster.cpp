@@ -389,17 +389,18 @@ TEST_CASE("ibrw raster: the SIMD quad setup makes the reference's records bit fo
 
 TEST_CASE("ibrw raster: one warp gives the counts and the regions the tile's samples land in", "[ibrw][raster]") {
   // Against a brute force over every region's rectangle (the host's error rule), for whole tiles
-  // and half-masked ones, on a screen whose last column and row of regions are partial.
+  // and half-masked ones, on a screen whose last column and row of regions are partial; count()
+  // gives the same counts, regions and footprint and sets up nothing.
   const test::Scene scene = test::ground_plane();
   const DepthImage ref = render_analytic(scene, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5);
   const Camera des = Camera::look_at(100, 70, 60, {0.3, 0.1, 1.9}, {3, 0.2, 0});
   const WarpTransform w = WarpTransform::between(ref.camera, des, 2);
   const RegionGridSpec grid{200, 140, 48, 32};
   KernelParams p;
-  TileRasterizer once(p), plain(p);
+  TileRasterizer once(p), plain(p), counter(p);
   std::vector<std::uint8_t> half(16 * 16);
   for (std::size_t k = 0; k < half.size(); ++k) half[k] = (k / 16 + k % 16) % 2;
-  std::vector<std::uint32_t> regions;
+  std::vector<std::uint32_t> regions, counted;
   int hits = 0;
   const std::uint8_t* const masks[2] = {nullptr, half.data()};
   for (const std::uint8_t* mask : masks)
@@ -410,6 +411,18 @@ TEST_CASE("ibrw raster: one warp gives the counts and the regions the tile's sam
         const TileWarpCounts d = plain.warp(ref, tile, w, mask);
         REQUIRE(c.samples == d.samples);
         REQUIRE(c.subsamples == d.subsamples);
+        const TileWarpCounts e = counter.count(ref, tile, w, mask, grid, counted);
+        REQUIRE(e.samples == d.samples);
+        REQUIRE(e.subsamples == d.subsamples);
+        REQUIRE(counted == regions);
+        REQUIRE(counter.records() == 0);
+        REQUIRE(counter.count(ref, tile, w, mask).subsamples == d.subsamples);
+        for (int b = 0; b < plain.footprint_height(); ++b)
+          for (int a = 0; a < plain.footprint_width(); ++a) {
+            const auto &x = counter.corner(a, b), &y = plain.corner(a, b);
+            REQUIRE(x.valid == y.valid);
+            if (y.valid) REQUIRE((x.x == y.x && x.y == y.y && x.inv_z == y.inv_z));
+          }
         std::vector<std::uint32_t> want;
         for (int ry = 0; ry * grid.region_height < grid.height; ++ry)
           for (int rx = 0; rx * grid.region_width < grid.width; ++rx) {
