@@ -33,24 +33,17 @@ struct NodeJob {
   std::vector<RegionJob> regions;        // rendered in this order
 };
 
-// The functional work of a region at the `image` detail: the node calls it when the region's
-// last tile is warped (it takes no simulated time; the cycle model has already charged it).
-class RegionRenderer {
- public:
-  virtual ~RegionRenderer() = default;
-  virtual void render(int node, const RegionJob& region) = 0;
-};
-
 struct FrameJob {
   int frame = 0;
   std::vector<NodeJob> nodes;  // one a node
   int regions = 0;             // region jobs in the frame; the frame buffer swaps when all have arrived
-  RegionRenderer* renderer = nullptr;  // set at the image detail
 };
 
 // Where the engine's host port gets its frames: one at a time, so a long path never holds more
 // than the frame in flight. next() returns null when the path is done; the job stays valid until
 // the engine reports the frame done. (FrameStats is the engine's; the host sees only its time.)
+// The image detail's functional work is the source's, not the engine's: it renders a frame's
+// regions (FrameRenderer) while the engine simulates its timing, and joins them in done().
 class FrameSource {
  public:
   virtual ~FrameSource() = default;

@@ -129,10 +129,6 @@ std::vector<FrameStats> simulate_analytic(const config::Config& cfg, host::Frame
     const sc_time end = std::max(swap, host_t);  // the next frame starts when both are done
     st.frame_time_s = (end - t0).to_seconds();
     name_bottleneck(st);
-    // The image detail's functional work, region by region in each node's order, as the nodes do.
-    if (job.renderer)
-      for (int n = 0; n < nodes; ++n)
-        for (const auto& region : job.nodes[static_cast<std::size_t>(n)].regions) job.renderer->render(n, region);
     frames.done(job, st.frame_time_s);
     out.push_back(std::move(st));
     t0 = end;

@@ -41,7 +41,7 @@ void HostPort::run() {
     if (tracing_) frame_.write(job.frame);
     for (std::size_t n = 0; n < nodes_.size(); ++n) {
       nodes_[n]->network_interface().new_frame();
-      nodes_[n]->start(job.nodes[n], job.frame, job.renderer, st.nodes[n]);
+      nodes_[n]->start(job.nodes[n], job.frame, st.nodes[n]);
     }
 
     // Round robin over the nodes, so every node gets its first tiles early. The host's DMA streams

@@ -19,8 +19,7 @@ Node::Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, in
       warp_("warp_array", cfg),
       rb_("reconstruction_buffer", cfg, ni_, frame_buffer_stop, decoupled),
       acc_("region_accumulator", cfg, rb_, contended),
-      decoupled_(decoupled),
-      index_(stop - 1) {
+      decoupled_(decoupled) {
   SC_HAS_PROCESS(Node);
   SC_THREAD(run);
 }
@@ -42,9 +41,8 @@ void Node::set_state(Timeline& time, State s, int region, int tile, bool per_til
   if (tracing_tiles_) tile_.write(tile);
 }
 
-void Node::start(const host::NodeJob& job, int frame, host::RegionRenderer* renderer, NodeFrameStats& stats) {
+void Node::start(const host::NodeJob& job, int frame, NodeFrameStats& stats) {
   job_ = &job;
-  renderer_ = renderer;
   frame_ = frame;
   stats_ = &stats;
   started_ = true;
@@ -107,7 +105,6 @@ void Node::run() {
         ++st.tiles;
         st.subsamples += tile.subsamples;
       }
-      if (renderer_) renderer_->render(index_, region);  // functional: no simulated time
       set_state(time, State::stall_buffer, region.region.value, -1, false);
       const sc_core::sc_time go = acc_.swap({region.region.value, frame_, region.pixels(region_pixels_), {}}, time.now());
       st.stall_buffer_s += (go - time.now()).to_seconds();

@@ -45,8 +45,7 @@ class Node : public sc_core::sc_module {
   void trace(sc_core::sc_trace_file* file, bool tiles);
 
   // Starts a frame at the current simulation time; the job must live until the frame ends.
-  // `renderer` (may be null) does each region's functional work at the image detail.
-  void start(const host::NodeJob& job, int frame, host::RegionRenderer* renderer, NodeFrameStats& stats);
+  void start(const host::NodeJob& job, int frame, NodeFrameStats& stats);
 
  private:
   void run();
@@ -63,8 +62,6 @@ class Node : public sc_core::sc_module {
   RegionAccumulator acc_;
   bool decoupled_;
   const host::NodeJob* job_ = nullptr;
-  host::RegionRenderer* renderer_ = nullptr;
-  int index_;
   NodeFrameStats* stats_ = nullptr;
   int frame_ = 0;
   sc_core::sc_event start_;

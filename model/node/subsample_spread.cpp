@@ -1,12 +1,24 @@
 // Interleaving warpbuffer locations over the sample processors, and the host frame's real spread.
 #include "model/node/subsample_spread.hpp"
 
+#include <stdexcept>
+
 namespace we::model {
 
 WarpbufferBanks::WarpbufferBanks(int processors) {
   for (int b = 1; b * b <= processors; ++b)
     if (processors % b == 0) b_ = b;
   a_ = processors / b_;
+}
+
+void count_banks(const ibrw::TileRasterizer& raster, const WarpbufferBanks& banks, const host::FrameLayouts::Place& at,
+                 BankLoad& load) {
+  const ibrw::WarpbufferBox core = at.layout.core(at.rx, at.ry);
+  const int g = at.layout.guard;
+  BankCounter counter(banks, core.x0 - g, core.y0 - g, core.x1 - core.x0 + 2 * g, core.y1 - core.y0 + 2 * g);
+  counter.clear(load);
+  counter.count_into(&load);
+  raster.rasterize(counter);
 }
 
 HostFrameSpread::HostFrameSpread(const config::Config& cfg) : cfg_(cfg), kp_(host::kernel_params(cfg)), raster_(kp_) {}
@@ -18,17 +30,34 @@ void HostFrameSpread::set_frame(const host::HostFrame& frame) {
 
 void HostFrameSpread::spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) {
   const host::FrameLayouts::Place at = layouts_.place(region);  // a split region's quadrant has its own
-  const ibrw::WarpbufferBox core = at.layout.core(at.rx, at.ry);
-  const int g = at.layout.guard;  // the region's warpbuffer, as RegionLayout::prepare lays it out
-  BankCounter counter(banks, core.x0 - g, core.y0 - g, core.x1 - core.x0 + 2 * g, core.y1 - core.y0 + 2 * g);
   out.resize(region.tiles.size());
   for (std::size_t k = 0; k < region.tiles.size(); ++k) {
     const host::Primitive& p = frame_->primitives[region.tiles[k].primitive];
     raster_.warp(*frame_->images.at(p.image), p.tile, frame_->transforms.at(p.image), p.mask);
-    counter.clear(out[k]);
-    counter.count_into(&out[k]);
-    raster_.rasterize(counter);
+    count_banks(raster_, banks, at, out[k]);
   }
+}
+
+RenderedSpread::RenderedSpread(const config::Config& cfg)
+    : banks_(static_cast<int>(cfg.integer("region_accumulator.sample_processors"))) {}
+
+void RenderedSpread::set_frame(const host::FrameRenderer& renderer) {
+  renderer_ = &renderer;
+  loads_.resize(renderer.jobs().size());
+  for (std::size_t j = 0; j < loads_.size(); ++j) loads_[j].resize(renderer.jobs()[j]->tiles.size());
+}
+
+void RenderedSpread::tile(std::size_t job, std::size_t k, const ibrw::TileRasterizer& raster,
+                          const host::FrameLayouts::Place& at) {
+  count_banks(raster, banks_, at, loads_[job][k]);
+}
+
+void RenderedSpread::spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) {
+  if (banks.processors() != banks_.processors())
+    throw std::logic_error("RenderedSpread: the region accumulator's sample processors are not the config's");
+  const std::size_t j = renderer_->index(region);
+  renderer_->wait(j);
+  out = loads_[j];
 }
 
 }  // namespace we::model

@@ -65,6 +65,11 @@ class BankCounter {
   BankLoad* load_ = nullptr;
 };
 
+// Counts into `load` (cleared first) the subsamples of the tile last warped by `raster` that reach
+// the warpbuffer of the job at `at` (its guard band included, as RegionLayout::prepare lays it out).
+void count_banks(const ibrw::TileRasterizer& raster, const WarpbufferBanks& banks, const host::FrameLayouts::Place& at,
+                 BankLoad& load);
+
 // Where each tile of a region puts its subsamples: known where the detail warps tiles (image,
 // counts). Without one the engine assumes them spread evenly over the processors.
 class SubsampleSpread {
@@ -89,6 +94,23 @@ class HostFrameSpread final : public SubsampleSpread {
   ibrw::TileRasterizer raster_;
   const host::HostFrame* frame_ = nullptr;
   host::FrameLayouts layouts_;
+};
+
+// The real spread of a frame a FrameRenderer renders (the image detail): counted in the workers'
+// pass, from the warp that rasterizes each tile into its region, so no tile is warped twice.
+// spread() waits until the region's job is rendered; the loads are HostFrameSpread's.
+class RenderedSpread final : public SubsampleSpread, public host::TileObserver {
+ public:
+  explicit RenderedSpread(const config::Config& cfg);
+  // The frame whose regions spread() is asked about next; call before renderer.start(this).
+  void set_frame(const host::FrameRenderer& renderer);
+  void tile(std::size_t job, std::size_t k, const ibrw::TileRasterizer& raster, const host::FrameLayouts::Place& at) override;
+  void spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) override;
+
+ private:
+  WarpbufferBanks banks_;
+  const host::FrameRenderer* renderer_ = nullptr;
+  std::vector<std::vector<BankLoad>> loads_;  // per job (FrameRenderer::jobs order), per tile
 };
 
 }  // namespace we::model

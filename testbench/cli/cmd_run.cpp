@@ -25,15 +25,22 @@ namespace we::cli {
 namespace {
 
 // Frames of the path, planned by the host one at a time as the engine asks for them; a finished
-// frame's image is written, and compared with ground truth, before the next is planned.
+// frame's image is written, and compared with ground truth, before the next is planned. At the
+// image detail a frame's regions render on sim.threads workers from when the frame is handed out
+// until it is done, while the engine simulates its timing.
 class PathSource final : public host::FrameSource {
  public:
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
              const RunFolder& folder, bool truth)
       : cfg_(cfg), scene_(scene), cameras_(std::move(cameras)), folder_(folder), host_(cfg, scene),
-        detail_(cfg.choice("sim.detail")), truth_(truth), start_(std::chrono::steady_clock::now()) {
-    // At `at` the sample processors' loads follow the frame's real subsamples where the detail warps tiles.
-    if (cfg.choice("sim.fidelity") == "at" && detail_ != "predicted") spread_ = std::make_unique<model::HostFrameSpread>(cfg);
+        detail_(cfg.choice("sim.detail")), truth_(truth), threads_(worker_threads(cfg)),
+        start_(std::chrono::steady_clock::now()) {
+    // At `at` the sample processors' loads follow the frame's real subsamples where the detail
+    // warps tiles: at the image detail counted as the workers render, at counts warped for it.
+    if (cfg.choice("sim.fidelity") == "at") {
+      if (detail_ == "image") rendered_spread_ = std::make_unique<model::RenderedSpread>(cfg);
+      if (detail_ == "counts") warped_spread_ = std::make_unique<model::HostFrameSpread>(cfg);
+    }
   }
 
   // An error or a SIGINT ends the path early: no more frames, and finish() says why. (An
@@ -42,13 +49,14 @@ class PathSource final : public host::FrameSource {
     if (next_ >= cameras_.size() || failure_ || interrupted()) return nullptr;
     try {
       const int k = static_cast<int>(next_);
+      renderer_.reset();  // before the frame it renders
       frame_ = std::make_unique<host::HostFrame>(host_.plan(cameras_[static_cast<std::size_t>(k)], k, detail_ != "predicted"));
       ++next_;
-      renderer_.reset();
-      if (spread_) spread_->set_frame(*frame_);
+      if (warped_spread_) warped_spread_->set_frame(*frame_);
       if (detail_ == "image") {
-        renderer_ = std::make_unique<host::FrameRenderer>(cfg_, *frame_);
-        frame_->job.renderer = renderer_.get();
+        renderer_ = std::make_unique<host::FrameRenderer>(cfg_, *frame_, threads_);
+        if (rendered_spread_) rendered_spread_->set_frame(*renderer_);
+        renderer_->start(rendered_spread_.get());
       }
       return &frame_->job;
     } catch (...) {
@@ -79,13 +87,17 @@ class PathSource final : public host::FrameSource {
   }
 
   std::vector<FrameRecord>& records() { return records_; }
-  model::SubsampleSpread* spread() { return spread_.get(); }
+  model::SubsampleSpread* spread() {
+    if (rendered_spread_) return rendered_spread_.get();
+    return warped_spread_.get();
+  }
 
  private:
   void record(const host::FrameJob& job) {
     FrameRecord r;
     r.host = frame_->figures;
     if (renderer_) {
+      renderer_->finish();
       const std::string base = fmt::format("frames/{:04d}", job.frame);
       scenes::write_png(folder_.path(base + ".png").string(), renderer_->image());
       scenes::write_color_image(folder_.path(base + ".exr").string(), frame_->camera, renderer_->image());
@@ -118,11 +130,13 @@ class PathSource final : public host::FrameSource {
   host::HostModel host_;
   std::string detail_;
   bool truth_;
+  int threads_;
   std::chrono::steady_clock::time_point start_;
   std::size_t next_ = 0;
   std::unique_ptr<host::HostFrame> frame_;
-  std::unique_ptr<host::FrameRenderer> renderer_;
-  std::unique_ptr<model::HostFrameSpread> spread_;
+  std::unique_ptr<model::RenderedSpread> rendered_spread_;
+  std::unique_ptr<model::HostFrameSpread> warped_spread_;
+  std::unique_ptr<host::FrameRenderer> renderer_;  // destroyed (its workers joined) before what they use
   std::vector<FrameRecord> records_;
   std::exception_ptr failure_;
   bool shown_ = false;  // a progress line is on stderr

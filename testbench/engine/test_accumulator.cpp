@@ -3,6 +3,7 @@
 // warpbuffer receives.
 #include <catch2/catch.hpp>
 
+#include <memory>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -133,22 +134,35 @@ TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[
   CHECK(st[0].frame_time_s == Approx(5 * cycles_s(4048) + region_tail_s()).epsilon(1e-9));
 }
 
+namespace {
+
+// The small town's first frame. Split allocation on 4 nodes cuts some of the 2x2 regions into
+// quadrant jobs, each its own half-size warpbuffer.
+struct TownFrame {
+  explicit TownFrame(const std::string& allocation) {
+    cfg.set("scene.name=town");
+    cfg.set("scene.scale=0.1");
+    cfg.set("output.resolution=200x136");
+    cfg.set(allocation == "split" ? "nodes=4" : "nodes=2");
+    cfg.set("host.allocation=" + allocation);
+    scene = std::make_unique<we::scenes::Scene>(we::scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale")));
+    we::host::HostModel host(cfg, *scene);
+    frame = std::make_unique<we::host::HostFrame>(host.plan(we::host::output_path(cfg, *scene).front(), 0, true));
+  }
+  Config cfg;
+  std::unique_ptr<we::scenes::Scene> scene;
+  std::unique_ptr<we::host::HostFrame> frame;
+};
+
+}  // namespace
+
 TEST_CASE("region accumulator: the host frame's spread counts what each region's warpbuffer receives",
           "[engine][accumulator][host]") {
-  // Split allocation on 4 nodes cuts some of the 2x2 regions into quadrant jobs, each its own
-  // half-size warpbuffer.
   const std::string allocation = GENERATE(std::string("static"), std::string("split"));
   INFO(allocation);
-  Config cfg;
-  cfg.set("scene.name=town");
-  cfg.set("scene.scale=0.1");
-  cfg.set("output.resolution=200x136");
-  cfg.set(allocation == "split" ? "nodes=4" : "nodes=2");
-  cfg.set("host.allocation=" + allocation);
-  const auto scene = we::scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
-  we::host::HostModel host(cfg, scene);
-  const auto cams = we::host::output_path(cfg, scene);
-  const we::host::HostFrame frame = host.plan(cams.front(), 0, true);
+  const TownFrame town(allocation);
+  const Config& cfg = town.cfg;
+  const we::host::HostFrame& frame = *town.frame;
   HostFrameSpread spread(cfg);
   spread.set_frame(frame);
   const WarpbufferBanks banks(4);
@@ -186,4 +200,33 @@ TEST_CASE("region accumulator: the host frame's spread counts what each region's
   if (allocation == "split") CHECK(quadrant_jobs > 0);
   // The town's subsamples spread nearly evenly, as the paper expects (2.2): every processor within 10 %.
   for (int b = 0; b < 4; ++b) CHECK(double(sums[std::size_t(b)]) == Approx(double(total) / 4).epsilon(0.1));
+}
+
+TEST_CASE("region accumulator: the spread counted while rendering is the host frame's, on one and on two workers",
+          "[engine][accumulator][host]") {
+  const std::string allocation = GENERATE(std::string("static"), std::string("split"));
+  const int workers = GENERATE(1, 2);
+  INFO(allocation << ", " << workers << " workers");
+  const TownFrame town(allocation);
+  HostFrameSpread warped(town.cfg);
+  warped.set_frame(*town.frame);
+  RenderedSpread rendered(town.cfg);
+  we::host::FrameRenderer renderer(town.cfg, *town.frame, workers);
+  rendered.set_frame(renderer);
+  renderer.start(&rendered);
+  const WarpbufferBanks banks(4);
+  std::size_t jobs = 0;
+  std::uint64_t total = 0;
+  for (const auto& nj : town.frame->job.nodes)
+    for (const auto& region : nj.regions) {  // in the nodes' order, not the workers'
+      std::vector<BankLoad> a, b;
+      warped.spread(region, banks, a);
+      rendered.spread(region, banks, b);
+      CHECK(a == b);
+      for (const auto& l : b) total += std::accumulate(l.begin(), l.end(), std::uint64_t{0});
+      ++jobs;
+    }
+  renderer.finish();
+  CHECK(jobs == renderer.jobs().size());
+  CHECK(total > 10000);
 }

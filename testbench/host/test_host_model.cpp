@@ -35,9 +35,9 @@ struct Frame {
 };
 
 Frame render(const config::Config& cfg, const host::HostFrame& frame) {
-  host::FrameRenderer r(cfg, frame);
-  for (std::size_t n = 0; n < frame.job.nodes.size(); ++n)
-    for (const auto& region : frame.job.nodes[n].regions) r.render(static_cast<int>(n), region);
+  host::FrameRenderer r(cfg, frame, 2);
+  r.start();
+  r.finish();
   return {r.image(), r.holes()};
 }
 

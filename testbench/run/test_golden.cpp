@@ -35,19 +35,26 @@ struct Rendered : host::FrameSource {
   std::vector<ibrw::Image> images;
   std::vector<std::vector<const ibrw::DepthImage*>> refs;
 
-  Rendered(const config::Config& c, const scenes::Scene& s, int frames) : cfg(c), scene(s), host(c, s) {
+  int threads = 1;  // the renderer's workers
+
+  Rendered(const config::Config& c, const scenes::Scene& s, int frames, int workers = 1)
+      : cfg(c), scene(s), host(c, s), threads(workers) {
     const auto path = s.path_cameras(c.text("scene.path"));
     for (int i = 0; i < frames; ++i) cameras.push_back(host::output_camera(c, path[std::size_t(i) * (path.size() - 1) / std::size_t(frames)]));
   }
   const host::FrameJob* next() override {
     if (next_frame >= cameras.size()) return nullptr;
+    renderer.reset();
     frame = std::make_unique<host::HostFrame>(host.plan(cameras[next_frame], int(next_frame), true));
     ++next_frame;
-    renderer = std::make_unique<host::FrameRenderer>(cfg, *frame);
-    frame->job.renderer = renderer.get();
+    renderer = std::make_unique<host::FrameRenderer>(cfg, *frame, threads);
+    renderer->start();
     return &frame->job;
   }
-  void done(const host::FrameJob&, double) override { images.push_back(renderer->image()); }
+  void done(const host::FrameJob&, double) override {
+    renderer->finish();
+    images.push_back(renderer->image());
+  }
 };
 
 bool same_bytes(const ibrw::Image& a, const ibrw::Image& b) {
@@ -55,10 +62,10 @@ bool same_bytes(const ibrw::Image& a, const ibrw::Image& b) {
          std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(a.rgb[0])) == 0;
 }
 
-void check_against_golden(const char* scene_name, const char* mode) {
+void check_against_golden(const char* scene_name, const char* mode, int workers) {
   const config::Config cfg = small_config(scene_name, mode);
   const scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
-  Rendered run(cfg, scene, 3);
+  Rendered run(cfg, scene, 3, workers);
   model::simulate(cfg, run);
   REQUIRE(run.images.size() == 3);
   ibrw::RenderParams rp;
@@ -80,17 +87,18 @@ void check_against_golden(const char* scene_name, const char* mode) {
 }  // namespace
 
 TEST_CASE("run: the engine's frames are the golden renderer's byte for byte (town, vfc)", "[run][golden]") {
-  check_against_golden("town", "vfc");
+  check_against_golden("town", "vfc", 1);
 }
 
-TEST_CASE("run: the engine's frames are the golden renderer's byte for byte (helicopter, vfcts)", "[run][golden]") {
-  check_against_golden("helicopter", "vfcts");
+TEST_CASE("run: the engine's frames are the golden renderer's byte for byte (helicopter, vfcts, two render workers)", "[run][golden]") {
+  check_against_golden("helicopter", "vfcts", 2);
 }
 
-TEST_CASE("run: two engines on one config give identical stats and images", "[run][determinism]") {
+TEST_CASE("run: two engines on one config, rendering on one and on two workers, give identical stats and images",
+          "[run][determinism]") {
   const config::Config cfg = small_config("town", "vfc");
   const scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
-  Rendered a(cfg, scene, 2), b(cfg, scene, 2);
+  Rendered a(cfg, scene, 2, 1), b(cfg, scene, 2, 2);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   model::WarpEngine ea("first", cfg, a), eb("second", cfg, b);
   sc_core::sc_start();
