@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <future>
 #include <memory>
 
 #include <fmt/format.h>
@@ -27,7 +28,9 @@ namespace {
 // Frames of the path, planned by the host one at a time as the engine asks for them; a finished
 // frame's image is written, and compared with ground truth, before the next is planned. At the
 // image detail a frame's regions render on sim.threads workers from when the frame is handed out
-// until it is done, while the engine simulates its timing.
+// until it is done, while the engine simulates its timing. The host plans the next frame on a
+// thread of its own meanwhile, when it is in the same cell (so memory holds one cell's images):
+// frames are planned in path order either way, so the plans are the same.
 class PathSource final : public host::FrameSource {
  public:
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
@@ -48,10 +51,11 @@ class PathSource final : public host::FrameSource {
   const host::FrameJob* next() override {
     if (next_ >= cameras_.size() || failure_ || interrupted()) return nullptr;
     try {
-      const int k = static_cast<int>(next_);
       renderer_.reset();  // before the frame it renders
-      frame_ = std::make_unique<host::HostFrame>(host_.plan(cameras_[static_cast<std::size_t>(k)], k, detail_ != "predicted"));
+      frame_ = ahead_.valid() ? ahead_.get() : plan(next_);
       ++next_;
+      if (next_ < cameras_.size() && same_cell(next_ - 1, next_))
+        ahead_ = std::async(std::launch::async, [this, k = next_] { return plan(k); });
       if (warped_spread_) warped_spread_->set_frame(*frame_);
       if (detail_ == "image") {
         renderer_ = std::make_unique<host::FrameRenderer>(cfg_, *frame_, threads_);
@@ -93,6 +97,13 @@ class PathSource final : public host::FrameSource {
   }
 
  private:
+  std::unique_ptr<host::HostFrame> plan(std::size_t k) {
+    return std::make_unique<host::HostFrame>(host_.plan(cameras_[k], static_cast<int>(k), detail_ != "predicted"));
+  }
+  bool same_cell(std::size_t a, std::size_t b) const {
+    return scene_.images_for(cameras_[a].center()) == scene_.images_for(cameras_[b].center());
+  }
+
   void record(const host::FrameJob& job) {
     FrameRecord r;
     r.host = frame_->figures;
@@ -140,6 +151,7 @@ class PathSource final : public host::FrameSource {
   std::vector<FrameRecord> records_;
   std::exception_ptr failure_;
   bool shown_ = false;  // a progress line is on stderr
+  std::future<std::unique_ptr<host::HostFrame>> ahead_;  // frame next_, being planned; joined first when destroyed
 };
 
 }  // namespace
