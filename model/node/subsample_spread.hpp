@@ -24,6 +24,7 @@ class WarpbufferBanks {
  public:
   explicit WarpbufferBanks(int processors);
   int processors() const { return a_ * b_; }
+  int block_width() const { return a_; }  // the a of the a x b block
   // The processor of global warpbuffer location (x, y).
   int of(int x, int y) const { return mod(x, a_) + a_ * mod(y, b_); }
 
@@ -36,11 +37,19 @@ class WarpbufferBanks {
 using BankLoad = std::vector<std::uint64_t>;
 
 // A rasterizer sink (see TileRasterizer::rasterize) that counts, per processor, the subsamples
-// reaching one region's warpbuffer instead of storing them.
+// reaching one region's warpbuffer instead of storing them. A location's processor is looked up
+// by column and by row (WarpbufferBanks::of split in two), not divided out a subsample.
 class BankCounter {
  public:
   BankCounter(const WarpbufferBanks& banks, int x0, int y0, int width, int height)
-      : banks_(banks), x0_(x0), y0_(y0), width_(width), height_(height) {}
+      : banks_(banks), x0_(x0), y0_(y0), width_(width), height_(height),
+        column_(static_cast<std::size_t>(width)), row_(static_cast<std::size_t>(height)) {
+    // of(x, y) = of(x, 0) + of(0, y): the column part steps by 1 and wraps at a, the row part by a
+    // and wraps at a x b.
+    const int a = banks.block_width(), p = banks.processors();
+    for (int x = 0, c = banks.of(x0, 0); x < width; ++x, c = c + 1 == a ? 0 : c + 1) column_[static_cast<std::size_t>(x)] = c;
+    for (int y = 0, r = banks.of(0, y0); y < height; ++y, r = r + a == p ? 0 : r + a) row_[static_cast<std::size_t>(y)] = r;
+  }
   int x0() const { return x0_; }
   int y0() const { return y0_; }
   int width() const { return width_; }
@@ -55,13 +64,14 @@ class BankCounter {
       const int lx = p.x >> 16, ly = p.y >> 16;  // as Warpbuffer::span places a subsample
       if constexpr (checked)
         if (unsigned(lx) >= unsigned(width_) || unsigned(ly) >= unsigned(height_)) continue;
-      ++(*load_)[static_cast<std::size_t>(banks_.of(x0_ + lx, y0_ + ly))];
+      ++(*load_)[static_cast<std::size_t>(column_[static_cast<std::size_t>(lx)] + row_[static_cast<std::size_t>(ly)])];
     }
   }
 
  private:
   const WarpbufferBanks& banks_;
   int x0_, y0_, width_, height_;
+  std::vector<int> column_, row_;  // of(x0 + x, 0) and of(0, y0 + y)
   BankLoad* load_ = nullptr;
 };
 

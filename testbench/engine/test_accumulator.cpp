@@ -81,6 +81,29 @@ TEST_CASE("region accumulator: locations interleave over the sample processors i
   CHECK(one.of(5, 9) == 0);
 }
 
+TEST_CASE("region accumulator: the bank counter puts every location on the processor the interleaving gives it",
+          "[engine][accumulator]") {
+  for (int processors : {1, 4, 6, 7, 8})
+    for (int x0 : {-5, 0, 3})
+      for (int y0 : {-3, 0, 2}) {
+        INFO(processors << " processors, origin " << x0 << "," << y0);
+        const WarpbufferBanks banks(processors);
+        BankCounter counter(banks, x0, y0, 13, 11);
+        BankLoad load, expected(static_cast<std::size_t>(processors), 0);
+        counter.clear(load);
+        counter.count_into(&load);
+        we::ibrw::SubsampleChannels step;
+        step.x = 65536;  // one location to the right a subsample
+        for (int y = -1; y <= 11; ++y) {  // a row above and one below the counter: not counted
+          we::ibrw::SubsampleChannels p;
+          p.x = -65536, p.y = y * 65536;
+          counter.span<true>(p, step, 15);  // from a column left of it to one right of it
+          for (int x = 0; x < 13 && y >= 0 && y < 11; ++x) ++expected[static_cast<std::size_t>(banks.of(x0 + x, y0 + y))];
+        }
+        CHECK(load == expected);
+      }
+}
+
 TEST_CASE("region accumulator: an even spread costs no stall, and analytic, lt and at agree exactly",
           "[engine][accumulator][fidelity]") {
   const auto frames = one_region(20);
