@@ -9,7 +9,6 @@
 #include <limits>
 #include <map>
 #include <cstring>
-#include <iterator>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -184,19 +183,35 @@ void check_header(const std::string& path) {
       {"float", 4}, {"int", 4}, {"keycode", 28}, {"lineOrder", 1}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64},
       {"m44d", 128}, {"rational", 8}, {"tiledesc", 9}, {"timecode", 8}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16},
       {"v3i", 12}, {"v3f", 12}, {"v3d", 24}, {"deepImageState", 1}};
+  // The file is read only as far as the walk goes (a header is kilobytes, its pixels megabytes):
+  // `bytes` holds the file's first bytes, `total` is its size.
   std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t total = static_cast<std::size_t>(std::filesystem::file_size(path));
+  std::string bytes;
+  auto have = [&](std::size_t n) {  // the first min(n, total) bytes read
+    if (bytes.size() >= n || bytes.size() >= total) return;
+    const std::size_t old = bytes.size(), want = std::min(total, std::max(n, 2 * old + 4096));
+    bytes.resize(want);
+    in.read(bytes.data() + old, static_cast<std::streamsize>(want - old));
+    bytes.resize(old + static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  };
   std::size_t at = 8;  // past the magic number and version
   auto text = [&](std::string& out) {  // a zero-terminated name
-    const auto end = bytes.find('\0', at);
+    std::size_t end;
+    while ((end = bytes.find('\0', at)) == std::string::npos && bytes.size() < total) {
+      const std::size_t before = bytes.size();
+      have(before + 1);
+      if (bytes.size() == before) break;  // nothing more to read
+    }
     if (end == std::string::npos) return false;
     out = bytes.substr(at, std::min<std::size_t>(end - at, 256));
     at = end + 1;
     return true;
   };
   auto int32 = [&](std::size_t where) {
+    have(where + 4);
     std::int32_t v = 0;
-    std::memcpy(&v, bytes.data() + where, 4);
+    if (where + 4 <= bytes.size()) std::memcpy(&v, bytes.data() + where, 4);
     return v;
   };
   auto bad = [&](const std::string& name, const std::string& type, const std::string& what) {
@@ -207,11 +222,11 @@ void check_header(const std::string& path) {
   for (std::string name, type;;) {
     if (!text(name)) throw SceneError(fail(path, "truncated: the header ends before its last attribute"));
     if (name.empty()) return;  // the end of the header
-    if (!text(type) || at + 4 > bytes.size()) throw bad(name, "?", "is cut off by the end of the file");
+    if (!text(type) || at + 4 > total) throw bad(name, "?", "is cut off by the end of the file");
     const std::int32_t size = int32(at);
     at += 4;
-    if (size < 0 || static_cast<std::size_t>(size) > bytes.size() - at)
-      throw bad(name, type, fmt::format("declares {} bytes but {} are left in the file", size, bytes.size() - at));
+    if (size < 0 || static_cast<std::size_t>(size) > total - at)
+      throw bad(name, type, fmt::format("declares {} bytes but {} are left in the file", size, total - at));
     const std::size_t end = at + static_cast<std::size_t>(size);
     if (const auto f = fixed.find(type); f != fixed.end() && f->second != size)
       throw bad(name, type, fmt::format("declares {} bytes; expected {}", size, f->second));
