@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <unordered_set>
 
 #include "model/analytic/cost.hpp"
@@ -43,7 +45,10 @@ std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::S
 HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)
     : cfg_(cfg), scene_(scene), kp_(kernel_params(cfg)), grid_(RegionGrid::from_config(cfg)),
       selector_(make_tile_selector(cfg.choice("host.mode"), cfg, kp_)), max_segments_(static_cast<int>(cfg.integer("host.segments"))),
-      nodes_(static_cast<int>(cfg.integer("nodes"))), predicted_n_(cfg.real("warp_array.subsamples")),
+      nodes_(static_cast<int>(cfg.integer("nodes"))),
+      threads_(cfg.integer("sim.threads") > 0 ? static_cast<int>(cfg.integer("sim.threads"))
+                                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      predicted_n_(cfg.real("warp_array.subsamples")),
       allocator_(make_allocator(cfg.choice("host.allocation"), cfg)),
       quadrants_(cfg.choice("host.allocation") == "split" && cfg.integer("region.width") % 2 == 0 &&
                          cfg.integer("region.height") % 2 == 0
@@ -59,6 +64,20 @@ HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)
 namespace {
 // Pixels are read in blocks of the reference images' EXR tiles (depth_image_io.hpp), each once.
 constexpr int kBlock = 64;
+// Tiles a side of a group whose header bounds are joined into one (ImageTiles::group_bound).
+constexpr int kGroup = 4;
+
+// The least frustum holding both (an empty one holds nothing).
+void join(ibrw::TileFrustum& into, const ibrw::TileFrustum& f) {
+  if (f.empty()) return;
+  if (into.empty()) {
+    into = f;
+    return;
+  }
+  into.u0 = std::min(into.u0, f.u0), into.u1 = std::max(into.u1, f.u1);
+  into.v0 = std::min(into.v0, f.v0), into.v1 = std::max(into.v1, f.v1);
+  into.d_min = std::min(into.d_min, f.d_min), into.d_max = std::max(into.d_max, f.d_max);
+}
 }  // namespace
 
 HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
@@ -93,6 +112,16 @@ HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
         f.v0 = j0 + 0.5, f.v1 = std::min(j0 + ts, H - 1) + 0.5;
         f.d_min = ibrw::disparity_of(hi);
         f.d_max = ibrw::disparity_of(lo);
+      }
+    // frustum_box is monotonic in its frustum (the box of the projected corners, padded by an
+    // increasing function), so a group's or the image's empty box means every tile's is empty.
+    t.groups_x = (t.tiles_x + kGroup - 1) / kGroup;
+    t.group_bound.resize(static_cast<std::size_t>(t.groups_x) * static_cast<std::size_t>((t.tiles_y + kGroup - 1) / kGroup));
+    for (int ty = 0; ty < t.tiles_y; ++ty)
+      for (int tx = 0; tx < t.tiles_x; ++tx) {
+        const ibrw::TileFrustum& f = t.bound[static_cast<std::size_t>(ty) * t.tiles_x + tx];
+        join(t.group_bound[static_cast<std::size_t>(ty / kGroup) * t.groups_x + tx / kGroup], f);
+        join(t.image_bound, f);
       }
   }
   return tiles_.emplace(image, std::move(t)).first->second;
@@ -162,10 +191,25 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
     const ibrw::WarpTransform& w =
         hf.transforms.emplace(image, ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))
             .first->second;
+    const bool bounded = !it.bound.empty();
+    if (bounded && ibrw::frustum_box(it.image_bound, w, kp_, W, H).empty()) {
+      if (it.image) hf.images[image] = it.image;
+      continue;  // nothing of the image can reach the view
+    }
+    // Per group: -1 not tested yet, 0 its bound misses the view, 1 it meets it.
+    std::vector<std::int8_t> group_meets(it.group_bound.size(), -1);
     for (int ty = 0; ty < it.tiles_y; ++ty)
       for (int tx = 0; tx < it.tiles_x; ++tx) {
-        if (!it.bound.empty() && ibrw::frustum_box(it.bound[static_cast<std::size_t>(ty) * it.tiles_x + tx], w, kp_, W, H).empty())
-          continue;  // nothing of it can reach the view: its pixels are not read
+        const std::size_t k = static_cast<std::size_t>(ty) * it.tiles_x + tx;
+        if (bounded) {
+          std::int8_t& g = group_meets[static_cast<std::size_t>(ty / kGroup) * it.groups_x + tx / kGroup];
+          if (g < 0) g = !ibrw::frustum_box(it.group_bound[static_cast<std::size_t>(ty / kGroup) * it.groups_x + tx / kGroup], w, kp_, W, H).empty();
+          if (!g) continue;
+          // A prepared tile with one primitive: its own box below is as cheap as the bound's, and
+          // empty whenever the bound's is.
+          if (!(it.prepared[k] && it.entries[k].size() == 1) && ibrw::frustum_box(it.bound[k], w, kp_, W, H).empty())
+            continue;  // nothing of it can reach the view: its pixels are not read
+        }
         for (const auto& e : prepare(it, tx, ty)) {
           const ibrw::WarpbufferBox b = ibrw::frustum_box(e.frustum, w, kp_, W, H);
           if (b.empty()) continue;
@@ -178,20 +222,41 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   }
   std::vector<ScreenBox> boxes;
   std::unordered_set<std::uint64_t> distinct_tiles;
-  ibrw::TileRasterizer raster(kp_);
-  // Counting warps each primitive once: its subsamples, and the regions its own samples land in
-  // (for the error figure below), from the same warp.
-  const ibrw::RegionGridSpec spec{W, H, grid_.region_width(), grid_.region_height()};
-  std::vector<std::vector<std::uint32_t>> landed;
-  for (std::size_t k : selector_->select(candidates, W, H)) {
+  const std::vector<std::size_t> selected = selector_->select(candidates, W, H);
+  for (std::size_t k : selected) {
     const Candidate& c = candidates[k];
     const std::uint32_t image = origin[k].first;
-    Primitive p{image, c.tile, origin[k].second, c.mask, c.samples, 0};
-    if (count) p.subsamples = raster.warp(*c.ref, c.tile, *c.warp, p.mask, spec, landed.emplace_back()).subsamples;
-    else p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * c.samples));
-    hf.primitives.push_back(p);
+    hf.primitives.push_back(Primitive{image, c.tile, origin[k].second, c.mask, c.samples, 0});
     boxes.push_back({double(c.box.x0), double(c.box.y0), double(c.box.x1), double(c.box.y1)});
     distinct_tiles.insert(TileId{image, std::uint16_t(c.tile.i0 / kp_.tile_size), std::uint16_t(c.tile.j0 / kp_.tile_size), 0}.key());
+  }
+  // Counting warps each primitive once: its subsamples, and the regions its own samples land in
+  // (for the error figure below), from the same warp. Primitives are independent, so they are
+  // shared out over the threads, each with its own rasterizer, and every result lands in the
+  // primitive's own slot: the same figures for any thread count.
+  std::vector<std::vector<std::uint32_t>> landed;
+  if (count) {
+    landed.resize(selected.size());
+    const ibrw::RegionGridSpec spec{W, H, grid_.region_width(), grid_.region_height()};
+    constexpr std::size_t kChunk = 32;  // primitives a thread takes at a time
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      ibrw::TileRasterizer raster(kp_);
+      for (std::size_t b; (b = next.fetch_add(kChunk)) < selected.size();)
+        for (std::size_t i = b; i < std::min(b + kChunk, selected.size()); ++i) {
+          const Candidate& c = candidates[selected[i]];
+          hf.primitives[i].subsamples = raster.warp(*c.ref, c.tile, *c.warp, c.mask, spec, landed[i]).subsamples;
+        }
+    };
+    const std::size_t helpers = std::min<std::size_t>(static_cast<std::size_t>(threads_ - 1), selected.size() / (2 * kChunk));
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < helpers; ++t) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+  } else {
+    for (Primitive& p : hf.primitives) p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
+  }
+  for (const Primitive& p : hf.primitives) {
     fig.samples += p.samples;
     fig.subsamples += p.subsamples;
   }

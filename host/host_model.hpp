@@ -72,7 +72,8 @@ class HostModel {
   HostModel(const config::Config& cfg, const scenes::Scene& scene);
 
   // Plans frame `frame` for `camera` (already at the output resolution). `count` warps every
-  // selected primitive to count its subsamples and its error; otherwise they are predicted.
+  // selected primitive to count its subsamples and its error, over sim.threads threads (the
+  // figures do not depend on how many); otherwise they are predicted.
   HostFrame plan(const ibrw::Camera& camera, int frame, bool count);
 
   const RegionGrid& grid() const { return grid_; }
@@ -87,6 +88,11 @@ class HostModel {
     std::shared_ptr<ibrw::DepthImage> image;  // null until a tile is needed
     int tiles_x = 0, tiles_y = 0;
     std::vector<ibrw::TileFrustum> bound;     // a tile's frustum from the header (empty: not known)
+    // The same bound for the whole image and for each group of kGroup x kGroup tiles (row-major):
+    // each holds its tiles' bounds, so a view its box misses skips all of them at once.
+    ibrw::TileFrustum image_bound;
+    int groups_x = 0;
+    std::vector<ibrw::TileFrustum> group_bound;
     std::vector<std::uint8_t> block_loaded;   // per kBlock x kBlock block of pixels
     struct Entry {
       std::uint8_t segment;
@@ -108,6 +114,7 @@ class HostModel {
   std::unique_ptr<TileSelector> selector_;
   int max_segments_;
   int nodes_;
+  int threads_;  // sim.threads (0: one a core): the counting warps' threads
   double predicted_n_;
   std::unique_ptr<Allocator> allocator_;
   std::optional<RegionGrid> quadrants_;  // the half-size grid whose regions are quadrants (split)

@@ -139,3 +139,42 @@ TEST_CASE("host: oc selects far fewer tiles than vfc on the town, and its frames
   INFO("tiles vfc " << tiles_vfc << ", oc " << tiles_oc);
   CHECK(tiles_oc < 0.7 * tiles_vfc);
 }
+
+TEST_CASE("host: counting over 1, 2 and 3 threads gives the same primitives, figures and jobs", "[host][determinism]") {
+  config::Config one = small_town("typ");
+  one.set("host.mode=vfcts");  // segments: masked warps as well as whole tiles
+  one.set("sim.threads=1");
+  config::Config two = one, three = one;
+  two.set("sim.threads=2");
+  three.set("sim.threads=3");
+  const auto cameras = host::output_path(one, town());
+  host::HostModel a(one, town()), b(two, town()), c(three, town());
+  std::int64_t subsamples = 0;
+  std::size_t most = 0;
+  for (std::size_t k = 0; k < cameras.size(); k += cameras.size() / 5) {
+    const host::HostFrame fa = a.plan(cameras[k], static_cast<int>(k), true);
+    for (host::HostModel* other : {&b, &c}) {
+      const host::HostFrame fb = other->plan(cameras[k], static_cast<int>(k), true);
+      REQUIRE(fa.primitives.size() == fb.primitives.size());
+      for (std::size_t p = 0; p < fa.primitives.size(); ++p) {
+        INFO("frame " << k << ", primitive " << p);
+        CHECK(fa.primitives[p].subsamples == fb.primitives[p].subsamples);
+      }
+      CHECK(fa.figures.subsamples == fb.figures.subsamples);
+      CHECK(fa.figures.rendered_nowhere == fb.figures.rendered_nowhere);
+      CHECK(fa.figures.predicted_imbalance == fb.figures.predicted_imbalance);
+      for (std::size_t n = 0; n < fa.job.nodes.size(); ++n) {
+        REQUIRE(fa.job.nodes[n].regions.size() == fb.job.nodes[n].regions.size());
+        for (std::size_t r = 0; r < fa.job.nodes[n].regions.size(); ++r) {
+          const auto &ta = fa.job.nodes[n].regions[r].tiles, &tb = fb.job.nodes[n].regions[r].tiles;
+          REQUIRE(ta.size() == tb.size());
+          for (std::size_t t = 0; t < ta.size(); ++t) CHECK(ta[t].subsamples == tb[t].subsamples);
+        }
+      }
+    }
+    subsamples += fa.figures.subsamples;
+    most = std::max(most, fa.primitives.size());
+  }
+  CHECK(subsamples > 0);
+  CHECK(most > 3 * 64);  // enough primitives that every thread takes some (64 a thread at least)
+}
