@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cstdint>
-#include <list>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -45,16 +44,15 @@ class TileCacheDirectory {
   std::size_t resident(NodeId n) const;
 
  private:
-  struct NodeCache {
-    std::list<TileId> lru;  // most recently used first
-    std::unordered_map<TileId, std::list<TileId>::iterator> where;
-  };
-  void touch(NodeCache& c, TileId t);
+  // A node's cache: each resident tile's key and when it was last used (a count of uses over all
+  // nodes, so the least recently used is the smallest).
+  using NodeCache = std::unordered_map<std::uint64_t, std::uint64_t>;
 
   int nodes_;
   CachePolicy policy_;
   std::size_t capacity_;
   std::vector<NodeCache> caches_;
+  std::uint64_t uses_ = 0;
 };
 
 }  // namespace we::host
