@@ -5,6 +5,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <thread>
 #include <unordered_set>
@@ -67,6 +68,25 @@ constexpr int kBlock = 64;
 // Tiles a side of a group whose header bounds are joined into one (ImageTiles::group_bound).
 constexpr int kGroup = 4;
 
+// Runs work() on `threads` threads, this one among them, waits for all, and rethrows what one threw.
+template <class Work>
+void on_threads(int threads, const Work& work) {
+  std::vector<std::exception_ptr> failed(static_cast<std::size_t>(std::max(threads, 1)));
+  auto guarded = [&](std::size_t t) {
+    try {
+      work();
+    } catch (...) {
+      failed[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads; ++t) helpers.emplace_back(guarded, static_cast<std::size_t>(t));
+  guarded(0);
+  for (auto& h : helpers) h.join();
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+}
+
 // The least frustum holding both (an empty one holds nothing).
 void join(ibrw::TileFrustum& into, const ibrw::TileFrustum& f) {
   if (f.empty()) return;
@@ -127,9 +147,9 @@ HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
   return tiles_.emplace(image, std::move(t)).first->second;
 }
 
-const std::vector<HostModel::ImageTiles::Entry>& HostModel::prepare(ImageTiles& it, int tx, int ty) {
+void HostModel::prepare(ImageTiles& it, int tx, int ty) {
   const std::size_t k = static_cast<std::size_t>(ty) * it.tiles_x + tx;
-  if (it.prepared[k]) return it.entries[k];
+  if (it.prepared[k]) return;
   const scenes::DepthImageReader& r = *it.reader;
   const int ts = kp_.tile_size, W = r.width(), H = r.height(), i0 = tx * ts, j0 = ty * ts;
   if (!it.image) {
@@ -166,7 +186,6 @@ const std::vector<HostModel::ImageTiles::Entry>& HostModel::prepare(ImageTiles& 
       entries.push_back({seg++, s.samples, s.frustum, std::move(s.mask)});
   }
   it.prepared[k] = 1;
-  return entries;
 }
 
 HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
@@ -184,18 +203,18 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   // 2-3. Pre-transformation and selection: every primitive whose box meets the screen is a
   // candidate; the selector (host.mode) chooses among them.
   const int W = grid_.width(), H = grid_.height();
-  std::vector<Candidate> candidates;
-  std::vector<std::pair<std::uint32_t, std::uint8_t>> origin;  // image and segment of a candidate
-  for (std::uint32_t image : images) {
-    ImageTiles& it = tiles_of(image);
+  // (a) Which tiles can reach the view, by the header bounds: the image's, its tile group's, the tile's.
+  std::vector<ImageTiles*> held;
+  std::vector<std::vector<std::uint32_t>> reaching(images.size());  // tile indices, row by row
+  std::vector<std::vector<std::uint32_t>> unprepared(images.size());
+  for (std::size_t m = 0; m < images.size(); ++m) {
+    ImageTiles& it = tiles_of(images[m]);
+    held.push_back(&it);
     const ibrw::WarpTransform& w =
-        hf.transforms.emplace(image, ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))
+        hf.transforms.emplace(images[m], ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))
             .first->second;
     const bool bounded = !it.bound.empty();
-    if (bounded && ibrw::frustum_box(it.image_bound, w, kp_, W, H).empty()) {
-      if (it.image) hf.images[image] = it.image;
-      continue;  // nothing of the image can reach the view
-    }
+    if (bounded && ibrw::frustum_box(it.image_bound, w, kp_, W, H).empty()) continue;  // nothing of it can reach the view
     // Per group: -1 not tested yet, 0 its bound misses the view, 1 it meets it.
     std::vector<std::int8_t> group_meets(it.group_bound.size(), -1);
     for (int ty = 0; ty < it.tiles_y; ++ty)
@@ -210,15 +229,44 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
           if (!(it.prepared[k] && it.entries[k].size() == 1) && ibrw::frustum_box(it.bound[k], w, kp_, W, H).empty())
             continue;  // nothing of it can reach the view: its pixels are not read
         }
-        for (const auto& e : prepare(it, tx, ty)) {
-          const ibrw::WarpbufferBox b = ibrw::frustum_box(e.frustum, w, kp_, W, H);
-          if (b.empty()) continue;
-          const ibrw::TileCoord tile{tx * kp_.tile_size, ty * kp_.tile_size, kp_.tile_size};
-          candidates.push_back({it.image.get(), &w, tile, e.mask.empty() ? nullptr : e.mask.data(), e.samples, e.frustum, b});
-          origin.emplace_back(image, e.segment);
-        }
+        reaching[m].push_back(static_cast<std::uint32_t>(k));
+        if (!it.prepared[k]) unprepared[m].push_back(static_cast<std::uint32_t>(k));
       }
-    if (it.image) hf.images[image] = it.image;
+  }
+  // (b) Their pixels read and their segments and frusta made, an image to a thread at a time (an
+  // image's reader and pixels are its thread's alone); what a tile gets does not depend on the order.
+  std::size_t to_prepare = 0;
+  for (const auto& u : unprepared) to_prepare += u.size();
+  // Images are taken in order and none after a failure, so the first image that fails (a corrupt
+  // file) is the one reported, as when reading on one thread.
+  std::atomic<std::size_t> next_image{0};
+  std::atomic<bool> stop{false};
+  std::vector<std::exception_ptr> failed(images.size());
+  on_threads(to_prepare >= 64 ? threads_ : 1, [&] {
+    for (std::size_t m; !stop && (m = next_image.fetch_add(1)) < images.size();) try {
+        for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x));
+      } catch (...) {
+        failed[m] = std::current_exception();
+        stop = true;
+      }
+  });
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  // (c) The candidates, image by image, tile by tile, in row order.
+  std::vector<Candidate> candidates;
+  std::vector<std::pair<std::uint32_t, std::uint8_t>> origin;  // image and segment of a candidate
+  for (std::size_t m = 0; m < images.size(); ++m) {
+    const ImageTiles& it = *held[m];
+    const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
+    for (std::uint32_t k : reaching[m])
+      for (const auto& e : it.entries[k]) {
+        const ibrw::WarpbufferBox b = ibrw::frustum_box(e.frustum, w, kp_, W, H);
+        if (b.empty()) continue;
+        const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size, static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
+        candidates.push_back({it.image.get(), &w, tile, e.mask.empty() ? nullptr : e.mask.data(), e.samples, e.frustum, b});
+        origin.emplace_back(images[m], e.segment);
+      }
+    if (it.image) hf.images[images[m]] = it.image;
   }
   std::vector<ScreenBox> boxes;
   std::unordered_set<std::uint64_t> distinct_tiles;
@@ -248,11 +296,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
           hf.primitives[i].subsamples = raster.warp(*c.ref, c.tile, *c.warp, c.mask, spec, landed[i]).subsamples;
         }
     };
-    const std::size_t helpers = std::min<std::size_t>(static_cast<std::size_t>(threads_ - 1), selected.size() / (2 * kChunk));
-    std::vector<std::thread> pool;
-    for (std::size_t t = 0; t < helpers; ++t) pool.emplace_back(work);
-    work();
-    for (auto& th : pool) th.join();
+    on_threads(static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), selected.size() / (2 * kChunk) + 1)), work);
   } else {
     for (Primitive& p : hf.primitives) p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
   }

@@ -104,8 +104,9 @@ class HostModel {
     std::vector<std::uint8_t> prepared;       // per tile: entries made
   };
   ImageTiles& tiles_of(std::uint32_t image);
-  // The tile's pixels (its footprint, apron included) read in, and its segments and frusta made.
-  const std::vector<ImageTiles::Entry>& prepare(ImageTiles& it, int tx, int ty);
+  // The tile's pixels (its footprint, apron included) read in, and its segments and frusta made
+  // (entries[k]). Touches only `it`: images are prepared on several threads, each image on one.
+  void prepare(ImageTiles& it, int tx, int ty);
 
   const config::Config& cfg_;
   const scenes::Scene& scene_;

@@ -96,8 +96,8 @@ const std::vector<ParamSpec> kTable = {
     {"sim.quantum", T::real, "1 us", D::time, "us", 1e-12, 1, {},
      "temporal-decoupling quantum of the lt fidelity (shorter: closer to at ordering, slower)", ""},
     {"sim.threads", T::integer, "0", D::none, "", 0, 256, {},
-     "worker threads of the ray caster (reference images, ground truth), the golden renderer and the host's counting "
-     "warps (0: one a core); results do not depend on it", ""},
+     "worker threads of the ray caster (reference images, ground truth), the golden renderer, and the host's tile reading and "
+     "counting warps (0: one a core); results do not depend on it", ""},
     {"scene.name", T::text, "town", D::none, "", 0, 0, {},
      "built-in scene (town, helicopter, room, plane, box, step, sphere, sky), scene file, or mesh (.ply, .obj)", "3"},
     {"scene.path", T::text, "typ", D::none, "", 0, 0, {}, "camera path of the scene (typ: a walk, rot: 90 degrees a second)",
