@@ -8,7 +8,6 @@
 #include <exception>
 #include <limits>
 #include <thread>
-#include <unordered_set>
 
 #include "model/analytic/cost.hpp"
 #include "model/ibrw/box.hpp"
@@ -269,14 +268,20 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
     if (it.image) hf.images[images[m]] = it.image;
   }
   std::vector<ScreenBox> boxes;
-  std::unordered_set<std::uint64_t> distinct_tiles;
+  // A tile's segments are consecutive candidates, and the selection keeps their order: a primitive
+  // starts a new distinct tile when its tile is not the previous one's. tile_of: its tile's number.
+  std::vector<std::uint32_t> tile_of;
+  std::uint32_t distinct_tiles = 0;
   const std::vector<std::size_t> selected = selector_->select(candidates, W, H);
   for (std::size_t k : selected) {
     const Candidate& c = candidates[k];
     const std::uint32_t image = origin[k].first;
+    const bool same_tile = !hf.primitives.empty() && hf.primitives.back().image == image &&
+                           hf.primitives.back().tile.i0 == c.tile.i0 && hf.primitives.back().tile.j0 == c.tile.j0;
+    distinct_tiles += !same_tile;
+    tile_of.push_back(distinct_tiles - 1);
     hf.primitives.push_back(Primitive{image, c.tile, origin[k].second, c.mask, c.samples, 0});
     boxes.push_back({double(c.box.x0), double(c.box.y0), double(c.box.x1), double(c.box.y1)});
-    distinct_tiles.insert(TileId{image, std::uint16_t(c.tile.i0 / kp_.tile_size), std::uint16_t(c.tile.j0 / kp_.tile_size), 0}.key());
   }
   // Counting warps each primitive once: its subsamples, and the regions its own samples land in
   // (for the error figure below), from the same warp. Primitives are independent, so they are
@@ -305,7 +310,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
     fig.subsamples += p.subsamples;
   }
   fig.selected_primitives = hf.primitives.size();
-  fig.selected_tiles = distinct_tiles.size();
+  fig.selected_tiles = distinct_tiles;
   fig.tiles_per_pixel = static_cast<double>(fig.selected_tiles) / (double(camera.width()) * camera.height());
 
   // 4. Binning.
@@ -361,7 +366,9 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   // 6. The directory: each node's distinct tiles, in the order its regions first use them.
   hf.job.nodes.resize(static_cast<std::size_t>(nodes_));
   std::vector<std::vector<TileId>> needs(static_cast<std::size_t>(nodes_));
-  std::vector<std::unordered_set<std::uint64_t>> seen(static_cast<std::size_t>(nodes_));
+  // Whether node n already needs tile t: bit n of the tile's `words` words.
+  const std::size_t words = (static_cast<std::size_t>(nodes_) + 63) / 64;
+  std::vector<std::uint64_t> seen(distinct_tiles * words, 0);
   hf.job.regions = 0;
   for (const WorkUnit& u : units) {
     const auto n = static_cast<std::size_t>(u.node.value);
@@ -374,7 +381,8 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
       const TileId id{p.image, std::uint16_t(p.tile.i0 / kp_.tile_size), std::uint16_t(p.tile.j0 / kp_.tile_size), 0};
       // Segments travel and are cached as their whole tile: the engine waits for the tile.
       rj.tiles.push_back(TileJob{id, pi, static_cast<std::uint32_t>(p.samples), static_cast<std::uint32_t>(p.subsamples)});
-      if (seen[n].insert(id.key()).second) needs[n].push_back(id);
+      std::uint64_t& bit = seen[tile_of[pi] * words + n / 64];
+      if (!((bit >> (n % 64)) & 1)) bit |= std::uint64_t{1} << (n % 64), needs[n].push_back(id);
     }
     hf.job.nodes[n].regions.push_back(std::move(rj));
     ++hf.job.regions;
