@@ -84,10 +84,13 @@ Occluder as_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibr
   // Each quad's outline, clockwise in the image (top row, right column, bottom row, left column);
   // quads share their edges, so together they leave no crack.
   double area = 0;
+  o.quads.reserve(static_cast<std::size_t>((fw - 2) / kQuad + 1) * static_cast<std::size_t>((fh - 2) / kQuad + 1));
   for (int qb = 0; qb + 1 < fh; qb += kQuad)
     for (int qa = 0; qa + 1 < fw; qa += kQuad) {
       const int a1 = std::min(qa + kQuad, fw - 1), b1 = std::min(qb + kQuad, fh - 1);
       Occluder::Quad q;
+      q.xs.reserve(4 * kQuad);  // the outline's samples: at most kQuad a side
+      q.ys.reserve(4 * kQuad);
       double far = 0;
       auto push = [&](int a, int b) {
         const auto& k = raster.corner(a, b);
@@ -199,7 +202,7 @@ void OcclusionBuffer::fill(const std::vector<double>& xs, const std::vector<doub
   const auto [ylo, yhi] = std::minmax_element(ys.begin(), ys.end());
   const int r0 = std::max(0, static_cast<int>(std::ceil(*ylo / s - 0.5)));
   const int r1 = std::min(rows_ - 1, static_cast<int>(std::floor(*yhi / s - 0.5)));
-  std::vector<std::pair<double, int>> crossings;
+  std::vector<std::pair<double, int>>& crossings = crossings_;
   for (int r = r0; r <= r1; ++r) {
     // Scanline through row r's samples: the edges it crosses (half-open in y), in x.
     const double py = (r + 0.5) * s;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/config/config.hpp"
@@ -74,6 +75,7 @@ class OcclusionBuffer {
  private:
   int cell_, cols_, rows_;
   std::vector<double> depth_;
+  std::vector<std::pair<double, int>> crossings_;  // fill's scratch: a scanline's edge crossings
 };
 
 }  // namespace we::host
