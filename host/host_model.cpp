@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
-#include <unordered_set>
+#include <thread>
 
 #include "model/analytic/cost.hpp"
 #include "model/ibrw/box.hpp"
@@ -43,7 +45,10 @@ std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::S
 HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)
     : cfg_(cfg), scene_(scene), kp_(kernel_params(cfg)), grid_(RegionGrid::from_config(cfg)),
       selector_(make_tile_selector(cfg.choice("host.mode"), cfg, kp_)), max_segments_(static_cast<int>(cfg.integer("host.segments"))),
-      nodes_(static_cast<int>(cfg.integer("nodes"))), predicted_n_(cfg.real("warp_array.subsamples")),
+      nodes_(static_cast<int>(cfg.integer("nodes"))),
+      threads_(cfg.integer("sim.threads") > 0 ? static_cast<int>(cfg.integer("sim.threads"))
+                                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      predicted_n_(cfg.real("warp_array.subsamples")),
       allocator_(make_allocator(cfg.choice("host.allocation"), cfg)),
       quadrants_(cfg.choice("host.allocation") == "split" && cfg.integer("region.width") % 2 == 0 &&
                          cfg.integer("region.height") % 2 == 0
@@ -59,6 +64,39 @@ HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)
 namespace {
 // Pixels are read in blocks of the reference images' EXR tiles (depth_image_io.hpp), each once.
 constexpr int kBlock = 64;
+// Tiles a side of a group whose header bounds are joined into one (ImageTiles::group_bound).
+constexpr int kGroup = 4;
+
+// Runs work() on `threads` threads, this one among them, waits for all, and rethrows what one threw.
+template <class Work>
+void on_threads(int threads, const Work& work) {
+  std::vector<std::exception_ptr> failed(static_cast<std::size_t>(std::max(threads, 1)));
+  auto guarded = [&](std::size_t t) {
+    try {
+      work();
+    } catch (...) {
+      failed[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads; ++t) helpers.emplace_back(guarded, static_cast<std::size_t>(t));
+  guarded(0);
+  for (auto& h : helpers) h.join();
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+}
+
+// The least frustum holding both (an empty one holds nothing).
+void join(ibrw::TileFrustum& into, const ibrw::TileFrustum& f) {
+  if (f.empty()) return;
+  if (into.empty()) {
+    into = f;
+    return;
+  }
+  into.u0 = std::min(into.u0, f.u0), into.u1 = std::max(into.u1, f.u1);
+  into.v0 = std::min(into.v0, f.v0), into.v1 = std::max(into.v1, f.v1);
+  into.d_min = std::min(into.d_min, f.d_min), into.d_max = std::max(into.d_max, f.d_max);
+}
 }  // namespace
 
 HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
@@ -94,13 +132,23 @@ HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
         f.d_min = ibrw::disparity_of(hi);
         f.d_max = ibrw::disparity_of(lo);
       }
+    // frustum_box is monotonic in its frustum (the box of the projected corners, padded by an
+    // increasing function), so a group's or the image's empty box means every tile's is empty.
+    t.groups_x = (t.tiles_x + kGroup - 1) / kGroup;
+    t.group_bound.resize(static_cast<std::size_t>(t.groups_x) * static_cast<std::size_t>((t.tiles_y + kGroup - 1) / kGroup));
+    for (int ty = 0; ty < t.tiles_y; ++ty)
+      for (int tx = 0; tx < t.tiles_x; ++tx) {
+        const ibrw::TileFrustum& f = t.bound[static_cast<std::size_t>(ty) * t.tiles_x + tx];
+        join(t.group_bound[static_cast<std::size_t>(ty / kGroup) * t.groups_x + tx / kGroup], f);
+        join(t.image_bound, f);
+      }
   }
   return tiles_.emplace(image, std::move(t)).first->second;
 }
 
-const std::vector<HostModel::ImageTiles::Entry>& HostModel::prepare(ImageTiles& it, int tx, int ty) {
+void HostModel::prepare(ImageTiles& it, int tx, int ty) {
   const std::size_t k = static_cast<std::size_t>(ty) * it.tiles_x + tx;
-  if (it.prepared[k]) return it.entries[k];
+  if (it.prepared[k]) return;
   const scenes::DepthImageReader& r = *it.reader;
   const int ts = kp_.tile_size, W = r.width(), H = r.height(), i0 = tx * ts, j0 = ty * ts;
   if (!it.image) {
@@ -137,7 +185,6 @@ const std::vector<HostModel::ImageTiles::Entry>& HostModel::prepare(ImageTiles& 
       entries.push_back({seg++, s.samples, s.frustum, std::move(s.mask)});
   }
   it.prepared[k] = 1;
-  return entries;
 }
 
 HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
@@ -155,48 +202,115 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   // 2-3. Pre-transformation and selection: every primitive whose box meets the screen is a
   // candidate; the selector (host.mode) chooses among them.
   const int W = grid_.width(), H = grid_.height();
-  std::vector<Candidate> candidates;
-  std::vector<std::pair<std::uint32_t, std::uint8_t>> origin;  // image and segment of a candidate
-  for (std::uint32_t image : images) {
-    ImageTiles& it = tiles_of(image);
+  // (a) Which tiles can reach the view, by the header bounds: the image's, its tile group's, the tile's.
+  std::vector<ImageTiles*> held;
+  std::vector<std::vector<std::uint32_t>> reaching(images.size());  // tile indices, row by row
+  std::vector<std::vector<std::uint32_t>> unprepared(images.size());
+  for (std::size_t m = 0; m < images.size(); ++m) {
+    ImageTiles& it = tiles_of(images[m]);
+    held.push_back(&it);
     const ibrw::WarpTransform& w =
-        hf.transforms.emplace(image, ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))
+        hf.transforms.emplace(images[m], ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))
             .first->second;
+    const bool bounded = !it.bound.empty();
+    if (bounded && ibrw::frustum_box(it.image_bound, w, kp_, W, H).empty()) continue;  // nothing of it can reach the view
+    // Per group: -1 not tested yet, 0 its bound misses the view, 1 it meets it.
+    std::vector<std::int8_t> group_meets(it.group_bound.size(), -1);
     for (int ty = 0; ty < it.tiles_y; ++ty)
       for (int tx = 0; tx < it.tiles_x; ++tx) {
-        if (!it.bound.empty() && ibrw::frustum_box(it.bound[static_cast<std::size_t>(ty) * it.tiles_x + tx], w, kp_, W, H).empty())
-          continue;  // nothing of it can reach the view: its pixels are not read
-        for (const auto& e : prepare(it, tx, ty)) {
-          const ibrw::WarpbufferBox b = ibrw::frustum_box(e.frustum, w, kp_, W, H);
-          if (b.empty()) continue;
-          const ibrw::TileCoord tile{tx * kp_.tile_size, ty * kp_.tile_size, kp_.tile_size};
-          candidates.push_back({it.image.get(), &w, tile, e.mask.empty() ? nullptr : e.mask.data(), e.samples, e.frustum, b});
-          origin.emplace_back(image, e.segment);
+        const std::size_t k = static_cast<std::size_t>(ty) * it.tiles_x + tx;
+        if (bounded) {
+          std::int8_t& g = group_meets[static_cast<std::size_t>(ty / kGroup) * it.groups_x + tx / kGroup];
+          if (g < 0) g = !ibrw::frustum_box(it.group_bound[static_cast<std::size_t>(ty / kGroup) * it.groups_x + tx / kGroup], w, kp_, W, H).empty();
+          if (!g) continue;
+          // A prepared tile with one primitive: its own box below is as cheap as the bound's, and
+          // empty whenever the bound's is.
+          if (!(it.prepared[k] && it.entries[k].size() == 1) && ibrw::frustum_box(it.bound[k], w, kp_, W, H).empty())
+            continue;  // nothing of it can reach the view: its pixels are not read
         }
+        reaching[m].push_back(static_cast<std::uint32_t>(k));
+        if (!it.prepared[k]) unprepared[m].push_back(static_cast<std::uint32_t>(k));
       }
-    if (it.image) hf.images[image] = it.image;
+  }
+  // (b) Their pixels read and their segments and frusta made, an image to a thread at a time (an
+  // image's reader and pixels are its thread's alone); what a tile gets does not depend on the order.
+  std::size_t to_prepare = 0;
+  for (const auto& u : unprepared) to_prepare += u.size();
+  // Images are taken in order and none after a failure, so the first image that fails (a corrupt
+  // file) is the one reported, as when reading on one thread.
+  std::atomic<std::size_t> next_image{0};
+  std::atomic<bool> stop{false};
+  std::vector<std::exception_ptr> failed(images.size());
+  on_threads(to_prepare >= 64 ? threads_ : 1, [&] {
+    for (std::size_t m; !stop && (m = next_image.fetch_add(1)) < images.size();) try {
+        for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x));
+      } catch (...) {
+        failed[m] = std::current_exception();
+        stop = true;
+      }
+  });
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  // (c) The candidates, image by image, tile by tile, in row order.
+  std::vector<Candidate> candidates;
+  std::vector<std::pair<std::uint32_t, std::uint8_t>> origin;  // image and segment of a candidate
+  for (std::size_t m = 0; m < images.size(); ++m) {
+    const ImageTiles& it = *held[m];
+    const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
+    for (std::uint32_t k : reaching[m])
+      for (const auto& e : it.entries[k]) {
+        const ibrw::WarpbufferBox b = ibrw::frustum_box(e.frustum, w, kp_, W, H);
+        if (b.empty()) continue;
+        const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size, static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
+        candidates.push_back({it.image.get(), &w, tile, e.mask.empty() ? nullptr : e.mask.data(), e.samples, e.frustum, b});
+        origin.emplace_back(images[m], e.segment);
+      }
+    if (it.image) hf.images[images[m]] = it.image;
   }
   std::vector<ScreenBox> boxes;
-  std::unordered_set<std::uint64_t> distinct_tiles;
-  ibrw::TileRasterizer raster(kp_);
-  // Counting warps each primitive once: its subsamples, and the regions its own samples land in
-  // (for the error figure below), from the same warp.
-  const ibrw::RegionGridSpec spec{W, H, grid_.region_width(), grid_.region_height()};
-  std::vector<std::vector<std::uint32_t>> landed;
-  for (std::size_t k : selector_->select(candidates, W, H)) {
+  // A tile's segments are consecutive candidates, and the selection keeps their order: a primitive
+  // starts a new distinct tile when its tile is not the previous one's. tile_of: its tile's number.
+  std::vector<std::uint32_t> tile_of;
+  std::uint32_t distinct_tiles = 0;
+  const std::vector<std::size_t> selected = selector_->select(candidates, W, H);
+  for (std::size_t k : selected) {
     const Candidate& c = candidates[k];
     const std::uint32_t image = origin[k].first;
-    Primitive p{image, c.tile, origin[k].second, c.mask, c.samples, 0};
-    if (count) p.subsamples = raster.warp(*c.ref, c.tile, *c.warp, p.mask, spec, landed.emplace_back()).subsamples;
-    else p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * c.samples));
-    hf.primitives.push_back(p);
+    const bool same_tile = !hf.primitives.empty() && hf.primitives.back().image == image &&
+                           hf.primitives.back().tile.i0 == c.tile.i0 && hf.primitives.back().tile.j0 == c.tile.j0;
+    distinct_tiles += !same_tile;
+    tile_of.push_back(distinct_tiles - 1);
+    hf.primitives.push_back(Primitive{image, c.tile, origin[k].second, c.mask, c.samples, 0});
     boxes.push_back({double(c.box.x0), double(c.box.y0), double(c.box.x1), double(c.box.y1)});
-    distinct_tiles.insert(TileId{image, std::uint16_t(c.tile.i0 / kp_.tile_size), std::uint16_t(c.tile.j0 / kp_.tile_size), 0}.key());
+  }
+  // Counting warps each primitive once, count-only (no quad setup): its subsamples, and the regions
+  // its own samples land in (for the error figure below), from the same warp. Primitives are
+  // independent, so they are shared out over the threads, each with its own rasterizer, and every
+  // result lands in the primitive's own slot: the same figures for any thread count.
+  std::vector<std::vector<std::uint32_t>> landed;
+  if (count) {
+    landed.resize(selected.size());
+    const ibrw::RegionGridSpec spec{W, H, grid_.region_width(), grid_.region_height()};
+    constexpr std::size_t kChunk = 32;  // primitives a thread takes at a time
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      ibrw::TileRasterizer raster(kp_);
+      for (std::size_t b; (b = next.fetch_add(kChunk)) < selected.size();)
+        for (std::size_t i = b; i < std::min(b + kChunk, selected.size()); ++i) {
+          const Candidate& c = candidates[selected[i]];
+          hf.primitives[i].subsamples = raster.count(*c.ref, c.tile, *c.warp, c.mask, spec, landed[i]).subsamples;
+        }
+    };
+    on_threads(static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), selected.size() / (2 * kChunk) + 1)), work);
+  } else {
+    for (Primitive& p : hf.primitives) p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
+  }
+  for (const Primitive& p : hf.primitives) {
     fig.samples += p.samples;
     fig.subsamples += p.subsamples;
   }
   fig.selected_primitives = hf.primitives.size();
-  fig.selected_tiles = distinct_tiles.size();
+  fig.selected_tiles = distinct_tiles;
   fig.tiles_per_pixel = static_cast<double>(fig.selected_tiles) / (double(camera.width()) * camera.height());
 
   // 4. Binning.
@@ -252,7 +366,9 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   // 6. The directory: each node's distinct tiles, in the order its regions first use them.
   hf.job.nodes.resize(static_cast<std::size_t>(nodes_));
   std::vector<std::vector<TileId>> needs(static_cast<std::size_t>(nodes_));
-  std::vector<std::unordered_set<std::uint64_t>> seen(static_cast<std::size_t>(nodes_));
+  // Whether node n already needs tile t: bit n of the tile's `words` words.
+  const std::size_t words = (static_cast<std::size_t>(nodes_) + 63) / 64;
+  std::vector<std::uint64_t> seen(distinct_tiles * words, 0);
   hf.job.regions = 0;
   for (const WorkUnit& u : units) {
     const auto n = static_cast<std::size_t>(u.node.value);
@@ -265,7 +381,8 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
       const TileId id{p.image, std::uint16_t(p.tile.i0 / kp_.tile_size), std::uint16_t(p.tile.j0 / kp_.tile_size), 0};
       // Segments travel and are cached as their whole tile: the engine waits for the tile.
       rj.tiles.push_back(TileJob{id, pi, static_cast<std::uint32_t>(p.samples), static_cast<std::uint32_t>(p.subsamples)});
-      if (seen[n].insert(id.key()).second) needs[n].push_back(id);
+      std::uint64_t& bit = seen[tile_of[pi] * words + n / 64];
+      if (!((bit >> (n % 64)) & 1)) bit |= std::uint64_t{1} << (n % 64), needs[n].push_back(id);
     }
     hf.job.nodes[n].regions.push_back(std::move(rj));
     ++hf.job.regions;
