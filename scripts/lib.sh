@@ -14,21 +14,30 @@ die() { printf '%s: error: %s\n' "${WE_SCRIPT:-warpengine}" "$*" >&2; exit 1; }
 # The compiler the build will use, as CMake will see it.
 we_cxx() { printf '%s' "${CXX:-c++}"; }
 
-# The cache key of a SystemC build: version, compiler id and version, C++ standard.
+# SystemC's coroutines for a preset: pthreads for the sanitizer preset (ASan follows real threads'
+# stacks; QuickThreads' stack switches make it report false positives), QuickThreads otherwise.
+# CMakePresets.json sets the same WE_SYSTEMC_COROUTINES; keep the two in step.
+we_preset_coroutines() {
+  case "${1:-default}" in asan) printf pthreads ;; *) printf qt ;; esac
+}
+
+# The cache key of a SystemC build: version, compiler id and version, C++ standard, and
+# "-pthreads" for a build with POSIX-thread coroutines (argument: qt, the default, or pthreads).
 # cmake/SystemCCache.cmake computes the same key; keep the two in step.
 we_systemc_key() {
-  local cxx id ver
+  local cxx id ver suffix=
+  case "${1:-qt}" in qt) ;; pthreads) suffix=-pthreads ;; *) die "coroutines '$1': expected qt or pthreads" ;; esac
   cxx=$(we_cxx)
   command -v "$cxx" >/dev/null 2>&1 || die "no C++ compiler '$cxx' (set CXX, or install g++)"
   if "$cxx" --version 2>/dev/null | head -1 | grep -qi clang; then id=clang; else id=gnu; fi
   ver=$("$cxx" -dumpfullversion -dumpversion 2>/dev/null | head -1)
-  printf 'systemc-%s-%s-%s-cxx%s' "$WE_SYSTEMC_VERSION" "$id" "$ver" "$WE_CXX_STANDARD"
+  printf 'systemc-%s-%s-%s-cxx%s%s' "$WE_SYSTEMC_VERSION" "$id" "$ver" "$WE_CXX_STANDARD" "$suffix"
 }
 
-# Where SystemC is: the user's prefix if given, else our cache.
+# Where SystemC is: the user's prefix if given, else our cache (argument: the coroutines, as above).
 we_systemc_prefix() {
   if [ -n "${WARPENGINE_SYSTEMC_PREFIX:-}" ]; then printf '%s' "$WARPENGINE_SYSTEMC_PREFIX"
-  else printf '%s/%s' "$WE_CACHE" "$(we_systemc_key)"; fi
+  else printf '%s/%s' "$WE_CACHE" "$(we_systemc_key "${1:-qt}")"; fi
 }
 
 # Configure (once) and build a preset's tree (build/<preset>): every target, or only the ones given
