@@ -12,9 +12,10 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
-# The fuzz preset (clang): only the readers, coverage-instrumented, and their libFuzzer targets.
-# No SystemC, so it needs no clang build of it.
-option(WE_FUZZ "Build only the config, scene, EXR and mesh readers and their libFuzzer targets" OFF)
+# The fuzz preset (clang): only the readers, coverage-instrumented, their libFuzzer targets and
+# the readers' tests that need no simulator (CI's sanitizer step). No SystemC, so it needs no clang
+# build of it.
+option(WE_FUZZ "Build only the config, scene, EXR and mesh readers, their libFuzzer targets and tests" OFF)
 if(WE_FUZZ)
   set(CMAKE_CXX_STANDARD 17)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +25,9 @@ if(WE_FUZZ)
   find_package(glm REQUIRED)
   find_package(yaml-cpp REQUIRED)
   find_package(fmt REQUIRED)
+  find_package(Catch2 2.13 REQUIRED)
+  include(CTest)
+  include(Catch)
   add_subdirectory(model/config)
   add_subdirectory(model/ibrw)
   add_subdirectory(scenes)

@@ -44,14 +44,6 @@ inline ProcessResult run_process(const std::string& command) {
   return r;
 }
 
-// ASan's own warning that its reports may be false: a SystemC coroutine switched stacks without
-// telling it (SystemC is not built with ASan's fiber hooks), so an exception thrown after the
-// kernel ran leaves stale stack poison (google/sanitizers issue 189). A test that sees it in a
-// child's stderr cannot judge that run.
-inline bool asan_disowned(const std::string& err) {
-  return err.find("ASan is ignoring requested __asan_handle_no_return") != std::string::npos;
-}
-
 // A fresh, empty folder under the temp directory, removed when this goes out of scope.
 struct TempDir {
   std::filesystem::path path;

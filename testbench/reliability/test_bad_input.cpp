@@ -27,10 +27,6 @@ void expect_refused(const TempDir& dir, const std::string& args, const std::stri
   for (const auto& e : fs::directory_iterator(dir.path)) before.push_back(e.path());
   const auto r = run_process(sim + " run" + args + " -o " + (dir.path / "run").string());
   INFO(args << "\nstderr: " << r.err);
-  if (asan_disowned(r.err)) {
-    WARN("asan preset: ASan disowned its report after the SystemC kernel ran (see asan_disowned); not judged");
-    return;
-  }
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
   CHECK_THAT(r.err, Catch::StartsWith("warpengine-sim: error: "));

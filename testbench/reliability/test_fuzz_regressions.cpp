@@ -1,11 +1,12 @@
 // Every input the fuzzers found a fault with (corpus/fuzz/<target>/), and the bad-input corpus
-// itself, replayed through the fuzz targets in-process: each must now end in the reader's own
-// error or a clean read. A regression shows as an escaping exception, or under the asan preset as
-// a sanitizer report.
+// itself (text files and bad_files.hpp's EXRs), replayed through the fuzz targets in-process: each
+// must now end in the reader's own error or a clean read. A regression shows as an escaping
+// exception, or under the asan and fuzz presets as a sanitizer report.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
 
+#include "bad_files.hpp"
 #include "common/process.hpp"
 #include "testbench/fuzz/targets.hpp"
 
@@ -33,4 +34,26 @@ TEST_CASE("fuzz regressions: what the fuzzers found, and the corpus, end in the 
   replay("config", corpus / "configs");
   replay("scene_file", corpus / "scenes");
   replay("mesh", corpus / "meshes");
+}
+
+TEST_CASE("fuzz regressions: the bad EXRs of the bad-input test end in the EXR reader's own errors", "[reliability][fuzz]") {
+  using we::test::write_exr_channels;
+  constexpr auto H = Imf::HALF, F = Imf::FLOAT, U = Imf::UINT;
+  const we::test::TempDir dir;
+  int n = 0;
+  const auto exr = [&] { return dir.path / ("bad" + std::to_string(n++) + ".exr"); };
+  we::test::write_truncated_exr(exr(), 0.5);
+  we::test::write_truncated_exr(exr(), 0.02);
+  write_exr_channels(exr(), {{"R", H}, {"G", H}, {"B", H}});
+  write_exr_channels(exr(), {{"R", H}, {"G", H}, {"B", H}, {"Z", H}});
+  write_exr_channels(exr(), {{"R", H}, {"G", H}, {"B", H}, {"Z", U}});
+  write_exr_channels(exr(), {{"R", U}, {"G", H}, {"B", H}, {"Z", F}});
+  write_exr_channels(exr(), {{"R", H}, {"G", H}, {"B", H}, {"Z", F, 2}});
+  we::test::write_exr_with_depth(exr(), std::numeric_limits<float>::quiet_NaN());
+  we::test::write_exr_with_depth(exr(), -1.0f);
+  we::test::write_exr_declaring_size(exr(), 60000, 60000, 64 * 1024);
+  we::test::write_exr_declaring_size(exr(), 60000, 60000);
+  we::test::write_exr_declaring_size(exr(), 1 << 30, 1 << 30);
+  CHECK(n == 12);
+  replay("exr", dir.path);
 }

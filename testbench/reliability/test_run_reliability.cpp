@@ -126,10 +126,6 @@ TEST_CASE("interrupt: SIGINT keeps the earlier run folder, removes the temporary
   const std::string err = slurp(err_file);
   INFO(err);
   REQUIRE(progressed);
-  if (asan_disowned(err)) {
-    WARN("asan preset: ASan disowned its report after the SystemC kernel ran (see asan_disowned); not judged");
-    return;
-  }
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);
   CHECK_THAT(err, Catch::Contains("warpengine-sim: interrupted: ") && Catch::Contains(" frames done, ") &&
