@@ -6,3 +6,9 @@ we_test(test_reliability
 target_compile_definitions(test_reliability PRIVATE WE_SIM_EXE="$<TARGET_FILE:warpengine-sim>"
                                                     WE_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 add_dependencies(test_reliability warpengine-sim)
+
+# scripts/lib.sh and cmake/SystemCCache.cmake (and CMakePresets.json) agree on SystemC's key.
+add_test(NAME "reliability: scripts/lib.sh and CMake agree on the SystemC build (coroutines, cache key)"
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DPRESETS=${PROJECT_SOURCE_DIR}/CMakePresets.json
+          -DCXX=${CMAKE_CXX_COMPILER} -DCOROUTINES=${WE_SYSTEMC_COROUTINES} -DFOUND=${SystemCLanguage_DIR}
+          "-DUSER_PREFIX=$ENV{WARPENGINE_SYSTEMC_PREFIX}" -P ${PROJECT_SOURCE_DIR}/cmake/CheckSystemCKey.cmake)
