@@ -208,7 +208,11 @@ Mesh read_ply(const std::string& path) {
         if (static_cast<int>(k) == fi) idx.clear();
         for (int i = 0; i < static_cast<int>(n); ++i) {
           const double v = values.read(p.bytes, p.is_float, p.is_signed, where);
-          if (static_cast<int>(k) == fi) idx.push_back(static_cast<long>(v));
+          if (static_cast<int>(k) != fi) continue;
+          // A float index (found by fuzzing: 7.8e31) must fit a long before it is one.
+          if (!(std::fabs(v) < 9.007199254740992e15))
+            throw SceneError(fmt::format("{}: {}: vertex index {} out of range", path, where, v));
+          idx.push_back(static_cast<long>(v));
         }
       }
       if (vertex) {
