@@ -139,7 +139,7 @@ std::string summary_table(const RunSummary& s, const config::Config& cfg) {
   auto row = [&](const char* what, const std::string& value, const char* unit) {
     t += fmt::format("  {:<44} {:>12} {}\n", what, value, unit);
   };
-  row("sustained fps (paper: busiest warp array, worst frame)", fmt::format("{:.1f}", s.sustained_fps_paper), "frames/s");
+  row("sustained fps (paper: busiest warp array)", fmt::format("{:.1f}", s.sustained_fps_paper), "frames/s");
   row("sustained fps (every modeled bottleneck)", fmt::format("{:.1f}", s.sustained_fps_modeled), "frames/s");
   row("worst frame / its bottleneck", fmt::format("{} / {}", s.worst_frame, s.worst_bottleneck), "");
   row("selected tiles a frame", fmt::format("{:.0f}", s.mean_selected_tiles), "tiles");
