@@ -11,11 +11,13 @@ WarpbufferBanks::WarpbufferBanks(int processors) {
   a_ = processors / b_;
 }
 
-void count_banks(const ibrw::TileRasterizer& raster, const WarpbufferBanks& banks, const host::FrameLayouts::Place& at,
-                 BankLoad& load) {
+BankCounter bank_counter(const WarpbufferBanks& banks, const host::FrameLayouts::Place& at) {
   const ibrw::WarpbufferBox core = at.layout.core(at.rx, at.ry);
   const int g = at.layout.guard;
-  BankCounter counter(banks, core.x0 - g, core.y0 - g, core.x1 - core.x0 + 2 * g, core.y1 - core.y0 + 2 * g);
+  return BankCounter(banks, core.x0 - g, core.y0 - g, core.x1 - core.x0 + 2 * g, core.y1 - core.y0 + 2 * g);
+}
+
+void count_banks(const ibrw::TileRasterizer& raster, BankCounter& counter, BankLoad& load) {
   counter.clear(load);
   counter.count_into(&load);
   raster.rasterize(counter);
@@ -30,11 +32,12 @@ void HostFrameSpread::set_frame(const host::HostFrame& frame) {
 
 void HostFrameSpread::spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) {
   const host::FrameLayouts::Place at = layouts_.place(region);  // a split region's quadrant has its own
+  BankCounter counter = bank_counter(banks, at);
   out.resize(region.tiles.size());
   for (std::size_t k = 0; k < region.tiles.size(); ++k) {
     const host::Primitive& p = frame_->primitives[region.tiles[k].primitive];
     raster_.warp(*frame_->images.at(p.image), p.tile, frame_->transforms.at(p.image), p.mask);
-    count_banks(raster_, banks, at, out[k]);
+    count_banks(raster_, counter, out[k]);
   }
 }
 
@@ -45,11 +48,15 @@ void RenderedSpread::set_frame(const host::FrameRenderer& renderer) {
   renderer_ = &renderer;
   loads_.resize(renderer.jobs().size());
   for (std::size_t j = 0; j < loads_.size(); ++j) loads_[j].resize(renderer.jobs()[j]->tiles.size());
+  counters_.clear();
+  counters_.resize(loads_.size());
 }
 
 void RenderedSpread::tile(std::size_t job, std::size_t k, const ibrw::TileRasterizer& raster,
                           const host::FrameLayouts::Place& at) {
-  count_banks(raster, banks_, at, loads_[job][k]);
+  // A job's tiles come to one worker in order, so its first tile makes the job's counter.
+  if (k == 0) counters_[job].emplace(bank_counter(banks_, at));
+  count_banks(raster, *counters_[job], loads_[job][k]);
 }
 
 void RenderedSpread::spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "host/frame_renderer.hpp"
@@ -75,10 +76,12 @@ class BankCounter {
   BankLoad* load_ = nullptr;
 };
 
+// The counter of the warpbuffer of the job at `at` (its guard band included, as
+// RegionLayout::prepare lays it out): made once a region job, its look-up tables serve every tile.
+BankCounter bank_counter(const WarpbufferBanks& banks, const host::FrameLayouts::Place& at);
 // Counts into `load` (cleared first) the subsamples of the tile last warped by `raster` that reach
-// the warpbuffer of the job at `at` (its guard band included, as RegionLayout::prepare lays it out).
-void count_banks(const ibrw::TileRasterizer& raster, const WarpbufferBanks& banks, const host::FrameLayouts::Place& at,
-                 BankLoad& load);
+// `counter`'s warpbuffer.
+void count_banks(const ibrw::TileRasterizer& raster, BankCounter& counter, BankLoad& load);
 
 // Where each tile of a region puts its subsamples: known where the detail warps tiles (image,
 // counts). Without one the engine assumes them spread evenly over the processors.
@@ -121,6 +124,7 @@ class RenderedSpread final : public SubsampleSpread, public host::TileObserver {
   WarpbufferBanks banks_;
   const host::FrameRenderer* renderer_ = nullptr;
   std::vector<std::vector<BankLoad>> loads_;  // per job (FrameRenderer::jobs order), per tile
+  std::vector<std::optional<BankCounter>> counters_;  // per job, made at its first tile
 };
 
 }  // namespace we::model
