@@ -13,6 +13,7 @@
 #include "model/ibrw/box.hpp"
 #include "model/ibrw/raster.hpp"
 #include "model/ibrw/segment.hpp"
+#include "model/ibrw/threads.hpp"
 #include "model/ibrw/warp.hpp"
 
 namespace we::host {
@@ -24,6 +25,11 @@ ibrw::KernelParams kernel_params(const config::Config& cfg) {
   kp.reconstruction = cfg.choice("reconstruction.method") == "splat" ? ibrw::Reconstruction::splat
                                                                      : ibrw::Reconstruction::forward;
   return kp;
+}
+
+int worker_threads(const config::Config& cfg) {
+  const auto n = static_cast<int>(cfg.integer("sim.threads"));
+  return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_camera) {
@@ -46,8 +52,7 @@ HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)
     : cfg_(cfg), scene_(scene), kp_(kernel_params(cfg)), grid_(RegionGrid::from_config(cfg)),
       selector_(make_tile_selector(cfg.choice("host.mode"), cfg, kp_)), max_segments_(static_cast<int>(cfg.integer("host.segments"))),
       nodes_(static_cast<int>(cfg.integer("nodes"))),
-      threads_(cfg.integer("sim.threads") > 0 ? static_cast<int>(cfg.integer("sim.threads"))
-                                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      threads_(worker_threads(cfg)),
       predicted_n_(cfg.real("warp_array.subsamples")),
       allocator_(make_allocator(cfg.choice("host.allocation"), cfg)),
       quadrants_(cfg.choice("host.allocation") == "split" && cfg.integer("region.width") % 2 == 0 &&
@@ -66,25 +71,6 @@ namespace {
 constexpr int kBlock = 64;
 // Tiles a side of a group whose header bounds are joined into one (ImageTiles::group_bound).
 constexpr int kGroup = 4;
-
-// Runs work() on `threads` threads, this one among them, waits for all, and rethrows what one threw.
-template <class Work>
-void on_threads(int threads, const Work& work) {
-  std::vector<std::exception_ptr> failed(static_cast<std::size_t>(std::max(threads, 1)));
-  auto guarded = [&](std::size_t t) {
-    try {
-      work();
-    } catch (...) {
-      failed[t] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> helpers;
-  for (int t = 1; t < threads; ++t) helpers.emplace_back(guarded, static_cast<std::size_t>(t));
-  guarded(0);
-  for (auto& h : helpers) h.join();
-  for (const auto& e : failed)
-    if (e) std::rethrow_exception(e);
-}
 
 // The least frustum holding both (an empty one holds nothing).
 void join(ibrw::TileFrustum& into, const ibrw::TileFrustum& f) {
@@ -241,7 +227,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::atomic<std::size_t> next_image{0};
   std::atomic<bool> stop{false};
   std::vector<std::exception_ptr> failed(images.size());
-  on_threads(to_prepare >= 64 ? threads_ : 1, [&] {
+  ibrw::run_threads(to_prepare >= 64 ? threads_ : 1, [&](int) {
     for (std::size_t m; !stop && (m = next_image.fetch_add(1)) < images.size();) try {
         for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x));
       } catch (...) {
@@ -293,7 +279,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
     const ibrw::RegionGridSpec spec{W, H, grid_.region_width(), grid_.region_height()};
     constexpr std::size_t kChunk = 32;  // primitives a thread takes at a time
     std::atomic<std::size_t> next{0};
-    auto work = [&] {
+    auto work = [&](int) {
       ibrw::TileRasterizer raster(kp_);
       for (std::size_t b; (b = next.fetch_add(kChunk)) < selected.size();)
         for (std::size_t i = b; i < std::min(b + kChunk, selected.size()); ++i) {
@@ -301,7 +287,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
           hf.primitives[i].subsamples = raster.count(*c.ref, c.tile, *c.warp, c.mask, spec, landed[i]).subsamples;
         }
     };
-    on_threads(static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), selected.size() / (2 * kChunk) + 1)), work);
+    ibrw::run_threads(static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), selected.size() / (2 * kChunk) + 1)), work);
   } else {
     for (Primitive& p : hf.primitives) p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
   }

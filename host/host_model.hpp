@@ -28,6 +28,9 @@ namespace we::host {
 // The kernels' parameters a config implies (supersampling, tile size, reconstruction).
 ibrw::KernelParams kernel_params(const config::Config& cfg);
 
+// The worker threads sim.threads asks for (0: one a core).
+int worker_threads(const config::Config& cfg);
+
 // The desired camera of a path camera at the config's output resolution and field of view.
 ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_camera);
 

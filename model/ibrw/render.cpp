@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
-#include <thread>
 
 #include "model/ibrw/box.hpp"
 #include "model/ibrw/raster.hpp"
 #include "model/ibrw/reconstruct.hpp"
 #include "model/ibrw/segment.hpp"
+#include "model/ibrw/threads.hpp"
 #include "model/ibrw/warpbuffer.hpp"
 
 namespace we::ibrw {
@@ -21,18 +21,6 @@ struct Primitive {
   const ReferenceTiles::Primitive* prepared = nullptr;
   WarpbufferBox box;
 };
-
-// Runs work(t) for t in [0, threads), each on its own thread (in this one when threads is 1).
-template <class Work>
-void run_threads(int threads, const Work& work) {
-  if (threads <= 1) {
-    work(0);
-    return;
-  }
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
-  for (auto& th : pool) th.join();
-}
 
 // Runs item(k) for k in [0, n), every threads-th one on each thread.
 template <class Item>

@@ -6,10 +6,10 @@
 #include <signal.h>
 #include <cstdio>
 #include <exception>
-#include <thread>
 
 #include <fmt/format.h>
 
+#include "host/host_model.hpp"
 #include "testbench/cli/build_info.hpp"
 
 namespace we::cli {
@@ -45,14 +45,9 @@ InterruptScope::~InterruptScope() { std::signal(SIGINT, SIG_DFL); }
 
 bool interrupted() { return g_interrupted != 0; }
 
-int worker_threads(const config::Config& cfg) {
-  const auto n = static_cast<int>(cfg.integer("sim.threads"));
-  return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
 scenes::Scene open_scene(const config::Config& cfg) {
   scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
-  scene.set_threads(worker_threads(cfg));
+  scene.set_threads(host::worker_threads(cfg));
   return scene;
 }
 

@@ -41,10 +41,7 @@ struct ConfigOptions {
 };
 void add_config_options(CLI::App& cmd, ConfigOptions& opts);
 
-// sim.threads, 0 resolved to one a core.
-int worker_threads(const config::Config& cfg);
-
-// The config's scene (scene.name at scene.scale), ray casting on worker_threads(cfg) threads.
+// The config's scene (scene.name at scene.scale), ray casting on host::worker_threads(cfg) threads.
 scenes::Scene open_scene(const config::Config& cfg);
 
 // The command line as typed, for manifests.

@@ -68,7 +68,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     rp.region_height = static_cast<int>(cfg.integer("region.height"));
     rp.segments = cfg.choice("host.mode") == "vfcts";
     rp.max_segments = static_cast<int>(cfg.integer("host.segments"));
-    rp.threads = worker_threads(cfg);  // any count gives the same image
+    rp.threads = host::worker_threads(cfg);  // any count gives the same image
     const ibrw::RenderResult r = ibrw::render_golden(refs, camera, rp);
     const int ss = static_cast<int>(cfg.integer("warpbuffer.supersampling"));
     const ibrw::DepthImage truth = scene.ground_truth(camera, ss);

@@ -36,7 +36,7 @@ class PathSource final : public host::FrameSource {
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
              const RunFolder& folder, bool truth)
       : cfg_(cfg), scene_(scene), cameras_(std::move(cameras)), folder_(folder), host_(cfg, scene),
-        detail_(cfg.choice("sim.detail")), truth_(truth), threads_(worker_threads(cfg)),
+        detail_(cfg.choice("sim.detail")), truth_(truth), threads_(host::worker_threads(cfg)),
         start_(std::chrono::steady_clock::now()) {
     // At `at` the sample processors' loads follow the frame's real subsamples where the detail
     // warps tiles: at the image detail counted as the workers render, at counts warped for it.
