@@ -4,7 +4,8 @@
 Every number comes from that folder's files: bench_ibrw.json and bench_scenes.json (Google Benchmark),
 runs/<case>.measure.json (wall time and peak resident memory measured around the process) and
 runs/<case>/{manifest,summary}.json (the run's own figures), peer/peer.json (bench_peer: the golden
-renderer against llvmpipe, frame for frame). Targets are issue 8's; a figure whose
+renderer against llvmpipe, frame for frame), golden/peer.json (bench_peer --golden-only: the golden
+renderer alone on the whole runs' frames), and the committed bench/callgrind.md. Targets are issue 8's; a figure whose
 measurement is missing is reported as not measured, never estimated.
 """
 import json
@@ -146,12 +147,22 @@ if peer_mode:
 else:
     figure("golden renderer's time over llvmpipe's", None, "x (wall time a frame)", target="1/6 = 0.167", op="≤",
            bound=1 / 6, note="not measured: bench_peer did not run (--no-peer, or no OpenGL/EGL packages)")
-lt_img = ratio("lt-image", "analytic-image")
-figure("lt + image over analytic + image", lt_img, "x (wall time a frame)", op="≤", bound=1.2,
-       note="analytic + image stands in for the golden renderer: the same host planning, kernels and frames, "
-            "no SystemC engine; " + (note_beyond("lt-image", "analytic-image") or ""))
-figure("at + image over analytic + image", ratio("at-image", "analytic-image"), "x (wall time a frame)", op="≤",
-       bound=2, note="as above; " + (note_beyond("at-image", "analytic-image") or ""))
+# The golden renderer alone on the whole runs' frames (bench_peer --golden-only): its mean wall time a
+# frame, against each image run's wall time a frame beyond start-up (the golden renderer's reference
+# images are loaded and prepared untimed, as the whole runs' start-up is subtracted).
+golden = load("golden", "peer.json")
+golden_frames = (golden or {}).get("frames", [])
+golden_s = statistics.mean(f["golden_s"] for f in golden_frames) if golden_frames else None
+for fid, bound in (("lt", 1.2), ("at", 2)):
+    run_s = runs.get(f"{fid}-image", {}).get("beyond_startup_s_per_frame")
+    measured = golden_s is not None and run_s is not None
+    figure(f"{fid} + image over the golden renderer", run_s / golden_s if measured else None,
+           "x (wall time a frame)", op="≤", bound=bound,
+           note=(f"{fid} + image {run_s:.3f} s a frame beyond start-up, golden renderer {golden_s:.3f} s a frame "
+                 f"(mean of {len(golden_frames)} frames, the same frames, median of {golden.get('repeat')} after a "
+                 f"warm-up); SystemC engine alone (over analytic + image): "
+                 f"{ratio(f'{fid}-image', 'analytic-image', 'beyond_startup_s_per_frame') or float('nan'):.2f}x")
+           if measured else "not measured: needs the whole runs and bench_peer (scripts/bench without --no-peer)")
 figure("analytic + predicted speed-up over lt + image", ratio("lt-image", "analytic-predicted"),
        "x (wall time a frame)", op="≥", bound=50, note=note_beyond("lt-image", "analytic-predicted"))
 for f in ("analytic", "lt", "at"):
@@ -170,7 +181,18 @@ figure("town at HDTV, lt + image: peak resident memory", hdtv and hdtv["peak_rss
        judge=bool(hdtv) and not quick,
        note=(f"{hdtv['frames']} frames, scene.scale {machine.get('scale')} (the VGA-rate cache)"
              + ("; --quick: not judged" if quick else "")) if hdtv else "not measured: run scripts/bench --long")
-figure("callgrind instructions a sample and a subsample", None, "instructions", note="not measured yet (issue 8)")
+# The committed instruction counts (scripts/bench --callgrind): read, not measured by this run.
+callgrind_md = os.path.join(os.path.dirname(os.path.abspath(__file__)), "callgrind.md")
+callgrind = {}
+if os.path.exists(callgrind_md):
+    for line in open(callgrind_md):
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 8 and cells[0] in ("warp", "count", "rasterize"):
+            callgrind[cells[0]] = (cells[5], cells[6])
+figure("callgrind instructions: warp a sample, count a sample, rasterize a subsample",
+       " / ".join(callgrind[k][i] for k, i in (("warp", 0), ("count", 0), ("rasterize", 1))) if len(callgrind) == 3
+       else None, "instructions", note="from the committed bench/callgrind.md (scripts/bench --callgrind), not this "
+                                       "run: lower is better, a rise is a regression")
 
 # --- Tables. -----------------------------------------------------------------------------------------
 
@@ -259,8 +281,9 @@ for fg in figures:
     md.append(f"| {fg['figure']} | {fmt(fg['value'])} | {fg['unit']} | {fg['target'] or '-'} | {met} | {fg['note'] or ''} |")
 judged = [fg for fg in figures if fg["met"] is not None]
 md.append("")
+unmeasured = sum(fg["value"] is None for fg in figures)
 md.append(f"{sum(fg['met'] for fg in judged)} of {len(judged)} judged targets met; "
-          f"{sum(fg['value'] is None for fg in figures)} figures not measured by this run.")
+          f"{unmeasured} figure{'' if unmeasured == 1 else 's'} not measured by this run.")
 md.append("")
 md.append("## Kernels (bench_ibrw)")
 md.append("")

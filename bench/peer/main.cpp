@@ -8,7 +8,10 @@
 // golden renderer's tiles (retained mode, ibrw::prepare_references) happen once a cell, untimed.
 //
 //   bench_peer [-c FILE] [--set KEY=VALUE]... [--frames N] [--stride K] [--repeat R]
-//              [--supersampling x2|msaa4|both] [--edge-rule] -o DIR
+//              [--supersampling x2|msaa4|both] [--edge-rule] [--golden-only] -o DIR
+//
+// --golden-only times the golden renderer alone (no OpenGL): scripts/bench's per-frame reference
+// for the whole runs' lt + image and at + image, on the same frames.
 //
 // Writes DIR/peer.json and DIR/peer.md (atomically) and a PNG of each frame by each renderer, and
 // prints peer.md. Bad input: one line on stderr, exit code 2; no llvmpipe: exit code 1.
@@ -22,8 +25,10 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "bench/peer/gl_peer.hpp"
@@ -105,6 +110,7 @@ struct FrameResult {
   double golden_s = 0, golden_cpu_s = 0, golden_faults = 0;  // medians
   double prepare_s = 0;  // CPU seconds: prepare_references of the frame's cell (once a cell, untimed a frame)
   std::int64_t prepared = 0;  // primitives prepared (tiles or segments with a non-empty frustum)
+  bool new_cell = false;      // the first measured frame of its cell (prepare_s was measured here)
   we::ibrw::RenderStats golden;
   std::vector<ModeResult> modes;
   we::peer::PeerFrameStats peer;
@@ -115,7 +121,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> sets;
   int frames = 5, stride = 30, repeat = 3;
   std::string supersampling = "x2";
-  bool edge_rule = false;
+  bool edge_rule = false, golden_only = false;
   const int threads = std::max(1, int(std::thread::hardware_concurrency()));
   CLI::App app{
       "bench_peer: the golden renderer against Mesa's llvmpipe drawing the same reference images as "
@@ -136,6 +142,9 @@ int run(int argc, char** argv) {
   app.add_flag("--edge-rule", edge_rule,
                "also x2_edges: x2 with a geometry shader dropping triangles whose warped edge exceeds "
                "max_edge_locations (the kernels' per-frame rule), to see how much of the image difference it is");
+  app.add_flag("--golden-only", golden_only,
+               "time the golden renderer alone, without llvmpipe (no OpenGL needed): the same frames, warm-up "
+               "and medians");
   app.add_option("-o,--out", out, "output folder (peer.json, peer.md, PNGs)")->required();
   try {
     app.parse(argc, argv);
@@ -163,12 +172,16 @@ int run(int argc, char** argv) {
   rp.max_segments = int(cfg.integer("host.segments"));
   rp.threads = threads;
   const auto res = cfg.resolution("output.resolution");
-  we::peer::GlPeer peer(res.width, res.height, rp.kernel);
+  std::optional<we::peer::GlPeer> peer;
+  if (!golden_only) peer.emplace(res.width, res.height, rp.kernel);
+  const std::string renderer = peer ? peer->renderer() : "none (--golden-only)";
   std::filesystem::create_directories(out);
   std::vector<PeerMode> modes;
-  if (supersampling != "msaa4") modes.push_back({"x2", we::peer::Supersampling::x2});
-  if (supersampling != "x2") modes.push_back({"msaa4", we::peer::Supersampling::msaa4});
-  if (edge_rule) modes.push_back({"x2_edges", we::peer::Supersampling::x2, true});
+  if (peer) {
+    if (supersampling != "msaa4") modes.push_back({"x2", we::peer::Supersampling::x2});
+    if (supersampling != "x2") modes.push_back({"msaa4", we::peer::Supersampling::msaa4});
+    if (edge_rule) modes.push_back({"x2_edges", we::peer::Supersampling::x2, true});
+  }
   const std::size_t nm = modes.size();
 
   std::vector<FrameResult> results;
@@ -180,13 +193,14 @@ int run(int argc, char** argv) {
   for (int f : chosen) {
     const we::ibrw::Camera& camera = path[std::size_t(f)];
     const std::vector<std::size_t> ids = scene.images_for(camera.center());
-    if (ids != loaded) {  // a new cell: load and upload its images (untimed)
-      peer.clear_images();
+    const bool new_cell = ids != loaded;
+    if (new_cell) {  // a new cell: load and upload its images (untimed)
+      if (peer) peer->clear_images();
       held.clear();
       handles.clear();
       for (std::size_t i : ids) {
         held.push_back(scene.image(i));
-        handles.push_back(peer.add_image(*held.back()));
+        if (peer) handles.push_back(peer->add_image(*held.back()));
       }
       loaded = ids;
       // The golden renderer's retained mode, as the peer builds its meshes once an image: every
@@ -203,6 +217,7 @@ int run(int argc, char** argv) {
     r.frame = f;
     r.images = refs.size();
     r.prepare_s = prepare_s;
+    r.new_cell = new_cell;
     for (const auto& p : prepared) r.prepared += std::int64_t(p.primitives().size());
     std::vector<double> golden_wall, golden_cpu, golden_faults;
     std::vector<std::vector<double>> peer_wall(nm), peer_cpu(nm), peer_faults(nm);
@@ -212,9 +227,9 @@ int run(int argc, char** argv) {
       const Timing g = timed([&] { golden = we::ibrw::render_golden(refs, camera, rp); });
       if (rep) golden_wall.push_back(g.wall), golden_cpu.push_back(g.cpu), golden_faults.push_back(g.faults);
       for (std::size_t m = 0; m < nm; ++m) {
-        const Timing p = timed([&] { r.peer = peer.render(handles, camera, modes[m].ss, modes[m].edge_rule); });
+        const Timing p = timed([&] { r.peer = peer->render(handles, camera, modes[m].ss, modes[m].edge_rule); });
         if (rep) peer_wall[m].push_back(p.wall), peer_cpu[m].push_back(p.cpu), peer_faults[m].push_back(p.faults);
-        if (rep == repeat) peer_image[m] = peer.read();
+        if (rep == repeat) peer_image[m] = peer->read();
       }
     }
     r.golden_s = median(golden_wall);
@@ -245,7 +260,7 @@ int run(int argc, char** argv) {
   std::string json = "{\n";
   json +=
       fmt::format("  \"renderer\": {},\n  \"LP_NUM_THREADS\": {},\n  \"GLIBC_TUNABLES\": {},\n",
-                  quoted(peer.renderer()), quoted(env_or("LP_NUM_THREADS", "")), quoted(env_or("GLIBC_TUNABLES", "")));
+                  quoted(renderer), quoted(env_or("LP_NUM_THREADS", "")), quoted(env_or("GLIBC_TUNABLES", "")));
   json += fmt::format("  \"scene\": {},\n  \"path\": {},\n  \"scale\": {},\n  \"width\": {},\n  \"height\": {},\n",
                       quoted(cfg.text("scene.name")), quoted(cfg.text("scene.path")), cfg.real("scene.scale"),
                       res.width, res.height);
@@ -258,7 +273,7 @@ int run(int argc, char** argv) {
       "llvmpipe time (target: at most 1/6 = 0.167, the golden renderer at least 6x "
       "faster). PSNR (dB) and SSIM of llvmpipe's image against the golden renderer's. tiles: primitives the golden "
       "renderer selected / tiles llvmpipe drew (the same rule: equal when both select alike).\n\n",
-      threads, peer.renderer(), env_or("LP_NUM_THREADS", "unset"), env_or("GLIBC_TUNABLES", "unset"),
+      threads, renderer, env_or("LP_NUM_THREADS", "unset"), env_or("GLIBC_TUNABLES", "unset"),
       cfg.text("scene.name"), cfg.text("scene.path"), res.width, res.height, cfg.real("scene.scale"), repeat);
   std::string head = "| frame | images | golden wall (ms) | golden CPU (ms) | golden page faults |",
               rule = "|---|---|---|---|---|";
@@ -300,10 +315,13 @@ int run(int argc, char** argv) {
   json += "  ]\n}\n";
   md +=
       "\nCPU time of preparing the frame's reference images for the golden renderer (every tile's frustum, or "
-      "segment's frustum and mask; once a cell, untimed in the frames, as llvmpipe's meshes are built once an image):";
+      "segment's frustum and mask; once a cell, untimed in the frames, as llvmpipe's meshes are built once an image), "
+      "at the first measured frame of each cell:";
+  std::string sep = " ";
   for (const FrameResult& r : results)
-    md += fmt::format(" frame {} {:.1f} ms ({} primitives){}", r.frame, 1e3 * r.prepare_s, r.prepared,
-                      &r == &results.back() ? ".\n" : ",");
+    if (r.new_cell) md += fmt::format("{}frame {} {:.1f} ms ({} primitives)", std::exchange(sep, ", "), r.frame,
+                                      1e3 * r.prepare_s, r.prepared);
+  md += ".\n";
   we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.json", json);
   we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.md", md);
   std::cout << md;
