@@ -50,9 +50,4 @@ add_subdirectory(model)
 add_subdirectory(scenes)
 add_subdirectory(host)
 add_subdirectory(testbench)
-# Not in sanitizer builds: Mesa's llvmpipe driver, which the peer dlopens and unloads at exit, leaves
-# 112 bytes that LeakSanitizer calls leaked once the driver's data is unmapped (none with the driver
-# kept loaded); the default and release builds test the peer.
-if(NOT WE_SANITIZE)
-  add_subdirectory(bench/peer)
-endif()
+add_subdirectory(bench/peer)

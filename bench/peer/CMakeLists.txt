@@ -7,7 +7,7 @@ if(NOT (OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND))
 endif()
 find_package(Threads REQUIRED)
 
-we_library(we_peer SOURCES gl_peer.cpp DEPS we_ibrw OpenGL::OpenGL OpenGL::EGL fmt::fmt)
+we_library(we_peer SOURCES gl_peer.cpp DEPS we_ibrw OpenGL::OpenGL OpenGL::EGL fmt::fmt ${CMAKE_DL_LIBS})
 
 add_executable(bench_peer main.cpp)
 target_compile_options(bench_peer PRIVATE ${WE_WARNINGS})

@@ -4,6 +4,8 @@
 #define GL_GLEXT_PROTOTYPES 1
 #define EGL_EGLEXT_PROTOTYPES 1
 #include <EGL/egl.h>
+#include <dlfcn.h>
+#include <link.h>
 #include <EGL/eglext.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
@@ -12,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 #include "model/ibrw/box.hpp"
 #include "model/ibrw/warp.hpp"
@@ -162,6 +166,23 @@ void GlPeer::clear_images() {
   meshes_.clear();
 }
 
+namespace {
+// Keeps every shared object loaded so far mapped until the process exits: Mesa loads its driver
+// (llvmpipe) while the context is made and unloads it at exit, and once its data is unmapped
+// LeakSanitizer calls the blocks only that data pointed to leaked (112 bytes). Names first, then
+// dlopen: the loader's list is not walked while it is opened again.
+void pin_loaded_objects() {
+  std::vector<std::string> names;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* out) {
+        if (info->dlpi_name && *info->dlpi_name) static_cast<std::vector<std::string>*>(out)->emplace_back(info->dlpi_name);
+        return 0;
+      },
+      &names);
+  for (const std::string& n : names) dlopen(n.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // never closed
+}
+}  // namespace
+
 void GlPeer::make_context() {
   // Mesa's software rasterizer, llvmpipe, even where a GPU is present (the caller's choice wins).
   ::setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
@@ -181,6 +202,7 @@ void GlPeer::make_context() {
   context_ = ctx;
   if (!eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx))
     throw GlError("peer: eglMakeCurrent without a surface failed");
+  pin_loaded_objects();
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   renderer_ = r ? r : "";
   if (renderer_.find("llvmpipe") == std::string::npos)
