@@ -17,21 +17,23 @@ TileRasterizer::TileRasterizer(const KernelParams& params) : params_(params) {
 template <bool kSetUp>
 TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                                          const std::uint8_t* mask) {
-  TileWarpCounts counts;
   const int stride = tile.size + 1;
-  if (stride > stride_ || corners_.empty()) {
+  if (stride > stride_ || fp_.d.empty()) {
     stride_ = stride;
     const std::size_t n = std::size_t(stride) * stride;
-    d_.resize(n);
-    corners_.resize(n);
-    far_.resize(n);
-    // At most two records a sample, rounded up to whole vectors of the widest SIMD target.
-    cap_ = (2 * n + 15) / 16 * 16;
+    // Whole vectors of the widest SIMD target (16 lanes) past the last row and its neighbours.
+    const std::size_t padded = n + std::size_t(stride) + 2 * 16;
+    for (auto* v : {&fp_.d, &fp_.x, &fp_.y}) v->assign(padded, 0.0);
+    fp_.inv_z.assign(padded, 0.f);
+    for (auto* v : {&fp_.channel[0], &fp_.channel[1], &fp_.channel[2], &fp_.valid, &fp_.far}) v->assign(padded, 0);
+    scratch_.assign(3 * (std::size_t(stride) + 16), 0.0);
+    own_.assign(std::size_t(stride) + 16, 0);
+    // At most two records a sample, and a whole vector of the widest target beyond, rounded up to
+    // whole vectors.
+    cap_ = (2 * n + 16 + 15) / 16 * 16;
     ints_.assign(std::size_t(kIntFields) * cap_, 0);
     floats_.assign(std::size_t(kFloatFields) * cap_, 0.f);
-    queued_corner_.assign(4 * cap_, 0);
-    queued_scale_.assign(std::size_t(kQueuedScales) * cap_, 0.f);
-    queued_first_row_.assign(cap_, 0);
+    queued_.assign(std::size_t(kQueuedFields) * cap_, 0);
   }
   const int width = ref.width(), height = ref.height();
   nrec_ = 0;
@@ -39,37 +41,59 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
   const int nj = std::max(0, std::min(tile.size, height - tile.j0));
   fw_ = std::max(0, std::min(tile.size + 1, width - tile.i0));
   fh_ = std::max(0, std::min(tile.size + 1, height - tile.j0));
-  if (ni == 0 || nj == 0) return counts;
+  if (ni == 0 || nj == 0) return {};
+  const TileWarpCounts counts = warp_target_ == kReferenceWarp ? warp_tile_reference<kSetUp>(ref, tile, w, mask, ni, nj)
+                                                                : simd_warp_footprint(ref, tile, w, mask, ni, nj, kSetUp);
+  if (kSetUp) {
+    // Whole vectors past the last queued record index the footprint's first corner.
+    for (std::size_t k = nrec_; k < nrec_ + 16; ++k) {
+      queued_[kQ00 * cap_ + k] = 0;
+      queued_[kQCode * cap_ + k] = 0;
+      queued_[kQNu * cap_ + k] = 1;
+      queued_[kQNv * cap_ + k] = 1;
+    }
+    if (warp_target_ == kReferenceWarp)
+      set_up_records_reference();
+    else
+      set_up_records();
+  }
+  return counts;
+}
 
+template <bool kSetUp>
+TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                                                   const std::uint8_t* mask, int ni, int nj) {
+  TileWarpCounts counts;
   for (int b = 0; b < fh_; ++b)
-    for (int a = 0; a < fw_; ++a) d_[std::size_t(b) * stride_ + a] = disparity_of(ref.z(tile.i0 + a, tile.j0 + b));
-  warp_grid_each(w, tile.i0 + 0.5, tile.j0 + 0.5, fw_, fh_, d_.data(), stride_, params_.hither,
+    for (int a = 0; a < fw_; ++a) fp_.d[std::size_t(b) * stride_ + a] = disparity_of(ref.z(tile.i0 + a, tile.j0 + b));
+  warp_grid_each(w, tile.i0 + 0.5, tile.j0 + 0.5, fw_, fh_, fp_.d.data(), stride_, params_.hither,
                  [&](int a, int b, const WarpedPoint& p) {
                    const std::size_t k = std::size_t(b) * stride_ + a;
-                   Corner& c = corners_[k];
-                   c.valid = p.valid;
+                   fp_.valid[k] = p.valid;
                    if (!p.valid) return;
-                   c.x = p.x;
-                   c.y = p.y;
-                   c.inv_z = static_cast<float>(p.inv_z);
+                   fp_.x[k] = p.x;
+                   fp_.y[k] = p.y;
+                   fp_.inv_z[k] = static_cast<float>(p.inv_z);
                    if (!kSetUp) return;
                    // Corners so far out that no screen is near are never drawn (and would not fit the
                    // fixed point): x or y below -kFar or above kFar.
                    constexpr double kFar = double(1 << 24);
-                   far_[k] = std::max(std::fabs(p.x), std::fabs(p.y)) > kFar;
+                   fp_.far[k] = std::max(std::fabs(p.x), std::fabs(p.y)) > kFar;
                    // 8-bit colour as the tile's 8-byte samples keep it; +1/2 so that >> 13 rounds.
                    const glm::vec3 rgb =
                        glm::clamp(ref.color.at(tile.i0 + a, tile.j0 + b), glm::vec3(0.f), glm::vec3(1.f));
                    auto fix = [](float v) { return std::int64_t((v * 255.0f + 0.5f) * 8192.0f + 0.5f) - 1; };  // v >= 0
-                   c.channel[0] = std::int32_t(fix(rgb.r));
-                   c.channel[1] = std::int32_t(fix(rgb.g));
-                   c.channel[2] = std::int32_t(fix(rgb.b));
+                   fp_.channel[0][k] = std::int32_t(fix(rgb.r));
+                   fp_.channel[1][k] = std::int32_t(fix(rgb.g));
+                   fp_.channel[2][k] = std::int32_t(fix(rgb.b));
                  });
 
   const bool splat = params_.reconstruction == Reconstruction::splat;
   // Factors are bytes and the setup's fixed point assumes short edges: at most 255 locations.
   const double max_edge = std::min(params_.max_edge_locations, 255.0), t = params_.max_disparity_step;
-  auto length = [](const Corner& p, const Corner& q) { return std::max(std::fabs(p.x - q.x), std::fabs(p.y - q.y)); };
+  const double *x = fp_.x.data(), *y = fp_.y.data(), *d = fp_.d.data();
+  const std::int32_t* valid = fp_.valid.data();
+  auto length = [&](std::size_t p, std::size_t q) { return std::max(std::fabs(x[p] - x[q]), std::fabs(y[p] - y[q])); };
   // An edge of exactly k locations (the identity warp at 2x2: k = 2) must give k, not k + 1, when
   // rounding leaves it a hair longer.
   // (An integer ceil: std::ceil is a slow emulation on baseline x86-64; len is in [0, 255] here or
@@ -79,38 +103,36 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
     const int i = static_cast<int>(v);
     return std::clamp(i + int(v > double(i)), 1, 255);
   };
+  const std::size_t s = std::size_t(stride_);
   for (int b = 0; b < nj; ++b)
     for (int a = 0; a < ni; ++a) {
       if (mask && !mask[b * tile.size + a]) continue;
-      const std::size_t k = std::size_t(b) * stride_ + a;
-      const Corner& c00 = corners_[k];
-      if (!c00.valid) continue;
+      const std::size_t k = std::size_t(b) * s + a;
+      if (!valid[k]) continue;
       ++counts.samples;
       if (splat) {
         counts.subsamples += 1;
-        if (kSetUp) queue_record(k, k, k, k, 1, 1, 0);
+        if (kSetUp) queue_record(k, 0, 1, 1);
         continue;
       }
       const bool has_right = a + 1 < fw_, has_down = b + 1 < fh_;
-      const double d00 = d_[k];
+      const double d00 = d[k];
       double top = 0, left = 0;
       bool right = false, down = false;
-      if (has_right && corners_[k + 1].valid && disparities_connect(d00, d_[k + 1], t)) {
-        top = length(c00, corners_[k + 1]);
+      if (has_right && valid[k + 1] && disparities_connect(d00, d[k + 1], t)) {
+        top = length(k, k + 1);
         right = top <= max_edge;
       }
-      if (has_down && corners_[k + stride_].valid && disparities_connect(d00, d_[k + stride_], t)) {
-        left = length(c00, corners_[k + stride_]);
+      if (has_down && valid[k + s] && disparities_connect(d00, d[k + s], t)) {
+        left = length(k, k + s);
         down = left <= max_edge;
       }
-      if (right && down && corners_[k + stride_ + 1].valid &&
-          disparities_connect(d00, d_[k + 1], d_[k + stride_], d_[k + stride_ + 1], t)) {
-        const Corner& c11 = corners_[k + stride_ + 1];
-        const double bottom = length(corners_[k + stride_], c11), rightside = length(corners_[k + 1], c11);
+      if (right && down && valid[k + s + 1] && disparities_connect(d00, d[k + 1], d[k + s], d[k + s + 1], t)) {
+        const double bottom = length(k + s, k + s + 1), rightside = length(k + 1, k + s + 1);
         if (bottom <= max_edge && rightside <= max_edge) {
           const int nu = factor(std::max(top, bottom)), nv = factor(std::max(left, rightside));
           counts.subsamples += nu * nv;
-          if (kSetUp) queue_record(k, k + 1, k + stride_, k + stride_ + 1, nu, nv, 0);
+          if (kSetUp) queue_record(k, kRight | kDown, nu, nv);
           continue;
         }
       }
@@ -118,11 +140,9 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
       const int nu = right ? factor(top) : 1, nv = down ? factor(left) : 1;
       counts.subsamples += nu + nv - 1;
       if (!kSetUp) continue;
-      const std::size_t k10 = right ? k + 1 : k;
-      queue_record(k, k10, k, k10, nu, 1, 0);
-      if (down) queue_record(k, k, k + stride_, k + stride_, 1, nv, 1);
+      queue_record(k, right ? kRight : 0, nu, 1);
+      if (down) queue_record(k, kDown | kFirstRow, 1, nv);
     }
-  if (kSetUp) set_up_records();
   return counts;
 }
 
@@ -146,9 +166,10 @@ TileWarpCounts TileRasterizer::landed_regions(const TileWarpCounts& counts, cons
   for (int b = 0; b < nj; ++b)
     for (int a = 0; a < ni; ++a) {
       if (mask && !mask[b * tile.size + a]) continue;
-      const Corner& c = corners_[std::size_t(b) * stride_ + a];
-      if (!c.valid || !(c.x >= 0 && c.x < grid.width && c.y >= 0 && c.y < grid.height)) continue;
-      const auto r = std::uint32_t(int(c.y) / grid.region_height * columns + int(c.x) / grid.region_width);
+      const std::size_t k = std::size_t(b) * stride_ + a;
+      const double x = fp_.x[k], y = fp_.y[k];
+      if (!fp_.valid[k] || !(x >= 0 && x < grid.width && y >= 0 && y < grid.height)) continue;
+      const auto r = std::uint32_t(int(y) / grid.region_height * columns + int(x) / grid.region_width);
       if (regions.empty() || regions.back() != r) regions.push_back(r);  // neighbours mostly share one
     }
   std::sort(regions.begin(), regions.end());
@@ -170,29 +191,22 @@ TileWarpCounts TileRasterizer::count(const DepthImage& ref, const TileCoord& til
 
 void TileRasterizer::rasterize_reference(Warpbuffer& wb) const { rasterize<Warpbuffer>(wb); }
 
-void TileRasterizer::queue_record(std::size_t k00, std::size_t k10, std::size_t k01, std::size_t k11, int nu, int nv,
-                                  int first_row) {
-  if (far_[k00] | far_[k10] | far_[k01] | far_[k11]) return;
+void TileRasterizer::queue_record(std::size_t k00, int code, int nu, int nv) {
+  const std::size_t k10 = k00 + std::size_t(code & kRight), k01 = code & kDown ? k00 + std::size_t(stride_) : k00;
+  if (fp_.far[k00] | fp_.far[k10] | fp_.far[k01] | fp_.far[k10 + k01 - k00]) return;
   const std::size_t k = nrec_++;
-  queued_corner_[0 * cap_ + k] = std::int32_t(k00);
-  queued_corner_[1 * cap_ + k] = std::int32_t(k10);
-  queued_corner_[2 * cap_ + k] = std::int32_t(k01);
-  queued_corner_[3 * cap_ + k] = std::int32_t(k11);
-  // The z-test key's scale: 1/z pushed back by the quad's magnification (params.hpp, density_bias).
-  queued_scale_[kBias * cap_ + k] = 1.0f - float(params_.density_bias) * (log2_[nu] + log2_[nv]);
-  queued_scale_[kIu * cap_ + k] = recip_[nu];
-  queued_scale_[kIv * cap_ + k] = recip_[nv];
-  queued_first_row_[k] = first_row;
-  ints_[kNu * cap_ + k] = nu;
-  ints_[kNv * cap_ + k] = nv - first_row;
+  queued_[kQ00 * cap_ + k] = std::int32_t(k00);
+  queued_[kQCode * cap_ + k] = code;
+  queued_[kQNu * cap_ + k] = nu;
+  queued_[kQNv * cap_ + k] = nv;
 }
 
 // The scalar reference of the quad setup (raster_simd.cpp's SetUpRecords does it a record a lane).
 void TileRasterizer::set_up_records_reference() {
   const std::size_t n = nrec_, cap = cap_;
-  const std::int32_t* __restrict corner = queued_corner_.data();
-  const float* __restrict scale = queued_scale_.data();
-  const std::int32_t* __restrict first_row = queued_first_row_.data();
+  const std::int32_t* __restrict queued = queued_.data();
+  const double *__restrict cx = fp_.x.data(), *__restrict cy = fp_.y.data();
+  const float* __restrict cz = fp_.inv_z.data();
   std::int32_t* __restrict ints = ints_.data();
   float* __restrict floats = floats_.data();
   constexpr double kFar = double(1 << 24);
@@ -200,9 +214,11 @@ void TileRasterizer::set_up_records_reference() {
   // 32 bits: v + bias < 2^31 here), and std::floor is a slow emulation on baseline x86-64.
   auto ifloor = [](double v, double bias) { return std::int32_t(v + bias) - std::int32_t(bias); };
   for (std::size_t k = 0; k < n; ++k) {
-    const Corner &c00 = corners_[std::size_t(corner[0 * cap + k])], &c10 = corners_[std::size_t(corner[1 * cap + k])];
-    const Corner &c01 = corners_[std::size_t(corner[2 * cap + k])], &c11 = corners_[std::size_t(corner[3 * cap + k])];
-    const double x00 = c00.x, y00 = c00.y, x10 = c10.x, y10 = c10.y, x01 = c01.x, y01 = c01.y, x11 = c11.x, y11 = c11.y;
+    const int code = queued[kQCode * cap + k], nu = queued[kQNu * cap + k], nv = queued[kQNv * cap + k];
+    const std::size_t k00 = std::size_t(queued[kQ00 * cap + k]), k10 = k00 + std::size_t(code & kRight);
+    const std::size_t k01 = code & kDown ? k00 + std::size_t(stride_) : k00, k11 = k10 + k01 - k00;
+    const double x00 = cx[k00], y00 = cy[k00], x10 = cx[k10], y10 = cy[k10], x01 = cx[k01], y01 = cy[k01], x11 = cx[k11],
+                 y11 = cy[k11];
     const double x_lo = std::min(std::min(x00, x10), std::min(x01, x11));
     const double x_hi = std::max(std::max(x00, x10), std::max(x01, x11));
     const double y_lo = std::min(std::min(y00, y10), std::min(y01, y11));
@@ -217,17 +233,22 @@ void TileRasterizer::set_up_records_reference() {
     // Integer channels x, y, r, g, b of the corners; positions in 16.16 relative to (ox, oy).
     // Corners are within 2 max_edge_locations (< 512) of c00: 2^26 in 16.16 is 1024 locations.
     auto fixed = [&](double v, std::int32_t o) { return ifloor((v - o) * 65536.0 + 0.5, double(1 << 26)) + (1 << 11); };
-    const std::int32_t p00[5] = {fixed(x00, ox), fixed(y00, oy), c00.channel[0], c00.channel[1], c00.channel[2]};
-    const std::int32_t p10[5] = {fixed(x10, ox), fixed(y10, oy), c10.channel[0], c10.channel[1], c10.channel[2]};
-    const std::int32_t p01[5] = {fixed(x01, ox), fixed(y01, oy), c01.channel[0], c01.channel[1], c01.channel[2]};
-    const std::int32_t p11[5] = {fixed(x11, ox), fixed(y11, oy), c11.channel[0], c11.channel[1], c11.channel[2]};
-    const float bias = scale[kBias * cap + k], iu = scale[kIu * cap + k], iv = scale[kIv * cap + k], iuv = iu * iv;
-    const float z00 = c00.inv_z * bias, z10 = c10.inv_z * bias, z01 = c01.inv_z * bias, z11 = c11.inv_z * bias;
+    const std::int32_t *r = fp_.channel[0].data(), *g = fp_.channel[1].data(), *bl = fp_.channel[2].data();
+    const std::int32_t p00[5] = {fixed(x00, ox), fixed(y00, oy), r[k00], g[k00], bl[k00]};
+    const std::int32_t p10[5] = {fixed(x10, ox), fixed(y10, oy), r[k10], g[k10], bl[k10]};
+    const std::int32_t p01[5] = {fixed(x01, ox), fixed(y01, oy), r[k01], g[k01], bl[k01]};
+    const std::int32_t p11[5] = {fixed(x11, ox), fixed(y11, oy), r[k11], g[k11], bl[k11]};
+    // The z-test key's scale: 1/z pushed back by the quad's magnification (params.hpp, density_bias).
+    const float bias = 1.0f - float(params_.density_bias) * (log2_[nu] + log2_[nv]);
+    const float iu = recip_[nu], iv = recip_[nv], iuv = iu * iv;
+    const float z00 = cz[k00] * bias, z10 = cz[k10] * bias, z01 = cz[k01] * bias, z11 = cz[k11] * bias;
     // Forward differences of bilinear interpolation: dl = (p01 - p00) / n_v, step = (p10 - p00) / n_u,
     // dstep = (p11 - p01 - (p10 - p00)) / (n_u n_v), each integer channel scaled in float and
     // truncated (the differences stay far inside 32 bits), z in float. The left edge below an
     // unconnected quad's sample starts one row down.
-    const bool down = first_row[k] != 0;
+    const bool down = (code & kFirstRow) != 0;
+    ints[kNu * cap + k] = nu;
+    ints[kNv * cap + k] = nv - down;
     for (int ch = 0; ch < 5; ++ch) {
       const std::int32_t top = p10[ch] - p00[ch];
       const std::int32_t dl = std::int32_t(float(p01[ch] - p00[ch]) * iv), step = std::int32_t(float(top) * iu);

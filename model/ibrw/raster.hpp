@@ -109,9 +109,10 @@ class TileRasterizer {
   TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                        const std::uint8_t* mask, const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
 
-  // Which quad setup warp() runs: nullptr for the best SIMD target (the default), one of
-  // simd_targets() by name, or "reference" for the scalar reference; all set up the same records
-  // bit for bit. Throws std::invalid_argument for a target this processor does not run.
+  // Which warp (footprint, quad decision and quad setup) warp() and count() run: nullptr for the
+  // best SIMD target (the default), one of simd_targets() by name, or "reference" for the scalar
+  // reference; all give the same counts, corners, landed regions and records bit for bit. Throws
+  // std::invalid_argument for a target this processor does not run.
   void set_warp_target(const char* target);
 
   // Rasterizes the last warped tile into a sink: anything with x0(), y0(), width(), height() (its
@@ -125,18 +126,20 @@ class TileRasterizer {
   void rasterize(Warpbuffer& wb, const char* target = nullptr) const;
   void rasterize_reference(Warpbuffer& wb) const;  // the scalar reference into a warpbuffer
 
-  // The warped footprint, for tests and for the counts-only fidelity.
+  // The warped footprint, for tests and for the counts-only fidelity (a copy of corner (a, b): the
+  // footprint is kept as structure of arrays, see Footprint).
   struct Corner {
     double x = 0, y = 0;  // desired warpbuffer locations
     float inv_z = 0;
     std::int32_t channel[3] = {};  // 8.13 fixed-point colour, SubsampleChannels' r, g, b
     bool valid = false;
   };
-  // The SIMD setup gathers corner fields as doubles (x, y) and as 32-bit words (the rest).
-  static constexpr std::size_t kCornerDoubles = 5, kCornerWords = 10, kInvZWord = 4, kChannelWord = 5;
   int footprint_width() const { return fw_; }
   int footprint_height() const { return fh_; }
-  const Corner& corner(int a, int b) const { return corners_[std::size_t(b) * stride_ + a]; }
+  Corner corner(int a, int b) const {
+    const std::size_t k = std::size_t(b) * stride_ + a;
+    return {fp_.x[k], fp_.y[k], fp_.inv_z[k], {fp_.channel[0][k], fp_.channel[1][k], fp_.channel[2][k]}, fp_.valid[k] != 0};
+  }
 
  private:
   // One grid of subsamples set up at warp time, so that rasterizing into a region only steps it:
@@ -150,7 +153,7 @@ class TileRasterizer {
   // (ox, oy): the integer location the channels are relative to; channels x, y, r, g, b.
   enum FloatField { kXlo, kXhi, kYlo, kYhi, kStartZ, kDlZ, kStepZ, kDstepZ, kFloatFields };
   // The corners' bounds relative to (ox, oy), and the z channel of start, dl, step, dstep.
-  enum QueuedScale { kBias, kIu, kIv, kQueuedScales };  // a queued record's key scale, 1 / n_u, 1 / n_v
+  enum QueuedCode { kRight = 1, kDown = 2, kFirstRow = 4 };  // a queued record's corners (queue_record)
   std::size_t records() const { return nrec_; }
   std::size_t record_capacity() const { return cap_; }
   const std::int32_t* record_ints() const { return ints_.data(); }
@@ -167,29 +170,46 @@ class TileRasterizer {
   template <bool kSetUp>
   TileWarpCounts warp_tile(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                            const std::uint8_t* mask);
+  // The scalar reference of the footprint warp and the quad decision (warp_tile runs it, or the
+  // SIMD one of raster_simd.cpp, simd_warp_footprint, by set_warp_target's choice).
+  template <bool kSetUp>
+  TileWarpCounts warp_tile_reference(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                                     const std::uint8_t* mask, int ni, int nj);
+  TileWarpCounts simd_warp_footprint(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                                     const std::uint8_t* mask, int ni, int nj, bool set_up);
   // The regions the last warped tile's own samples land in (into `regions`); returns `counts`.
   TileWarpCounts landed_regions(const TileWarpCounts& counts, const DepthImage& ref, const TileCoord& tile,
                                 const std::uint8_t* mask, const RegionGridSpec& grid,
                                 std::vector<std::uint32_t>& regions) const;
-  // Queues a record of four footprint corners (indices into corners_) with its interpolation
-  // factors; set_up_records() then computes every queued record's fields at once.
-  void queue_record(std::size_t k00, std::size_t k10, std::size_t k01, std::size_t k11, int nu, int nv,
-                    int first_row);
+  // Queues a record: its first corner c00 (a footprint index), which of the others are its
+  // neighbours (kRight: c10 = c00 + 1, else c00; kDown: c01 = c00 + stride, else c00; c11 = c10 + c01 - c00;
+  // kFirstRow: the left edge below an unconnected quad's sample, drawn from its second row), and its
+  // interpolation factors. A record with a far corner is not queued. set_up_records() then computes
+  // every queued record's fields at once.
+  void queue_record(std::size_t k00, int code, int nu, int nv);
   void set_up_records();            // by the target set_warp_target chose (raster_simd.cpp)
   void set_up_records_reference();  // the scalar reference
 
   KernelParams params_;
-  static constexpr int kBestTarget = -1, kReferenceSetUp = -2;
+  static constexpr int kBestTarget = -1, kReferenceWarp = -2;
   int warp_target_ = kBestTarget;  // or an index into raster_simd.cpp's compiled targets
   int stride_ = 0, fw_ = 0, fh_ = 0;
-  std::vector<double> d_;
-  std::vector<Corner> corners_;
-  std::vector<std::uint8_t> far_;  // a footprint corner so far out that no record of it is drawn
-  // Queued records, structure of arrays like ints_ and floats_ (field f of record k at f * cap_ + k),
-  // so that set_up_records() steps through them in lockstep: the corners (indices into corners_;
-  // field q = 0, 1, 2, 3 for c00, c10, c01, c11), the key scale, 1 / n_u, 1 / n_v, the first row.
-  std::vector<std::int32_t> queued_corner_, queued_first_row_;
-  std::vector<float> queued_scale_;
+  // The warped footprint, (size + 1)^2 corners row-major with row stride stride_ (and padding for
+  // whole vectors past its end), structure of arrays: the disparity, position, 1/z, colour channels,
+  // validity (0 or 1) and whether the corner is so far out that no record of it is drawn (x or y
+  // beyond 2^24 locations; set up only by warp()). Channel and far are only set up by warp();
+  // position, 1/z, channels and far only where valid.
+  struct Footprint {
+    std::vector<double> d, x, y;
+    std::vector<float> inv_z;
+    std::vector<std::int32_t> channel[3], valid, far;
+  } fp_;
+  std::vector<double> scratch_;  // the SIMD warp's rows of A (u, v, 1) (raster_simd.cpp)
+  std::vector<std::int32_t> own_;  // the SIMD decision's row of owned samples
+  // Queued records, structure of arrays like ints_ (field f of record k at f * cap_ + k), so that
+  // set_up_records() steps through them in lockstep: c00, the code, n_u, n_v (queue_record).
+  enum QueuedField { kQ00, kQCode, kQNu, kQNv, kQueuedFields };
+  std::vector<std::int32_t> queued_;
   std::vector<std::int32_t> ints_;  // sized once for the largest tile; the first nrec_ of each field are live
   std::vector<float> floats_;
   std::size_t cap_ = 0, nrec_ = 0;

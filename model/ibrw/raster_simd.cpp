@@ -27,17 +27,40 @@ struct Target {
   std::uint32_t* payload;
   std::int32_t x0, y0, width, height;
 };
-// The queued records the quad setup reads, the footprint's corners they index (as doubles and as
-// 32-bit words), and the record fields it writes (raster.hpp).
+// The queued records the quad setup reads (c00, code, n_u, n_v: raster.hpp's queue_record), the
+// footprint's corners they index, the tables of 1 / n and log2 n, and the record fields it writes.
 struct SetUpArrays {
-  const std::int32_t* corner;
-  const float* scale;
-  const std::int32_t* first_row;
-  const double* corner_doubles;
-  const float* corner_floats;
-  const std::int32_t* corner_ints;
+  const std::int32_t *q00, *qcode, *qnu, *qnv;
+  std::int32_t stride;
+  const double *x, *y;
+  const float* inv_z;
+  const std::int32_t* channel[3];
+  const float *recip, *log2;
+  float density_bias;
   std::int32_t* ints;
   float* floats;
+};
+// One tile's warp (raster.cpp's warp_tile_reference does the same a sample at a time): the
+// reference image's depth and colour from the footprint's first sample (row stride image_width),
+// the footprint's extent and the owned samples', the incremental warp's start and steps, the
+// decision's thresholds; the footprint and the queue it writes, scratch; what it counted.
+struct WarpArrays {
+  const float *z, *rgb;
+  std::ptrdiff_t image_width;
+  int fw, fh, ni, nj, stride;
+  const std::uint8_t* mask;
+  int mask_stride;
+  double row[3], du[3], dv[3], b[3];
+  double hither, max_edge, max_step;
+  bool splat, set_up;
+  double *d, *x, *y;
+  float* inv_z;
+  std::int32_t *channel[3], *valid, *far;
+  double* ax;        // 3 (stride + 16)
+  std::int32_t* own;  // stride + 16
+  std::int32_t *q00, *qcode, *qnu, *qnv;
+  std::int64_t samples, subsamples;
+  std::size_t nrec;
 };
 }  // namespace we::ibrw::simd
 #endif
@@ -47,6 +70,7 @@ namespace we::ibrw::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 using simd::SetUpArrays;
 using simd::Target;
+using simd::WarpArrays;
 
 // Records [0, n) of the arrays (field stride cap) into the warpbuffer; returns the arrivals.
 std::int64_t RasterizeRecords(const std::int32_t* ints, const float* floats, std::size_t cap, std::size_t n,
@@ -162,12 +186,191 @@ std::int64_t RasterizeRecords(const std::int32_t* ints, const float* floats, std
   return arrivals;
 }
 
-// The quad setup (TileRasterizer::set_up_records, the scalar reference) of records [0, n), a
-// record a lane: its corners gathered from the footprint, doubles for positions, the same lanes'
-// 32-bit channels in half vectors. Each lane
-// does the reference's operations in its order (std::min(a, b) is Min(b, a): the same operand
-// wins at +0 against -0), so the fields are the reference's bit for bit. The queued arrays and the
-// records hold whole vectors (capacity a multiple of 16), so the last vector runs past n freely.
+// The footprint warp and the quad decision of one tile (TileRasterizer::warp_tile_reference, the
+// scalar reference), a sample a lane in doubles. Footprint: disparity_of's division, the
+// incremental warp (A (u, v, 1) summed along the row in scalar, in warp_grid_each's order; d b, the
+// hither test and the division in lanes), corners as structure of arrays; with the setup also far
+// and the colour's 8.13 fixed point (colours are finite: the reference's clamp and this one differ
+// only at NaN). Decision: along a row of owned samples, disparities_connect, the Chebyshev edge
+// lengths (std::max's operand order: (a < b) ? b : a), the integer ceil factor, the subsample
+// count; records queued in the reference's order, by a compress-store when no lane has a left
+// edge, else lane by lane. Every lane does the reference's double operations in its order.
+void WarpTile(WarpArrays& a) {
+  const hn::ScalableTag<double> dd;
+  const hn::Rebind<std::int32_t, decltype(dd)> di;
+  const hn::Rebind<float, decltype(dd)> df;
+  using VD = hn::Vec<decltype(dd)>;
+  using VI = hn::Vec<decltype(di)>;
+  using MD = hn::Mask<decltype(dd)>;
+  const int N = int(hn::Lanes(dd));
+  const std::size_t s = std::size_t(a.stride);
+  double *axx = a.ax, *axy = a.ax + s + 16, *axz = a.ax + 2 * (s + 16);
+  const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0), inf = hn::Set(dd, HUGE_VAL);
+  const VD bx = hn::Set(dd, a.b[0]), by = hn::Set(dd, a.b[1]), bz = hn::Set(dd, a.b[2]), hither = hn::Set(dd, a.hither);
+  const VD far = hn::Set(dd, double(1 << 24));
+  const auto f255 = hn::Set(df, 255.0f), fhalf = hn::Set(df, 0.5f), f8192 = hn::Set(df, 8192.0f);
+  const VI ione = hn::Set(di, 1);
+  HWY_ALIGN float zbuf[16];
+  HWY_ALIGN float cbuf[48];
+  auto as_int = [&](const MD& m) { return hn::DemoteTo(di, hn::IfThenElseZero(m, one)); };  // 0 or 1
+  auto as_mask = [&](const VI& v) { return hn::Ne(hn::PromoteTo(dd, v), zero); };
+  double rx = a.row[0], ry = a.row[1], rz = a.row[2];
+  for (int j = 0; j < a.fh; ++j, rx += a.dv[0], ry += a.dv[1], rz += a.dv[2]) {
+    double hx = rx, hy = ry, hz = rz;
+    for (int i = 0; i < a.fw; ++i, hx += a.du[0], hy += a.du[1], hz += a.du[2]) {
+      axx[i] = hx;
+      axy[i] = hy;
+      axz[i] = hz;
+    }
+    const float* zrow = a.z + std::ptrdiff_t(j) * a.image_width;
+    const float* crow = a.rgb + 3 * std::ptrdiff_t(j) * a.image_width;
+    for (int i = 0; i < a.fw; i += N) {
+      const std::size_t k = std::size_t(j) * s + std::size_t(i);
+      const float *zp = zrow + i, *cp = crow + 3 * i;
+      if (i + N > a.fw) {  // the row's last vector: no read past the footprint
+        for (int q = 0; q < N; ++q) zbuf[q] = i + q < a.fw ? zp[q] : 0.f;
+        if (a.set_up)
+          for (int q = 0; q < 3 * N; ++q) cbuf[q] = i + q / 3 < a.fw ? cp[q] : 0.f;
+        zp = zbuf;
+        cp = cbuf;
+      }
+      const VD z = hn::PromoteTo(dd, hn::LoadU(df, zp));
+      const VD d = hn::IfThenElseZero(hn::And(hn::Gt(z, zero), hn::Lt(z, inf)), hn::Div(one, z));
+      const VD h_x = hn::Add(hn::LoadU(dd, axx + i), hn::Mul(d, bx));
+      const VD h_y = hn::Add(hn::LoadU(dd, axy + i), hn::Mul(d, by));
+      const VD h_z = hn::Add(hn::LoadU(dd, axz + i), hn::Mul(d, bz));
+      const VD w = hn::Div(one, h_z);
+      const VD x = hn::Mul(h_x, w), y = hn::Mul(h_y, w);
+      hn::StoreU(d, dd, a.d + k);
+      hn::StoreU(x, dd, a.x + k);
+      hn::StoreU(y, dd, a.y + k);
+      hn::StoreU(hn::DemoteTo(df, hn::Mul(d, w)), df, a.inv_z + k);
+      hn::StoreU(as_int(hn::Gt(h_z, hn::Mul(hither, d))), di, a.valid + k);
+      if (!a.set_up) continue;
+      const VD ax = hn::Abs(x), ay = hn::Abs(y);
+      hn::StoreU(as_int(hn::Gt(hn::IfThenElse(hn::Lt(ax, ay), ay, ax), far)), di, a.far + k);
+      hn::Vec<decltype(df)> c[3];
+      hn::LoadInterleaved3(df, cp, c[0], c[1], c[2]);
+      for (int ch = 0; ch < 3; ++ch) {
+        const auto v = hn::Min(hn::Max(c[ch], hn::Zero(df)), hn::Set(df, 1.0f));
+        const auto fixed = hn::Add(hn::Mul(hn::Add(hn::Mul(v, f255), fhalf), f8192), fhalf);
+        hn::StoreU(hn::Sub(hn::ConvertTo(di, fixed), ione), di, a.channel[ch] + k);
+      }
+    }
+  }
+
+  // The quad decision, a row of owned samples at a time.
+  for (int i = a.ni; i < a.ni + N; ++i) a.own[i] = 0;
+  const VD max_edge = hn::Set(dd, a.max_edge), t = hn::Set(dd, a.max_step), eps = hn::Set(dd, 1e-6);
+  const VD c255 = hn::Set(dd, 255.0), three = hn::Set(dd, 3.0), fw = hn::Set(dd, double(a.fw));
+  auto smax = [](const VD& p, const VD& q) { return hn::IfThenElse(hn::Lt(p, q), q, p); };  // std::max
+  auto connect = [&](const VD& lo, const VD& hi) { return hn::Le(hn::Sub(hi, lo), hn::Mul(t, hi)); };
+  auto length = [&](std::size_t p, std::size_t q) {
+    return smax(hn::Abs(hn::Sub(hn::LoadU(dd, a.x + p), hn::LoadU(dd, a.x + q))),
+                hn::Abs(hn::Sub(hn::LoadU(dd, a.y + p), hn::LoadU(dd, a.y + q))));
+  };
+  auto factor = [&](const VD& len) {
+    const VD v0 = hn::Sub(len, eps), v = hn::IfThenElse(hn::Lt(c255, v0), c255, v0);
+    const VD i = hn::Trunc(v);
+    return hn::Min(hn::Max(hn::Add(i, hn::IfThenElseZero(hn::Gt(v, i), one)), one), c255);
+  };
+  HWY_ALIGN std::int32_t lanes[4][16];
+  VD subsamples = zero;
+  std::int64_t samples = 0;
+  std::size_t nrec = 0;
+  for (int j = 0; j < a.nj; ++j) {
+    for (int i = 0; i < a.ni; ++i) a.own[i] = !a.mask || a.mask[std::ptrdiff_t(j) * a.mask_stride + i];
+    const bool has_down = j + 1 < a.fh;
+    for (int i = 0; i < a.ni; i += N) {
+      const std::size_t k = std::size_t(j) * s + std::size_t(i);
+      const MD live = as_mask(hn::And(hn::LoadU(di, a.own + i), hn::LoadU(di, a.valid + k)));
+      if (hn::AllFalse(dd, live)) continue;
+      samples += std::int64_t(hn::CountTrue(dd, live));
+      const VI k00 = hn::Iota(di, std::int32_t(k));
+      if (a.splat) {
+        subsamples = hn::Add(subsamples, hn::IfThenElseZero(live, one));
+        if (!a.set_up) continue;
+        const MD present = hn::AndNot(as_mask(hn::LoadU(di, a.far + k)), live);
+        hn::StoreU(hn::Zero(di), di, a.qcode + nrec);
+        hn::StoreU(ione, di, a.qnu + nrec);
+        hn::StoreU(ione, di, a.qnv + nrec);
+        nrec += hn::CompressStore(k00, hn::Ne(as_int(present), hn::Zero(di)), di, a.q00 + nrec);
+        continue;
+      }
+      const VD d00 = hn::LoadU(dd, a.d + k), d10 = hn::LoadU(dd, a.d + k + 1);
+      const VD d01 = hn::LoadU(dd, a.d + k + s), d11 = hn::LoadU(dd, a.d + k + s + 1);
+      const MD has_right = hn::Lt(hn::Iota(dd, double(i + 1)), fw);
+      const VD top = length(k, k + 1), left = length(k, k + s);
+      const MD right = hn::And(hn::And(hn::And(has_right, as_mask(hn::LoadU(di, a.valid + k + 1))),
+                                       connect(hn::Min(d00, d10), hn::Max(d00, d10))),
+                               hn::Le(top, max_edge));
+      MD down = hn::And(hn::And(as_mask(hn::LoadU(di, a.valid + k + s)), connect(hn::Min(d00, d01), hn::Max(d00, d01))),
+                        hn::Le(left, max_edge));
+      if (!has_down) down = hn::Lt(one, zero);  // none
+      const VD bottom = length(k + s, k + s + 1), rightside = length(k + 1, k + s + 1);
+      const VD lo = hn::Min(hn::Min(d00, d10), hn::Min(d01, d11)), hi = hn::Max(hn::Max(d00, d10), hn::Max(d01, d11));
+      const MD quad = hn::And(hn::And(hn::And(right, down), hn::And(as_mask(hn::LoadU(di, a.valid + k + s + 1)), connect(lo, hi))),
+                              hn::And(hn::Le(bottom, max_edge), hn::Le(rightside, max_edge)));
+      const VD nu = hn::IfThenElse(hn::Or(quad, right), factor(hn::IfThenElse(quad, smax(top, bottom), top)), one);
+      const VD nv = hn::IfThenElse(hn::Or(quad, down), factor(hn::IfThenElse(quad, smax(left, rightside), left)), one);
+      subsamples = hn::Add(subsamples,
+                           hn::IfThenElseZero(live, hn::IfThenElse(quad, hn::Mul(nu, nv), hn::Sub(hn::Add(nu, nv), one))));
+      if (!a.set_up) continue;
+      // The first record (the quad, or the top edge or the sample alone), and the left edge below
+      // an unconnected sample; neither when one of its corners is far.
+      const MD far00 = as_mask(hn::LoadU(di, a.far + k)), far10 = as_mask(hn::LoadU(di, a.far + k + 1));
+      const MD far01 = as_mask(hn::LoadU(di, a.far + k + s)), far11 = as_mask(hn::LoadU(di, a.far + k + s + 1));
+      const MD far_first = hn::Or(hn::Or(far00, hn::And(right, far10)), hn::And(quad, hn::Or(far01, far11)));
+      const MD first = hn::AndNot(far_first, live);
+      const MD second = hn::AndNot(hn::Or(quad, hn::Or(far00, far01)), hn::And(live, down));
+      const VI code = hn::DemoteTo(di, hn::IfThenElse(quad, three, hn::IfThenElseZero(right, one)));
+      const VI nu_i = hn::DemoteTo(di, nu), nv_i = hn::DemoteTo(di, nv);
+      const VI nv_first = hn::DemoteTo(di, hn::IfThenElse(quad, nv, one));
+      if (hn::AllFalse(dd, second)) {
+        const auto m = hn::Ne(as_int(first), hn::Zero(di));
+        hn::CompressStore(code, m, di, a.qcode + nrec);
+        hn::CompressStore(nu_i, m, di, a.qnu + nrec);
+        hn::CompressStore(nv_first, m, di, a.qnv + nrec);
+        nrec += hn::CompressStore(k00, m, di, a.q00 + nrec);
+        continue;
+      }
+      hn::Store(code, di, lanes[0]);
+      hn::Store(nu_i, di, lanes[1]);
+      hn::Store(nv_first, di, lanes[2]);
+      hn::Store(nv_i, di, lanes[3]);
+      const VI f = as_int(first), sc = as_int(second);
+      HWY_ALIGN std::int32_t has[2][16];
+      hn::Store(f, di, has[0]);
+      hn::Store(sc, di, has[1]);
+      for (int q = 0; q < N; ++q) {
+        if (has[0][q]) {
+          a.q00[nrec] = std::int32_t(k) + q;
+          a.qcode[nrec] = lanes[0][q];
+          a.qnu[nrec] = lanes[1][q];
+          a.qnv[nrec] = lanes[2][q];
+          ++nrec;
+        }
+        if (has[1][q]) {
+          a.q00[nrec] = std::int32_t(k) + q;
+          a.qcode[nrec] = TileRasterizer::kDown | TileRasterizer::kFirstRow;
+          a.qnu[nrec] = 1;
+          a.qnv[nrec] = lanes[3][q];
+          ++nrec;
+        }
+      }
+    }
+  }
+  a.samples = samples;
+  a.subsamples = std::int64_t(hn::GetLane(hn::SumOfLanes(dd, subsamples)));
+  a.nrec = nrec;
+}
+
+// The quad setup (TileRasterizer::set_up_records_reference, the scalar reference) of records
+// [0, n), a record a lane: its corners gathered from the footprint, doubles for positions, the
+// same lanes' 32-bit channels in half vectors. Each lane does the reference's operations in its
+// order (std::min(a, b) is Min(b, a): the same operand wins at +0 against -0), so the fields are
+// the reference's bit for bit. The queued arrays and the records hold whole vectors (capacity a
+// multiple of 16, the queue's tail set to the first corner), so the last vector runs past n freely.
 void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
   using T = TileRasterizer;
   const hn::ScalableTag<double> dd;
@@ -181,26 +384,29 @@ void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
   const VI far2_i = hn::Set(di, 2 << 24), fix_off = hn::Set(di, (1 << 11) - (1 << 26));
   using T64 = hn::Rebind<std::int64_t, decltype(dd)>;
   const T64 d64;
-  const VI five = hn::Set(di, std::int32_t(T::kCornerDoubles));
-  const VI ten = hn::Set(di, std::int32_t(T::kCornerWords));
+  const VI izero = hn::Zero(di), ione = hn::Set(di, 1), stride = hn::Set(di, a.stride);
+  const VI right_bit = hn::Set(di, T::kRight), down_bit = hn::Set(di, T::kDown), first_row_bit = hn::Set(di, T::kFirstRow);
+  const auto fone = hn::Set(df, 1.0f), density_bias = hn::Set(df, a.density_bias);
   for (std::size_t k = 0; k < n; k += N) {
-    // Corner q's fields, gathered: its index into the footprint from the queue.
-    VI word[4];
+    // Corner q's index into the footprint, from the queued c00 and code.
+    const VI code = hn::LoadU(di, a.qcode + k), nu = hn::LoadU(di, a.qnu + k), nv = hn::LoadU(di, a.qnv + k);
+    const VI c00 = hn::LoadU(di, a.q00 + k), c10 = hn::Add(c00, hn::And(code, right_bit));
+    const VI dn = hn::IfThenElseZero(hn::Ne(hn::And(code, down_bit), izero), stride);
+    const VI word[4] = {c00, c10, hn::Add(c00, dn), hn::Add(c10, dn)};
     hn::Vec<decltype(d64)> dbl[4];
-    for (int q = 0; q < 4; ++q) {
-      const VI idx = hn::LoadU(di, a.corner + std::size_t(q) * cap + k);
-      word[q] = hn::Mul(idx, ten);
-      dbl[q] = hn::PromoteTo(d64, hn::Mul(idx, five));
-    }
-    auto gx = [&](int q) { return hn::GatherIndex(dd, a.corner_doubles, dbl[q]); };
-    auto gy = [&](int q) { return hn::GatherIndex(dd, a.corner_doubles + 1, dbl[q]); };
+    for (int q = 0; q < 4; ++q) dbl[q] = hn::PromoteTo(d64, word[q]);
+    auto gx = [&](int q) { return hn::GatherIndex(dd, a.x, dbl[q]); };
+    auto gy = [&](int q) { return hn::GatherIndex(dd, a.y, dbl[q]); };
     const VD x00 = gx(0), y00 = gy(0), x10 = gx(1), y10 = gy(1), x01 = gx(2), y01 = gy(2), x11 = gx(3), y11 = gy(3);
     const VD x_lo = hn::Min(hn::Min(x11, x01), hn::Min(x10, x00)), x_hi = hn::Max(hn::Max(x11, x01), hn::Max(x10, x00));
     const VD y_lo = hn::Min(hn::Min(y11, y01), hn::Min(y10, y00)), y_hi = hn::Max(hn::Max(y11, y01), hn::Max(y10, y00));
     const VI ox = hn::Sub(hn::DemoteTo(di, hn::Add(x00, far2)), far2_i);
     const VI oy = hn::Sub(hn::DemoteTo(di, hn::Add(y00, far2)), far2_i);
+    const auto down = hn::Ne(hn::And(code, first_row_bit), izero);
     hn::StoreU(ox, di, a.ints + T::kOx * cap + k);
     hn::StoreU(oy, di, a.ints + T::kOy * cap + k);
+    hn::StoreU(nu, di, a.ints + T::kNu * cap + k);
+    hn::StoreU(hn::Sub(nv, hn::IfThenElseZero(down, ione)), di, a.ints + T::kNv * cap + k);
     const VD oxd = hn::PromoteTo(dd, ox), oyd = hn::PromoteTo(dd, oy);
     hn::StoreU(hn::DemoteTo(df, hn::Sub(x_lo, oxd)), df, a.floats + T::kXlo * cap + k);
     hn::StoreU(hn::DemoteTo(df, hn::Sub(x_hi, oxd)), df, a.floats + T::kXhi * cap + k);
@@ -209,12 +415,12 @@ void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
     auto fixed = [&](const VD& v, const VD& o) {
       return hn::Add(hn::DemoteTo(di, hn::Add(hn::Add(hn::Mul(hn::Sub(v, o), fix_scale), half), fix_bias)), fix_off);
     };
-    auto colour = [&](int q, int ch) { return hn::GatherIndex(di, a.corner_ints + T::kChannelWord + ch, word[q]); };
-    auto scale = [&](int f) { return hn::LoadU(df, a.scale + std::size_t(f) * cap + k); };
-    const auto bias = scale(T::kBias), iu = scale(T::kIu), iv = scale(T::kIv), iuv = hn::Mul(iu, iv);
-    auto qz = [&](int q) { return hn::Mul(hn::GatherIndex(df, a.corner_floats + T::kInvZWord, word[q]), bias); };
+    auto colour = [&](int q, int ch) { return hn::GatherIndex(di, a.channel[ch], word[q]); };
+    // The z-test key's scale (params.hpp, density_bias) and the factors' reciprocals, from the tables.
+    const auto bias = hn::Sub(fone, hn::Mul(density_bias, hn::Add(hn::GatherIndex(df, a.log2, nu), hn::GatherIndex(df, a.log2, nv))));
+    const auto iu = hn::GatherIndex(df, a.recip, nu), iv = hn::GatherIndex(df, a.recip, nv), iuv = hn::Mul(iu, iv);
+    auto qz = [&](int q) { return hn::Mul(hn::GatherIndex(df, a.inv_z, word[q]), bias); };
     const auto z00 = qz(0), z10 = qz(1), z01 = qz(2), z11 = qz(3);
-    const auto down = hn::Ne(hn::LoadU(di, a.first_row + k), hn::Zero(di));
     auto channel = [&](int ch, const VI& c00, const VI& c10, const VI& c01, const VI& c11) {
       const VI top = hn::Sub(c10, c00);
       const VI dl = hn::ConvertTo(di, hn::Mul(hn::ConvertTo(df, hn::Sub(c01, c00)), iv));
@@ -250,11 +456,13 @@ namespace {
 
 using Kernel = std::int64_t (*)(const std::int32_t*, const float*, std::size_t, std::size_t, simd::Target);
 using SetUp = void (*)(const simd::SetUpArrays&, std::size_t, std::size_t);
+using Warp = void (*)(simd::WarpArrays&);
 
 struct Compiled {
   SimdTarget target;
   Kernel kernel;
   SetUp set_up;
+  Warp warp;
   bool supported;
 };
 
@@ -264,23 +472,23 @@ const std::vector<Compiled>& compiled() {
     __builtin_cpu_init();
     std::vector<Compiled> c;
 #if HWY_TARGETS & HWY_AVX3
-    c.push_back({{"AVX3"}, &N_AVX3::RasterizeRecords, &N_AVX3::SetUpRecords,
+    c.push_back({{"AVX3"}, &N_AVX3::RasterizeRecords, &N_AVX3::SetUpRecords, &N_AVX3::WarpTile,
                  __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
                      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2")});
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    c.push_back({{"AVX2"}, &N_AVX2::RasterizeRecords, &N_AVX2::SetUpRecords,
+    c.push_back({{"AVX2"}, &N_AVX2::RasterizeRecords, &N_AVX2::SetUpRecords, &N_AVX2::WarpTile,
                  __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
                      __builtin_cpu_supports("bmi2")});
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    c.push_back({{"SSE4"}, &N_SSE4::RasterizeRecords, &N_SSE4::SetUpRecords,
+    c.push_back({{"SSE4"}, &N_SSE4::RasterizeRecords, &N_SSE4::SetUpRecords, &N_SSE4::WarpTile,
                  __builtin_cpu_supports("sse4.2") && __builtin_cpu_supports("ssse3") &&
                      __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("aes")});
 #endif
     c.push_back({{hwy::TargetName(HWY_STATIC_TARGET)}, &HWY_STATIC_DISPATCH(RasterizeRecords),
-                 &HWY_STATIC_DISPATCH(SetUpRecords), true});
+                 &HWY_STATIC_DISPATCH(SetUpRecords), &HWY_STATIC_DISPATCH(WarpTile), true});
     return c;
   }();
   return all;
@@ -313,28 +521,80 @@ void TileRasterizer::set_warp_target(const char* target) {
   if (!target) {
     warp_target_ = kBestTarget;
   } else if (std::string_view(target) == "reference") {
-    warp_target_ = kReferenceSetUp;
+    warp_target_ = kReferenceWarp;
   } else {
     warp_target_ = int(&chosen(target, "set_warp_target") - compiled().data());
   }
 }
 
-void TileRasterizer::set_up_records() {
-  if (warp_target_ == kReferenceSetUp) {
-    set_up_records_reference();
-    return;
+// The kernels warp() runs: the best target's, or set_warp_target's choice (an index into compiled()).
+static const Compiled& warp_kernels(int warp_target) {
+  static const Compiled& best = chosen(nullptr, "warp");
+  return warp_target < 0 ? best : compiled()[std::size_t(warp_target)];
+}
+
+TileWarpCounts TileRasterizer::simd_warp_footprint(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
+                                                   const std::uint8_t* mask, int ni, int nj, bool set_up) {
+  static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "the SIMD warp reads colours as 3 floats a sample");
+  const std::size_t first = std::size_t(tile.j0) * std::size_t(ref.width()) + std::size_t(tile.i0);
+  simd::WarpArrays a{};
+  a.z = ref.depth.data() + first;
+  a.rgb = reinterpret_cast<const float*>(ref.color.rgb.data()) + 3 * first;
+  a.image_width = ref.width();
+  a.fw = fw_;
+  a.fh = fh_;
+  a.ni = ni;
+  a.nj = nj;
+  a.stride = stride_;
+  a.mask = mask;
+  a.mask_stride = tile.size;
+  // warp_grid_each's start and steps.
+  const glm::dvec3 row = w.A * glm::dvec3(tile.i0 + 0.5, tile.j0 + 0.5, 1.0), du = w.A[0], dv = w.A[1];
+  for (int c = 0; c < 3; ++c) {
+    a.row[c] = row[c];
+    a.du[c] = du[c];
+    a.dv[c] = dv[c];
+    a.b[c] = w.b[c];
   }
-  static const SetUp best = chosen(nullptr, "warp").set_up;
-  const SetUp set_up = warp_target_ == kBestTarget ? best : compiled()[std::size_t(warp_target_)].set_up;
-  static_assert(sizeof(Corner) == kCornerDoubles * sizeof(double) && offsetof(Corner, x) == 0 &&
-                    offsetof(Corner, y) == sizeof(double) && offsetof(Corner, inv_z) == kInvZWord * 4 &&
-                    offsetof(Corner, channel) == kChannelWord * 4,
-                "the SIMD setup's gathers assume this corner layout");
-  const auto* base = reinterpret_cast<const unsigned char*>(corners_.data());
-  set_up({queued_corner_.data(), queued_scale_.data(), queued_first_row_.data(),
-          reinterpret_cast<const double*>(base), reinterpret_cast<const float*>(base),
-          reinterpret_cast<const std::int32_t*>(base), ints_.data(), floats_.data()},
-         cap_, nrec_);
+  a.hither = params_.hither;
+  a.max_edge = std::min(params_.max_edge_locations, 255.0);
+  a.max_step = params_.max_disparity_step;
+  a.splat = params_.reconstruction == Reconstruction::splat;
+  a.set_up = set_up;
+  a.d = fp_.d.data();
+  a.x = fp_.x.data();
+  a.y = fp_.y.data();
+  a.inv_z = fp_.inv_z.data();
+  for (int c = 0; c < 3; ++c) a.channel[c] = fp_.channel[c].data();
+  a.valid = fp_.valid.data();
+  a.far = fp_.far.data();
+  a.ax = scratch_.data();
+  a.own = own_.data();
+  a.q00 = queued_.data() + kQ00 * cap_;
+  a.qcode = queued_.data() + kQCode * cap_;
+  a.qnu = queued_.data() + kQNu * cap_;
+  a.qnv = queued_.data() + kQNv * cap_;
+  warp_kernels(warp_target_).warp(a);
+  nrec_ = a.nrec;
+  return {int(a.samples), a.subsamples};
+}
+
+void TileRasterizer::set_up_records() {
+  const simd::SetUpArrays a{queued_.data() + kQ00 * cap_,
+                            queued_.data() + kQCode * cap_,
+                            queued_.data() + kQNu * cap_,
+                            queued_.data() + kQNv * cap_,
+                            stride_,
+                            fp_.x.data(),
+                            fp_.y.data(),
+                            fp_.inv_z.data(),
+                            {fp_.channel[0].data(), fp_.channel[1].data(), fp_.channel[2].data()},
+                            recip_,
+                            log2_,
+                            float(params_.density_bias),
+                            ints_.data(),
+                            floats_.data()};
+  warp_kernels(warp_target_).set_up(a, cap_, nrec_);
 }
 
 void TileRasterizer::rasterize(Warpbuffer& wb, const char* target) const {

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <random>
@@ -333,58 +334,178 @@ TEST_CASE("ibrw raster: the SIMD path leaves the reference's warpbuffer bit for 
   CHECK(stored > 10000);
 }
 
-TEST_CASE("ibrw raster: the SIMD quad setup makes the reference's records bit for bit, on every target", "[ibrw][raster]") {
-  // Textured planes and a two-depth step (disocclusions: edge records, left edges one row down),
-  // random desired cameras from minification to 8x magnification and some behind the plane's
-  // horizon (corners culled), whole tiles and masked ones, forward and splat: every record field of
-  // every target's setup against the scalar reference's, bit for bit.
+namespace {
+
+// A reference image made to break the SIMD warp: smooth planes cut into 4x4 blocks of random depth
+// (disocclusions), sky (+inf), depths the disparity rule drops (0, negative, NaN), depths so small
+// that a desired camera nearby sees them behind its hither plane or beside it at |x| > 2^24, and
+// colours outside [0, 1]; width and height not multiples of the tile (partial tiles).
+DepthImage adversarial_image(std::mt19937& rng, int width, int height) {
+  std::uniform_real_distribution<float> U(0, 1);
+  DepthImage im;
+  im.camera = Camera::look_at(width, height, 80, {0, 0, 0}, {1, 0, 0});
+  im.color = Image(width, height);
+  im.depth.assign(std::size_t(width) * height, 0.f);
+  std::vector<float> block_depth(std::size_t((width + 3) / 4) * ((height + 3) / 4));
+  for (float& z : block_depth) {
+    const float r = U(rng);
+    z = r < 0.08f ? HUGE_VALF : r < 0.1f ? 0.f : r < 0.11f ? -1.f : r < 0.12f ? std::nanf("") : r < 0.2f ? 0.002f * (1 + U(rng))
+        : r < 0.5f ? 3 * (1 + U(rng)) : 0.f;  // 0 here: the smooth plane
+  }
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i) {
+      const float block = block_depth[std::size_t(j / 4) * ((width + 3) / 4) + i / 4];
+      const float plane = 1.5f + 0.02f * float(i) + 0.01f * float(j);
+      im.depth[std::size_t(j) * width + i] = block != 0.f || (j / 4 + i / 4) % 7 == 0 ? block : plane;
+      im.color.at(i, j) = {1.4f * U(rng) - 0.2f, U(rng), 1.2f * U(rng)};
+    }
+  return im;
+}
+
+// What compare_warps saw.
+struct WarpComparison {
+  std::int64_t records = 0, edge_records = 0, invalid = 0, far = 0, sky = 0, landed = 0, samples = 0;
+};
+
+// One tile warped (or counted) by a SIMD target and by the scalar reference: counts, landed
+// regions, every footprint corner and every record field the same bit for bit.
+void compare_warps(TileRasterizer& simd, TileRasterizer& scalar, const DepthImage& ref, const TileCoord& tile,
+                   const WarpTransform& wt, const std::uint8_t* m, const RegionGridSpec& grid, bool set_up,
+                   WarpComparison& st) {
+  auto bits = [](auto u, auto v) { return std::memcmp(&u, &v, sizeof u) == 0; };
+  std::vector<std::uint32_t> simd_regions, scalar_regions;
+  const int i0 = tile.i0, j0 = tile.j0;
+  const TileWarpCounts a = set_up ? simd.warp(ref, tile, wt, m, grid, simd_regions)
+                                  : simd.count(ref, tile, wt, m, grid, simd_regions);
+  const TileWarpCounts b = set_up ? scalar.warp(ref, tile, wt, m, grid, scalar_regions)
+                                  : scalar.count(ref, tile, wt, m, grid, scalar_regions);
+  REQUIRE(a.samples == b.samples);
+  REQUIRE(a.subsamples == b.subsamples);
+  REQUIRE(simd_regions == scalar_regions);
+  st.samples += b.samples;
+  st.landed += std::int64_t(scalar_regions.size());
+  REQUIRE(simd.footprint_width() == scalar.footprint_width());
+  REQUIRE(simd.footprint_height() == scalar.footprint_height());
+  for (int bb = 0; bb < scalar.footprint_height(); ++bb)
+    for (int aa = 0; aa < scalar.footprint_width(); ++aa) {
+      const TileRasterizer::Corner x = simd.corner(aa, bb), y = scalar.corner(aa, bb);
+      REQUIRE(x.valid == y.valid);
+      st.sky += !std::isfinite(ref.z(i0 + aa, j0 + bb)) && y.valid;
+      if (!y.valid) {
+        ++st.invalid;
+        continue;
+      }
+      REQUIRE((bits(x.x, y.x) && bits(x.y, y.y) && bits(x.inv_z, y.inv_z)));
+      if (!set_up) continue;
+      REQUIRE((x.channel[0] == y.channel[0] && x.channel[1] == y.channel[1] && x.channel[2] == y.channel[2]));
+      st.far += std::max(std::fabs(y.x), std::fabs(y.y)) > double(1 << 24);
+    }
+  REQUIRE(simd.records() == scalar.records());
+  const std::size_t n = simd.records(), cs = simd.record_capacity(), cr = scalar.record_capacity();
+  for (int f = 0; f < TileRasterizer::kIntFields; ++f)
+    REQUIRE(std::memcmp(simd.record_ints() + f * cs, scalar.record_ints() + f * cr, n * 4) == 0);
+  for (int f = 0; f < TileRasterizer::kFloatFields; ++f)
+    REQUIRE(std::memcmp(simd.record_floats() + f * cs, scalar.record_floats() + f * cr, n * 4) == 0);
+  st.records += std::int64_t(n);
+  for (std::size_t k = 0; k < n; ++k)
+    st.edge_records += scalar.record_ints()[TileRasterizer::kNv * cr + k] == 1 ||
+                    scalar.record_ints()[TileRasterizer::kNu * cr + k] == 1;
+}
+
+}  // namespace
+
+TEST_CASE("ibrw raster: the SIMD warp gives the reference's counts, footprint, regions and records bit for bit, on every target",
+          "[ibrw][raster]") {
+  // Textured planes, a two-depth step and adversarial images (above), random desired cameras from
+  // minification to 8x magnification, behind the plane's horizon and among the samples (corners
+  // behind the hither plane and far out), whole tiles, masked ones and partial ones at the image
+  // edge, forward and splat, warp() and count(): every count, footprint corner, landed region and
+  // record field of every target's warp against the scalar reference's, bit for bit.
   const test::Scene plane = test::ground_plane(), step = test::two_depth_step();
-  const DepthImage refs[2] = {render_analytic(plane, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5),
-                              render_analytic(step, Camera::look_at(96, 80, 70, {0, 0, 0}, {1, 0, 0}), 0.5)};
   std::mt19937 rng(20261214);
+  const DepthImage refs[4] = {render_analytic(plane, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5),
+                              render_analytic(step, Camera::look_at(96, 80, 70, {0, 0, 0}, {1, 0, 0}), 0.5),
+                              adversarial_image(rng, 93, 71), adversarial_image(rng, 50, 37)};
   std::uniform_real_distribution<double> U(-1, 1);
-  std::vector<std::uint8_t> mask(256);
-  for (std::size_t k = 0; k < mask.size(); ++k) mask[k] = k % 3 != 0;
-  std::int64_t records = 0, edge_records = 0;
+  std::vector<std::uint8_t> thirds(256), noise(256);
+  for (std::size_t k = 0; k < thirds.size(); ++k) {
+    thirds[k] = k % 3 != 0;
+    noise[k] = std::uint8_t(rng() % 2);
+  }
+  WarpComparison st;
   for (const SimdTarget& target : simd_targets()) {
     INFO("target " << target.name);
-    for (int trial = 0; trial < 16; ++trial) {
+    for (int trial = 0; trial < 24; ++trial) {
+      INFO("trial " << trial);
       KernelParams p;
       if (trial % 4 == 3) p.reconstruction = Reconstruction::splat;
-      const DepthImage& ref = refs[trial % 2];
+      if (trial % 8 >= 4) p.hither = 1e-7;  // corners warp just in front of the camera: far out
+      const DepthImage& ref = refs[trial % 4];
       const double fov = 70 / std::pow(8.0, 0.5 + 0.5 * U(rng));
-      const glm::dvec3 eye = trial % 2 == 0 ? glm::dvec3(0.2 * U(rng), 0.2 * U(rng), 2 + 0.2 * U(rng))
-                                            : glm::dvec3(0.1 * U(rng), 0.2 * U(rng), 0.1 * U(rng));
-      const glm::dvec3 at = glm::dvec3(trial % 2 == 0 ? 3 : 1, 0.3 * U(rng), 0.5 * U(rng));
+      glm::dvec3 eye, at;
+      if (trial % 4 == 0) {
+        eye = {0.2 * U(rng), 0.2 * U(rng), 2 + 0.2 * U(rng)};
+        at = {3, 0.3 * U(rng), 0.5 * U(rng)};
+      } else {  // among the samples, looking anywhere (with the tiny hither, among the nearest ones)
+        const double r = trial % 8 >= 4 ? 0.004 : 0.8;
+        eye = {r + r * U(rng), r * U(rng), r * U(rng)};
+        at = eye + glm::dvec3(U(rng), U(rng), 0.5 * U(rng));
+      }
       const Camera des = Camera::look_at(72, 60, fov, eye, at);
+      const WarpTransform wt = WarpTransform::between(ref.camera, des, 2);
+      const RegionGridSpec grid{144, 120, 48, 32};
+      TileRasterizer simd(p), scalar(p);
+      simd.set_warp_target(target.name);
+      scalar.set_warp_target("reference");
+      for (int j0 = 0; j0 < ref.height(); j0 += 16)
+        for (int i0 = 0; i0 < ref.width(); i0 += 16)
+          for (const std::uint8_t* m : {static_cast<const std::uint8_t*>(nullptr), static_cast<const std::uint8_t*>(thirds.data()),
+                                        static_cast<const std::uint8_t*>(noise.data())})
+            for (const bool set_up : {true, false}) {
+              compare_warps(simd, scalar, ref, {i0, j0, 16}, wt, m, grid, set_up, st);
+            }
+    }
+  }
+  std::printf("SIMD warp against scalar: %lld samples, %lld records (%lld edges or points), %lld landed regions, "
+              "%lld corners behind the hither plane, %lld far out, %lld sky\n",
+              (long long)st.samples, (long long)st.records, (long long)st.edge_records, (long long)st.landed,
+              (long long)st.invalid, (long long)st.far, (long long)st.sky);
+  CHECK(st.records > 20000);
+  CHECK(st.edge_records > 1000);
+  CHECK(st.landed > 1000);
+  CHECK(st.invalid > 1000);
+  CHECK(st.sky > 1000);
+  TileRasterizer r(KernelParams{});
+  CHECK_THROWS_AS(r.set_warp_target("no such target"), std::invalid_argument);
+}
+
+TEST_CASE("ibrw raster: the SIMD warp drops far corners' records as the reference does, on every target", "[ibrw][raster]") {
+  // A wall seen edge-on: the desired camera sits 1e-6 (desired view axis) before a row of wall
+  // samples, half a unit off the wall, and looks along the wall, so that row warps to |y| far
+  // beyond 2^24 locations while the rows above stay near. Records of far corners are not queued.
+  const DepthImage ref = flat_wall(64, 3.f);
+  WarpComparison st;
+  for (const SimdTarget& target : simd_targets()) {
+    INFO("target " << target.name);
+    for (int row = 3; row < 64; row += 12) {
+      KernelParams p;
+      p.hither = 1e-8;
+      const glm::dvec3 on_row = ref.camera.unproject(23.5, row + 0.5, 3.0);
+      const glm::dvec3 forward = glm::normalize(glm::dvec3(1e-3, 0, 1)), base = on_row - glm::dvec3(0.5, 0, 0);
+      const glm::dvec3 eye = base + (glm::dot(on_row - base, forward) - 1e-6) * forward;
+      const Camera des = Camera::look_at(72, 60, 60, eye, eye + forward);
       const WarpTransform wt = WarpTransform::between(ref.camera, des, 2);
       TileRasterizer simd(p), scalar(p);
       simd.set_warp_target(target.name);
       scalar.set_warp_target("reference");
       for (int j0 = 0; j0 < ref.height(); j0 += 16)
         for (int i0 = 0; i0 < ref.width(); i0 += 16)
-          for (const std::uint8_t* m : {static_cast<const std::uint8_t*>(nullptr), static_cast<const std::uint8_t*>(mask.data())}) {
-            const TileWarpCounts a = simd.warp(ref, {i0, j0, 16}, wt, m), b = scalar.warp(ref, {i0, j0, 16}, wt, m);
-            REQUIRE(a.subsamples == b.subsamples);
-            REQUIRE(simd.records() == scalar.records());
-            const std::size_t n = simd.records(), cs = simd.record_capacity(), cr = scalar.record_capacity();
-            for (int f = 0; f < TileRasterizer::kIntFields; ++f)
-              REQUIRE(std::memcmp(simd.record_ints() + f * cs, scalar.record_ints() + f * cr, n * 4) == 0);
-            for (int f = 0; f < TileRasterizer::kFloatFields; ++f)
-              REQUIRE(std::memcmp(simd.record_floats() + f * cs, scalar.record_floats() + f * cr, n * 4) == 0);
-            records += std::int64_t(n);
-            for (std::size_t k = 0; k < n; ++k)
-              edge_records += scalar.record_ints()[TileRasterizer::kNv * cr + k] == 1 ||
-                              scalar.record_ints()[TileRasterizer::kNu * cr + k] == 1;
-          }
+          compare_warps(simd, scalar, ref, {i0, j0, 16}, wt, nullptr, RegionGridSpec{144, 120, 48, 32}, true, st);
     }
   }
-  std::printf("SIMD quad setup against scalar: %lld records compared (%lld edges or points)\n", (long long)records,
-              (long long)edge_records);
-  CHECK(records > 20000);
-  CHECK(edge_records > 1000);
-  TileRasterizer r(KernelParams{});
-  CHECK_THROWS_AS(r.set_warp_target("no such target"), std::invalid_argument);
+  std::printf("SIMD warp against scalar, far corners: %lld far out, %lld records\n", (long long)st.far, (long long)st.records);
+  CHECK(st.far > 100);
+  CHECK(st.records > 1000);
 }
 
 TEST_CASE("ibrw raster: one warp gives the counts and the regions the tile's samples land in", "[ibrw][raster]") {
