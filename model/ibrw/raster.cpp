@@ -25,7 +25,9 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
     const std::size_t padded = n + std::size_t(stride) + 2 * 16;
     for (auto* v : {&fp_.d, &fp_.x, &fp_.y}) v->assign(padded, 0.0);
     fp_.inv_z.assign(padded, 0.f);
-    for (auto* v : {&fp_.channel[0], &fp_.channel[1], &fp_.channel[2], &fp_.valid, &fp_.far}) v->assign(padded, 0);
+    for (auto* v : {&fp_.channel[0], &fp_.channel[1], &fp_.channel[2]}) v->assign(padded, 0);
+    fp_.valid.assign(padded, 0);
+    fp_.far.assign(padded, 0);
     scratch_.assign(3 * (std::size_t(stride) + 16), 0.0);
     own_.assign(std::size_t(stride) + 16, 0);
     // At most two records a sample, and a whole vector of the widest target beyond, rounded up to
@@ -69,7 +71,7 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
   warp_grid_each(w, tile.i0 + 0.5, tile.j0 + 0.5, fw_, fh_, fp_.d.data(), stride_, params_.hither,
                  [&](int a, int b, const WarpedPoint& p) {
                    const std::size_t k = std::size_t(b) * stride_ + a;
-                   fp_.valid[k] = p.valid;
+                   fp_.valid[k] = -std::int64_t(p.valid);
                    if (!p.valid) return;
                    fp_.x[k] = p.x;
                    fp_.y[k] = p.y;
@@ -78,7 +80,7 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
                    // Corners so far out that no screen is near are never drawn (and would not fit the
                    // fixed point): x or y below -kFar or above kFar.
                    constexpr double kFar = double(1 << 24);
-                   fp_.far[k] = std::max(std::fabs(p.x), std::fabs(p.y)) > kFar;
+                   fp_.far[k] = -std::int64_t(std::max(std::fabs(p.x), std::fabs(p.y)) > kFar);
                    // 8-bit colour as the tile's 8-byte samples keep it; +1/2 so that >> 13 rounds.
                    const glm::vec3 rgb =
                        glm::clamp(ref.color.at(tile.i0 + a, tile.j0 + b), glm::vec3(0.f), glm::vec3(1.f));
@@ -92,7 +94,7 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
   // Factors are bytes and the setup's fixed point assumes short edges: at most 255 locations.
   const double max_edge = std::min(params_.max_edge_locations, 255.0), t = params_.max_disparity_step;
   const double *x = fp_.x.data(), *y = fp_.y.data(), *d = fp_.d.data();
-  const std::int32_t* valid = fp_.valid.data();
+  const std::int64_t* valid = fp_.valid.data();
   auto length = [&](std::size_t p, std::size_t q) { return std::max(std::fabs(x[p] - x[q]), std::fabs(y[p] - y[q])); };
   // An edge of exactly k locations (the identity warp at 2x2: k = 2) must give k, not k + 1, when
   // rounding leaves it a hair longer.
@@ -163,14 +165,22 @@ TileWarpCounts TileRasterizer::landed_regions(const TileWarpCounts& counts, cons
   const int ni = std::max(0, std::min(tile.size, ref.width() - tile.i0));
   const int nj = std::max(0, std::min(tile.size, ref.height() - tile.j0));
   const int columns = grid.columns();
+  // The last region a sample landed in, as a rectangle of locations: neighbours mostly share one,
+  // and a sample inside it needs no division.
+  double x0 = 0, x1 = -1, y0 = 0, y1 = -1;
   for (int b = 0; b < nj; ++b)
     for (int a = 0; a < ni; ++a) {
       if (mask && !mask[b * tile.size + a]) continue;
       const std::size_t k = std::size_t(b) * stride_ + a;
       const double x = fp_.x[k], y = fp_.y[k];
-      if (!fp_.valid[k] || !(x >= 0 && x < grid.width && y >= 0 && y < grid.height)) continue;
-      const auto r = std::uint32_t(int(y) / grid.region_height * columns + int(x) / grid.region_width);
-      if (regions.empty() || regions.back() != r) regions.push_back(r);  // neighbours mostly share one
+      if (!fp_.valid[k] || (x >= x0 && x < x1 && y >= y0 && y < y1)) continue;
+      if (!(x >= 0 && x < grid.width && y >= 0 && y < grid.height)) continue;
+      const int rx = int(x) / grid.region_width, ry = int(y) / grid.region_height;
+      regions.push_back(std::uint32_t(ry * columns + rx));
+      x0 = double(rx) * grid.region_width;
+      x1 = x0 + grid.region_width;
+      y0 = double(ry) * grid.region_height;
+      y1 = y0 + grid.region_height;
     }
   std::sort(regions.begin(), regions.end());
   regions.erase(std::unique(regions.begin(), regions.end()), regions.end());

@@ -196,16 +196,17 @@ class TileRasterizer {
   int stride_ = 0, fw_ = 0, fh_ = 0;
   // The warped footprint, (size + 1)^2 corners row-major with row stride stride_ (and padding for
   // whole vectors past its end), structure of arrays: the disparity, position, 1/z, colour channels,
-  // validity (0 or 1) and whether the corner is so far out that no record of it is drawn (x or y
+  // validity and whether the corner is so far out that no record of it is drawn (x or y
   // beyond 2^24 locations; set up only by warp()). Channel and far are only set up by warp();
   // position, 1/z, channels and far only where valid.
   struct Footprint {
     std::vector<double> d, x, y;
     std::vector<float> inv_z;
-    std::vector<std::int32_t> channel[3], valid, far;
+    std::vector<std::int32_t> channel[3];
+    std::vector<std::int64_t> valid, far;  // 0 or -1 (all bits: a SIMD mask of doubles)
   } fp_;
   std::vector<double> scratch_;  // the SIMD warp's rows of A (u, v, 1) (raster_simd.cpp)
-  std::vector<std::int32_t> own_;  // the SIMD decision's row of owned samples
+  std::vector<std::int64_t> own_;  // the SIMD decision's row of owned samples (0 or -1)
   // Queued records, structure of arrays like ints_ (field f of record k at f * cap_ + k), so that
   // set_up_records() steps through them in lockstep: c00, the code, n_u, n_v (queue_record).
   enum QueuedField { kQ00, kQCode, kQNu, kQNv, kQueuedFields };

@@ -55,9 +55,10 @@ struct WarpArrays {
   bool splat, set_up;
   double *d, *x, *y;
   float* inv_z;
-  std::int32_t *channel[3], *valid, *far;
-  double* ax;        // 3 (stride + 16)
-  std::int32_t* own;  // stride + 16
+  std::int32_t* channel[3];
+  std::int64_t *valid, *far;  // 0 or -1
+  double* ax;         // 3 (stride + 16)
+  std::int64_t* own;  // stride + 16
   std::int32_t *q00, *qcode, *qnu, *qnv;
   std::int64_t samples, subsamples;
   std::size_t nrec;
@@ -212,8 +213,11 @@ void WarpTile(WarpArrays& a) {
   const VI ione = hn::Set(di, 1);
   HWY_ALIGN float zbuf[16];
   HWY_ALIGN float cbuf[48];
-  auto as_int = [&](const MD& m) { return hn::DemoteTo(di, hn::IfThenElseZero(m, one)); };  // 0 or 1
-  auto as_mask = [&](const VI& v) { return hn::Ne(hn::PromoteTo(dd, v), zero); };
+  const hn::Rebind<std::int64_t, decltype(dd)> d64;
+  // Masks kept in memory as 64-bit words of all bits or none, and as 32-bit 0 or 1.
+  auto store_mask = [&](const MD& m, std::int64_t* p) { hn::StoreU(hn::BitCast(d64, hn::VecFromMask(dd, m)), d64, p); };
+  auto load_mask = [&](const std::int64_t* p) { return hn::MaskFromVec(hn::BitCast(dd, hn::LoadU(d64, p))); };
+  auto as_int = [&](const MD& m) { return hn::DemoteTo(di, hn::IfThenElseZero(m, one)); };
   double rx = a.row[0], ry = a.row[1], rz = a.row[2];
   for (int j = 0; j < a.fh; ++j, rx += a.dv[0], ry += a.dv[1], rz += a.dv[2]) {
     double hx = rx, hy = ry, hz = rz;
@@ -245,10 +249,10 @@ void WarpTile(WarpArrays& a) {
       hn::StoreU(x, dd, a.x + k);
       hn::StoreU(y, dd, a.y + k);
       hn::StoreU(hn::DemoteTo(df, hn::Mul(d, w)), df, a.inv_z + k);
-      hn::StoreU(as_int(hn::Gt(h_z, hn::Mul(hither, d))), di, a.valid + k);
+      store_mask(hn::Gt(h_z, hn::Mul(hither, d)), a.valid + k);
       if (!a.set_up) continue;
       const VD ax = hn::Abs(x), ay = hn::Abs(y);
-      hn::StoreU(as_int(hn::Gt(hn::IfThenElse(hn::Lt(ax, ay), ay, ax), far)), di, a.far + k);
+      store_mask(hn::Gt(hn::IfThenElse(hn::Lt(ax, ay), ay, ax), far), a.far + k);
       hn::Vec<decltype(df)> c[3];
       hn::LoadInterleaved3(df, cp, c[0], c[1], c[2]);
       for (int ch = 0; ch < 3; ++ch) {
@@ -260,7 +264,7 @@ void WarpTile(WarpArrays& a) {
   }
 
   // The quad decision, a row of owned samples at a time.
-  for (int i = a.ni; i < a.ni + N; ++i) a.own[i] = 0;
+  for (int i = 0; i < a.ni + N; ++i) a.own[i] = -std::int64_t(i < a.ni);  // a mask's rows are copied in below
   const VD max_edge = hn::Set(dd, a.max_edge), t = hn::Set(dd, a.max_step), eps = hn::Set(dd, 1e-6);
   const VD c255 = hn::Set(dd, 255.0), three = hn::Set(dd, 3.0), fw = hn::Set(dd, double(a.fw));
   auto smax = [](const VD& p, const VD& q) { return hn::IfThenElse(hn::Lt(p, q), q, p); };  // std::max
@@ -279,18 +283,19 @@ void WarpTile(WarpArrays& a) {
   std::int64_t samples = 0;
   std::size_t nrec = 0;
   for (int j = 0; j < a.nj; ++j) {
-    for (int i = 0; i < a.ni; ++i) a.own[i] = !a.mask || a.mask[std::ptrdiff_t(j) * a.mask_stride + i];
+    if (a.mask)
+      for (int i = 0; i < a.ni; ++i) a.own[i] = -std::int64_t(a.mask[std::ptrdiff_t(j) * a.mask_stride + i] != 0);
     const bool has_down = j + 1 < a.fh;
     for (int i = 0; i < a.ni; i += N) {
       const std::size_t k = std::size_t(j) * s + std::size_t(i);
-      const MD live = as_mask(hn::And(hn::LoadU(di, a.own + i), hn::LoadU(di, a.valid + k)));
+      const MD live = hn::And(load_mask(a.own + i), load_mask(a.valid + k));
       if (hn::AllFalse(dd, live)) continue;
       samples += std::int64_t(hn::CountTrue(dd, live));
       const VI k00 = hn::Iota(di, std::int32_t(k));
       if (a.splat) {
         subsamples = hn::Add(subsamples, hn::IfThenElseZero(live, one));
         if (!a.set_up) continue;
-        const MD present = hn::AndNot(as_mask(hn::LoadU(di, a.far + k)), live);
+        const MD present = hn::AndNot(load_mask(a.far + k), live);
         hn::StoreU(hn::Zero(di), di, a.qcode + nrec);
         hn::StoreU(ione, di, a.qnu + nrec);
         hn::StoreU(ione, di, a.qnv + nrec);
@@ -301,15 +306,15 @@ void WarpTile(WarpArrays& a) {
       const VD d01 = hn::LoadU(dd, a.d + k + s), d11 = hn::LoadU(dd, a.d + k + s + 1);
       const MD has_right = hn::Lt(hn::Iota(dd, double(i + 1)), fw);
       const VD top = length(k, k + 1), left = length(k, k + s);
-      const MD right = hn::And(hn::And(hn::And(has_right, as_mask(hn::LoadU(di, a.valid + k + 1))),
+      const MD right = hn::And(hn::And(hn::And(has_right, load_mask(a.valid + k + 1)),
                                        connect(hn::Min(d00, d10), hn::Max(d00, d10))),
                                hn::Le(top, max_edge));
-      MD down = hn::And(hn::And(as_mask(hn::LoadU(di, a.valid + k + s)), connect(hn::Min(d00, d01), hn::Max(d00, d01))),
+      MD down = hn::And(hn::And(load_mask(a.valid + k + s), connect(hn::Min(d00, d01), hn::Max(d00, d01))),
                         hn::Le(left, max_edge));
       if (!has_down) down = hn::Lt(one, zero);  // none
       const VD bottom = length(k + s, k + s + 1), rightside = length(k + 1, k + s + 1);
       const VD lo = hn::Min(hn::Min(d00, d10), hn::Min(d01, d11)), hi = hn::Max(hn::Max(d00, d10), hn::Max(d01, d11));
-      const MD quad = hn::And(hn::And(hn::And(right, down), hn::And(as_mask(hn::LoadU(di, a.valid + k + s + 1)), connect(lo, hi))),
+      const MD quad = hn::And(hn::And(hn::And(right, down), hn::And(load_mask(a.valid + k + s + 1), connect(lo, hi))),
                               hn::And(hn::Le(bottom, max_edge), hn::Le(rightside, max_edge)));
       const VD nu = hn::IfThenElse(hn::Or(quad, right), factor(hn::IfThenElse(quad, smax(top, bottom), top)), one);
       const VD nv = hn::IfThenElse(hn::Or(quad, down), factor(hn::IfThenElse(quad, smax(left, rightside), left)), one);
@@ -318,8 +323,8 @@ void WarpTile(WarpArrays& a) {
       if (!a.set_up) continue;
       // The first record (the quad, or the top edge or the sample alone), and the left edge below
       // an unconnected sample; neither when one of its corners is far.
-      const MD far00 = as_mask(hn::LoadU(di, a.far + k)), far10 = as_mask(hn::LoadU(di, a.far + k + 1));
-      const MD far01 = as_mask(hn::LoadU(di, a.far + k + s)), far11 = as_mask(hn::LoadU(di, a.far + k + s + 1));
+      const MD far00 = load_mask(a.far + k), far10 = load_mask(a.far + k + 1);
+      const MD far01 = load_mask(a.far + k + s), far11 = load_mask(a.far + k + s + 1);
       const MD far_first = hn::Or(hn::Or(far00, hn::And(right, far10)), hn::And(quad, hn::Or(far01, far11)));
       const MD first = hn::AndNot(far_first, live);
       const MD second = hn::AndNot(hn::Or(quad, hn::Or(far00, far01)), hn::And(live, down));
