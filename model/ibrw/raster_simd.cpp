@@ -63,6 +63,22 @@ struct WarpArrays {
   std::int64_t samples, subsamples;
   std::size_t nrec;
 };
+// Compress-store by a permutation: row m lists the lanes of mask m's set bits in order (the rest
+// lane 0), for masks of up to 8 lanes (the widest target's doubles). One look-up a mask, then one
+// permutation a field, where Highway's CompressStore works the mask out again for every field.
+struct CompressTable {
+  std::int32_t lanes[256][8];
+};
+constexpr CompressTable make_compress_table() {
+  CompressTable t{};
+  for (int m = 0; m < 256; ++m) {
+    int n = 0;
+    for (int l = 0; l < 8; ++l)
+      if ((m >> l) & 1) t.lanes[m][n++] = l;
+  }
+  return t;
+}
+inline constexpr CompressTable kCompress = make_compress_table();
 }  // namespace we::ibrw::simd
 #endif
 
@@ -218,6 +234,12 @@ void WarpTile(WarpArrays& a) {
   auto store_mask = [&](const MD& m, std::int64_t* p) { hn::StoreU(hn::BitCast(d64, hn::VecFromMask(dd, m)), d64, p); };
   auto load_mask = [&](const std::int64_t* p) { return hn::MaskFromVec(hn::BitCast(dd, hn::LoadU(d64, p))); };
   auto as_int = [&](const MD& m) { return hn::DemoteTo(di, hn::IfThenElseZero(m, one)); };
+  static_assert(hn::MaxLanes(dd) <= 8, "the compress table's masks have 8 lanes");
+  auto mask_bits = [&](const MD& m) {
+    std::uint8_t bits[8] = {};
+    hn::StoreMaskBits(dd, m, bits);
+    return unsigned(bits[0]);
+  };
   double rx = a.row[0], ry = a.row[1], rz = a.row[2];
   for (int j = 0; j < a.fh; ++j, rx += a.dv[0], ry += a.dv[1], rz += a.dv[2]) {
     double hx = rx, hy = ry, hz = rz;
@@ -295,11 +317,12 @@ void WarpTile(WarpArrays& a) {
       if (a.splat) {
         subsamples = hn::Add(subsamples, hn::IfThenElseZero(live, one));
         if (!a.set_up) continue;
-        const MD present = hn::AndNot(load_mask(a.far + k), live);
+        const unsigned m = mask_bits(hn::AndNot(load_mask(a.far + k), live));
         hn::StoreU(hn::Zero(di), di, a.qcode + nrec);
         hn::StoreU(ione, di, a.qnu + nrec);
         hn::StoreU(ione, di, a.qnv + nrec);
-        nrec += hn::CompressStore(k00, hn::Ne(as_int(present), hn::Zero(di)), di, a.q00 + nrec);
+        hn::StoreU(hn::TableLookupLanes(k00, hn::SetTableIndices(di, simd::kCompress.lanes[m])), di, a.q00 + nrec);
+        nrec += std::size_t(__builtin_popcount(m));
         continue;
       }
       const VD d00 = hn::LoadU(dd, a.d + k), d10 = hn::LoadU(dd, a.d + k + 1);
@@ -332,11 +355,13 @@ void WarpTile(WarpArrays& a) {
       const VI nu_i = hn::DemoteTo(di, nu), nv_i = hn::DemoteTo(di, nv);
       const VI nv_first = hn::DemoteTo(di, hn::IfThenElse(quad, nv, one));
       if (hn::AllFalse(dd, second)) {
-        const auto m = hn::Ne(as_int(first), hn::Zero(di));
-        hn::CompressStore(code, m, di, a.qcode + nrec);
-        hn::CompressStore(nu_i, m, di, a.qnu + nrec);
-        hn::CompressStore(nv_first, m, di, a.qnv + nrec);
-        nrec += hn::CompressStore(k00, m, di, a.q00 + nrec);
+        const unsigned m = mask_bits(first);
+        const auto perm = hn::SetTableIndices(di, simd::kCompress.lanes[m]);
+        hn::StoreU(hn::TableLookupLanes(code, perm), di, a.qcode + nrec);
+        hn::StoreU(hn::TableLookupLanes(nu_i, perm), di, a.qnu + nrec);
+        hn::StoreU(hn::TableLookupLanes(nv_first, perm), di, a.qnv + nrec);
+        hn::StoreU(hn::TableLookupLanes(k00, perm), di, a.q00 + nrec);
+        nrec += std::size_t(__builtin_popcount(m));
         continue;
       }
       hn::Store(code, di, lanes[0]);
