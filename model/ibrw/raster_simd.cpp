@@ -396,55 +396,92 @@ void WarpTile(WarpArrays& a) {
 }
 
 // The quad setup (TileRasterizer::set_up_records_reference, the scalar reference) of records
-// [0, n), a record a lane: its corners gathered from the footprint, doubles for positions, the
-// same lanes' 32-bit channels in half vectors. Each lane does the reference's operations in its
-// order (std::min(a, b) is Min(b, a): the same operand wins at +0 against -0), so the fields are
-// the reference's bit for bit. The queued arrays and the records hold whole vectors (capacity a
-// multiple of 16, the queue's tail set to the first corner), so the last vector runs past n freely.
+// [0, n), a record a lane: its corners gathered from the footprint; positions in doubles, two
+// vectors of them a step, so that the 32-bit channels (16.16 positions, colour, 1/z) fill whole
+// vectors. Each lane does the reference's operations in its order (std::min(a, b) is Min(b, a):
+// the same operand wins at +0 against -0), so the fields are the reference's bit for bit. The
+// queued arrays and the records hold whole vectors (capacity a multiple of 16, the queue's tail
+// set to the first corner), so the last vector runs past n freely.
 void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
   using T = TileRasterizer;
   const hn::ScalableTag<double> dd;
-  const hn::Rebind<std::int32_t, decltype(dd)> di;
-  const hn::Rebind<float, decltype(dd)> df;
+  const hn::Rebind<std::int32_t, decltype(dd)> dh;  // the 32-bit lanes of one vector of doubles
+  const hn::Rebind<float, decltype(dd)> dfh;
+  // Two vectors of doubles a step (records in whole vectors of 32-bit lanes), one on HWY_SCALAR.
+#if HWY_TARGET == HWY_SCALAR
+  const decltype(dh) di;
+  constexpr int kHalves = 1;
+#else
+  const hn::Twice<decltype(dh)> di;
+  constexpr int kHalves = 2;
+#endif
+  const hn::RebindToFloat<decltype(di)> df;
   using VD = hn::Vec<decltype(dd)>;
   using VI = hn::Vec<decltype(di)>;
-  const std::size_t N = hn::Lanes(dd);
+  using VH = hn::Vec<decltype(dh)>;
+  const std::size_t H = hn::Lanes(dd), N = hn::Lanes(di);
   const VD far2 = hn::Set(dd, 2.0 * double(1 << 24)), fix_bias = hn::Set(dd, double(1 << 26));
   const VD fix_scale = hn::Set(dd, 65536.0), half = hn::Set(dd, 0.5);
-  const VI far2_i = hn::Set(di, 2 << 24), fix_off = hn::Set(di, (1 << 11) - (1 << 26));
+  const VH far2_i = hn::Set(dh, 2 << 24), fix_off = hn::Set(dh, (1 << 11) - (1 << 26));
   using T64 = hn::Rebind<std::int64_t, decltype(dd)>;
   const T64 d64;
   const VI izero = hn::Zero(di), ione = hn::Set(di, 1), stride = hn::Set(di, a.stride);
   const VI right_bit = hn::Set(di, T::kRight), down_bit = hn::Set(di, T::kDown), first_row_bit = hn::Set(di, T::kFirstRow);
   const auto fone = hn::Set(df, 1.0f), density_bias = hn::Set(df, a.density_bias);
+  // Half h of a vector of 32-bit lanes, and a vector from its halves.
+  auto half_of = [&](const VI& v, int h) {
+#if HWY_TARGET == HWY_SCALAR
+    (void)h;
+    return v;
+#else
+    return h == 0 ? hn::LowerHalf(dh, v) : hn::UpperHalf(dh, v);
+#endif
+  };
+  auto whole = [&](const VH* v) {
+#if HWY_TARGET == HWY_SCALAR
+    return v[0];
+#else
+    return hn::Combine(di, v[1], v[0]);
+#endif
+  };
   for (std::size_t k = 0; k < n; k += N) {
     // Corner q's index into the footprint, from the queued c00 and code.
     const VI code = hn::LoadU(di, a.qcode + k), nu = hn::LoadU(di, a.qnu + k), nv = hn::LoadU(di, a.qnv + k);
     const VI c00 = hn::LoadU(di, a.q00 + k), c10 = hn::Add(c00, hn::And(code, right_bit));
     const VI dn = hn::IfThenElseZero(hn::Ne(hn::And(code, down_bit), izero), stride);
     const VI word[4] = {c00, c10, hn::Add(c00, dn), hn::Add(c10, dn)};
-    hn::Vec<decltype(d64)> dbl[4];
-    for (int q = 0; q < 4; ++q) dbl[q] = hn::PromoteTo(d64, word[q]);
-    auto gx = [&](int q) { return hn::GatherIndex(dd, a.x, dbl[q]); };
-    auto gy = [&](int q) { return hn::GatherIndex(dd, a.y, dbl[q]); };
-    const VD x00 = gx(0), y00 = gy(0), x10 = gx(1), y10 = gy(1), x01 = gx(2), y01 = gy(2), x11 = gx(3), y11 = gy(3);
-    const VD x_lo = hn::Min(hn::Min(x11, x01), hn::Min(x10, x00)), x_hi = hn::Max(hn::Max(x11, x01), hn::Max(x10, x00));
-    const VD y_lo = hn::Min(hn::Min(y11, y01), hn::Min(y10, y00)), y_hi = hn::Max(hn::Max(y11, y01), hn::Max(y10, y00));
-    const VI ox = hn::Sub(hn::DemoteTo(di, hn::Add(x00, far2)), far2_i);
-    const VI oy = hn::Sub(hn::DemoteTo(di, hn::Add(y00, far2)), far2_i);
     const auto down = hn::Ne(hn::And(code, first_row_bit), izero);
-    hn::StoreU(ox, di, a.ints + T::kOx * cap + k);
-    hn::StoreU(oy, di, a.ints + T::kOy * cap + k);
     hn::StoreU(nu, di, a.ints + T::kNu * cap + k);
     hn::StoreU(hn::Sub(nv, hn::IfThenElseZero(down, ione)), di, a.ints + T::kNv * cap + k);
-    const VD oxd = hn::PromoteTo(dd, ox), oyd = hn::PromoteTo(dd, oy);
-    hn::StoreU(hn::DemoteTo(df, hn::Sub(x_lo, oxd)), df, a.floats + T::kXlo * cap + k);
-    hn::StoreU(hn::DemoteTo(df, hn::Sub(x_hi, oxd)), df, a.floats + T::kXhi * cap + k);
-    hn::StoreU(hn::DemoteTo(df, hn::Sub(y_lo, oyd)), df, a.floats + T::kYlo * cap + k);
-    hn::StoreU(hn::DemoteTo(df, hn::Sub(y_hi, oyd)), df, a.floats + T::kYhi * cap + k);
-    auto fixed = [&](const VD& v, const VD& o) {
-      return hn::Add(hn::DemoteTo(di, hn::Add(hn::Add(hn::Mul(hn::Sub(v, o), fix_scale), half), fix_bias)), fix_off);
-    };
+    // Positions, a vector of doubles at a time: the origin, the bounds, the corners in 16.16.
+    VH fx[4][kHalves], fy[4][kHalves];
+    for (int h = 0; h < kHalves; ++h) {
+      const std::size_t kh = k + std::size_t(h) * H;
+      hn::Vec<decltype(d64)> dbl[4];
+      for (int q = 0; q < 4; ++q) dbl[q] = hn::PromoteTo(d64, half_of(word[q], h));
+      auto gx = [&](int q) { return hn::GatherIndex(dd, a.x, dbl[q]); };
+      auto gy = [&](int q) { return hn::GatherIndex(dd, a.y, dbl[q]); };
+      const VD x00 = gx(0), y00 = gy(0), x10 = gx(1), y10 = gy(1), x01 = gx(2), y01 = gy(2), x11 = gx(3), y11 = gy(3);
+      const VD x_lo = hn::Min(hn::Min(x11, x01), hn::Min(x10, x00)), x_hi = hn::Max(hn::Max(x11, x01), hn::Max(x10, x00));
+      const VD y_lo = hn::Min(hn::Min(y11, y01), hn::Min(y10, y00)), y_hi = hn::Max(hn::Max(y11, y01), hn::Max(y10, y00));
+      const VH ox = hn::Sub(hn::DemoteTo(dh, hn::Add(x00, far2)), far2_i);
+      const VH oy = hn::Sub(hn::DemoteTo(dh, hn::Add(y00, far2)), far2_i);
+      hn::StoreU(ox, dh, a.ints + T::kOx * cap + kh);
+      hn::StoreU(oy, dh, a.ints + T::kOy * cap + kh);
+      const VD oxd = hn::PromoteTo(dd, ox), oyd = hn::PromoteTo(dd, oy);
+      hn::StoreU(hn::DemoteTo(dfh, hn::Sub(x_lo, oxd)), dfh, a.floats + T::kXlo * cap + kh);
+      hn::StoreU(hn::DemoteTo(dfh, hn::Sub(x_hi, oxd)), dfh, a.floats + T::kXhi * cap + kh);
+      hn::StoreU(hn::DemoteTo(dfh, hn::Sub(y_lo, oyd)), dfh, a.floats + T::kYlo * cap + kh);
+      hn::StoreU(hn::DemoteTo(dfh, hn::Sub(y_hi, oyd)), dfh, a.floats + T::kYhi * cap + kh);
+      auto fixed = [&](const VD& v, const VD& o) {
+        return hn::Add(hn::DemoteTo(dh, hn::Add(hn::Add(hn::Mul(hn::Sub(v, o), fix_scale), half), fix_bias)), fix_off);
+      };
+      const VD xs[4] = {x00, x10, x01, x11}, ys[4] = {y00, y10, y01, y11};
+      for (int q = 0; q < 4; ++q) {
+        fx[q][h] = fixed(xs[q], oxd);
+        fy[q][h] = fixed(ys[q], oyd);
+      }
+    }
     auto colour = [&](int q, int ch) { return hn::GatherIndex(di, a.channel[ch], word[q]); };
     // The z-test key's scale (params.hpp, density_bias) and the factors' reciprocals, from the tables.
     const auto bias = hn::Sub(fone, hn::Mul(density_bias, hn::Add(hn::GatherIndex(df, a.log2, nu), hn::GatherIndex(df, a.log2, nv))));
@@ -461,8 +498,8 @@ void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
       hn::StoreU(hn::IfThenElse(down, hn::Add(step, dstep), step), di, a.ints + std::size_t(T::kStep + ch) * cap + k);
       hn::StoreU(dstep, di, a.ints + std::size_t(T::kDstep + ch) * cap + k);
     };
-    channel(0, fixed(x00, oxd), fixed(x10, oxd), fixed(x01, oxd), fixed(x11, oxd));
-    channel(1, fixed(y00, oyd), fixed(y10, oyd), fixed(y01, oyd), fixed(y11, oyd));
+    channel(0, whole(fx[0]), whole(fx[1]), whole(fx[2]), whole(fx[3]));
+    channel(1, whole(fy[0]), whole(fy[1]), whole(fy[2]), whole(fy[3]));
     channel(2, colour(0, 0), colour(1, 0), colour(2, 0), colour(3, 0));
     channel(3, colour(0, 1), colour(1, 1), colour(2, 1), colour(3, 1));
     channel(4, colour(0, 2), colour(1, 2), colour(2, 2), colour(3, 2));
