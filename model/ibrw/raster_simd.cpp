@@ -240,6 +240,17 @@ void WarpTile(WarpArrays& a) {
     hn::StoreMaskBits(dd, m, bits);
     return unsigned(bits[0]);
   };
+  // The footprint's rows are far apart in the reference image: ask for all their cache lines
+  // first, so that their misses overlap instead of stalling a row at a time.
+  for (int j = 0; j < a.fh; ++j) {
+    const char* zr = reinterpret_cast<const char*>(a.z + std::ptrdiff_t(j) * a.image_width);
+    for (std::ptrdiff_t o = 0; o < std::ptrdiff_t(a.fw) * 4; o += 64) __builtin_prefetch(zr + o);
+    __builtin_prefetch(zr + std::ptrdiff_t(a.fw) * 4 - 1);
+    if (!a.set_up) continue;
+    const char* cr = reinterpret_cast<const char*>(a.rgb + 3 * std::ptrdiff_t(j) * a.image_width);
+    for (std::ptrdiff_t o = 0; o < std::ptrdiff_t(a.fw) * 12; o += 64) __builtin_prefetch(cr + o);
+    __builtin_prefetch(cr + std::ptrdiff_t(a.fw) * 12 - 1);
+  }
   double rx = a.row[0], ry = a.row[1], rz = a.row[2];
   for (int j = 0; j < a.fh; ++j, rx += a.dv[0], ry += a.dv[1], rz += a.dv[2]) {
     double hx = rx, hy = ry, hz = rz;
