@@ -7,8 +7,8 @@ Runs bench_ibrw under valgrind's callgrind once a kernel, collecting only inside
 function (--toggle-collect), on one iteration of its benchmark at one thread, and divides the
 instructions by what the kernel processed over the whole process (bench_ibrw's "tally" lines: the
 benchmark's setup calls count too, as they are collected too). Writes OUT.md atomically. Valgrind
-emulates no AVX-512, so the SIMD rasterizer and the warp's SIMD quad setup run their AVX2 target
-here; instruction counts are deterministic for a given build, which is what makes them
+emulates no AVX-512, so the SIMD rasterizer and the SIMD warp (footprint, quad decision and setup)
+run their AVX2 target here; instruction counts are deterministic for a given build, which is what makes them
 regression figures.
 """
 import os
@@ -17,7 +17,10 @@ import subprocess
 import sys
 import tempfile
 
-# kernel, benchmark filter, function to collect in (callgrind wildcard on the demangled name), what it is
+# kernel, benchmark filter, function to collect in (callgrind wildcard on the demangled name), what it is.
+# Toggles nest: a function the wildcard matches, called inside one it matched, turns collection off
+# until it returns, so a kernel's helpers must not match (TileRasterizer::simd_warp_footprint, not
+# warp_...).
 KERNELS = [
     ("box", "BM_Box", "we::ibrw::frustum_box*", "tile box of a precomputed frustum (per reference-image sample)"),
     ("warp", "BM_Warp/", "we::ibrw::TileRasterizer::warp*", "tile warp and quad setup"),
@@ -80,8 +83,8 @@ def main():
         "generates (n = subsamples / samples). The bench's case: a ground plane magnified to "
         + (f"n = {n_bench:.2f}" if n_bench else "n = ?") + " subsamples",
         "a sample, the tiles whose boxes meet one 128x128 region. Valgrind emulates no AVX-512, so the",
-        "SIMD rasterizer and the warp's SIMD quad setup run their AVX2 target here. Lower is better; a",
-        "rise is a regression.",
+        "SIMD rasterizer and the SIMD warp (footprint, quad decision and setup) run their AVX2 target",
+        "here. Lower is better; a rise is a regression.",
         "",
         f"Build: release preset, git {rev}; {version}.",
         "",
