@@ -419,15 +419,16 @@ TEST_CASE("ibrw raster: the SIMD warp gives the reference's counts, footprint, r
   // Textured planes, a two-depth step and adversarial images (above), random desired cameras from
   // minification to 8x magnification, behind the plane's horizon and among the samples (corners
   // behind the hither plane and far out), whole tiles, masked ones and partial ones at the image
-  // edge, forward and splat, warp() and count(): every count, footprint corner, landed region and
-  // record field of every target's warp against the scalar reference's, bit for bit.
+  // edge, tiles of 8, 16 and 32 samples, forward and splat, warp() and count(): every count,
+  // footprint corner, landed region and record field of every target's warp against the scalar
+  // reference's, bit for bit.
   const test::Scene plane = test::ground_plane(), step = test::two_depth_step();
   std::mt19937 rng(20261214);
   const DepthImage refs[4] = {render_analytic(plane, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5),
                               render_analytic(step, Camera::look_at(96, 80, 70, {0, 0, 0}, {1, 0, 0}), 0.5),
                               adversarial_image(rng, 93, 71), adversarial_image(rng, 50, 37)};
   std::uniform_real_distribution<double> U(-1, 1);
-  std::vector<std::uint8_t> thirds(256), noise(256);
+  std::vector<std::uint8_t> thirds(32 * 32), noise(32 * 32);  // masks of tiles up to 32 x 32
   for (std::size_t k = 0; k < thirds.size(); ++k) {
     thirds[k] = k % 3 != 0;
     noise[k] = std::uint8_t(rng() % 2);
@@ -457,12 +458,13 @@ TEST_CASE("ibrw raster: the SIMD warp gives the reference's counts, footprint, r
       TileRasterizer simd(p), scalar(p);
       simd.set_warp_target(target.name);
       scalar.set_warp_target("reference");
-      for (int j0 = 0; j0 < ref.height(); j0 += 16)
-        for (int i0 = 0; i0 < ref.width(); i0 += 16)
+      const int size = trial % 3 == 0 ? 16 : trial % 3 == 1 ? 8 : 32;  // tile sizes: another stride, other tails
+      for (int j0 = 0; j0 < ref.height(); j0 += size)
+        for (int i0 = 0; i0 < ref.width(); i0 += size)
           for (const std::uint8_t* m : {static_cast<const std::uint8_t*>(nullptr), static_cast<const std::uint8_t*>(thirds.data()),
                                         static_cast<const std::uint8_t*>(noise.data())})
             for (const bool set_up : {true, false}) {
-              compare_warps(simd, scalar, ref, {i0, j0, 16}, wt, m, grid, set_up, st);
+              compare_warps(simd, scalar, ref, {i0, j0, size}, wt, m, grid, set_up, st);
             }
     }
   }
