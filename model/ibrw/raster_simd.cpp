@@ -1,10 +1,17 @@
-// The SIMD path of forward rasterization into a warpbuffer: one record a lane (raster.hpp), through
+// The SIMD paths of the warp array: the tile warp (footprint, quad decision and quad setup, a sample
+// or a record a lane) and forward rasterization into a warpbuffer (a record a lane; raster.hpp), through
 // Highway's operations compiled for SSE4, AVX2 and AVX-512 (and the baseline), the best the
 // processor has chosen at run time (never -march=native). The choice is our own CPUID check, not
 // libhwy's dispatcher, so nothing links libhwy.so (whose start-up timer code valgrind cannot run).
-// TileRasterizer::rasterize(Sink&) is the scalar reference; the tests compare the two bit for bit.
+// TileRasterizer::rasterize(Sink&) and warp_tile_reference are the scalar references; the tests
+// compare them bit for bit.
 #ifndef HWY_TARGETS
 #define HWY_TARGETS (HWY_AVX3 | HWY_AVX2 | HWY_SSE4 | HWY_STATIC_TARGET)
+#endif
+// Highway's debug assertions (on in Debug and sanitizer builds) call hwy::Abort, which is in
+// libhwy.so: not linked, so they stay off; the tests check these kernels against the reference.
+#ifndef HWY_IS_DEBUG_BUILD
+#define HWY_IS_DEBUG_BUILD 0
 #endif
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "model/ibrw/raster_simd.cpp"
