@@ -160,28 +160,20 @@ TileWarpCounts TileRasterizer::count(const DepthImage& ref, const TileCoord& til
 
 TileWarpCounts TileRasterizer::landed_regions(const TileWarpCounts& counts, const DepthImage& ref,
                                               const TileCoord& tile, const std::uint8_t* mask,
-                                              const RegionGridSpec& grid, std::vector<std::uint32_t>& regions) const {
+                                              const RegionGridSpec& grid, std::vector<std::uint32_t>& regions) {
   regions.clear();
   const int ni = std::max(0, std::min(tile.size, ref.width() - tile.i0));
   const int nj = std::max(0, std::min(tile.size, ref.height() - tile.j0));
-  const int columns = grid.columns();
-  // The last region a sample landed in, as a rectangle of locations: neighbours mostly share one,
-  // and a sample inside it needs no division.
-  double x0 = 0, x1 = -1, y0 = 0, y1 = -1;
-  for (int b = 0; b < nj; ++b)
-    for (int a = 0; a < ni; ++a) {
-      if (mask && !mask[b * tile.size + a]) continue;
-      const std::size_t k = std::size_t(b) * stride_ + a;
-      const double x = fp_.x[k], y = fp_.y[k];
-      if (!fp_.valid[k] || (x >= x0 && x < x1 && y >= y0 && y < y1)) continue;
-      if (!(x >= 0 && x < grid.width && y >= 0 && y < grid.height)) continue;
-      const int rx = int(x) / grid.region_width, ry = int(y) / grid.region_height;
-      regions.push_back(std::uint32_t(ry * columns + rx));
-      x0 = double(rx) * grid.region_width;
-      x1 = x0 + grid.region_width;
-      y0 = double(ry) * grid.region_height;
-      y1 = y0 + grid.region_height;
-    }
+  LandedRegionCollector c{grid, regions};
+  if (warp_target_ != kReferenceWarp) {
+    simd_landed_regions(ni, nj, mask, tile.size, c);
+  } else {
+    for (int b = 0; b < nj; ++b)
+      for (int a = 0; a < ni; ++a) {
+        const std::size_t k = std::size_t(b) * stride_ + a;
+        if ((!mask || mask[b * tile.size + a]) && fp_.valid[k]) c.add(fp_.x[k], fp_.y[k]);
+      }
+  }
   std::sort(regions.begin(), regions.end());
   regions.erase(std::unique(regions.begin(), regions.end()), regions.end());
   return counts;

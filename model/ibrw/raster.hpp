@@ -81,6 +81,27 @@ struct RegionGridSpec {
   int columns() const { return (width + region_width - 1) / region_width; }
 };
 
+// The regions samples land in, as TileRasterizer's landed regions collect them (unsorted, each
+// region once a run): the last region a sample landed in is kept as a rectangle of locations, so
+// that neighbours, which mostly share one, need no division.
+struct LandedRegionCollector {
+  const RegionGridSpec& grid;
+  std::vector<std::uint32_t>& regions;
+  int columns = grid.columns();
+  double x0 = 0, x1 = -1, y0 = 0, y1 = -1;
+
+  bool in_last(double x, double y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+  void add(double x, double y) {
+    if (in_last(x, y) || !(x >= 0 && x < grid.width && y >= 0 && y < grid.height)) return;
+    const int rx = int(x) / grid.region_width, ry = int(y) / grid.region_height;
+    regions.push_back(std::uint32_t(ry * columns + rx));
+    x0 = double(rx) * grid.region_width;
+    x1 = x0 + grid.region_width;
+    y0 = double(ry) * grid.region_height;
+    y1 = y0 + grid.region_height;
+  }
+};
+
 class TileRasterizer {
  public:
   explicit TileRasterizer(const KernelParams& params);
@@ -178,9 +199,12 @@ class TileRasterizer {
   TileWarpCounts simd_warp_footprint(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                                      const std::uint8_t* mask, int ni, int nj, bool set_up);
   // The regions the last warped tile's own samples land in (into `regions`); returns `counts`.
+  // By set_warp_target's choice: the scalar reference, or raster_simd.cpp's (lanes skip together
+  // while all stay in the last region), simd_landed_regions.
   TileWarpCounts landed_regions(const TileWarpCounts& counts, const DepthImage& ref, const TileCoord& tile,
                                 const std::uint8_t* mask, const RegionGridSpec& grid,
-                                std::vector<std::uint32_t>& regions) const;
+                                std::vector<std::uint32_t>& regions);
+  void simd_landed_regions(int ni, int nj, const std::uint8_t* mask, int mask_stride, LandedRegionCollector& c);
   // Queues a record: its first corner c00 (a footprint index), which of the others are its
   // neighbours (kRight: c10 = c00 + 1, else c00; kDown: c01 = c00 + stride, else c00; c11 = c10 + c01 - c00;
   // kFirstRow: the left edge below an unconnected quad's sample, drawn from its second row), and its

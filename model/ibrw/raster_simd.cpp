@@ -70,6 +70,14 @@ struct WarpArrays {
   std::int64_t samples, subsamples;
   std::size_t nrec;
 };
+// The footprint and owned samples landed_regions reads, and the SIMD decision's row scratch.
+struct LandedArrays {
+  const double *x, *y;
+  const std::int64_t* valid;
+  const std::uint8_t* mask;
+  int mask_stride, ni, nj, stride;
+  std::int64_t* own;  // stride + 16
+};
 // Compress-store by a permutation: row m lists the lanes of mask m's set bits in order (the rest
 // lane 0), for masks of up to 8 lanes (the widest target's doubles). One look-up a mask, then one
 // permutation a field, where Highway's CompressStore works the mask out again for every field.
@@ -95,6 +103,16 @@ namespace hn = hwy::HWY_NAMESPACE;
 using simd::SetUpArrays;
 using simd::Target;
 using simd::WarpArrays;
+using simd::LandedArrays;
+
+// A mask's lanes as bits (lane l at bit l), for masks of up to 8 lanes.
+template <class D>
+unsigned MaskBits(D d, hn::Mask<D> m) {
+  static_assert(hn::MaxLanes(d) <= 8, "masks of up to 8 lanes");
+  std::uint8_t bits[8] = {};
+  hn::StoreMaskBits(d, m, bits);
+  return unsigned(bits[0]);
+}
 
 // Records [0, n) of the arrays (field stride cap) into the warpbuffer; returns the arrivals.
 std::int64_t RasterizeRecords(const std::int32_t* ints, const float* floats, std::size_t cap, std::size_t n,
@@ -241,12 +259,7 @@ void WarpTile(WarpArrays& a) {
   auto store_mask = [&](const MD& m, std::int64_t* p) { hn::StoreU(hn::BitCast(d64, hn::VecFromMask(dd, m)), d64, p); };
   auto load_mask = [&](const std::int64_t* p) { return hn::MaskFromVec(hn::BitCast(dd, hn::LoadU(d64, p))); };
   auto as_int = [&](const MD& m) { return hn::DemoteTo(di, hn::IfThenElseZero(m, one)); };
-  static_assert(hn::MaxLanes(dd) <= 8, "the compress table's masks have 8 lanes");
-  auto mask_bits = [&](const MD& m) {
-    std::uint8_t bits[8] = {};
-    hn::StoreMaskBits(dd, m, bits);
-    return unsigned(bits[0]);
-  };
+  auto mask_bits = [&](const MD& m) { return MaskBits(dd, m); };
   // The footprint's rows are far apart in the reference image: ask for all their cache lines
   // first, so that their misses overlap instead of stalling a row at a time.
   for (int j = 0; j < a.fh; ++j) {
@@ -413,6 +426,37 @@ void WarpTile(WarpArrays& a) {
   a.nrec = nrec;
 }
 
+// The regions the owned samples land in (TileRasterizer::landed_regions' reference): a vector of
+// samples skips at once when every live one is in the last region landed in (the collector's
+// rectangle), else its live lanes go to the collector one by one, in the reference's order.
+void LandedRegions(const LandedArrays& a, LandedRegionCollector& c) {
+  const hn::ScalableTag<double> dd;
+  const hn::Rebind<std::int64_t, decltype(dd)> d64;
+  const int N = int(hn::Lanes(dd));
+  const std::size_t s = std::size_t(a.stride);
+  auto load_mask = [&](const std::int64_t* p) { return hn::MaskFromVec(hn::BitCast(dd, hn::LoadU(d64, p))); };
+  HWY_ALIGN double xs[8], ys[8];
+  for (int i = 0; i < a.ni + N; ++i) a.own[i] = -std::int64_t(i < a.ni);
+  for (int j = 0; j < a.nj; ++j) {
+    if (a.mask)
+      for (int i = 0; i < a.ni; ++i) a.own[i] = -std::int64_t(a.mask[std::ptrdiff_t(j) * a.mask_stride + i] != 0);
+    for (int i = 0; i < a.ni; i += N) {
+      const std::size_t k = std::size_t(j) * s + std::size_t(i);
+      const auto live = hn::And(load_mask(a.own + i), load_mask(a.valid + k));
+      const auto x = hn::LoadU(dd, a.x + k), y = hn::LoadU(dd, a.y + k);
+      const auto inside = hn::And(hn::And(hn::Ge(x, hn::Set(dd, c.x0)), hn::Lt(x, hn::Set(dd, c.x1))),
+                                  hn::And(hn::Ge(y, hn::Set(dd, c.y0)), hn::Lt(y, hn::Set(dd, c.y1))));
+      if (hn::AllFalse(dd, hn::AndNot(inside, live))) continue;
+      hn::Store(x, dd, xs);
+      hn::Store(y, dd, ys);
+      for (unsigned m = MaskBits(dd, live); m; m &= m - 1) {
+        const int q = __builtin_ctz(m);
+        c.add(xs[q], ys[q]);
+      }
+    }
+  }
+}
+
 // The quad setup (TileRasterizer::set_up_records_reference, the scalar reference) of records
 // [0, n), a record a lane: its corners gathered from the footprint; positions in doubles, two
 // vectors of them a step, so that the 32-bit channels (16.16 positions, colour, 1/z) fill whole
@@ -542,12 +586,14 @@ namespace {
 using Kernel = std::int64_t (*)(const std::int32_t*, const float*, std::size_t, std::size_t, simd::Target);
 using SetUp = void (*)(const simd::SetUpArrays&, std::size_t, std::size_t);
 using Warp = void (*)(simd::WarpArrays&);
+using Landed = void (*)(const simd::LandedArrays&, LandedRegionCollector&);
 
 struct Compiled {
   SimdTarget target;
   Kernel kernel;
   SetUp set_up;
   Warp warp;
+  Landed landed;
   bool supported;
 };
 
@@ -557,23 +603,24 @@ const std::vector<Compiled>& compiled() {
     __builtin_cpu_init();
     std::vector<Compiled> c;
 #if HWY_TARGETS & HWY_AVX3
-    c.push_back({{"AVX3"}, &N_AVX3::RasterizeRecords, &N_AVX3::SetUpRecords, &N_AVX3::WarpTile,
+    c.push_back({{"AVX3"}, &N_AVX3::RasterizeRecords, &N_AVX3::SetUpRecords, &N_AVX3::WarpTile, &N_AVX3::LandedRegions,
                  __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
                      __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2")});
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    c.push_back({{"AVX2"}, &N_AVX2::RasterizeRecords, &N_AVX2::SetUpRecords, &N_AVX2::WarpTile,
+    c.push_back({{"AVX2"}, &N_AVX2::RasterizeRecords, &N_AVX2::SetUpRecords, &N_AVX2::WarpTile, &N_AVX2::LandedRegions,
                  __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
                      __builtin_cpu_supports("bmi2")});
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    c.push_back({{"SSE4"}, &N_SSE4::RasterizeRecords, &N_SSE4::SetUpRecords, &N_SSE4::WarpTile,
+    c.push_back({{"SSE4"}, &N_SSE4::RasterizeRecords, &N_SSE4::SetUpRecords, &N_SSE4::WarpTile, &N_SSE4::LandedRegions,
                  __builtin_cpu_supports("sse4.2") && __builtin_cpu_supports("ssse3") &&
                      __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("aes")});
 #endif
     c.push_back({{hwy::TargetName(HWY_STATIC_TARGET)}, &HWY_STATIC_DISPATCH(RasterizeRecords),
-                 &HWY_STATIC_DISPATCH(SetUpRecords), &HWY_STATIC_DISPATCH(WarpTile), true});
+                 &HWY_STATIC_DISPATCH(SetUpRecords), &HWY_STATIC_DISPATCH(WarpTile),
+                 &HWY_STATIC_DISPATCH(LandedRegions), true});
     return c;
   }();
   return all;
@@ -662,6 +709,12 @@ TileWarpCounts TileRasterizer::simd_warp_footprint(const DepthImage& ref, const 
   warp_kernels(warp_target_).warp(a);
   nrec_ = a.nrec;
   return {int(a.samples), a.subsamples};
+}
+
+void TileRasterizer::simd_landed_regions(int ni, int nj, const std::uint8_t* mask, int mask_stride,
+                                         LandedRegionCollector& c) {
+  const simd::LandedArrays a{fp_.x.data(), fp_.y.data(), fp_.valid.data(), mask, mask_stride, ni, nj, stride_, own_.data()};
+  warp_kernels(warp_target_).landed(a, c);
 }
 
 void TileRasterizer::set_up_records() {
