@@ -25,7 +25,10 @@
 // record a lane: lanes step their records' rows and columns in lockstep, gather the warpbuffer's
 // keys, and only the subsamples that beat them are stored, one by one with the full test (so two
 // lanes on one location resolve as in the reference). The z-test keeps the maximum under a total
-// order, so the arrival order does not matter and both paths leave the same warpbuffer.
+// order, so the arrival order does not matter and both paths leave the same warpbuffer. The warp
+// itself (footprint, quad decision, quad setup) is SIMD too, a sample or a record a lane, in the
+// scalar reference's double and float operations and order, so it gives the same records bit
+// for bit (set_warp_target).
 #pragma once
 
 #include <cmath>
