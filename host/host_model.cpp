@@ -95,8 +95,18 @@ HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
   t.tiles_x = (W + ts - 1) / ts;
   t.tiles_y = (H + ts - 1) / ts;
   const auto n = static_cast<std::size_t>(t.tiles_x) * static_cast<std::size_t>(t.tiles_y);
-  t.entries.resize(n);
-  t.prepared.assign(n, 0);
+  t.records = TileRecords(t.tiles_x, t.tiles_y, ts);
+  t.pixels_in.assign(n, 0);
+  if (const std::string file = r.file(); !file.empty()) {
+    TileRecordsKey key;
+    key.content = scenes::file_content_hash(file);
+    key.width = W, key.height = H, key.tile_size = ts;
+    key.segments = selector_->segments();
+    key.max_segments = max_segments_;
+    key.max_disparity_step = kp_.max_disparity_step;
+    t.records.load(TileRecords::file_for(key), key);  // a missing, damaged or stale file: made again
+    t.key = key;
+  }
   t.block_loaded.assign(static_cast<std::size_t>((W + kBlock - 1) / kBlock) * static_cast<std::size_t>((H + kBlock - 1) / kBlock), 0);
   if (r.range_tile() == ts) {
     // The frustum of everything the tile can write, footprint and apron included, from the header's
@@ -132,9 +142,10 @@ HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
   return tiles_.emplace(image, std::move(t)).first->second;
 }
 
-void HostModel::prepare(ImageTiles& it, int tx, int ty) {
+void HostModel::prepare(ImageTiles& it, int tx, int ty, bool pixels) {
   const std::size_t k = static_cast<std::size_t>(ty) * it.tiles_x + tx;
-  if (it.prepared[k]) return;
+  const bool known = it.records.known(k);
+  if (known && (!pixels || it.pixels_in[k])) return;
   const scenes::DepthImageReader& r = *it.reader;
   const int ts = kp_.tile_size, W = r.width(), H = r.height(), i0 = tx * ts, j0 = ty * ts;
   if (!it.image) {
@@ -159,18 +170,27 @@ void HostModel::prepare(ImageTiles& it, int tx, int ty) {
         }
       loaded = 1;
     }
+  it.pixels_in[k] = 1;
+  if (known) return;
   const ibrw::DepthImage& ref = *it.image;
   const ibrw::TileCoord tile{i0, j0, ts};
-  auto& entries = it.entries[k];
-  if (!selector_->segments()) {
-    const int samples = std::min(ts, W - i0) * std::min(ts, H - j0);
-    entries.push_back({0, samples, ibrw::tile_frustum(ref, tile, kp_), {}});
-  } else {
-    std::uint8_t seg = 0;
-    for (ibrw::TileSegment& s : ibrw::segment_tile(ref, tile, kp_, max_segments_))
-      entries.push_back({seg++, s.samples, s.frustum, std::move(s.mask)});
+  if (!selector_->segments())
+    it.records.set_whole(k, std::min(ts, W - i0) * std::min(ts, H - j0), ibrw::tile_frustum(ref, tile, kp_));
+  else
+    it.records.set_segments(k, ibrw::segment_tile(ref, tile, kp_, max_segments_));
+}
+
+void HostModel::save_records(const ImageTiles& it) {
+  if (!it.key || !it.records.changed()) return;
+  try {
+    it.records.save(TileRecords::file_for(*it.key), *it.key);
+  } catch (const std::exception&) {
+    // A cache folder that cannot be written (read-only, full): the next run makes the tiles again.
   }
-  it.prepared[k] = 1;
+}
+
+HostModel::~HostModel() {
+  for (const auto& [image, it] : tiles_) save_records(it);
 }
 
 HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
@@ -183,10 +203,17 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::vector<std::uint32_t> images;
   for (std::size_t i : scene_.images_for(camera.center())) images.push_back(static_cast<std::uint32_t>(i));
   for (auto it = tiles_.begin(); it != tiles_.end();)
-    it = std::find(images.begin(), images.end(), it->first) == images.end() ? tiles_.erase(it) : std::next(it);
+    if (std::find(images.begin(), images.end(), it->first) == images.end()) {
+      save_records(it->second);
+      it = tiles_.erase(it);
+    } else {
+      ++it;
+    }
 
   // 2-3. Pre-transformation and selection: every primitive whose box meets the screen is a
-  // candidate; the selector (host.mode) chooses among them.
+  // candidate; the selector (host.mode) chooses among them. Pixels are read only for what warps
+  // tiles: the counting warps and the image detail (`count`), and oc's occluders.
+  const bool pixels = count || selector_->reads_pixels();
   const int W = grid_.width(), H = grid_.height();
   // (a) Which tiles can reach the view, by the header bounds: the image's, its tile group's, the tile's.
   std::vector<ImageTiles*> held;
@@ -211,15 +238,16 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
           if (!g) continue;
           // A prepared tile with one primitive: its own box below is as cheap as the bound's, and
           // empty whenever the bound's is.
-          if (!(it.prepared[k] && it.entries[k].size() == 1) && ibrw::frustum_box(it.bound[k], w, kp_, W, H).empty())
+          if (!(it.records.known(k) && it.records.count(k) == 1) && ibrw::frustum_box(it.bound[k], w, kp_, W, H).empty())
             continue;  // nothing of it can reach the view: its pixels are not read
         }
         reaching[m].push_back(static_cast<std::uint32_t>(k));
-        if (!it.prepared[k]) unprepared[m].push_back(static_cast<std::uint32_t>(k));
+        if (!it.records.known(k) || (pixels && !it.pixels_in[k])) unprepared[m].push_back(static_cast<std::uint32_t>(k));
       }
   }
-  // (b) Their pixels read and their segments and frusta made, an image to a thread at a time (an
-  // image's reader and pixels are its thread's alone); what a tile gets does not depend on the order.
+  // (b) Their segments and frusta made where the records lack them, and their pixels read where
+  // those or the detail need them, an image to a thread at a time (an image's reader, records and
+  // pixels are its thread's alone); what a tile gets does not depend on the order.
   std::size_t to_prepare = 0;
   for (const auto& u : unprepared) to_prepare += u.size();
   // Images are taken in order and none after a failure, so the first image that fails (a corrupt
@@ -229,7 +257,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::vector<std::exception_ptr> failed(images.size());
   ibrw::run_threads(to_prepare >= 64 ? threads_ : 1, [&](int) {
     for (std::size_t m; !stop && (m = next_image.fetch_add(1)) < images.size();) try {
-        for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x));
+        for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
       } catch (...) {
         failed[m] = std::current_exception();
         stop = true;
@@ -244,14 +272,14 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
     const ImageTiles& it = *held[m];
     const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
     for (std::uint32_t k : reaching[m])
-      for (const auto& e : it.entries[k]) {
-        const ibrw::WarpbufferBox b = ibrw::frustum_box(e.frustum, w, kp_, W, H);
+      for (const TileRecords::Primitive* e = it.records.begin(k); e != it.records.end(k); ++e) {
+        const ibrw::WarpbufferBox b = ibrw::frustum_box(e->frustum, w, kp_, W, H);
         if (b.empty()) continue;
         const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size, static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
-        candidates.push_back({it.image.get(), &w, tile, e.mask.empty() ? nullptr : e.mask.data(), e.samples, e.frustum, b});
-        origin.emplace_back(images[m], e.segment);
+        candidates.push_back({pixels ? it.image.get() : nullptr, &w, tile, e->mask, e->samples, e->frustum, b});
+        origin.emplace_back(images[m], e->segment);
       }
-    if (it.image) hf.images[images[m]] = it.image;
+    if (pixels && it.image) hf.images[images[m]] = it.image;
   }
   std::vector<ScreenBox> boxes;
   // A tile's segments are consecutive candidates, and the selection keeps their order: a primitive

@@ -15,6 +15,7 @@
 #include "host/region_grid.hpp"
 #include "host/stream.hpp"
 #include "host/tile_cache_directory.hpp"
+#include "host/tile_records.hpp"
 #include "host/tile_selection.hpp"
 #include "model/config/config.hpp"
 #include "model/ibrw/camera.hpp"
@@ -73,6 +74,9 @@ struct HostFrame {
 class HostModel {
  public:
   HostModel(const config::Config& cfg, const scenes::Scene& scene);
+  ~HostModel();  // saves the records the run added (save_records)
+  HostModel(const HostModel&) = delete;
+  HostModel& operator=(const HostModel&) = delete;
 
   // Plans frame `frame` for `camera` (already at the output resolution). `count` warps every
   // selected primitive to count its subsamples and its error, over sim.threads threads (the
@@ -83,12 +87,13 @@ class HostModel {
 
  private:
   // An image as the host holds it while it is in the cell: its reader (the header: camera and each
-  // tile's depth range), and the pixels of the tiles selection has needed so far, read block by block
-  // into a full-size image (blocks never needed hold nothing but zeros, and an image no tile of
-  // which was ever needed is never allocated). Each needed tile's segments and frusta are kept.
+  // tile's depth range), its tiles' primitives (segments, samples, frusta and masks: from the scene
+  // cache's records file, or made from the pixels), and the pixels of the tiles that needed them so
+  // far, read block by block into a full-size image (blocks never needed hold nothing but zeros, and
+  // an image no tile of which needed pixels is never allocated).
   struct ImageTiles {
     std::shared_ptr<const scenes::DepthImageReader> reader;
-    std::shared_ptr<ibrw::DepthImage> image;  // null until a tile is needed
+    std::shared_ptr<ibrw::DepthImage> image;  // null until a tile's pixels are needed
     int tiles_x = 0, tiles_y = 0;
     std::vector<ibrw::TileFrustum> bound;     // a tile's frustum from the header (empty: not known)
     // The same bound for the whole image and for each group of kGroup x kGroup tiles (row-major):
@@ -97,19 +102,18 @@ class HostModel {
     int groups_x = 0;
     std::vector<ibrw::TileFrustum> group_bound;
     std::vector<std::uint8_t> block_loaded;   // per kBlock x kBlock block of pixels
-    struct Entry {
-      std::uint8_t segment;
-      int samples;
-      ibrw::TileFrustum frustum;
-      std::vector<std::uint8_t> mask;  // empty for a whole tile
-    };
-    std::vector<std::vector<Entry>> entries;  // per tile, once its pixels are in
-    std::vector<std::uint8_t> prepared;       // per tile: entries made
+    std::vector<std::uint8_t> pixels_in;      // per tile: its footprint's pixels read
+    TileRecords records;
+    std::optional<TileRecordsKey> key;        // the records file's key (none for an image in memory)
   };
   ImageTiles& tiles_of(std::uint32_t image);
-  // The tile's pixels (its footprint, apron included) read in, and its segments and frusta made
-  // (entries[k]). Touches only `it`: images are prepared on several threads, each image on one.
-  void prepare(ImageTiles& it, int tx, int ty);
+  // The tile's primitives made, from its pixels (its footprint, apron included), unless the records
+  // have them; and with `pixels`, its pixels read in for the kernels. Touches only `it`: images are
+  // prepared on several threads, each image on one.
+  void prepare(ImageTiles& it, int tx, int ty, bool pixels);
+  // Writes an image's records file when this run made tiles it lacked (best effort: a cache that
+  // cannot be written costs the next run the pixels, nothing else).
+  static void save_records(const ImageTiles& it);
 
   const config::Config& cfg_;
   const scenes::Scene& scene_;

@@ -23,6 +23,7 @@ class FrustumCulling final : public TileSelector {
   explicit FrustumCulling(bool segments) : segments_(segments) {}
   const char* name() const override { return segments_ ? "vfcts" : "vfc"; }
   bool segments() const override { return segments_; }
+  bool reads_pixels() const override { return false; }
   std::vector<std::size_t> select(const std::vector<Candidate>& candidates, int, int) override {
     std::vector<std::size_t> all(candidates.size());
     std::iota(all.begin(), all.end(), 0);
@@ -123,6 +124,7 @@ class OcclusionCulling final : public TileSelector {
       : kp_(kp), divisor_(divisor), coincidence_(coincidence), raster_(kp) {}
   const char* name() const override { return "oc"; }
   bool segments() const override { return true; }
+  bool reads_pixels() const override { return true; }
 
   std::vector<std::size_t> select(const std::vector<Candidate>& cands, int width, int height) override {
     const std::size_t n = cands.size();

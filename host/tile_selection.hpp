@@ -27,7 +27,7 @@ namespace we::host {
 
 // A tile or segment whose box meets the screen: what a selector chooses among.
 struct Candidate {
-  const ibrw::DepthImage* ref = nullptr;
+  const ibrw::DepthImage* ref = nullptr;      // null when neither the selector nor the detail reads pixels
   const ibrw::WarpTransform* warp = nullptr;  // reference to desired warpbuffer locations
   ibrw::TileCoord tile;
   const std::uint8_t* mask = nullptr;         // segment samples (null: the whole tile)
@@ -42,6 +42,8 @@ class TileSelector {
   virtual const char* name() const = 0;
   // Whether the candidates are tile segments (else whole tiles).
   virtual bool segments() const = 0;
+  // Whether select() reads the candidates' pixels (Candidate::ref); else ref may be null.
+  virtual bool reads_pixels() const = 0;
   // The indices of the candidates the frame renders, ascending. `width` x `height` are the desired
   // image's warpbuffer locations.
   virtual std::vector<std::size_t> select(const std::vector<Candidate>& candidates, int width, int height) = 0;

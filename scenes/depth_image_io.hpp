@@ -57,6 +57,8 @@ class DepthImageReader {
   DepthImageReader& operator=(const DepthImageReader&) = delete;
 
   const ibrw::Camera& camera() const { return camera_; }
+  // The file read from; empty for an image in memory.
+  std::string file() const { return memory_ ? std::string() : path_; }
   int width() const { return camera_.width(); }
   int height() const { return camera_.height(); }
 

@@ -3,7 +3,9 @@
 #include "scenes/scene.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include <fmt/format.h>
 
@@ -42,6 +44,54 @@ std::string hash_hex(const std::string& text) {
     h *= 1099511628211ull;
   }
   return fmt::format("{:016x}", h);
+}
+
+namespace {
+constexpr std::uint64_t kP1 = 11400714785074694791ull, kP2 = 14029467366897019727ull, kP3 = 1609587929392839161ull,
+                        kP4 = 9650029242287828579ull;
+std::uint64_t rotl(std::uint64_t x, int r) { return (x << r) | (x >> (64 - r)); }
+}  // namespace
+
+void ContentHash::update(const void* data, std::size_t bytes) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  total_ += bytes;
+  auto stripe = [&](const unsigned char* s) {
+    for (int lane = 0; lane < 4; ++lane) {
+      std::uint64_t w;
+      std::memcpy(&w, s + 8 * lane, 8);
+      lanes_[lane] = rotl(lanes_[lane] + w * kP2, 31) * kP1;
+    }
+  };
+  if (pending_bytes_ > 0) {  // complete the stripe left over from the last piece
+    const std::size_t take = std::min(bytes, 32 - pending_bytes_);
+    std::memcpy(pending_ + pending_bytes_, p, take);
+    pending_bytes_ += take, p += take, bytes -= take;
+    if (pending_bytes_ < 32) return;
+    stripe(pending_);
+    pending_bytes_ = 0;
+  }
+  for (; bytes >= 32; p += 32, bytes -= 32) stripe(p);
+  std::memcpy(pending_, p, bytes);
+  pending_bytes_ = bytes;
+}
+
+std::uint64_t ContentHash::digest() const {
+  std::uint64_t h = rotl(lanes_[0], 1) + rotl(lanes_[1], 7) + rotl(lanes_[2], 12) + rotl(lanes_[3], 18);
+  for (std::size_t k = 0; k < pending_bytes_; ++k) h = (h ^ pending_[k]) * kP3;
+  h = (h ^ total_) * kP4;
+  return h ^ (h >> 29);
+}
+
+std::uint64_t file_content_hash(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw SceneError(fmt::format("{}: cannot open to hash its content", path));
+  ContentHash h;
+  std::vector<unsigned char> buf(std::size_t{1} << 20);
+  for (std::size_t got; (got = std::fread(buf.data(), 1, buf.size(), f)) > 0;) h.update(buf.data(), got);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw SceneError(fmt::format("{}: cannot read to hash its content", path));
+  return h.digest();
 }
 
 Scene::Scene(SceneDesc desc, std::shared_ptr<const Mesh> mesh, RenderOptions render)

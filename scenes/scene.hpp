@@ -3,6 +3,8 @@
 // path, and ground truth for any camera.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -26,6 +28,26 @@ std::filesystem::path scene_cache_dir();
 
 // 64-bit FNV-1a of `text`, as 16 hex digits.
 std::string hash_hex(const std::string& text);
+
+// A 64-bit hash of bytes, fed in pieces (XXH64's rounds over 32-byte stripes, about 8 bytes an
+// instruction: a 1.3 MB reference image in well under a millisecond); the same bytes give the same
+// hash however they are cut. For keys and checksums of cache entries, not for security.
+class ContentHash {
+ public:
+  void update(const void* data, std::size_t bytes);
+  std::uint64_t digest() const;
+
+ private:
+  std::uint64_t lanes_[4] = {11400714785074694791ull + 14029467366897019727ull, 14029467366897019727ull, 0,
+                             0 - 11400714785074694791ull};
+  unsigned char pending_[32] = {};
+  std::size_t pending_bytes_ = 0;
+  std::uint64_t total_ = 0;
+};
+
+// ContentHash of a file's bytes: what a scene-cache entry derived from the file
+// (host/tile_records.hpp) is keyed by. Throws SceneError naming the file when it cannot be read.
+std::uint64_t file_content_hash(const std::string& path);
 
 class Scene {
  public:
