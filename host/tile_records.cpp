@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <string>
 
 #include <fmt/format.h>
@@ -123,9 +122,11 @@ std::filesystem::path TileRecords::file_for(const TileRecordsKey& key) {
 }
 
 bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& key) {
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) return false;
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return false;
   std::string expected;
   put_header(expected, key, 0);
   const std::size_t header = expected.size();

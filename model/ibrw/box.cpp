@@ -19,30 +19,19 @@ WarpbufferBox frustum_box(const TileFrustum& f, const WarpTransform& w, const Ke
                           int height_locations) {
   WarpbufferBox box;
   if (f.empty()) return box;
-  // The 8 corners of the (u, v, d) box, index bits: u (1), v (2), d (4).
-  glm::dvec3 p[8];
+  // The 8 corners of the (u, v, d) box, index bits: u (1), v (2), d (4), and their images under h.
+  glm::dvec3 p[8], hp[8];
   double s[8];
+  int front = 0;
   for (int k = 0; k < 8; ++k) {
     p[k] = {(k & 1) ? f.u1 : f.u0, (k & 2) ? f.v1 : f.v0, (k & 4) ? f.d_max : f.d_min};
-    s[k] = w.h(p[k].x, p[k].y, p[k].z).z - params.hither * p[k].z;  // >= 0: in front
+    hp[k] = w.h(p[k].x, p[k].y, p[k].z);
+    s[k] = hp[k].z - params.hither * p[k].z;  // >= 0: in front
+    front += s[k] >= 0;
   }
-  glm::dvec3 verts[8 + 12];
-  int nv = 0;
-  for (int k = 0; k < 8; ++k)
-    if (s[k] >= 0) verts[nv++] = p[k];
-  for (int a = 0; a < 8; ++a)
-    for (int bit = 1; bit < 8; bit <<= 1) {
-      if (a & bit) continue;
-      const int b = a | bit;
-      if ((s[a] >= 0) == (s[b] >= 0)) continue;
-      const double t = s[a] / (s[a] - s[b]);
-      verts[nv++] = p[a] + t * (p[b] - p[a]);
-    }
-  if (nv == 0) return box;  // wholly behind the hither plane
-
   double x_lo = HUGE_VAL, x_hi = -HUGE_VAL, y_lo = HUGE_VAL, y_hi = -HUGE_VAL;
-  for (int k = 0; k < nv; ++k) {
-    const glm::dvec3 h = w.h(verts[k].x, verts[k].y, verts[k].z);
+  // Bounds the projection of a surviving vertex, given as h.
+  auto take = [&](const glm::dvec3& h) {
     const double mag = std::fabs(h.x) + std::fabs(h.y) + std::fabs(h.z);
     if (h.z <= 1e-12 * mag) {
       // At infinity (sky on the plane through the desired centre): unbounded towards the sign of
@@ -52,14 +41,28 @@ WarpbufferBox frustum_box(const TileFrustum& f, const WarpTransform& w, const Ke
       if (h.x < tie) x_lo = -HUGE_VAL;
       if (h.y > -tie) y_hi = HUGE_VAL;
       if (h.y < tie) y_lo = -HUGE_VAL;
-      continue;
+      return;
     }
     const double x = h.x / h.z, y = h.y / h.z;
     x_lo = std::min(x_lo, x);
     x_hi = std::max(x_hi, x);
     y_lo = std::min(y_lo, y);
     y_hi = std::max(y_hi, y);
-  }
+  };
+  if (front == 0) return box;  // wholly behind the hither plane
+  for (int k = 0; k < 8; ++k)
+    if (s[k] >= 0) take(hp[k]);
+  // Where an edge crosses the plane (only when some corner is behind it): the crossing point.
+  if (front < 8)
+    for (int a = 0; a < 8; ++a)
+      for (int bit = 1; bit < 8; bit <<= 1) {
+        if (a & bit) continue;
+        const int b = a | bit;
+        if ((s[a] >= 0) == (s[b] >= 0)) continue;
+        const double t = s[a] / (s[a] - s[b]);
+        const glm::dvec3 v = p[a] + t * (p[b] - p[a]);
+        take(w.h(v.x, v.y, v.z));
+      }
   const int g = params.guard();
   // Clamp in double before converting: vertices near the plane project very far.
   auto lo = [&](double v, int limit) {
