@@ -5,7 +5,7 @@
 
 #include <cstdint>
 #include <string>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "host/ids.hpp"
@@ -30,6 +30,33 @@ struct FrameTraffic {
 enum class CachePolicy { drop_unused, lru };
 CachePolicy parse_cache_policy(const std::string& name);  // throws std::invalid_argument
 
+// A hash map from 64-bit tile keys to 64-bit values, open addressing with linear probing: no
+// allocation per entry, and clear() keeps the table (the directory refills its maps every frame).
+class TileKeyMap {
+ public:
+  const std::uint64_t* find(std::uint64_t key) const;
+  // The key's value, inserted as `value` if absent; second: whether it was inserted.
+  std::pair<std::uint64_t*, bool> try_emplace(std::uint64_t key, std::uint64_t value);
+  std::uint64_t& operator[](std::uint64_t key) { return *try_emplace(key, 0).first; }
+  void erase(std::uint64_t key);
+  void clear();
+  void reserve(std::size_t entries);
+  std::size_t size() const { return size_; }
+  template <class F>
+  void for_each(F f) const {  // f(key, value), in table order
+    for (std::size_t i = 0; i < used_.size(); ++i)
+      if (used_[i]) f(keys_[i], values_[i]);
+  }
+
+ private:
+  std::size_t home(std::uint64_t key) const;
+  void grow(std::size_t slots);
+
+  std::vector<std::uint64_t> keys_, values_;
+  std::vector<std::uint8_t> used_;
+  std::size_t size_ = 0;
+};
+
 class TileCacheDirectory {
  public:
   // capacity_tiles bounds each node's cache under lru; drop_unused keeps exactly last frame's tiles.
@@ -46,13 +73,14 @@ class TileCacheDirectory {
  private:
   // A node's cache: each resident tile's key and when it was last used (a count of uses over all
   // nodes, so the least recently used is the smallest).
-  using NodeCache = std::unordered_map<std::uint64_t, std::uint64_t>;
+  using NodeCache = TileKeyMap;
 
   int nodes_;
   CachePolicy policy_;
   std::size_t capacity_;
   std::vector<NodeCache> caches_;
   std::uint64_t uses_ = 0;
+  TileKeyMap slot_;  // resolve_frame's: a tile's slot among this frame's holder bits
 };
 
 }  // namespace we::host

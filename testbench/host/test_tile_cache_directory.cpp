@@ -1,6 +1,8 @@
 // Where each tile a node needs comes from, frame after frame.
 #include <catch2/catch.hpp>
 
+#include <map>
+
 #include "host/tile_cache_directory.hpp"
 
 using namespace we::host;
@@ -48,4 +50,39 @@ TEST_CASE("directory: drop_unused forgets a tile not used in a frame, lru keeps 
   CHECK(lru.holds(NodeId(0), tile(2)));
   CHECK(lru.resident(NodeId(0)) == 2);
   CHECK_THROWS(parse_cache_policy("fifo"));
+}
+
+TEST_CASE("directory: the tile key map agrees with std::map through inserts, erases and clears", "[host][directory]") {
+  TileKeyMap m;
+  std::map<std::uint64_t, std::uint64_t> ref;
+  std::uint64_t x = 12345;
+  auto next = [&] {  // xorshift: keys from a small range so that inserts, finds and erases collide
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    return x;
+  };
+  for (int step = 0; step < 200000; ++step) {
+    const std::uint64_t key = next() % 5000, op = next() % 10;
+    if (op < 5) {
+      const auto [v, added] = m.try_emplace(key, std::uint64_t(step));
+      const auto [it, ref_added] = ref.try_emplace(key, std::uint64_t(step));
+      REQUIRE(added == ref_added);
+      REQUIRE(*v == it->second);
+    } else if (op < 8) {
+      m.erase(key);
+      ref.erase(key);
+    } else {
+      const std::uint64_t* v = m.find(key);
+      const auto it = ref.find(key);
+      REQUIRE((v != nullptr) == (it != ref.end()));
+      if (v) REQUIRE(*v == it->second);
+    }
+    REQUIRE(m.size() == ref.size());
+    if (step % 50000 == 49999) {
+      std::map<std::uint64_t, std::uint64_t> seen;
+      m.for_each([&](std::uint64_t k, std::uint64_t v) { seen[k] = v; });
+      REQUIRE(seen == ref);
+      m.clear();
+      ref.clear();
+    }
+  }
 }
