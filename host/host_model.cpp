@@ -266,8 +266,10 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
   // (c) The candidates, image by image, tile by tile, in row order.
-  std::vector<Candidate> candidates;
-  std::vector<std::pair<std::uint32_t, std::uint8_t>> origin;  // image and segment of a candidate
+  std::vector<Candidate>& candidates = candidates_;
+  std::vector<std::pair<std::uint32_t, std::uint8_t>>& origin = origin_;  // image and segment of a candidate
+  candidates.clear();
+  origin.clear();
   for (std::size_t m = 0; m < images.size(); ++m) {
     const ImageTiles& it = *held[m];
     const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
@@ -282,11 +284,14 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
     if (pixels && it.image) hf.images[images[m]] = it.image;
   }
   std::vector<ScreenBox> boxes;
+  boxes.reserve(candidates.size());
   // A tile's segments are consecutive candidates, and the selection keeps their order: a primitive
   // starts a new distinct tile when its tile is not the previous one's. tile_of: its tile's number.
   std::vector<std::uint32_t> tile_of;
+  tile_of.reserve(candidates.size());
   std::uint32_t distinct_tiles = 0;
   const std::vector<std::size_t> selected = selector_->select(candidates, W, H);
+  hf.primitives.reserve(selected.size());
   for (std::size_t k : selected) {
     const Candidate& c = candidates[k];
     const std::uint32_t image = origin[k].first;
@@ -382,7 +387,8 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::vector<std::vector<TileId>> needs(static_cast<std::size_t>(nodes_));
   // Whether node n already needs tile t: bit n of the tile's `words` words.
   const std::size_t words = (static_cast<std::size_t>(nodes_) + 63) / 64;
-  std::vector<std::uint64_t> seen(distinct_tiles * words, 0);
+  std::vector<std::uint64_t>& seen = seen_;
+  seen.assign(distinct_tiles * words, 0);
   hf.job.regions = 0;
   for (const WorkUnit& u : units) {
     const auto n = static_cast<std::size_t>(u.node.value);

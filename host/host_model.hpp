@@ -129,6 +129,11 @@ class HostModel {
   std::vector<NodeId> previous_;
   TileCacheDirectory directory_;
   std::map<std::uint32_t, ImageTiles> tiles_;
+  // plan()'s scratch, kept across frames so that its large buffers are not allocated (and their
+  // pages faulted in) again every frame.
+  std::vector<Candidate> candidates_;
+  std::vector<std::pair<std::uint32_t, std::uint8_t>> origin_;
+  std::vector<std::uint64_t> seen_;
 };
 
 }  // namespace we::host

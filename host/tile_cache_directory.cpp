@@ -101,7 +101,8 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<Til
   const std::size_t words = (static_cast<std::size_t>(nodes_) + 63) / 64;
   TileKeyMap& slot = slot_;
   slot.clear();
-  std::vector<std::uint64_t> bits;
+  std::vector<std::uint64_t>& bits = bits_;
+  bits.clear();
   std::size_t expected = 0;
   for (int n = 0; n < nodes_; ++n) expected += caches_[static_cast<std::size_t>(n)].size() + needs[static_cast<std::size_t>(n)].size();
   slot.reserve(expected);

@@ -80,7 +80,9 @@ class TileCacheDirectory {
   std::size_t capacity_;
   std::vector<NodeCache> caches_;
   std::uint64_t uses_ = 0;
-  TileKeyMap slot_;  // resolve_frame's: a tile's slot among this frame's holder bits
+  // resolve_frame's scratch, kept across frames: a tile's slot among the frame's holder bits, and the bits.
+  TileKeyMap slot_;
+  std::vector<std::uint64_t> bits_;
 };
 
 }  // namespace we::host

@@ -146,6 +146,7 @@ bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& 
   if (tiles > first_.size()) return false;
   // Parsed into fresh records first, so a damaged file leaves this one as it was.
   TileRecords got(tiles_x_, tiles_y_, ts);
+  got.prims_.reserve(tiles);  // one a tile at least
   std::int64_t previous = -1;
   std::vector<ibrw::TileSegment> segs;
   for (std::uint32_t r = 0; r < tiles; ++r) {
@@ -192,6 +193,7 @@ bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& 
     else got.set_whole(k, total, whole);
   }
   if (c.failed || c.at != bytes.size() - sizeof sum) return false;
+  prims_.reserve(prims_.size() + got.prims_.size());
   for (std::size_t k = 0; k < first_.size(); ++k) {
     if (!got.known(k) || known(k)) continue;
     first_[k] = static_cast<std::int32_t>(prims_.size());

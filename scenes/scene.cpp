@@ -86,8 +86,9 @@ std::uint64_t file_content_hash(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw SceneError(fmt::format("{}: cannot open to hash its content", path));
   ContentHash h;
-  constexpr std::size_t kChunk = std::size_t{1} << 20;
-  const std::unique_ptr<unsigned char[]> buf(new unsigned char[kChunk]);  // not zeroed: fread fills it
+  // One buffer a thread, kept: a fresh one each file would be fresh pages, faulted in by every read.
+  constexpr std::size_t kChunk = std::size_t{1} << 18;
+  thread_local const std::unique_ptr<unsigned char[]> buf(new unsigned char[kChunk]);
   for (std::size_t got; (got = std::fread(buf.get(), 1, kChunk, f)) > 0;) h.update(buf.get(), got);
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
