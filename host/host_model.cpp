@@ -85,6 +85,27 @@ void join(ibrw::TileFrustum& into, const ibrw::TileFrustum& f) {
 }
 }  // namespace
 
+ibrw::TileFrustum HostModel::header_bound(const ImageTiles& t, int tx, int ty) const {
+  // The frustum of everything the tile can write, footprint and apron included, from the header's
+  // depth ranges of the tile and of the three tiles its apron reaches into: it holds tile_frustum's
+  // (of any segment), so its box holds theirs, and a tile whose bound misses the view is never read.
+  const scenes::DepthImageReader& r = *t.reader;
+  const int ts = kp_.tile_size, W = r.width(), H = r.height();
+  float lo = std::numeric_limits<float>::infinity(), hi = 0;
+  for (int b = ty; b <= std::min(ty + 1, t.tiles_y - 1); ++b)
+    for (int a = tx; a <= std::min(tx + 1, t.tiles_x - 1); ++a) {
+      const glm::vec2 range = r.depth_range(a, b);
+      lo = std::min(lo, range.x), hi = std::max(hi, range.y);
+    }
+  const int i0 = tx * ts, j0 = ty * ts;
+  ibrw::TileFrustum f;
+  f.u0 = i0 + 0.5, f.u1 = std::min(i0 + ts, W - 1) + 0.5;
+  f.v0 = j0 + 0.5, f.v1 = std::min(j0 + ts, H - 1) + 0.5;
+  f.d_min = ibrw::disparity_of(hi);
+  f.d_max = ibrw::disparity_of(lo);
+  return f;
+}
+
 HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
   auto found = tiles_.find(image);
   if (found != tiles_.end()) return found->second;
@@ -109,32 +130,14 @@ HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
   }
   t.block_loaded.assign(static_cast<std::size_t>((W + kBlock - 1) / kBlock) * static_cast<std::size_t>((H + kBlock - 1) / kBlock), 0);
   if (r.range_tile() == ts) {
-    // The frustum of everything the tile can write, footprint and apron included, from the header's
-    // depth ranges of the tile and of the three tiles its apron reaches into: it holds tile_frustum's
-    // (of any segment), so its box holds theirs, and a tile whose bound misses the view is never read.
-    t.bound.resize(n);
-    for (int ty = 0; ty < t.tiles_y; ++ty)
-      for (int tx = 0; tx < t.tiles_x; ++tx) {
-        float lo = std::numeric_limits<float>::infinity(), hi = 0;
-        for (int b = ty; b <= std::min(ty + 1, t.tiles_y - 1); ++b)
-          for (int a = tx; a <= std::min(tx + 1, t.tiles_x - 1); ++a) {
-            const glm::vec2 range = r.depth_range(a, b);
-            lo = std::min(lo, range.x), hi = std::max(hi, range.y);
-          }
-        const int i0 = tx * ts, j0 = ty * ts;
-        ibrw::TileFrustum& f = t.bound[static_cast<std::size_t>(ty) * t.tiles_x + tx];
-        f.u0 = i0 + 0.5, f.u1 = std::min(i0 + ts, W - 1) + 0.5;
-        f.v0 = j0 + 0.5, f.v1 = std::min(j0 + ts, H - 1) + 0.5;
-        f.d_min = ibrw::disparity_of(hi);
-        f.d_max = ibrw::disparity_of(lo);
-      }
+    t.bounded = true;
     // frustum_box is monotonic in its frustum (the box of the projected corners, padded by an
     // increasing function), so a group's or the image's empty box means every tile's is empty.
     t.groups_x = (t.tiles_x + kGroup - 1) / kGroup;
     t.group_bound.resize(static_cast<std::size_t>(t.groups_x) * static_cast<std::size_t>((t.tiles_y + kGroup - 1) / kGroup));
     for (int ty = 0; ty < t.tiles_y; ++ty)
       for (int tx = 0; tx < t.tiles_x; ++tx) {
-        const ibrw::TileFrustum& f = t.bound[static_cast<std::size_t>(ty) * t.tiles_x + tx];
+        const ibrw::TileFrustum f = header_bound(t, tx, ty);
         join(t.group_bound[static_cast<std::size_t>(ty / kGroup) * t.groups_x + tx / kGroup], f);
         join(t.image_bound, f);
       }
@@ -225,7 +228,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
     const ibrw::WarpTransform& w =
         hf.transforms.emplace(images[m], ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))
             .first->second;
-    const bool bounded = !it.bound.empty();
+    const bool bounded = it.bounded;
     if (bounded && ibrw::frustum_box(it.image_bound, w, kp_, W, H).empty()) continue;  // nothing of it can reach the view
     // Per group: -1 not tested yet, 0 its bound misses the view, 1 it meets it.
     std::vector<std::int8_t> group_meets(it.group_bound.size(), -1);
@@ -238,7 +241,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
           if (!g) continue;
           // A prepared tile with one primitive: its own box below is as cheap as the bound's, and
           // empty whenever the bound's is.
-          if (!(it.records.known(k) && it.records.count(k) == 1) && ibrw::frustum_box(it.bound[k], w, kp_, W, H).empty())
+          if (!(it.records.known(k) && it.records.count(k) == 1) && ibrw::frustum_box(header_bound(it, tx, ty), w, kp_, W, H).empty())
             continue;  // nothing of it can reach the view: its pixels are not read
         }
         reaching[m].push_back(static_cast<std::uint32_t>(k));
@@ -270,6 +273,11 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::vector<std::pair<std::uint32_t, std::uint8_t>>& origin = origin_;  // image and segment of a candidate
   candidates.clear();
   origin.clear();
+  std::size_t reaching_primitives = 0;
+  for (std::size_t m = 0; m < images.size(); ++m)
+    for (std::uint32_t k : reaching[m]) reaching_primitives += held[m]->records.count(k);
+  candidates.reserve(reaching_primitives);
+  origin.reserve(reaching_primitives);
   for (std::size_t m = 0; m < images.size(); ++m) {
     const ImageTiles& it = *held[m];
     const ibrw::WarpTransform& w = hf.transforms.at(images[m]);

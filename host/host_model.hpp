@@ -95,8 +95,8 @@ class HostModel {
     std::shared_ptr<const scenes::DepthImageReader> reader;
     std::shared_ptr<ibrw::DepthImage> image;  // null until a tile's pixels are needed
     int tiles_x = 0, tiles_y = 0;
-    std::vector<ibrw::TileFrustum> bound;     // a tile's frustum from the header (empty: not known)
-    // The same bound for the whole image and for each group of kGroup x kGroup tiles (row-major):
+    bool bounded = false;                     // the header has the tiles' depth ranges (header_bound)
+    // The header bound for the whole image and for each group of kGroup x kGroup tiles (row-major):
     // each holds its tiles' bounds, so a view its box misses skips all of them at once.
     ibrw::TileFrustum image_bound;
     int groups_x = 0;
@@ -107,6 +107,8 @@ class HostModel {
     std::optional<TileRecordsKey> key;        // the records file's key (none for an image in memory)
   };
   ImageTiles& tiles_of(std::uint32_t image);
+  // A tile's frustum bound from the header's depth ranges (needs it.bounded).
+  ibrw::TileFrustum header_bound(const ImageTiles& it, int tx, int ty) const;
   // The tile's primitives made, from its pixels (its footprint, apron included), unless the records
   // have them; and with `pixels`, its pixels read in for the kernels. Touches only `it`: images are
   // prepared on several threads, each image on one.

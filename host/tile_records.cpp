@@ -122,11 +122,14 @@ std::filesystem::path TileRecords::file_for(const TileRecordsKey& key) {
 }
 
 bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& key) {
-  std::ifstream in(file, std::ios::binary | std::ios::ate);
-  if (!in) return false;
-  std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())), '\0');
-  in.seekg(0);
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return false;
+  std::string bytes;
+  {
+    std::ifstream in(file, std::ios::binary | std::ios::ate);
+    if (!in) return false;
+    bytes.resize(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())));
+    in.seekg(0);
+    if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return false;
+  }
   std::string expected;
   put_header(expected, key, 0);
   const std::size_t header = expected.size();
