@@ -106,9 +106,7 @@ ibrw::TileFrustum HostModel::header_bound(const ImageTiles& t, int tx, int ty) c
   return f;
 }
 
-HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
-  auto found = tiles_.find(image);
-  if (found != tiles_.end()) return found->second;
+HostModel::ImageTiles HostModel::open_image(std::uint32_t image) const {
   ImageTiles t;
   t.reader = scene_.reader(image);
   const scenes::DepthImageReader& r = *t.reader;
@@ -142,7 +140,7 @@ HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
         join(t.image_bound, f);
       }
   }
-  return tiles_.emplace(image, std::move(t)).first->second;
+  return t;
 }
 
 void HostModel::prepare(ImageTiles& it, int tx, int ty, bool pixels) {
@@ -213,6 +211,30 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
       ++it;
     }
 
+  // The cell's new images opened (header, content hash, records, header bounds) on sim.threads
+  // threads, an image to a thread at a time. Images are taken in order and none after a failure,
+  // so the first that fails (a missing or corrupt file) is the one reported, as on one thread.
+  {
+    std::vector<std::uint32_t> fresh;
+    for (std::uint32_t i : images)
+      if (tiles_.find(i) == tiles_.end()) fresh.push_back(i);
+    std::vector<ImageTiles> opened(fresh.size());
+    std::vector<std::exception_ptr> failed(fresh.size());
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> stop{false};
+    ibrw::run_threads(fresh.size() > 1 ? threads_ : 1, [&](int) {
+      for (std::size_t m; !stop && (m = next.fetch_add(1)) < fresh.size();) try {
+          opened[m] = open_image(fresh[m]);
+        } catch (...) {
+          failed[m] = std::current_exception();
+          stop = true;
+        }
+    });
+    for (const auto& e : failed)
+      if (e) std::rethrow_exception(e);
+    for (std::size_t m = 0; m < fresh.size(); ++m) tiles_.emplace(fresh[m], std::move(opened[m]));
+  }
+
   // 2-3. Pre-transformation and selection: every primitive whose box meets the screen is a
   // candidate; the selector (host.mode) chooses among them. Pixels are read only for what warps
   // tiles: the counting warps and the image detail (`count`), and oc's occluders.
@@ -223,7 +245,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::vector<std::vector<std::uint32_t>> reaching(images.size());  // tile indices, row by row
   std::vector<std::vector<std::uint32_t>> unprepared(images.size());
   for (std::size_t m = 0; m < images.size(); ++m) {
-    ImageTiles& it = tiles_of(images[m]);
+    ImageTiles& it = tiles_.at(images[m]);
     held.push_back(&it);
     const ibrw::WarpTransform& w =
         hf.transforms.emplace(images[m], ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))

@@ -106,7 +106,8 @@ class HostModel {
     TileRecords records;
     std::optional<TileRecordsKey> key;        // the records file's key (none for an image in memory)
   };
-  ImageTiles& tiles_of(std::uint32_t image);
+  // An image of the cell as it enters: its header opened, its records loaded, its bounds made.
+  ImageTiles open_image(std::uint32_t image) const;
   // A tile's frustum bound from the header's depth ranges (needs it.bounded).
   ibrw::TileFrustum header_bound(const ImageTiles& it, int tx, int ty) const;
   // The tile's primitives made, from its pixels (its footprint, apron included), unless the records

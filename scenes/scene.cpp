@@ -241,22 +241,37 @@ std::shared_ptr<const ibrw::DepthImage> Scene::image(std::size_t i) const {
 
 std::shared_ptr<const DepthImageReader> Scene::reader(std::size_t i) const {
   const ImageSpec& s = desc_.images.at(i);
-  std::lock_guard<std::mutex> lock(*mutex_);
-  if (auto held = readers_[i].lock()) return held;
+  {
+    std::lock_guard<std::mutex> lock(*mutex_);
+    if (auto held = readers_[i].lock()) return held;
+  }
+  // Opened without the lock, so that several threads open several images' headers at once; only
+  // ray casting (made_locked) holds it.
   std::shared_ptr<const DepthImageReader> r;
   if (!s.file.empty() && is_rgbd_frame(s.file)) {
     r = std::make_shared<const DepthImageReader>(std::make_shared<const ibrw::DepthImage>(read_rgbd_frame(s.file)));
   } else if (!s.file.empty()) {
     r = std::make_shared<const DepthImageReader>(s.file);
   } else {
-    if (!fs::exists(cache_path(i))) made_locked(i);  // made, written, and let go
-    try {
-      r = std::make_shared<const DepthImageReader>(cache_path(i).string());
-    } catch (const SceneError&) {
-      r = std::make_shared<const DepthImageReader>(made_locked(i));  // damaged entry: made again, kept in memory
+    const fs::path cache = cache_path(i);
+    if (fs::exists(cache)) try {
+        r = std::make_shared<const DepthImageReader>(cache.string());
+      } catch (const SceneError&) {
+        // a damaged entry: made again below
+      }
+    if (!r) {
+      std::lock_guard<std::mutex> lock(*mutex_);
+      if (!fs::exists(cache)) made_locked(i);  // made, written, and let go
+      try {
+        r = std::make_shared<const DepthImageReader>(cache.string());
+      } catch (const SceneError&) {
+        r = std::make_shared<const DepthImageReader>(made_locked(i));  // damaged entry: made again, kept in memory
+      }
     }
   }
   if (!s.file.empty()) check_file_size(s, r->camera());
+  std::lock_guard<std::mutex> lock(*mutex_);
+  if (auto held = readers_[i].lock()) return held;  // another thread opened it meanwhile
   readers_[i] = r;
   return r;
 }
