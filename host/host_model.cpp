@@ -94,7 +94,7 @@ ibrw::TileFrustum HostModel::header_bound(const ImageTiles& t, int tx, int ty) c
   float lo = std::numeric_limits<float>::infinity(), hi = 0;
   for (int b = ty; b <= std::min(ty + 1, t.tiles_y - 1); ++b)
     for (int a = tx; a <= std::min(tx + 1, t.tiles_x - 1); ++a) {
-      const glm::vec2 range = r.depth_range(a, b);
+      const glm::vec2 range = t.ranges[static_cast<std::size_t>(b) * t.tiles_x + a];
       lo = std::min(lo, range.x), hi = std::max(hi, range.y);
     }
   const int i0 = tx * ts, j0 = ty * ts;
@@ -129,6 +129,9 @@ HostModel::ImageTiles HostModel::open_image(std::uint32_t image) const {
   t.block_loaded.assign(static_cast<std::size_t>((W + kBlock - 1) / kBlock) * static_cast<std::size_t>((H + kBlock - 1) / kBlock), 0);
   if (r.range_tile() == ts) {
     t.bounded = true;
+    t.ranges.resize(n);
+    for (int ty = 0; ty < t.tiles_y; ++ty)
+      for (int tx = 0; tx < t.tiles_x; ++tx) t.ranges[static_cast<std::size_t>(ty) * t.tiles_x + tx] = r.depth_range(tx, ty);
     // frustum_box is monotonic in its frustum (the box of the projected corners, padded by an
     // increasing function), so a group's or the image's empty box means every tile's is empty.
     t.groups_x = (t.tiles_x + kGroup - 1) / kGroup;

@@ -96,6 +96,7 @@ class HostModel {
     std::shared_ptr<ibrw::DepthImage> image;  // null until a tile's pixels are needed
     int tiles_x = 0, tiles_y = 0;
     bool bounded = false;                     // the header has the tiles' depth ranges (header_bound)
+    std::vector<glm::vec2> ranges;            // when bounded: each tile's (min, max) depth, row-major
     // The header bound for the whole image and for each group of kGroup x kGroup tiles (row-major):
     // each holds its tiles' bounds, so a view its box misses skips all of them at once.
     ibrw::TileFrustum image_bound;
