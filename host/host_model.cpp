@@ -85,9 +85,28 @@ void join(ibrw::TileFrustum& into, const ibrw::TileFrustum& f) {
 }
 }  // namespace
 
-HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
-  auto found = tiles_.find(image);
-  if (found != tiles_.end()) return found->second;
+ibrw::TileFrustum HostModel::header_bound(const ImageTiles& t, int tx, int ty) const {
+  // The frustum of everything the tile can write, footprint and apron included, from the header's
+  // depth ranges of the tile and of the three tiles its apron reaches into: it holds tile_frustum's
+  // (of any segment), so its box holds theirs, and a tile whose bound misses the view is never read.
+  const scenes::DepthImageReader& r = *t.reader;
+  const int ts = kp_.tile_size, W = r.width(), H = r.height();
+  float lo = std::numeric_limits<float>::infinity(), hi = 0;
+  for (int b = ty; b <= std::min(ty + 1, t.tiles_y - 1); ++b)
+    for (int a = tx; a <= std::min(tx + 1, t.tiles_x - 1); ++a) {
+      const glm::vec2 range = t.ranges[static_cast<std::size_t>(b) * t.tiles_x + a];
+      lo = std::min(lo, range.x), hi = std::max(hi, range.y);
+    }
+  const int i0 = tx * ts, j0 = ty * ts;
+  ibrw::TileFrustum f;
+  f.u0 = i0 + 0.5, f.u1 = std::min(i0 + ts, W - 1) + 0.5;
+  f.v0 = j0 + 0.5, f.v1 = std::min(j0 + ts, H - 1) + 0.5;
+  f.d_min = ibrw::disparity_of(hi);
+  f.d_max = ibrw::disparity_of(lo);
+  return f;
+}
+
+HostModel::ImageTiles HostModel::open_image(std::uint32_t image) const {
   ImageTiles t;
   t.reader = scene_.reader(image);
   const scenes::DepthImageReader& r = *t.reader;
@@ -95,46 +114,42 @@ HostModel::ImageTiles& HostModel::tiles_of(std::uint32_t image) {
   t.tiles_x = (W + ts - 1) / ts;
   t.tiles_y = (H + ts - 1) / ts;
   const auto n = static_cast<std::size_t>(t.tiles_x) * static_cast<std::size_t>(t.tiles_y);
-  t.entries.resize(n);
-  t.prepared.assign(n, 0);
+  t.records = TileRecords(t.tiles_x, t.tiles_y, ts);
+  t.pixels_in.assign(n, 0);
+  if (const std::string file = r.file(); !file.empty()) {
+    TileRecordsKey key;
+    key.content = scenes::file_content_hash(file);
+    key.width = W, key.height = H, key.tile_size = ts;
+    key.segments = selector_->segments();
+    key.max_segments = max_segments_;
+    key.max_disparity_step = kp_.max_disparity_step;
+    t.records.load(TileRecords::file_for(key), key);  // a missing, damaged or stale file: made again
+    t.key = key;
+  }
   t.block_loaded.assign(static_cast<std::size_t>((W + kBlock - 1) / kBlock) * static_cast<std::size_t>((H + kBlock - 1) / kBlock), 0);
   if (r.range_tile() == ts) {
-    // The frustum of everything the tile can write, footprint and apron included, from the header's
-    // depth ranges of the tile and of the three tiles its apron reaches into: it holds tile_frustum's
-    // (of any segment), so its box holds theirs, and a tile whose bound misses the view is never read.
-    t.bound.resize(n);
+    t.bounded = true;
+    t.ranges.resize(n);
     for (int ty = 0; ty < t.tiles_y; ++ty)
-      for (int tx = 0; tx < t.tiles_x; ++tx) {
-        float lo = std::numeric_limits<float>::infinity(), hi = 0;
-        for (int b = ty; b <= std::min(ty + 1, t.tiles_y - 1); ++b)
-          for (int a = tx; a <= std::min(tx + 1, t.tiles_x - 1); ++a) {
-            const glm::vec2 range = r.depth_range(a, b);
-            lo = std::min(lo, range.x), hi = std::max(hi, range.y);
-          }
-        const int i0 = tx * ts, j0 = ty * ts;
-        ibrw::TileFrustum& f = t.bound[static_cast<std::size_t>(ty) * t.tiles_x + tx];
-        f.u0 = i0 + 0.5, f.u1 = std::min(i0 + ts, W - 1) + 0.5;
-        f.v0 = j0 + 0.5, f.v1 = std::min(j0 + ts, H - 1) + 0.5;
-        f.d_min = ibrw::disparity_of(hi);
-        f.d_max = ibrw::disparity_of(lo);
-      }
+      for (int tx = 0; tx < t.tiles_x; ++tx) t.ranges[static_cast<std::size_t>(ty) * t.tiles_x + tx] = r.depth_range(tx, ty);
     // frustum_box is monotonic in its frustum (the box of the projected corners, padded by an
     // increasing function), so a group's or the image's empty box means every tile's is empty.
     t.groups_x = (t.tiles_x + kGroup - 1) / kGroup;
     t.group_bound.resize(static_cast<std::size_t>(t.groups_x) * static_cast<std::size_t>((t.tiles_y + kGroup - 1) / kGroup));
     for (int ty = 0; ty < t.tiles_y; ++ty)
       for (int tx = 0; tx < t.tiles_x; ++tx) {
-        const ibrw::TileFrustum& f = t.bound[static_cast<std::size_t>(ty) * t.tiles_x + tx];
+        const ibrw::TileFrustum f = header_bound(t, tx, ty);
         join(t.group_bound[static_cast<std::size_t>(ty / kGroup) * t.groups_x + tx / kGroup], f);
         join(t.image_bound, f);
       }
   }
-  return tiles_.emplace(image, std::move(t)).first->second;
+  return t;
 }
 
-void HostModel::prepare(ImageTiles& it, int tx, int ty) {
+void HostModel::prepare(ImageTiles& it, int tx, int ty, bool pixels) {
   const std::size_t k = static_cast<std::size_t>(ty) * it.tiles_x + tx;
-  if (it.prepared[k]) return;
+  const bool known = it.records.known(k);
+  if (known && (!pixels || it.pixels_in[k])) return;
   const scenes::DepthImageReader& r = *it.reader;
   const int ts = kp_.tile_size, W = r.width(), H = r.height(), i0 = tx * ts, j0 = ty * ts;
   if (!it.image) {
@@ -159,18 +174,27 @@ void HostModel::prepare(ImageTiles& it, int tx, int ty) {
         }
       loaded = 1;
     }
+  it.pixels_in[k] = 1;
+  if (known) return;
   const ibrw::DepthImage& ref = *it.image;
   const ibrw::TileCoord tile{i0, j0, ts};
-  auto& entries = it.entries[k];
-  if (!selector_->segments()) {
-    const int samples = std::min(ts, W - i0) * std::min(ts, H - j0);
-    entries.push_back({0, samples, ibrw::tile_frustum(ref, tile, kp_), {}});
-  } else {
-    std::uint8_t seg = 0;
-    for (ibrw::TileSegment& s : ibrw::segment_tile(ref, tile, kp_, max_segments_))
-      entries.push_back({seg++, s.samples, s.frustum, std::move(s.mask)});
+  if (!selector_->segments())
+    it.records.set_whole(k, std::min(ts, W - i0) * std::min(ts, H - j0), ibrw::tile_frustum(ref, tile, kp_));
+  else
+    it.records.set_segments(k, ibrw::segment_tile(ref, tile, kp_, max_segments_));
+}
+
+void HostModel::save_records(const ImageTiles& it) {
+  if (!it.key || !it.records.changed()) return;
+  try {
+    it.records.save(TileRecords::file_for(*it.key), *it.key);
+  } catch (const std::exception&) {
+    // A cache folder that cannot be written (read-only, full): the next run makes the tiles again.
   }
-  it.prepared[k] = 1;
+}
+
+HostModel::~HostModel() {
+  for (const auto& [image, it] : tiles_) save_records(it);
 }
 
 HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
@@ -183,22 +207,53 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::vector<std::uint32_t> images;
   for (std::size_t i : scene_.images_for(camera.center())) images.push_back(static_cast<std::uint32_t>(i));
   for (auto it = tiles_.begin(); it != tiles_.end();)
-    it = std::find(images.begin(), images.end(), it->first) == images.end() ? tiles_.erase(it) : std::next(it);
+    if (std::find(images.begin(), images.end(), it->first) == images.end()) {
+      save_records(it->second);
+      it = tiles_.erase(it);
+    } else {
+      ++it;
+    }
+
+  // The cell's new images opened (header, content hash, records, header bounds) on sim.threads
+  // threads, an image to a thread at a time. Images are taken in order and none after a failure,
+  // so the first that fails (a missing or corrupt file) is the one reported, as on one thread.
+  {
+    std::vector<std::uint32_t> fresh;
+    for (std::uint32_t i : images)
+      if (tiles_.find(i) == tiles_.end()) fresh.push_back(i);
+    std::vector<ImageTiles> opened(fresh.size());
+    std::vector<std::exception_ptr> failed(fresh.size());
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> stop{false};
+    ibrw::run_threads(fresh.size() > 1 ? threads_ : 1, [&](int) {
+      for (std::size_t m; !stop && (m = next.fetch_add(1)) < fresh.size();) try {
+          opened[m] = open_image(fresh[m]);
+        } catch (...) {
+          failed[m] = std::current_exception();
+          stop = true;
+        }
+    });
+    for (const auto& e : failed)
+      if (e) std::rethrow_exception(e);
+    for (std::size_t m = 0; m < fresh.size(); ++m) tiles_.emplace(fresh[m], std::move(opened[m]));
+  }
 
   // 2-3. Pre-transformation and selection: every primitive whose box meets the screen is a
-  // candidate; the selector (host.mode) chooses among them.
+  // candidate; the selector (host.mode) chooses among them. Pixels are read only for what warps
+  // tiles: the counting warps and the image detail (`count`), and oc's occluders.
+  const bool pixels = count || selector_->reads_pixels();
   const int W = grid_.width(), H = grid_.height();
   // (a) Which tiles can reach the view, by the header bounds: the image's, its tile group's, the tile's.
   std::vector<ImageTiles*> held;
   std::vector<std::vector<std::uint32_t>> reaching(images.size());  // tile indices, row by row
   std::vector<std::vector<std::uint32_t>> unprepared(images.size());
   for (std::size_t m = 0; m < images.size(); ++m) {
-    ImageTiles& it = tiles_of(images[m]);
+    ImageTiles& it = tiles_.at(images[m]);
     held.push_back(&it);
     const ibrw::WarpTransform& w =
         hf.transforms.emplace(images[m], ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))
             .first->second;
-    const bool bounded = !it.bound.empty();
+    const bool bounded = it.bounded;
     if (bounded && ibrw::frustum_box(it.image_bound, w, kp_, W, H).empty()) continue;  // nothing of it can reach the view
     // Per group: -1 not tested yet, 0 its bound misses the view, 1 it meets it.
     std::vector<std::int8_t> group_meets(it.group_bound.size(), -1);
@@ -211,15 +266,16 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
           if (!g) continue;
           // A prepared tile with one primitive: its own box below is as cheap as the bound's, and
           // empty whenever the bound's is.
-          if (!(it.prepared[k] && it.entries[k].size() == 1) && ibrw::frustum_box(it.bound[k], w, kp_, W, H).empty())
+          if (!(it.records.known(k) && it.records.count(k) == 1) && ibrw::frustum_box(header_bound(it, tx, ty), w, kp_, W, H).empty())
             continue;  // nothing of it can reach the view: its pixels are not read
         }
         reaching[m].push_back(static_cast<std::uint32_t>(k));
-        if (!it.prepared[k]) unprepared[m].push_back(static_cast<std::uint32_t>(k));
+        if (!it.records.known(k) || (pixels && !it.pixels_in[k])) unprepared[m].push_back(static_cast<std::uint32_t>(k));
       }
   }
-  // (b) Their pixels read and their segments and frusta made, an image to a thread at a time (an
-  // image's reader and pixels are its thread's alone); what a tile gets does not depend on the order.
+  // (b) Their segments and frusta made where the records lack them, and their pixels read where
+  // those or the detail need them, an image to a thread at a time (an image's reader, records and
+  // pixels are its thread's alone); what a tile gets does not depend on the order.
   std::size_t to_prepare = 0;
   for (const auto& u : unprepared) to_prepare += u.size();
   // Images are taken in order and none after a failure, so the first image that fails (a corrupt
@@ -229,7 +285,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::vector<std::exception_ptr> failed(images.size());
   ibrw::run_threads(to_prepare >= 64 ? threads_ : 1, [&](int) {
     for (std::size_t m; !stop && (m = next_image.fetch_add(1)) < images.size();) try {
-        for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x));
+        for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
       } catch (...) {
         failed[m] = std::current_exception();
         stop = true;
@@ -238,27 +294,37 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
   // (c) The candidates, image by image, tile by tile, in row order.
-  std::vector<Candidate> candidates;
-  std::vector<std::pair<std::uint32_t, std::uint8_t>> origin;  // image and segment of a candidate
+  std::vector<Candidate>& candidates = candidates_;
+  std::vector<std::pair<std::uint32_t, std::uint8_t>>& origin = origin_;  // image and segment of a candidate
+  candidates.clear();
+  origin.clear();
+  std::size_t reaching_primitives = 0;
+  for (std::size_t m = 0; m < images.size(); ++m)
+    for (std::uint32_t k : reaching[m]) reaching_primitives += held[m]->records.count(k);
+  candidates.reserve(reaching_primitives);
+  origin.reserve(reaching_primitives);
   for (std::size_t m = 0; m < images.size(); ++m) {
     const ImageTiles& it = *held[m];
     const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
     for (std::uint32_t k : reaching[m])
-      for (const auto& e : it.entries[k]) {
-        const ibrw::WarpbufferBox b = ibrw::frustum_box(e.frustum, w, kp_, W, H);
+      for (const TileRecords::Primitive* e = it.records.begin(k); e != it.records.end(k); ++e) {
+        const ibrw::WarpbufferBox b = ibrw::frustum_box(e->frustum, w, kp_, W, H);
         if (b.empty()) continue;
         const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size, static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
-        candidates.push_back({it.image.get(), &w, tile, e.mask.empty() ? nullptr : e.mask.data(), e.samples, e.frustum, b});
-        origin.emplace_back(images[m], e.segment);
+        candidates.push_back({pixels ? it.image.get() : nullptr, &w, tile, e->mask, e->samples, e->frustum, b});
+        origin.emplace_back(images[m], e->segment);
       }
-    if (it.image) hf.images[images[m]] = it.image;
+    if (pixels && it.image) hf.images[images[m]] = it.image;
   }
   std::vector<ScreenBox> boxes;
+  boxes.reserve(candidates.size());
   // A tile's segments are consecutive candidates, and the selection keeps their order: a primitive
   // starts a new distinct tile when its tile is not the previous one's. tile_of: its tile's number.
   std::vector<std::uint32_t> tile_of;
+  tile_of.reserve(candidates.size());
   std::uint32_t distinct_tiles = 0;
   const std::vector<std::size_t> selected = selector_->select(candidates, W, H);
+  hf.primitives.reserve(selected.size());
   for (std::size_t k : selected) {
     const Candidate& c = candidates[k];
     const std::uint32_t image = origin[k].first;
@@ -354,7 +420,8 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   std::vector<std::vector<TileId>> needs(static_cast<std::size_t>(nodes_));
   // Whether node n already needs tile t: bit n of the tile's `words` words.
   const std::size_t words = (static_cast<std::size_t>(nodes_) + 63) / 64;
-  std::vector<std::uint64_t> seen(distinct_tiles * words, 0);
+  std::vector<std::uint64_t>& seen = seen_;
+  seen.assign(distinct_tiles * words, 0);
   hf.job.regions = 0;
   for (const WorkUnit& u : units) {
     const auto n = static_cast<std::size_t>(u.node.value);
