@@ -1,7 +1,10 @@
-// Rendering a frame's region jobs with the kernels on worker threads.
+// Rendering a frame's regions with the kernels on worker threads: whole before allocation, the
+// split regions' quadrants after it.
 #include "host/frame_renderer.hpp"
 
 #include <algorithm>
+
+#include "model/ibrw/threads.hpp"
 
 namespace we::host {
 
@@ -11,36 +14,81 @@ FrameLayouts::FrameLayouts(const config::Config& cfg, const ibrw::Camera& camera
   quadrants = ibrw::RegionLayout::of(camera.width(), camera.height(), kp, w / 2, h / 2);
 }
 
-FrameLayouts::Place FrameLayouts::place(const RegionJob& job) const {
-  const int rx = job.region.value % whole.columns(), ry = job.region.value / whole.columns(), q = job.quadrant;
+FrameLayouts::Place FrameLayouts::place(RegionId region, int quadrant) const {
+  const int rx = region.value % whole.columns(), ry = region.value / whole.columns(), q = quadrant;
   if (q < 0) return {whole, rx, ry};
   return {quadrants, 2 * rx + q % 2, 2 * ry + q / 2};
 }
 
-FrameRenderer::FrameRenderer(const config::Config& cfg, const HostFrame& frame, int threads)
-    : frame_(frame), kp_(kernel_params(cfg)), layouts_(cfg, frame.camera, kp_), threads_(std::max(1, threads)),
-      image_(frame.camera.width(), frame.camera.height()),
-      holes_(static_cast<std::size_t>(frame.camera.width()) * frame.camera.height(), 0) {
-  std::size_t most = 0;
-  for (const NodeJob& n : frame.job.nodes) most = std::max(most, n.regions.size());
-  for (std::size_t i = 0; i < most; ++i)
-    for (const NodeJob& n : frame.job.nodes)
-      if (i < n.regions.size()) {
-        index_.emplace(&n.regions[i], jobs_.size());
-        jobs_.push_back(&n.regions[i]);
-      }
-  job_holes_.assign(jobs_.size(), 0);
-  done_.assign(jobs_.size(), 0);
-}
+FrameRenderer::FrameRenderer(const config::Config& cfg, int threads, TileObserver* observer)
+    : cfg_(cfg), kp_(kernel_params(cfg)), threads_(std::max(1, threads)), observer_(observer) {}
 
 FrameRenderer::~FrameRenderer() {
   stop_ = true;
   for (auto& w : workers_) w.join();
 }
 
-void FrameRenderer::start(TileObserver* observer) {
-  observer_ = observer;
-  const int n = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), jobs_.size()));
+void FrameRenderer::set_frame(const HostFrame& frame) {
+  const bool first = !frame_;
+  frame_ = &frame;  // start() may see the frame render_bins saw moved (HostModel::plan returns it)
+  if (!first) return;
+  layouts_ = FrameLayouts(cfg_, frame.camera, kp_);
+  const ibrw::RegionLayout& w = layouts_.whole;
+  grid_ = {w.width_locations(), w.height_locations(), w.region_width * w.supersampling, w.region_height * w.supersampling};
+  image_ = ibrw::Image(frame.camera.width(), frame.camera.height());
+  holes_.assign(static_cast<std::size_t>(frame.camera.width()) * frame.camera.height(), 0);
+}
+
+void FrameRenderer::begin_pass() {
+  piece_holes_.resize(pieces_.size(), 0);
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    done_.resize(pieces_.size(), 0);
+  }
+  if (observer_) {
+    std::vector<std::size_t> tiles;
+    for (const Piece& p : pieces_) tiles.push_back(p.primitives.size());
+    observer_->pieces(tiles);
+  }
+}
+
+void FrameRenderer::render_bins(const HostFrame& frame, const Bins& bins, std::vector<std::vector<EntryCounts>>& out) {
+  set_frame(frame);
+  out.assign(bins.tiles.size(), {});
+  for (std::size_t r = 0; r < bins.tiles.size(); ++r) {
+    out[r].resize(bins.tiles[r].size());
+    pieces_.push_back({RegionId(static_cast<int>(r)), -1, bins.tiles[r]});
+  }
+  whole_ = pieces_.size();
+  counts_ = &out;
+  begin_pass();
+  ibrw::run_threads(static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), pieces_.size())),
+                    [this](int) { work(); });
+  counts_ = nullptr;
+  if (failure_) std::rethrow_exception(failure_);
+}
+
+void FrameRenderer::start(const HostFrame& frame) {
+  set_frame(frame);
+  std::size_t most = 0;
+  for (const NodeJob& n : frame.job.nodes) most = std::max(most, n.regions.size());
+  const std::size_t first = pieces_.size();
+  for (std::size_t i = 0; i < most; ++i)
+    for (const NodeJob& n : frame.job.nodes)
+      if (i < n.regions.size()) {
+        const RegionJob& job = n.regions[i];
+        if (job.quadrant < 0 && whole_ > 0) {
+          index_.emplace(&job, static_cast<std::size_t>(job.region.value));  // rendered by the first pass
+          continue;
+        }
+        index_.emplace(&job, pieces_.size());
+        Piece p{job.region, job.quadrant, {}};
+        for (const TileJob& t : job.tiles) p.primitives.push_back(t.primitive);
+        pieces_.push_back(std::move(p));
+      }
+  next_ = first;
+  begin_pass();
+  const int n = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), pieces_.size() - first));
   for (int t = 0; t < n; ++t) workers_.emplace_back([this] { work(); });
 }
 
@@ -48,11 +96,12 @@ void FrameRenderer::work() {
   ibrw::TileRasterizer raster(kp_);
   ibrw::Warpbuffer wb;
   ibrw::RegionReconstructor recon(kp_);
+  std::vector<std::uint32_t> landed;
   while (!stop_) {
     const std::size_t j = next_++;
-    if (j >= jobs_.size()) return;
+    if (j >= pieces_.size()) return;
     try {
-      render(j, raster, wb, recon);
+      render(j, raster, wb, recon, landed);
     } catch (...) {
       stop_ = true;
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -67,31 +116,42 @@ void FrameRenderer::work() {
   }
 }
 
-void FrameRenderer::render(std::size_t job, ibrw::TileRasterizer& raster, ibrw::Warpbuffer& wb,
-                           ibrw::RegionReconstructor& recon) {
-  const RegionJob& region = *jobs_[job];
-  const FrameLayouts::Place at = layouts_.place(region);
+void FrameRenderer::render(std::size_t piece, ibrw::TileRasterizer& raster, ibrw::Warpbuffer& wb,
+                           ibrw::RegionReconstructor& recon, std::vector<std::uint32_t>& landed) {
+  const Piece& pc = pieces_[piece];
+  const FrameLayouts::Place at = layouts_.place(pc.region, pc.quadrant);
+  // The first pass counts each entry from its own warp: the primitive's subsamples, and whether a
+  // sample of its own lands in this region.
+  std::vector<EntryCounts>* counts = counts_ && piece < whole_ ? &(*counts_)[piece] : nullptr;
   at.layout.prepare(wb, at.rx, at.ry);
-  for (std::size_t k = 0; k < region.tiles.size(); ++k) {
-    const Primitive& p = frame_.primitives[region.tiles[k].primitive];
-    raster.warp(*frame_.images.at(p.image), p.tile, frame_.transforms.at(p.image), p.mask);
+  for (std::size_t k = 0; k < pc.primitives.size(); ++k) {
+    const Primitive& p = frame_->primitives[pc.primitives[k]];
+    const ibrw::DepthImage& ref = *frame_->images.at(p.image);
+    const ibrw::WarpTransform& w = frame_->transforms.at(p.image);
+    if (counts) {
+      const ibrw::TileWarpCounts c = raster.warp(ref, p.tile, w, p.mask, grid_, landed);
+      (*counts)[k] = {c.subsamples, std::binary_search(landed.begin(), landed.end(), static_cast<std::uint32_t>(pc.region.value))};
+    } else {
+      raster.warp(ref, p.tile, w, p.mask);
+    }
     raster.rasterize(wb);
-    if (observer_) observer_->tile(job, k, raster, at);
+    if (observer_) observer_->tile(piece, k, raster, at);
   }
-  job_holes_[job] = recon.reconstruct(wb, at.layout, at.rx, at.ry, image_, &holes_).hole_pixels;
+  piece_holes_[piece] = recon.reconstruct(wb, at.layout, at.rx, at.ry, image_, &holes_).hole_pixels;
 }
 
-void FrameRenderer::wait(std::size_t job) const {
+void FrameRenderer::wait(std::size_t piece) const {
   std::unique_lock<std::mutex> lock(mutex_);
-  rendered_.wait(lock, [&] { return done_[job] != 0 || failed_; });
+  rendered_.wait(lock, [&] { return done_[piece] != 0 || failed_; });
 }
 
 void FrameRenderer::finish() {
   for (auto& w : workers_) w.join();
   workers_.clear();
   if (failure_) std::rethrow_exception(failure_);
+  // The frame's jobs' holes: a cut region's quadrants', not its whole render's.
   hole_pixels_ = 0;
-  for (const std::int64_t h : job_holes_) hole_pixels_ += h;
+  for (const auto& [job, piece] : index_) hole_pixels_ += piece_holes_[piece];
 }
 
 }  // namespace we::host

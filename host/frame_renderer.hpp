@@ -1,9 +1,18 @@
-// The image detail's functional work: every region job of a frame rendered with the kernels, tile
-// by tile in its bin's order, into the frame's image. The jobs run on worker threads of their own,
-// off the engine's SystemC thread, so the timing simulation goes on while they render. Each worker
-// has its own rasterizer, warpbuffer and reconstructor; a job writes only its own pixels and holes
-// (reconstruction stays inside the piece, reconstruct.hpp), so the image is the same for any number
-// of workers and whichever takes which job, and it is the golden renderer's.
+// The image detail's functional work: a frame's regions rendered with the kernels, tile by tile in
+// their bins' order, into the frame's image. It runs in two passes:
+// - before allocation (render_bins, called by HostModel::plan): every region rendered whole, on the
+//   calling thread's workers; each bin entry's warp gives its primitive's subsample count and
+//   whether the primitive's own samples land in the region (the error figure), so the host needs no
+//   counting warp of its own and allocates from what the render counted;
+// - after allocation (start): the region jobs that pass did not render, the quadrants of the
+//   regions split allocation cut (all of the frame's jobs when render_bins was not called), on
+//   worker threads of their own, off the engine's SystemC thread, while the engine simulates.
+// A region's whole render does not depend on the node it goes to; a quadrant's pixels do depend on
+// the cut (hole filling stays inside the piece, reconstruct.hpp), so a cut region's quadrants are
+// rendered over its whole render. Each worker has its own rasterizer, warpbuffer and
+// reconstructor; a piece writes only its own pixels, holes and results, so the image and the counts
+// are the same for any number of workers and whichever takes which piece, and the image is the
+// golden renderer's.
 #pragma once
 
 #include <atomic>
@@ -32,40 +41,47 @@ struct FrameLayouts {
     const ibrw::RegionLayout& layout;
     int rx, ry;
   };
-  // The layout and region coordinates a job renders into.
-  Place place(const RegionJob& job) const;
+  // The layout and region coordinates region `region` (quadrant -1: whole) renders into.
+  Place place(RegionId region, int quadrant) const;
+  Place place(const RegionJob& job) const { return place(job.region, job.quadrant); }
 
   ibrw::RegionLayout whole, quadrants;
 };
 
-// Sees each tile right after a worker has rasterized it into a region job's warpbuffer, with the
-// tile's warp still set up in `raster` (the k-th tile of job `job`, FrameRenderer::jobs order, in
-// the warpbuffer `at`). Called on the workers: a job's tiles on one worker, in order; different
-// jobs at the same time, so an observer writes only what belongs to its job.
+// Sees each tile right after a worker has rasterized it into a piece's warpbuffer, with the tile's
+// warp still set up in `raster` (the k-th tile of piece `piece`, FrameRenderer's numbering, in the
+// warpbuffer `at`). pieces() comes first, before each pass, with every piece's tile count so far
+// (the list only grows). tile() is called on the workers: a piece's tiles on one worker, in order;
+// different pieces at the same time, so an observer writes only what belongs to its piece.
 class TileObserver {
  public:
   virtual ~TileObserver() = default;
-  virtual void tile(std::size_t job, std::size_t k, const ibrw::TileRasterizer& raster, const FrameLayouts::Place& at) = 0;
+  virtual void pieces(const std::vector<std::size_t>& tiles) = 0;
+  virtual void tile(std::size_t piece, std::size_t k, const ibrw::TileRasterizer& raster, const FrameLayouts::Place& at) = 0;
 };
 
-class FrameRenderer {
+class FrameRenderer final : public BinRenderer {
  public:
-  // Renders `frame` (which must outlive the renderer) on up to `threads` workers, once started.
-  FrameRenderer(const config::Config& cfg, const HostFrame& frame, int threads);
+  // Renders on up to `threads` workers; `observer` (may be null) sees every tile they rasterize.
+  FrameRenderer(const config::Config& cfg, int threads, TileObserver* observer = nullptr);
   FrameRenderer(const FrameRenderer&) = delete;
   FrameRenderer& operator=(const FrameRenderer&) = delete;
-  ~FrameRenderer();  // stops the workers after their current job and joins them
+  ~FrameRenderer() override;  // stops the workers after their current piece and joins them
 
-  // The frame's region jobs in the order the workers take them: every node's first region, then
-  // every node's second, ..., so each node's next region is among the first done.
-  const std::vector<const RegionJob*>& jobs() const { return jobs_; }
-  // The index in jobs() of one of the frame's region jobs.
+  // The first pass: region r of `frame` rendered whole (piece r) from bins.tiles[r], and
+  // out[r][k] the counts of its k-th entry. Returns when every region is rendered; rethrows the
+  // first error a worker met.
+  void render_bins(const HostFrame& frame, const Bins& bins, std::vector<std::vector<EntryCounts>>& out) override;
+
+  // The second pass: starts the workers on the region jobs of `frame` (the frame render_bins saw,
+  // if it was called, perhaps moved since; it must outlive the renderer) that the first pass did not render, every
+  // node's first job, then every node's second, ..., so each node's next region is among the first
+  // done. Returns at once.
+  void start(const HostFrame& frame);
+  // The piece one of the frame's region jobs is rendered as (after start).
   std::size_t index(const RegionJob& job) const { return index_.at(&job); }
-
-  // Starts the workers; `observer` (may be null) sees every tile they rasterize.
-  void start(TileObserver* observer = nullptr);
-  // Blocks until job `job` is rendered (or a worker failed: finish() says how).
-  void wait(std::size_t job) const;
+  // Blocks until piece `piece` is rendered (or a worker failed: finish() says how).
+  void wait(std::size_t piece) const;
   // Joins the workers; rethrows the first error a worker met. The image is complete after it.
   void finish();
 
@@ -74,23 +90,36 @@ class FrameRenderer {
   std::int64_t hole_pixels() const { return hole_pixels_; }
 
  private:
+  struct Piece {
+    RegionId region;
+    int quadrant;                          // -1: the whole region
+    std::vector<std::uint32_t> primitives;  // in bin order
+  };
+  void set_frame(const HostFrame& frame);
+  // Pieces [next_, pieces_.size()) to the observer and the flags; the pass begins.
+  void begin_pass();
   void work();
-  void render(std::size_t job, ibrw::TileRasterizer& raster, ibrw::Warpbuffer& wb, ibrw::RegionReconstructor& recon);
+  void render(std::size_t piece, ibrw::TileRasterizer& raster, ibrw::Warpbuffer& wb, ibrw::RegionReconstructor& recon,
+              std::vector<std::uint32_t>& landed);
 
-  const HostFrame& frame_;
+  const config::Config& cfg_;
   ibrw::KernelParams kp_;
-  FrameLayouts layouts_;
   int threads_;
-  std::vector<const RegionJob*> jobs_;
+  TileObserver* observer_;
+  const HostFrame* frame_ = nullptr;
+  FrameLayouts layouts_;
+  ibrw::RegionGridSpec grid_;  // the whole regions, in locations (where a sample lands)
+  std::vector<Piece> pieces_;  // the first pass's regions (piece r: region r), then the second's jobs
+  std::size_t whole_ = 0;      // pieces the first pass rendered
+  std::vector<std::vector<EntryCounts>>* counts_ = nullptr;  // the first pass's results, during it
   std::unordered_map<const RegionJob*, std::size_t> index_;
-  TileObserver* observer_ = nullptr;
   ibrw::Image image_;
   std::vector<std::uint8_t> holes_;
-  std::vector<std::int64_t> job_holes_;  // each job's hole pixels, summed when all are in
+  std::vector<std::int64_t> piece_holes_;  // each piece's hole pixels; the frame's jobs' summed when all are in
   std::int64_t hole_pixels_ = 0;
 
   std::vector<std::thread> workers_;
-  std::atomic<std::size_t> next_{0};  // the next job a worker takes
+  std::atomic<std::size_t> next_{0};  // the next piece a worker takes
   std::atomic<bool> stop_{false};
   mutable std::mutex mutex_;
   mutable std::condition_variable rendered_;

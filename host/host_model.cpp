@@ -173,7 +173,7 @@ void HostModel::prepare(ImageTiles& it, int tx, int ty) {
   it.prepared[k] = 1;
 }
 
-HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
+HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, BinRenderer* render) {
   HostFrame hf;
   hf.camera = camera;
   hf.job.frame = frame;
@@ -269,12 +269,24 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
     hf.primitives.push_back(Primitive{image, c.tile, origin[k].second, c.mask, c.samples, 0});
     boxes.push_back({double(c.box.x0), double(c.box.y0), double(c.box.x1), double(c.box.y1)});
   }
-  // Counting warps each primitive once, count-only (no quad setup): its subsamples, and the regions
-  // its own samples land in (for the error figure below), from the same warp. Primitives are
-  // independent, so they are shared out over the threads, each with its own rasterizer, and every
-  // result lands in the primitive's own slot: the same figures for any thread count.
+  // 4. Binning.
+  const Bins bins = bin_tiles(grid_, boxes);
+  fig.binned = bins.binned_tiles;
+  fig.overlap = bins.overlap_factor();
+
+  // Counting. With a renderer, each bin entry's render warp counts it (every entry of a primitive
+  // gives the same subsamples). Otherwise each primitive is warped once, count-only (no quad
+  // setup): its subsamples, and the regions its own samples land in (for the error figure below),
+  // from the same warp. Primitives are independent, so they are shared out over the threads, each
+  // with its own rasterizer, and every result lands in the primitive's own slot: the same figures
+  // for any thread count.
+  std::vector<std::vector<EntryCounts>> entries;
   std::vector<std::vector<std::uint32_t>> landed;
-  if (count) {
+  if (count && render) {
+    render->render_bins(hf, bins, entries);
+    for (std::size_t r = 0; r < bins.tiles.size(); ++r)
+      for (std::size_t k = 0; k < bins.tiles[r].size(); ++k) hf.primitives[bins.tiles[r][k]].subsamples = entries[r][k].subsamples;
+  } else if (count) {
     landed.resize(selected.size());
     const ibrw::RegionGridSpec spec{W, H, grid_.region_width(), grid_.region_height()};
     constexpr std::size_t kChunk = 32;  // primitives a thread takes at a time
@@ -299,16 +311,15 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count) {
   fig.selected_tiles = distinct_tiles;
   fig.tiles_per_pixel = static_cast<double>(fig.selected_tiles) / (double(camera.width()) * camera.height());
 
-  // 4. Binning.
-  const Bins bins = bin_tiles(grid_, boxes);
-  fig.binned = bins.binned_tiles;
-  fig.overlap = bins.overlap_factor();
-
   // Error (paper 3.1): a bin entry whose primitive has no sample landing in that region.
   if (count) {
     for (int r = 0; r < grid_.regions(); ++r)
-      for (std::uint32_t pi : bins.tiles[static_cast<std::size_t>(r)]) {
-        const auto& in = landed[pi];
+      for (std::size_t k = 0; k < bins.tiles[static_cast<std::size_t>(r)].size(); ++k) {
+        if (render) {
+          fig.rendered_nowhere += !entries[static_cast<std::size_t>(r)][k].landed;
+          continue;
+        }
+        const auto& in = landed[bins.tiles[static_cast<std::size_t>(r)][k]];
         fig.rendered_nowhere += !std::binary_search(in.begin(), in.end(), static_cast<std::uint32_t>(r));
       }
     fig.error_percent = fig.binned ? 100.0 * double(fig.rendered_nowhere) / double(fig.binned) : 0.0;

@@ -70,14 +70,34 @@ struct HostFrame {
   std::map<std::uint32_t, ibrw::WarpTransform> transforms;  // each image's warp to the desired view
 };
 
+// One bin entry as the warp that rendered it counted it: its primitive's subsamples (the same in
+// every entry of the primitive) and whether any of the primitive's own samples lands in the
+// entry's region (when none does, the entry is the paper's error, 3.1).
+struct EntryCounts {
+  std::int64_t subsamples = 0;
+  bool landed = false;
+};
+
+// What renders a frame's bins before allocation at the image detail (FrameRenderer), so that the
+// counted figures come from the rendering warps and no primitive is warped only to be counted.
+class BinRenderer {
+ public:
+  virtual ~BinRenderer() = default;
+  // Renders region r of `frame` whole from bins.tiles[r] for every region; out[r][k]: the counts of
+  // the k-th entry of region r's bin. `frame` has its camera, primitives, images and transforms.
+  virtual void render_bins(const HostFrame& frame, const Bins& bins, std::vector<std::vector<EntryCounts>>& out) = 0;
+};
+
 class HostModel {
  public:
   HostModel(const config::Config& cfg, const scenes::Scene& scene);
 
-  // Plans frame `frame` for `camera` (already at the output resolution). `count` warps every
-  // selected primitive to count its subsamples and its error, over sim.threads threads (the
-  // figures do not depend on how many); otherwise they are predicted.
-  HostFrame plan(const ibrw::Camera& camera, int frame, bool count);
+  // Plans frame `frame` for `camera` (already at the output resolution). `count` counts every
+  // selected primitive's subsamples and the error: from `render`'s render of the bins when given
+  // (every primitive is in a bin: boxes are clipped to the screen), else by warping each primitive
+  // count-only over sim.threads threads (the figures are the same either way and for any thread
+  // count); without `count` they are predicted.
+  HostFrame plan(const ibrw::Camera& camera, int frame, bool count, BinRenderer* render = nullptr);
 
   const RegionGrid& grid() const { return grid_; }
 

@@ -41,30 +41,33 @@ void HostFrameSpread::spread(const host::RegionJob& region, const WarpbufferBank
   }
 }
 
-RenderedSpread::RenderedSpread(const config::Config& cfg)
+RenderedLoads::RenderedLoads(const config::Config& cfg)
     : banks_(static_cast<int>(cfg.integer("region_accumulator.sample_processors"))) {}
 
-void RenderedSpread::set_frame(const host::FrameRenderer& renderer) {
-  renderer_ = &renderer;
-  loads_.resize(renderer.jobs().size());
-  for (std::size_t j = 0; j < loads_.size(); ++j) loads_[j].resize(renderer.jobs()[j]->tiles.size());
-  counters_.clear();
+void RenderedLoads::pieces(const std::vector<std::size_t>& tiles) {
+  loads_.resize(tiles.size());
+  for (std::size_t j = 0; j < loads_.size(); ++j) loads_[j].resize(tiles[j]);
   counters_.resize(loads_.size());
 }
 
-void RenderedSpread::tile(std::size_t job, std::size_t k, const ibrw::TileRasterizer& raster,
-                          const host::FrameLayouts::Place& at) {
-  // A job's tiles come to one worker in order, so its first tile makes the job's counter.
-  if (k == 0) counters_[job].emplace(bank_counter(banks_, at));
-  count_banks(raster, *counters_[job], loads_[job][k]);
+void RenderedLoads::tile(std::size_t piece, std::size_t k, const ibrw::TileRasterizer& raster,
+                         const host::FrameLayouts::Place& at) {
+  // A piece's tiles come to one worker in order, so its first tile makes the piece's counter.
+  if (k == 0) counters_[piece].emplace(bank_counter(banks_, at));
+  count_banks(raster, *counters_[piece], loads_[piece][k]);
+}
+
+void RenderedSpread::set_frame(const host::FrameRenderer& renderer, const RenderedLoads& loads) {
+  renderer_ = &renderer;
+  loads_ = &loads;
 }
 
 void RenderedSpread::spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) {
-  if (banks.processors() != banks_.processors())
+  if (banks.processors() != loads_->processors())
     throw std::logic_error("RenderedSpread: the region accumulator's sample processors are not the config's");
   const std::size_t j = renderer_->index(region);
   renderer_->wait(j);
-  out = loads_[j];
+  out = loads_->of(j);
 }
 
 }  // namespace we::model

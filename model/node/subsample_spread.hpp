@@ -109,22 +109,37 @@ class HostFrameSpread final : public SubsampleSpread {
   host::FrameLayouts layouts_;
 };
 
-// The real spread of a frame a FrameRenderer renders (the image detail): counted in the workers'
-// pass, from the warp that rasterizes each tile into its region, so no tile is warped twice.
-// spread() waits until the region's job is rendered; the loads are HostFrameSpread's.
-class RenderedSpread final : public SubsampleSpread, public host::TileObserver {
+// The sample-processor loads of a frame a FrameRenderer renders (the image detail), counted in the
+// workers' pass from the warp that rasterizes each tile into its piece, so no tile is warped twice.
+// One a frame: a frame's first pass (HostModel::plan) may run while the engine simulates the one
+// before. The loads are HostFrameSpread's.
+class RenderedLoads final : public host::TileObserver {
  public:
-  explicit RenderedSpread(const config::Config& cfg);
-  // The frame whose regions spread() is asked about next; call before renderer.start(this).
-  void set_frame(const host::FrameRenderer& renderer);
-  void tile(std::size_t job, std::size_t k, const ibrw::TileRasterizer& raster, const host::FrameLayouts::Place& at) override;
-  void spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) override;
+  explicit RenderedLoads(const config::Config& cfg);
+  void pieces(const std::vector<std::size_t>& tiles) override;
+  void tile(std::size_t piece, std::size_t k, const ibrw::TileRasterizer& raster, const host::FrameLayouts::Place& at) override;
+  int processors() const { return banks_.processors(); }
+  // Piece `piece`'s loads, tile by tile (once it is rendered).
+  const std::vector<BankLoad>& of(std::size_t piece) const { return loads_[piece]; }
 
  private:
   WarpbufferBanks banks_;
+  std::vector<std::vector<BankLoad>> loads_;          // per piece, per tile
+  std::vector<std::optional<BankCounter>> counters_;  // per piece, made at its first tile
+};
+
+// The real spread of the frame the engine simulates at the image detail: its renderer's loads.
+// spread() waits until the region's job is rendered.
+class RenderedSpread final : public SubsampleSpread {
+ public:
+  // The frame whose regions spread() is asked about next (after renderer.start); both must live
+  // while they are.
+  void set_frame(const host::FrameRenderer& renderer, const RenderedLoads& loads);
+  void spread(const host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) override;
+
+ private:
   const host::FrameRenderer* renderer_ = nullptr;
-  std::vector<std::vector<BankLoad>> loads_;  // per job (FrameRenderer::jobs order), per tile
-  std::vector<std::optional<BankCounter>> counters_;  // per job, made at its first tile
+  const RenderedLoads* loads_ = nullptr;
 };
 
 }  // namespace we::model

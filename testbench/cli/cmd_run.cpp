@@ -2,11 +2,15 @@
 // simulates it, and the run folder gets the frames, stats.csv, summary.json, trace.vcd, the
 // resolved config and the manifest.
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <exception>
 #include <filesystem>
 #include <future>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -25,12 +29,84 @@
 namespace we::cli {
 namespace {
 
+// Writes the frames' PNG and EXR files on a thread of its own, off the frames' critical path, in
+// the order given, each file atomically (the scenes' writers write a temporary name, then rename
+// it). At most kQueued frames wait. The first error is kept: add() and finish() rethrow it, and
+// nothing is written after it.
+class FrameWriter {
+ public:
+  FrameWriter() : thread_([this] { loop(); }) {}
+  FrameWriter(const FrameWriter&) = delete;
+  FrameWriter& operator=(const FrameWriter&) = delete;
+  ~FrameWriter() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      closing_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+
+  void add(std::string png, std::string exr, const ibrw::Camera& camera, const ibrw::Image& image) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return queue_.size() < kQueued || failure_; });
+    if (failure_) std::rethrow_exception(failure_);
+    queue_.push_back({std::move(png), std::move(exr), camera, image});
+    changed_.notify_all();
+  }
+  // Waits until every frame given is written; rethrows the first error.
+  void finish() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return (queue_.empty() && !writing_) || failure_; });
+    if (failure_) std::rethrow_exception(failure_);
+  }
+
+ private:
+  static constexpr std::size_t kQueued = 2;
+  struct Frame {
+    std::string png, exr;
+    ibrw::Camera camera;
+    ibrw::Image image;
+  };
+  void loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+      changed_.wait(lock, [&] { return !queue_.empty() || closing_; });
+      if (queue_.empty() || failure_) return;  // closing
+      const Frame f = std::move(queue_.front());
+      queue_.pop_front();
+      writing_ = true;
+      lock.unlock();
+      std::exception_ptr failed;
+      try {
+        scenes::write_png(f.png, f.image);
+        scenes::write_color_image(f.exr, f.camera, f.image);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+      lock.lock();
+      writing_ = false;
+      if (failed) failure_ = failed;
+      changed_.notify_all();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Frame> queue_;  // under mutex_, as the flags
+  bool writing_ = false, closing_ = false;
+  std::exception_ptr failure_;
+  std::thread thread_;  // last: starts when the rest is made
+};
+
 // Frames of the path, planned by the host one at a time as the engine asks for them; a finished
-// frame's image is written, and compared with ground truth, before the next is planned. At the
-// image detail a frame's regions render on sim.threads workers from when the frame is handed out
-// until it is done, while the engine simulates its timing. The host plans the next frame on a
-// thread of its own meanwhile, when it is in the same cell (so memory holds one cell's images):
-// frames are planned in path order either way, so the plans are the same.
+// frame is compared with ground truth, and its image handed to the writer, before the next is
+// planned. At the image detail the host's plan renders every region of the frame whole on
+// sim.threads workers (the counts come from that render: FrameRenderer), and the quadrants of the
+// regions split allocation cuts render from when the frame is handed out until it is done, while
+// the engine simulates its timing. The host plans the next frame on a thread of its own meanwhile,
+// when it is in the same cell (so memory holds one cell's images): frames are planned in path
+// order either way, so the plans are the same.
 class PathSource final : public host::FrameSource {
  public:
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
@@ -41,7 +117,7 @@ class PathSource final : public host::FrameSource {
     // At `at` the sample processors' loads follow the frame's real subsamples where the detail
     // warps tiles: at the image detail counted as the workers render, at counts warped for it.
     if (cfg.choice("sim.fidelity") == "at") {
-      if (detail_ == "image") rendered_spread_ = std::make_unique<model::RenderedSpread>(cfg);
+      if (detail_ == "image") rendered_spread_ = std::make_unique<model::RenderedSpread>();
       if (detail_ == "counts") warped_spread_ = std::make_unique<model::HostFrameSpread>(cfg);
     }
   }
@@ -51,18 +127,17 @@ class PathSource final : public host::FrameSource {
   const host::FrameJob* next() override {
     if (next_ >= cameras_.size() || failure_ || interrupted()) return nullptr;
     try {
-      renderer_.reset();  // before the frame it renders
-      frame_ = ahead_.valid() ? ahead_.get() : plan(next_);
+      current_.renderer.reset();  // before the frame it renders
+      current_ = ahead_.valid() ? ahead_.get() : plan(next_);
       ++next_;
       if (next_ < cameras_.size() && same_cell(next_ - 1, next_))
         ahead_ = std::async(std::launch::async, [this, k = next_] { return plan(k); });
-      if (warped_spread_) warped_spread_->set_frame(*frame_);
-      if (detail_ == "image") {
-        renderer_ = std::make_unique<host::FrameRenderer>(cfg_, *frame_, threads_);
-        if (rendered_spread_) rendered_spread_->set_frame(*renderer_);
-        renderer_->start(rendered_spread_.get());
+      if (warped_spread_) warped_spread_->set_frame(*current_.frame);
+      if (current_.renderer) {
+        current_.renderer->start(*current_.frame);
+        if (rendered_spread_) rendered_spread_->set_frame(*current_.renderer, *current_.loads);
       }
-      return &frame_->job;
+      return &current_.frame->job;
     } catch (...) {
       failure_ = std::current_exception();
       return nullptr;
@@ -77,10 +152,12 @@ class PathSource final : public host::FrameSource {
     }
   }
 
-  // Rethrows the error that ended the path, or throws Interrupted when a SIGINT did.
-  void finish() const {
+  // Waits for the frames' files; rethrows the error that ended the path, or throws Interrupted
+  // when a SIGINT did.
+  void finish() {
     if (shown_ && records_.size() < cameras_.size()) std::fprintf(stderr, "\n");  // end the progress line
     if (failure_) std::rethrow_exception(failure_);
+    writer_.finish();
     if (records_.size() < cameras_.size())
       throw Interrupted(fmt::format("{} of {} frames done, {} not simulated; {} not written ({}), its temporary "
                                     "folder removed",
@@ -97,8 +174,22 @@ class PathSource final : public host::FrameSource {
   }
 
  private:
-  std::unique_ptr<host::HostFrame> plan(std::size_t k) {
-    return std::make_unique<host::HostFrame>(host_.plan(cameras_[k], static_cast<int>(k), detail_ != "predicted"));
+  // A planned frame and, at the image detail, its renderer (its first pass done) and the loads it
+  // counts at `at`.
+  struct Planned {
+    std::unique_ptr<host::HostFrame> frame;
+    std::unique_ptr<model::RenderedLoads> loads;
+    std::unique_ptr<host::FrameRenderer> renderer;  // destroyed (its workers joined) before what it uses
+  };
+  Planned plan(std::size_t k) {
+    Planned p;
+    if (detail_ == "image") {
+      if (rendered_spread_) p.loads = std::make_unique<model::RenderedLoads>(cfg_);
+      p.renderer = std::make_unique<host::FrameRenderer>(cfg_, threads_, p.loads.get());
+    }
+    p.frame = std::make_unique<host::HostFrame>(
+        host_.plan(cameras_[k], static_cast<int>(k), detail_ != "predicted", p.renderer.get()));
+    return p;
   }
   bool same_cell(std::size_t a, std::size_t b) const {
     return scene_.images_for(cameras_[a].center()) == scene_.images_for(cameras_[b].center());
@@ -106,19 +197,19 @@ class PathSource final : public host::FrameSource {
 
   void record(const host::FrameJob& job) {
     FrameRecord r;
-    r.host = frame_->figures;
-    if (renderer_) {
-      renderer_->finish();
+    r.host = current_.frame->figures;
+    if (host::FrameRenderer* renderer = current_.renderer.get()) {
+      renderer->finish();
       const std::string base = fmt::format("frames/{:04d}", job.frame);
-      scenes::write_png(folder_.path(base + ".png").string(), renderer_->image());
-      scenes::write_color_image(folder_.path(base + ".exr").string(), frame_->camera, renderer_->image());
-      r.image.hole_fraction = ibrw::hole_fraction(renderer_->holes());
+      writer_.add(folder_.path(base + ".png").string(), folder_.path(base + ".exr").string(), current_.frame->camera,
+                  renderer->image());
+      r.image.hole_fraction = ibrw::hole_fraction(renderer->holes());
       if (truth_) {
         // Supersampled like the warpbuffer, so an aliased truth does not count against a filtered frame.
         const int ss = static_cast<int>(cfg_.integer("warpbuffer.supersampling"));
-        const ibrw::DepthImage truth = scene_.ground_truth(frame_->camera, ss);
-        r.image.psnr_db = ibrw::psnr(renderer_->image(), truth.color);
-        r.image.ssim = ibrw::ssim(renderer_->image(), truth.color);
+        const ibrw::DepthImage truth = scene_.ground_truth(current_.frame->camera, ss);
+        r.image.psnr_db = ibrw::psnr(renderer->image(), truth.color);
+        r.image.ssim = ibrw::ssim(renderer->image(), truth.color);
       }
     }
     records_.push_back(r);
@@ -144,14 +235,14 @@ class PathSource final : public host::FrameSource {
   int threads_;
   std::chrono::steady_clock::time_point start_;
   std::size_t next_ = 0;
-  std::unique_ptr<host::HostFrame> frame_;
   std::unique_ptr<model::RenderedSpread> rendered_spread_;
   std::unique_ptr<model::HostFrameSpread> warped_spread_;
-  std::unique_ptr<host::FrameRenderer> renderer_;  // destroyed (its workers joined) before what they use
+  FrameWriter writer_;
+  Planned current_;  // the frame the engine has
   std::vector<FrameRecord> records_;
   std::exception_ptr failure_;
   bool shown_ = false;  // a progress line is on stderr
-  std::future<std::unique_ptr<host::HostFrame>> ahead_;  // frame next_, being planned; joined first when destroyed
+  std::future<Planned> ahead_;  // frame next_, being planned; joined first when destroyed
 };
 
 }  // namespace

@@ -169,8 +169,11 @@ struct TownFrame {
     cfg.set(allocation == "split" ? "nodes=4" : "nodes=2");
     cfg.set("host.allocation=" + allocation);
     scene = std::make_unique<we::scenes::Scene>(we::scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale")));
+  }
+  // Plans the frame, counted by `render`'s first pass when given.
+  void plan(we::host::BinRenderer* render = nullptr) {
     we::host::HostModel host(cfg, *scene);
-    frame = std::make_unique<we::host::HostFrame>(host.plan(we::host::output_path(cfg, *scene).front(), 0, true));
+    frame = std::make_unique<we::host::HostFrame>(host.plan(we::host::output_path(cfg, *scene).front(), 0, true, render));
   }
   Config cfg;
   std::unique_ptr<we::scenes::Scene> scene;
@@ -183,7 +186,8 @@ TEST_CASE("region accumulator: the host frame's spread counts what each region's
           "[engine][accumulator][host]") {
   const std::string allocation = GENERATE(std::string("static"), std::string("split"));
   INFO(allocation);
-  const TownFrame town(allocation);
+  TownFrame town(allocation);
+  town.plan();
   const Config& cfg = town.cfg;
   const we::host::HostFrame& frame = *town.frame;
   HostFrameSpread spread(cfg);
@@ -230,15 +234,19 @@ TEST_CASE("region accumulator: the spread counted while rendering is the host fr
   const std::string allocation = GENERATE(std::string("static"), std::string("split"));
   const int workers = GENERATE(1, 2);
   INFO(allocation << ", " << workers << " workers");
-  const TownFrame town(allocation);
+  // The renderer's first pass renders every region whole (and counts the frame), its second the
+  // quadrants split allocation cut: both passes' loads are checked.
+  TownFrame town(allocation);
+  RenderedLoads loads(town.cfg);
+  we::host::FrameRenderer renderer(town.cfg, workers, &loads);
+  town.plan(&renderer);
   HostFrameSpread warped(town.cfg);
   warped.set_frame(*town.frame);
-  RenderedSpread rendered(town.cfg);
-  we::host::FrameRenderer renderer(town.cfg, *town.frame, workers);
-  rendered.set_frame(renderer);
-  renderer.start(&rendered);
+  renderer.start(*town.frame);
+  RenderedSpread rendered;
+  rendered.set_frame(renderer, loads);
   const WarpbufferBanks banks(4);
-  std::size_t jobs = 0;
+  std::size_t jobs = 0, quadrant_jobs = 0;
   std::uint64_t total = 0;
   for (const auto& nj : town.frame->job.nodes)
     for (const auto& region : nj.regions) {  // in the nodes' order, not the workers'
@@ -248,8 +256,10 @@ TEST_CASE("region accumulator: the spread counted while rendering is the host fr
       CHECK(a == b);
       for (const auto& l : b) total += std::accumulate(l.begin(), l.end(), std::uint64_t{0});
       ++jobs;
+      quadrant_jobs += region.quadrant >= 0;
     }
   renderer.finish();
-  CHECK(jobs == renderer.jobs().size());
+  CHECK(jobs >= 4);
+  if (allocation == "split") CHECK(quadrant_jobs > 0);
   CHECK(total > 10000);
 }

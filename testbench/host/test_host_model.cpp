@@ -35,13 +35,89 @@ struct Frame {
 };
 
 Frame render(const config::Config& cfg, const host::HostFrame& frame) {
-  host::FrameRenderer r(cfg, frame, 2);
-  r.start();
+  host::FrameRenderer r(cfg, 2);
+  r.start(frame);
   r.finish();
   return {r.image(), r.holes()};
 }
 
+// The same primitives, counted figures and jobs.
+void check_same_plan(const host::HostFrame& fa, const host::HostFrame& fb) {
+  REQUIRE(fa.primitives.size() == fb.primitives.size());
+  for (std::size_t p = 0; p < fa.primitives.size(); ++p) {
+    INFO("primitive " << p);
+    CHECK(fa.primitives[p].subsamples == fb.primitives[p].subsamples);
+  }
+  CHECK(fa.figures.samples == fb.figures.samples);
+  CHECK(fa.figures.subsamples == fb.figures.subsamples);
+  CHECK(fa.figures.binned == fb.figures.binned);
+  CHECK(fa.figures.rendered_nowhere == fb.figures.rendered_nowhere);
+  CHECK(fa.figures.error_percent == fb.figures.error_percent);
+  CHECK(fa.figures.predicted_imbalance == fb.figures.predicted_imbalance);
+  CHECK(fa.figures.host_tiles == fb.figures.host_tiles);
+  CHECK(fa.figures.peer_tiles == fb.figures.peer_tiles);
+  CHECK(fa.figures.cache_hits == fb.figures.cache_hits);
+  CHECK(fa.job.regions == fb.job.regions);
+  REQUIRE(fa.job.nodes.size() == fb.job.nodes.size());
+  for (std::size_t n = 0; n < fa.job.nodes.size(); ++n) {
+    REQUIRE(fa.job.nodes[n].regions.size() == fb.job.nodes[n].regions.size());
+    CHECK(fa.job.nodes[n].deliveries.size() == fb.job.nodes[n].deliveries.size());
+    for (std::size_t r = 0; r < fa.job.nodes[n].regions.size(); ++r) {
+      const auto &ja = fa.job.nodes[n].regions[r], &jb = fb.job.nodes[n].regions[r];
+      CHECK(ja.region.value == jb.region.value);
+      CHECK(ja.quadrant == jb.quadrant);
+      REQUIRE(ja.tiles.size() == jb.tiles.size());
+      for (std::size_t t = 0; t < ja.tiles.size(); ++t) {
+        CHECK(ja.tiles[t].primitive == jb.tiles[t].primitive);
+        CHECK(ja.tiles[t].subsamples == jb.tiles[t].subsamples);
+      }
+    }
+  }
+}
+
 }  // namespace
+
+// At the image detail the host counts a frame from the renderer's first pass (every region
+// rendered whole) instead of counting warps of its own: the plan and the figures are the
+// counting warps', and the image is the one rendered from the finished plan's jobs alone (a split
+// region's quadrants rendered over its whole render).
+TEST_CASE("host: counting from the render's first pass plans and renders what the counting warps do",
+          "[host][allocation][determinism]") {
+  const char* allocation = GENERATE("static", "greedy", "quasi_static", "split");
+  const char* mode = GENERATE("vfc", "vfcts");
+  const int threads = GENERATE(1, 2);
+  INFO(allocation << ", " << mode << ", " << threads << " threads");
+  config::Config cfg = small_town("typ");
+  cfg.set("region.width=64");
+  cfg.set("region.height=64");
+  cfg.set("nodes=8");
+  cfg.set(std::string("host.allocation=") + allocation);
+  cfg.set(std::string("host.mode=") + mode);
+  cfg.set("sim.threads=" + std::to_string(threads));
+  const auto cameras = host::output_path(cfg, town());
+  host::HostModel a(cfg, town()), b(cfg, town());
+  std::size_t nowhere = 0, quarters = 0;
+  for (std::size_t k = 0; k < cameras.size(); k += cameras.size() / 4) {
+    INFO("frame " << k);
+    const host::HostFrame fa = a.plan(cameras[k], static_cast<int>(k), true);
+    host::FrameRenderer rb(cfg, threads);
+    const host::HostFrame fb = b.plan(cameras[k], static_cast<int>(k), true, &rb);
+    check_same_plan(fa, fb);
+    rb.start(fb);
+    rb.finish();
+    host::FrameRenderer ra(cfg, threads);
+    ra.start(fa);
+    ra.finish();
+    CHECK(std::memcmp(ra.image().rgb.data(), rb.image().rgb.data(), ra.image().rgb.size() * sizeof(glm::vec3)) == 0);
+    CHECK(ra.holes() == rb.holes());
+    CHECK(ra.hole_pixels() == rb.hole_pixels());
+    nowhere += fb.figures.rendered_nowhere;
+    for (const auto& node : fb.job.nodes)
+      for (const auto& r : node.regions) quarters += r.quadrant >= 0;
+  }
+  CHECK(nowhere > 0);  // the error figure is not trivially zero
+  if (std::string(allocation) == "split") CHECK(quarters > 0);  // the second pass rendered something
+}
 
 // Hole filling stays inside the piece a node reconstructs (reconstruct.hpp), so a filled hole on a
 // quadrant's inner edge may differ; every other pixel is the same, bit for bit.
@@ -154,23 +230,8 @@ TEST_CASE("host: counting over 1, 2 and 3 threads gives the same primitives, fig
   for (std::size_t k = 0; k < cameras.size(); k += cameras.size() / 5) {
     const host::HostFrame fa = a.plan(cameras[k], static_cast<int>(k), true);
     for (host::HostModel* other : {&b, &c}) {
-      const host::HostFrame fb = other->plan(cameras[k], static_cast<int>(k), true);
-      REQUIRE(fa.primitives.size() == fb.primitives.size());
-      for (std::size_t p = 0; p < fa.primitives.size(); ++p) {
-        INFO("frame " << k << ", primitive " << p);
-        CHECK(fa.primitives[p].subsamples == fb.primitives[p].subsamples);
-      }
-      CHECK(fa.figures.subsamples == fb.figures.subsamples);
-      CHECK(fa.figures.rendered_nowhere == fb.figures.rendered_nowhere);
-      CHECK(fa.figures.predicted_imbalance == fb.figures.predicted_imbalance);
-      for (std::size_t n = 0; n < fa.job.nodes.size(); ++n) {
-        REQUIRE(fa.job.nodes[n].regions.size() == fb.job.nodes[n].regions.size());
-        for (std::size_t r = 0; r < fa.job.nodes[n].regions.size(); ++r) {
-          const auto &ta = fa.job.nodes[n].regions[r].tiles, &tb = fb.job.nodes[n].regions[r].tiles;
-          REQUIRE(ta.size() == tb.size());
-          for (std::size_t t = 0; t < ta.size(); ++t) CHECK(ta[t].subsamples == tb[t].subsamples);
-        }
-      }
+      INFO("frame " << k);
+      check_same_plan(fa, other->plan(cameras[k], static_cast<int>(k), true));
     }
     subsamples += fa.figures.subsamples;
     most = std::max(most, fa.primitives.size());

@@ -45,10 +45,10 @@ struct Rendered : host::FrameSource {
   const host::FrameJob* next() override {
     if (next_frame >= cameras.size()) return nullptr;
     renderer.reset();
-    frame = std::make_unique<host::HostFrame>(host.plan(cameras[next_frame], int(next_frame), true));
+    renderer = std::make_unique<host::FrameRenderer>(cfg, threads);  // its first pass counts the frame
+    frame = std::make_unique<host::HostFrame>(host.plan(cameras[next_frame], int(next_frame), true, renderer.get()));
     ++next_frame;
-    renderer = std::make_unique<host::FrameRenderer>(cfg, *frame, threads);
-    renderer->start();
+    renderer->start(*frame);
     return &frame->job;
   }
   void done(const host::FrameJob&, double) override {
