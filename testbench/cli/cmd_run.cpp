@@ -2,15 +2,11 @@
 // simulates it, and the run folder gets the frames, stats.csv, summary.json, trace.vcd, the
 // resolved config and the manifest.
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <deque>
 #include <exception>
 #include <filesystem>
 #include <future>
 #include <memory>
-#include <mutex>
-#include <thread>
 
 #include <fmt/format.h>
 
@@ -18,86 +14,16 @@
 #include "host/host_model.hpp"
 #include "model/ibrw/metrics.hpp"
 #include "model/warp_engine.hpp"
-#include "scenes/depth_image_io.hpp"
 #include "scenes/scene.hpp"
 #include "testbench/cli/app.hpp"
 #include "testbench/cli/fidelity_auto.hpp"
+#include "testbench/cli/frame_writer.hpp"
 #include "testbench/cli/run_folder.hpp"
 #include "testbench/cli/run_memory.hpp"
 #include "testbench/cli/run_stats.hpp"
 
 namespace we::cli {
 namespace {
-
-// Writes the frames' PNG and EXR files on a thread of its own, off the frames' critical path, in
-// the order given, each file atomically (the scenes' writers write a temporary name, then rename
-// it). At most kQueued frames wait. The first error is kept: add() and finish() rethrow it, and
-// nothing is written after it.
-class FrameWriter {
- public:
-  FrameWriter() : thread_([this] { loop(); }) {}
-  FrameWriter(const FrameWriter&) = delete;
-  FrameWriter& operator=(const FrameWriter&) = delete;
-  ~FrameWriter() {
-    {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      closing_ = true;
-    }
-    changed_.notify_all();
-    thread_.join();
-  }
-
-  void add(std::string png, std::string exr, const ibrw::Camera& camera, const ibrw::Image& image) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [&] { return queue_.size() < kQueued || failure_; });
-    if (failure_) std::rethrow_exception(failure_);
-    queue_.push_back({std::move(png), std::move(exr), camera, image});
-    changed_.notify_all();
-  }
-  // Waits until every frame given is written; rethrows the first error.
-  void finish() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [&] { return (queue_.empty() && !writing_) || failure_; });
-    if (failure_) std::rethrow_exception(failure_);
-  }
-
- private:
-  static constexpr std::size_t kQueued = 2;
-  struct Frame {
-    std::string png, exr;
-    ibrw::Camera camera;
-    ibrw::Image image;
-  };
-  void loop() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    for (;;) {
-      changed_.wait(lock, [&] { return !queue_.empty() || closing_; });
-      if (queue_.empty() || failure_) return;  // closing
-      const Frame f = std::move(queue_.front());
-      queue_.pop_front();
-      writing_ = true;
-      lock.unlock();
-      std::exception_ptr failed;
-      try {
-        scenes::write_png(f.png, f.image);
-        scenes::write_color_image(f.exr, f.camera, f.image);
-      } catch (...) {
-        failed = std::current_exception();
-      }
-      lock.lock();
-      writing_ = false;
-      if (failed) failure_ = failed;
-      changed_.notify_all();
-    }
-  }
-
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::deque<Frame> queue_;  // under mutex_, as the flags
-  bool writing_ = false, closing_ = false;
-  std::exception_ptr failure_;
-  std::thread thread_;  // last: starts when the rest is made
-};
 
 // Frames of the path, planned by the host one at a time as the engine asks for them; a finished
 // frame is compared with ground truth, and its image handed to the writer, before the next is

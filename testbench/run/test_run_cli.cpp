@@ -2,6 +2,9 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/process.hpp"
 
@@ -102,4 +105,49 @@ TEST_CASE("render cli: one golden frame with its quality figures, forward beatin
   r = run_process(sim + " render --scene step --set scene.scale=0.2 --frame 100000");
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("--frame 100000"));
+}
+
+namespace {
+// The stats.csv cells of the columns not named in `drop`, row by row.
+std::vector<std::vector<std::string>> csv_without(const std::string& csv, const std::vector<std::string>& drop) {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<bool> keep;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells, kept;
+    std::istringstream l(line);
+    for (std::string c; std::getline(l, c, ',');) cells.push_back(c);
+    if (keep.empty())
+      for (const auto& c : cells) keep.push_back(std::find(drop.begin(), drop.end(), c) == drop.end());
+    for (std::size_t k = 0; k < cells.size() && k < keep.size(); ++k)
+      if (keep[k]) kept.push_back(cells[k]);
+    rows.push_back(kept);
+  }
+  return rows;
+}
+}  // namespace
+
+// The image detail counts a frame from its render (every region rendered whole before allocation)
+// where the counts detail warps each primitive to count it: every timing and host figure is the
+// same; only the image's own columns are the image detail's alone. Split allocation on small
+// regions, so cut regions' quadrants render too; at `at` the sample processors' loads as well.
+TEST_CASE("run cli: the image detail's timing and host columns are the counts detail's", "[run][cli][detail]") {
+  TempDir dir;
+  const std::string town = " --set scene.name=town --set scene.scale=0.1 --set output.resolution=200x136 --set nodes=8"
+                           " --set region.width=64 --set region.height=64 --set host.allocation=split --set sim.frames=3"
+                           " --set sim.trace=false --no-truth";
+  for (const char* fidelity : {"lt", "at"}) {
+    const auto counts = dir.path / (std::string(fidelity) + "-counts"), image = dir.path / (std::string(fidelity) + "-image");
+    const std::string run = sim + " run" + town + " --set sim.fidelity=" + fidelity;
+    REQUIRE(run_process(run + " --set sim.detail=counts -o " + counts.string()).exit_code == 0);
+    REQUIRE(run_process(run + " --set sim.detail=image -o " + image.string()).exit_code == 0);
+    INFO(fidelity);
+    const auto a = csv_without(slurp(counts / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction"});
+    const auto b = csv_without(slurp(image / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction"});
+    REQUIRE(a.size() == 4);
+    CHECK(a.front().size() == 25);  // 28 columns less the three of the image
+    CHECK(a == b);
+    CHECK(std::filesystem::exists(image / "frames/0002.png"));
+    CHECK_FALSE(std::filesystem::exists(counts / "frames"));
+  }
 }
