@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "testbench/cli/frame_writer.hpp"
+
 namespace we::cli {
 
 MemoryEstimate estimate_run_memory(const config::Config& cfg, const scenes::Scene& scene,
@@ -34,8 +36,11 @@ MemoryEstimate estimate_run_memory(const config::Config& cfg, const scenes::Scen
   const double regions = std::ceil(out.width / rw) * std::ceil(out.height / rh);
   const double ss = static_cast<double>(cfg.integer("warpbuffer.supersampling"));
   m.warpbuffers = std::min(static_cast<double>(cfg.integer("nodes")), regions) * rw * rh * ss * ss * 8.0;
-  // Colour (12 B), holes (1 B), PNG (3 B), EXR (6 B), and the truth's colour and depth (16 B).
-  m.frames = static_cast<double>(out.width) * out.height * (22.0 + (truth ? 16.0 : 0.0));
+  // Colour (12 B) and holes (1 B) of two frames (the one simulated and the one planned ahead),
+  // the writer's copies of the colour (FrameWriter::kQueued waiting and one being written), PNG
+  // (3 B) and EXR (6 B), and the truth's colour and depth (16 B).
+  m.frames = static_cast<double>(out.width) * out.height *
+             (2 * 13.0 + 12.0 * static_cast<double>(FrameWriter::kQueued + 1) + 9.0 + (truth ? 16.0 : 0.0));
   return m;
 }
 
