@@ -96,12 +96,11 @@ void FrameRenderer::work() {
   ibrw::TileRasterizer raster(kp_);
   ibrw::Warpbuffer wb;
   ibrw::RegionReconstructor recon(kp_);
-  std::vector<std::uint32_t> landed;
   while (!stop_) {
     const std::size_t j = next_++;
     if (j >= pieces_.size()) return;
     try {
-      render(j, raster, wb, recon, landed);
+      render(j, raster, wb, recon);
     } catch (...) {
       stop_ = true;
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -116,24 +115,43 @@ void FrameRenderer::work() {
   }
 }
 
+namespace {
+
+// Whether any of the last warped tile's own samples (valid, in `mask`) lands in the screen's
+// locations [x0, x1) x [y0, y1): TileRasterizer::landed_regions' test for one region, stopping at
+// the first sample that lands (c.x >= x0 is int(c.x) >= x0 for the non-negative x0).
+bool lands_in(const ibrw::TileRasterizer& raster, const ibrw::DepthImage& ref, const ibrw::TileCoord& tile,
+              const std::uint8_t* mask, int x0, int y0, int x1, int y1) {
+  const int ni = std::max(0, std::min(tile.size, ref.width() - tile.i0));
+  const int nj = std::max(0, std::min(tile.size, ref.height() - tile.j0));
+  for (int b = 0; b < nj; ++b)
+    for (int a = 0; a < ni; ++a) {
+      if (mask && !mask[b * tile.size + a]) continue;
+      const ibrw::TileRasterizer::Corner& c = raster.corner(a, b);
+      if (c.valid && c.x >= x0 && c.x < x1 && c.y >= y0 && c.y < y1) return true;
+    }
+  return false;
+}
+
+}  // namespace
+
 void FrameRenderer::render(std::size_t piece, ibrw::TileRasterizer& raster, ibrw::Warpbuffer& wb,
-                           ibrw::RegionReconstructor& recon, std::vector<std::uint32_t>& landed) {
+                           ibrw::RegionReconstructor& recon) {
   const Piece& pc = pieces_[piece];
   const FrameLayouts::Place at = layouts_.place(pc.region, pc.quadrant);
   // The first pass counts each entry from its own warp: the primitive's subsamples, and whether a
   // sample of its own lands in this region.
   std::vector<EntryCounts>* counts = counts_ && piece < whole_ ? &(*counts_)[piece] : nullptr;
+  // The region's own locations, clipped to the screen (where landed_regions counts a sample).
+  const int columns = (grid_.width + grid_.region_width - 1) / grid_.region_width;
+  const int x0 = pc.region.value % columns * grid_.region_width, y0 = pc.region.value / columns * grid_.region_height;
+  const int x1 = std::min(grid_.width, x0 + grid_.region_width), y1 = std::min(grid_.height, y0 + grid_.region_height);
   at.layout.prepare(wb, at.rx, at.ry);
   for (std::size_t k = 0; k < pc.primitives.size(); ++k) {
     const Primitive& p = frame_->primitives[pc.primitives[k]];
     const ibrw::DepthImage& ref = *frame_->images.at(p.image);
-    const ibrw::WarpTransform& w = frame_->transforms.at(p.image);
-    if (counts) {
-      const ibrw::TileWarpCounts c = raster.warp(ref, p.tile, w, p.mask, grid_, landed);
-      (*counts)[k] = {c.subsamples, std::binary_search(landed.begin(), landed.end(), static_cast<std::uint32_t>(pc.region.value))};
-    } else {
-      raster.warp(ref, p.tile, w, p.mask);
-    }
+    const ibrw::TileWarpCounts c = raster.warp(ref, p.tile, frame_->transforms.at(p.image), p.mask);
+    if (counts) (*counts)[k] = {c.subsamples, lands_in(raster, ref, p.tile, p.mask, x0, y0, x1, y1)};
     raster.rasterize(wb);
     if (observer_) observer_->tile(piece, k, raster, at);
   }

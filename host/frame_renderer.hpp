@@ -99,8 +99,7 @@ class FrameRenderer final : public BinRenderer {
   // Pieces [next_, pieces_.size()) to the observer and the flags; the pass begins.
   void begin_pass();
   void work();
-  void render(std::size_t piece, ibrw::TileRasterizer& raster, ibrw::Warpbuffer& wb, ibrw::RegionReconstructor& recon,
-              std::vector<std::uint32_t>& landed);
+  void render(std::size_t piece, ibrw::TileRasterizer& raster, ibrw::Warpbuffer& wb, ibrw::RegionReconstructor& recon);
 
   const config::Config& cfg_;
   ibrw::KernelParams kp_;
