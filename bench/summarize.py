@@ -62,7 +62,8 @@ def stat(runs, name, key):
 
 # --- Whole runs. -------------------------------------------------------------------------------------
 
-CASES = ["startup"] + [f"{f}-{d}" for f in ("analytic", "lt", "at") for d in ("predicted", "counts", "image")] + [
+STARTUPS = {"predicted": "startup", "counts": "startup-counts", "image": "startup-image"}  # 1-frame runs by detail
+CASES = list(STARTUPS.values()) + [f"{f}-{d}" for f in ("analytic", "lt", "at") for d in ("predicted", "counts", "image")] + [
     "long-lt-image", "hdtv-lt-image"]
 runs = {}
 for name in CASES:
@@ -89,11 +90,13 @@ for name in CASES:
         "mean_n": summ.get("mean_n"),
         "mean_selected_tiles": summ.get("mean_selected_tiles"),
     }
-startup = runs.get("startup", {}).get("wall_time_s")
 for name, r in runs.items():
-    # The work beyond the fixed start-up (opening the scene, loading the cell's images), a frame.
-    if name != "startup" and startup is not None:
-        r["beyond_startup_s_per_frame"] = max(r["wall_time_s"] - startup, 0.0) / r["frames"]
+    # A frame beyond the start-up: (the run - the 1-frame run of its detail at VGA) / (frames - 1), so
+    # opening the scene and loading the cell's images (pixels too at counts and image) are left out,
+    # as the golden renderer's loading and preparing are.
+    first = runs.get(STARTUPS.get(r["detail"], ""), {}).get("wall_time_s")
+    if name not in STARTUPS.values() and not name.startswith("hdtv") and first is not None and r["frames"] > 1:
+        r["beyond_startup_s_per_frame"] = max(r["wall_time_s"] - first, 0.0) / (r["frames"] - 1)
 
 # --- Figures and targets. ----------------------------------------------------------------------------
 
@@ -328,18 +331,19 @@ if peer_mode:
 md.append("## Whole runs (warpengine-sim run)")
 md.append("")
 md.append("Wall time from the run's manifest.json (wall_time_s), a frame = wall time / summary.json frames; "
-          "beyond start-up subtracts the 1-frame analytic + predicted run's wall time (opening the scene, "
-          "loading the cell's images) first. Peak memory: the process's maximum resident set.")
+          "a frame beyond start-up = (wall time - the 1-frame run's of the same detail: startup, startup-counts, "
+          "startup-image) / (frames - 1), so opening the scene and loading the cell's images (at counts and image "
+          "their pixels too) are left out. Peak memory: the process's maximum resident set.")
 md.append("")
 md.append("| case | frames | wall (s) | s a frame | s a frame beyond start-up | peak (MiB) | sustained fps (paper) "
           "| sustained fps (modeled) | mean overlap | mean n |")
 md.append("|---|---|---|---|---|---|---|---|---|---|")
 for name, r in runs.items():
     md.append(f"| {name} | {r['frames']} | {fmt(r['wall_time_s'])} | {fmt(r['wall_s_per_frame'])} | "
-              f"{fmt(r.get('beyond_startup_s_per_frame')) if name != 'startup' else '-'} | {fmt(r['peak_rss_MiB'])} | "
+              f"{fmt(r['beyond_startup_s_per_frame']) if 'beyond_startup_s_per_frame' in r else '-'} | {fmt(r['peak_rss_MiB'])} | "
               f"{fmt(r['sustained_fps_paper'])} | {fmt(r['sustained_fps_modeled'])} | {fmt(r['mean_overlap'])} | "
               f"{fmt(r['mean_n'])} |")
-missing = [c for c in CASES[:10] if c not in runs]
+missing = [c for c in CASES[:12] if c not in runs]
 if missing:
     md.append("")
     md.append("Missing (failed or not run): " + ", ".join(missing))
