@@ -1,8 +1,9 @@
 # Scenes: EXR depth images, scene files, generators, ground truth. No SystemC here.
 find_package(OpenEXR 3 REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(ZLIB REQUIRED)  # PNG deflate (stb_impl.cpp)
 
 we_library(we_scenes
   SOURCES atomic_file.cpp depth_image_io.cpp mesh.cpp texture.cpp raycaster.cpp yaml_reader.cpp scene_file.cpp
           generators.cpp import.cpp scene.cpp stb_impl.cpp
-  DEPS we_ibrw we_config OpenEXR::OpenEXR embree yaml-cpp fmt::fmt)
+  DEPS we_ibrw we_config OpenEXR::OpenEXR embree yaml-cpp fmt::fmt ZLIB::ZLIB)
