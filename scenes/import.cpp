@@ -147,8 +147,8 @@ Mesh read_ply(const std::string& path) {
     } else if (word == "element") {
       PlyElement e;
       long long count = -1;
-      ls >> e.name >> count;
-      if (count < 0) throw bad("element: expected a name and a count");
+      // A count past long long (found by fuzzing) fails the stream and reads as its maximum.
+      if (!(ls >> e.name >> count) || count < 0) throw bad("element: expected a name and a count");
       e.count = static_cast<std::size_t>(count);
       elements.push_back(e);
     } else if (word == "property") {
@@ -193,6 +193,9 @@ Mesh read_ply(const std::string& path) {
     if (vertex && (px < 0 || py < 0 || pz < 0)) throw SceneError(fmt::format("{}: element vertex has no x, y and z", path));
     if (face && fi < 0) throw SceneError(fmt::format("{}: element face has no vertex_indices", path));
     const bool colored = vertex && cr >= 0 && cg >= 0 && cb >= 0;
+    // An element without properties holds no bytes, whatever its count (found by fuzzing: a count
+    // of 2^63 - 1 spun here).
+    if (e.props.empty()) continue;
     std::vector<double> row(e.props.size());
     std::vector<long> idx;
     for (std::size_t r = 0; r < e.count; ++r) {
