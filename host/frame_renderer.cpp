@@ -115,26 +115,6 @@ void FrameRenderer::work() {
   }
 }
 
-namespace {
-
-// Whether any of the last warped tile's own samples (valid, in `mask`) lands in the screen's
-// locations [x0, x1) x [y0, y1): TileRasterizer::landed_regions' test for one region, stopping at
-// the first sample that lands (c.x >= x0 is int(c.x) >= x0 for the non-negative x0).
-bool lands_in(const ibrw::TileRasterizer& raster, const ibrw::DepthImage& ref, const ibrw::TileCoord& tile,
-              const std::uint8_t* mask, int x0, int y0, int x1, int y1) {
-  const int ni = std::max(0, std::min(tile.size, ref.width() - tile.i0));
-  const int nj = std::max(0, std::min(tile.size, ref.height() - tile.j0));
-  for (int b = 0; b < nj; ++b)
-    for (int a = 0; a < ni; ++a) {
-      if (mask && !mask[b * tile.size + a]) continue;
-      const ibrw::TileRasterizer::Corner& c = raster.corner(a, b);
-      if (c.valid && c.x >= x0 && c.x < x1 && c.y >= y0 && c.y < y1) return true;
-    }
-  return false;
-}
-
-}  // namespace
-
 void FrameRenderer::render(std::size_t piece, ibrw::TileRasterizer& raster, ibrw::Warpbuffer& wb,
                            ibrw::RegionReconstructor& recon) {
   const Piece& pc = pieces_[piece];
@@ -151,7 +131,7 @@ void FrameRenderer::render(std::size_t piece, ibrw::TileRasterizer& raster, ibrw
     const Primitive& p = frame_->primitives[pc.primitives[k]];
     const ibrw::DepthImage& ref = *frame_->images.at(p.image);
     const ibrw::TileWarpCounts c = raster.warp(ref, p.tile, frame_->transforms.at(p.image), p.mask);
-    if (counts) (*counts)[k] = {c.subsamples, lands_in(raster, ref, p.tile, p.mask, x0, y0, x1, y1)};
+    if (counts) (*counts)[k] = {c.subsamples, raster.lands_in(ref, p.tile, p.mask, x0, y0, x1, y1)};
     raster.rasterize(wb);
     if (observer_) observer_->tile(piece, k, raster, at);
   }

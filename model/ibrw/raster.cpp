@@ -191,6 +191,21 @@ TileWarpCounts TileRasterizer::count(const DepthImage& ref, const TileCoord& til
   return landed_regions(count(ref, tile, w, mask), ref, tile, mask, grid, regions);
 }
 
+bool TileRasterizer::lands_in(const DepthImage& ref, const TileCoord& tile, const std::uint8_t* mask, int x0,
+                              int y0, int x1, int y1) const {
+  const int ni = std::max(0, std::min(tile.size, ref.width() - tile.i0));
+  const int nj = std::max(0, std::min(tile.size, ref.height() - tile.j0));
+  // x >= x0 is int(x) >= x0 for x0 >= 0, as LandedRegionCollector places a sample.
+  for (int b = 0; b < nj; ++b)
+    for (int a = 0; a < ni; ++a) {
+      const std::size_t k = std::size_t(b) * stride_ + a;
+      if ((!mask || mask[b * tile.size + a]) && fp_.valid[k] && fp_.x[k] >= x0 && fp_.x[k] < x1 && fp_.y[k] >= y0 &&
+          fp_.y[k] < y1)
+        return true;
+    }
+  return false;
+}
+
 void TileRasterizer::rasterize_reference(Warpbuffer& wb) const { rasterize<Warpbuffer>(wb); }
 
 void TileRasterizer::queue_record(std::size_t k00, int code, int nu, int nv) {

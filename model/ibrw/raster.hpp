@@ -132,6 +132,11 @@ class TileRasterizer {
                        const std::uint8_t* mask = nullptr);
   TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                        const std::uint8_t* mask, const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
+  // Whether any of the last warped tile's own samples (valid, in `mask`) lands in the locations
+  // [x0, x1) x [y0, y1), x0, y0 >= 0: the landed-regions test for one region, stopping at the first
+  // sample that lands (the image detail asks it of each bin entry's render warp).
+  bool lands_in(const DepthImage& ref, const TileCoord& tile, const std::uint8_t* mask, int x0, int y0, int x1,
+                int y1) const;
 
   // Which warp (footprint, quad decision and quad setup) warp() and count() run: nullptr for the
   // best SIMD target (the default), one of simd_targets() by name, or "reference" for the scalar
