@@ -40,12 +40,16 @@ ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_c
 }
 
 std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::Scene& scene) {
-  std::vector<ibrw::Camera> cameras;
-  for (const auto& c : scene.path_cameras(cfg.text("scene.path"), cfg.real("output.rate")))
-    cameras.push_back(output_camera(cfg, c));
-  if (const auto limit = static_cast<std::size_t>(cfg.integer("sim.frames")); limit > 0 && cameras.size() > limit)
-    cameras.resize(limit);
+  std::vector<ibrw::Camera> cameras = scene.path_cameras(cfg.text("scene.path"), cfg.real("output.rate"),
+                                                        static_cast<std::size_t>(cfg.integer("sim.frames")));
+  for (auto& c : cameras) c = output_camera(cfg, c);
   return cameras;
+}
+
+std::size_t output_frames(const config::Config& cfg, const scenes::Scene& scene) {
+  const std::size_t all = scene.path_frames(cfg.text("scene.path"), cfg.real("output.rate"));
+  const auto limit = static_cast<std::size_t>(cfg.integer("sim.frames"));
+  return limit > 0 ? std::min(all, limit) : all;
 }
 
 HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)

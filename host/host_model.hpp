@@ -37,6 +37,8 @@ ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_c
 
 // The desired cameras of the config's scene.path at output.rate, cut to sim.frames (0: all).
 std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::Scene& scene);
+// How many output_path makes, counted without making them.
+std::size_t output_frames(const config::Config& cfg, const scenes::Scene& scene);
 
 // A selected tile or tile segment: what a bin entry points to.
 struct Primitive {

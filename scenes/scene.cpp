@@ -301,15 +301,23 @@ const CameraPath& Scene::path(const std::string& name) const {
                                names.empty() ? "(the scene has no paths)" : names));
 }
 
-std::vector<ibrw::Camera> Scene::path_cameras(const std::string& name, double rate_hz) const {
-  return scenes::path_cameras(desc_, path(name), rate_hz);
+std::vector<ibrw::Camera> Scene::path_cameras(const std::string& name, double rate_hz, std::size_t max_frames) const {
+  return scenes::path_cameras(desc_, path(name), rate_hz, max_frames);
+}
+
+std::size_t Scene::path_frames(const std::string& name, double rate_hz) const {
+  return scenes::path_frames(path(name), rate_hz);
 }
 
 std::vector<std::size_t> Scene::cells_visited(const std::string& name, double rate_hz) const {
+  // Pose by pose: a long path's cameras are never held at once.
+  const CameraPath& p = path(name);
   std::vector<std::size_t> cells;
-  for (const auto& cam : path_cameras(name, rate_hz))
-    if (const auto c = cell_of(cam.center()); c && std::find(cells.begin(), cells.end(), *c) == cells.end())
-      cells.push_back(*c);
+  for (std::size_t k = 0, n = scenes::path_frames(p, rate_hz); k < n; ++k) {
+    glm::dvec3 eye, target;
+    p.pose(static_cast<double>(k) / rate_hz, eye, target);
+    if (const auto c = cell_of(eye); c && std::find(cells.begin(), cells.end(), *c) == cells.end()) cells.push_back(*c);
+  }
   return cells;
 }
 

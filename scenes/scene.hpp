@@ -90,7 +90,9 @@ class Scene {
   std::vector<std::size_t> images_for(const glm::dvec3& eye) const;
 
   const CameraPath& path(const std::string& name) const;  // throws SceneError naming the paths
-  std::vector<ibrw::Camera> path_cameras(const std::string& name, double rate_hz = 30) const;
+  // The path's first `max_frames` cameras (0: all); path_frames counts them all without making them.
+  std::vector<ibrw::Camera> path_cameras(const std::string& name, double rate_hz = 30, std::size_t max_frames = 0) const;
+  std::size_t path_frames(const std::string& name, double rate_hz = 30) const;
   // The cells the path's frames are in, in order of first visit.
   std::vector<std::size_t> cells_visited(const std::string& name, double rate_hz = 30) const;
 

@@ -64,11 +64,23 @@ void CameraPath::pose(double t, glm::dvec3& eye_out, glm::dvec3& target_out) con
   target_out = glm::mix(a.target, b.target, s);
 }
 
-std::vector<ibrw::Camera> path_cameras(const SceneDesc& scene, const CameraPath& path, double rate_hz) {
-  std::vector<ibrw::Camera> frames;
+std::size_t path_frames(const CameraPath& path, double rate_hz) {
+  constexpr double kMost = 1e12;
   // A small tolerance so that a 2 s path at 30 Hz has 61 frames despite rounding.
-  const auto n = static_cast<long>(std::floor(path.duration() * rate_hz + 1e-9));
-  for (long k = 0; k <= n; ++k) {
+  const double n = std::floor(path.duration() * rate_hz + 1e-9) + 1;
+  if (!(n <= kMost))
+    throw SceneError(fmt::format("path '{}': lasts {:g} s, {:g} frames at {:g} Hz; expected at most {:g} frames "
+                                 "(keyframe times are in seconds)", path.name, path.duration(), n, rate_hz, kMost));
+  return static_cast<std::size_t>(n);
+}
+
+std::vector<ibrw::Camera> path_cameras(const SceneDesc& scene, const CameraPath& path, double rate_hz,
+                                       std::size_t max_frames) {
+  std::size_t n = path_frames(path, rate_hz);
+  if (max_frames > 0) n = std::min(n, max_frames);
+  std::vector<ibrw::Camera> frames;
+  frames.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
     glm::dvec3 eye, target;
     path.pose(static_cast<double>(k) / rate_hz, eye, target);
     frames.push_back(scene.output_camera(eye, target));

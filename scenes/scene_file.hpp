@@ -88,6 +88,11 @@ SceneDesc parse_scene_yaml(const std::string& text, const std::string& origin, c
 std::string to_yaml(const SceneDesc& scene, const std::string& base_dir);
 
 // Frames of a path at `rate_hz` (the first at t = 0, the last at or before its end).
-std::vector<ibrw::Camera> path_cameras(const SceneDesc& scene, const CameraPath& path, double rate_hz = 30);
+// Frames of the path at `rate_hz` (both ends included). Throws SceneError for a path too long to
+// count (past 10^12 frames: keyframe times of 1e300 s), so no caller sizes anything by it.
+std::size_t path_frames(const CameraPath& path, double rate_hz);
+// The first `max_frames` of the path's cameras (0: all): only the frames asked for are made.
+std::vector<ibrw::Camera> path_cameras(const SceneDesc& scene, const CameraPath& path, double rate_hz = 30,
+                                       std::size_t max_frames = 0);
 
 }  // namespace we::scenes

@@ -21,7 +21,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from weexp import paper  # noqa: E402
+from weexp import paper, results  # noqa: E402
 
 FIDELITIES = ["analytic", "lt", "at"]
 DETAILS = ["predicted", "counts", "image"]
@@ -495,6 +495,11 @@ def main(argv):
             print(f"report: error: {d}: expected a sweep result folder (with results.sqlite)", file=sys.stderr)
             return 2
     stab = a.stability if a.stability is not None else sorted(glob.glob(os.path.join(root, "build", "*", "stability")))
+    try:
+        a.out = results.check_output(a.out, "REPORT.md", "report folder")
+    except results.OutputRefused as e:
+        print(f"report: error: {e}", file=sys.stderr)
+        return 2
     os.makedirs(a.out, exist_ok=True)
     rep = Report(load(folders), a.out)
     rep.efficiency()

@@ -16,6 +16,36 @@ import yaml
 RUN_FILES = ("summary.json", "stats.csv", "config.yaml", "manifest.json")
 
 
+class OutputRefused(Exception):
+    """An --out that holds what this program did not write, or cannot be a folder."""
+
+
+def check_output(out, marker, what):
+    """Refuses, before any work, an --out that is not free, empty, or an earlier `what` folder:
+    one that holds `marker` (a file only that folder has). Returns the folder's absolute path."""
+    if not out:
+        raise OutputRefused("--out '': expected a folder path")
+    path = os.path.abspath(out)
+    shown = path.encode("unicode_escape").decode("ascii")
+    if os.path.islink(path) and not os.path.exists(path):
+        raise OutputRefused(f"--out {shown}: is a dangling symlink")
+    if os.path.lexists(path) and not os.path.isdir(path):
+        raise OutputRefused(f"--out {shown}: is not a folder; refusing to write into it")
+    if os.path.isdir(path):
+        home = os.path.expanduser("~")
+        if os.path.realpath(path) in (os.path.realpath(home), os.path.realpath(os.sep)):
+            raise OutputRefused(f"--out {shown}: is the home or root folder; expected a folder of its own")
+        if os.listdir(path) and not os.path.isfile(os.path.join(path, marker)):
+            raise OutputRefused(f"--out {shown}: is a folder that is not a {what} (no {marker} in it); "
+                                "refusing to write into it: choose a new path")
+    parent = os.path.dirname(path)
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent):
+        raise OutputRefused(f"--out {shown}: its parent {parent} is not a folder")
+    return path
+
+
 def finished(run_dir):
     return all(os.path.isfile(os.path.join(run_dir, f)) for f in RUN_FILES)
 

@@ -200,7 +200,8 @@ def main(argv):
         if not os.path.isfile(a.sweep):
             raise SweepError(f"{a.sweep}: sweep file: expected an existing file")
         sweep = Sweep(a.sweep, config_keys(a.sim), a.set)
-        out = a.out or os.path.join(os.environ.get("WE_ROOT", "."), "results", sweep.name)
+        out = results.check_output(a.out or os.path.join(os.environ.get("WE_ROOT", "."), "results", sweep.name),
+                                   "points.json", "sweep's result folder")
         for sub in ("runs", "logs"):
             os.makedirs(os.path.join(out, sub), exist_ok=True)
         write_points(out, sweep, a.sim)
@@ -214,13 +215,11 @@ def main(argv):
             print(f"sweep: merged {n} run folders; {len(sweep.points) - missing}/{len(sweep.points)} points finished; "
                   f"results: {os.path.join(out, 'results.csv')}")
             return 0
-    except SweepError as e:
+    except (SweepError, results.OutputRefused) as e:
         print(f"sweep: error: {e}", file=sys.stderr)
         return 2
-    # Runs killed earlier leave staging folders; their points run again.
-    for name in os.listdir(os.path.join(out, "runs")):
-        if ".partial-" in name or ".old-" in name:
-            shutil.rmtree(os.path.join(out, "runs", name), ignore_errors=True)
+    # A killed run's staging folder is removed by the next run into runs/ once its process is gone
+    # (never here: a Slurm array's other tasks may be running into the same folder).
     todo = [p for p in sweep.points if not results.finished(os.path.join(out, "runs", p.id))]
     skipped = len(sweep.points) - len(todo)
     print(f"sweep: {sweep.name}: {len(sweep.points)} points, {skipped} finished already, {len(todo)} to run, "

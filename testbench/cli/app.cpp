@@ -4,13 +4,16 @@
 #include <algorithm>
 #include <csignal>
 #include <signal.h>
+#include <unistd.h>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 
 #include <fmt/format.h>
 
 #include "host/host_model.hpp"
 #include "testbench/cli/build_info.hpp"
+#include "testbench/cli/run_folder.hpp"
 
 namespace we::cli {
 
@@ -29,19 +32,43 @@ void add_config_options(CLI::App& cmd, ConfigOptions& opts) {
 
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
-extern "C" void on_sigint(int) { g_interrupted = 1; }
+volatile std::sig_atomic_t g_graceful = 0;  // an InterruptScope lives
+
+void say(const char* s) { [[maybe_unused]] const auto n = ::write(2, s, std::strlen(s)); }
+
+// SIGTERM (what Slurm sends at a time-out), SIGHUP, and SIGINT outside an InterruptScope or a
+// second time: the staging folder is removed (async-signal-safe), then the signal's default action
+// ends the process. A first SIGINT inside a scope only asks the work to stop.
+extern "C" void on_signal(int sig) {
+  if (sig == SIGINT && g_graceful && !g_interrupted) {
+    g_interrupted = 1;
+    return;
+  }
+  if (const char* target = remove_staging_in_signal_handler()) {
+    say(sig == SIGTERM ? "\nwarpengine-sim: terminated (SIGTERM): " : sig == SIGHUP ? "\nwarpengine-sim: hung up (SIGHUP): "
+                                                                                    : "\nwarpengine-sim: interrupted again (SIGINT): ");
+    say(target);
+    say(" not written, its temporary folder removed\n");
+  }
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sa.sa_flags = SA_RESTART;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
+}
 }  // namespace
 
 InterruptScope::InterruptScope() {
   g_interrupted = 0;
-  struct sigaction sa {};
-  sa.sa_handler = on_sigint;
-  sa.sa_flags = SA_RESETHAND;  // the second SIGINT takes the default action
-  sigemptyset(&sa.sa_mask);
-  ::sigaction(SIGINT, &sa, nullptr);
+  g_graceful = 1;
 }
 
-InterruptScope::~InterruptScope() { std::signal(SIGINT, SIG_DFL); }
+InterruptScope::~InterruptScope() { g_graceful = 0; }
 
 bool interrupted() { return g_interrupted != 0; }
 
@@ -71,10 +98,11 @@ int run(int argc, char** argv) {
                                                 b.build_type));
   add_config_commands(app);
   add_cost_command(app, argc, argv);
-  add_scene_commands(app);
+  add_scene_commands(app, argc, argv);
   add_run_command(app, argc, argv);
   add_host_command(app, argc, argv);
   add_render_command(app, argc, argv);
+  install_signal_handlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

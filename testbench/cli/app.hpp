@@ -23,7 +23,7 @@ class Interrupted : public std::runtime_error {
 };
 
 // While one lives, the first SIGINT only asks the work to stop at its next check (interrupted());
-// a second ends the process at once, as if no handler were there.
+// a second, like SIGTERM and SIGHUP at any time, removes the staging folder and ends the process.
 class InterruptScope {
  public:
   InterruptScope();
@@ -49,7 +49,7 @@ std::string command_line(int argc, char** argv);
 
 void add_config_commands(CLI::App& app);
 void add_cost_command(CLI::App& app, int argc, char** argv);
-void add_scene_commands(CLI::App& app);
+void add_scene_commands(CLI::App& app, int argc, char** argv);
 void add_run_command(CLI::App& app, int argc, char** argv);
 void add_host_command(CLI::App& app, int argc, char** argv);
 void add_render_command(CLI::App& app, int argc, char** argv);

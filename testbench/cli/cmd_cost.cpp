@@ -1,6 +1,7 @@
 // `warpengine-sim cost`: the paper's closed forms evaluated for a config, printed and optionally saved.
 #include <chrono>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -24,19 +25,20 @@ void add_cost_command(CLI::App& app, int argc, char** argv) {
   cmd->add_option("--tiles", opts->tiles, "tiles a frame for the frame-rate rows (the paper's OC HDTV Eurotown: 22000)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", opts->json, "print JSON instead of the tables");
-  cmd->add_option("-o,--out", opts->out, "also write cost.json, cost.txt, config.yaml and manifest.json here");
-  cmd->callback([opts, argc, argv] {
+  const auto* out = cmd->add_option("-o,--out", opts->out, "also write cost.json, cost.txt, config.yaml and manifest.json here");
+  cmd->callback([opts, out, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
+    std::optional<RunFolder> folder;
+    if (out->count()) folder.emplace(opts->out);  // given, even empty (then refused)
     const config::Config cfg = opts->config.resolve();
     const auto report = analytic::cost_report(cfg, opts->tiles);
     const std::string text = analytic::to_text(report);
     const std::string json = analytic::to_json(report);
     fmt::print("{}", opts->json ? json : text);
-    if (opts->out.empty()) return;
-    RunFolder folder(opts->out);
-    folder.write("cost.txt", text);
-    folder.write("cost.json", json);
-    fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(folder, cfg, command_line(argc, argv), start).string());
+    if (!folder) return;
+    folder->write("cost.txt", text);
+    folder->write("cost.json", json);
+    fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(*folder, cfg, command_line(argc, argv), start).string());
   });
 }
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -34,9 +35,11 @@ void add_host_command(CLI::App& app, int argc, char** argv) {
                                          "(section 3.1) and communication table (appendix 1) for each selection mode");
   add_config_options(*cmd, opts->config);
   cmd->add_option("--modes", opts->modes, "selection modes to compare")->delimiter(',')->capture_default_str();
-  cmd->add_option("-o,--out", opts->out, "also write host.csv (a row a frame and mode), config.yaml, manifest.json here");
-  cmd->callback([opts, argc, argv] {
+  const auto* out = cmd->add_option("-o,--out", opts->out, "also write host.csv (a row a frame and mode), config.yaml, manifest.json here");
+  cmd->callback([opts, out, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
+    std::optional<RunFolder> folder;
+    if (out->count()) folder.emplace(opts->out);  // given, even empty (then refused)
     const config::Config base = opts->config.resolve();
     for (const auto& m : opts->modes) {
       config::Config probe = base;
@@ -93,11 +96,10 @@ void add_host_command(CLI::App& app, int argc, char** argv) {
       text += fmt::format("  {:<8} {:>10.0f} {:>10.0f} {:>11.0f} {:>11.0f}\n", f.mode, f.host_mean, f.host_max, f.peer_mean,
                           f.peer_max);
     fmt::print("{}", text);
-    if (opts->out.empty()) return;
-    RunFolder folder(opts->out);
-    folder.write("host.txt", text);
-    folder.write("host.csv", csv);
-    fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(folder, base, command_line(argc, argv), start).string());
+    if (!folder) return;
+    folder->write("host.txt", text);
+    folder->write("host.csv", csv);
+    fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(*folder, base, command_line(argc, argv), start).string());
   });
 }
 

@@ -37,6 +37,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
       ->capture_default_str();
   cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
+    RunFolder folder(opts->out);
     ConfigOptions co = opts->config;
     if (!opts->scene.empty()) co.sets.insert(co.sets.begin(), "scene.name=" + opts->scene);
     if (!opts->path.empty()) co.sets.insert(co.sets.begin(), "scene.path=" + opts->path);
@@ -73,7 +74,6 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     const int ss = static_cast<int>(cfg.integer("warpbuffer.supersampling"));
     const ibrw::DepthImage truth = scene.ground_truth(camera, ss);
 
-    RunFolder folder(opts->out);
     scenes::write_color_image(folder.path("render.exr").string(), camera, r.image);
     scenes::write_png(folder.path("render.png").string(), r.image);
     scenes::write_png(folder.path("truth.png").string(), truth.color);

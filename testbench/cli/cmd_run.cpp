@@ -187,8 +187,10 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
   cmd->add_flag("--no-truth", opts->no_truth, "skip the ground-truth comparison of rendered frames");
   cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
+    RunFolder folder(opts->out);
     const config::Config asked = opts->config.resolve();
     const scenes::Scene scene = open_scene(asked);
+    refuse_if_too_big(estimate_path_memory(asked, host::output_frames(asked, scene)), available_memory());
     const std::vector<ibrw::Camera> cameras = host::output_path(asked, scene);
     refuse_if_too_big(estimate_run_memory(asked, scene, cameras, !opts->no_truth), available_memory());
     // sim.fidelity auto: calibrate, then run at the choice; config.yaml keeps `auto`, the manifest the choice.
@@ -203,7 +205,6 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     }
 
     const InterruptScope sigint;
-    RunFolder folder(opts->out);
     PathSource source(cfg, scene, cameras, folder, !opts->no_truth);
     const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
     const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include <fmt/format.h>
@@ -122,7 +123,7 @@ void info(const scenes::Scene& s) {
 
 }  // namespace
 
-void add_scene_commands(CLI::App& app) {
+void add_scene_commands(CLI::App& app, int argc, char** argv) {
   auto* scene = app.add_subcommand("scene", "built-in scenes and scene files: list, inspect, generate, ground truth");
   scene->require_subcommand(1);
 
@@ -151,9 +152,12 @@ void add_scene_commands(CLI::App& app) {
   add_scene_options(*gen_cmd, gen->scene);
   gen_cmd->add_option("-p,--path", gen->path, "the path whose cells to generate (default typ)");
   gen_cmd->add_flag("--all", gen->all, "every image of the scene, not only a path's");
-  gen_cmd->add_option("-o,--out", gen->out, "also write a self-contained scene folder: scene.yaml and images/*.exr");
+  const auto* gen_out = gen_cmd->add_option("-o,--out", gen->out, "also write a self-contained scene folder: scene.yaml and images/*.exr");
   gen_cmd->add_flag("--previews", gen->previews, "with --out, a PNG preview beside each image");
-  gen_cmd->callback([gen] {
+  gen_cmd->callback([gen, gen_out, argc, argv] {
+    const auto start = std::chrono::steady_clock::now();
+    std::optional<RunFolder> folder;
+    if (gen_out->count()) folder.emplace(gen->out);  // given, even empty (then refused)
     const auto s = gen->scene.open();
     std::vector<std::size_t> wanted;
     if (gen->all) {
@@ -165,21 +169,20 @@ void add_scene_commands(CLI::App& app) {
     s.generate(wanted, [&](std::size_t done, std::size_t total) { progress(done, total); });
     const double secs = progress.seconds();
     fmt::print("{}: {} images ready in {:.1f} s, cached in {}\n", s.name(), wanted.size(), secs, scenes::scene_cache_dir().string());
-    if (gen->out.empty()) return;
-    RunFolder folder(gen->out);
+    if (!folder) return;
     scenes::SceneDesc d = s.desc();
-    const std::string base = folder.path("scene.yaml").parent_path().string();
+    const std::string base = folder->path("scene.yaml").parent_path().string();
     for (auto i : wanted) {
       auto& spec = d.images[i];
-      const std::string file = folder.path("images/" + spec.name + ".exr").string();
+      const std::string file = folder->path("images/" + spec.name + ".exr").string();
       const auto img = s.image(i);
       scenes::write_depth_image(file, *img);
-      if (gen->previews) scenes::write_png(folder.path("images/" + spec.name + ".png").string(), img->color);
+      if (gen->previews) scenes::write_png(folder->path("images/" + spec.name + ".png").string(), img->color);
       spec.file = file;
     }
-    folder.write("scene.yaml", scenes::to_yaml(d, base));
+    folder->write("scene.yaml", scenes::to_yaml(d, base));
     // Image files are written relative to the folder, so the scene reads the same once it is moved.
-    fmt::print(stderr, "warpengine-sim: wrote {}\n", folder.commit().string());
+    fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(*folder, command_line(argc, argv), start).string());
   });
 
   struct TruthOptions {
@@ -202,7 +205,9 @@ void add_scene_commands(CLI::App& app) {
   truth_cmd->add_option("--eye", truth->eye, "a camera at X,Y,Z instead of a path's frame (with --target)");
   truth_cmd->add_option("--target", truth->target, "the point the --eye camera looks at, X,Y,Z");
   truth_cmd->add_option("-o,--out", truth->out, "output folder (truth.exr, truth.png, or frames/)")->required();
-  truth_cmd->callback([truth] {
+  truth_cmd->callback([truth, argc, argv] {
+    const auto start = std::chrono::steady_clock::now();
+    RunFolder folder(truth->out);
     const auto s = truth->scene.open();
     std::vector<ibrw::Camera> cams;
     if (!truth->eye.empty() || !truth->target.empty()) {
@@ -220,7 +225,6 @@ void add_scene_commands(CLI::App& app) {
         cams.push_back(frames[truth->frame]);
       }
     }
-    RunFolder folder(truth->out);
     Progress progress(fmt::format("ground truth of {}", s.name()));
     for (std::size_t k = 0; k < cams.size(); ++k) {
       const auto img = s.ground_truth(cams[k], truth->samples);
@@ -229,7 +233,7 @@ void add_scene_commands(CLI::App& app) {
       scenes::write_png(folder.path(stem + ".png").string(), img.color);
       progress(k + 1, cams.size());
     }
-    fmt::print(stderr, "warpengine-sim: wrote {}\n", folder.commit().string());
+    fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(folder, command_line(argc, argv), start).string());
   });
 }
 

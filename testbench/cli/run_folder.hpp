@@ -1,19 +1,39 @@
 // A run's output folder, written atomically: everything goes into a staging folder beside the
 // target, which replaces the target only when the run completes. An interrupted or failed run
-// leaves the earlier folder untouched and no half-written results.
+// leaves the earlier folder untouched and no half-written results. Only a path that is free or
+// holds an earlier output folder of this program (its manifest.json says so) is ever replaced.
 #pragma once
 
 #include <chrono>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "model/config/config.hpp"
 
 namespace we::cli {
 
+// An -o that would destroy what this program did not write, or cannot be written at all.
+class OutputRefused : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The folder `out` names, made absolute, a symlink to an earlier output folder followed. Throws
+// OutputRefused, one line naming the path and why, for anything else that stands there (a file,
+// a device, a FIFO, a dangling symlink, a non-empty folder without our manifest, the home folder,
+// a folder holding the current one) and for an empty path or a parent that is not a folder.
+std::filesystem::path checked_output(const std::string& out);
+
+// True when `dir` is an output folder this program wrote (its manifest.json names the program).
+bool is_our_output(const std::filesystem::path& dir);
+
 class RunFolder {
  public:
-  explicit RunFolder(std::filesystem::path target);
+  // Checks the target (checked_output), removes staging folders of runs into the same parent
+  // that were killed (their process is gone), and creates this run's staging folder: call it
+  // before any work, so a refused or unwritable -o costs nothing.
+  explicit RunFolder(const std::string& out);
   ~RunFolder();  // removes the staging folder unless committed
   RunFolder(const RunFolder&) = delete;
   RunFolder& operator=(const RunFolder&) = delete;
@@ -24,7 +44,9 @@ class RunFolder {
   // Writes `content` to a file of the staging folder.
   void write(const std::string& relative, const std::string& content) const;
 
-  // Puts the staging folder in the target's place. Returns the target.
+  // Puts the staging folder in the target's place (manifest.json must be written: it is what
+  // marks the folder ours), the earlier folder there checked again and swapped out atomically.
+  // Returns the target.
   const std::filesystem::path& commit();
 
   const std::filesystem::path& target() const { return target_; }
@@ -35,13 +57,20 @@ class RunFolder {
   bool committed_ = false;
 };
 
+// Removes the staging folder of the RunFolder alive, if any, with async-signal-safe calls only,
+// and returns its target (or nullptr): for a signal handler that ends the process.
+const char* remove_staging_in_signal_handler();
+
 // The manifest beside every result: program, version, git revision, SystemC, compiler, command
 // line, start time (UTC) and wall time in seconds, as JSON. `extra` holds more fields, each a
 // `  "key": value,\n` line (what `sim.fidelity: auto` chose).
 std::string manifest_json(const std::string& command_line, double wall_time_s, const std::string& extra = {});
 
-// Writes config.yaml (the resolved config) and manifest.json (wall time from `start`) into the
-// folder, and commits it. Returns the target.
+// Writes manifest.json (wall time from `start`) into the folder, and commits it. Returns the target.
+const std::filesystem::path& finish(RunFolder& folder, const std::string& command_line,
+                                    std::chrono::steady_clock::time_point start, const std::string& manifest_extra = {});
+
+// The same, with config.yaml (the resolved config) written first.
 const std::filesystem::path& finish(RunFolder& folder, const config::Config& cfg, const std::string& command_line,
                                     std::chrono::steady_clock::time_point start, const std::string& manifest_extra = {});
 

@@ -2,13 +2,19 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
+#include <csignal>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -52,6 +58,78 @@ struct TempDir {
     path = ::mkdtemp(tmpl);
   }
   ~TempDir() { std::filesystem::remove_all(path); }
+};
+
+// The files of a run folder that must not change between equal runs: all but config.yaml (it
+// names the --set that differ) and manifest.json (wall time, command line), with the VCD's date
+// left out.
+inline std::map<std::string, std::string> results_of(const std::filesystem::path& run) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(run)) {
+    if (!e.is_regular_file()) continue;
+    const std::string rel = std::filesystem::relative(e.path(), run).string();
+    if (rel == "config.yaml" || rel == "manifest.json") continue;
+    std::string bytes = slurp(e.path());
+    if (rel == "trace.vcd") {
+      const auto d = bytes.find("$date"), end = bytes.find("$end", d);
+      if (d != std::string::npos && end != std::string::npos) bytes.erase(d, end - d);
+    }
+    out[rel] = bytes;
+  }
+  return out;
+}
+
+// A command started in the background (split at spaces, none of ours quotes one), its stderr
+// going to a file, so a test can wait for what it prints and send it signals.
+struct Spawned {
+  pid_t pid = -1;
+  std::filesystem::path err_file;
+
+  Spawned(const std::string& command, std::filesystem::path err) : err_file(std::move(err)) {
+    std::istringstream in(command);
+    std::vector<std::string> words;
+    for (std::string w; in >> w;) words.push_back(w);
+    pid = ::fork();
+    if (pid != 0) return;
+    const int fd = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(fd, 2);
+    ::dup2(null, 1);
+    ::dup2(null, 0);
+    std::vector<char*> argv;
+    for (auto& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ~Spawned() {
+    if (pid > 0) {
+      ::kill(pid, SIGKILL);
+      wait();
+    }
+  }
+
+  std::string err() const { return slurp(err_file); }
+
+  // Waits (at most `seconds`) until stderr holds `text`.
+  bool wait_for(const std::string& text, int seconds = 120) const {
+    const auto start = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - start < std::chrono::seconds(seconds)) {
+      if (err().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  }
+
+  void signal(int sig) const { ::kill(pid, sig); }
+
+  // Waits for the process to end; returns its wait status.
+  int wait() {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    pid = -1;
+    return status;
+  }
 };
 
 }  // namespace we::test

@@ -1,10 +1,11 @@
 # Reliability (issue 9): the bad-input corpus, fuzz-found regressions, determinism, interruption
 # and memory refusal; all but the regressions run the real executable as a user runs it.
 we_test(test_reliability
-  SOURCES test_bad_input.cpp test_run_reliability.cpp test_fuzz_regressions.cpp ${PROJECT_SOURCE_DIR}/testbench/fuzz/targets.cpp
+  SOURCES test_bad_input.cpp test_run_reliability.cpp test_outputs.cpp test_fuzz_regressions.cpp ${PROJECT_SOURCE_DIR}/testbench/fuzz/targets.cpp
   DEPS we_scenes we_config)
 target_compile_definitions(test_reliability PRIVATE WE_SIM_EXE="$<TARGET_FILE:warpengine-sim>"
-                                                    WE_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
+                                                    WE_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus"
+                                                    WE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_reliability warpengine-sim)
 
 # scripts/lib.sh and cmake/SystemCCache.cmake (and CMakePresets.json) agree on SystemC's key.

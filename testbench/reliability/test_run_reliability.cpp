@@ -7,6 +7,7 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -22,36 +23,7 @@ using namespace we::test;
 namespace fs = std::filesystem;
 
 namespace {
-
 const std::string sim = WE_SIM_EXE;
-
-// The files of a run folder that must not change between equal runs: all but config.yaml (it
-// names the --set that differ) and manifest.json (wall time, command line), with the VCD's date
-// left out.
-std::map<std::string, std::string> results_of(const fs::path& run) {
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(run)) {
-    if (!e.is_regular_file()) continue;
-    const std::string rel = fs::relative(e.path(), run).string();
-    if (rel == "config.yaml" || rel == "manifest.json") continue;
-    std::string bytes = slurp(e.path());
-    if (rel == "trace.vcd") {
-      const auto d = bytes.find("$date"), end = bytes.find("$end", d);
-      if (d != std::string::npos && end != std::string::npos) bytes.erase(d, end - d);
-    }
-    out[rel] = bytes;
-  }
-  return out;
-}
-
-// The command line split at spaces (none of ours quotes one).
-std::vector<std::string> words(const std::string& s) {
-  std::istringstream in(s);
-  std::vector<std::string> w;
-  for (std::string x; in >> x;) w.push_back(x);
-  return w;
-}
-
 }  // namespace
 
 TEST_CASE("determinism: twice, and at 1 and 2 worker threads, every result is the same byte for byte",
@@ -97,33 +69,12 @@ TEST_CASE("interrupt: SIGINT keeps the earlier run folder, removes the temporary
   REQUIRE(earlier.count("stats.csv") == 1);
 
   // A long path (the town's, hundreds of frames) into the same folder, interrupted once it shows progress.
-  const auto err_file = dir.path / "err.txt";
-  const auto argv_words = words(sim + " run --set scene.name=town --set scene.scale=0.03 --set output.resolution=160x108"
-                                      " --set sim.trace=false --no-truth -o " + out.string());
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    const int fd = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int null = ::open("/dev/null", O_RDWR);
-    ::dup2(fd, 2);
-    ::dup2(null, 1);
-    ::dup2(null, 0);
-    std::vector<char*> argv;
-    for (const auto& w : argv_words) argv.push_back(const_cast<char*>(w.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  const auto start = std::chrono::steady_clock::now();
-  bool progressed = false;
-  while (!progressed && std::chrono::steady_clock::now() - start < std::chrono::seconds(120)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    progressed = slurp(err_file).find(": frame ") != std::string::npos;
-  }
-  ::kill(pid, progressed ? SIGINT : SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  const std::string err = slurp(err_file);
+  Spawned run(sim + " run --set scene.name=town --set scene.scale=0.03 --set output.resolution=160x108"
+                    " --set sim.trace=false --no-truth -o " + out.string(), dir.path / "err.txt");
+  const bool progressed = run.wait_for(": frame ");
+  run.signal(progressed ? SIGINT : SIGKILL);
+  const int status = run.wait();
+  const std::string err = run.err();
   INFO(err);
   REQUIRE(progressed);
   REQUIRE(WIFEXITED(status));
@@ -149,6 +100,53 @@ TEST_CASE("memory: a run bigger than the machine is refused with the estimate be
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
   CHECK_THAT(r.err, Catch::Contains("the run needs about ") && Catch::Contains("warpbuffers 34.4 GB") &&
-                        Catch::Contains("(MemAvailable)"));
+                        Catch::Contains(" GB is available ("));
   CHECK(fs::is_empty(dir.path));
+}
+
+TEST_CASE("memory: a run that fits the machine but not the process's address-space limit is refused naming RLIMIT_AS",
+          "[reliability][memory]") {
+  TempDir dir;
+  // About 4.4 GB (a 2.1 GB warpbuffer, 1.5 GB of frames, the images): under the free memory, over 2 GB.
+  const auto r = run_process("ulimit -v 2000000 && " + sim + " run --set output.resolution=4096x4096 --set region.width=4096"
+                             " --set region.height=4096 --set warpbuffer.supersampling=4 --set nodes=1 --set sim.frames=1"
+                             " -o " + (dir.path / "run").string());
+  INFO(r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Catch::Contains("the run needs about 4.") && Catch::Contains("is available (RLIMIT_AS)"));
+  CHECK(fs::is_empty(dir.path));
+}
+
+TEST_CASE("paths: a keyframe a billion seconds away makes only the frames simulated, and one past counting is refused",
+          "[reliability][paths]") {
+  TempDir dir;
+  const auto scene = [&](const std::string& t) {
+    const auto p = dir.path / ("far_" + std::to_string(t.size()) + ".yaml");
+    std::ofstream(p) << "name: far\ngenerator: {name: box, scale: 0.1}\npaths:\n  - name: typ\n    keyframes:\n"
+                        "      - {t: 0 s, eye: [0, -3, 0.5], target: [0, 0, 0.5]}\n"
+                        "      - {t: " << t << " s, eye: [0, -2, 0.5], target: [0, 0, 0.5]}\n";
+    return p.string();
+  };
+  const std::string run = sim + " run --set output.resolution=160x108 --set sim.trace=false --no-truth --set scene.name=";
+  // 3e10 frames in all, two simulated: the run makes two cameras, not 3e10 (it runs in a 4 GB address space).
+  const auto two = run_process("ulimit -v 4000000 && " + run + scene("1e9") + " --set sim.frames=2 -o " +
+                               (dir.path / "two").string());
+  INFO(two.err);
+  REQUIRE(two.exit_code == 0);
+  CHECK(lines(slurp(dir.path / "two" / "stats.csv")) == 3);  // the header and two frames
+  // Every frame of it: refused up front by the memory estimate of the path itself.
+  const auto all = run_process(run + scene("1e9") + " -o " + (dir.path / "all").string());
+  INFO(all.err);
+  CHECK(all.exit_code == 2);
+  CHECK(lines(all.err) == 1);
+  CHECK_THAT(all.err, Catch::Contains("the run needs about ") && Catch::Contains("path "));
+  // A path too long to count its frames is refused, not run as 0 frames.
+  const auto far = run_process(run + scene("1e300") + " --set sim.frames=2 -o " + (dir.path / "far").string());
+  INFO(far.err);
+  CHECK(far.exit_code == 2);
+  CHECK(lines(far.err) == 1);
+  CHECK_THAT(far.err, Catch::Contains("path 'typ': lasts 1e+300 s") && Catch::Contains("expected at most 1e+12 frames"));
+  CHECK_FALSE(fs::exists(dir.path / "far"));
+  CHECK_FALSE(fs::exists(dir.path / "all"));
 }
