@@ -16,24 +16,24 @@ namespace {
 class StaticInterleaved final : public Allocator {
  public:
   const char* name() const override { return "static"; }
-  std::vector<NodeId> allocate(const AllocationInput& in) override {
-    std::vector<NodeId> out(in.region_cycles.size());
-    for (std::size_t r = 0; r < out.size(); ++r) out[r] = NodeId(static_cast<int>(r % in.nodes));
+  std::vector<contract::NodeId> allocate(const AllocationInput& in) override {
+    std::vector<contract::NodeId> out(in.region_cycles.size());
+    for (std::size_t r = 0; r < out.size(); ++r) out[r] = contract::NodeId(static_cast<int>(r % in.nodes));
     return out;
   }
 };
 
 // The hottest remaining piece to the least busy node, ties to the lowest index; returns the
 // busiest node's load.
-double greedy_assign(const std::vector<double>& cycles, int nodes, std::vector<NodeId>& out) {
+double greedy_assign(const std::vector<double>& cycles, int nodes, std::vector<contract::NodeId>& out) {
   std::vector<std::size_t> order(cycles.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cycles[a] > cycles[b]; });
   std::vector<double> load(static_cast<std::size_t>(nodes), 0.0);
-  out.assign(order.size(), NodeId(0));
+  out.assign(order.size(), contract::NodeId(0));
   for (std::size_t r : order) {
     const auto n = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
-    out[r] = NodeId(static_cast<int>(n));
+    out[r] = contract::NodeId(static_cast<int>(n));
     load[n] += cycles[r];
   }
   return load.empty() ? 0.0 : *std::max_element(load.begin(), load.end());
@@ -43,8 +43,8 @@ double greedy_assign(const std::vector<double>& cycles, int nodes, std::vector<N
 class Greedy final : public Allocator {
  public:
   const char* name() const override { return "greedy"; }
-  std::vector<NodeId> allocate(const AllocationInput& in) override {
-    std::vector<NodeId> out;
+  std::vector<contract::NodeId> allocate(const AllocationInput& in) override {
+    std::vector<contract::NodeId> out;
     greedy_assign(in.region_cycles, in.nodes, out);
     return out;
   }
@@ -57,8 +57,8 @@ class Greedy final : public Allocator {
 class Split final : public Allocator {
  public:
   const char* name() const override { return "split"; }
-  std::vector<NodeId> allocate(const AllocationInput& in) override {
-    std::vector<NodeId> first(in.region_cycles.size());
+  std::vector<contract::NodeId> allocate(const AllocationInput& in) override {
+    std::vector<contract::NodeId> first(in.region_cycles.size());
     for (const WorkUnit& u : allocate_units(in))
       if (u.quadrant <= 0) first[static_cast<std::size_t>(u.region.value)] = u.node;
     return first;
@@ -69,16 +69,16 @@ class Split final : public Allocator {
     auto pieces = [&] {
       std::vector<WorkUnit> units;
       for (std::size_t r = 0; r < regions; ++r) {
-        if (!cut[r]) units.push_back({RegionId(static_cast<int>(r)), -1, NodeId(0), in.region_cycles[r]});
+        if (!cut[r]) units.push_back({contract::RegionId(static_cast<int>(r)), -1, contract::NodeId(0), in.region_cycles[r]});
         else
-          for (int q = 0; q < 4; ++q) units.push_back({RegionId(static_cast<int>(r)), q, NodeId(0), in.quadrant_cycles[r][static_cast<std::size_t>(q)]});
+          for (int q = 0; q < 4; ++q) units.push_back({contract::RegionId(static_cast<int>(r)), q, contract::NodeId(0), in.quadrant_cycles[r][static_cast<std::size_t>(q)]});
       }
       return units;
     };
     auto assign = [&](std::vector<WorkUnit>& units) {
       std::vector<double> cycles;
       for (const auto& u : units) cycles.push_back(u.cycles);
-      std::vector<NodeId> node;
+      std::vector<contract::NodeId> node;
       const double peak = greedy_assign(cycles, in.nodes, node);
       for (std::size_t k = 0; k < units.size(); ++k) units[k].node = node[k];
       return peak;
@@ -114,10 +114,10 @@ class QuasiStatic final : public Allocator {
  public:
   explicit QuasiStatic(double bound) : bound_(bound) {}
   const char* name() const override { return "quasi_static"; }
-  std::vector<NodeId> allocate(const AllocationInput& in) override {
-    std::vector<NodeId> out = in.previous.size() == in.region_cycles.size() ? in.previous : StaticInterleaved().allocate(in);
+  std::vector<contract::NodeId> allocate(const AllocationInput& in) override {
+    std::vector<contract::NodeId> out = in.previous.size() == in.region_cycles.size() ? in.previous : StaticInterleaved().allocate(in);
     for (auto& n : out)
-      if (n.value >= in.nodes) n = NodeId(n.value % in.nodes);  // the node count changed
+      if (n.value >= in.nodes) n = contract::NodeId(n.value % in.nodes);  // the node count changed
     for (std::size_t moves = 0; moves < in.region_cycles.size(); ++moves) {
       const auto load = node_loads(in.region_cycles, out, in.nodes);
       const auto hi = static_cast<int>(std::max_element(load.begin(), load.end()) - load.begin());
@@ -133,7 +133,7 @@ class QuasiStatic final : public Allocator {
         if (g < best_gap) best_gap = g, best = r;
       }
       if (best == out.size()) break;
-      out[best] = NodeId(lo);
+      out[best] = contract::NodeId(lo);
     }
     return out;
   }
@@ -145,26 +145,26 @@ class QuasiStatic final : public Allocator {
 }  // namespace
 
 std::vector<WorkUnit> Allocator::allocate_units(const AllocationInput& in) {
-  const std::vector<NodeId> node = allocate(in);
+  const std::vector<contract::NodeId> node = allocate(in);
   std::vector<WorkUnit> units;
-  for (std::size_t r = 0; r < node.size(); ++r) units.push_back({RegionId(static_cast<int>(r)), -1, node[r], in.region_cycles[r]});
+  for (std::size_t r = 0; r < node.size(); ++r) units.push_back({contract::RegionId(static_cast<int>(r)), -1, node[r], in.region_cycles[r]});
   return units;
 }
 
 double predicted_imbalance(const std::vector<WorkUnit>& units, int nodes) {
   std::vector<double> cycles;
-  std::vector<NodeId> node;
+  std::vector<contract::NodeId> node;
   for (const auto& u : units) cycles.push_back(u.cycles), node.push_back(u.node);
   return predicted_imbalance(cycles, node, nodes);
 }
 
-std::vector<double> node_loads(const std::vector<double>& region_cycles, const std::vector<NodeId>& node_of, int nodes) {
+std::vector<double> node_loads(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of, int nodes) {
   std::vector<double> load(static_cast<std::size_t>(nodes), 0.0);
   for (std::size_t r = 0; r < region_cycles.size(); ++r) load[static_cast<std::size_t>(node_of[r].value)] += region_cycles[r];
   return load;
 }
 
-double predicted_imbalance(const std::vector<double>& region_cycles, const std::vector<NodeId>& node_of, int nodes) {
+double predicted_imbalance(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of, int nodes) {
   const auto load = node_loads(region_cycles, node_of, nodes);
   const double hi = *std::max_element(load.begin(), load.end());
   const double lo = *std::min_element(load.begin(), load.end());

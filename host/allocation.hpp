@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "host/ids.hpp"
+#include "model/contract/ids.hpp"
 #include "model/config/config.hpp"
 
 namespace we::host {
@@ -16,7 +16,7 @@ namespace we::host {
 // last frame's assignment (empty on the first frame).
 struct AllocationInput {
   std::vector<double> region_cycles;
-  std::vector<NodeId> previous;
+  std::vector<contract::NodeId> previous;
   int nodes = 1;
   // Each region's cycles were it cut into quadrants (top-left, top-right, bottom-left, bottom-right;
   // a tile meeting two quadrants counts in both): what `split` may do; empty when not given.
@@ -25,9 +25,9 @@ struct AllocationInput {
 
 // What one node renders as one piece: a whole region (quadrant -1) or one quadrant of it.
 struct WorkUnit {
-  RegionId region;
+  contract::RegionId region;
   int quadrant = -1;
-  NodeId node;
+  contract::NodeId node;
   double cycles = 0;
 };
 
@@ -36,7 +36,7 @@ class Allocator {
   virtual ~Allocator() = default;
   virtual const char* name() const = 0;
   // The node of every region (for a policy that splits: of each region's first piece).
-  virtual std::vector<NodeId> allocate(const AllocationInput& in) = 0;
+  virtual std::vector<contract::NodeId> allocate(const AllocationInput& in) = 0;
   // The frame's pieces, every region once whole or as its four quadrants, in region order. All but
   // `split` render every region whole on its allocate() node.
   virtual std::vector<WorkUnit> allocate_units(const AllocationInput& in);
@@ -47,9 +47,9 @@ std::unique_ptr<Allocator> make_allocator(const std::string& name, const config:
 
 // Predicted busiest / least busy node, by cycles (nodes with nothing count as 0: then +inf,
 // unless every node is idle, then 1).
-double predicted_imbalance(const std::vector<double>& region_cycles, const std::vector<NodeId>& node_of, int nodes);
+double predicted_imbalance(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of, int nodes);
 
-std::vector<double> node_loads(const std::vector<double>& region_cycles, const std::vector<NodeId>& node_of, int nodes);
+std::vector<double> node_loads(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of, int nodes);
 
 // The same for pieces.
 double predicted_imbalance(const std::vector<WorkUnit>& units, int nodes);

@@ -14,7 +14,7 @@ FrameLayouts::FrameLayouts(const config::Config& cfg, const ibrw::Camera& camera
   quadrants = ibrw::RegionLayout::of(camera.width(), camera.height(), kp, w / 2, h / 2);
 }
 
-FrameLayouts::Place FrameLayouts::place(RegionId region, int quadrant) const {
+FrameLayouts::Place FrameLayouts::place(contract::RegionId region, int quadrant) const {
   const int rx = region.value % whole.columns(), ry = region.value / whole.columns(), q = quadrant;
   if (q < 0) return {whole, rx, ry};
   return {quadrants, 2 * rx + q % 2, 2 * ry + q / 2};
@@ -57,7 +57,7 @@ void FrameRenderer::render_bins(const HostFrame& frame, const Bins& bins, std::v
   out.assign(bins.tiles.size(), {});
   for (std::size_t r = 0; r < bins.tiles.size(); ++r) {
     out[r].resize(bins.tiles[r].size());
-    pieces_.push_back({RegionId(static_cast<int>(r)), -1, bins.tiles[r]});
+    pieces_.push_back({contract::RegionId(static_cast<int>(r)), -1, bins.tiles[r]});
   }
   whole_ = pieces_.size();
   counts_ = &out;
@@ -71,19 +71,19 @@ void FrameRenderer::render_bins(const HostFrame& frame, const Bins& bins, std::v
 void FrameRenderer::start(const HostFrame& frame) {
   set_frame(frame);
   std::size_t most = 0;
-  for (const NodeJob& n : frame.job.nodes) most = std::max(most, n.regions.size());
+  for (const contract::NodeJob& n : frame.job.nodes) most = std::max(most, n.regions.size());
   const std::size_t first = pieces_.size();
   for (std::size_t i = 0; i < most; ++i)
-    for (const NodeJob& n : frame.job.nodes)
+    for (const contract::NodeJob& n : frame.job.nodes)
       if (i < n.regions.size()) {
-        const RegionJob& job = n.regions[i];
+        const contract::RegionJob& job = n.regions[i];
         if (job.quadrant < 0 && whole_ > 0) {
           index_.emplace(&job, static_cast<std::size_t>(job.region.value));  // rendered by the first pass
           continue;
         }
         index_.emplace(&job, pieces_.size());
         Piece p{job.region, job.quadrant, {}};
-        for (const TileJob& t : job.tiles) p.primitives.push_back(t.primitive);
+        for (const contract::TileJob& t : job.tiles) p.primitives.push_back(t.primitive);
         pieces_.push_back(std::move(p));
       }
   next_ = first;

@@ -42,8 +42,8 @@ struct FrameLayouts {
     int rx, ry;
   };
   // The layout and region coordinates region `region` (quadrant -1: whole) renders into.
-  Place place(RegionId region, int quadrant) const;
-  Place place(const RegionJob& job) const { return place(job.region, job.quadrant); }
+  Place place(contract::RegionId region, int quadrant) const;
+  Place place(const contract::RegionJob& job) const { return place(job.region, job.quadrant); }
 
   ibrw::RegionLayout whole, quadrants;
 };
@@ -79,7 +79,7 @@ class FrameRenderer final : public BinRenderer {
   // done. Returns at once.
   void start(const HostFrame& frame);
   // The piece one of the frame's region jobs is rendered as (after start).
-  std::size_t index(const RegionJob& job) const { return index_.at(&job); }
+  std::size_t index(const contract::RegionJob& job) const { return index_.at(&job); }
   // Blocks until piece `piece` is rendered (or a worker failed: finish() says how).
   void wait(std::size_t piece) const;
   // Joins the workers; rethrows the first error a worker met. The image is complete after it.
@@ -91,7 +91,7 @@ class FrameRenderer final : public BinRenderer {
 
  private:
   struct Piece {
-    RegionId region;
+    contract::RegionId region;
     int quadrant;                          // -1: the whole region
     std::vector<std::uint32_t> primitives;  // in bin order
   };
@@ -111,7 +111,7 @@ class FrameRenderer final : public BinRenderer {
   std::vector<Piece> pieces_;  // the first pass's regions (piece r: region r), then the second's jobs
   std::size_t whole_ = 0;      // pieces the first pass rendered
   std::vector<std::vector<EntryCounts>>* counts_ = nullptr;  // the first pass's results, during it
-  std::unordered_map<const RegionJob*, std::size_t> index_;
+  std::unordered_map<const contract::RegionJob*, std::size_t> index_;
   ibrw::Image image_;
   std::vector<std::uint8_t> holes_;
   std::vector<std::int64_t> piece_holes_;  // each piece's hole pixels; the frame's jobs' summed when all are in

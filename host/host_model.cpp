@@ -425,14 +425,14 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     }
   }
   const std::vector<WorkUnit> units = allocator_->allocate_units(in);
-  previous_.assign(static_cast<std::size_t>(grid_.regions()), NodeId(0));
+  previous_.assign(static_cast<std::size_t>(grid_.regions()), contract::NodeId(0));
   for (const WorkUnit& u : units)
     if (u.quadrant <= 0) previous_[static_cast<std::size_t>(u.region.value)] = u.node;
   fig.predicted_imbalance = predicted_imbalance(units, nodes_);
 
   // 6. The directory: each node's distinct tiles, in the order its regions first use them.
   hf.job.nodes.resize(static_cast<std::size_t>(nodes_));
-  std::vector<std::vector<TileId>> needs(static_cast<std::size_t>(nodes_));
+  std::vector<std::vector<contract::TileId>> needs(static_cast<std::size_t>(nodes_));
   // Whether node n already needs tile t: bit n of the tile's `words` words.
   const std::size_t words = (static_cast<std::size_t>(nodes_) + 63) / 64;
   std::vector<std::uint64_t>& seen = seen_;
@@ -442,13 +442,13 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     const auto n = static_cast<std::size_t>(u.node.value);
     const int fine = u.quadrant < 0 ? -1 : quadrant_of(u.region.value, u.quadrant);
     if (u.quadrant >= 0 && fine < 0) continue;  // a quadrant past the screen's edge
-    RegionJob rj{u.region, {}, u.quadrant};
+    contract::RegionJob rj{u.region, {}, u.quadrant};
     for (std::uint32_t pi : u.quadrant < 0 ? bins.tiles[static_cast<std::size_t>(u.region.value)]
                                            : quadrant_bins.tiles[static_cast<std::size_t>(fine)]) {
       const Primitive& p = hf.primitives[pi];
-      const TileId id{p.image, std::uint16_t(p.tile.i0 / kp_.tile_size), std::uint16_t(p.tile.j0 / kp_.tile_size), 0};
+      const contract::TileId id{p.image, std::uint16_t(p.tile.i0 / kp_.tile_size), std::uint16_t(p.tile.j0 / kp_.tile_size), 0};
       // Segments travel and are cached as their whole tile: the engine waits for the tile.
-      rj.tiles.push_back(TileJob{id, pi, static_cast<std::uint32_t>(p.samples), static_cast<std::uint32_t>(p.subsamples)});
+      rj.tiles.push_back(contract::TileJob{id, pi, static_cast<std::uint32_t>(p.samples), static_cast<std::uint32_t>(p.subsamples)});
       std::uint64_t& bit = seen[tile_of[pi] * words + n / 64];
       if (!((bit >> (n % 64)) & 1)) bit |= std::uint64_t{1} << (n % 64), needs[n].push_back(id);
     }
@@ -462,8 +462,8 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
 
   // 7. The job's deliveries: what does not come from the node's own cache.
   for (int n = 0; n < nodes_; ++n)
-    for (const TileDelivery& d : traffic.by_node[static_cast<std::size_t>(n)])
-      if (d.source != TileSource::cache) hf.job.nodes[static_cast<std::size_t>(n)].deliveries.push_back(d);
+    for (const contract::TileDelivery& d : traffic.by_node[static_cast<std::size_t>(n)])
+      if (d.source != contract::TileSource::cache) hf.job.nodes[static_cast<std::size_t>(n)].deliveries.push_back(d);
   return hf;
 }
 

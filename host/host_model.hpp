@@ -13,7 +13,7 @@
 
 #include "host/allocation.hpp"
 #include "host/region_grid.hpp"
-#include "host/stream.hpp"
+#include "model/contract/frame_job.hpp"
 #include "host/tile_cache_directory.hpp"
 #include "host/tile_records.hpp"
 #include "host/tile_selection.hpp"
@@ -65,7 +65,7 @@ struct HostFigures {
 };
 
 struct HostFrame {
-  FrameJob job;
+  contract::FrameJob job;
   HostFigures figures;
   ibrw::Camera camera;
   std::vector<Primitive> primitives;                                 // the frame's selection
@@ -152,7 +152,7 @@ class HostModel {
   double predicted_n_;
   std::unique_ptr<Allocator> allocator_;
   std::optional<RegionGrid> quadrants_;  // the half-size grid whose regions are quadrants (split)
-  std::vector<NodeId> previous_;
+  std::vector<contract::NodeId> previous_;
   TileCacheDirectory directory_;
   std::map<std::uint32_t, ImageTiles> tiles_;
   // plan()'s scratch, kept across frames so that its large buffers are not allocated (and their

@@ -22,7 +22,7 @@ RegionGrid RegionGrid::from_config(const config::Config& cfg) {
                     static_cast<int>(cfg.integer("region.height")) * ss);
 }
 
-RegionRect RegionGrid::rect(RegionId r) const {
+RegionRect RegionGrid::rect(contract::RegionId r) const {
   const int c = r.value % cols_, row = r.value / cols_;
   return {c * region_w_, row * region_h_, std::min(width_, (c + 1) * region_w_), std::min(height_, (row + 1) * region_h_)};
 }
@@ -36,7 +36,7 @@ Bins bin_tiles(const RegionGrid& grid, const std::vector<ScreenBox>& boxes) {
   bins.tiles.resize(static_cast<std::size_t>(grid.regions()));
   for (std::uint32_t i = 0; i < boxes.size(); ++i) {
     std::size_t hits = 0;
-    grid.for_each_overlapped(boxes[i], [&](RegionId r) {
+    grid.for_each_overlapped(boxes[i], [&](contract::RegionId r) {
       bins.tiles[static_cast<std::size_t>(r.value)].push_back(i);
       ++hits;
     });

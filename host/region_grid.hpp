@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "host/ids.hpp"
+#include "model/contract/ids.hpp"
 #include "model/config/config.hpp"
 
 namespace we::host {
@@ -38,7 +38,7 @@ class RegionGrid {
   int regions() const { return cols_ * rows_; }
   int region_width() const { return region_w_; }
   int region_height() const { return region_h_; }
-  RegionRect rect(RegionId r) const;
+  RegionRect rect(contract::RegionId r) const;
 
   // Calls f(RegionId) for every region the box overlaps, after clipping it to the screen.
   template <typename F>
@@ -69,7 +69,7 @@ void RegionGrid::for_each_overlapped(const ScreenBox& b, F&& f) const {
   const int c1 = std::min(cols_ - 1, static_cast<int>(std::ceil(std::min<double>(b.x1, width_)) - 1) / region_w_);
   const int r1 = std::min(rows_ - 1, static_cast<int>(std::ceil(std::min<double>(b.y1, height_)) - 1) / region_h_);
   for (int r = r0; r <= r1; ++r)
-    for (int c = c0; c <= c1; ++c) f(RegionId(r * cols_ + c));
+    for (int c = c0; c <= c1; ++c) f(contract::RegionId(r * cols_ + c));
 }
 
 }  // namespace we::host

@@ -85,13 +85,13 @@ void TileKeyMap::clear() {
 TileCacheDirectory::TileCacheDirectory(int nodes, CachePolicy policy, std::size_t capacity_tiles)
     : nodes_(nodes), policy_(policy), capacity_(capacity_tiles), caches_(static_cast<std::size_t>(nodes)) {}
 
-bool TileCacheDirectory::holds(NodeId n, TileId t) const {
+bool TileCacheDirectory::holds(contract::NodeId n, contract::TileId t) const {
   return caches_[static_cast<std::size_t>(n.value)].find(t.key()) != nullptr;
 }
 
-std::size_t TileCacheDirectory::resident(NodeId n) const { return caches_[static_cast<std::size_t>(n.value)].size(); }
+std::size_t TileCacheDirectory::resident(contract::NodeId n) const { return caches_[static_cast<std::size_t>(n.value)].size(); }
 
-FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<TileId>>& needs) {
+FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<contract::TileId>>& needs) {
   if (static_cast<int>(needs.size()) != nodes_)
     throw std::invalid_argument(fmt::format("tile needs for {} nodes, directory has {}", needs.size(), nodes_));
   FrameTraffic t;
@@ -120,10 +120,10 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<Til
   for (int n = 0; n < nodes_; ++n) {
     auto& out = t.by_node[static_cast<std::size_t>(n)];
     out.reserve(needs[static_cast<std::size_t>(n)].size());
-    for (TileId id : needs[static_cast<std::size_t>(n)]) {
-      TileDelivery d{id, TileSource::host, NodeId()};
-      if (holds(NodeId(n), id)) {
-        d.source = TileSource::cache;
+    for (contract::TileId id : needs[static_cast<std::size_t>(n)]) {
+      contract::TileDelivery d{id, contract::TileSource::host, contract::NodeId()};
+      if (holds(contract::NodeId(n), id)) {
+        d.source = contract::TileSource::cache;
         ++t.cache_hits;
       } else {
         std::uint64_t* h = holders_of(id.key());
@@ -131,11 +131,11 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<Til
         // holder with the smallest (n - holder) mod nodes.
         for (int hops = 1; hops < nodes_; ++hops)
           if (const int k = (n - hops + nodes_) % nodes_; has(h, k)) {
-            d.source = TileSource::peer;
-            d.from = NodeId(k);
+            d.source = contract::TileSource::peer;
+            d.from = contract::NodeId(k);
             break;
           }
-        ++(d.source == TileSource::peer ? t.peer_tiles : t.host_tiles);
+        ++(d.source == contract::TileSource::peer ? t.peer_tiles : t.host_tiles);
         set(h, n);
       }
       out.push_back(d);
@@ -145,7 +145,7 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<Til
   for (int n = 0; n < nodes_; ++n) {
     NodeCache& c = caches_[static_cast<std::size_t>(n)];
     if (policy_ == CachePolicy::drop_unused) c.clear();
-    for (TileId id : needs[static_cast<std::size_t>(n)]) c[id.key()] = ++uses_;
+    for (contract::TileId id : needs[static_cast<std::size_t>(n)]) c[id.key()] = ++uses_;
     if (c.size() > capacity_) {  // the least recently used go
       std::vector<std::pair<std::uint64_t, std::uint64_t>> by_use;  // (last use, key)
       by_use.reserve(c.size());

@@ -8,20 +8,12 @@
 #include <utility>
 #include <vector>
 
-#include "host/ids.hpp"
+#include "model/contract/frame_job.hpp"
 
 namespace we::host {
 
-enum class TileSource : std::uint8_t { cache, peer, host };
-
-struct TileDelivery {
-  TileId tile;
-  TileSource source = TileSource::host;
-  NodeId from;  // the peer that forwards it, for TileSource::peer
-};
-
 struct FrameTraffic {
-  std::vector<std::vector<TileDelivery>> by_node;  // in the order each node needs them
+  std::vector<std::vector<contract::TileDelivery>> by_node;  // in the order each node needs them
   std::size_t host_tiles = 0;  // tiles sent by the host (paper appendix 1: "Host")
   std::size_t peer_tiles = 0;  // tiles forwarded node to node ("Nodes")
   std::size_t cache_hits = 0;
@@ -65,10 +57,10 @@ class TileCacheDirectory {
   // needs[n] lists the distinct tiles node n renders this frame. A tile no cache holds comes from
   // the host once, to the first node (in node order) that needs it; later nodes needing it this
   // frame get it from the nearest upstream holder on the ring.
-  FrameTraffic resolve_frame(const std::vector<std::vector<TileId>>& needs);
+  FrameTraffic resolve_frame(const std::vector<std::vector<contract::TileId>>& needs);
 
-  bool holds(NodeId n, TileId t) const;
-  std::size_t resident(NodeId n) const;
+  bool holds(contract::NodeId n, contract::TileId t) const;
+  std::size_t resident(contract::NodeId n) const;
 
  private:
   // A node's cache: each resident tile's key and when it was last used (a count of uses over all

@@ -1,12 +1,7 @@
-# The WarpEngine model: plain-C++ parts first (no SystemC), then the SystemC modules.
+# The WarpEngine model, floor by floor: the plain-C++ parts (no SystemC), the host-to-engine
+# contract, then the SystemC engine, which depends on those and never on the host.
 add_subdirectory(config)
 add_subdirectory(analytic)
 add_subdirectory(ibrw)
-
-# The SystemC model.
-we_library(we_engine
-  SOURCES interconnect/link_timing.cpp interconnect/link_trace.cpp interconnect/ring.cpp interconnect/agp_link.cpp
-          node/tile_cache.cpp node/warp_array.cpp node/network_interface.cpp node/reconstruction_buffer.cpp
-          node/subsample_spread.cpp node/region_accumulator.cpp
-          node/node.cpp frame_buffer.cpp host_port.cpp warp_engine.cpp engine_stats.cpp analytic_engine.cpp
-  DEPS we_config we_host SystemC::systemc fmt::fmt)
+add_subdirectory(contract)
+add_subdirectory(engine)

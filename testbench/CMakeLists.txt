@@ -12,7 +12,7 @@ we_library(we_cli
   SOURCES cli/app.cpp cli/run_folder.cpp cli/run_memory.cpp cli/cmd_config.cpp cli/cmd_cost.cpp cli/cmd_scene.cpp cli/cmd_run.cpp
           cli/cmd_host.cpp cli/cmd_render.cpp cli/run_stats.cpp cli/fidelity_auto.cpp cli/frame_writer.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
-  DEPS we_config we_analytic we_ibrw we_scenes we_host we_engine CLI11::CLI11 fmt::fmt)
+  DEPS we_config we_analytic we_ibrw we_scenes we_host we_engine we_harness CLI11::CLI11 fmt::fmt)
 add_dependencies(we_cli we_build_info)
 
 add_executable(warpengine-sim main.cpp)
@@ -27,6 +27,7 @@ add_library(we_test_main_systemc STATIC common/catch_sc_main.cpp)
 target_link_libraries(we_test_main_systemc PUBLIC Catch2::Catch2 SystemC::systemc)
 target_include_directories(we_test_main_systemc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
+add_subdirectory(harness)
 add_subdirectory(config)
 add_subdirectory(analytic)
 add_subdirectory(cli)

@@ -13,7 +13,7 @@
 #include "host/frame_renderer.hpp"
 #include "host/host_model.hpp"
 #include "model/ibrw/metrics.hpp"
-#include "model/warp_engine.hpp"
+#include "model/engine/warp_engine.hpp"
 #include "scenes/scene.hpp"
 #include "testbench/cli/app.hpp"
 #include "testbench/cli/fidelity_auto.hpp"
@@ -21,6 +21,7 @@
 #include "testbench/cli/run_folder.hpp"
 #include "testbench/cli/run_memory.hpp"
 #include "testbench/cli/run_stats.hpp"
+#include "testbench/harness/subsample_spreads.hpp"
 
 namespace we::cli {
 namespace {
@@ -33,7 +34,7 @@ namespace {
 // the engine simulates its timing. The host plans the next frame on a thread of its own meanwhile,
 // when it is in the same cell (so memory holds one cell's images): frames are planned in path
 // order either way, so the plans are the same.
-class PathSource final : public host::FrameSource {
+class PathSource final : public contract::FrameSource {
  public:
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
              const RunFolder& folder, bool truth)
@@ -43,14 +44,14 @@ class PathSource final : public host::FrameSource {
     // At `at` the sample processors' loads follow the frame's real subsamples where the detail
     // warps tiles: at the image detail counted as the workers render, at counts warped for it.
     if (cfg.choice("sim.fidelity") == "at") {
-      if (detail_ == "image") rendered_spread_ = std::make_unique<model::RenderedSpread>();
-      if (detail_ == "counts") warped_spread_ = std::make_unique<model::HostFrameSpread>(cfg);
+      if (detail_ == "image") rendered_spread_ = std::make_unique<harness::RenderedSpread>();
+      if (detail_ == "counts") warped_spread_ = std::make_unique<harness::HostFrameSpread>(cfg);
     }
   }
 
   // An error or a SIGINT ends the path early: no more frames, and finish() says why. (An
   // exception must not cross the SystemC kernel, which would turn it into a multi-line report.)
-  const host::FrameJob* next() override {
+  const contract::FrameJob* next() override {
     if (next_ >= cameras_.size() || failure_ || interrupted()) return nullptr;
     try {
       current_.renderer.reset();  // before the frame it renders
@@ -70,7 +71,7 @@ class PathSource final : public host::FrameSource {
     }
   }
 
-  void done(const host::FrameJob& job, double) override {
+  void done(const contract::FrameJob& job, double) override {
     try {
       record(job);
     } catch (...) {
@@ -104,13 +105,13 @@ class PathSource final : public host::FrameSource {
   // counts at `at`.
   struct Planned {
     std::unique_ptr<host::HostFrame> frame;
-    std::unique_ptr<model::RenderedLoads> loads;
+    std::unique_ptr<harness::RenderedLoads> loads;
     std::unique_ptr<host::FrameRenderer> renderer;  // destroyed (its workers joined) before what it uses
   };
   Planned plan(std::size_t k) {
     Planned p;
     if (detail_ == "image") {
-      if (rendered_spread_) p.loads = std::make_unique<model::RenderedLoads>(cfg_);
+      if (rendered_spread_) p.loads = std::make_unique<harness::RenderedLoads>(cfg_);
       p.renderer = std::make_unique<host::FrameRenderer>(cfg_, threads_, p.loads.get());
     }
     p.frame = std::make_unique<host::HostFrame>(
@@ -121,7 +122,7 @@ class PathSource final : public host::FrameSource {
     return scene_.images_for(cameras_[a].center()) == scene_.images_for(cameras_[b].center());
   }
 
-  void record(const host::FrameJob& job) {
+  void record(const contract::FrameJob& job) {
     FrameRecord r;
     r.host = current_.frame->figures;
     if (host::FrameRenderer* renderer = current_.renderer.get()) {
@@ -161,8 +162,8 @@ class PathSource final : public host::FrameSource {
   int threads_;
   std::chrono::steady_clock::time_point start_;
   std::size_t next_ = 0;
-  std::unique_ptr<model::RenderedSpread> rendered_spread_;
-  std::unique_ptr<model::HostFrameSpread> warped_spread_;
+  std::unique_ptr<harness::RenderedSpread> rendered_spread_;
+  std::unique_ptr<harness::HostFrameSpread> warped_spread_;
   FrameWriter writer_;
   Planned current_;  // the frame the engine has
   std::vector<FrameRecord> records_;

@@ -7,7 +7,7 @@
 
 #include "host/host_model.hpp"
 #include "model/config/config.hpp"
-#include "model/engine_stats.hpp"
+#include "model/engine/engine_stats.hpp"
 
 namespace we::cli {
 

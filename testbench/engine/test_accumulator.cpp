@@ -9,17 +9,19 @@
 #include <fmt/format.h>
 
 #include "host/host_model.hpp"
-#include "model/warp_engine.hpp"
+#include "model/engine/warp_engine.hpp"
 #include "scenes/scene.hpp"
 #include "testbench/cli/run_stats.hpp"
+#include "testbench/harness/subsample_spreads.hpp"
 
 using namespace we::model;
+using namespace we::harness;
 using we::config::Config;
-using we::host::FrameJob;
-using we::host::NodeJob;
-using we::host::RegionId;
-using we::host::TileId;
-using we::host::TileJob;
+using we::contract::FrameJob;
+using we::contract::NodeJob;
+using we::contract::RegionId;
+using we::contract::TileId;
+using we::contract::TileJob;
 
 namespace {
 
@@ -34,7 +36,7 @@ Config config(const char* fidelity) {
 std::vector<FrameJob> one_region(int tiles) {
   FrameJob f;
   NodeJob nj;
-  we::host::RegionJob rj{RegionId(0), {}};
+  we::contract::RegionJob rj{RegionId(0), {}};
   for (int t = 0; t < tiles; ++t) rj.tiles.push_back(TileJob{TileId{0, std::uint16_t(t), 0, 0}, 0, 256, 8 * 256});
   nj.regions.push_back(rj);
   f.nodes.push_back(nj);
@@ -45,7 +47,7 @@ std::vector<FrameJob> one_region(int tiles) {
 // Every tile's subsamples split over the processors by fixed weights.
 struct FixedSpread final : SubsampleSpread {
   std::vector<double> weights;
-  void spread(const we::host::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) override {
+  void spread(const we::contract::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) override {
     REQUIRE(static_cast<int>(weights.size()) == banks.processors());
     const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
     out.clear();
@@ -110,7 +112,7 @@ TEST_CASE("region accumulator: an even spread costs no stall, and analytic, lt a
   FixedSpread even;
   even.weights = {1, 1, 1, 1};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  we::host::FrameList la(frames), lb(frames);
+  we::contract::FrameList la(frames), lb(frames);
   WarpEngine lt("lt_engine", config("lt"), la), at("at_engine", config("at"), lb, &even);
   sc_core::sc_start();
   const auto an = simulate(config("analytic"), frames);
@@ -132,7 +134,7 @@ TEST_CASE("region accumulator: subsamples all on one processor cost subsamples x
   FixedSpread one;
   one.weights = {1, 0, 0, 0};
   const auto jobs = one_region(20);
-  we::host::FrameList frames(jobs);
+  we::contract::FrameList frames(jobs);
   const auto st = simulate(config("at"), frames, {}, &one);
   REQUIRE(st.size() == 1);
   // A tile: 2000 warp cycles, then 2048 subsamples through one processor at 4 cycles each.
@@ -151,7 +153,7 @@ TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[
   FixedSpread one;
   one.weights = {1, 0, 0, 0};
   const auto jobs = one_region(5);
-  we::host::FrameList frames(jobs);
+  we::contract::FrameList frames(jobs);
   const auto st = simulate(config("lt"), frames, {}, &one);
   CHECK(st[0].nodes[0].stall_bank_s == 0);
   CHECK(st[0].frame_time_s == Approx(5 * cycles_s(4048) + region_tail_s()).epsilon(1e-9));

@@ -2,18 +2,18 @@
 #include <catch2/catch.hpp>
 
 #include "common/process.hpp"
-#include "model/warp_engine.hpp"
+#include "model/engine/warp_engine.hpp"
 #include "testbench/cli/run_stats.hpp"
 
 using namespace we::model;
 using we::config::Config;
-using we::host::FrameJob;
-using we::host::NodeJob;
-using we::host::RegionId;
-using we::host::TileDelivery;
-using we::host::TileId;
-using we::host::TileJob;
-using we::host::TileSource;
+using we::contract::FrameJob;
+using we::contract::NodeJob;
+using we::contract::RegionId;
+using we::contract::TileDelivery;
+using we::contract::TileId;
+using we::contract::TileJob;
+using we::contract::TileSource;
 
 namespace {
 
@@ -34,7 +34,7 @@ FrameJob frame(const std::vector<int>& regions_per_node, int tiles, TileSource s
   for (std::size_t n = 0; n < regions_per_node.size(); ++n) {
     NodeJob nj;
     for (int r = 0; r < regions_per_node[n]; ++r) {
-      we::host::RegionJob rj{RegionId(region++), {}};
+      we::contract::RegionJob rj{RegionId(region++), {}};
       for (int t = 0; t < tiles; ++t) {
         const TileId id{static_cast<std::uint32_t>(n), next++, 0, 0};
         rj.tiles.push_back(TileJob{id, 0, 256, 8 * 256});
@@ -99,7 +99,7 @@ TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine]
   lt.set("ring.bandwidth=64 Gb/s");
   at.set("ring.bandwidth=64 Gb/s");
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  we::host::FrameList la(frames), lb(frames);
+  we::contract::FrameList la(frames), lb(frames);
   WarpEngine a("lt_engine", lt, la), b("at_engine", at, lb);
   sc_core::sc_start();
   REQUIRE(a.stats().size() == 2);
@@ -119,12 +119,12 @@ TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine]
 
 TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and peers included", "[engine][fidelity]") {
   FrameJob mixed = frame({2, 1, 2}, 5, TileSource::host, 0);
-  for (auto& d : mixed.nodes[2].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::host::NodeId(0)};
+  for (auto& d : mixed.nodes[2].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::contract::NodeId(0)};
   const std::vector<FrameJob> frames = {mixed, frame({1, 2, 1}, 3, TileSource::cache, 1)};
   Config lt = config(3, "lt"), an = config(3, "analytic");
   const auto c = simulate(an, frames);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  we::host::FrameList la(frames);
+  we::contract::FrameList la(frames);
   WarpEngine a("lt_engine", lt, la);
   sc_core::sc_start();
   REQUIRE(c.size() == 2);
@@ -147,7 +147,7 @@ TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and 
 TEST_CASE("engine: at is slower than lt when the AGP link is contended", "[engine][fidelity]") {
   const std::vector<FrameJob> frames = {frame({2, 2, 2, 2}, 40, TileSource::host)};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  we::host::FrameList la(frames), lb(frames);
+  we::contract::FrameList la(frames), lb(frames);
   WarpEngine a("lt_engine", config(4, "lt"), la), b("at_engine", config(4, "at"), lb);
   sc_core::sc_start();
   CHECK(b.stats()[0].frame_time_s > a.stats()[0].frame_time_s);
@@ -191,7 +191,7 @@ TEST_CASE("engine: 1 node and 128 nodes both run", "[engine][nodes]") {
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   std::vector<FrameJob> small = {frame({5}, 3, TileSource::host)};
   std::vector<FrameJob> big = {frame(one_each, 2, TileSource::host)};
-  we::host::FrameList ls(small), lb(big);
+  we::contract::FrameList ls(small), lb(big);
   WarpEngine a("one", config(1, "at"), ls), b("many", config(128, "at"), lb);
   sc_core::sc_start();
   CHECK(a.stats()[0].nodes[0].tiles == 15);
@@ -201,7 +201,7 @@ TEST_CASE("engine: 1 node and 128 nodes both run", "[engine][nodes]") {
 
 TEST_CASE("engine: peers forward tiles they hold, over the ring, not AGP", "[engine][links]") {
   FrameJob f = frame({0, 1}, 4, TileSource::peer);
-  for (auto& d : f.nodes[1].deliveries) d.from = we::host::NodeId(0);
+  for (auto& d : f.nodes[1].deliveries) d.from = we::contract::NodeId(0);
   const auto stats = simulate(config(2, "lt"), {f});
   CHECK(stats[0].peer_tiles == 4);
   CHECK(stats[0].host_tiles == 0);
@@ -234,10 +234,10 @@ TEST_CASE("engine: the regions-level trace keeps states and regions, drops tiles
   const std::vector<FrameJob> frames = {frame({2, 2, 2}, 20, TileSource::host, 0), frame({2, 2, 2}, 20, TileSource::cache, 1)};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   std::vector<std::unique_ptr<WarpEngine>> engines;
-  std::vector<std::unique_ptr<we::host::FrameList>> lists;
+  std::vector<std::unique_ptr<we::contract::FrameList>> lists;
   std::vector<sc_core::sc_trace_file*> files;
   for (const char* level : {"off", "regions", "tiles"}) {
-    lists.push_back(std::make_unique<we::host::FrameList>(frames));
+    lists.push_back(std::make_unique<we::contract::FrameList>(frames));
     engines.push_back(std::make_unique<WarpEngine>(level, config(3, "lt"), *lists.back()));
     if (std::string(level) == "off") continue;
     files.push_back(sc_core::sc_create_vcd_trace_file((dir.path / level).string().c_str()));
@@ -273,11 +273,11 @@ std::vector<FrameJob> head_of_line_frame(int m) {
   f.nodes.resize(5);
   std::uint16_t next = 0;
   auto region = [&](int node, int tiles, std::uint32_t subsamples, TileSource source) {
-    we::host::RegionJob rj{RegionId(f.regions++), {}};
+    we::contract::RegionJob rj{RegionId(f.regions++), {}};
     for (int t = 0; t < tiles; ++t) {
       const TileId id{static_cast<std::uint32_t>(node), next++, 0, 0};
       rj.tiles.push_back(TileJob{id, 0, 256, subsamples});
-      f.nodes[static_cast<std::size_t>(node)].deliveries.push_back(TileDelivery{id, source, we::host::NodeId(1)});
+      f.nodes[static_cast<std::size_t>(node)].deliveries.push_back(TileDelivery{id, source, we::contract::NodeId(1)});
     }
     f.nodes[static_cast<std::size_t>(node)].regions.push_back(rj);
   };
@@ -301,7 +301,7 @@ Config saturated_ring(int depth) {
 TEST_CASE("engine: ring stops of depth 1 under saturation finish the frame, later than deep ones", "[engine][ring]") {
   const auto frames = head_of_line_frame(60);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  we::host::FrameList la(frames), lb(frames);
+  we::contract::FrameList la(frames), lb(frames);
   WarpEngine shallow("shallow", saturated_ring(1), la), deep("deep", saturated_ring(1000), lb);
   sc_core::sc_start();
   REQUIRE(shallow.finished());  // no deadlock: every region reached the frame buffer

@@ -1,8 +1,8 @@
 // Links and the ring against their closed forms: idle latency, saturated bandwidth.
 #include <catch2/catch.hpp>
 
-#include "model/interconnect/ring.hpp"
-#include "model/node/network_interface.hpp"
+#include "model/engine/interconnect/ring.hpp"
+#include "model/engine/node/network_interface.hpp"
 
 using namespace we::model;
 using sc_core::sc_time;

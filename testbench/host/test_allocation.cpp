@@ -6,6 +6,7 @@
 #include "host/allocation.hpp"
 
 using namespace we::host;
+using namespace we::contract;
 using we::config::Config;
 
 namespace {

@@ -6,6 +6,7 @@
 #include "host/region_grid.hpp"
 
 using namespace we::host;
+using namespace we::contract;
 
 namespace {
 std::vector<int> overlapped(const RegionGrid& g, ScreenBox b) {

@@ -6,6 +6,7 @@
 #include "host/tile_cache_directory.hpp"
 
 using namespace we::host;
+using namespace we::contract;
 
 namespace {
 TileId tile(std::uint16_t x) { return TileId{0, x, 0, 0}; }

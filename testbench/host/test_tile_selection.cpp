@@ -13,6 +13,7 @@
 
 using namespace we;
 using namespace we::host;
+using namespace we::contract;
 
 namespace {
 

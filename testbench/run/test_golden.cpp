@@ -6,7 +6,7 @@
 #include "host/frame_renderer.hpp"
 #include "host/host_model.hpp"
 #include "model/ibrw/render.hpp"
-#include "model/warp_engine.hpp"
+#include "model/engine/warp_engine.hpp"
 #include "scenes/scene.hpp"
 
 using namespace we;
@@ -24,7 +24,7 @@ config::Config small_config(const char* scene, const char* mode) {
 }
 
 // Plans the path's first frames, simulates them with rendering on, and keeps each frame's image.
-struct Rendered : host::FrameSource {
+struct Rendered : contract::FrameSource {
   const config::Config& cfg;
   const scenes::Scene& scene;
   host::HostModel host;
@@ -42,7 +42,7 @@ struct Rendered : host::FrameSource {
     const auto path = s.path_cameras(c.text("scene.path"));
     for (int i = 0; i < frames; ++i) cameras.push_back(host::output_camera(c, path[std::size_t(i) * (path.size() - 1) / std::size_t(frames)]));
   }
-  const host::FrameJob* next() override {
+  const contract::FrameJob* next() override {
     if (next_frame >= cameras.size()) return nullptr;
     renderer.reset();
     renderer = std::make_unique<host::FrameRenderer>(cfg, threads);  // its first pass counts the frame
@@ -51,7 +51,7 @@ struct Rendered : host::FrameSource {
     renderer->start(*frame);
     return &frame->job;
   }
-  void done(const host::FrameJob&, double) override {
+  void done(const contract::FrameJob&, double) override {
     renderer->finish();
     images.push_back(renderer->image());
   }

@@ -1,0 +1,75 @@
+// The host-to-engine contract: what the host hands the engine for one frame (paper 2.4), the tiles
+// to deliver to each node and where from, and each node's regions with the tiles it renders in
+// them. The SystemC engine consumes exactly this; the host produces it from selection, binning,
+// allocation and the tile-cache directory. Plain C++, below both: neither includes the other.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "model/contract/ids.hpp"
+
+namespace we::contract {
+
+// Where a tile a node needs this frame comes from (paper 3.2, appendix 1).
+enum class TileSource : std::uint8_t { cache, peer, host };
+
+struct TileDelivery {
+  TileId tile;
+  TileSource source = TileSource::host;
+  NodeId from;  // the peer that forwards it, for TileSource::peer
+};
+
+// One tile rendered into one region: its cost inputs for the warp array.
+struct TileJob {
+  TileId tile;
+  std::uint32_t primitive = 0;     // index into the frame's primitives (the host's selection)
+  std::uint32_t samples = 256;     // samples of the tile (or segment) that the warp array warps
+  std::uint32_t subsamples = 0;    // subsamples it generates in this region (measured or predicted)
+};
+
+struct RegionJob {
+  RegionId region;
+  std::vector<TileJob> tiles;
+  int quadrant = -1;  // -1: the whole region; 0..3: its top-left, top-right, bottom-left, bottom-right quarter
+
+  // Pixels the reconstruction buffer filters and sends for this job, of a whole region's.
+  std::uint64_t pixels(std::uint64_t region_pixels) const { return quadrant < 0 ? region_pixels : region_pixels / 4; }
+};
+
+struct NodeJob {
+  std::vector<TileDelivery> deliveries;  // tiles arriving this frame (sources: peer or host)
+  std::vector<RegionJob> regions;        // rendered in this order
+};
+
+struct FrameJob {
+  int frame = 0;
+  std::vector<NodeJob> nodes;  // one a node
+  int regions = 0;             // region jobs in the frame; the frame buffer swaps when all have arrived
+};
+
+// Where the engine's host port gets its frames: one at a time, so a long path never holds more
+// than the frame in flight. next() returns null when the path is done; the job stays valid until
+// the engine reports the frame done. (FrameStats is the engine's; the host sees only its time.)
+// The image detail's functional work is the source's, not the engine's: it renders a frame's
+// regions (FrameRenderer) while the engine simulates its timing, and joins them in done().
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual const FrameJob* next() = 0;
+  virtual void done(const FrameJob& job, double frame_time_s) = 0;
+};
+
+// A fixed list of frames.
+class FrameList final : public FrameSource {
+ public:
+  explicit FrameList(const std::vector<FrameJob>& frames) : frames_(frames) {}
+  const FrameJob* next() override { return next_ < frames_.size() ? &frames_[next_++] : nullptr; }
+  void done(const FrameJob&, double) override {}
+
+ private:
+  const std::vector<FrameJob>& frames_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace we::contract

@@ -1,0 +1,139 @@
+// Closed-form frame timing: the lt model's arithmetic without its threads.
+#include "model/engine/analytic_engine.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+#include "model/engine/host_port.hpp"
+#include "model/engine/interconnect/link_timing.hpp"
+#include "model/engine/node/reconstruction_buffer.hpp"
+#include "model/engine/node/warp_array.hpp"
+
+namespace we::model {
+namespace {
+
+using sc_core::sc_time;
+
+sc_time seconds(double s) { return sc_time(s, sc_core::SC_SEC); }
+
+}  // namespace
+
+std::vector<FrameStats> simulate_analytic(const config::Config& cfg, contract::FrameSource& frames) {
+  const int nodes = static_cast<int>(cfg.integer("nodes"));
+  const int stops = nodes + 2, fb_stop = nodes + 1;
+  const CycleModel cycles(cfg);
+  const auto tile_bytes = static_cast<std::uint64_t>(cfg.integer("tile.size") * cfg.integer("tile.size") *
+                                                     cfg.real("tile.sample_bytes"));
+  const auto region_pixels = static_cast<std::uint64_t>(cfg.integer("region.width") * cfg.integer("region.height"));
+  const double bytes_per_pixel = cfg.real("frame_buffer.pixel_bytes");
+  const double chips = static_cast<double>(cfg.integer("tile_cache.chips"));
+  // Uncontended links: each call is an idle link, as at lt.
+  LinkTiming agp(cfg.real("agp.bandwidth"), seconds(cfg.real("agp.latency")), false);
+  LinkTiming ring(cfg.real("ring.bandwidth"), seconds(cfg.real("ring.hop_latency")), false);
+  LinkTiming cache(chips * cfg.real("tile_cache.bandwidth") * (1 - cfg.real("tile_cache.instruction_share")),
+                   sc_core::SC_ZERO_TIME, false);
+  const bool warp_reads = cfg.flag("tile_cache.warp_reads");
+  const double cpp = cfg.real("reconstruction.cycles_per_pixel"), clock = cfg.real("warp_array.clock");
+  auto hops = [&](int from, int to) { return (to - from + stops) % stops; };
+  // A ring trip: each hop's latency, one serialization at the end (cut-through).
+  auto ring_trip = [&](int from, int to, std::uint64_t bytes) {
+    return ring.latency() * static_cast<double>(hops(from, to)) + ring.serialization(bytes);
+  };
+
+  std::vector<FrameStats> out;
+  sc_time t0 = sc_core::SC_ZERO_TIME;
+  while (const contract::FrameJob* next = frames.next()) {
+    const contract::FrameJob& job = *next;
+    FrameStats st;
+    st.frame = job.frame;
+    st.nodes.resize(static_cast<std::size_t>(nodes));
+    std::vector<double> link_busy(static_cast<std::size_t>(stops), 0.0);
+    auto ring_use = [&](int from, int to, std::uint64_t bytes) {
+      for (int s = from; s != to; s = (s + 1) % stops) link_busy[static_cast<std::size_t>(s)] += ring.serialization(bytes).to_seconds();
+      st.ring_bytes += bytes * static_cast<std::uint64_t>(hops(from, to));
+    };
+
+    // The host's stream, in the host port's round-robin order: when each tile is in its cache.
+    std::vector<std::unordered_map<contract::TileId, sc_time>> arrival(static_cast<std::size_t>(nodes));
+    std::vector<double> cache_busy(static_cast<std::size_t>(nodes), 0.0);
+    sc_time host_t = t0;
+    std::size_t longest = 0;
+    for (const auto& nj : job.nodes) longest = std::max(longest, nj.deliveries.size());
+    for (std::size_t k = 0; k < longest; ++k)
+      for (int n = 0; n < nodes; ++n) {
+        const auto& dl = job.nodes[static_cast<std::size_t>(n)].deliveries;
+        if (k >= dl.size() || dl[k].source == contract::TileSource::cache) continue;
+        const int dst = n + 1;
+        const std::uint64_t bytes = dl[k].source == contract::TileSource::host ? tile_bytes : kForwardRequestBytes;
+        sc_time at = host_t + agp.latency() + agp.serialization(bytes);
+        st.agp_busy_s += agp.serialization(bytes).to_seconds();
+        st.agp_bytes += bytes;
+        if (dl[k].source == contract::TileSource::host) {
+          ++st.host_tiles;
+          at += ring_trip(0, dst, tile_bytes);
+          ring_use(0, dst, tile_bytes);
+        } else {
+          ++st.peer_tiles;
+          const int peer = dl[k].from.value + 1;
+          at += ring_trip(0, peer, kForwardRequestBytes);
+          ring_use(0, peer, kForwardRequestBytes);
+          at += cache.serialization(tile_bytes);  // the peer reads it from its cache
+          cache_busy[static_cast<std::size_t>(peer - 1)] += cache.serialization(tile_bytes).to_seconds();
+          at += ring_trip(peer, dst, tile_bytes);
+          ring_use(peer, dst, tile_bytes);
+        }
+        at += cache.serialization(tile_bytes);  // written into the node's cache
+        cache_busy[static_cast<std::size_t>(n)] += cache.serialization(tile_bytes).to_seconds();
+        arrival[static_cast<std::size_t>(n)][dl[k].tile] = at;
+        host_t += agp.serialization(bytes);
+      }
+
+    // Each node's regions, then its reconstruction buffer and the pixels' trip to the frame buffer.
+    sc_time swap = t0;
+    for (int n = 0; n < nodes; ++n) {
+      NodeFrameStats& ns = st.nodes[static_cast<std::size_t>(n)];
+      const auto& nj = job.nodes[static_cast<std::size_t>(n)];
+      sc_time t = t0, rb_free = sc_core::SC_ZERO_TIME;
+      for (const auto& region : nj.regions) {
+        for (const auto& tile : region.tiles) {
+          if (auto it = arrival[static_cast<std::size_t>(n)].find(tile.tile); it != arrival[static_cast<std::size_t>(n)].end() && it->second > t) {
+            ns.stall_tile_s += (it->second - t).to_seconds();
+            t = it->second;
+          }
+          if (warp_reads) {
+            t += cache.serialization(tile_bytes);
+            cache_busy[static_cast<std::size_t>(n)] += cache.serialization(tile_bytes).to_seconds();
+          }
+          const sc_time w = cycles.time(tile);
+          ns.warp_s += w.to_seconds();
+          t += w;
+          ++ns.tiles;
+          ns.subsamples += tile.subsamples;
+        }
+        const sc_time start = t > rb_free ? t : rb_free;
+        ns.stall_buffer_s += (start - t).to_seconds();
+        t = start;
+        const std::uint64_t pixels = region.pixels(region_pixels);
+        const auto pixel_bytes = static_cast<std::uint64_t>(static_cast<double>(pixels) * bytes_per_pixel);
+        const sc_time f = filter_time(pixels, cpp, clock);
+        rb_free = start + f;
+        ns.reconstruction_busy_s += f.to_seconds();
+        swap = std::max(swap, rb_free + ring_trip(n + 1, fb_stop, pixel_bytes));
+        ring_use(n + 1, fb_stop, pixel_bytes);
+        ++ns.regions;
+      }
+      ns.finish_s = (t - t0).to_seconds();
+      ns.tile_cache_busy_s = cache_busy[static_cast<std::size_t>(n)];
+    }
+    st.ring_busiest_link_s = *std::max_element(link_busy.begin(), link_busy.end());
+    const sc_time end = std::max(swap, host_t);  // the next frame starts when both are done
+    st.frame_time_s = (end - t0).to_seconds();
+    name_bottleneck(st);
+    frames.done(job, st.frame_time_s);
+    out.push_back(std::move(st));
+    t0 = end;
+  }
+  return out;
+}
+
+}  // namespace we::model

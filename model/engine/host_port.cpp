@@ -1,0 +1,88 @@
+// The host port's frame loop.
+#include "model/engine/host_port.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "model/engine/interconnect/timeline.hpp"
+
+namespace we::model {
+
+HostPort::HostPort(sc_core::sc_module_name name, const config::Config& cfg, std::vector<Node*> nodes,
+                   FrameBuffer& fb, contract::FrameSource& frames, std::vector<FrameStats>& stats,
+                   bool decoupled, const std::function<void(FrameStats&)>& on_frame)
+    : sc_module(name), to_agp("to_agp"), nodes_(std::move(nodes)), fb_(fb), frames_(frames), stats_(stats),
+      decoupled_(decoupled),
+      tile_bytes_(static_cast<std::uint64_t>(cfg.integer("tile.size") * cfg.integer("tile.size") *
+                                             cfg.real("tile.sample_bytes"))),
+      agp_seconds_per_byte_(1.0 / cfg.real("agp.bandwidth")), on_frame_(on_frame) {
+  SC_HAS_PROCESS(HostPort);
+  SC_THREAD(run);
+}
+
+void HostPort::trace(sc_core::sc_trace_file* file) {
+  tracing_ = true;
+  sc_core::sc_trace(file, frame_, std::string(name()) + ".frame");
+}
+
+void HostPort::run() {
+  Timeline time(decoupled_);
+  while (const contract::FrameJob* next = frames_.next()) {
+    const contract::FrameJob& job = *next;
+    if (job.nodes.size() != nodes_.size())
+      SC_REPORT_FATAL("warpengine/host_port", ("a frame has work for " + std::to_string(job.nodes.size()) +
+                                               " nodes; the engine has " + std::to_string(nodes_.size())).c_str());
+    time.sync();
+    const sc_core::sc_time start = sc_core::sc_time_stamp();
+    FrameStats& st = stats_.emplace_back();
+    st.frame = job.frame;
+    st.nodes.resize(nodes_.size());
+    fb_.expect(job.frame, job.regions);
+    if (tracing_) frame_.write(job.frame);
+    for (std::size_t n = 0; n < nodes_.size(); ++n) {
+      nodes_[n]->network_interface().new_frame();
+      nodes_[n]->start(job.nodes[n], job.frame, st.nodes[n]);
+    }
+
+    // Round robin over the nodes, so every node gets its first tiles early. The host's DMA streams
+    // back to back: it is ready for the next tile once this one has crossed AGP.
+    std::size_t longest = 0;
+    for (const auto& nj : job.nodes) longest = std::max(longest, nj.deliveries.size());
+    for (std::size_t k = 0; k < longest; ++k)
+      for (std::size_t n = 0; n < job.nodes.size(); ++n) {
+        const auto& deliveries = job.nodes[n].deliveries;
+        if (k >= deliveries.size() || deliveries[k].source == contract::TileSource::cache) continue;
+        const auto& d = deliveries[k];
+        RingRoute route;
+        route.src = 0;
+        route.frame = job.frame;
+        route.tile = d.tile;
+        unsigned bytes = static_cast<unsigned>(tile_bytes_);
+        if (d.source == contract::TileSource::host) {
+          route.dst = nodes_[n]->network_interface().stop();
+          route.message = RingMessage::tile;
+          ++st.host_tiles;
+        } else {
+          route.dst = nodes_[static_cast<std::size_t>(d.from.value)]->network_interface().stop();
+          route.message = RingMessage::forward_request;
+          route.forward_to = nodes_[n]->network_interface().stop();
+          bytes = kForwardRequestBytes;
+          ++st.peer_tiles;
+        }
+        sc_core::sc_time delay = time.offset();
+        send_on_ring(to_agp.operator->(), route, bytes, delay);
+        time.advance(sc_core::sc_time(bytes * agp_seconds_per_byte_, sc_core::SC_SEC));
+      }
+
+    time.sync();
+    if (!fb_.complete()) sc_core::wait(fb_.swapped());
+    if (fb_.swap_time() > sc_core::sc_time_stamp()) sc_core::wait(fb_.swap_time() - sc_core::sc_time_stamp());
+    st.frame_time_s = (sc_core::sc_time_stamp() - start).to_seconds();
+    if (on_frame_) on_frame_(st);
+    frames_.done(job, st.frame_time_s);
+  }
+  finished_ = true;
+  done_.notify(sc_core::SC_ZERO_TIME);
+}
+
+}  // namespace we::model

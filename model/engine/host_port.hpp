@@ -1,0 +1,51 @@
+// The host's side of the engine (paper 2.4): for each frame it starts every node on its work list
+// and streams the tiles the directory said are missing: tiles from the host over AGP, and forward
+// requests to the nodes that hold the others. The next frame starts when the frame buffer swaps.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include <systemc>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "model/contract/frame_job.hpp"
+#include "model/engine/engine_stats.hpp"
+#include "model/engine/frame_buffer.hpp"
+#include "model/engine/node/node.hpp"
+
+namespace we::model {
+
+class HostPort : public sc_core::sc_module {
+ public:
+  tlm_utils::simple_initiator_socket<HostPort> to_agp;
+
+  HostPort(sc_core::sc_module_name name, const config::Config& cfg, std::vector<Node*> nodes, FrameBuffer& fb,
+           contract::FrameSource& frames, std::vector<FrameStats>& stats, bool decoupled,
+           const std::function<void(FrameStats&)>& on_frame);
+
+  const sc_core::sc_event& done() const { return done_; }
+  bool finished() const { return finished_; }
+  void trace(sc_core::sc_trace_file* file);
+
+ private:
+  void run();
+
+  std::vector<Node*> nodes_;
+  FrameBuffer& fb_;
+  contract::FrameSource& frames_;
+  std::vector<FrameStats>& stats_;
+  bool decoupled_;
+  std::uint64_t tile_bytes_;
+  double agp_seconds_per_byte_;
+  std::function<void(FrameStats&)> on_frame_;
+  sc_core::sc_event done_;
+  bool finished_ = false;
+  bool tracing_ = false;
+  sc_core::sc_signal<int> frame_{"frame"};
+};
+
+// Bytes of the host's request that a node forward a tile to a peer.
+constexpr unsigned kForwardRequestBytes = 16;
+
+}  // namespace we::model

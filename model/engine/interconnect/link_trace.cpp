@@ -1,0 +1,34 @@
+// Replaying busy intervals as a signal.
+#include "model/engine/interconnect/link_trace.hpp"
+
+namespace we::model {
+
+LinkTrace::LinkTrace(sc_core::sc_module_name name, sc_core::sc_trace_file* file, const std::string& signal_name)
+    : sc_module(name), busy_("busy") {
+  SC_HAS_PROCESS(LinkTrace);
+  SC_METHOD(replay);
+  sensitive << edges_event_;
+  dont_initialize();
+  sc_core::sc_trace(file, busy_, signal_name);
+}
+
+void LinkTrace::busy(const sc_core::sc_time& start, const sc_core::sc_time& end) {
+  if (!(end > start)) return;
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  const sc_core::sc_time s = start > now ? start : now;
+  edges_.emplace(s, +1);
+  edges_.emplace(end, -1);
+  edges_event_.notify(s - now);
+  edges_event_.notify(end - now);
+}
+
+void LinkTrace::replay() {
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  while (!edges_.empty() && !(edges_.begin()->first > now)) {
+    active_ += edges_.begin()->second;
+    edges_.erase(edges_.begin());
+  }
+  busy_.write(active_ > 0);
+}
+
+}  // namespace we::model

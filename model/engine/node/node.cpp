@@ -1,0 +1,119 @@
+// The node's render loop.
+#include "model/engine/node/node.hpp"
+
+#include <algorithm>
+#include <string>
+#include <unordered_set>
+
+namespace we::model {
+
+Node::Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, int frame_buffer_stop, bool contended,
+           bool decoupled)
+    : sc_module(name),
+      tile_bytes_(static_cast<std::uint64_t>(cfg.integer("tile.size") * cfg.integer("tile.size") *
+                                             cfg.real("tile.sample_bytes"))),
+      region_pixels_(static_cast<std::uint64_t>(cfg.integer("region.width") * cfg.integer("region.height"))),
+      warp_reads_(cfg.flag("tile_cache.warp_reads")),
+      cache_("tile_cache", cfg, contended),
+      ni_("network_interface", stop, tile_bytes_, cache_),
+      warp_("warp_array", cfg),
+      rb_("reconstruction_buffer", cfg, ni_, frame_buffer_stop, decoupled),
+      acc_("region_accumulator", cfg, rb_, contended),
+      decoupled_(decoupled) {
+  SC_HAS_PROCESS(Node);
+  SC_THREAD(run);
+}
+
+void Node::trace(sc_core::sc_trace_file* file, bool tiles) {
+  tracing_ = true;
+  tracing_tiles_ = tiles;
+  const std::string prefix = name();
+  sc_core::sc_trace(file, state_, prefix + ".state");
+  sc_core::sc_trace(file, region_, prefix + ".region");
+  if (tiles) sc_core::sc_trace(file, tile_, prefix + ".tile");
+}
+
+void Node::set_state(Timeline& time, State s, int region, int tile, bool per_tile) {
+  if (!tracing_ || (per_tile && !tracing_tiles_)) return;
+  time.sync();  // a traced change lands at its true time; untraced runs keep their decoupling
+  state_.write(static_cast<int>(s));
+  region_.write(region);
+  if (tracing_tiles_) tile_.write(tile);
+}
+
+void Node::start(const contract::NodeJob& job, int frame, NodeFrameStats& stats) {
+  job_ = &job;
+  frame_ = frame;
+  stats_ = &stats;
+  started_ = true;
+  start_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void Node::run() {
+  Timeline time(decoupled_);
+  for (;;) {
+    set_state(time, State::idle, -1, -1, false);
+    time.sync();
+    while (!started_) sc_core::wait(start_);
+    started_ = false;
+    const sc_core::sc_time frame_start = sc_core::sc_time_stamp();
+    NodeFrameStats& st = *stats_;
+    acc_.new_frame();
+    std::unordered_set<contract::TileId> incoming;
+    for (const auto& d : job_->deliveries)
+      if (d.source != contract::TileSource::cache) incoming.insert(d.tile);
+
+    for (const auto& region : job_->regions) {
+      acc_.begin(region);
+      set_state(time, State::warping, region.region.value, -1, false);  // the region, as a whole
+      int index = 0;
+      for (const auto& tile : region.tiles) {
+        const int rid = region.region.value, tid = index++;
+        if (incoming.count(tile.tile)) {
+          set_state(time, State::wait_tile, rid, tid);
+          const sc_core::sc_time before = time.now();
+          sc_core::sc_time at;
+          while (!ni_.arrival(tile.tile, at)) {
+            time.sync();
+            sc_core::wait(ni_.tile_arrived());
+          }
+          time.advance_to(at);
+          st.stall_tile_s += (time.now() - before).to_seconds();
+        }
+        if (warp_reads_) {  // the warp array loads the tile through the shared tile-cache port
+          set_state(time, State::stall_cache, rid, tid);
+          const sc_core::sc_time loaded = cache_.access(time.now(), tile_bytes_);
+          st.stall_cache_s += (loaded - time.now()).to_seconds();
+          time.advance_to(loaded);
+        }
+        // Warping, then outputting the subsamples: one rounding a tile, so the two phases add up.
+        const sc_core::sc_time w = warp_.time(tile);
+        const sc_core::sc_time warping = std::min(w, warp_.cycles_time(warp_.warp_cycles()));
+        st.warp_s += w.to_seconds();
+        set_state(time, State::warping, rid, tid);
+        time.advance(warping);
+        set_state(time, State::output, rid, tid);
+        time.advance(w - warping);
+        // The output phase lasts until the busiest sample processor has resolved its share.
+        const std::uint64_t resolve = acc_.resolve_cycles(static_cast<std::size_t>(tid), tile);
+        if (resolve > warp_.cycles(tile) - warp_.warp_cycles()) {
+          const sc_core::sc_time stall = warp_.cycles_time(warp_.warp_cycles() + resolve) - w;
+          set_state(time, State::stall_bank, rid, tid);
+          st.stall_bank_s += stall.to_seconds();
+          time.advance(stall);
+        }
+        ++st.tiles;
+        st.subsamples += tile.subsamples;
+      }
+      set_state(time, State::stall_buffer, region.region.value, -1, false);
+      const sc_core::sc_time go = acc_.swap({region.region.value, frame_, region.pixels(region_pixels_), {}}, time.now());
+      st.stall_buffer_s += (go - time.now()).to_seconds();
+      time.advance_to(go);
+      ++st.regions;
+    }
+    st.finish_s = (time.now() - frame_start).to_seconds();
+    st.sample_processor_busy_s = warp_.cycles_time(acc_.busiest_cycles()).to_seconds();
+  }
+}
+
+}  // namespace we::model

@@ -1,0 +1,73 @@
+// A WarpEngine node (paper 2.4, Fig. 3): network interface, tile cache, warp array, region
+// accumulator and reconstruction buffer. Its thread renders the frame's regions in order: each
+// tile waits until it is in the tile cache, is read by the warp array, warped, and its subsamples
+// output to the region accumulator's sample processors (waiting for a busy one at `at`); at a
+// region's end the accumulator swaps its double-buffered warpbuffer into the reconstruction buffer.
+#pragma once
+
+#include <systemc>
+
+#include "model/contract/frame_job.hpp"
+#include "model/config/config.hpp"
+#include "model/engine/engine_stats.hpp"
+#include "model/engine/node/network_interface.hpp"
+#include "model/engine/node/reconstruction_buffer.hpp"
+#include "model/engine/node/region_accumulator.hpp"
+#include "model/engine/node/tile_cache.hpp"
+#include "model/engine/node/warp_array.hpp"
+
+namespace we::model {
+
+class Node : public sc_core::sc_module {
+ public:
+  Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, int frame_buffer_stop, bool contended,
+       bool decoupled);
+
+  NetworkInterface& network_interface() { return ni_; }
+  TileCache& tile_cache() { return cache_; }
+  const WarpArray& warp_array() const { return warp_; }
+  ReconstructionBuffer& reconstruction_buffer() { return rb_; }
+  RegionAccumulator& region_accumulator() { return acc_; }
+
+  // What the node is doing, as traced (VCD `state`).
+  enum class State : int {
+    idle = 0,
+    wait_tile = 1,
+    warping = 2,
+    output = 3,
+    stall_cache = 4,
+    stall_buffer = 5,
+    stall_bank = 6,  // outputting, waiting for a busy sample processor
+  };
+
+  // Adds state and region to the trace, and with `tiles` every tile's states and its index (a
+  // change a tile instead of a region); call before the simulation starts.
+  void trace(sc_core::sc_trace_file* file, bool tiles);
+
+  // Starts a frame at the current simulation time; the job must live until the frame ends.
+  void start(const contract::NodeJob& job, int frame, NodeFrameStats& stats);
+
+ private:
+  void run();
+  // A traced state change; one of a tile's (`per_tile`) only when tiles are traced.
+  void set_state(Timeline& time, State s, int region, int tile, bool per_tile = true);
+
+  std::uint64_t tile_bytes_;
+  std::uint64_t region_pixels_;
+  bool warp_reads_;
+  TileCache cache_;
+  NetworkInterface ni_;
+  WarpArray warp_;
+  ReconstructionBuffer rb_;
+  RegionAccumulator acc_;
+  bool decoupled_;
+  const contract::NodeJob* job_ = nullptr;
+  NodeFrameStats* stats_ = nullptr;
+  int frame_ = 0;
+  sc_core::sc_event start_;
+  bool started_ = false;  // a start that came while the thread was not yet waiting is not lost
+  bool tracing_ = false, tracing_tiles_ = false;
+  sc_core::sc_signal<int> state_{"state"}, region_{"region"}, tile_{"tile"};
+};
+
+}  // namespace we::model
