@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "model/analytic/cost.hpp"
+#include "model/config/derived.hpp"
 #include "model/ibrw/box.hpp"
 #include "model/ibrw/raster.hpp"
 #include "model/ibrw/segment.hpp"
@@ -65,10 +66,7 @@ HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)
                                                             grid_.region_height() / 2))
                      : std::nullopt),
       directory_(nodes_, parse_cache_policy(cfg.choice("host.cache_policy")),
-                 static_cast<std::size_t>(static_cast<double>(cfg.integer("tile_cache.chips")) *
-                                          cfg.real("tile_cache.capacity") /
-                                          (static_cast<double>(kp_.tile_size * kp_.tile_size) *
-                                           cfg.real("tile.sample_bytes")))) {}
+                 static_cast<std::size_t>(config::tile_cache_tiles(cfg))) {}
 
 namespace {
 // Pixels are read in blocks of the reference images' EXR tiles (depth_image_io.hpp), each once.

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "model/config/derived.hpp"
+
 namespace we::analytic {
 
 // The paper's 1.2 tables assume 2 samples a pixel and, for bandwidth, 16 subsamples a sample.
@@ -53,8 +55,7 @@ CostReport cost_report(const config::Config& cfg, double tiles) {
                          warpbuffer_bytes_per_second(exact, kSamplesPerPixel, kTableSubsamples, access, 30) / 1e9});
   }
 
-  const double side = static_cast<double>(cfg.integer("tile.size"));
-  r.tile_bytes = side * side * cfg.real("tile.sample_bytes");
+  r.tile_bytes = config::tile_bytes(cfg);
   r.rate_hz = cfg.real("output.rate");
   auto link = [&](std::string name, double bw) {
     r.links.push_back({std::move(name), bw, tiles_per_frame(bw, r.tile_bytes, 30), tiles_per_frame(bw, r.tile_bytes, 60),
@@ -66,7 +67,7 @@ CostReport cost_report(const config::Config& cfg, double tiles) {
   const double chips = static_cast<double>(cfg.integer("tile_cache.chips"));
   link(fmt::format("tile cache ({} chip{}, {:g}% for tiles)", chips, chips > 1 ? "s" : "",
                    100 * (1 - cfg.real("tile_cache.instruction_share"))),
-       chips * cfg.real("tile_cache.bandwidth") * (1 - cfg.real("tile_cache.instruction_share")));
+       config::tile_cache_tile_bandwidth(cfg));
   link("ring link (config)", cfg.real("ring.bandwidth"));
   link("ring 8 Gb/s", 1e9);
   link("ring 64 Gb/s", 8e9);

@@ -1,8 +1,9 @@
-# The SystemC engine: nodes, ring, AGP, frame buffer. It reads the config and consumes the contract;
-# it never includes the host (testbench/harness wires the two together).
+# The SystemC engine: nodes, ring, AGP, frame buffer. Its parameters come from the config once
+# (EngineParams); it consumes the contract and never includes the host (testbench/harness wires
+# the two together).
 we_library(we_engine
   SOURCES interconnect/link_timing.cpp interconnect/link_trace.cpp interconnect/ring.cpp interconnect/agp_link.cpp
-          node/tile_cache.cpp node/warp_array.cpp node/network_interface.cpp node/reconstruction_buffer.cpp
+          node/network_interface.cpp node/reconstruction_buffer.cpp
           node/subsample_spread.cpp node/region_accumulator.cpp
-          node/node.cpp frame_buffer.cpp host_port.cpp warp_engine.cpp engine_stats.cpp analytic_engine.cpp
+          node/node.cpp engine_params.cpp frame_buffer.cpp host_port.cpp warp_engine.cpp engine_stats.cpp analytic_engine.cpp
   DEPS we_config we_contract SystemC::systemc fmt::fmt)

@@ -10,30 +10,20 @@
 #include "model/engine/node/warp_array.hpp"
 
 namespace we::model {
-namespace {
-
 using sc_core::sc_time;
 
-sc_time seconds(double s) { return sc_time(s, sc_core::SC_SEC); }
-
-}  // namespace
-
-std::vector<FrameStats> simulate_analytic(const config::Config& cfg, contract::FrameSource& frames) {
-  const int nodes = static_cast<int>(cfg.integer("nodes"));
+std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::FrameSource& frames) {
+  const int nodes = p.nodes;
   const int stops = nodes + 2, fb_stop = nodes + 1;
-  const CycleModel cycles(cfg);
-  const auto tile_bytes = static_cast<std::uint64_t>(cfg.integer("tile.size") * cfg.integer("tile.size") *
-                                                     cfg.real("tile.sample_bytes"));
-  const auto region_pixels = static_cast<std::uint64_t>(cfg.integer("region.width") * cfg.integer("region.height"));
-  const double bytes_per_pixel = cfg.real("frame_buffer.pixel_bytes");
-  const double chips = static_cast<double>(cfg.integer("tile_cache.chips"));
+  const CycleModel cycles(p);
+  const std::uint64_t tile_bytes = p.tile_bytes, region_pixels = p.region_pixels;
+  const double bytes_per_pixel = p.pixel_bytes;
   // Uncontended links: each call is an idle link, as at lt.
-  LinkTiming agp(cfg.real("agp.bandwidth"), seconds(cfg.real("agp.latency")), false);
-  LinkTiming ring(cfg.real("ring.bandwidth"), seconds(cfg.real("ring.hop_latency")), false);
-  LinkTiming cache(chips * cfg.real("tile_cache.bandwidth") * (1 - cfg.real("tile_cache.instruction_share")),
-                   sc_core::SC_ZERO_TIME, false);
-  const bool warp_reads = cfg.flag("tile_cache.warp_reads");
-  const double cpp = cfg.real("reconstruction.cycles_per_pixel"), clock = cfg.real("warp_array.clock");
+  LinkTiming agp(p.agp_bandwidth, p.agp_latency, false);
+  LinkTiming ring(p.ring_bandwidth, p.ring_hop_latency, false);
+  LinkTiming cache(p.tile_cache_bandwidth, sc_core::SC_ZERO_TIME, false);
+  const bool warp_reads = p.warp_reads;
+  const double cpp = p.reconstruction_cycles_per_pixel, clock = p.clock_hz;
   auto hops = [&](int from, int to) { return (to - from + stops) % stops; };
   // A ring trip: each hop's latency, one serialization at the end (cut-through).
   auto ring_trip = [&](int from, int to, std::uint64_t bytes) {

@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "model/contract/frame_job.hpp"
-#include "model/config/config.hpp"
+#include "model/engine/engine_params.hpp"
 #include "model/engine/engine_stats.hpp"
 
 namespace we::model {
 
-std::vector<FrameStats> simulate_analytic(const config::Config& cfg, contract::FrameSource& frames);
+std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::FrameSource& frames);
 
 }  // namespace we::model

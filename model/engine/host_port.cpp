@@ -8,14 +8,12 @@
 
 namespace we::model {
 
-HostPort::HostPort(sc_core::sc_module_name name, const config::Config& cfg, std::vector<Node*> nodes,
-                   FrameBuffer& fb, contract::FrameSource& frames, std::vector<FrameStats>& stats,
-                   bool decoupled, const std::function<void(FrameStats&)>& on_frame)
+HostPort::HostPort(sc_core::sc_module_name name, const EngineParams& p, std::vector<Node*> nodes, FrameBuffer& fb,
+                   contract::FrameSource& frames, std::vector<FrameStats>& stats,
+                   const std::function<void(FrameStats&)>& on_frame)
     : sc_module(name), to_agp("to_agp"), nodes_(std::move(nodes)), fb_(fb), frames_(frames), stats_(stats),
-      decoupled_(decoupled),
-      tile_bytes_(static_cast<std::uint64_t>(cfg.integer("tile.size") * cfg.integer("tile.size") *
-                                             cfg.real("tile.sample_bytes"))),
-      agp_seconds_per_byte_(1.0 / cfg.real("agp.bandwidth")), on_frame_(on_frame) {
+      decoupled_(p.decoupled()), tile_bytes_(p.tile_bytes), agp_seconds_per_byte_(1.0 / p.agp_bandwidth),
+      on_frame_(on_frame) {
   SC_HAS_PROCESS(HostPort);
   SC_THREAD(run);
 }

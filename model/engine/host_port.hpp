@@ -20,8 +20,8 @@ class HostPort : public sc_core::sc_module {
  public:
   tlm_utils::simple_initiator_socket<HostPort> to_agp;
 
-  HostPort(sc_core::sc_module_name name, const config::Config& cfg, std::vector<Node*> nodes, FrameBuffer& fb,
-           contract::FrameSource& frames, std::vector<FrameStats>& stats, bool decoupled,
+  HostPort(sc_core::sc_module_name name, const EngineParams& p, std::vector<Node*> nodes, FrameBuffer& fb,
+           contract::FrameSource& frames, std::vector<FrameStats>& stats,
            const std::function<void(FrameStats&)>& on_frame);
 
   const sc_core::sc_event& done() const { return done_; }

@@ -9,31 +9,21 @@
 #include "model/engine/analytic_engine.hpp"
 
 namespace we::model {
-namespace {
 
-bool is_contended(const config::Config& cfg) { return cfg.choice("sim.fidelity") == "at"; }
-
-}  // namespace
-
-WarpEngine::WarpEngine(sc_core::sc_module_name name, const config::Config& cfg,
-                       contract::FrameSource& frames, SubsampleSpread* spread)
+WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, contract::FrameSource& frames,
+                       SubsampleSpread* spread)
     : sc_module(name),
-      contended_(is_contended(cfg)),
-      ring_("ring", static_cast<int>(cfg.integer("nodes")) + 2, cfg.real("ring.bandwidth"),
-            sc_core::sc_time(cfg.real("ring.hop_latency"), sc_core::SC_SEC), contended_,
-            static_cast<int>(cfg.integer("ring.buffer_depth"))),
-      agp_("agp", LinkTiming(cfg.real("agp.bandwidth"), sc_core::sc_time(cfg.real("agp.latency"), sc_core::SC_SEC),
-                             contended_)),
+      ring_("ring", p.nodes + 2, p.ring_bandwidth, p.ring_hop_latency, p.contended(), p.ring_buffer_depth),
+      agp_("agp", LinkTiming(p.agp_bandwidth, p.agp_latency, p.contended())),
       fb_("frame_buffer") {
-  const int n = static_cast<int>(cfg.integer("nodes"));
-  const bool decoupled = !contended_;
+  const int n = p.nodes;
   std::vector<Node*> raw;
   for (int i = 0; i < n; ++i) {
-    nodes_.push_back(std::make_unique<Node>(fmt::format("node_{}", i).c_str(), cfg, i + 1, n + 1, contended_, decoupled));
+    nodes_.push_back(std::make_unique<Node>(fmt::format("node_{}", i).c_str(), p, i + 1, n + 1));
     nodes_.back()->region_accumulator().set_spread(spread);
     raw.push_back(nodes_.back().get());
   }
-  host_ = std::make_unique<HostPort>("host_port", cfg, raw, fb_, frames, stats_, decoupled,
+  host_ = std::make_unique<HostPort>("host_port", p, raw, fb_, frames, stats_,
                                      [this](FrameStats& st) { frame_done(st); });
   host_->to_agp.bind(agp_.from_host);
   agp_.to_ring.bind(ring_.stop(0).inject);
@@ -101,14 +91,15 @@ std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<co
 
 std::vector<FrameStats> simulate(const config::Config& cfg, contract::FrameSource& frames, const std::string& vcd_path,
                                  SubsampleSpread* spread) {
-  if (cfg.choice("sim.fidelity") == "analytic") return simulate_analytic(cfg, frames);
-  tlm::tlm_global_quantum::instance().set(sc_core::sc_time(cfg.real("sim.quantum"), sc_core::SC_SEC));
-  WarpEngine engine("warpengine", cfg, frames, spread);
+  const EngineParams p = EngineParams::from(cfg);
+  if (p.fidelity == Fidelity::analytic) return simulate_analytic(p, frames);
+  tlm::tlm_global_quantum::instance().set(p.quantum);
+  WarpEngine engine("warpengine", p, frames, spread);
   sc_core::sc_trace_file* vcd = nullptr;
   if (!vcd_path.empty()) {
     vcd = sc_core::sc_create_vcd_trace_file(vcd_path.c_str());
     vcd->set_time_unit(1, sc_core::SC_PS);  // the kernel's resolution: every change at its true time
-    engine.trace(vcd, cfg.choice("sim.trace_level") == "tiles");
+    engine.trace(vcd, p.trace_level == TraceLevel::tiles);
   }
   sc_core::sc_start();
   if (vcd) sc_core::sc_close_vcd_trace_file(vcd);

@@ -9,6 +9,7 @@
 
 #include "model/contract/frame_job.hpp"
 #include "model/config/config.hpp"
+#include "model/engine/engine_params.hpp"
 #include "model/engine/engine_stats.hpp"
 #include "model/engine/frame_buffer.hpp"
 #include "model/engine/host_port.hpp"
@@ -24,7 +25,7 @@ class WarpEngine : public sc_core::sc_module {
   // Ring stops: 0 the host port, 1..nodes the nodes, nodes + 1 the frame buffer.
   // `spread` (may be null: subsamples spread evenly) tells the region accumulators at `at` where
   // each tile's subsamples land; it must answer for the frame the source last handed out.
-  WarpEngine(sc_core::sc_module_name name, const config::Config& cfg, contract::FrameSource& frames,
+  WarpEngine(sc_core::sc_module_name name, const EngineParams& p, contract::FrameSource& frames,
              SubsampleSpread* spread = nullptr);
 
   const std::vector<FrameStats>& stats() const { return stats_; }
@@ -43,7 +44,6 @@ class WarpEngine : public sc_core::sc_module {
  private:
   void frame_done(FrameStats& st);
 
-  bool contended_;
   Ring ring_;
   AgpLink agp_;
   FrameBuffer fb_;
@@ -59,7 +59,8 @@ class WarpEngine : public sc_core::sc_module {
   std::vector<sc_core::sc_time> cache_busy0_, rb_busy0_;
 };
 
-// Runs the frames through the engine at the config's sim.fidelity and returns the stats. At lt and
+// Runs the frames through the engine at the config's sim.fidelity (its EngineParams made once,
+// here) and returns the stats. At lt and
 // at it elaborates and simulates: once a process (a SystemC kernel does not restart); analytic
 // runs no kernel (and writes no trace).
 // With `vcd_path` (without its .vcd) the run is traced there at sim.trace_level; `spread` as for WarpEngine.

@@ -113,7 +113,7 @@ TEST_CASE("region accumulator: an even spread costs no stall, and analytic, lt a
   even.weights = {1, 1, 1, 1};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
-  WarpEngine lt("lt_engine", config("lt"), la), at("at_engine", config("at"), lb, &even);
+  WarpEngine lt("lt_engine", EngineParams::from(config("lt")), la), at("at_engine", EngineParams::from(config("at")), lb, &even);
   sc_core::sc_start();
   const auto an = simulate(config("analytic"), frames);
   REQUIRE(at.stats().size() == 1);

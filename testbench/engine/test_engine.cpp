@@ -100,7 +100,7 @@ TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine]
   at.set("ring.bandwidth=64 Gb/s");
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
-  WarpEngine a("lt_engine", lt, la), b("at_engine", at, lb);
+  WarpEngine a("lt_engine", EngineParams::from(lt), la), b("at_engine", EngineParams::from(at), lb);
   sc_core::sc_start();
   REQUIRE(a.stats().size() == 2);
   REQUIRE(b.stats().size() == 2);
@@ -125,7 +125,7 @@ TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and 
   const auto c = simulate(an, frames);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames);
-  WarpEngine a("lt_engine", lt, la);
+  WarpEngine a("lt_engine", EngineParams::from(lt), la);
   sc_core::sc_start();
   REQUIRE(c.size() == 2);
   for (std::size_t f = 0; f < 2; ++f) {
@@ -148,7 +148,7 @@ TEST_CASE("engine: at is slower than lt when the AGP link is contended", "[engin
   const std::vector<FrameJob> frames = {frame({2, 2, 2, 2}, 40, TileSource::host)};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
-  WarpEngine a("lt_engine", config(4, "lt"), la), b("at_engine", config(4, "at"), lb);
+  WarpEngine a("lt_engine", EngineParams::from(config(4, "lt")), la), b("at_engine", EngineParams::from(config(4, "at")), lb);
   sc_core::sc_start();
   CHECK(b.stats()[0].frame_time_s > a.stats()[0].frame_time_s);
 }
@@ -192,7 +192,7 @@ TEST_CASE("engine: 1 node and 128 nodes both run", "[engine][nodes]") {
   std::vector<FrameJob> small = {frame({5}, 3, TileSource::host)};
   std::vector<FrameJob> big = {frame(one_each, 2, TileSource::host)};
   we::contract::FrameList ls(small), lb(big);
-  WarpEngine a("one", config(1, "at"), ls), b("many", config(128, "at"), lb);
+  WarpEngine a("one", EngineParams::from(config(1, "at")), ls), b("many", EngineParams::from(config(128, "at")), lb);
   sc_core::sc_start();
   CHECK(a.stats()[0].nodes[0].tiles == 15);
   CHECK(b.stats()[0].nodes[127].tiles == 2);
@@ -238,7 +238,7 @@ TEST_CASE("engine: the regions-level trace keeps states and regions, drops tiles
   std::vector<sc_core::sc_trace_file*> files;
   for (const char* level : {"off", "regions", "tiles"}) {
     lists.push_back(std::make_unique<we::contract::FrameList>(frames));
-    engines.push_back(std::make_unique<WarpEngine>(level, config(3, "lt"), *lists.back()));
+    engines.push_back(std::make_unique<WarpEngine>(level, EngineParams::from(config(3, "lt")), *lists.back()));
     if (std::string(level) == "off") continue;
     files.push_back(sc_core::sc_create_vcd_trace_file((dir.path / level).string().c_str()));
     engines.back()->trace(files.back(), std::string(level) == "tiles");
@@ -302,7 +302,7 @@ TEST_CASE("engine: ring stops of depth 1 under saturation finish the frame, late
   const auto frames = head_of_line_frame(60);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
-  WarpEngine shallow("shallow", saturated_ring(1), la), deep("deep", saturated_ring(1000), lb);
+  WarpEngine shallow("shallow", EngineParams::from(saturated_ring(1)), la), deep("deep", EngineParams::from(saturated_ring(1000)), lb);
   sc_core::sc_start();
   REQUIRE(shallow.finished());  // no deadlock: every region reached the frame buffer
   REQUIRE(deep.finished());

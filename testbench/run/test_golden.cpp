@@ -100,7 +100,8 @@ TEST_CASE("run: two engines on one config, rendering on one and on two workers, 
   const scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
   Rendered a(cfg, scene, 2, 1), b(cfg, scene, 2, 2);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  model::WarpEngine ea("first", cfg, a), eb("second", cfg, b);
+  const auto p = model::EngineParams::from(cfg);
+  model::WarpEngine ea("first", p, a), eb("second", p, b);
   sc_core::sc_start();
   REQUIRE(ea.stats().size() == 2);
   REQUIRE(eb.stats().size() == 2);

@@ -7,19 +7,14 @@
 
 namespace we::model {
 
-Node::Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, int frame_buffer_stop, bool contended,
-           bool decoupled)
-    : sc_module(name),
-      tile_bytes_(static_cast<std::uint64_t>(cfg.integer("tile.size") * cfg.integer("tile.size") *
-                                             cfg.real("tile.sample_bytes"))),
-      region_pixels_(static_cast<std::uint64_t>(cfg.integer("region.width") * cfg.integer("region.height"))),
-      warp_reads_(cfg.flag("tile_cache.warp_reads")),
-      cache_("tile_cache", cfg, contended),
+Node::Node(sc_core::sc_module_name name, const EngineParams& p, int stop, int frame_buffer_stop)
+    : sc_module(name), tile_bytes_(p.tile_bytes), region_pixels_(p.region_pixels), warp_reads_(p.warp_reads),
+      cache_("tile_cache", p),
       ni_("network_interface", stop, tile_bytes_, cache_),
-      warp_("warp_array", cfg),
-      rb_("reconstruction_buffer", cfg, ni_, frame_buffer_stop, decoupled),
-      acc_("region_accumulator", cfg, rb_, contended),
-      decoupled_(decoupled) {
+      warp_("warp_array", p),
+      rb_("reconstruction_buffer", p, ni_, frame_buffer_stop),
+      acc_("region_accumulator", p, rb_),
+      decoupled_(p.decoupled()) {
   SC_HAS_PROCESS(Node);
   SC_THREAD(run);
 }

@@ -8,7 +8,7 @@
 #include <systemc>
 
 #include "model/contract/frame_job.hpp"
-#include "model/config/config.hpp"
+#include "model/engine/engine_params.hpp"
 #include "model/engine/engine_stats.hpp"
 #include "model/engine/node/network_interface.hpp"
 #include "model/engine/node/reconstruction_buffer.hpp"
@@ -20,8 +20,7 @@ namespace we::model {
 
 class Node : public sc_core::sc_module {
  public:
-  Node(sc_core::sc_module_name name, const config::Config& cfg, int stop, int frame_buffer_stop, bool contended,
-       bool decoupled);
+  Node(sc_core::sc_module_name name, const EngineParams& p, int stop, int frame_buffer_stop);
 
   NetworkInterface& network_interface() { return ni_; }
   TileCache& tile_cache() { return cache_; }

@@ -3,11 +3,10 @@
 
 namespace we::model {
 
-ReconstructionBuffer::ReconstructionBuffer(sc_core::sc_module_name name, const config::Config& cfg,
-                                           NetworkInterface& ni, int frame_buffer_stop, bool decoupled)
-    : sc_module(name), ni_(ni), fb_stop_(frame_buffer_stop),
-      cycles_per_pixel_(cfg.real("reconstruction.cycles_per_pixel")), clock_hz_(cfg.real("warp_array.clock")),
-      pixel_bytes_(cfg.real("frame_buffer.pixel_bytes")), decoupled_(decoupled) {
+ReconstructionBuffer::ReconstructionBuffer(sc_core::sc_module_name name, const EngineParams& p, NetworkInterface& ni,
+                                           int frame_buffer_stop)
+    : sc_module(name), ni_(ni), fb_stop_(frame_buffer_stop), cycles_per_pixel_(p.reconstruction_cycles_per_pixel),
+      clock_hz_(p.clock_hz), pixel_bytes_(p.pixel_bytes), decoupled_(p.decoupled()) {
   SC_HAS_PROCESS(ReconstructionBuffer);
   SC_THREAD(run);
 }

@@ -8,7 +8,7 @@
 
 #include <systemc>
 
-#include "model/config/config.hpp"
+#include "model/engine/engine_params.hpp"
 #include "model/engine/interconnect/timeline.hpp"
 #include "model/engine/node/network_interface.hpp"
 
@@ -28,8 +28,7 @@ inline sc_core::sc_time filter_time(std::uint64_t pixels, double cycles_per_pixe
 
 class ReconstructionBuffer : public sc_core::sc_module {
  public:
-  ReconstructionBuffer(sc_core::sc_module_name name, const config::Config& cfg, NetworkInterface& ni,
-                       int frame_buffer_stop, bool decoupled);
+  ReconstructionBuffer(sc_core::sc_module_name name, const EngineParams& p, NetworkInterface& ni, int frame_buffer_stop);
 
   // Hands over a region at local time `at`; returns when the accumulator may go on (later than
   // `at` if the previous region is still being filtered: the double buffer is full).

@@ -6,11 +6,9 @@
 
 namespace we::model {
 
-RegionAccumulator::RegionAccumulator(sc_core::sc_module_name name, const config::Config& cfg, ReconstructionBuffer& rb,
-                                     bool contended)
-    : sc_module(name), rb_(rb), contended_(contended),
-      subsample_cycles_(static_cast<std::uint64_t>(cfg.integer("region_accumulator.subsample_cycles"))),
-      banks_(static_cast<int>(cfg.integer("region_accumulator.sample_processors"))) {
+RegionAccumulator::RegionAccumulator(sc_core::sc_module_name name, const EngineParams& p, ReconstructionBuffer& rb)
+    : sc_module(name), rb_(rb), contended_(p.contended()), subsample_cycles_(p.subsample_cycles),
+      banks_(p.sample_processors) {
   for (int p = 0; p < banks_.processors(); ++p)
     processors_.push_back(std::make_unique<SampleProcessor>(("sample_processor_" + std::to_string(p)).c_str()));
 }

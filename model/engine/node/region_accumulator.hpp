@@ -20,7 +20,7 @@
 #include <systemc>
 
 #include "model/contract/frame_job.hpp"
-#include "model/config/config.hpp"
+#include "model/engine/engine_params.hpp"
 #include "model/engine/node/reconstruction_buffer.hpp"
 #include "model/engine/node/subsample_spread.hpp"
 
@@ -43,8 +43,7 @@ class SampleProcessor : public sc_core::sc_module {
 
 class RegionAccumulator : public sc_core::sc_module {
  public:
-  RegionAccumulator(sc_core::sc_module_name name, const config::Config& cfg, ReconstructionBuffer& rb,
-                    bool contended);
+  RegionAccumulator(sc_core::sc_module_name name, const EngineParams& p, ReconstructionBuffer& rb);
 
   // Where the subsamples of the regions to come land (null: evenly); only `at` asks it.
   void set_spread(SubsampleSpread* spread) { spread_ = spread; }

@@ -7,14 +7,16 @@
 
 #include <systemc>
 
-#include "model/config/config.hpp"
+#include "model/engine/engine_params.hpp"
 #include "model/engine/interconnect/link_timing.hpp"
 
 namespace we::model {
 
 class TileCache : public sc_core::sc_module {
  public:
-  TileCache(sc_core::sc_module_name name, const config::Config& cfg, bool contended);
+  TileCache(sc_core::sc_module_name name, const EngineParams& p)
+      : sc_module(name), port_(p.tile_cache_bandwidth, sc_core::SC_ZERO_TIME, p.contended()),
+        capacity_tiles_(p.tile_cache_tiles) {}
 
   // One access of `bytes` offered at absolute time `at`; returns when it completes.
   sc_core::sc_time access(sc_core::sc_time at, std::uint64_t bytes) { return port_.transfer(at, bytes); }

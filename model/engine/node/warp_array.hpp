@@ -8,14 +8,15 @@
 #include <systemc>
 
 #include "model/contract/frame_job.hpp"
-#include "model/config/config.hpp"
+#include "model/engine/engine_params.hpp"
 
 namespace we::model {
 
 // The cycle model alone, shared by the module and the analytic fidelity.
 class CycleModel {
  public:
-  explicit CycleModel(const config::Config& cfg);
+  explicit CycleModel(const EngineParams& p)
+      : warp_cycles_(p.warp_cycles), output_cycles_(p.output_cycles), tile_samples_(p.tile_samples), clock_hz_(p.clock_hz) {}
   std::uint64_t cycles(const contract::TileJob& t) const {
     // Rounded up: a partial cycle is a whole one.
     return warp_cycles_ + (t.subsamples * output_cycles_ + tile_samples_ - 1) / tile_samples_;
@@ -34,7 +35,7 @@ class CycleModel {
 
 class WarpArray : public sc_core::sc_module {
  public:
-  WarpArray(sc_core::sc_module_name name, const config::Config& cfg) : sc_module(name), model_(cfg) {}
+  WarpArray(sc_core::sc_module_name name, const EngineParams& p) : sc_module(name), model_(p) {}
 
   std::uint64_t cycles(const contract::TileJob& t) const { return model_.cycles(t); }
   std::uint64_t warp_cycles() const { return model_.warp_cycles(); }

@@ -1,0 +1,21 @@
+// Figures derived from several keys, computed here once for the host, the engine and the closed
+// forms alike (a tile's bytes, what a tile cache holds and moves).
+#pragma once
+
+#include <cstdint>
+
+#include "model/config/config.hpp"
+
+namespace we::config {
+
+// Bytes of one tile: tile.size^2 samples of tile.sample_bytes (2 KB at the paper's 16 x 16 x 8 B).
+double tile_bytes(const Config& cfg);
+
+// Whole tiles one node's tile cache holds: tile_cache.chips x tile_cache.capacity / tile bytes.
+std::uint64_t tile_cache_tiles(const Config& cfg);
+
+// The tile cache's bandwidth left for tiles, B/s: chips x tile_cache.bandwidth, less the share kept
+// for the warp array's instructions (paper 3.2).
+double tile_cache_tile_bandwidth(const Config& cfg);
+
+}  // namespace we::config
