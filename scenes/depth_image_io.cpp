@@ -34,6 +34,7 @@
 
 #include "scenes/atomic_file.hpp"
 #include "scenes/error.hpp"
+#include "scenes/input_file.hpp"
 
 namespace we::scenes {
 namespace {
@@ -245,10 +246,9 @@ void check_header(const std::string& path) {
   }
 }
 
-// Opens the file, turning OpenEXR's exceptions into one-line errors naming the file.
+// Runs f, turning OpenEXR's exceptions into one-line errors naming the file.
 template <typename F>
 auto with_exr_errors(const std::string& path, F&& f) {
-  if (!std::filesystem::exists(path)) throw SceneError(fail(path, "no such file"));
   try {
     return f();
   } catch (const SceneError&) {
@@ -372,6 +372,7 @@ struct DepthImageReader::File {
 
 DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_(std::make_unique<File>()) {
   use_all_cores();
+  require_regular_file(path);
   with_exr_errors(path, [&] {
     bool tiled = false;
     if (!Imf::isOpenExrFile(path.c_str(), tiled)) throw SceneError(fail(path, "not a readable OpenEXR file (truncated or corrupt?): no OpenEXR magic number"));

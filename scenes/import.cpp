@@ -14,6 +14,7 @@
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
 #include "scenes/generators.hpp"
+#include "scenes/input_file.hpp"
 #include "scenes/texture.hpp"
 #include "scenes/yaml_reader.hpp"
 
@@ -303,6 +304,7 @@ bool is_rgbd_frame(const std::string& path) {
 Mesh read_mesh(const std::string& path, bool y_up) {
   const auto e = extension(path);
   if (e != ".ply" && e != ".obj") throw SceneError(fmt::format("{}: not a mesh file; expected .ply or .obj", path));
+  require_regular_file(path);
   Mesh m = e == ".ply" ? read_ply(path) : read_obj(path);
   if (m.triangles.empty()) throw SceneError(fmt::format("{}: no faces; expected a triangle or polygon mesh", path));
   for (const auto& p : m.positions)
@@ -356,6 +358,12 @@ SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const Mes
 
 namespace {
 
+// An image a frame description names, looked at before stb opens it: a FIFO would block the open.
+void require_image_file(const std::string& description, const char* key, const std::string& image) {
+  if (const std::string what = regular_file_problem(image); !what.empty())
+    throw SceneError(fmt::format("{}: {}: {}: {}", description, key, image, what));
+}
+
 struct RgbdFrame {
   std::string color, depth;
   double depth_scale = 1000;
@@ -406,6 +414,7 @@ RgbdFrame read_rgbd_description(const std::string& path) {
     f.center = {m[3], m[7], m[11]};
   }
   int n = 0;
+  require_image_file(path, "depth", f.depth);
   if (!stbi_info(f.depth.c_str(), &f.width, &f.height, &n))
     throw SceneError(fmt::format("{}: depth: {}: cannot read image: {}", path, f.depth, stbi_failure_reason()));
   return f;
@@ -425,6 +434,7 @@ ibrw::DepthImage read_rgbd_frame(const std::string& path) {
   int dw = 0, dh = 0, dn = 0, cw = 0, ch = 0, cn = 0;
   const std::unique_ptr<stbi_us, void (*)(void*)> depth(stbi_load_16(f.depth.c_str(), &dw, &dh, &dn, 1), stbi_image_free);
   if (!depth) throw SceneError(fmt::format("{}: depth: {}: cannot read: {}", path, f.depth, stbi_failure_reason()));
+  require_image_file(path, "color", f.color);
   const std::unique_ptr<stbi_uc, void (*)(void*)> color(stbi_load(f.color.c_str(), &cw, &ch, &cn, 3), stbi_image_free);
   if (!color) throw SceneError(fmt::format("{}: color: {}: cannot read: {}", path, f.color, stbi_failure_reason()));
   if (cw != dw || ch != dh)

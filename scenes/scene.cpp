@@ -11,6 +11,7 @@
 
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
+#include "scenes/input_file.hpp"
 
 namespace we::scenes {
 namespace fs = std::filesystem;
@@ -169,7 +170,10 @@ Scene Scene::open(const std::string& name_or_file, double scale, const std::map<
   // A folder `scene generate --out` wrote stands for its scene.yaml.
   if (fs::is_directory(name_or_file) && fs::exists(fs::path(name_or_file) / "scene.yaml"))
     return from_file((fs::path(name_or_file) / "scene.yaml").string());
-  if (fs::is_regular_file(name_or_file)) return from_file(name_or_file);
+  if (fs::exists(name_or_file)) {
+    require_regular_file(name_or_file);
+    return from_file(name_or_file);
+  }
   std::string names;
   for (const auto& g : generator_list()) names += (names.empty() ? "" : ", ") + g.name;
   throw SceneError(fmt::format("{}: no such scene file or generator; expected a scene file (YAML) or one of {}",

@@ -164,7 +164,7 @@ TEST_CASE("bad input: RGB-D frames are refused naming the description, the image
     expect_refused(dir, args, frame.string(), "depth: " + (dir.path / "depth.png").string() + ": cannot read image");
   }
   SECTION("no depth file") {
-    expect_refused(dir, args, frame.string(), "cannot read image");
+    expect_refused(dir, args, frame.string(), "depth: " + (dir.path / "depth.png").string() + ": no such file");
   }
   SECTION("an empty description") {
     write_bytes(frame, "");
