@@ -32,6 +32,7 @@
 #include <OpenEXR/ImfTiledOutputFile.h>
 #include <stb/stb_image_write.h>
 
+#include "model/ibrw/params.hpp"
 #include "scenes/atomic_file.hpp"
 #include "scenes/error.hpp"
 #include "scenes/input_file.hpp"
@@ -260,7 +261,46 @@ auto with_exr_errors(const std::string& path, F&& f) {
   }
 }
 
+// Refuses header depth ranges that cannot be a tile's depths. The host selects tiles by them
+// without reading a pixel, so trusting them silently dropped tiles: NaN, negative or inverted
+// ranges took a run from 1834 selected tiles to 372, or to none (a frame of holes, exit 0).
+void check_header_ranges(const std::string& path, const std::vector<float>& r, int nx, int ny) {
+  const std::size_t want = 2 * static_cast<std::size_t>(nx) * ny;
+  if (r.size() != want)
+    throw SceneError(fail(path, fmt::format("header attribute {} holds {} numbers; expected {}, the (min, max) depth "
+                                            "of each of the image's {}x{} tiles of {}x{} pixels",
+                                            kTileDepthRange, r.size(), want, nx, ny, kRangeTile, kRangeTile)));
+  for (std::size_t k = 0; k < want; k += 2)
+    if (!(r[k] >= 0 && r[k] <= r[k + 1]))
+      throw SceneError(fail(path, fmt::format("header attribute {}: tile ({}, {}) has depth range ({}, {}); expected "
+                                              "0 <= min <= max (+inf for sky)",
+                                              kTileDepthRange, k / 2 % nx, k / 2 / nx, r[k], r[k + 1])));
+}
+
+// Refuses an image whose surfaces all lie before the hither plane, given the (min, max) depth of
+// each of its n parts at lo[k * stride], hi[k * stride] (tiles, or pixels with min = max): the warp
+// culls every such sample, so every frame would be black. A part of sky and surface (max +inf)
+// counts as reaching past the plane.
+void check_reaches_hither(const std::string& name, const float* lo, const float* hi, std::size_t n, std::size_t stride) {
+  const double hither = ibrw::KernelParams{}.hither;
+  float largest = -1;  // the largest depth of a surface, while all are before the plane
+  for (std::size_t k = 0; k < n; ++k) {
+    if (std::isinf(lo[k * stride])) continue;  // sky
+    if (hi[k * stride] >= hither) return;
+    largest = std::max(largest, hi[k * stride]);
+  }
+  if (largest >= 0)
+    throw SceneError(fail(name, fmt::format("every depth is below the hither plane ({}; the largest is {}), so the "
+                                            "warp would cull every sample; expected depths in scene units, some at "
+                                            "least {} (a wrong depth scale?)",
+                                            hither, largest, hither)));
+}
+
 }  // namespace
+
+void check_depths_reach_hither(const std::string& name, const std::vector<float>& depth) {
+  check_reaches_hither(name, depth.data(), depth.data(), depth.size(), 1);
+}
 
 void round_to_half(ibrw::Image& image) {
   for (auto& c : image.rgb)
@@ -416,14 +456,21 @@ DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_
     const bool complete = tiled ? file_->tiles->isComplete() : file_->scanlines->isComplete();
     if (!complete) throw SceneError(fail(path, "truncated: some of its pixels are missing"));
     if (const auto* a = header->findTypedAttribute<Imf::FloatVectorAttribute>(kTileDepthRange)) {
-      const int nx = (w + kRangeTile - 1) / kRangeTile, ny = (h + kRangeTile - 1) / kRangeTile;
-      if (a->value().size() == 2 * static_cast<std::size_t>(nx) * ny) {
-        ranges_ = a->value();
-        range_tile_ = kRangeTile;
-      }
+      check_header_ranges(path, a->value(), (w + kRangeTile - 1) / kRangeTile, (h + kRangeTile - 1) / kRangeTile);
+      ranges_ = a->value();
     }
     return 0;
   });
+  if (ranges_.empty()) {  // a file without them (a user's own): from its pixels, read once now
+    ibrw::DepthImage all;
+    all.camera = camera_;
+    PixelWindow window = read(0, 0, width(), height());
+    all.color = std::move(window.color);
+    all.depth = std::move(window.depth);
+    ranges_ = tile_depth_ranges(all, kRangeTile);
+  }
+  range_tile_ = kRangeTile;
+  check_reaches_hither(path, ranges_.data(), ranges_.data() + 1, ranges_.size() / 2, 2);
 }
 
 DepthImageReader::DepthImageReader(std::shared_ptr<const ibrw::DepthImage> image)
@@ -503,12 +550,29 @@ PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
     }
     return 0;
   });
-  for (std::size_t p = 0; p < out.depth.size(); ++p) {
-    const float z = out.depth[p];
-    if (std::isnan(z) || z < 0)
-      throw SceneError(fail(path_, fmt::format("bad depth {} at pixel ({}, {}); expected a depth >= 0 or +inf (sky)", z,
-                                               x0 + static_cast<int>(p % ww), y0 + static_cast<int>(p / ww))));
-  }
+  // Pixels checked like the header: a depth the host would take for a surface, a colour the
+  // reconstruction would spread as NaN, and a depth outside its tile's header range (a range
+  // narrower than its pixels hides the tile's surface from tile selection).
+  const int nx = range_tile_ > 0 ? (width() + range_tile_ - 1) / range_tile_ : 0;
+  for (int j = 0; j < wh; ++j)
+    for (int i = 0; i < ww; ++i) {
+      const float z = out.z(i, j);
+      const glm::vec3& c = out.color.at(i, j);
+      const int x = x0 + i, y = y0 + j;
+      if (std::isnan(z) || z < 0)
+        throw SceneError(fail(path_, fmt::format("bad depth {} at pixel ({}, {}); expected a depth >= 0 or +inf (sky)",
+                                                 z, x, y)));
+      if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b))
+        throw SceneError(fail(path_, fmt::format("bad colour ({}, {}, {}) at pixel ({}, {}); expected finite R, G, B",
+                                                 c.r, c.g, c.b, x, y)));
+      if (nx == 0) continue;
+      const std::size_t k = 2 * (static_cast<std::size_t>(y / range_tile_) * nx + x / range_tile_);
+      if (!(z >= ranges_[k] && z <= ranges_[k + 1]))
+        throw SceneError(fail(path_, fmt::format("depth {} at pixel ({}, {}) is outside its tile's range ({}, {}) in "
+                                                 "header attribute {}; expected the range to hold every depth of "
+                                                 "its tile",
+                                                 z, x, y, ranges_[k], ranges_[k + 1], kTileDepthRange)));
+    }
   return out;
 }
 

@@ -28,9 +28,10 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image);
 // A rendered frame: colour and the camera, no Z (reading it as a depth image fails on the missing Z).
 void write_color_image(const std::string& path, const ibrw::Camera& camera, const ibrw::Image& image);
 
-// Reads and validates a depth image: R, G, B and Z present, all full resolution, a camera whose size
-// matches the data window, no NaN or negative depth, the file complete. Throws SceneError naming the
-// file and what is wrong.
+// Reads and validates a depth image: a regular file, R, G, B and Z present, all full resolution, a
+// camera whose size matches the data window, no NaN or negative depth, no NaN or infinite colour,
+// header depth ranges that hold the pixels, some depth past the hither plane, the file complete.
+// Throws SceneError naming the file and what is wrong.
 ibrw::DepthImage read_depth_image(const std::string& path);
 
 // Only the camera of a depth image (reads the header, not the pixels). Throws SceneError.
@@ -46,8 +47,10 @@ struct PixelWindow {
 };
 
 // Random access to a depth image: opening reads and checks the header (the camera and the tiles'
-// depth ranges); pixels are read only for the windows asked for, and only the file's (64 x 64)
-// tiles that cover them. Thread-safe; reads are serialized.
+// depth ranges: NaN, negative, inverted or too few or many refused; a file without them has them
+// computed from its pixels, read once then); pixels are read only for the windows asked for, and
+// only the file's (64 x 64) tiles that cover them. An image whose surfaces all lie before the hither
+// plane is refused on opening (check_depths_reach_hither). Thread-safe; reads are serialized.
 class DepthImageReader {
  public:
   explicit DepthImageReader(const std::string& path);  // throws SceneError
@@ -62,12 +65,13 @@ class DepthImageReader {
   int width() const { return camera_.width(); }
   int height() const { return camera_.height(); }
 
-  // The side of the tiles whose depth ranges are known without reading pixels (kRangeTile), or 0.
+  // The side of the tiles whose depth ranges are known without reading pixels (kRangeTile).
   int range_tile() const { return range_tile_; }
-  // (min, max) depth of tile (tx, ty) of range_tile() pixels (+inf for sky); needs range_tile() > 0.
+  // (min, max) depth of tile (tx, ty) of range_tile() pixels (+inf for sky).
   glm::vec2 depth_range(int tx, int ty) const;
 
-  // The window clipped to the image; its depths validated (NaN or negative is a SceneError).
+  // The window clipped to the image, validated: a NaN or negative depth, a NaN or infinite colour,
+  // or a depth outside its tile's header range is a SceneError.
   PixelWindow read(int x0, int y0, int width, int height) const;
 
  private:
@@ -86,6 +90,12 @@ constexpr int kRangeTile = 16;
 
 // (min, max) depth of every tile x tile block, row-major, as written in the header.
 std::vector<float> tile_depth_ranges(const ibrw::DepthImage& image, int tile);
+
+// Refuses (SceneError naming `name`) depths of a surface that all lie before the kernels' hither
+// plane (ibrw::KernelParams::hither): the warp would cull every sample and every frame be black.
+// Sky (+inf) alone is not refused. DepthImageReader checks its files; images made in memory (RGB-D
+// frames, ray casts) are checked where they are made.
+void check_depths_reach_hither(const std::string& name, const std::vector<float>& depth);
 
 // The colour rounded to half precision, as write_depth_image stores it (so an image made in memory
 // and the one read back compare equal bit for bit).

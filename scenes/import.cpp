@@ -449,6 +449,7 @@ ibrw::DepthImage read_rgbd_frame(const std::string& path) {
     img.depth[p] = z == 0 ? std::numeric_limits<float>::infinity() : static_cast<float>(z / f.depth_scale);
   }
   round_to_half(img.color);
+  check_depths_reach_hither(path, img.depth);
   return img;
 }
 

@@ -16,6 +16,7 @@ endforeach()
 add_executable(fuzz_seeds seeds.cpp)
 target_compile_options(fuzz_seeds PRIVATE ${WE_WARNINGS})
 target_link_libraries(fuzz_seeds PRIVATE we_scenes)
+target_include_directories(fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR}/testbench)  # reliability/bad_files.hpp
 
 # The readers' tests that need no simulator, with these sanitizers (CI's sanitizer step, via
 # scripts/test): the config and units tests, the EXR, scene-file and mesh-import tests, and the

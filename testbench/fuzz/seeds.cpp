@@ -1,5 +1,6 @@
 // Writes the EXR and binary-mesh seeds of scripts/fuzz into a folder: good files of each layout the
-// readers take, for the fuzzers to mutate (text seeds come from testbench/reliability/corpus).
+// readers take, and EXRs with bad header depth ranges, for the fuzzers to mutate (text seeds come
+// from testbench/reliability/corpus).
 //   fuzz_seeds DIR
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <limits>
 
 #include "model/ibrw/camera.hpp"
+#include "reliability/bad_files.hpp"
 #include "scenes/depth_image_io.hpp"
 
 int main(int argc, char** argv) {
@@ -30,6 +32,11 @@ int main(int argc, char** argv) {
     }
     we::scenes::write_depth_image((dir / "exr" / ("image" + std::to_string(size) + ".exr")).string(), img);
   }
+  // Header depth ranges (weTileDepthRange) the reader refuses: NaN, and narrower than the pixels
+  // (found only when they are read), so that mutations start at both checks.
+  we::test::write_exr_with_ranges(dir / "exr" / "ranges_nan.exr",
+                                  [](std::vector<float>& r) { r[0] = std::numeric_limits<float>::quiet_NaN(); });
+  we::test::write_exr_with_ranges(dir / "exr" / "ranges_narrow.exr", [](std::vector<float>& r) { r[6] = 2.5, r[7] = 3; });
   // A binary little-endian PLY: one coloured triangle.
   std::ofstream ply(dir / "mesh" / "triangle.ply", std::ios::binary);
   ply << "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"

@@ -58,7 +58,9 @@ void exr_input(const std::uint8_t* data, std::size_t size) {
     // Decoding on this thread (the reader sets up a pool of one a core on first use): a busy
     // machine's thread hand-offs made the target 20 times slower.
     Imf::setGlobalThreadCount(0);
-    if (reader.range_tile() > 0) (void)reader.depth_range(0, 0);
+    // Every tile's header depth range, checked on opening (finite or +inf, ordered, one a tile).
+    for (int ty = 0; ty * reader.range_tile() < reader.height(); ++ty)
+      for (int tx = 0; tx * reader.range_tile() < reader.width(); ++tx) (void)reader.depth_range(tx, ty);
     (void)reader.read(0, 0, reader.width(), reader.height());
     (void)reader.read(reader.width() / 3, reader.height() / 3, 17, 9);  // a window across tiles
   } catch (const scenes::SceneError&) {

@@ -13,10 +13,13 @@
 #include <vector>
 
 #include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFloatVectorAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfTiledInputFile.h>
+#include <OpenEXR/ImfTiledOutputFile.h>
 #include <stb/stb_image_write.h>
 
 #include "common/process.hpp"
@@ -39,8 +42,9 @@ inline void write_bytes(const std::filesystem::path& p, const std::string& bytes
   std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
 }
 
-// A scanline EXR with the good image's header (camera included) but the channels given: name,
-// type and sampling. Pixel values are the good image's (colour 0.5, depth `z`).
+// A scanline EXR with the good image's header (camera included; no tile depth ranges, as from
+// another tool) but the channels given: name, type and sampling. Pixel values are the good image's
+// (colour 0.5, depth `z`).
 struct ChannelSpec {
   const char* name;
   Imf::PixelType type;
@@ -50,14 +54,16 @@ inline void write_exr_channels(const std::filesystem::path& p, const std::vector
   const auto good = p.string() + ".good.exr";
   scenes::write_depth_image(good, good_depth_image());
   const int w = 32, h = 32;
-  // A scanline header with the good one's attributes but its tiling and channels (copied one by
-  // one: OpenEXR 3.1's Header::erase leaks the attribute it drops).
+  // A scanline header with the good one's attributes but its tiling, channels and tile depth ranges,
+  // as another tool would write it (copied one by one: OpenEXR 3.1's Header::erase leaks the
+  // attribute it drops).
   Imf::Header header(w, h);
   {
     const Imf::InputFile in(good.c_str());
     for (auto a = in.header().begin(); a != in.header().end(); ++a) {
       const std::string name = a.name();
-      if (name != "tiles" && name != "channels" && name != "type") header.insert(name, a.attribute());
+      if (name != "tiles" && name != "channels" && name != "type" && name != "weTileDepthRange")
+        header.insert(name, a.attribute());
     }
   }
   std::filesystem::remove(good);
@@ -90,11 +96,45 @@ inline void write_exr_channels(const std::filesystem::path& p, const std::vector
   out.writePixels(h);
 }
 
+// The good image changed by `edit` (a function of its ibrw::DepthImage), then written.
+template <typename Edit>
+inline void write_edited_exr(const std::filesystem::path& p, Edit&& edit) {
+  auto img = good_depth_image();
+  edit(img);
+  scenes::write_depth_image(p.string(), img);
+}
+
 // The good image with depth `z` at pixel (3, 4).
 inline void write_exr_with_depth(const std::filesystem::path& p, float z) {
-  auto img = good_depth_image();
-  img.depth[4 * 32 + 3] = z;
-  scenes::write_depth_image(p.string(), img);
+  write_edited_exr(p, [&](ibrw::DepthImage& img) { img.depth[4 * 32 + 3] = z; });
+}
+
+// The good image (2 x 2 tiles of 16 x 16, every depth 2), its header's tile depth ranges
+// (`weTileDepthRange`: min, max a tile, row-major) changed by `edit` (a function of the
+// std::vector<float>), then its header and pixels written again by OpenEXR.
+template <typename Edit>
+inline void write_exr_with_ranges(const std::filesystem::path& p, Edit&& edit) {
+  const auto good = p.string() + ".good.exr";
+  scenes::write_depth_image(good, good_depth_image());
+  {
+    Imf::TiledInputFile in(good.c_str());
+    Imf::Header header = in.header();
+    edit(header.typedAttribute<Imf::FloatVectorAttribute>("weTileDepthRange").value());
+    const int w = 32, h = 32;
+    std::vector<Imath::half> rgb(3 * w * h);
+    std::vector<float> z(w * h);
+    Imf::FrameBuffer fb;
+    const std::size_t px = 3 * sizeof(Imath::half);
+    for (int k = 0; k < 3; ++k)
+      fb.insert(std::string(1, "RGB"[k]), Imf::Slice(Imf::HALF, reinterpret_cast<char*>(rgb.data() + k), px, px * w));
+    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), sizeof(float) * w));
+    in.setFrameBuffer(fb);
+    in.readTiles(0, in.numXTiles() - 1, 0, in.numYTiles() - 1);
+    Imf::TiledOutputFile out(p.c_str(), header);
+    out.setFrameBuffer(fb);
+    out.writeTiles(0, out.numXTiles() - 1, 0, out.numYTiles() - 1);
+  }
+  std::filesystem::remove(good);
 }
 
 // The good image cut to `fraction` of its bytes.

@@ -109,9 +109,9 @@ TEST_CASE("bad input: EXR depth images are refused naming the file and the defec
     write_exr_with_depth(exr, std::numeric_limits<float>::quiet_NaN());
     refused("bad depth nan at pixel (3, 4)");
   }
-  SECTION("a negative depth") {
+  SECTION("a negative depth (in the header's range of its tile, which is checked first)") {
     write_exr_with_depth(exr, -1.0f);
-    refused("bad depth -1 at pixel (3, 4)");
+    refused("header attribute weTileDepthRange: tile (0, 0) has depth range (-1, 2)");
   }
   SECTION("a huge declared size in a small file") {
     write_exr_declaring_size(exr, 60000, 60000, 64 * 1024);

@@ -1,8 +1,11 @@
-// Data the simulator used to trust, each case run through `warpengine-sim run` as a user would:
-// inputs that are not regular files (a FIFO blocked forever).
+// Data the simulator used to trust, each case run through `warpengine-sim run` as a user would: an
+// EXR's header depth ranges checked like its pixels, NaN colours, depths all before the hither
+// plane, inputs that are not regular files (a FIFO blocked forever).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include <sys/stat.h>
@@ -26,6 +29,65 @@ std::string one_image_run(const TempDir& dir) {
 void make_fifo(const fs::path& p) { REQUIRE(::mkfifo(p.c_str(), 0600) == 0); }
 
 }  // namespace
+
+TEST_CASE("data checks: an EXR's header tile depth ranges are checked, not trusted", "[reliability][exr][data]") {
+  TempDir dir;
+  const auto exr = dir.path / "a.exr";
+  const std::string args = one_image_run(dir);
+  const auto refused = [&](const std::string& what) { expect_refused(dir, args, exr.string(), what); };
+  // The good image is 2 x 2 tiles, every depth 2: ranges (2, 2) four times.
+  SECTION("a NaN range") {
+    write_exr_with_ranges(exr, [](std::vector<float>& r) { r[0] = std::numeric_limits<float>::quiet_NaN(); });
+    refused("header attribute weTileDepthRange: tile (0, 0) has depth range (nan, 2); expected 0 <= min <= max");
+  }
+  SECTION("a negative range") {
+    write_exr_with_ranges(exr, [](std::vector<float>& r) { r[2] = -1; });
+    refused("header attribute weTileDepthRange: tile (1, 0) has depth range (-1, 2); expected 0 <= min <= max");
+  }
+  SECTION("min above max") {
+    write_exr_with_ranges(exr, [](std::vector<float>& r) { r[4] = 3, r[5] = 1; });
+    refused("header attribute weTileDepthRange: tile (0, 1) has depth range (3, 1); expected 0 <= min <= max");
+  }
+  SECTION("a range too few") {
+    write_exr_with_ranges(exr, [](std::vector<float>& r) { r.resize(6); });
+    refused("header attribute weTileDepthRange holds 6 numbers; expected 8, the (min, max) depth of each of the "
+            "image's 2x2 tiles of 16x16 pixels");
+  }
+  SECTION("a valid-looking range narrower than its tile's pixels, found when they are read") {
+    write_exr_with_ranges(exr, [](std::vector<float>& r) { r[6] = 2.5, r[7] = 3; });
+    refused("depth 2 at pixel (16, 16) is outside its tile's range (2.5, 3) in header attribute weTileDepthRange");
+  }
+}
+
+TEST_CASE("data checks: NaN and infinite colours are refused like NaN depths", "[reliability][exr][data]") {
+  TempDir dir;
+  const auto exr = dir.path / "a.exr";
+  const std::string args = one_image_run(dir);
+  SECTION("NaN") {
+    write_edited_exr(exr, [](we::ibrw::DepthImage& img) { img.color.at(3, 4).g = std::numeric_limits<float>::quiet_NaN(); });
+    expect_refused(dir, args, exr.string(), "bad colour (0.5, nan, 0.125) at pixel (3, 4); expected finite R, G, B");
+  }
+  SECTION("infinite") {
+    write_edited_exr(exr, [](we::ibrw::DepthImage& img) { img.color.at(3, 4).r = std::numeric_limits<float>::infinity(); });
+    expect_refused(dir, args, exr.string(), "bad colour (inf, 0.25, 0.125) at pixel (3, 4); expected finite R, G, B");
+  }
+}
+
+TEST_CASE("data checks: an image whose depths all lie before the hither plane is refused", "[reliability][exr][data]") {
+  TempDir dir;
+  const auto exr = dir.path / "a.exr";
+  const std::string args = one_image_run(dir);
+  const std::string what = "every depth is below the hither plane (0.001; the largest is 1e-09), so the warp would "
+                           "cull every sample";
+  SECTION("the project's tiled EXR, by its header's ranges") {
+    write_edited_exr(exr, [](we::ibrw::DepthImage& img) { std::fill(img.depth.begin(), img.depth.end(), 1e-9f); });
+    expect_refused(dir, args, exr.string(), what);
+  }
+  SECTION("a scanline EXR without ranges, by its pixels") {
+    write_exr_channels(exr, {{"R", Imf::HALF}, {"G", Imf::HALF}, {"B", Imf::HALF}, {"Z", Imf::FLOAT}}, 1e-9f);
+    expect_refused(dir, args, exr.string(), what);
+  }
+}
 
 TEST_CASE("data checks: an input that is a FIFO or a device is refused without being opened", "[reliability][data]") {
   TempDir dir;

@@ -1,9 +1,11 @@
 // Every input the fuzzers found a fault with (corpus/fuzz/<target>/), and the bad-input corpus
-// itself (text files and bad_files.hpp's EXRs), replayed through the fuzz targets in-process: each
+// itself (text files and bad_files.hpp's EXRs, the data checks' among them), replayed through the fuzz targets in-process: each
 // must now end in the reader's own error or a clean read. A regression shows as an escaping
 // exception, or under the asan and fuzz presets as a sanitizer report.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "bad_files.hpp"
@@ -54,6 +56,15 @@ TEST_CASE("fuzz regressions: the bad EXRs of the bad-input test end in the EXR r
   we::test::write_exr_declaring_size(exr(), 60000, 60000, 64 * 1024);
   we::test::write_exr_declaring_size(exr(), 60000, 60000);
   we::test::write_exr_declaring_size(exr(), 1 << 30, 1 << 30);
-  CHECK(n == 12);
+  // The data checks' (test_data_checks.cpp): header depth ranges, colours, depths before the hither plane.
+  using we::test::write_exr_with_ranges;
+  write_exr_with_ranges(exr(), [](std::vector<float>& r) { r[0] = std::numeric_limits<float>::quiet_NaN(); });
+  write_exr_with_ranges(exr(), [](std::vector<float>& r) { r[2] = -1; });
+  write_exr_with_ranges(exr(), [](std::vector<float>& r) { r[4] = 3, r[5] = 1; });
+  write_exr_with_ranges(exr(), [](std::vector<float>& r) { r.resize(6); });
+  write_exr_with_ranges(exr(), [](std::vector<float>& r) { r[6] = 2.5, r[7] = 3; });
+  we::test::write_edited_exr(exr(), [](we::ibrw::DepthImage& img) { img.color.at(3, 4).g = std::nanf(""); });
+  we::test::write_edited_exr(exr(), [](we::ibrw::DepthImage& img) { std::fill(img.depth.begin(), img.depth.end(), 1e-9f); });
+  CHECK(n == 19);
   replay("exr", dir.path);
 }

@@ -260,12 +260,16 @@ TEST_CASE("scenes: windows of a depth image read only what they need, equal to t
       CHECK(tiled.depth_range(tx, ty) == glm::vec2(lo, hi));
       CHECK(memory.depth_range(tx, ty) == glm::vec2(lo, hi));
     }
-  CHECK(scan.range_tile() == 0);
+  // A file without them (a scanline file of another tool) has them from its pixels.
+  REQUIRE(scan.range_tile() == 16);
+  CHECK(scan.depth_range(0, 0) == glm::vec2(2, 2));
 }
 
 TEST_CASE("scenes: a bad depth is found in the window that holds it", "[scenes][exr][tiles]") {
   scenes::test::TempDir dir;
-  write_exr(dir.file("nan.exr"), {true, true, false, std::nanf("")});  // pixel (5, 0)
+  auto img = sample_image(70, 45);
+  img.depth[5] = std::nanf("");  // pixel (5, 0)
+  scenes::write_depth_image(dir.file("nan.exr"), img);
   const scenes::DepthImageReader r(dir.file("nan.exr"));  // the header is fine
   CHECK(r.read(0, 2, 8, 6).depth.size() == 48);
   REQUIRE_THROWS_WITH(r.read(4, 0, 4, 4), dir.file("nan.exr") + ": bad depth nan at pixel (5, 0); expected a depth >= 0 or +inf (sky)");
