@@ -188,8 +188,9 @@ void HostModel::save_records(const ImageTiles& it) {
   if (!it.key || !it.records.changed()) return;
   try {
     it.records.save(TileRecords::file_for(*it.key), *it.key);
-  } catch (const std::exception&) {
+  } catch (const std::exception& e) {
     // A cache folder that cannot be written (read-only, full): the next run makes the tiles again.
+    scenes::warn_cache_unwritable(e.what());
   }
 }
 

@@ -3,12 +3,16 @@
 #include "scenes/scene.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 
 #include <fmt/format.h>
 
+#include "scenes/atomic_file.hpp"
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
 #include "scenes/input_file.hpp"
@@ -36,6 +40,12 @@ fs::path scene_cache_dir() {
   if (const char* env = std::getenv("WARPENGINE_CACHE"); env && *env) return fs::path(env) / "scenes";
   const char* home = std::getenv("HOME");
   return fs::path(home && *home ? home : "/tmp") / ".cache" / "warpengine-sim" / "scenes";
+}
+
+void warn_cache_unwritable(const std::string& what) {
+  static std::atomic<bool> warned{false};
+  if (!warned.exchange(true))
+    std::fprintf(stderr, "warpengine-sim: warning: %s; going on without the scene cache\n", what.c_str());
 }
 
 std::string hash_hex(const std::string& text) {
@@ -203,9 +213,40 @@ fs::path Scene::cache_path(std::size_t i) const {
   return scene_cache_dir() / fmt::format("{}-{}-{}.exr", desc_.name, s.name, hash_hex(image_key(i)));
 }
 
+namespace {
+// Beside each cache entry, the ContentHash of its bytes: a damaged byte anywhere in it (the header's
+// camera or depth ranges as much as the pixels, which only deflate's own check would notice) makes
+// the entry be made again, as a truncated one is.
+fs::path checksum_file(const fs::path& entry) { return entry.string() + ".sum"; }
+std::string checksum_of(const fs::path& entry) { return fmt::format("{:016x}\n", file_content_hash(entry.string())); }
+
+// Whether the cache holds the entry as it was written.
+bool intact(const fs::path& entry) {
+  if (!regular_file_problem(entry.string()).empty() || !regular_file_problem(checksum_file(entry).string()).empty())
+    return false;
+  std::ifstream in(checksum_file(entry), std::ios::binary);
+  const std::string stored{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  try {
+    return stored == checksum_of(entry);
+  } catch (const SceneError&) {
+    return false;  // unreadable
+  }
+}
+
+// Writes a made image and its checksum into the cache, or warns (once) and leaves the cache alone.
+void store(const fs::path& entry, const ibrw::DepthImage& image) {
+  try {
+    write_depth_image(entry.string(), image);
+    write_file_atomically(checksum_file(entry), checksum_of(entry));
+  } catch (const std::exception& e) {  // SceneError, or the filesystem's when the folder cannot be made
+    warn_cache_unwritable(e.what());
+  }
+}
+}  // namespace
+
 bool Scene::cached(std::size_t i) const {
   const auto p = cache_path(i);
-  return !p.empty() && fs::exists(p);
+  return !p.empty() && intact(p);
 }
 
 const RayCaster& Scene::caster() const {
@@ -219,15 +260,10 @@ std::shared_ptr<const ibrw::DepthImage> Scene::made_locked(std::size_t i) const 
   if (!mesh_ || !s.camera)
     throw SceneError(fmt::format("{}: image {}: no file and no geometry to ray cast it from", desc_.origin, s.name));
   const fs::path cache = cache_path(i);
-  if (fs::exists(cache)) {
-    try {
-      return std::make_shared<const ibrw::DepthImage>(read_depth_image(cache.string()));
-    } catch (const SceneError&) {
-      // A damaged cache entry (a disk filled up, a crash outside our atomic writes): make it again.
-    }
-  }
+  if (intact(cache)) return std::make_shared<const ibrw::DepthImage>(read_depth_image(cache.string()));
   auto made = std::make_shared<ibrw::DepthImage>(caster().render(*s.camera, render_));
-  write_depth_image(cache.string(), *made);
+  check_depths_reach_hither(fmt::format("{}: image {}", desc_.origin, s.name), made->depth);
+  store(cache, *made);
   return made;
 }
 
@@ -258,20 +294,16 @@ std::shared_ptr<const DepthImageReader> Scene::reader(std::size_t i) const {
     r = std::make_shared<const DepthImageReader>(s.file);
   } else {
     const fs::path cache = cache_path(i);
-    if (fs::exists(cache)) try {
-        r = std::make_shared<const DepthImageReader>(cache.string());
-      } catch (const SceneError&) {
-        // a damaged entry: made again below
-      }
-    if (!r) {
+    std::shared_ptr<const ibrw::DepthImage> made;
+    bool in_cache = intact(cache);
+    if (!in_cache) {
       std::lock_guard<std::mutex> lock(*mutex_);
-      if (!fs::exists(cache)) made_locked(i);  // made, written, and let go
-      try {
-        r = std::make_shared<const DepthImageReader>(cache.string());
-      } catch (const SceneError&) {
-        r = std::make_shared<const DepthImageReader>(made_locked(i));  // damaged entry: made again, kept in memory
-      }
+      made = made_locked(i);  // read back when another thread made it meanwhile
+      in_cache = intact(cache);
     }
+    // From the file when the cache holds it, so that only the tiles a run selects are in memory;
+    // in memory when the cache cannot be written.
+    r = in_cache ? std::make_shared<const DepthImageReader>(cache.string()) : std::make_shared<const DepthImageReader>(made);
   }
   if (!s.file.empty()) check_file_size(s, r->camera());
   std::lock_guard<std::mutex> lock(*mutex_);

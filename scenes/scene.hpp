@@ -26,6 +26,11 @@ namespace we::scenes {
 // The cache folder of generated images: $WARPENGINE_CACHE/scenes, or ~/.cache/warpengine-sim/scenes.
 std::filesystem::path scene_cache_dir();
 
+// Says once a process, on stderr, that a write into the scene cache failed (`what`) and the run goes
+// on without it: the cache only saves work, so a read-only or full cache folder costs time, never
+// the run. Used by the image cache and the host's tile records.
+void warn_cache_unwritable(const std::string& what);
+
 // 64-bit FNV-1a of `text`, as 16 hex digits.
 std::string hash_hex(const std::string& text);
 
@@ -79,8 +84,9 @@ class Scene {
   // run loads only the tiles it selects (a ray-cast image is made and cached first). Held only as
   // long as a caller holds it.
   std::shared_ptr<const DepthImageReader> reader(std::size_t i) const;
-  // Where a ray-cast image is cached; empty for file images.
+  // Where a ray-cast image is cached (its checksum beside it, in `<path>.sum`); empty for file images.
   std::filesystem::path cache_path(std::size_t i) const;
+  // Whether the cache holds the image as it was written (its checksum matches).
   bool cached(std::size_t i) const;
 
   // The cell containing p (the first listed, where cells touch), if any.
@@ -104,7 +110,8 @@ class Scene {
 
  private:
   const RayCaster& caster() const;
-  // A ray-cast image from the cache, or made now and cached; with mutex_ held.
+  // A ray-cast image from the cache, or made now and cached (where the cache can be written); with
+  // mutex_ held.
   std::shared_ptr<const ibrw::DepthImage> made_locked(std::size_t i) const;
   std::string image_key(std::size_t i) const;
 

@@ -1,11 +1,13 @@
 // Data the simulator used to trust, each case run through `warpengine-sim run` as a user would: an
 // EXR's header depth ranges checked like its pixels, NaN colours, depths all before the hither
-// plane, inputs that are not regular files (a FIFO blocked forever).
+// plane, inputs that are not regular files (a FIFO blocked forever), the scene cache's checksum and
+// a cache that cannot be written.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include <sys/stat.h>
@@ -27,6 +29,21 @@ std::string one_image_run(const TempDir& dir) {
 
 // A FIFO at `p`, which nothing ever writes: opening it for reading would block for good.
 void make_fifo(const fs::path& p) { REQUIRE(::mkfifo(p.c_str(), 0600) == 0); }
+
+// The entries (EXRs) of a scene cache folder.
+std::vector<fs::path> cached_images(const fs::path& cache) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(cache / "scenes"))
+    if (e.path().extension() == ".exr") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A run of the plane unit scene with the scene cache at `cache`, into `out`; its result.
+ProcessResult run_plane(const fs::path& cache, const fs::path& out) {
+  return run_process("WARPENGINE_CACHE=" + cache.string() + " " + sim + " run" + small +
+                     " --no-truth --set scene.name=plane -o " + out.string());
+}
 
 }  // namespace
 
@@ -123,3 +140,52 @@ TEST_CASE("data checks: an input that is a FIFO or a device is refused without b
   }
 }
 
+TEST_CASE("data checks: a damaged byte in a cached image is found by its checksum and the image made again",
+          "[reliability][cache][data]") {
+  TempDir dir;
+  const auto cache = dir.path / "cache";
+  const auto first = run_plane(cache, dir.path / "first");
+  INFO(first.err);
+  REQUIRE(first.exit_code == 0);
+  const auto images = cached_images(cache);
+  REQUIRE(images.size() == 1);
+  REQUIRE(fs::exists(images[0].string() + ".sum"));
+  const std::string good = slurp(images[0]);
+  // One bit of the camera's focal length in the header: OpenEXR reads the file without complaint.
+  std::string bad = good;
+  const std::string attribute("weIntrinsics\0m33d\0", 18);
+  const auto at = bad.find(attribute);
+  REQUIRE(at != std::string::npos);
+  bad[at + attribute.size() + 4 + 6] ^= 0x10;
+  write_bytes(images[0], bad);
+
+  const auto second = run_plane(cache, dir.path / "second");
+  INFO(second.err);
+  CHECK(second.exit_code == 0);
+  CHECK_THAT(second.err, !Catch::Contains("warning") && !Catch::Contains("error"));
+  CHECK(slurp(images[0]) == good);  // made again, and written over the damaged one
+  CHECK(slurp(dir.path / "second" / "stats.csv") == slurp(dir.path / "first" / "stats.csv"));
+}
+
+TEST_CASE("data checks: a scene cache that cannot be written: the run goes on without it, with one warning",
+          "[reliability][cache][data]") {
+  TempDir dir;
+  const auto writable = run_plane(dir.path / "cache", dir.path / "cached");
+  INFO(writable.err);
+  REQUIRE(writable.exit_code == 0);
+  // A regular file where the cache folder should be: nothing can be made under it, not even by root.
+  write_bytes(dir.path / "not_a_folder", "");
+  const auto r = run_plane(dir.path / "not_a_folder", dir.path / "uncached");
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  // One warning (the images' and the tile records' writes both fail), beside the progress lines.
+  std::vector<std::string> warnings;
+  std::istringstream err(r.err);
+  for (std::string line; std::getline(err, line);)
+    if (line.find("warning") != std::string::npos) warnings.push_back(line);
+  REQUIRE(warnings.size() == 1);
+  CHECK_THAT(warnings[0], Catch::StartsWith("warpengine-sim: warning: "));
+  CHECK_THAT(warnings[0], Catch::Contains((dir.path / "not_a_folder").string()));
+  CHECK_THAT(warnings[0], Catch::EndsWith("; going on without the scene cache"));
+  CHECK(slurp(dir.path / "uncached" / "stats.csv") == slurp(dir.path / "cached" / "stats.csv"));
+}
