@@ -1,6 +1,7 @@
 // Importing a user's data: PLY and OBJ meshes, and RGB-D frames (PNG/JPEG colour, 16-bit PNG depth).
 #include "scenes/import.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -111,14 +112,27 @@ glm::vec3 file_color(double r, double g, double b, bool bytes) {
   return {srgb_decode(static_cast<float>(r) * s), srgb_decode(static_cast<float>(g) * s), srgb_decode(static_cast<float>(b) * s)};
 }
 
+// The polygon's vertices idx[i..j], closed by the edge from idx[j] to idx[i], as triangles: those of
+// the part before its middle vertex, the middle one's, then the part after. A triangle or a quad
+// comes out as a fan from its first vertex. A long polygon's triangles stay about as wide as they
+// are long, where a fan's are slivers across the whole polygon whose boxes every ray meets: a convex
+// 100000-vertex polygon took 17 s to ray cast as a fan (one frame, scale 1), 0.8 s split so. Time
+// and triangles (n - 2) are linear in n; the recursion is log2(n) deep.
+void add_polygon_part(Mesh& m, const std::vector<long>& idx, std::size_t i, std::size_t j) {
+  while (j - i >= 2) {
+    const std::size_t mid = (i + j + 1) / 2;
+    add_polygon_part(m, idx, i, mid);
+    m.triangles.push_back({static_cast<unsigned>(idx[i]), static_cast<unsigned>(idx[mid]), static_cast<unsigned>(idx[j])});
+    m.materials.push_back(Material::vertex_color);
+    i = mid;
+  }
+}
+
 void add_polygon(Mesh& m, const std::vector<long>& idx, const std::string& where) {
   const auto n = static_cast<long>(m.positions.size());
   for (long i : idx)
     if (i < 0 || i >= n) throw SceneError(fmt::format("{}: vertex index {} out of range ({} vertices)", where, i, n));
-  for (std::size_t k = 2; k < idx.size(); ++k) {
-    m.triangles.push_back({static_cast<unsigned>(idx[0]), static_cast<unsigned>(idx[k - 1]), static_cast<unsigned>(idx[k])});
-    m.materials.push_back(Material::vertex_color);
-  }
+  add_polygon_part(m, idx, 0, idx.size() - 1);
 }
 
 Mesh read_ply(const std::string& path) {
@@ -307,9 +321,25 @@ Mesh read_mesh(const std::string& path, bool y_up) {
   require_regular_file(path);
   Mesh m = e == ".ply" ? read_ply(path) : read_obj(path);
   if (m.triangles.empty()) throw SceneError(fmt::format("{}: no faces; expected a triangle or polygon mesh", path));
-  for (const auto& p : m.positions)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw SceneError(fmt::format("{}: a vertex is not finite", path));
+  // The ray caster works in single precision: a unit cube scaled by 1e12 keeps its 81 selected
+  // tiles, by 1e13 it kept 38, by 1e18 Embree aborted on an invalid ray (a double read into a
+  // float is +inf past 3.4e38).
+  constexpr float kLargestCoordinate = 1e12f;
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    const glm::vec3& p = m.positions[v];
+    if (!(std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}) <= kLargestCoordinate))
+      throw SceneError(fmt::format("{}: vertex {} ({}, {}, {}): not finite or too large; expected coordinates within "
+                                   "+-{:g}",
+                                   path, v + (e == ".obj"), p.x, p.y, p.z, kLargestCoordinate));
+  }
+  const auto has_area = [&](const glm::uvec3& t) {
+    const glm::dvec3 a(m.positions[t.x]), b(m.positions[t.y]), c(m.positions[t.z]);
+    return glm::length(glm::cross(b - a, c - a)) > 0;
+  };
+  if (std::none_of(m.triangles.begin(), m.triangles.end(), has_area))
+    throw SceneError(fmt::format("{}: all {} triangles have zero area (their vertices coincide or are collinear); "
+                                 "expected a surface",
+                                 path, m.triangles.size()));
   if (y_up)
     for (auto& p : m.positions) p = glm::vec3(p.x, -p.z, p.y);  // +y up becomes +z up, right-handed
   if (m.colors.size() != m.positions.size()) color_field(m);

@@ -12,8 +12,12 @@
 namespace we::scenes {
 
 // Reads a triangle mesh: PLY (ASCII or binary, either byte order) or OBJ, by extension. Polygons
-// are split into fans. Vertex colours are kept where present (PLY red/green/blue, OBJ "v x y z r g b");
-// a mesh without them gets a procedural colour field, so that its surfaces are textured.
+// are split into n - 2 triangles in linear time (fans for quads; a long polygon halved recursively,
+// so that its triangles are not slivers across it). A file that is not a regular file, a vertex
+// not finite or past 1e12 (where the ray caster's single precision gives out), or a mesh whose
+// triangles all have zero area is refused. Vertex colours are kept where present (PLY
+// red/green/blue, OBJ "v x y z r g b"); a mesh without them gets a procedural colour field, so that
+// its surfaces are textured.
 // `y_up`: the file's world has +y up (common for scans); it is turned to our +z up.
 // Throws SceneError naming the file (and line, for OBJ).
 Mesh read_mesh(const std::string& path, bool y_up = false);

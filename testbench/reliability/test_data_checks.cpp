@@ -1,11 +1,13 @@
 // Data the simulator used to trust, each case run through `warpengine-sim run` as a user would: an
 // EXR's header depth ranges checked like its pixels, NaN colours, depths all before the hither
 // plane, inputs that are not regular files (a FIFO blocked forever), the scene cache's checksum and
-// a cache that cannot be written.
+// a cache that cannot be written, degenerate and overflowing meshes, and a huge polygon.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -15,6 +17,7 @@
 #include "bad_files.hpp"
 #include "common/process.hpp"
 #include "refusal.hpp"
+#include "scenes/import.hpp"
 
 using namespace we::test;
 namespace fs = std::filesystem;
@@ -188,4 +191,41 @@ TEST_CASE("data checks: a scene cache that cannot be written: the run goes on wi
   CHECK_THAT(warnings[0], Catch::Contains((dir.path / "not_a_folder").string()));
   CHECK_THAT(warnings[0], Catch::EndsWith("; going on without the scene cache"));
   CHECK(slurp(dir.path / "uncached" / "stats.csv") == slurp(dir.path / "cached" / "stats.csv"));
+}
+
+TEST_CASE("data checks: meshes with no area or overflowing coordinates are refused", "[reliability][mesh][data]") {
+  expect_each_refused(
+      {
+          {"meshes/degenerate_faces.obj", "all 4 triangles have zero area (their vertices coincide or are collinear); "
+                                          "expected a surface"},
+          {"meshes/huge_vertex.obj", "vertex 2 (1e+31, 0, 0): not finite or too large; expected coordinates within "
+                                     "+-1e+12"},
+          {"meshes/infinite_vertex.ply", "vertex 1 (inf, 0, 0): not finite or too large"},
+      },
+      small + " --set scene.name=");
+}
+
+TEST_CASE("data checks: a polygon of 400000 vertices is split into n - 2 triangles, none a sliver across it",
+          "[reliability][mesh][data]") {
+  TempDir dir;
+  const auto obj = dir.path / "polygon.obj";
+  constexpr int n = 400000;
+  {
+    std::ofstream out(obj);
+    for (int k = 0; k < n; ++k) out << "v " << std::cos(2 * M_PI * k / n) << ' ' << std::sin(2 * M_PI * k / n) << " 0\n";
+    out << 'f';
+    for (int k = 1; k <= n; ++k) out << ' ' << k;
+    out << '\n';
+  }
+  const auto mesh = we::scenes::read_mesh(obj.string());
+  REQUIRE(mesh.triangles.size() == n - 2);
+  CHECK(mesh.triangles.front() == glm::uvec3(0, 1, 2));
+  // The triangles' longest edges add up to about the perimeter a level of the split (19 levels);
+  // as a fan from vertex 0 (what took 30 s to ray cast at 100000) they add up to about n.
+  double longest = 0;
+  for (const auto& t : mesh.triangles) {
+    const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
+    longest += std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
+  }
+  CHECK(longest < 20 * 2 * M_PI);
 }
