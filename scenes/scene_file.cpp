@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "model/config/quoting.hpp"
 #include "model/config/units.hpp"
 #include "scenes/error.hpp"
 #include "scenes/yaml_reader.hpp"
@@ -93,7 +94,7 @@ class Reader : public YamlReader {
       std::istringstream in(t);
       char x = 0, extra = 0;
       if (!(in >> w >> x >> h) || x != 'x' || (in >> extra) || w < 1 || h < 1 || w > 16384 || h > 16384)
-        fail(n, key, fmt::format("'{}' is not a resolution; expected VGA, XVGA, HDTV or WxH", n.Scalar()));
+        fail(n, key, fmt::format("{} is not a resolution; expected VGA, XVGA, HDTV or WxH", config::quoted(n.Scalar())));
     }
   }
 
@@ -157,7 +158,7 @@ class Reader : public YamlReader {
       const std::string f = text(n["face"], join(key, "face"));
       for (std::size_t k = 0; k < ibrw::kCubeFaces.size(); ++k)
         if (ibrw::cube_face_name(ibrw::kCubeFaces[k]) == f) spec.face = static_cast<int>(k);
-      if (spec.face < 0) fail(n["face"], join(key, "face"), fmt::format("'{}' is not a cube face; expected px, nx, py, ny, pz or nz", f));
+      if (spec.face < 0) fail(n["face"], join(key, "face"), fmt::format("{} is not a cube face; expected px, nx, py, ny, pz or nz", config::quoted(f)));
     }
     if (n["file"]) spec.file = path(n["file"], join(key, "file"));
     if (n["camera"]) spec.camera = camera(n["camera"], join(key, "camera"));
@@ -179,7 +180,7 @@ class Reader : public YamlReader {
       bool found = false;
       for (std::size_t j = 0; j < s.images.size(); ++j)
         if (s.images[j].name == name || s.images[j].group == name) c.images.push_back(j), found = true;
-      if (!found) fail(imgs[i], ik, fmt::format("no image or panorama named '{}'", name));
+      if (!found) fail(imgs[i], ik, fmt::format("no image or panorama named {}", config::quoted(name)));
     }
     s.cells.push_back(std::move(c));
   }
@@ -188,7 +189,7 @@ class Reader : public YamlReader {
     expect_map(n, key, {"name", "keyframes", "rotation"});
     CameraPath p;
     p.name = text(required(n, key, "name"), join(key, "name"));
-    if (s.find_path(p.name)) fail(n["name"], join(key, "name"), fmt::format("a second path named '{}'; expected unique names", p.name));
+    if (s.find_path(p.name)) fail(n["name"], join(key, "name"), fmt::format("a second path named {}; expected unique names", config::quoted(p.name)));
     if (static_cast<bool>(n["keyframes"]) == static_cast<bool>(n["rotation"])) fail(n, key, "expected keyframes or rotation (one of them)");
     if (const auto kf = n["keyframes"]) {
       const std::string kk = join(key, "keyframes");
@@ -264,7 +265,7 @@ class Reader : public YamlReader {
       image(s, n, key);
       for (std::size_t i = before; i < s.images.size(); ++i)
         if (!names.insert(s.images[i].name).second)
-          fail(n["name"], join(key, "name"), fmt::format("a second image named '{}'; expected unique names", s.images[i].name));
+          fail(n["name"], join(key, "name"), fmt::format("a second image named {}; expected unique names", config::quoted(s.images[i].name)));
     });
     list("cells", [&](const YAML::Node& n, const std::string& key) { cell(s, n, key); });
     list("paths", [&](const YAML::Node& n, const std::string& key) { camera_path(s, n, key); });

@@ -4,19 +4,21 @@
 #include <fstream>
 #include <sstream>
 
+#include "model/config/yaml_input.hpp"
+
 namespace we::scenes {
 
 YAML::Node load_yaml(const std::string& text, const std::string& origin) {
   try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw SceneError(fmt::format("{}:{}: malformed YAML: {}", origin, e.mark.line + 1, e.msg));
+    return config::load_document(text, origin);
+  } catch (const config::YamlInputError& e) {
+    throw SceneError(e.what());
   }
 }
 
 YAML::Node load_yaml_file(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(fmt::format("{}: cannot open {}", path, what));
+  if (!in) throw SceneError(fmt::format("{}: cannot open {}", config::shown(path, config::kShownPath), what));
   std::ostringstream text;
   text << in.rdbuf();
   return load_yaml(text.str(), path);

@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "model/config/quoting.hpp"
 #include "model/config/units.hpp"
 #include "scenes/error.hpp"
 
@@ -29,8 +30,9 @@ class YamlReader {
   // without the key at the top level.
   [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& what) const {
     const int line = n.Mark().line;
-    throw SceneError(fmt::format("{}{}: {}{}", origin_, line >= 0 ? fmt::format(":{}", line + 1) : std::string(),
-                                 key.empty() ? std::string() : key + ": ", what));
+    throw SceneError(fmt::format("{}{}: {}{}", config::shown(origin_, config::kShownPath),
+                                 line >= 0 ? fmt::format(":{}", line + 1) : std::string(),
+                                 key.empty() ? std::string() : config::shown(key) + ": ", what));
   }
 
   void expect_map(const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) const {
@@ -40,8 +42,7 @@ class YamlReader {
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; })) {
         std::string list;
         for (const char* a : allowed) list += fmt::format("{}{}", list.empty() ? "" : ", ", a);
-        throw SceneError(fmt::format("{}:{}: {}: unknown key; expected one of {}", origin_, kv.first.Mark().line + 1,
-                                     join(key, name), list));
+        fail(kv.first, join(key, name), fmt::format("unknown key; expected one of {}", list));
       }
     }
   }
@@ -121,8 +122,13 @@ class YamlReader {
     }
   }
 
+  // A NUL would open another file than the one named, and none is longer than PATH_MAX.
   std::string path(const YAML::Node& n, const std::string& key) const {
     const std::filesystem::path p = text(n, key);
+    const std::string& s = p.native();
+    if (s.find('\0') != std::string::npos) fail(n, key, fmt::format("{} holds a NUL byte; expected a file name", config::quoted(s)));
+    if (s.size() > config::kShownPath)
+      fail(n, key, fmt::format("{} is longer than {} bytes; expected a file name", config::quoted(s), config::kShownPath));
     return p.is_absolute() || base_.empty() ? p.string() : (std::filesystem::path(base_) / p).string();
   }
 
@@ -146,7 +152,8 @@ inline double orthonormality_error(const glm::dmat3& m) {
   return err;
 }
 
-// Parses a whole document, a syntax error reported as "origin:line: malformed YAML: ...".
+// Parses the one document (config::load_document: a second document, a key given twice or a NUL
+// refused), every error "origin:line: ..." as a SceneError.
 YAML::Node load_yaml(const std::string& text, const std::string& origin);
 // The same from a file; `what` names the kind of file in the cannot-open error.
 YAML::Node load_yaml_file(const std::string& path, const char* what);

@@ -9,6 +9,9 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "model/config/quoting.hpp"
+#include "model/config/yaml_input.hpp"
+
 namespace we::config {
 namespace {
 
@@ -18,7 +21,7 @@ std::string lower(std::string s) {
 }
 
 std::string unknown_key_message(std::string_view key) {
-  std::string msg = fmt::format("{}: unknown key", key);
+  std::string msg = fmt::format("{}: unknown key", shown(key));
   const auto near = similar_keys(key);
   if (!near.empty()) {
     msg += " (did you mean ";
@@ -55,7 +58,7 @@ Config::Config() {
 
 Config Config::load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(fmt::format("{}: cannot open config file", path));
+  if (!in) throw ConfigError(fmt::format("{}: cannot open config file", shown(path, kShownPath)));
   std::ostringstream text;
   text << in.rdbuf();
   Config c;
@@ -66,19 +69,22 @@ Config Config::load(const std::string& path) {
 void Config::merge_yaml(const std::string& text, const std::string& origin) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}:{}: malformed YAML: {}", origin, e.mark.line + 1, e.msg));
+    root = load_document(text, origin);
+  } catch (const YamlInputError& e) {
+    throw ConfigError(e.what());
   }
+  const std::string file = shown(origin, kShownPath);
   if (root.IsNull()) return;  // an empty file changes nothing
   if (!root.IsMap())
-    throw ConfigError(fmt::format("{}:{}: expected a map of keys at the top level", origin, root.Mark().line + 1));
+    throw ConfigError(fmt::format("{}:{}: expected a map of keys at the top level", file, root.Mark().line + 1));
 
-  // Walks nested maps; a leaf's dotted path must be a declared key, an inner map's a section.
+  // Walks nested maps; a leaf's dotted path must be a declared key, an inner map's a section. A key
+  // given both dotted and nested (`ring.bandwidth:` and `ring: {bandwidth:}`) is given twice.
+  std::map<std::string, int> given;  // key -> its line
   auto walk = [&](auto&& self, const YAML::Node& map, const std::string& prefix) -> void {
     for (const auto& kv : map) {
       const int line = kv.first.Mark().line + 1;
-      const std::string where = fmt::format("{}:{}", origin, line);
+      const std::string where = fmt::format("{}:{}", file, line);
       if (!kv.first.IsScalar())
         throw ConfigError(fmt::format("{}: {}expected a key name, not a map or list", where,
                                       prefix.empty() ? "" : prefix + ": "));
@@ -88,6 +94,9 @@ void Config::merge_yaml(const std::string& text, const std::string& origin) {
         if (!kv.second.IsScalar())
           throw ConfigError(fmt::format("{}: {}: expected a {} value, not a {}", where, key, type_name(*p),
                                         kv.second.IsMap() ? "map" : kv.second.IsSequence() ? "list" : "null"));
+        if (const auto [first, fresh] = given.emplace(key, line); !fresh)
+          throw ConfigError(fmt::format("{}: {}: given a second time (first at line {}); expected each key once", where,
+                                        key, first->second));
         assign(*p, kv.second.Scalar(), where);
       } else if (is_section(key)) {
         if (!kv.second.IsMap())
@@ -104,16 +113,16 @@ void Config::merge_yaml(const std::string& text, const std::string& origin) {
 void Config::set(std::string_view assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0)
-    throw ConfigError(fmt::format("--set {}: expected key=value", assignment));
+    throw ConfigError(fmt::format("--set {}: expected key=value", shown(assignment)));
   const std::string key(assignment.substr(0, eq));
   const ParamSpec* p = find_param(key);
-  if (!p) throw ConfigError(fmt::format("--set {}: {}", assignment, unknown_key_message(key)));
+  if (!p) throw ConfigError(fmt::format("--set {}: {}", shown(assignment), unknown_key_message(key)));
   assign(*p, std::string(assignment.substr(eq + 1)), "--set");
 }
 
 void Config::assign(const ParamSpec& p, const std::string& text, const std::string& where) {
   auto fail = [&](const std::string& why) {
-    const std::string loc = where == "--set" ? fmt::format("--set {}={}", p.key, text) : where;
+    const std::string loc = where == "--set" ? fmt::format("--set {}={}", p.key, shown(text)) : where;
     return ConfigError(fmt::format("{}: {}: {}; expected {}", loc, p.key, why, valid_values(p)));
   };
   Value v;
@@ -123,7 +132,7 @@ void Config::assign(const ParamSpec& p, const std::string& text, const std::stri
       std::string why;
       const auto n = parse_quantity(text, Dimension::none, why);
       if (!n) throw fail(why);
-      if (*n != std::floor(*n)) throw fail(fmt::format("'{}' is not a whole number", text));
+      if (*n != std::floor(*n)) throw fail(fmt::format("{} is not a whole number", quoted(text)));
       v.number = *n;
       break;
     }
@@ -138,23 +147,26 @@ void Config::assign(const ParamSpec& p, const std::string& text, const std::stri
       const std::string t = lower(text);
       if (t == "true" || t == "yes" || t == "on") v.number = 1;
       else if (t == "false" || t == "no" || t == "off") v.number = 0;
-      else throw fail(fmt::format("'{}' is not a boolean", text));
+      else throw fail(fmt::format("{} is not a boolean", quoted(text)));
       break;
     }
     case ParamType::choice: {
       bool ok = false;
       for (auto c : split_choices(p.choices)) ok = ok || c == text;
-      if (!ok) throw fail(fmt::format("'{}' is not one of the choices", text));
+      if (!ok) throw fail(fmt::format("{} is not one of the choices", quoted(text)));
       v.text = text;
       break;
     }
     case ParamType::text:
+      // A file name: a NUL would open another file than the one named, and none is longer than PATH_MAX.
       if (text.empty()) throw fail("an empty value");
+      if (text.find('\0') != std::string::npos) throw fail(fmt::format("{} holds a NUL byte", quoted(text)));
+      if (text.size() > kShownPath) throw fail(fmt::format("{} is longer than {} bytes", quoted(text), kShownPath));
       v.text = text;
       break;
     case ParamType::resolution: {
       const auto r = parse_resolution(text);
-      if (!r) throw fail(fmt::format("'{}' is not a resolution", text));
+      if (!r) throw fail(fmt::format("{} is not a resolution", quoted(text)));
       if (r->width < p.min || r->height < p.min || r->width > p.max || r->height > p.max)
         throw fail(fmt::format("{}x{} is out of range", r->width, r->height));
       v.text = text;
@@ -163,7 +175,7 @@ void Config::assign(const ParamSpec& p, const std::string& text, const std::stri
     }
   }
   if ((p.type == ParamType::integer || p.type == ParamType::real) && (v.number < p.min || v.number > p.max))
-    throw fail(fmt::format("{} is out of range", text));
+    throw fail(fmt::format("{} is out of range", shown(text)));
   values_[std::string(p.key)] = std::move(v);
 }
 

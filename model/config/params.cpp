@@ -156,10 +156,16 @@ const ParamSpec* find_param(std::string_view key) {
 
 std::vector<std::string_view> similar_keys(std::string_view key) {
   std::vector<std::pair<std::size_t, std::string_view>> scored;
+  const std::size_t bound = std::max<std::size_t>(2, key.size() / 4);
+  // The distance is at least the difference in length: a key far longer than any (50 MB) is not
+  // compared character by character with each.
+  const auto distance = [&](std::string_view a, std::string_view b) {
+    return (a.size() > b.size() ? a.size() - b.size() : b.size() - a.size()) > bound ? bound + 1 : edit_distance(a, b);
+  };
   for (const auto& p : kTable) {
     // A misspelt leaf under the right section, or the right leaf under the wrong section.
-    const std::size_t d = std::min(edit_distance(key, p.key), edit_distance(last_part(key), last_part(p.key)) + 2);
-    if (d <= std::max<std::size_t>(2, key.size() / 4)) scored.emplace_back(d, p.key);
+    const std::size_t d = std::min(distance(key, p.key), distance(last_part(key), last_part(p.key)) + 2);
+    if (d <= bound) scored.emplace_back(d, p.key);
   }
   std::stable_sort(scored.begin(), scored.end(), [](auto& a, auto& b) { return a.first < b.first; });
   std::vector<std::string_view> out;  // only the closest, so the hint points somewhere

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "model/config/quoting.hpp"
+
 namespace we::config {
 namespace {
 
@@ -114,17 +116,17 @@ std::optional<double> parse_quantity(std::string_view text, Dimension d, std::st
   char* end = nullptr;
   const double number = std::strtod(begin, &end);
   if (end == begin || !std::isfinite(number)) {
-    why = fmt::format("'{}' is not a number{}", s, d == Dimension::none ? "" : " with a unit");
+    why = fmt::format("{} is not a number{}", quoted(s), d == Dimension::none ? "" : " with a unit");
     return std::nullopt;
   }
-  const std::string_view unit = trim(std::string_view(end));
+  const std::string_view unit = trim(std::string_view(end, static_cast<std::size_t>(s.c_str() + s.size() - end)));  // past a NUL too
   if (unit.empty()) return number;  // a bare number is in the base unit
   if (d == Dimension::none) {
-    why = fmt::format("'{}' has a unit ('{}') but this key takes a plain number", s, unit);
+    why = fmt::format("{} has a unit ({}) but this key takes a plain number", quoted(s), quoted(unit));
     return std::nullopt;
   }
   if (auto scale = unit_scale(d, unit)) return number * *scale;
-  why = fmt::format("'{}' is not a {} unit (expected one of: {})", unit, dimension_name(d), unit_names(d));
+  why = fmt::format("{} is not a {} unit (expected one of: {})", quoted(unit), dimension_name(d), unit_names(d));
   return std::nullopt;
 }
 
