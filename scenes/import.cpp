@@ -400,8 +400,11 @@ RgbdFrame read_rgbd_description(const std::string& path) {
       m = r.numbers(p, "pose", 16);
     }
     const glm::dmat3 cam_to_world = matrix_by_rows(m, 4);
-    if (orthonormality_error(cam_to_world) > 1e-4 || m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1)
-      r.fail(p, "pose", "not a rigid camera-to-world transform; expected [R t; 0 0 0 1] with R a rotation");
+    std::string why = rotation_defect(cam_to_world, 1e-4);
+    if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1) why = "last row not 0 0 0 1";
+    if (!why.empty())
+      r.fail(p, "pose",
+             fmt::format("not a rigid camera-to-world transform ({}); expected [R t; 0 0 0 1] with R a rotation", why));
     f.rotation = glm::transpose(cam_to_world);
     f.center = {m[3], m[7], m[11]};
   }

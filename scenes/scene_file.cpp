@@ -109,7 +109,9 @@ class Reader : public YamlReader {
       const glm::dvec3 c = vec3(required(n, key, "center"), join(key, "center"));
       if (!(k[0] > 0) || !(k[1] > 0)) fail(n["intrinsics"], join(key, "intrinsics"), "expected positive focal lengths [fx, fy, cx, cy]");
       const glm::dmat3 rot = matrix_by_rows(r, 3);
-      if (orthonormality_error(rot) > 1e-6) fail(n["rotation"], join(key, "rotation"), "not a rotation; expected 9 numbers, the rows of an orthonormal matrix");
+      if (const auto why = rotation_defect(rot, 1e-6); !why.empty())
+        fail(n["rotation"], join(key, "rotation"),
+             fmt::format("not a rotation ({}); expected 9 numbers, the rows of an orthonormal matrix of determinant 1", why));
       return ibrw::Camera(w, h, ibrw::Intrinsics{k[0], k[1], k[2], k[3]}, rot, c);
     }
     expect_map(n, key, {"size", "fov", "eye", "target", "up"});
@@ -118,6 +120,7 @@ class Reader : public YamlReader {
     const glm::dvec3 eye = vec3(required(n, key, "eye"), join(key, "eye"));
     const glm::dvec3 target = vec3(required(n, key, "target"), join(key, "target"));
     const glm::dvec3 up = n["up"] ? vec3(n["up"], join(key, "up")) : glm::dvec3(0, 0, 1);
+    if (glm::length(up) == 0) fail(n["up"], join(key, "up"), "is zero; expected the direction up in the image");
     if (glm::length(target - eye) == 0) fail(n["target"], join(key, "target"), "equals eye; expected a point to look at");
     return ibrw::Camera::look_at(w, h, fov, eye, target, up);
   }

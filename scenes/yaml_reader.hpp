@@ -144,12 +144,15 @@ inline glm::dmat3 matrix_by_rows(const std::vector<double>& v, std::size_t strid
   return m;
 }
 
-// How far m is from a rotation's orthonormality: the largest entry of m m^T - I.
-inline double orthonormality_error(const glm::dmat3& m) {
+// Why m is not a rotation, or empty when it is one: orthonormal (m m^T - I within `tolerance`) and
+// proper (determinant +1; -1 is a reflection, which would mirror the image and turn its faces inside out).
+inline std::string rotation_defect(const glm::dmat3& m, double tolerance) {
   const glm::dmat3 e = m * glm::transpose(m) - glm::dmat3(1.0);
   double err = 0;
   for (int i = 0; i < 3; ++i) err = std::max({err, std::abs(e[i][0]), std::abs(e[i][1]), std::abs(e[i][2])});
-  return err;
+  if (!(err <= tolerance)) return fmt::format("not orthonormal: R R^T - I off by {:.3g}", err);
+  if (glm::determinant(m) < 0) return "determinant -1: a reflection";
+  return {};
 }
 
 // Parses the one document (config::load_document: a second document, a key given twice or a NUL
