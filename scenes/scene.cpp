@@ -117,9 +117,10 @@ Scene Scene::from_generator(const GeneratorSpec& spec) {
   return Scene(std::move(g.desc), std::make_shared<const Mesh>(std::move(g.mesh)), g.render);
 }
 
-Scene Scene::from_file(const std::string& path) {
+Scene Scene::from_file(const std::string& path, double scale) {
   SceneDesc d = load_scene_file(path);
   if (!d.generator) return Scene(std::move(d));
+  d.generator->scale *= scale;
   GeneratedScene g;
   try {
     g = scenes::generate(*d.generator, d.width, d.height, d.fov_deg);
@@ -168,8 +169,8 @@ Scene Scene::open(const std::string& name_or_file, double scale, const std::map<
   }
   // A folder `scene generate --out` wrote stands for its scene.yaml.
   if (fs::is_directory(name_or_file) && fs::exists(fs::path(name_or_file) / "scene.yaml"))
-    return from_file((fs::path(name_or_file) / "scene.yaml").string());
-  if (fs::is_regular_file(name_or_file)) return from_file(name_or_file);
+    return from_file((fs::path(name_or_file) / "scene.yaml").string(), scale);
+  if (fs::is_regular_file(name_or_file)) return from_file(name_or_file, scale);
   std::string names;
   for (const auto& g : generator_list()) names += (names.empty() ? "" : ", ") + g.name;
   throw SceneError(fmt::format("{}: no such scene file or generator; expected a scene file (YAML) or one of {}",

@@ -53,10 +53,10 @@ class Scene {
  public:
   // A built-in generator by name, a mesh file (.ply, .obj; options images, distance, elevation, top,
   // y_up, size), a scene file, or a folder holding scene.yaml; a scene file that names a generator takes its geometry (and,
-  // where it lists none, its images, cells and paths). Throws SceneError.
+  // where it lists none, its images, cells and paths) at the generator's scale times `scale`. Throws SceneError.
   static Scene open(const std::string& name_or_file, double scale = 1, const std::map<std::string, double>& options = {});
   static Scene from_generator(const GeneratorSpec& spec);
-  static Scene from_file(const std::string& path);
+  static Scene from_file(const std::string& path, double scale = 1);
   // A mesh (PLY, OBJ) with reference images placed around it (import.hpp's MeshLayout).
   static Scene from_mesh(const std::string& path, const MeshLayout& layout = {}, bool y_up = false);
   // A scene of ready data (file images) and, optionally, geometry to ray cast.

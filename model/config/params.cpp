@@ -103,7 +103,8 @@ const std::vector<ParamSpec> kTable = {
     {"scene.path", T::text, "typ", D::none, "", 0, 0, {}, "camera path of the scene (typ: a walk, rot: 90 degrees a second)",
      "3.2"},
     {"scene.scale", T::real, "1", D::none, "", 0.001, 4, {},
-     "reference-image resolution factor (1: sampled at the output's rate, as in the paper)", "3.1"},
+     "reference-image resolution factor (1: sampled at the output's rate, as in the paper); a scene file's "
+     "generator samples at its own scale times this", "3.1"},
     {"host.mode", T::choice, "vfc", D::none, "", 0, 0, "vfc|vfcts|oc",
      "tile selection: view-frustum culling, the same on tile segments, or segments with occlusion culling and "
      "coincident-tile arbitration",
