@@ -231,7 +231,7 @@ std::string Config::value_text(std::string_view key) const {
   const Value& v = values_.find(key)->second;
   switch (p->type) {
     case ParamType::integer: return fmt::format("{}", static_cast<long long>(v.number));
-    case ParamType::real: return format_quantity(v.number, p->dim, p->unit);
+    case ParamType::real: return format_exact(v.number, p->dim, p->unit);
     case ParamType::boolean: return v.number != 0 ? "true" : "false";
     case ParamType::choice:
     case ParamType::text:
@@ -258,8 +258,10 @@ std::string Config::to_yaml() const {
     open.assign(parts.begin(), parts.end() - 1);
 
     const Value& v = values_.find(p.key)->second;
-    const std::string value = value_text(p.key);
-    const std::string line = fmt::format("{:{}}{}: {}", "", 2 * (parts.size() - 1), parts.back(), value);
+    // The emitter quotes and escapes what YAML would read otherwise: a path with " #" or a newline.
+    YAML::Emitter value;
+    value << value_text(p.key);
+    const std::string line = fmt::format("{:{}}{}: {}", "", 2 * (parts.size() - 1), parts.back(), value.c_str());
     out += fmt::format("{:<44} # {}{}\n", line, p.description,
                        v.source == "default" ? "" : fmt::format(" [{}]", v.source));
   }

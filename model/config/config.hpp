@@ -50,10 +50,12 @@ class Config {
   // Where the value came from: "default", "--set", or "file:line".
   const std::string& source(std::string_view key) const;
 
-  // The value as the dumped YAML writes it, in the key's display unit ("8 Gb/s").
+  // The value as the dumped YAML writes it, in the key's display unit ("8 Gb/s") with the digits
+  // that read back to the same value.
   std::string value_text(std::string_view key) const;
 
-  // The fully resolved config as YAML, each key with its unit and description; load() reads it back.
+  // The fully resolved config as YAML, each key with its unit and description; load() reads it back
+  // to the same values, whatever they hold.
   std::string to_yaml() const;
 
  private:

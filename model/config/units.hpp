@@ -27,6 +27,10 @@ std::optional<double> parse_quantity(std::string_view text, Dimension d, std::st
 // The value written in the given unit of its dimension ("8 Gb/s", "300 MHz", "256 Mbit").
 std::string format_quantity(double value, Dimension d, std::string_view unit);
 
+// The value in `unit` (the base unit where it has no such unit) with the fewest digits that
+// parse_quantity reads back to the same double: what a dumped config writes.
+std::string format_exact(double value, Dimension d, std::string_view unit);
+
 // Whether `unit` names a unit of dimension d.
 bool is_unit(Dimension d, std::string_view unit);
 
