@@ -7,54 +7,10 @@
 #include <vector>
 
 #include "bad_files.hpp"
-#include "common/process.hpp"
+#include "refusal.hpp"
 
 using namespace we::test;
 namespace fs = std::filesystem;
-
-namespace {
-
-const std::string sim = WE_SIM_EXE;
-const fs::path corpus = WE_CORPUS_DIR;
-// Small, so the one good case (and a bad one that is found late) costs little.
-const std::string small = " --set scene.scale=0.1 --set output.resolution=64x48 --set nodes=2 --set sim.frames=2"
-                          " --set sim.trace=false";
-
-// Runs `args` with `-o <dir>/run` and checks the refusal: exit 2, one line naming `file` and
-// containing `what`, and nothing in `dir` but the inputs the case made there.
-void expect_refused(const TempDir& dir, const std::string& args, const std::string& file, const std::string& what) {
-  std::vector<fs::path> before;
-  for (const auto& e : fs::directory_iterator(dir.path)) before.push_back(e.path());
-  const auto r = run_process(sim + " run" + args + " -o " + (dir.path / "run").string());
-  INFO(args << "\nstderr: " << r.err);
-  CHECK(r.exit_code == 2);
-  CHECK(lines(r.err) == 1);
-  CHECK_THAT(r.err, Catch::StartsWith("warpengine-sim: error: "));
-  CHECK_THAT(r.err, Catch::Contains(file));
-  CHECK_THAT(r.err, Catch::Contains(what));
-  CHECK(r.out.empty());
-  std::vector<fs::path> after;
-  for (const auto& e : fs::directory_iterator(dir.path)) after.push_back(e.path());
-  CHECK(after.size() == before.size());  // no run folder, no run.partial-*
-}
-
-std::string in_corpus(const std::string& relative) { return (corpus / relative).string(); }
-
-// Corpus files, each with the text its refusal must contain.
-struct Case {
-  const char* file;
-  const char* what;
-};
-
-// Each case refused when given as `option` (the file's path follows it), in a folder of its own.
-void expect_each_refused(const std::vector<Case>& cases, const std::string& option) {
-  for (const auto& c : cases) {
-    TempDir dir;
-    expect_refused(dir, option + in_corpus(c.file), in_corpus(c.file), c.what);
-  }
-}
-
-}  // namespace
 
 TEST_CASE("bad input: configs are refused naming file, line, key and what was expected", "[reliability][config]") {
   expect_each_refused(
