@@ -13,14 +13,19 @@
     run_args: [--no-truth]           # optional extra arguments of `warpengine-sim run`
 
 A point is the base config, `set`, then one value of every axis. Errors raise SweepError with
-"file:line: key: expected ...".
+"file:line: key: [what; ]expected ...", before anything is queued or written: a file that is not
+UTF-8, a YAML alias (an anchor's copies multiply without bound), a key given twice, a non-finite
+range, more than MAX_POINTS points, a name that is not one folder under results/, a point twice.
 """
 import hashlib
 import itertools
 import json
+import math
 import os
 
 import yaml
+
+MAX_POINTS = 10000
 
 
 class SweepError(Exception):
@@ -30,15 +35,29 @@ class SweepError(Exception):
 TOP_KEYS = ("name", "base", "set", "axes", "zip", "combine", "run_args")
 
 
-def _err(path, node, key, expected):
+def _shown(text):
+    """Text for a one-line message: as it is when short and printable, else quoted, escaped and cut."""
+    text = str(text)
+    if len(text) <= 80 and text.isprintable():
+        return text
+    quoted = "'" + text[:80].encode("unicode_escape").decode("ascii").replace("'", "\\'")
+    return quoted + (f"...' ({len(text)} characters)" if len(text) > 80 else "'")
+
+
+def _err(path, node, key, expected, what=None):
     line = node.start_mark.line + 1 if node is not None else 1
-    return SweepError(f"{path}:{line}: {key}: expected {expected}")
+    return SweepError(f"{path}:{line}: {_shown(key)}: {what + '; ' if what else ''}expected {expected}")
 
 
 def _scalar(path, node, key):
     if not isinstance(node, yaml.ScalarNode):
         raise _err(path, node, key, "a value (number, word or quantity with a unit)")
-    return yaml.safe_load(yaml.serialize(node)) if node.tag != "tag:yaml.org,2002:str" else node.value
+    if node.tag == "tag:yaml.org,2002:str":
+        return node.value
+    try:
+        return yaml.safe_load(yaml.serialize(node))
+    except (yaml.YAMLError, ValueError) as e:  # a tag PyYAML cannot build (!!python/..., !!int on a word)
+        raise _err(path, node, key, "a plain value", f"tag {_shown(node.tag)} ({type(e).__name__})") from None
 
 
 def _text(value):
@@ -50,16 +69,28 @@ def _text(value):
     return str(value)
 
 
-def _mapping(path, node, key):
+def _mapping(path, node, key, prefix=""):
+    """The (key, value) node pairs of a mapping whose keys are distinct (PyYAML keeps both of a pair)."""
     if not isinstance(node, yaml.MappingNode):
         raise _err(path, node, key, "a mapping")
+    first = {}
+    for k, _ in node.value:
+        if not isinstance(k, yaml.ScalarNode):
+            continue
+        if k.value in first:
+            raise _err(path, k, f"{prefix}.{k.value}" if prefix else k.value, "each key once",
+                       f"given a second time (first at line {first[k.value]})")
+        first[k.value] = k.start_mark.line + 1
     return node.value
 
 
 def _flatten(path, node, prefix, out):
     """Nested or dotted keys to {dotted.key: (value, node)}."""
-    for k, v in _mapping(path, node, prefix or "set"):
+    for k, v in _mapping(path, node, prefix or "set", prefix):
         name = f"{prefix}.{k.value}" if prefix else k.value
+        if name in out:  # dotted and nested: `ring.bandwidth:` and `ring: {bandwidth:}`
+            first = out[name][1].start_mark.line + 1
+            raise _err(path, k, name, "each key once", f"given a second time (first at line {first})")
         if isinstance(v, yaml.MappingNode):
             _flatten(path, v, name, out)
         else:
@@ -68,8 +99,15 @@ def _flatten(path, node, prefix, out):
 
 def _number(path, node, key):
     v = _scalar(path, node, key)
+    if isinstance(v, str) and node.style is None:  # 1e-300: a number in YAML 1.2, a word to PyYAML's 1.1 rules
+        try:
+            v = float(v)
+        except ValueError:
+            pass
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise _err(path, node, key, "a number")
+    if not math.isfinite(v):
+        raise _err(path, node, key, "a finite number", f"{v} is not finite")
     return v
 
 
@@ -79,13 +117,16 @@ def _axis_values(path, node, key):
             raise _err(path, node, key, "a non-empty list of values")
         return [_text(_scalar(path, v, key)) for v in node.value]
     if isinstance(node, yaml.MappingNode):
-        fields = {k.value: v for k, v in node.value}
+        fields = {k.value: v for k, v in _mapping(path, node, key, key)}
         if set(fields) != {"from", "to", "step"}:
             raise _err(path, node, key, "a list of values or a range {from: A, to: B, step: S}")
         a, b, s = (_number(path, fields[f], f"{key}.{f}") for f in ("from", "to", "step"))
         if s <= 0 or b < a:
             raise _err(path, node, key, "a range with step > 0 and to >= from")
-        count = int((b - a) / s + 1e-9) + 1
+        span = (b - a) / s  # inf past the floats (a step of 1e-300 over a wide range)
+        if not span < MAX_POINTS:
+            raise _err(path, node, key, f"at most {MAX_POINTS} points", f"{span + 1:.6g} points")
+        count = int(span + 1e-9) + 1
         vals = [a + i * s for i in range(count)]
         if all(isinstance(x, int) for x in (a, b, s)):
             return [str(int(v)) for v in vals]
@@ -93,19 +134,56 @@ def _axis_values(path, node, key):
     raise _err(path, node, key, "a list of values or a range {from: A, to: B, step: S}")
 
 
+class _Loader(yaml.SafeLoader):
+    """Composes a sweep file's nodes, refusing aliases: copies of an anchor multiply without bound."""
+
+    def __init__(self, text, path):
+        super().__init__(text)
+        self.path, self.keys = path, []
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            key = ".".join(k for k in self.keys if k) or "sweep file"
+            raise SweepError(f"{self.path}:{event.start_mark.line + 1}: {_shown(key)}: YAML alias "
+                             f"*{_shown(event.anchor)}; expected values written out (no anchors and aliases)")
+        self.keys.append(index.value if isinstance(index, yaml.ScalarNode) else None)
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self.keys.pop()
+
+
+def _not_utf8(data):
+    """Where bytes stop being UTF-8: (line, byte), or None."""
+    try:
+        data.decode("utf-8")
+        return None
+    except UnicodeDecodeError as e:
+        return data.count(b"\n", 0, e.start) + 1, data[e.start]
+
+
 class Sweep:
     """A parsed sweep file: its points, each an ordered list of (key, value) overrides."""
 
     def __init__(self, path, config_keys=None, extra_sets=()):
         self.path = path
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
+        with open(path, "rb") as f:
+            data = f.read()
+        bad = _not_utf8(data)
+        if bad:
+            raise SweepError(f"{path}:{bad[0]}: sweep file: byte 0x{bad[1]:02x} is not UTF-8; expected UTF-8 text")
+        loader = _Loader(data.decode("utf-8"), path)
         try:
-            root = yaml.compose(text)
+            root = loader.get_single_node()  # a second document is an error too
         except yaml.YAMLError as e:
             mark = getattr(e, "problem_mark", None)
             line = mark.line + 1 if mark else 1
             raise SweepError(f"{path}:{line}: sweep file: expected YAML ({getattr(e, 'problem', e)})") from None
+        except RecursionError:
+            raise SweepError(f"{path}:1: sweep file: nested too deeply; expected YAML a person wrote") from None
+        finally:
+            loader.dispose()
         if root is None:
             raise SweepError(f"{path}:1: sweep file: expected a mapping with 'axes' (empty file)")
         fields = {}
@@ -116,6 +194,11 @@ class Sweep:
         self.name = os.path.splitext(os.path.basename(path))[0]
         if "name" in fields:
             self.name = str(_scalar(path, fields["name"][1], "name"))
+        # The results folder results/NAME and the Slurm job's name: one folder, one line.
+        if self.name in ("", ".", "..") or "/" in self.name or "\\" in self.name or not self.name.isprintable():
+            raise _err(path, fields["name"][1] if "name" in fields else None, "name",
+                       "a folder name (no /, not . or ..) for results/NAME",
+                       f"{_shown(repr(self.name))} is not one folder")
         self.base = None
         if "base" in fields:
             b = str(_scalar(path, fields["base"][1], "base"))
@@ -173,6 +256,18 @@ class Sweep:
                 if key in seen:
                     raise _err(path, nodes[key], key, "each key on one axis only")
                 seen.add(key)
+            # Each point once: a value twice on an axis (or rounded together in a range) is the same run twice.
+            first = {}
+            for i, values in enumerate(zip(*[vals for _, vals in g])):
+                if values in first:
+                    label = " ".join(f"{k}={v}" for (k, _), v in zip(g, values))
+                    raise _err(path, nodes[g[0][0]], g[0][0], "distinct values (each point once)",
+                               f"values {first[values] + 1} and {i + 1} are the same point ({_shown(label)})")
+                first[values] = i
+        total = math.prod(len(g[0][1]) for g in groups)
+        if total > MAX_POINTS:
+            raise _err(path, fields.get("axes", fields.get("zip"))[0], "axes",
+                       f"at most {MAX_POINTS} points (split the sweep)", f"{total} points in all")
         if config_keys is not None:
             for key, (_, node) in fixed.items():
                 if key not in config_keys:
@@ -184,7 +279,15 @@ class Sweep:
                     raise _err(path, nodes[key], key, "a config key (see warpengine-sim config list)")
         self.fixed = [(k, v) for k, (v, _) in fixed.items()]
         self.axis_keys = [key for g in groups for key, _ in g]
-        base_text = open(self.base, encoding="utf-8").read() if self.base else ""
+        base_text = ""
+        if self.base:
+            with open(self.base, "rb") as f:
+                data = f.read()
+            bad = _not_utf8(data)
+            if bad:
+                raise _err(path, fields["base"][1], "base", "a UTF-8 config file",
+                           f"{self.base}:{bad[0]}: byte 0x{bad[1]:02x} is not UTF-8")
+            base_text = data.decode("utf-8")
         self.points = []
         for combo in itertools.product(*[range(len(g[0][1])) for g in groups]):
             axis = [(key, vals[i]) for g, i in zip(groups, combo) for key, vals in g]

@@ -1,6 +1,7 @@
 // scripts/sweep and scripts/report as a user meets them, on a unit scene: a sweep's points and
 // results table, resuming skips finished points, a killed sweep loses only its running points, a
-// bad sweep file is one line with file:line, a Slurm array and merged folders, the report's tables.
+// bad sweep file (a non-finite or endless range, an alias, a name outside results/, a point twice)
+// is one line with file:line and nothing written, a Slurm array and merged folders, the report's tables.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -101,13 +102,39 @@ TEST_CASE("sweep: a bad sweep file is one line naming file, line and key, exit 2
            {"axes:\n  nodes: []\n", "bad.yaml:2: nodes: expected a non-empty list"},
            {"axis:\n  nodes: [1]\n", "bad.yaml:1: axis: expected one of"},
            {"zip:\n  - {nodes: [1, 2], host.mode: [vfc]}\n", "bad.yaml:2: zip: expected lists of equal length"},
-           {"axes: [1, 2\n", "bad.yaml:2: sweep file: expected YAML"}}) {
-    std::ofstream(f) << text;
+           {"axes: [1, 2\n", "bad.yaml:2: sweep file: expected YAML"},
+           {"axes:\n  nodes: [1]\n---\naxes:\n  nodes: [2]\n", "bad.yaml:3: sweep file: expected YAML (but found another document)"},
+           // Non-finite ranges, which used to end in a traceback.
+           {"axes:\n  nodes: {from: .nan, to: 3, step: 1}\n", "bad.yaml:2: nodes.from: nan is not finite; expected a finite number"},
+           {"axes:\n  nodes: {from: 1, to: .inf, step: 1}\n", "bad.yaml:2: nodes.to: inf is not finite"},
+           {"axes:\n  nodes: {from: 1, to: 3, step: .nan}\n", "bad.yaml:2: nodes.step: nan is not finite"},
+           {"set:\n  scene.name: caf\xe9\naxes:\n  nodes: [1]\n", "bad.yaml:2: sweep file: byte 0xe9 is not UTF-8; expected UTF-8 text"},
+           // An alias bomb: 9^3 copies here, a billion with a few more lines.
+           {"set:\n  a: &a [x, x, x, x, x, x, x, x, x]\n  b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a]\n"
+            "  c: [*b, *b, *b, *b, *b, *b, *b, *b, *b]\naxes:\n  nodes: [1]\n",
+            "bad.yaml:3: set.b: YAML alias *a; expected values written out"},
+           // Sweeps that would never end: refused before a list of points is made.
+           {"axes:\n  nodes: {from: 1, to: 10000000, step: 1}\n", "bad.yaml:2: nodes: 1e+07 points; expected at most 10000 points"},
+           {"axes:\n  output.fov: {from: 1, to: 2, step: 1e-300}\n", "bad.yaml:2: output.fov: 1e+300 points; expected at most 10000"},
+           {"axes:\n  nodes: {from: 1, to: 200, step: 1}\n  tile.size: {from: 1, to: 100, step: 1}\n",
+            "bad.yaml:1: axes: 20000 points in all; expected at most 10000 points"},
+           // Names that would put the results outside results/.
+           {"name: ../x\naxes:\n  nodes: [1]\n", "bad.yaml:1: name: '../x' is not one folder; expected a folder name"},
+           {"name: /tmp/x\naxes:\n  nodes: [1]\n", "bad.yaml:1: name: '/tmp/x' is not one folder"},
+           {"name: a/b\naxes:\n  nodes: [1]\n", "bad.yaml:1: name: 'a/b' is not one folder"},
+           // The same point twice, and a key twice.
+           {"axes:\n  nodes: [1, 2, 1]\n", "bad.yaml:2: nodes: values 1 and 3 are the same point (nodes=1); expected distinct values"},
+           {"zip:\n  - {nodes: [1, 1], host.mode: [vfc, vfc]}\n", "bad.yaml:2: nodes: values 1 and 2 are the same point (nodes=1 host.mode=vfc)"},
+           {"axes:\n  nodes: [1]\n  nodes: [2]\n", "bad.yaml:3: nodes: given a second time (first at line 2); expected each key once"},
+           {"set:\n  ring.bandwidth: 8 Gb/s\n  ring:\n    bandwidth: 16 Gb/s\naxes:\n  nodes: [1]\n",
+            "bad.yaml:4: ring.bandwidth: given a second time (first at line 2)"}}) {
+    std::ofstream(f, std::ios::binary) << text;
     const auto r = run_process(sweep + " " + f.string() + " --out " + (d.path / "out").string());
     INFO(text);
     CHECK(r.exit_code == 2);
     CHECK(lines(r.err) == 1);
     CHECK_THAT(r.err, Catch::Contains(want));
+    CHECK_THAT(r.err, !Catch::Contains("Traceback"));
     CHECK_FALSE(fs::exists(d.path / "out"));
   }
 }
