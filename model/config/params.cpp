@@ -103,7 +103,8 @@ const std::vector<ParamSpec> kTable = {
     {"scene.path", T::text, "typ", D::none, "", 0, 0, {}, "camera path of the scene (typ: a walk, rot: 90 degrees a second)",
      "3.2"},
     {"scene.scale", T::real, "1", D::none, "", 0.001, 4, {},
-     "reference-image resolution factor (1: sampled at the output's rate, as in the paper)", "3.1"},
+     "reference-image resolution factor (1: sampled at the output's rate, as in the paper); a scene file's "
+     "generator samples at its own scale times this", "3.1"},
     {"host.mode", T::choice, "vfc", D::none, "", 0, 0, "vfc|vfcts|oc",
      "tile selection: view-frustum culling, the same on tile segments, or segments with occlusion culling and "
      "coincident-tile arbitration",
@@ -156,10 +157,16 @@ const ParamSpec* find_param(std::string_view key) {
 
 std::vector<std::string_view> similar_keys(std::string_view key) {
   std::vector<std::pair<std::size_t, std::string_view>> scored;
+  const std::size_t bound = std::max<std::size_t>(2, key.size() / 4);
+  // The distance is at least the difference in length: a key far longer than any (50 MB) is not
+  // compared character by character with each.
+  const auto distance = [&](std::string_view a, std::string_view b) {
+    return (a.size() > b.size() ? a.size() - b.size() : b.size() - a.size()) > bound ? bound + 1 : edit_distance(a, b);
+  };
   for (const auto& p : kTable) {
     // A misspelt leaf under the right section, or the right leaf under the wrong section.
-    const std::size_t d = std::min(edit_distance(key, p.key), edit_distance(last_part(key), last_part(p.key)) + 2);
-    if (d <= std::max<std::size_t>(2, key.size() / 4)) scored.emplace_back(d, p.key);
+    const std::size_t d = std::min(distance(key, p.key), distance(last_part(key), last_part(p.key)) + 2);
+    if (d <= bound) scored.emplace_back(d, p.key);
   }
   std::stable_sort(scored.begin(), scored.end(), [](auto& a, auto& b) { return a.first < b.first; });
   std::vector<std::string_view> out;  // only the closest, so the hint points somewhere

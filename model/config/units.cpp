@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "model/config/quoting.hpp"
+
 namespace we::config {
 namespace {
 
@@ -114,17 +116,17 @@ std::optional<double> parse_quantity(std::string_view text, Dimension d, std::st
   char* end = nullptr;
   const double number = std::strtod(begin, &end);
   if (end == begin || !std::isfinite(number)) {
-    why = fmt::format("'{}' is not a number{}", s, d == Dimension::none ? "" : " with a unit");
+    why = fmt::format("{} is not a number{}", quoted(s), d == Dimension::none ? "" : " with a unit");
     return std::nullopt;
   }
-  const std::string_view unit = trim(std::string_view(end));
+  const std::string_view unit = trim(std::string_view(end, static_cast<std::size_t>(s.c_str() + s.size() - end)));  // past a NUL too
   if (unit.empty()) return number;  // a bare number is in the base unit
   if (d == Dimension::none) {
-    why = fmt::format("'{}' has a unit ('{}') but this key takes a plain number", s, unit);
+    why = fmt::format("{} has a unit ({}) but this key takes a plain number", quoted(s), quoted(unit));
     return std::nullopt;
   }
   if (auto scale = unit_scale(d, unit)) return number * *scale;
-  why = fmt::format("'{}' is not a {} unit (expected one of: {})", unit, dimension_name(d), unit_names(d));
+  why = fmt::format("{} is not a {} unit (expected one of: {})", quoted(unit), dimension_name(d), unit_names(d));
   return std::nullopt;
 }
 
@@ -133,6 +135,16 @@ std::string format_quantity(double value, Dimension d, std::string_view unit) {
   const auto scale = unit_scale(d, unit);
   if (!scale) return fmt::format("{:.10g} {}", value, base_unit(d));
   return fmt::format("{:.10g} {}", value / *scale, unit);
+}
+
+std::string format_exact(double value, Dimension d, std::string_view unit) {
+  const auto scale = d == Dimension::none ? std::optional<double>(1) : unit_scale(d, unit);
+  const std::string suffix = d == Dimension::none ? "" : fmt::format(" {}", scale ? unit : base_unit(d));
+  for (int digits = 1; digits <= 17; ++digits) {
+    const std::string n = fmt::format("{:.{}g}", value / scale.value_or(1), digits);
+    if (std::strtod(n.c_str(), nullptr) * scale.value_or(1) == value) return n + suffix;
+  }
+  return fmt::format("{:.17g}{}", value, d == Dimension::none ? "" : fmt::format(" {}", base_unit(d)));  // always reads back
 }
 
 bool is_unit(Dimension d, std::string_view unit) { return unit_scale(d, unit).has_value(); }

@@ -1,6 +1,6 @@
-// What a bad-input case asserts of `warpengine-sim run`, shared by test_bad_input.cpp and
-// test_data_checks.cpp: exit code 2, one line on stderr naming the bad file and what is wrong, and
-// nothing left behind.
+// What a bad-input case asserts of `warpengine-sim run`, shared by test_bad_input.cpp,
+// test_data_checks.cpp and test_input_checks.cpp: exit code 2, one line on stderr naming the bad
+// file (and line and key) and what is wrong, and nothing left behind.
 #pragma once
 
 #include <catch2/catch.hpp>
@@ -15,18 +15,20 @@ namespace we::test {
 
 // The executable, stopped after 60 s: a case that would block (reading a FIFO) fails, never hangs.
 inline const std::string sim = "timeout 60 " WE_SIM_EXE;
+inline const std::filesystem::path corpus = WE_CORPUS_DIR;
 // Small, so a good case (and a bad one that is found late) costs little.
 inline const std::string small = " --set scene.scale=0.1 --set output.resolution=64x48 --set nodes=2"
                                  " --set sim.frames=2 --set sim.trace=false";
 
 // Runs `args` with `-o <dir>/run` and checks the refusal: exit 2, one line naming `file` and
-// containing `what`, and nothing in `dir` but the inputs the case made there.
-inline void expect_refused(const TempDir& dir, const std::string& args, const std::string& file, const std::string& what) {
+// containing `what`, and nothing in `dir` but the inputs the case made there. Returns the run.
+inline ProcessResult expect_refused(const TempDir& dir, const std::string& args, const std::string& file,
+                                    const std::string& what) {
   namespace fs = std::filesystem;
   std::vector<fs::path> before;
   for (const auto& e : fs::directory_iterator(dir.path)) before.push_back(e.path());
   const auto r = run_process(sim + " run" + args + " -o " + (dir.path / "run").string());
-  INFO(args << "\nstderr: " << r.err);
+  INFO(args.substr(0, 1000) << "\nstderr: " << r.err.substr(0, 1000));
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
   CHECK_THAT(r.err, Catch::StartsWith("warpengine-sim: error: "));
@@ -36,9 +38,10 @@ inline void expect_refused(const TempDir& dir, const std::string& args, const st
   std::vector<fs::path> after;
   for (const auto& e : fs::directory_iterator(dir.path)) after.push_back(e.path());
   CHECK(after.size() == before.size());  // no run folder, no run.partial-*
+  return r;
 }
 
-inline std::string in_corpus(const std::string& relative) { return (std::filesystem::path(WE_CORPUS_DIR) / relative).string(); }
+inline std::string in_corpus(const std::string& relative) { return (corpus / relative).string(); }
 
 // Corpus files, each with the text its refusal must contain.
 struct Case {
