@@ -16,7 +16,7 @@
 #include <fmt/format.h>
 
 #include "scenes/atomic_file.hpp"
-#include "scenes/input_file.hpp"
+#include "model/config/input_file.hpp"
 #include "scenes/scene.hpp"
 
 namespace we::host {
@@ -123,7 +123,7 @@ std::filesystem::path TileRecords::file_for(const TileRecordsKey& key) {
 }
 
 bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& key) {
-  if (!scenes::regular_file_problem(file.string()).empty()) return false;  // missing, or a FIFO that would block
+  if (!config::regular_file_problem(file.string()).empty()) return false;  // missing, or a FIFO that would block
   std::string bytes;
   {
     std::ifstream in(file, std::ios::binary | std::ios::ate);

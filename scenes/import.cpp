@@ -390,7 +390,7 @@ namespace {
 
 // An image a frame description names, looked at before stb opens it: a FIFO would block the open.
 void require_image_file(const std::string& description, const char* key, const std::string& image) {
-  if (const std::string what = regular_file_problem(image); !what.empty())
+  if (const std::string what = config::regular_file_problem(image); !what.empty())
     throw SceneError(fmt::format("{}: {}: {}: {}", description, key, image, what));
 }
 

@@ -223,7 +223,7 @@ std::string checksum_of(const fs::path& entry) { return fmt::format("{:016x}\n",
 
 // Whether the cache holds the entry as it was written.
 bool intact(const fs::path& entry) {
-  if (!regular_file_problem(entry.string()).empty() || !regular_file_problem(checksum_file(entry).string()).empty())
+  if (!config::regular_file_problem(entry.string()).empty() || !config::regular_file_problem(checksum_file(entry).string()).empty())
     return false;
   std::ifstream in(checksum_file(entry), std::ios::binary);
   const std::string stored{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

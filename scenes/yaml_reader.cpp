@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "model/config/input_file.hpp"
 #include "model/config/yaml_input.hpp"
 
 namespace we::scenes {
@@ -17,6 +18,8 @@ YAML::Node load_yaml(const std::string& text, const std::string& origin) {
 }
 
 YAML::Node load_yaml_file(const std::string& path, const char* what) {
+  if (const std::string problem = config::regular_file_problem(path); !problem.empty())
+    throw SceneError(fmt::format("{}: cannot open {}: {}", config::shown(path, config::kShownPath), what, problem));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(fmt::format("{}: cannot open {}", config::shown(path, config::kShownPath), what));
   std::ostringstream text;

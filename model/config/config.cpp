@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "model/config/input_file.hpp"
 #include "model/config/quoting.hpp"
 #include "model/config/yaml_input.hpp"
 
@@ -57,6 +58,8 @@ Config::Config() {
 }
 
 Config Config::load(const std::string& path) {
+  if (const std::string what = regular_file_problem(path); !what.empty())
+    throw ConfigError(fmt::format("{}: cannot open config file: {}", shown(path, kShownPath), what));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(fmt::format("{}: cannot open config file", shown(path, kShownPath)));
   std::ostringstream text;

@@ -132,6 +132,17 @@ TEST_CASE("data checks: an input that is a FIFO or a device is refused without b
     expect_refused(dir, small + " --set scene.name=" + (dir.path / "scene.yaml").string(),
                    (dir.path / "scene.yaml").string(), "is a FIFO (named pipe), " + expected);
   }
+  SECTION("a config file that is a FIFO") {
+    make_fifo(dir.path / "c.yaml");
+    expect_refused(dir, small + " -c " + (dir.path / "c.yaml").string(), (dir.path / "c.yaml").string(),
+                   "cannot open config file: is a FIFO (named pipe), " + expected);
+  }
+  SECTION("an RGB-D description that is a FIFO") {
+    write_image_scene(dir.path / "scene.yaml", "frame.yaml");
+    make_fifo(dir.path / "frame.yaml");
+    expect_refused(dir, small + " --no-truth --set scene.name=" + (dir.path / "scene.yaml").string(),
+                   (dir.path / "frame.yaml").string(), "is a FIFO (named pipe), " + expected);
+  }
   SECTION("an RGB-D frame's depth PNG that is a FIFO") {
     write_image_scene(dir.path / "scene.yaml", "frame.yaml");
     write_rgbd_yaml(dir.path / "frame.yaml", "color.png", "depth.png");

@@ -146,5 +146,5 @@ TEST_CASE("scenes: scene-file errors name the file, line and key", "[scenes][fil
 }
 
 TEST_CASE("scenes: a scene file that cannot be opened says so", "[scenes][file]") {
-  REQUIRE_THROWS_WITH(scenes::load_scene_file("/nonexistent/s.yaml"), "/nonexistent/s.yaml: cannot open scene file");
+  REQUIRE_THROWS_WITH(scenes::load_scene_file("/nonexistent/s.yaml"), "/nonexistent/s.yaml: cannot open scene file: no such file");
 }
