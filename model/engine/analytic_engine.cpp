@@ -2,7 +2,11 @@
 #include "model/engine/analytic_engine.hpp"
 
 #include <algorithm>
+#include <string>
 #include <unordered_map>
+#include <utility>
+
+#include <fmt/format.h>
 
 #include "model/engine/host_port.hpp"
 #include "model/engine/interconnect/link_timing.hpp"
@@ -44,7 +48,11 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
     };
 
     // The host's stream, in the host port's round-robin order: when each tile is in its cache.
-    std::vector<std::unordered_map<contract::TileId, sc_time>> arrival(static_cast<std::size_t>(nodes));
+    struct Arrival {
+      sc_time at;
+      contract::TileSource source;
+    };
+    std::vector<std::unordered_map<contract::TileId, Arrival>> arrival(static_cast<std::size_t>(nodes));
     std::vector<double> cache_busy(static_cast<std::size_t>(nodes), 0.0);
     sc_time host_t = t0;
     std::size_t longest = 0;
@@ -74,7 +82,7 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
         }
         at += cache.serialization(tile_bytes);  // written into the node's cache
         cache_busy[static_cast<std::size_t>(n)] += cache.serialization(tile_bytes).to_seconds();
-        arrival[static_cast<std::size_t>(n)][dl[k].tile] = at;
+        arrival[static_cast<std::size_t>(n)][dl[k].tile] = {at, dl[k].source};
         host_t += agp.serialization(bytes);
       }
 
@@ -86,9 +94,11 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
       sc_time t = t0, rb_free = sc_core::SC_ZERO_TIME;
       for (const auto& region : nj.regions) {
         for (const auto& tile : region.tiles) {
-          if (auto it = arrival[static_cast<std::size_t>(n)].find(tile.tile); it != arrival[static_cast<std::size_t>(n)].end() && it->second > t) {
-            ns.stall_tile_s += (it->second - t).to_seconds();
-            t = it->second;
+          if (auto it = arrival[static_cast<std::size_t>(n)].find(tile.tile);
+              it != arrival[static_cast<std::size_t>(n)].end() && it->second.at > t) {
+            (it->second.source == contract::TileSource::host ? ns.stall_host_s : ns.stall_peer_s) +=
+                (it->second.at - t).to_seconds();
+            t = it->second.at;
           }
           if (warp_reads) {
             t += cache.serialization(tile_bytes);
@@ -116,9 +126,27 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
       ns.tile_cache_busy_s = cache_busy[static_cast<std::size_t>(n)];
     }
     st.ring_busiest_link_s = *std::max_element(link_busy.begin(), link_busy.end());
-    const sc_time end = std::max(swap, host_t);  // the next frame starts when both are done
+    sc_time end = std::max(swap, host_t);  // the next frame starts when both are done
     st.frame_time_s = (end - t0).to_seconds();
     name_bottleneck(st);
+    // A roofline: no resource does more work in a frame than the frame lasts. Where the closed
+    // form (every transfer on an idle link) is shorter than some resource's busy time, the frame
+    // takes that long, and that resource is what it waited on.
+    std::pair<double, std::string> roof{st.agp_busy_s, "agp"};
+    const auto bound = [&roof](double busy, std::string name) {
+      if (busy > roof.first) roof = {busy, std::move(name)};
+    };
+    bound(st.ring_busiest_link_s, "ring");
+    for (int n = 0; n < nodes; ++n) {
+      const NodeFrameStats& ns = st.nodes[static_cast<std::size_t>(n)];
+      bound(ns.tile_cache_busy_s, fmt::format("node_{}.tile_cache", n));
+      bound(ns.reconstruction_busy_s, fmt::format("node_{}.reconstruction_buffer", n));
+    }
+    if (roof.first > st.frame_time_s) {
+      st.frame_time_s = roof.first;
+      st.bottleneck = roof.second;
+      end = t0 + sc_time(roof.first, sc_core::SC_SEC);
+    }
     frames.done(job, st.frame_time_s);
     out.push_back(std::move(st));
     t0 = end;

@@ -13,7 +13,8 @@ struct NodeFrameStats {
   std::uint64_t subsamples = 0;
   std::uint64_t regions = 0;
   double warp_s = 0;                // warp array busy
-  double stall_tile_s = 0;          // waiting for a tile to arrive
+  double stall_host_s = 0;          // waiting for a tile to arrive from the host (AGP and the ring)
+  double stall_peer_s = 0;          // waiting for a tile forwarded by a peer (its cache and the ring)
   double stall_cache_s = 0;         // waiting for the tile-cache port
   double stall_buffer_s = 0;        // waiting for the reconstruction buffer (double buffer full)
   double stall_bank_s = 0;          // outputting subsamples, waiting for a busy sample processor (at)
@@ -32,12 +33,16 @@ struct FrameStats {
   std::uint64_t agp_bytes = 0;
   double ring_busiest_link_s = 0;   // busy time of the busiest ring link
   std::uint64_t ring_bytes = 0;     // bytes over all ring links (a byte counts once a hop)
-  std::string bottleneck;           // the resource with the most busy time in the frame
+  int critical_node = -1;           // the node whose last region was handed over last
+  std::string bottleneck;           // what the critical node spent the most of the frame on (name_bottleneck)
 };
 
-// Sets st.bottleneck: the resource busy longest in the frame ("agp", "ring",
-// "node_K.warp_array", "node_K.tile_cache", "node_K.reconstruction_buffer",
-// "node_K.region_accumulator" (its busiest sample processor), or "none").
+// Sets st.critical_node and st.bottleneck: the cause the critical node (the last to finish its
+// regions) spent the most of the frame time on: "node_K.warp_array" (warping and outputting),
+// "host_tiles" (waiting for tiles from the host), "peer_tiles" (waiting for tiles a peer forwards),
+// "node_K.tile_cache" (its port), "node_K.region_accumulator" (a busy sample processor),
+// "node_K.reconstruction_buffer" (a full double buffer, or filtering the last region after the node
+// finished), or "none" for an empty frame.
 void name_bottleneck(FrameStats& st);
 
 }  // namespace we::model

@@ -45,25 +45,32 @@ double busiest_warp_s(const model::FrameStats& f) {
   return m;
 }
 
+// A wait of the frame's critical node, seconds (0 for an empty frame).
+double critical_wait(const model::FrameStats& f, double model::NodeFrameStats::*wait) {
+  return f.critical_node < 0 ? 0.0 : f.nodes[static_cast<std::size_t>(f.critical_node)].*wait;
+}
+
 std::string stats_csv(const std::vector<FrameRecord>& frames) {
   std::string s =
       "frame,frame_time_ms,fps,busiest_warp_ms,selected_tiles,selected_primitives,tiles_per_pixel,binned,"
       "overlap,error_pct,host_tiles,peer_tiles,cache_hits,samples,subsamples,n,imbalance_tiles,imbalance_time,"
       "agp_MB,agp_util_pct,ring_MB,ring_busiest_util_pct,predicted_imbalance,bottleneck,psnr_dB,ssim,"
-      "hole_fraction,bank_stall_ms\n";
+      "hole_fraction,bank_stall_ms,critical_node,critical_wait_host_ms,critical_wait_peer_ms\n";
   for (const auto& r : frames) {
     const auto& e = r.engine;
     const auto& h = r.host;
     const double t = e.frame_time_s;
     s += fmt::format("{},{:.6f},{:.4f},{:.6f},{},{},{:.6f},{},{:.6f},{:.4f},{},{},{},{},{},{:.4f},{:.6f},{:.6f},{:.6f},"
-                     "{:.3f},{:.6f},{:.3f},{:.6f},{},{:.4f},{:.6f},{:.6f},{:.6f}\n",
+                     "{:.3f},{:.6f},{:.3f},{:.6f},{},{:.4f},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f}\n",
                      e.frame, t * 1e3, t > 0 ? 1 / t : 0.0, busiest_warp_s(e) * 1e3, h.selected_tiles,
                      h.selected_primitives, h.tiles_per_pixel, h.binned, h.overlap, h.error_percent, e.host_tiles,
                      e.peer_tiles, h.cache_hits, h.samples, h.subsamples,
                      h.samples ? double(h.subsamples) / double(h.samples) : 0.0, imbalance_by_tiles(e),
                      imbalance_by_time(e), double(e.agp_bytes) / 1e6, t > 0 ? 100 * e.agp_busy_s / t : 0.0,
                      double(e.ring_bytes) / 1e6, t > 0 ? 100 * e.ring_busiest_link_s / t : 0.0, h.predicted_imbalance,
-                     e.bottleneck, r.image.psnr_db, r.image.ssim, r.image.hole_fraction, longest_bank_stall_s(e) * 1e3);
+                     e.bottleneck, r.image.psnr_db, r.image.ssim, r.image.hole_fraction, longest_bank_stall_s(e) * 1e3,
+                     e.critical_node, critical_wait(e, &model::NodeFrameStats::stall_host_s) * 1e3,
+                     critical_wait(e, &model::NodeFrameStats::stall_peer_s) * 1e3);
   }
   return s;
 }

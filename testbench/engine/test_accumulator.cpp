@@ -146,7 +146,7 @@ TEST_CASE("region accumulator: subsamples all on one processor cost subsamples x
   std::vector<we::cli::FrameRecord> records(1);
   records[0].engine = st[0];
   CHECK(we::cli::longest_bank_stall_s(st[0]) == st[0].nodes[0].stall_bank_s);
-  CHECK_THAT(we::cli::stats_csv(records), Catch::Contains(fmt::format(",{:.6f}\n", st[0].nodes[0].stall_bank_s * 1e3)));
+  CHECK_THAT(we::cli::stats_csv(records), Catch::Contains(fmt::format(",{:.6f},0,", st[0].nodes[0].stall_bank_s * 1e3)));  // then critical_node 0
 }
 
 TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[engine][accumulator]") {

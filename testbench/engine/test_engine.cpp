@@ -58,7 +58,8 @@ TEST_CASE("engine: a tile costs exactly the cycle model's 2000 + n x 256 cycles 
   const auto& n = stats[0].nodes[0];
   CHECK(n.tiles == 20);
   CHECK(n.warp_s == Approx(20 * seconds(2000 + 8 * 256)).epsilon(1e-12));
-  CHECK(n.stall_tile_s == 0);
+  CHECK(n.stall_host_s == 0);
+  CHECK(n.stall_peer_s == 0);
   // The frame: 20 tiles, then the region's filter (128 x 128 pixels at 1 cycle each) and its
   // 64 KB of pixels over one ring hop to the frame buffer.
   const double expected = 20 * seconds(4048) + seconds(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9;
@@ -86,7 +87,8 @@ TEST_CASE("engine: a tile from the host arrives after AGP, the ring's hops and t
   // hops of 10 ns and 2 KB at 1 GB/s on the ring, then 2 KB into the tile cache at 133 MB/s.
   const auto stats = simulate(config(3, "lt"), {frame({0, 0, 1}, 1, TileSource::host)});
   const double arrival = 1e-6 + 2048 / 533e6 + 3 * 10e-9 + 2048 / 1e9 + 2048 / 133e6;
-  CHECK(stats[0].nodes[2].stall_tile_s == Approx(arrival).epsilon(1e-6));
+  CHECK(stats[0].nodes[2].stall_host_s == Approx(arrival).epsilon(1e-6));
+  CHECK(stats[0].nodes[2].stall_peer_s == 0);
   CHECK(stats[0].host_tiles == 1);
   CHECK(stats[0].agp_bytes == 2048);
 }
@@ -117,7 +119,8 @@ TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine]
   }
 }
 
-TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and peers included", "[engine][fidelity]") {
+TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and peers included, bounded by capacity",
+          "[engine][fidelity]") {
   FrameJob mixed = frame({2, 1, 2}, 5, TileSource::host, 0);
   for (auto& d : mixed.nodes[2].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::contract::NodeId(0)};
   const std::vector<FrameJob> frames = {mixed, frame({1, 2, 1}, 3, TileSource::cache, 1)};
@@ -130,14 +133,20 @@ TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and 
   REQUIRE(c.size() == 2);
   for (std::size_t f = 0; f < 2; ++f) {
     INFO("frame " << f);
-    CHECK(a.stats()[f].frame_time_s == c[f].frame_time_s);
+    // Five regions' pixels cross the one link into the frame buffer: 5 x 64 KB at 1 GB/s is longer
+    // than lt's frame, which sees every link idle. analytic's roofline takes the link's busy time.
+    CHECK(c[f].ring_busiest_link_s == Approx(a.stats()[f].ring_busiest_link_s));
+    CHECK(a.stats()[f].frame_time_s < a.stats()[f].ring_busiest_link_s);
+    CHECK(c[f].frame_time_s == Approx(a.stats()[f].ring_busiest_link_s).epsilon(1e-12));
+    CHECK(c[f].bottleneck == "ring");
     CHECK(a.stats()[f].host_tiles == c[f].host_tiles);
     CHECK(a.stats()[f].peer_tiles == c[f].peer_tiles);
     CHECK(a.stats()[f].agp_bytes == c[f].agp_bytes);
     CHECK(a.stats()[f].ring_bytes == c[f].ring_bytes);
     for (std::size_t n = 0; n < 3; ++n) {
       CHECK(a.stats()[f].nodes[n].finish_s == c[f].nodes[n].finish_s);
-      CHECK(a.stats()[f].nodes[n].stall_tile_s == Approx(c[f].nodes[n].stall_tile_s).margin(1e-15));
+      CHECK(a.stats()[f].nodes[n].stall_host_s == Approx(c[f].nodes[n].stall_host_s).margin(1e-15));
+      CHECK(a.stats()[f].nodes[n].stall_peer_s == Approx(c[f].nodes[n].stall_peer_s).margin(1e-15));
       CHECK(a.stats()[f].nodes[n].tile_cache_busy_s == Approx(c[f].nodes[n].tile_cache_busy_s));
       CHECK(a.stats()[f].nodes[n].reconstruction_busy_s == Approx(c[f].nodes[n].reconstruction_busy_s));
     }
@@ -153,7 +162,7 @@ TEST_CASE("engine: at is slower than lt when the AGP link is contended", "[engin
   CHECK(b.stats()[0].frame_time_s > a.stats()[0].frame_time_s);
 }
 
-TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and the summary names the host link",
+TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and the summary names the host tiles",
           "[engine][links]") {
   // 8 nodes x 300 new tiles: 2400 x 2 KB at 533 MB/s is 9.2 ms on AGP, against 300 x 13.5 us =
   // 4 ms of warping and 300 x 15.4 us = 4.6 ms of tile-cache writes a node: the host link sets the
@@ -165,17 +174,17 @@ TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and 
   CHECK(stats[0].bottleneck == "node_0.warp_array");
   // Warping, then eight regions' 64 KB of pixels queueing on the ring to the frame buffer.
   CHECK(stats[0].frame_time_s == Approx(300 * seconds(4048) + seconds(128 * 128) + 8 * 128 * 128 * 4 / 1e9).epsilon(0.01));
-  CHECK(stats[1].bottleneck == "agp");
+  CHECK(stats[1].bottleneck == "host_tiles");  // the critical node waited for the host's tiles most
   CHECK(stats[1].frame_time_s >= 2400 * 2048 / 533e6);
   CHECK(stats[1].frame_time_s > 1.9 * stats[0].frame_time_s);  // stretched: the same work took about twice as long
   CHECK(stats[1].agp_busy_s == Approx(2400 * 2048 / 533e6).epsilon(1e-6));
-  // The run's summary: the worst frame is the transition, and its bottleneck the host link.
+  // The run's summary: the worst frame is the transition, and its bottleneck the host's tiles.
   std::vector<we::cli::FrameRecord> records(2);
   for (std::size_t f = 0; f < 2; ++f) records[f].engine = stats[f];
   const auto summary = we::cli::summarize(records);
   CHECK(summary.worst_frame == 1);
-  CHECK(summary.worst_bottleneck == "agp");
-  CHECK_THAT(we::cli::summary_table(summary, config(8, "at")), Catch::Contains("1 / agp"));
+  CHECK(summary.worst_bottleneck == "host_tiles");
+  CHECK_THAT(we::cli::summary_table(summary, config(8, "at")), Catch::Contains("1 / host_tiles"));
 }
 
 TEST_CASE("engine: more nodes than regions leave the spares idle", "[engine][nodes]") {
@@ -315,4 +324,25 @@ TEST_CASE("engine: ring stops of depth 1 under saturation finish the frame, late
   CHECK(deep.ring().stop(2).blocked() == sc_core::SC_ZERO_TIME);
   // Same work either way: the same bytes crossed the ring.
   CHECK(shallow.stats()[0].ring_bytes == deep.stats()[0].ring_bytes);
+}
+
+TEST_CASE("engine: analytic's frame is never shorter than a resource's busy time, and names that resource",
+          "[engine][fidelity]") {
+  // A cold frame where node 0 forwards every other node's tiles: its tile-cache port reads 3 x 60
+  // tiles (2 KB at 133 MB/s: 15.4 us each, 2.8 ms) while each node warps 60 tiles (0.81 ms).
+  FrameJob cold = frame({1, 1, 1, 1}, 60, TileSource::host, 0);
+  for (auto& d : cold.nodes[0].deliveries) d.source = TileSource::cache;
+  for (std::size_t n = 1; n < 4; ++n)
+    for (auto& d : cold.nodes[n].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::contract::NodeId(0)};
+  const auto st = simulate(config(4, "analytic"), {cold});
+  REQUIRE(st.size() == 1);
+  for (const auto& nd : st[0].nodes) {
+    CHECK(st[0].frame_time_s >= nd.tile_cache_busy_s);
+    CHECK(st[0].frame_time_s >= nd.warp_s);
+    CHECK(st[0].frame_time_s >= nd.reconstruction_busy_s);
+  }
+  CHECK(st[0].frame_time_s >= st[0].agp_busy_s);
+  CHECK(st[0].frame_time_s >= st[0].ring_busiest_link_s);
+  CHECK(st[0].nodes[0].tile_cache_busy_s == Approx(3 * 60 * 2048 / 133e6).epsilon(1e-6));
+  CHECK(st[0].bottleneck == "node_0.tile_cache");
 }

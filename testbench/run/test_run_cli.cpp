@@ -145,7 +145,7 @@ TEST_CASE("run cli: the image detail's timing and host columns are the counts de
     const auto a = csv_without(slurp(counts / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction"});
     const auto b = csv_without(slurp(image / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction"});
     REQUIRE(a.size() == 4);
-    CHECK(a.front().size() == 25);  // 28 columns less the three of the image
+    CHECK(a.front().size() == 28);  // 31 columns less the three of the image
     CHECK(a == b);
     CHECK(std::filesystem::exists(image / "frames/0002.png"));
     CHECK_FALSE(std::filesystem::exists(counts / "frames"));

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <string>
-#include <unordered_set>
+#include <unordered_map>
 
 namespace we::model {
 
@@ -54,9 +54,9 @@ void Node::run() {
     const sc_core::sc_time frame_start = sc_core::sc_time_stamp();
     NodeFrameStats& st = *stats_;
     acc_.new_frame();
-    std::unordered_set<contract::TileId> incoming;
+    std::unordered_map<contract::TileId, contract::TileSource> incoming;
     for (const auto& d : job_->deliveries)
-      if (d.source != contract::TileSource::cache) incoming.insert(d.tile);
+      if (d.source != contract::TileSource::cache) incoming.emplace(d.tile, d.source);
 
     for (const auto& region : job_->regions) {
       acc_.begin(region);
@@ -64,7 +64,7 @@ void Node::run() {
       int index = 0;
       for (const auto& tile : region.tiles) {
         const int rid = region.region.value, tid = index++;
-        if (incoming.count(tile.tile)) {
+        if (const auto in = incoming.find(tile.tile); in != incoming.end()) {
           set_state(time, State::wait_tile, rid, tid);
           const sc_core::sc_time before = time.now();
           sc_core::sc_time at;
@@ -73,7 +73,7 @@ void Node::run() {
             sc_core::wait(ni_.tile_arrived());
           }
           time.advance_to(at);
-          st.stall_tile_s += (time.now() - before).to_seconds();
+          (in->second == contract::TileSource::host ? st.stall_host_s : st.stall_peer_s) += (time.now() - before).to_seconds();
         }
         if (warp_reads_) {  // the warp array loads the tile through the shared tile-cache port
           set_state(time, State::stall_cache, rid, tid);
