@@ -61,19 +61,24 @@ bool same_or_inside(const fs::path& inner, const fs::path& outer) {
   return true;
 }
 
-// The folder at `p` (not a symlink) may be replaced: ours, or empty; never home or the current one's.
-void check_folder(const fs::path& p) {
+// Why the folder at `p` (not a symlink) may not be replaced, or empty when it may: ours, or empty;
+// never home, the root, or one holding the current folder.
+std::string folder_problem(const fs::path& p) {
   std::error_code ec;
   const fs::path real = fs::canonical(p, ec);
-  if (ec) refuse(p, "cannot be read: " + ec.message());
-  if (real == real.root_path()) refuse(p, "is the root folder");
+  if (ec) return "cannot be read: " + ec.message();
+  if (real == real.root_path()) return "is the root folder";
   if (const fs::path home = home_folder(); !home.empty() && fs::equivalent(real, home, ec))
-    refuse(p, "is the home folder; expected a folder of its own for the results, e.g. " + shown(real / "results"));
+    return "is the home folder; expected a folder of its own for the results, e.g. " + shown(real / "results");
   if (const fs::path cwd = fs::current_path(ec); !ec && same_or_inside(cwd, real))
-    refuse(p, "holds the current folder; expected a folder beside or below it");
-  if (fs::is_empty(real, ec) || is_our_output(real)) return;
-  refuse(p, "is a folder that warpengine-sim did not write (no manifest.json of ours in it); "
-            "refusing to replace it: choose a new path, or remove it yourself");
+    return "holds the current folder; expected a folder beside or below it";
+  if (fs::is_empty(real, ec) || is_our_output(real)) return {};
+  return "is a folder that warpengine-sim did not write (no manifest.json of ours in it); refusing to replace it: "
+         "choose a new path, or remove it yourself";
+}
+
+void check_folder(const fs::path& p) {
+  if (const std::string why = folder_problem(p); !why.empty()) refuse(p, why);
 }
 
 // Who staged a folder: host, boot and the process (its pid and start time, so a reused pid is
@@ -191,7 +196,8 @@ fs::path checked_output(const std::string& out) {
     if (fs::status(real, ec).type() != fs::file_type::directory)
       refuse(p, fmt::format("is a symlink to {} ({}), not to an output folder of warpengine-sim", shown(to),
                             kind_of(fs::status(real, ec).type())));
-    check_folder(real);
+    if (const std::string why = folder_problem(real); !why.empty())
+      refuse(p, fmt::format("is a symlink to {}, which {}", shown(real), why));  // named as typed, then where it leads
     return real;  // written through the link, which stays
   }
   if (st.type() == fs::file_type::directory) {

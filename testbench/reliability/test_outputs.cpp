@@ -82,7 +82,7 @@ TEST_CASE("outputs: a folder the program did not write is refused before any wor
   }
 }
 
-TEST_CASE("outputs: a file, a FIFO, a device, a dangling symlink, a symlink to a file are refused and left as they were",
+TEST_CASE("outputs: a file, a FIFO, a device, a dangling symlink, a symlink to a file or to a folder not ours are refused and left as they were",
           "[reliability][outputs]") {
   for (const auto& cmd : {kCommands[0], kCommands[3], kCommands[4]}) {
     DYNAMIC_SECTION(cmd) {
@@ -102,6 +102,15 @@ TEST_CASE("outputs: a file, a FIFO, a device, a dangling symlink, a symlink to a
       check_refused(run_into(dir, cmd, dangling.string()), dangling.string(), "is a dangling symlink");
       CHECK(fs::is_symlink(dangling));
       CHECK_FALSE(fs::exists(dir.path / "nowhere"));
+
+      const auto foreign = dir.path / "foreign";
+      fs::create_directories(foreign);
+      std::ofstream(foreign / "a") << "mine";
+      const auto to_foreign = dir.path / "to_foreign";
+      fs::create_symlink(foreign, to_foreign);
+      check_refused(run_into(dir, cmd, to_foreign.string()), to_foreign.string(),
+                    "is a symlink to " + foreign.string() + ", which is a folder that warpengine-sim did not write");
+      CHECK(slurp(foreign / "a") == "mine");
 
       const auto to_file = dir.path / "to_file";
       fs::create_symlink(file, to_file);
