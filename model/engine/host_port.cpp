@@ -18,9 +18,9 @@ HostPort::HostPort(sc_core::sc_module_name name, const EngineParams& p, std::vec
   SC_THREAD(run);
 }
 
-void HostPort::trace(sc_core::sc_trace_file* file) {
+void HostPort::trace(TraceLayout& layout) {
   tracing_ = true;
-  sc_core::sc_trace(file, frame_, std::string(name()) + ".frame");
+  layout.add(frame_, std::string(name()) + ".frame", "host");
 }
 
 void HostPort::run() {

@@ -13,6 +13,7 @@
 #include "model/engine/engine_stats.hpp"
 #include "model/engine/frame_buffer.hpp"
 #include "model/engine/node/node.hpp"
+#include "model/engine/trace_layout.hpp"
 
 namespace we::model {
 
@@ -26,7 +27,7 @@ class HostPort : public sc_core::sc_module {
 
   const sc_core::sc_event& done() const { return done_; }
   bool finished() const { return finished_; }
-  void trace(sc_core::sc_trace_file* file);
+  void trace(TraceLayout& layout);
 
  private:
   void run();

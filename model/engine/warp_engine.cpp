@@ -2,6 +2,9 @@
 #include "model/engine/warp_engine.hpp"
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -9,6 +12,14 @@
 #include "model/engine/analytic_engine.hpp"
 
 namespace we::model {
+
+namespace {
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write", path));
+}
+}  // namespace
 
 WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, contract::FrameSource& frames,
                        SubsampleSpread* spread)
@@ -38,21 +49,24 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, cont
   rb_busy0_.assign(nodes_.size(), sc_core::SC_ZERO_TIME);
 }
 
-void WarpEngine::trace(sc_core::sc_trace_file* file, bool tiles) {
-  host_->trace(file);
-  for (auto& n : nodes_) n->trace(file, tiles);
+void WarpEngine::trace(TraceLayout& layout, bool tiles) {
+  host_->trace(layout);
+  for (auto& n : nodes_) n->trace(layout, tiles);
   if (!tiles) return;  // links change a transfer at a time: a tile's detail
   auto add = [&](LinkTiming& link, const std::string& name) {
     std::string module = name + "_trace";
     std::replace(module.begin(), module.end(), '.', '_');  // module names may not hold dots
-    link_traces_.push_back(std::make_unique<LinkTrace>(module.c_str(), file, name + ".busy"));
+    link_traces_.push_back(std::make_unique<LinkTrace>(module.c_str(), layout, name + ".busy"));
     link.set_trace(link_traces_.back().get());
   };
-  // One VCD scope a part, as the module hierarchy: warpengine.agp, warpengine.ring.link_0_1, ...
+  // One VCD scope a part, as the module hierarchy: warpengine.agp, warpengine.ring.host_to_node_0, ...
   const std::string top = name();
+  const auto stop = [this](int i) {
+    return i == 0 ? std::string("host") : i == ring_.stops() - 1 ? std::string("frame_buffer") : fmt::format("node_{}", i - 1);
+  };
   add(agp_.timing(), top + ".agp");
   for (int i = 0; i < ring_.stops(); ++i)
-    add(ring_.stop(i).link(), fmt::format("{}.ring.link_{}_{}", top, i, (i + 1) % ring_.stops()));
+    add(ring_.stop(i).link(), fmt::format("{}.ring.{}_to_{}", top, stop(i), stop((i + 1) % ring_.stops())));
   for (auto& n : nodes_) add(n->tile_cache().port(), std::string(n->name()) + ".tile_cache");
 }
 
@@ -96,13 +110,21 @@ std::vector<FrameStats> simulate(const config::Config& cfg, contract::FrameSourc
   tlm::tlm_global_quantum::instance().set(p.quantum);
   WarpEngine engine("warpengine", p, frames, spread);
   sc_core::sc_trace_file* vcd = nullptr;
+  std::unique_ptr<TraceLayout> layout;
   if (!vcd_path.empty()) {
     vcd = sc_core::sc_create_vcd_trace_file(vcd_path.c_str());
     vcd->set_time_unit(1, sc_core::SC_PS);  // the kernel's resolution: every change at its true time
-    engine.trace(vcd, p.trace_level == TraceLevel::tiles);
+    layout = std::make_unique<TraceLayout>(vcd);
+    engine.trace(*layout, p.trace_level == TraceLevel::tiles);
   }
   sc_core::sc_start();
-  if (vcd) sc_core::sc_close_vcd_trace_file(vcd);
+  if (vcd) {
+    sc_core::sc_close_vcd_trace_file(vcd);
+    // Beside it, named relative to it: GTKWave opens `gtkwave trace.gtkw` from the run folder.
+    const std::string base = std::filesystem::path(vcd_path).filename().string();
+    write_text(vcd_path + ".gtkw", layout->gtkw(base + ".vcd", base + "_states.txt", sc_core::sc_time_stamp()));
+    write_text(vcd_path + "_states.txt", state_filter());
+  }
   if (!engine.finished())
     throw std::runtime_error(fmt::format("the engine stopped after {} frames with work left (deadlock?)", engine.stats().size()));
   return engine.stats();

@@ -17,6 +17,7 @@
 #include "model/engine/interconnect/link_trace.hpp"
 #include "model/engine/interconnect/ring.hpp"
 #include "model/engine/node/node.hpp"
+#include "model/engine/trace_layout.hpp"
 
 namespace we::model {
 
@@ -37,9 +38,10 @@ class WarpEngine : public sc_core::sc_module {
   const sc_core::sc_event& done() const { return host_->done(); }
   bool finished() const { return host_->finished(); }
 
-  // Traces every node's state and region and the frame number into `file`, and with `tiles` each
-  // node's per-tile states and tile index and every link's busy; call before the simulation starts.
-  void trace(sc_core::sc_trace_file* file, bool tiles);
+  // Traces every node's state and region and the frame number into `layout`'s file, and with
+  // `tiles` each node's per-tile states and tile index and every link's busy (ring links named by
+  // the stops they join: host, node_K, frame_buffer); call before the simulation starts.
+  void trace(TraceLayout& layout, bool tiles);
 
  private:
   void frame_done(FrameStats& st);

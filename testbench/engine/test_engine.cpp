@@ -1,6 +1,8 @@
 // The engine against the cycle model and the link formulas, frame by frame.
 #include <catch2/catch.hpp>
 
+#include <sstream>
+
 #include "common/process.hpp"
 #include "model/engine/warp_engine.hpp"
 #include "testbench/cli/run_stats.hpp"
@@ -229,12 +231,38 @@ TEST_CASE("engine: the VCD trace at tiles level has every node's state and tile,
   const std::string vcd = we::test::slurp(base + ".vcd");
   // Scopes follow the module hierarchy: warpengine.node_0.state is `state` in scope node_0.
   for (const char* s : {"$scope module warpengine $end", "$scope module node_1 $end", "state [31:0]", "region [31:0]",
-                        "tile [31:0]", "$scope module agp $end", "$scope module link_0_1 $end", "frame [31:0]",
+                        "tile [31:0]", "$scope module agp $end", "$scope module host_to_node_0 $end",
+                        "$scope module node_1_to_frame_buffer $end", "$scope module frame_buffer_to_host $end", "frame [31:0]",
                         "$scope module tile_cache $end", "busy"}) {
     INFO(s);
     CHECK_THAT(vcd, Catch::Contains(s));
   }
   CHECK_THAT(vcd, Catch::Contains("$enddefinitions"));
+  // The GTKWave save file beside it opens it by its name, every signal it lists is in the VCD (as
+  // scope and name), and each node's state is shown through the filter, which names every state.
+  const std::string gtkw = we::test::slurp(base + ".gtkw");
+  CHECK_THAT(gtkw, Catch::Contains("[dumpfile] \"trace.vcd\"") &&
+                       Catch::Contains("^1 trace_states.txt\n+{state} SystemC.warpengine.node_1.state[31:0]\n"));
+  CHECK_THAT(gtkw, Catch::Contains("+{ring/node_1_to_frame_buffer} SystemC.warpengine.ring.node_1_to_frame_buffer.busy\n"));
+  CHECK_THAT(gtkw, Catch::Contains("-node_0\n") && Catch::Contains("-links\n") && Catch::Contains("-host\n"));
+  std::istringstream lines(gtkw);
+  int listed = 0;
+  for (std::string line; std::getline(lines, line);) {
+    // "+{alias} SystemC.warpengine.PART.NAME[31:0]": the VCD's scope PART and NAME.
+    if (line.rfind("+{", 0) != 0) continue;
+    line = line.substr(line.find("} SystemC.") + 10);
+    line = line.substr(0, line.find('['));
+    ++listed;
+    const auto dot = line.rfind('.');
+    const std::string scope = line.substr(line.rfind('.', dot - 1) + 1, dot - line.rfind('.', dot - 1) - 1);
+    INFO(line);
+    CHECK_THAT(vcd, Catch::Contains("$scope module " + scope + " $end") && Catch::Contains(" " + line.substr(dot + 1) + " "));
+  }
+  CHECK(listed == 1 + 2 * 3 + 1 + 4 + 2);  // the frame; state, region, tile a node; AGP, 4 ring links, 2 tile caches
+  const std::string states = we::test::slurp(base + "_states.txt");
+  for (const char* s : {"0 idle\n", "1 wait_tile\n", "2 warping\n", "3 output\n", "4 stall_cache\n", "5 stall_buffer\n",
+                        "6 stall_bank\n"})
+    CHECK_THAT(states, Catch::Contains(s));
 }
 
 TEST_CASE("engine: the regions-level trace keeps states and regions, drops tiles and links, and is smaller",
@@ -245,12 +273,14 @@ TEST_CASE("engine: the regions-level trace keeps states and regions, drops tiles
   std::vector<std::unique_ptr<WarpEngine>> engines;
   std::vector<std::unique_ptr<we::contract::FrameList>> lists;
   std::vector<sc_core::sc_trace_file*> files;
+  std::vector<std::unique_ptr<we::model::TraceLayout>> layouts;
   for (const char* level : {"off", "regions", "tiles"}) {
     lists.push_back(std::make_unique<we::contract::FrameList>(frames));
     engines.push_back(std::make_unique<WarpEngine>(level, EngineParams::from(config(3, "lt")), *lists.back()));
     if (std::string(level) == "off") continue;
     files.push_back(sc_core::sc_create_vcd_trace_file((dir.path / level).string().c_str()));
-    engines.back()->trace(files.back(), std::string(level) == "tiles");
+    layouts.push_back(std::make_unique<we::model::TraceLayout>(files.back()));
+    engines.back()->trace(*layouts.back(), std::string(level) == "tiles");
   }
   sc_core::sc_start();
   for (auto* f : files) sc_core::sc_close_vcd_trace_file(f);

@@ -3,13 +3,13 @@
 
 namespace we::model {
 
-LinkTrace::LinkTrace(sc_core::sc_module_name name, sc_core::sc_trace_file* file, const std::string& signal_name)
+LinkTrace::LinkTrace(sc_core::sc_module_name name, TraceLayout& layout, const std::string& signal_name)
     : sc_module(name), busy_("busy") {
   SC_HAS_PROCESS(LinkTrace);
   SC_METHOD(replay);
   sensitive << edges_event_;
   dont_initialize();
-  sc_core::sc_trace(file, busy_, signal_name);
+  layout.add(busy_, signal_name, "links");
 }
 
 void LinkTrace::busy(const sc_core::sc_time& start, const sc_core::sc_time& end) {

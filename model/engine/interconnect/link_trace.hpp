@@ -8,11 +8,13 @@
 
 #include <systemc>
 
+#include "model/engine/trace_layout.hpp"
+
 namespace we::model {
 
 class LinkTrace : public sc_core::sc_module {
  public:
-  LinkTrace(sc_core::sc_module_name name, sc_core::sc_trace_file* file, const std::string& signal_name);
+  LinkTrace(sc_core::sc_module_name name, TraceLayout& layout, const std::string& signal_name);
 
   // The link is busy over [start, end) (absolute times, not before now).
   void busy(const sc_core::sc_time& start, const sc_core::sc_time& end);

@@ -19,13 +19,26 @@ Node::Node(sc_core::sc_module_name name, const EngineParams& p, int stop, int fr
   SC_THREAD(run);
 }
 
-void Node::trace(sc_core::sc_trace_file* file, bool tiles) {
+const char* Node::state_name(State s) {
+  switch (s) {
+    case State::idle: return "idle";
+    case State::wait_tile: return "wait_tile";
+    case State::warping: return "warping";
+    case State::output: return "output";
+    case State::stall_cache: return "stall_cache";
+    case State::stall_buffer: return "stall_buffer";
+    case State::stall_bank: return "stall_bank";
+  }
+  return "?";
+}
+
+void Node::trace(TraceLayout& layout, bool tiles) {
   tracing_ = true;
   tracing_tiles_ = tiles;
-  const std::string prefix = name();
-  sc_core::sc_trace(file, state_, prefix + ".state");
-  sc_core::sc_trace(file, region_, prefix + ".region");
-  if (tiles) sc_core::sc_trace(file, tile_, prefix + ".tile");
+  const std::string prefix = name(), group = basename();
+  layout.add(state_, prefix + ".state", group, true);
+  layout.add(region_, prefix + ".region", group);
+  if (tiles) layout.add(tile_, prefix + ".tile", group);
 }
 
 void Node::set_state(Timeline& time, State s, int region, int tile, bool per_tile) {

@@ -15,6 +15,7 @@
 #include "model/engine/node/region_accumulator.hpp"
 #include "model/engine/node/tile_cache.hpp"
 #include "model/engine/node/warp_array.hpp"
+#include "model/engine/trace_layout.hpp"
 
 namespace we::model {
 
@@ -38,10 +39,11 @@ class Node : public sc_core::sc_module {
     stall_buffer = 5,
     stall_bank = 6,  // outputting, waiting for a busy sample processor
   };
+  static const char* state_name(State s);
 
   // Adds state and region to the trace, and with `tiles` every tile's states and its index (a
   // change a tile instead of a region); call before the simulation starts.
-  void trace(sc_core::sc_trace_file* file, bool tiles);
+  void trace(TraceLayout& layout, bool tiles);
 
   // Starts a frame at the current simulation time; the job must live until the frame ends.
   void start(const contract::NodeJob& job, int frame, NodeFrameStats& stats);
