@@ -124,9 +124,10 @@ void Config::set(std::string_view assignment) {
 }
 
 void Config::assign(const ParamSpec& p, const std::string& text, const std::string& where) {
-  auto fail = [&](const std::string& why) {
+  auto fail = [&](const std::string& why, const std::string& expected = {}) {
     const std::string loc = where == "--set" ? fmt::format("--set {}={}", p.key, shown(text)) : where;
-    return ConfigError(fmt::format("{}: {}: {}; expected {}", loc, p.key, why, valid_values(p)));
+    return ConfigError(
+        fmt::format("{}: {}: {}; expected {}", loc, p.key, why, expected.empty() ? valid_values(p) : expected));
   };
   Value v;
   v.source = where;
@@ -141,6 +142,9 @@ void Config::assign(const ParamSpec& p, const std::string& text, const std::stri
     }
     case ParamType::real: {
       std::string why;
+      // A number that parses without a dimension has no unit: 16 for 16 Gb/s would be 16 B/s.
+      if (const auto bare = parse_quantity(text, Dimension::none, why); bare && p.dim != Dimension::none)
+        throw fail(fmt::format("{} has no unit", shown(text)), expected_quantity(p.dim, *bare, p.unit));
       const auto n = parse_quantity(text, p.dim, why);
       if (!n) throw fail(why);
       v.number = *n;

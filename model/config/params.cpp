@@ -229,7 +229,12 @@ std::string markdown_table() {
 std::string explain(const ParamSpec& p) {
   std::string s = fmt::format("{}\n  {}\n  type:    {}\n  default: {}\n  valid:   {}\n", p.key, p.description,
                               type_name(p), p.default_value, valid_values(p));
-  if (p.dim != D::none) s += fmt::format("  units:   {} (shown in {})\n", dimension_name(p.dim), p.unit);
+  if (p.dim != D::none) {
+    s += fmt::format("  units:   {} (shown in {}), always written with the value: {}\n", dimension_name(p.dim), p.unit,
+                     unit_names(p.dim));
+    if (const std::string prefixes = prefix_names(p.dim); !prefixes.empty())
+      s += fmt::format("  prefixes: {}\n", prefixes);
+  }
   if (!p.paper.empty()) s += fmt::format("  paper:   section {}\n", p.paper);
   return s;
 }

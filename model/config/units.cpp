@@ -1,4 +1,5 @@
-// Unit tables and parsing for config quantities; decimal prefixes are SI, binary ones are IEC.
+// Unit tables and parsing for config quantities; decimal prefixes are SI, binary ones are IEC (and
+// the memory-chip Kbit, Mbit, Gbit).
 #include "model/config/units.hpp"
 
 #include <array>
@@ -13,25 +14,42 @@
 namespace we::config {
 namespace {
 
+enum class Prefix { none, decimal, binary };
+
 struct Unit {
   std::string_view name;
-  double scale;  // base units per one of these
+  double scale;                  // base units per one of these
+  Prefix prefix = Prefix::none;
+  bool alias = false;            // another accepted spelling, listed after the units themselves
 };
 
-constexpr std::array frequency_units{Unit{"Hz", 1}, Unit{"kHz", 1e3}, Unit{"MHz", 1e6}, Unit{"GHz", 1e9}};
-// Bytes and bits per second; 'B' is a byte, 'b' a bit, as in the paper (533 MB/s, 8 Gb/s).
+constexpr auto dec = Prefix::decimal;
+constexpr auto bin = Prefix::binary;
+
+constexpr std::array frequency_units{Unit{"Hz", 1}, Unit{"kHz", 1e3, dec}, Unit{"MHz", 1e6, dec},
+                                     Unit{"GHz", 1e9, dec}};
+// Bytes and bits per second; 'B' is a byte, 'b' a bit, as in the paper (533 MB/s, 8 Gb/s). The
+// "ps" spellings are the datasheets' (Gbps: gigabits, GBps: gigabytes).
 constexpr std::array bandwidth_units{
-    Unit{"B/s", 1},          Unit{"kB/s", 1e3},       Unit{"KB/s", 1e3},     Unit{"MB/s", 1e6},
-    Unit{"GB/s", 1e9},       Unit{"KiB/s", 1024.0},   Unit{"MiB/s", 1048576.0},
-    Unit{"GiB/s", 1073741824.0}, Unit{"b/s", 0.125}, Unit{"kb/s", 125},     Unit{"Kb/s", 125},
-    Unit{"Mb/s", 125e3},     Unit{"Gb/s", 125e6}};
-constexpr std::array time_units{Unit{"s", 1},     Unit{"ms", 1e-3}, Unit{"us", 1e-6},
-                                Unit{"ns", 1e-9}, Unit{"ps", 1e-12}};
-constexpr std::array size_units{Unit{"B", 1},         Unit{"KB", 1e3},        Unit{"kB", 1e3},
-                                Unit{"MB", 1e6},       Unit{"GB", 1e9},        Unit{"KiB", 1024.0},
-                                Unit{"MiB", 1048576.0}, Unit{"GiB", 1073741824.0}, Unit{"bit", 0.125},
-                                Unit{"Kbit", 128},     Unit{"Mbit", 131072},   Unit{"Gbit", 134217728}};
-constexpr std::array angle_units{Unit{"deg", 1}, Unit{"degrees", 1}, Unit{"rad", 57.29577951308232}};
+    Unit{"b/s", 0.125},           Unit{"kb/s", 125, dec},         Unit{"Mb/s", 125e3, dec},
+    Unit{"Gb/s", 125e6, dec},     Unit{"B/s", 1},                 Unit{"kB/s", 1e3, dec},
+    Unit{"MB/s", 1e6, dec},       Unit{"GB/s", 1e9, dec},         Unit{"KiB/s", 1024.0, bin},
+    Unit{"MiB/s", 1048576.0, bin}, Unit{"GiB/s", 1073741824.0, bin},
+    Unit{"Kb/s", 125, dec, true}, Unit{"KB/s", 1e3, dec, true},   Unit{"bps", 0.125, Prefix::none, true},
+    Unit{"kbps", 125, dec, true}, Unit{"Mbps", 125e3, dec, true}, Unit{"Gbps", 125e6, dec, true},
+    Unit{"kBps", 1e3, dec, true}, Unit{"MBps", 1e6, dec, true},   Unit{"GBps", 1e9, dec, true}};
+constexpr std::array time_units{Unit{"s", 1}, Unit{"ms", 1e-3, dec}, Unit{"us", 1e-6, dec},
+                                Unit{"ns", 1e-9, dec}, Unit{"ps", 1e-12, dec}};
+// Kbit, Mbit and Gbit are binary, as memory chips are sized (a 256 Mbit SDRAM holds 2^28 bits);
+// Kibit, Mibit and Gibit say so explicitly.
+constexpr std::array size_units{
+    Unit{"B", 1},                Unit{"kB", 1e3, dec},           Unit{"MB", 1e6, dec},
+    Unit{"GB", 1e9, dec},        Unit{"KiB", 1024.0, bin},       Unit{"MiB", 1048576.0, bin},
+    Unit{"GiB", 1073741824.0, bin}, Unit{"bit", 0.125},          Unit{"Kbit", 128, bin},
+    Unit{"Mbit", 131072, bin},   Unit{"Gbit", 134217728, bin},   Unit{"KB", 1e3, dec, true},
+    Unit{"Kibit", 128, bin, true}, Unit{"Mibit", 131072, bin, true}, Unit{"Gibit", 134217728, bin, true}};
+constexpr std::array angle_units{Unit{"deg", 1}, Unit{"rad", 57.29577951308232},
+                                 Unit{"degrees", 1, Prefix::none, true}};
 
 template <std::size_t N>
 std::optional<double> scale_of(const std::array<Unit, N>& units, std::string_view name) {
@@ -40,38 +58,34 @@ std::optional<double> scale_of(const std::array<Unit, N>& units, std::string_vie
   return std::nullopt;
 }
 
-template <std::size_t N>
-std::string names_of(const std::array<Unit, N>& units) {
+// The names of `units` that pass `keep`, comma-separated.
+template <std::size_t N, typename Keep>
+std::string names_of(const std::array<Unit, N>& units, Keep keep) {
   std::string s;
   for (const auto& u : units) {
+    if (!keep(u)) continue;
     if (!s.empty()) s += ", ";
     s += u.name;
   }
   return s;
 }
 
-std::optional<double> unit_scale(Dimension d, std::string_view name) {
+// Calls f with the unit table of d (none has an empty one).
+template <typename F>
+auto with_units(Dimension d, F f) {
   switch (d) {
-    case Dimension::none: return std::nullopt;
-    case Dimension::frequency: return scale_of(frequency_units, name);
-    case Dimension::bandwidth: return scale_of(bandwidth_units, name);
-    case Dimension::time: return scale_of(time_units, name);
-    case Dimension::size: return scale_of(size_units, name);
-    case Dimension::angle: return scale_of(angle_units, name);
+    case Dimension::frequency: return f(frequency_units);
+    case Dimension::bandwidth: return f(bandwidth_units);
+    case Dimension::time: return f(time_units);
+    case Dimension::size: return f(size_units);
+    case Dimension::angle: return f(angle_units);
+    case Dimension::none: break;
   }
-  return std::nullopt;
+  return f(std::array<Unit, 0>{});
 }
 
-std::string unit_names(Dimension d) {
-  switch (d) {
-    case Dimension::none: return "no unit";
-    case Dimension::frequency: return names_of(frequency_units);
-    case Dimension::bandwidth: return names_of(bandwidth_units);
-    case Dimension::time: return names_of(time_units);
-    case Dimension::size: return names_of(size_units);
-    case Dimension::angle: return names_of(angle_units);
-  }
-  return {};
+std::optional<double> unit_scale(Dimension d, std::string_view name) {
+  return with_units(d, [&](const auto& units) { return scale_of(units, name); });
 }
 
 std::string_view trim(std::string_view s) {
@@ -148,5 +162,29 @@ std::string format_exact(double value, Dimension d, std::string_view unit) {
 }
 
 bool is_unit(Dimension d, std::string_view unit) { return unit_scale(d, unit).has_value(); }
+
+std::string unit_names(Dimension d) {
+  return with_units(d, [](const auto& units) {
+    const std::string aliases = names_of(units, [](const Unit& u) { return u.alias; });
+    return names_of(units, [](const Unit& u) { return !u.alias; }) + (aliases.empty() ? "" : "; " + aliases + " accepted");
+  });
+}
+
+std::string prefix_names(Dimension d) {
+  return with_units(d, [](const auto& units) {
+    const std::string decimal = names_of(units, [](const Unit& u) { return u.prefix == Prefix::decimal; });
+    const std::string binary = names_of(units, [](const Unit& u) { return u.prefix == Prefix::binary; });
+    std::string s;
+    if (!decimal.empty()) s += fmt::format("decimal (powers of 1000): {}", decimal);
+    if (!binary.empty()) s += fmt::format("{}binary (powers of 1024): {}", s.empty() ? "" : "; ", binary);
+    return s;
+  });
+}
+
+std::string expected_quantity(Dimension d, double example, std::string_view unit) {
+  const std::string_view name = dimension_name(d);
+  return fmt::format("{} {} such as {:g} {} (units: {})", name.front() == 'a' ? "an" : "a", name, example, unit,
+                     unit_names(d));
+}
 
 }  // namespace we::config

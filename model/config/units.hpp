@@ -20,7 +20,8 @@ enum class Dimension {
 std::string_view base_unit(Dimension d);
 std::string_view dimension_name(Dimension d);
 
-// Parses "<number> [unit]" for the dimension. A bare number is taken in the base unit.
+// Parses "<number> [unit]" for the dimension. A bare number is taken in the base unit (scene files
+// allow it; Config refuses it for its keys, so `16` is never silently 16 B/s).
 // Returns nullopt and sets `why` when the text is not such a quantity.
 std::optional<double> parse_quantity(std::string_view text, Dimension d, std::string& why);
 
@@ -33,5 +34,14 @@ std::string format_exact(double value, Dimension d, std::string_view unit);
 
 // Whether `unit` names a unit of dimension d.
 bool is_unit(Dimension d, std::string_view unit);
+
+// The units of d, then the other spellings accepted: "Hz, kHz, MHz, GHz", "b/s, ...; Gbps, ... accepted".
+std::string unit_names(Dimension d);
+
+// Which of d's units have decimal and which binary prefixes ("" where none has a prefix).
+std::string prefix_names(Dimension d);
+
+// What a value of d must look like: "a bandwidth such as 16 Gb/s (units: ...)".
+std::string expected_quantity(Dimension d, double example, std::string_view unit);
 
 }  // namespace we::config

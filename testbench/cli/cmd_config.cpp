@@ -39,7 +39,10 @@ void add_config_commands(CLI::App& app) {
   add_config_options(*check, *check_opts);
   check->callback([check_opts] {
     check_opts->resolve();
-    fmt::print("{}: ok\n", check_opts->path.empty() ? "defaults" : check_opts->path);
+    const std::size_t sets = check_opts->sets.size();
+    // Says what was checked, so a --set that did not reach the check cannot pass for one that did.
+    fmt::print("{}{}: ok\n", check_opts->path.empty() ? "defaults" : check_opts->path,
+               sets == 0 ? "" : fmt::format(" with {} --set override{}", sets, sets == 1 ? "" : "s"));
   });
 
   config->add_subcommand("docs", "the parameter table in Markdown (as in the README)")->callback([] {

@@ -45,6 +45,18 @@ TEST_CASE("cli: config explain, list, dump and check", "[cli][config]") {
   CHECK_THAT(r.out, Catch::Contains("nodes: 9") && Catch::Contains("bandwidth: 64 Gb/s"));
   r = run_process(sim + " config check --config configs/warpengine.yaml");
   CHECK(r.exit_code == 0);
+  r = run_process(sim + " config explain tile_cache.capacity");
+  CHECK_THAT(r.out, Catch::Contains("prefixes: decimal (powers of 1000): kB") && Catch::Contains("binary (powers of 1024): KiB"));
+}
+
+TEST_CASE("cli: config check checks the --set overrides it is given", "[cli][config][errors]") {
+  auto r = run_process(sim + " config check --set ring.bandwidth=16");
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Catch::Contains("--set ring.bandwidth=16: ring.bandwidth: 16 has no unit; expected a bandwidth such as 16 Gb/s"));
+  r = run_process(sim + " config check --set 'ring.bandwidth=16 Gbps' --set nodes=8");
+  CHECK(r.exit_code == 0);
+  CHECK(r.out == "defaults with 2 --set overrides: ok\n");
 }
 
 TEST_CASE("cli: a bad config is one line naming file, line and key, exit 2", "[cli][errors]") {

@@ -136,6 +136,35 @@ TEST_CASE("config: wrong types, bad units and impossible values are one-line err
   CHECK_THAT(error_of_set("region.height=72"), Catch::StartsWith("--set: region.height: 72 is not a multiple"));
 }
 
+TEST_CASE("config: a value of a key with a dimension must carry a unit", "[config][errors][units]") {
+  // A bare number was the base unit: 16 for ring.bandwidth ran the ring at 16 B/s.
+  CHECK(error_of_set("ring.bandwidth=16") ==
+        "--set ring.bandwidth=16: ring.bandwidth: 16 has no unit; expected a bandwidth such as 16 Gb/s (units: b/s, "
+        "kb/s, Mb/s, Gb/s, B/s, kB/s, MB/s, GB/s, KiB/s, MiB/s, GiB/s; Kb/s, KB/s, bps, kbps, Mbps, Gbps, kBps, MBps, "
+        "GBps accepted)");
+  CHECK_THAT(error_of("agp:\n  latency: 5\n"),
+             Catch::StartsWith("bad.yaml:2: agp.latency: 5 has no unit; expected a time such as 5 us (units: s, ms"));
+  CHECK_THAT(error_of("warp_array:\n  clock: 3e8\n"), Catch::StartsWith("bad.yaml:2: warp_array.clock: 3e8 has no unit"));
+  CHECK_THAT(error_of("output:\n  fov: 0\n"), Catch::Contains("output.fov: 0 has no unit; expected an angle such as 0 deg"));
+  for (const auto& p : param_table()) {
+    if (p.dim == Dimension::none) continue;
+    INFO(p.key);
+    CHECK_THAT(error_of_set(std::string(p.key) + "=1"), Catch::Contains(std::string(p.key) + ": 1 has no unit"));
+  }
+  // The datasheets' spellings, and dimensionless keys stay bare.
+  Config c;
+  c.set("ring.bandwidth=16 Gbps");
+  c.set("agp.bandwidth=1 GBps");
+  c.set("tile_cache.capacity=32 MiB");
+  c.set("tile_cache.instruction_share=0.25");
+  c.set("warp_array.subsamples=12");
+  CHECK(c.real("ring.bandwidth") == Approx(2e9));
+  CHECK(c.real("agp.bandwidth") == Approx(1e9));
+  CHECK(c.real("tile_cache.capacity") == Approx(256.0 * 131072));  // 32 MiB = 256 Mbit
+  CHECK(c.real("tile_cache.instruction_share") == Approx(0.25));
+  CHECK(error_of("nodes: 8\ntile_cache:\n  instruction_share: 0.3\n").empty());
+}
+
 TEST_CASE("config: a missing file is an error naming it", "[config][errors]") {
   CHECK_THROWS_WITH(Config::load("no/such/config.yaml"), Catch::Contains("no/such/config.yaml: cannot open"));
 }
