@@ -7,6 +7,7 @@
     axes:                            # one axis a key: a list, or a range {from, to, step} (inclusive)
       scene.name: [town, helicopter, room]
       nodes: {from: 4, to: 32, step: 4}
+      ring.bandwidth: {from: 8 Gb/s, to: 64 Gb/s, step: 8 Gb/s}   # a quantity's range in one unit
     zip:                             # optional groups of keys that move together (equal-length lists);
       - {output.resolution: [VGA, HDTV], nodes: [4, 32]}   # each group is one more axis
     combine: product                 # product (default) or zip (every axis moves together)
@@ -22,6 +23,7 @@ import itertools
 import json
 import math
 import os
+import re
 
 import yaml
 
@@ -97,18 +99,23 @@ def _flatten(path, node, prefix, out):
             out[name] = (_text(_scalar(path, v, name)), v)
 
 
-def _number(path, node, key):
-    v = _scalar(path, node, key)
-    if isinstance(v, str) and node.style is None:  # 1e-300: a number in YAML 1.2, a word to PyYAML's 1.1 rules
-        try:
-            v = float(v)
-        except ValueError:
-            pass
+_QUANTITY = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*")
+
+
+def _quantity(path, node, key):
+    """A range bound: (number, unit), the unit "" for a plain number. A key with a dimension takes
+    its unit with the value (8 Gb/s), so a range over it is written in one: {from: 8 Gb/s, ...}."""
+    v, unit = _scalar(path, node, key), ""
+    if isinstance(v, str) and node.style is None:  # 1e-300 (a word to PyYAML's YAML 1.1 rules), 8 Gb/s
+        m = _QUANTITY.fullmatch(v)
+        if m:
+            number, unit = m.groups()
+            v = int(number) if re.fullmatch(r"[-+]?\d+", number) else float(number)
     if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise _err(path, node, key, "a number")
+        raise _err(path, node, key, "a number, or a number with a unit (8 Gb/s)")
     if not math.isfinite(v):
         raise _err(path, node, key, "a finite number", f"{v} is not finite")
-    return v
+    return v, unit
 
 
 def _axis_values(path, node, key):
@@ -120,7 +127,11 @@ def _axis_values(path, node, key):
         fields = {k.value: v for k, v in _mapping(path, node, key, key)}
         if set(fields) != {"from", "to", "step"}:
             raise _err(path, node, key, "a list of values or a range {from: A, to: B, step: S}")
-        a, b, s = (_number(path, fields[f], f"{key}.{f}") for f in ("from", "to", "step"))
+        (a, ua), (b, ub), (s, us) = (_quantity(path, fields[f], f"{key}.{f}") for f in ("from", "to", "step"))
+        if not ua == ub == us:
+            raise _err(path, node, key, "from, to and step in one unit",
+                       f"units {', '.join(repr(u) if u else 'none' for u in (ua, ub, us))}")
+        unit = f" {ua}" if ua else ""
         if s <= 0 or b < a:
             raise _err(path, node, key, "a range with step > 0 and to >= from")
         span = (b - a) / s  # inf past the floats (a step of 1e-300 over a wide range)
@@ -129,8 +140,8 @@ def _axis_values(path, node, key):
         count = int(span + 1e-9) + 1
         vals = [a + i * s for i in range(count)]
         if all(isinstance(x, int) for x in (a, b, s)):
-            return [str(int(v)) for v in vals]
-        return [_text(round(v, 12)) for v in vals]
+            return [str(int(v)) + unit for v in vals]
+        return [_text(round(v, 12)) + unit for v in vals]
     raise _err(path, node, key, "a list of values or a range {from: A, to: B, step: S}")
 
 

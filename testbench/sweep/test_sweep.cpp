@@ -115,7 +115,12 @@ TEST_CASE("sweep: a bad sweep file is one line naming file, line and key, exit 2
             "bad.yaml:3: set.b: YAML alias *a; expected values written out"},
            // Sweeps that would never end: refused before a list of points is made.
            {"axes:\n  nodes: {from: 1, to: 10000000, step: 1}\n", "bad.yaml:2: nodes: 1e+07 points; expected at most 10000 points"},
-           {"axes:\n  output.fov: {from: 1, to: 2, step: 1e-300}\n", "bad.yaml:2: output.fov: 1e+300 points; expected at most 10000"},
+           {"axes:\n  output.fov: {from: 1 deg, to: 2 deg, step: 1e-300 deg}\n", "bad.yaml:2: output.fov: 1e+300 points; expected at most 10000"},
+           // A quantity's range is in one unit.
+           {"axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 64 MB/s, step: 8 Gb/s}\n",
+            "bad.yaml:2: ring.bandwidth: units 'Gb/s', 'MB/s', 'Gb/s'; expected from, to and step in one unit"},
+           {"axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 64 Gb/s, step: fast}\n",
+            "bad.yaml:2: ring.bandwidth.step: expected a number, or a number with a unit (8 Gb/s)"},
            {"axes:\n  nodes: {from: 1, to: 200, step: 1}\n  tile.size: {from: 1, to: 100, step: 1}\n",
             "bad.yaml:1: axes: 20000 points in all; expected at most 10000 points"},
            // Names that would put the results outside results/.
@@ -203,4 +208,8 @@ TEST_CASE("sweep: zip groups move together, combine: zip zips every axis, --set 
   p = points("combine: zip\naxes:\n  nodes: [1, 2, 3]\n  scene.path: [typ, rot, typ]\n", " --set sim.frames=2");
   CHECK(std::count(p.begin(), p.end(), '{') == 4);
   CHECK_THAT(p, Catch::Contains("\"label\": \"nodes=2 scene.path=rot\"") && Catch::Contains("sim.frames=2"));
+  // A range of a quantity keeps its unit on every value: a bare number would be refused by the run.
+  p = points("axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 24 Gb/s, step: 8 Gb/s}\n  agp.latency: {from: 0.5 us, to: 1 us, step: 0.5 us}\n");
+  CHECK_THAT(p, Catch::Contains("\"ring.bandwidth=8 Gb/s agp.latency=0.5 us\"") &&
+                    Catch::Contains("\"ring.bandwidth=24 Gb/s agp.latency=1.0 us\""));
 }
