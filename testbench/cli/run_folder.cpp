@@ -3,6 +3,7 @@
 #include "testbench/cli/run_folder.hpp"
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include <csignal>
 #include <dirent.h>
@@ -311,20 +313,37 @@ std::string json_quote(const std::string& s) {
   return out + "\"";
 }
 
-std::string manifest_json(const std::string& command_line, double wall_time_s, const std::string& extra) {
+const std::string& sim_hash() {
+  static const std::string hash = [] {
+    std::ifstream in("/proc/self/exe", std::ios::binary);
+    if (!in) return std::string("unknown");
+    std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64
+    std::vector<char> buf(1 << 20);
+    while (in.read(buf.data(), static_cast<std::streamsize>(buf.size())) || in.gcount() > 0)
+      for (std::streamsize i = 0; i < in.gcount(); ++i) h = (h ^ static_cast<unsigned char>(buf[i])) * 1099511628211ull;
+    return fmt::format("{:016x}", h);
+  }();
+  return hash;
+}
+
+std::string build_json_fields() {
   const auto& b = build_info();
+  return fmt::format(
+      "  \"program\": \"warpengine-sim\",\n  \"version\": {},\n  \"git_revision\": {},\n  \"sim_hash\": {},\n"
+      "  \"systemc_version\": {},\n  \"compiler\": {},\n  \"cxx_standard\": {},\n  \"build_type\": {}",
+      json_quote(b.version), json_quote(b.git_revision), json_quote(sim_hash()), json_quote(b.systemc_version),
+      json_quote(b.compiler), json_quote(b.cxx_standard), json_quote(b.build_type));
+}
+
+std::string manifest_json(const std::string& command_line, double wall_time_s, const std::string& extra) {
   const std::time_t now = std::time(nullptr);
   char started[32];
   std::strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   char host[256] = "unknown";
   ::gethostname(host, sizeof host - 1);
-  return fmt::format(
-      "{{\n  \"program\": \"warpengine-sim\",\n  \"version\": {},\n  \"git_revision\": {},\n"
-      "  \"systemc_version\": {},\n  \"compiler\": {},\n  \"cxx_standard\": {},\n  \"build_type\": {},\n"
-      "  \"command_line\": {},\n  \"finished_utc\": {},\n  \"host\": {},\n{}  \"wall_time_s\": {:.3f}\n}}\n",
-      json_quote(b.version), json_quote(b.git_revision), json_quote(b.systemc_version), json_quote(b.compiler),
-      json_quote(b.cxx_standard), json_quote(b.build_type), json_quote(command_line), json_quote(started),
-      json_quote(host), extra, wall_time_s);
+  return fmt::format("{{\n{},\n  \"command_line\": {},\n  \"finished_utc\": {},\n  \"host\": {},\n{}  \"wall_time_s\": {:.3f}\n}}\n",
+                     build_json_fields(), json_quote(command_line), json_quote(started), json_quote(host), extra,
+                     wall_time_s);
 }
 
 }  // namespace we::cli

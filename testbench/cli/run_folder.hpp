@@ -61,8 +61,18 @@ class RunFolder {
 // and returns its target (or nullptr): for a signal handler that ends the process.
 const char* remove_staging_in_signal_handler();
 
-// The manifest beside every result: program, version, git revision, SystemC, compiler, command
-// line, start time (UTC) and wall time in seconds, as JSON. `extra` holds more fields, each a
+// The simulator's content hash: FNV-1a 64 of the executable's bytes, in hex ("unknown" if it cannot
+// be read). Two builds of one git revision (a dirty tree, another compiler) differ in it, so a sweep
+// can tell which binary made a run. Computed once, when first asked.
+const std::string& sim_hash();
+
+// The build as JSON object fields (program, version, git revision, sim_hash, SystemC, compiler, C++
+// standard, build type), one a line, without braces or a final comma: the manifest's first fields
+// and `warpengine-sim build-info`.
+std::string build_json_fields();
+
+// The manifest beside every result: the build's fields, command line, finish time (UTC), host and
+// wall time in seconds, as JSON. `extra` holds more fields, each a
 // `  "key": value,\n` line (what `sim.fidelity: auto` chose).
 std::string manifest_json(const std::string& command_line, double wall_time_s, const std::string& extra = {});
 

@@ -2,8 +2,13 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdint>
+#include <fstream>
+
+#include <fmt/format.h>
 
 #include "common/process.hpp"
+#include "testbench/cli/run_folder.hpp"
 
 using we::test::lines;
 using we::test::run_process;
@@ -21,6 +26,18 @@ TEST_CASE("cli: --help lists the subcommands, --version names SystemC", "[cli]")
   r = run_process(sim + " --version");
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("SystemC 2.3.4") && Catch::Contains("C++17"));
+}
+
+TEST_CASE("cli: build-info names the revision and the executable's content hash, as manifests do", "[cli]") {
+  const auto r = run_process(sim + " build-info");
+  REQUIRE(r.exit_code == 0);
+  std::ifstream exe(sim, std::ios::binary);
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 of the file, computed apart from the simulator
+  for (char c; exe.get(c);) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  CHECK_THAT(r.out, Catch::Contains(fmt::format("\"sim_hash\": \"{:016x}\"", h)) && Catch::Contains("\"git_revision\": \"") &&
+                        Catch::StartsWith("{\n") && Catch::EndsWith("}\n"));
+  const auto m = we::cli::manifest_json("test", 0);
+  CHECK_THAT(m, Catch::Contains("\"sim_hash\": \""));
 }
 
 TEST_CASE("cli: no or an unknown subcommand is a usage error, exit 2", "[cli][errors]") {
