@@ -1,8 +1,9 @@
 """A sweep's results: one row a point (results.csv, results.sqlite) from its run folders.
 
 A point is finished when its run folder OUT/runs/ID exists: `warpengine-sim run` assembles the folder
-under a staging name and renames it into place only when complete. A failed point leaves
-OUT/logs/ID.failed (exit code and last error line) and no run folder.
+under a staging name and renames it into place only when complete. Its manifest.json names the build
+that made it (git_revision, sim_hash); a point finished by another build is stale. A failed point
+leaves OUT/logs/ID.failed (exit code and last error line) and no run folder.
 """
 import csv
 
@@ -50,6 +51,21 @@ def finished(run_dir):
     return all(os.path.isfile(os.path.join(run_dir, f)) for f in RUN_FILES)
 
 
+def build_of(manifest):
+    """The build a manifest (or `warpengine-sim build-info`) names: (git_revision, sim_hash); None for a field
+    it lacks (a run made before sim_hash was recorded), which matches no build."""
+    return manifest.get("git_revision"), manifest.get("sim_hash")
+
+
+def read_manifest(run_dir):
+    """The run's manifest.json; {} where it is not JSON (edited by hand), whose build then matches none."""
+    try:
+        with open(os.path.join(run_dir, "manifest.json")) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
 def flatten(tree, prefix=""):
     out = {}
     for k, v in tree.items():
@@ -75,9 +91,9 @@ def point_row(point_id, label, run_dir):
         # An imbalance over a node with no work is infinite: C++ writes inf or nan, which JSON lacks.
         text = re.sub(r"(?<=: )(-?)(inf|nan)\b", lambda m: m.group(1) + "Infinity" if m.group(2) == "inf" else "NaN", f.read())
         row.update(json.loads(text))
-    with open(os.path.join(run_dir, "manifest.json")) as f:
-        manifest = json.load(f)
+    manifest = read_manifest(run_dir)
     frames = read_frames(run_dir)
+    row["git_revision"], row["sim_hash"] = build_of(manifest)
     row["wall_time_s"] = manifest.get("wall_time_s", 0.0)
     row["wall_per_frame_s"] = row["wall_time_s"] / len(frames) if frames else 0.0
     times = [float(r["frame_time_ms"]) for r in frames]

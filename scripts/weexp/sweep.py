@@ -1,9 +1,11 @@
 """scripts/sweep: runs a sweep file's points with warpengine-sim, resumably, and tabulates them.
 
-    sweep.py SIM SWEEP.yaml [-j N] [--out DIR] [--set KEY=VALUE...] [--emit slurm] [--merge DIR...]
+    sweep.py SIM SWEEP.yaml [-j N] [--out DIR] [--set KEY=VALUE...] [--keep-stale] [--emit slurm] [--merge DIR...]
 
 OUT (default results/NAME) holds runs/ID (each point's run folder), logs/ID.log, logs/ID.failed,
-points.json (every point: id, label, overrides, command), results.csv and results.sqlite.
+points.json (every point: id, label, overrides, command), results.csv and results.sqlite. A point
+finished by another build (its manifest's git_revision or sim_hash is not SIM's) is run again,
+unless --keep-stale.
 """
 import argparse
 import json
@@ -25,6 +27,14 @@ def config_keys(sim):
     """Every config key: the first word of each line of `warpengine-sim config list`."""
     out = subprocess.run([sim, "config", "list"], check=True, capture_output=True, text=True).stdout
     return {line.split()[0] for line in out.splitlines() if line.strip()}
+
+
+def current_build(sim):
+    """SIM's (git_revision, sim_hash), as the manifests of its runs record them."""
+    r = subprocess.run([sim, "build-info"], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SweepError(f"{sim} build-info: exit code {r.returncode}; expected a warpengine-sim that names its build")
+    return results.build_of(json.loads(r.stdout))
 
 
 class Progress:
@@ -92,9 +102,12 @@ class Runner:
         if self.stopping:
             progress.update(finished=0, failed=0, started=-1)
             return
-        if rc == 0 and results.finished(os.path.join(self.out, "runs", p.id)):
+        run_dir = os.path.join(self.out, "runs", p.id)
+        if rc == 0 and results.finished(run_dir):
             progress.update(finished=1, label=p.label)
             return
+        # A folder still there is another build's (a rerun stale point): not this build's result.
+        shutil.rmtree(run_dir, ignore_errors=True)
         with open(log_path) as f:
             lines = [l.strip() for l in f.read().replace("\r", "\n").splitlines() if l.strip()]
         reason = lines[-1] if lines else f"exit code {rc}"
@@ -193,6 +206,8 @@ def main(argv):
     ap.add_argument("--emit", choices=["slurm"])
     ap.add_argument("--merge", nargs="+", metavar="DIR")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--keep-stale", action="store_true",
+                    help="keep points finished by another build (git revision or simulator binary) instead of rerunning them")
     a = ap.parse_args(argv)
     if a.jobs < 1:
         ap.error("-j: expected a positive number of parallel runs")
@@ -215,15 +230,21 @@ def main(argv):
             print(f"sweep: merged {n} run folders; {len(sweep.points) - missing}/{len(sweep.points)} points finished; "
                   f"results: {os.path.join(out, 'results.csv')}")
             return 0
+        build = current_build(a.sim)
     except (SweepError, results.OutputRefused) as e:
         print(f"sweep: error: {e}", file=sys.stderr)
         return 2
     # A killed run's staging folder is removed by the next run into runs/ once its process is gone
     # (never here: a Slurm array's other tasks may be running into the same folder).
-    todo = [p for p in sweep.points if not results.finished(os.path.join(out, "runs", p.id))]
-    skipped = len(sweep.points) - len(todo)
-    print(f"sweep: {sweep.name}: {len(sweep.points)} points, {skipped} finished already, {len(todo)} to run, "
-          f"{a.jobs} at a time; out: {out}", file=sys.stderr)
+    done = {p.id for p in sweep.points if results.finished(os.path.join(out, "runs", p.id))}
+    stale = {i for i in done if results.build_of(results.read_manifest(os.path.join(out, "runs", i))) != build}
+    keep = done if a.keep_stale else done - stale
+    todo = [p for p in sweep.points if p.id not in keep]
+    skipped = len(keep)
+    stale_note = (f"{len(stale)} finished by another build, {'kept (--keep-stale)' if a.keep_stale else 'rerun'}, "
+                  if stale else "")
+    print(f"sweep: {sweep.name}: {len(sweep.points)} points, {len(done - stale)} finished already, {stale_note}"
+          f"{len(todo)} to run, {a.jobs} at a time; out: {out}", file=sys.stderr)
     runner = Runner(a.sim, out, a.jobs)
     signal.signal(signal.SIGTERM, runner.stop)
     signal.signal(signal.SIGINT, runner.stop)

@@ -1,5 +1,5 @@
 // scripts/sweep and scripts/report as a user meets them, on a unit scene: a sweep's points and
-// results table, resuming skips finished points, a killed sweep loses only its running points, a
+// results table, resuming skips finished points (but reruns another build's), a killed sweep loses only its running points, a
 // bad sweep file (a non-finite or endless range, an alias, a name outside results/, a point twice)
 // is one line with file:line and nothing written, a Slurm array and merged folders, the report's tables.
 #include <catch2/catch.hpp>
@@ -58,6 +58,51 @@ TEST_CASE("sweep: runs every point and tabulates figures beside the resolved con
   CHECK(again.exit_code == 0);
   CHECK_THAT(again.err, Catch::Contains("6 finished already, 0 to run"));
   CHECK(slurp(fs::directory_iterator(out / "runs")->path() / "manifest.json") == manifest);
+}
+
+TEST_CASE("sweep: a point finished by another build is rerun, or kept with --keep-stale", "[sweep]") {
+  TempDir d;
+  const auto f = write_sweep(d.path, "stale", 2, "[vfc]");
+  const auto out = d.path / "out";
+  REQUIRE(run_process(sweep + " " + f.string() + " --out " + out.string()).exit_code == 0);
+  const auto build = run_process(std::string(WE_SIM_EXE) + " build-info");
+  REQUIRE(build.exit_code == 0);
+  std::vector<fs::path> runs;
+  for (const auto& e : fs::directory_iterator(out / "runs")) runs.push_back(e.path());
+  std::sort(runs.begin(), runs.end());
+  REQUIRE(runs.size() == 3);
+  // One point "made" by another revision, one by another binary of this revision.
+  const auto edit = [&](const fs::path& run, const std::string& field, const std::string& value) {
+    REQUIRE(run_process("sed -i 's/\"" + field + "\": \"[^\"]*\"/\"" + field + "\": \"" + value + "\"/' " +
+                        (run / "manifest.json").string()).exit_code == 0);
+    REQUIRE_THAT(slurp(run / "manifest.json"), Catch::Contains("\"" + field + "\": \"" + value + "\""));
+  };
+  const auto make_stale = [&] {
+    edit(runs[0], "git_revision", "0123456789ab");
+    edit(runs[1], "sim_hash", "00000000deadbeef");
+  };
+  make_stale();
+  auto r = run_process(sweep + " " + f.string() + " --keep-stale --out " + out.string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("3 points, 1 finished already, 2 finished by another build, kept (--keep-stale), 0 to run"));
+  std::string csv = slurp(out / "results.csv");
+  CHECK_THAT(csv, Catch::Contains("git_revision") && Catch::Contains("sim_hash") && Catch::Contains("0123456789ab") &&
+                      Catch::Contains("00000000deadbeef"));
+  // Without --keep-stale both run again, into folders of this build.
+  r = run_process(sweep + " " + f.string() + " --out " + out.string());
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("3 points, 1 finished already, 2 finished by another build, rerun, 2 to run"));
+  CHECK(complete_runs(out / "runs") == 3);
+  for (const auto& run : runs) {
+    const std::string m = slurp(run / "manifest.json");
+    CHECK_THAT(m, !Catch::Contains("0123456789ab") && !Catch::Contains("00000000deadbeef"));
+    CHECK_THAT(build.out, Catch::Contains(m.substr(m.find("\"git_revision\""), m.find("\"systemc_version\"") - m.find("\"git_revision\""))));
+  }
+  csv = slurp(out / "results.csv");
+  CHECK_THAT(csv, !Catch::Contains("0123456789ab") && !Catch::Contains("00000000deadbeef"));
+  r = run_process(sweep + " " + f.string() + " --out " + out.string());
+  CHECK_THAT(r.err, Catch::Contains("3 points, 3 finished already, 0 to run"));
 }
 
 TEST_CASE("sweep: a killed sweep keeps its finished points and resumes with the rest", "[sweep]") {
