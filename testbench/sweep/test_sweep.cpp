@@ -103,6 +103,19 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   CHECK_THAT(csv, !Catch::Contains("0123456789ab") && !Catch::Contains("00000000deadbeef"));
   r = run_process(sweep + " " + f.string() + " --out " + out.string());
   CHECK_THAT(r.err, Catch::Contains("3 points, 3 finished already, 0 to run"));
+  // A stale point whose rerun fails is a failed point: the other build's figures are not kept as its.
+  edit(runs[2], "git_revision", "0123456789ab");
+  const fs::path broken = d.path / "broken-sim";
+  std::ofstream(broken) << "#!/bin/sh\n[ \"$1\" = run ] && { echo 'simulated failure' >&2; exit 1; }\nexec " << WE_SIM_EXE
+                        << " \"$@\"\n";
+  fs::permissions(broken, fs::perms::owner_all);
+  r = run_process("WARPENGINE_SIM=" + broken.string() + " " + WE_SOURCE_DIR + "/scripts/sweep " + f.string() + " --out " +
+                  out.string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("1 finished by another build, rerun, 1 to run") && Catch::Contains("simulated failure"));
+  CHECK_FALSE(fs::exists(runs[2]));
+  csv = slurp(out / "results.csv");
+  CHECK_THAT(csv, Catch::Contains(",failed,") && !Catch::Contains("0123456789ab"));
 }
 
 TEST_CASE("sweep: a killed sweep keeps its finished points and resumes with the rest", "[sweep]") {
