@@ -147,16 +147,20 @@ def write_points(out, sweep, sim):
     os.replace(tmp, os.path.join(out, "points.json"))
 
 
-def emit_slurm(out, sweep, sim):
-    """A Slurm job array: task K runs point K into OUT/runs/ID unless it is finished."""
+def emit_slurm(out, sweep, sim, keep_stale):
+    """A Slurm job array: task K runs point K into OUT/runs/ID unless this build (or, keep_stale, any) finished it."""
     out_abs = os.path.abspath(out)
+    # The build fields of manifest.json and of `build-info` are the same lines, so grep compares them.
+    done = "exit 0" if keep_stale else ("""build() { grep -E '^  "(git_revision|sim_hash)": ' "$@"; }\n"""
+                                        """  [ "$(build "$run/manifest.json")" = "$("$sim" build-info | build)" ] && exit 0""")
     cases = []
     for i, p in enumerate(sweep.points):
         cases.append(f"  {i}) id={p.id}; args=({shlex.join(p.args)}) ;;")
     script = f"""#!/bin/bash
 # Slurm job array of sweep '{sweep.name}' ({len(sweep.points)} points), written by scripts/sweep --emit slurm.
 # Submit: sbatch {out_abs}/sweep.slurm   Then tabulate: scripts/sweep {os.path.abspath(sweep.path)} --out {out_abs}
-# (finished points are not run again; folders of several machines: scripts/sweep ... --merge DIR...).
+# (a point this build finished is not run again{", nor one another build finished (--keep-stale)" if keep_stale else ""};
+# several machines' folders: scripts/sweep ... --merge DIR...).
 #SBATCH --job-name=we-{sweep.name}
 #SBATCH --array=0-{len(sweep.points) - 1}
 #SBATCH --cpus-per-task=1
@@ -167,8 +171,11 @@ case $SLURM_ARRAY_TASK_ID in
 {chr(10).join(cases)}
   *) echo "no point $SLURM_ARRAY_TASK_ID" >&2; exit 2 ;;
 esac
-[ -f "{out_abs}/runs/$id/manifest.json" ] && exit 0
-exec "$sim" "${{args[@]}}" -o "{out_abs}/runs/$id"
+run="{out_abs}/runs/$id"
+if [ -f "$run/manifest.json" ]; then
+  {done}
+fi
+exec "$sim" "${{args[@]}}" -o "$run"
 """
     path = os.path.join(out, "sweep.slurm")
     with open(path + ".partial", "w") as f:
@@ -221,7 +228,7 @@ def main(argv):
             os.makedirs(os.path.join(out, sub), exist_ok=True)
         write_points(out, sweep, a.sim)
         if a.emit == "slurm":
-            print(f"sweep: {len(sweep.points)} points; job array: {emit_slurm(out, sweep, a.sim)}")
+            print(f"sweep: {len(sweep.points)} points; job array: {emit_slurm(out, sweep, a.sim, a.keep_stale)}")
             return 0
         if a.merge:
             n = merge(out, sweep, a.merge)

@@ -103,6 +103,19 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   CHECK_THAT(csv, !Catch::Contains("0123456789ab") && !Catch::Contains("00000000deadbeef"));
   r = run_process(sweep + " " + f.string() + " --out " + out.string());
   CHECK_THAT(r.err, Catch::Contains("3 points, 3 finished already, 0 to run"));
+  // A Slurm array task likewise reruns only another build's point, unless emitted with --keep-stale.
+  const auto slurm_tasks = [&](const std::string& more) {
+    REQUIRE(run_process(sweep + " " + f.string() + " --emit slurm --out " + out.string() + more).exit_code == 0);
+    for (int k = 0; k < 3; ++k)
+      CHECK(run_process("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + (out / "sweep.slurm").string()).exit_code == 0);
+  };
+  const std::string fresh = slurp(runs[1] / "manifest.json");
+  edit(runs[0], "git_revision", "0123456789ab");
+  slurm_tasks(" --keep-stale");
+  CHECK_THAT(slurp(runs[0] / "manifest.json"), Catch::Contains("0123456789ab"));
+  slurm_tasks("");
+  CHECK_THAT(slurp(runs[0] / "manifest.json"), !Catch::Contains("0123456789ab"));
+  CHECK(slurp(runs[1] / "manifest.json") == fresh);
   // A stale point whose rerun fails is a failed point: the other build's figures are not kept as its.
   edit(runs[2], "git_revision", "0123456789ab");
   const fs::path broken = d.path / "broken-sim";
