@@ -166,7 +166,8 @@ bool is_unit(Dimension d, std::string_view unit) { return unit_scale(d, unit).ha
 std::string unit_names(Dimension d) {
   return with_units(d, [](const auto& units) {
     const std::string aliases = names_of(units, [](const Unit& u) { return u.alias; });
-    return names_of(units, [](const Unit& u) { return !u.alias; }) + (aliases.empty() ? "" : "; " + aliases + " accepted");
+    const std::string names = names_of(units, [](const Unit& u) { return !u.alias; });
+    return aliases.empty() ? names : names + "; " + aliases + " accepted";
   });
 }
 

@@ -151,15 +151,17 @@ def emit_slurm(out, sweep, sim, keep_stale):
     """A Slurm job array: task K runs point K into OUT/runs/ID unless this build (or, keep_stale, any) finished it."""
     out_abs = os.path.abspath(out)
     # The build fields of manifest.json and of `build-info` are the same lines, so grep compares them.
-    done = "exit 0" if keep_stale else ("""build() { grep -E '^  "(git_revision|sim_hash)": ' "$@"; }\n"""
-                                        """  [ "$(build "$run/manifest.json")" = "$("$sim" build-info | build)" ] && exit 0""")
+    done = "exit 0" if keep_stale else (
+        """build() { grep -E '^  "(git_revision|sim_hash)": ' "$@"; }\n"""
+        """  [ "$(build "$run/manifest.json")" = "$("$sim" build-info | build)" ] && exit 0""")
+    stale = ", nor one another build finished (--keep-stale)" if keep_stale else ""
     cases = []
     for i, p in enumerate(sweep.points):
         cases.append(f"  {i}) id={p.id}; args=({shlex.join(p.args)}) ;;")
     script = f"""#!/bin/bash
 # Slurm job array of sweep '{sweep.name}' ({len(sweep.points)} points), written by scripts/sweep --emit slurm.
 # Submit: sbatch {out_abs}/sweep.slurm   Then tabulate: scripts/sweep {os.path.abspath(sweep.path)} --out {out_abs}
-# (a point this build finished is not run again{", nor one another build finished (--keep-stale)" if keep_stale else ""};
+# (a point this build finished is not run again{stale};
 # several machines' folders: scripts/sweep ... --merge DIR...).
 #SBATCH --job-name=we-{sweep.name}
 #SBATCH --array=0-{len(sweep.points) - 1}
@@ -214,7 +216,7 @@ def main(argv):
     ap.add_argument("--merge", nargs="+", metavar="DIR")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--keep-stale", action="store_true",
-                    help="keep points finished by another build (git revision or simulator binary) instead of rerunning them")
+                    help="keep points finished by another build (git revision or binary) instead of rerunning them")
     a = ap.parse_args(argv)
     if a.jobs < 1:
         ap.error("-j: expected a positive number of parallel runs")

@@ -341,9 +341,9 @@ std::string manifest_json(const std::string& command_line, double wall_time_s, c
   std::strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   char host[256] = "unknown";
   ::gethostname(host, sizeof host - 1);
-  return fmt::format("{{\n{},\n  \"command_line\": {},\n  \"finished_utc\": {},\n  \"host\": {},\n{}  \"wall_time_s\": {:.3f}\n}}\n",
-                     build_json_fields(), json_quote(command_line), json_quote(started), json_quote(host), extra,
-                     wall_time_s);
+  return fmt::format(
+      "{{\n{},\n  \"command_line\": {},\n  \"finished_utc\": {},\n  \"host\": {},\n{}  \"wall_time_s\": {:.3f}\n}}\n",
+      build_json_fields(), json_quote(command_line), json_quote(started), json_quote(host), extra, wall_time_s);
 }
 
 }  // namespace we::cli

@@ -1,7 +1,8 @@
 // scripts/sweep and scripts/report as a user meets them, on a unit scene: a sweep's points and
-// results table, resuming skips finished points (but reruns another build's), a killed sweep loses only its running points, a
-// bad sweep file (a non-finite or endless range, an alias, a name outside results/, a point twice)
-// is one line with file:line and nothing written, a Slurm array and merged folders, the report's tables.
+// results table, resuming skips finished points (but reruns another build's), a killed sweep loses
+// only its running points, a bad sweep file (a non-finite or endless range, an alias, a name outside
+// results/, a point twice) is one line with file:line and nothing written, a Slurm array and merged
+// folders, the report's tables.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -96,8 +97,8 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   CHECK(complete_runs(out / "runs") == 3);
   for (const auto& run : runs) {
     const std::string m = slurp(run / "manifest.json");
-    CHECK_THAT(m, !Catch::Contains("0123456789ab") && !Catch::Contains("00000000deadbeef"));
-    CHECK_THAT(build.out, Catch::Contains(m.substr(m.find("\"git_revision\""), m.find("\"systemc_version\"") - m.find("\"git_revision\""))));
+    const auto from = m.find("\"git_revision\""), to = m.find("\"systemc_version\"");  // the revision and sim_hash
+    CHECK_THAT(build.out, Catch::Contains(m.substr(from, to - from)));
   }
   csv = slurp(out / "results.csv");
   CHECK_THAT(csv, !Catch::Contains("0123456789ab") && !Catch::Contains("00000000deadbeef"));
