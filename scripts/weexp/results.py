@@ -15,6 +15,8 @@ import sqlite3
 import yaml
 
 RUN_FILES = ("summary.json", "stats.csv", "config.yaml", "manifest.json")
+# Hex ids and hashes stay text in results.sqlite: one that happens to be all digits is no number.
+TEXT_COLUMNS = ("point", "git_revision", "sim_hash")
 
 
 class OutputRefused(Exception):
@@ -148,7 +150,7 @@ def write_tables(out_dir, rows, frames):
         q = lambda c: '"' + c.replace('"', '""') + '"'
         db.execute(f"CREATE TABLE points ({', '.join(q(c) for c in cols)})")
         db.executemany(f"INSERT INTO points VALUES ({', '.join('?' for _ in cols)})",
-                       [[_sql(r.get(c)) for c in cols] for r in rows])
+                       [[r.get(c) if c in TEXT_COLUMNS else _sql(r.get(c)) for c in cols] for r in rows])
         fcols = []
         for fr in frames.values():
             for r in fr:

@@ -80,7 +80,7 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   };
   const auto make_stale = [&] {
     edit(runs[0], "git_revision", "0123456789ab");
-    edit(runs[1], "sim_hash", "00000000deadbeef");
+    edit(runs[1], "sim_hash", "0000000000000123");
   };
   make_stale();
   auto r = run_process(sweep + " " + f.string() + " --keep-stale --out " + out.string());
@@ -89,7 +89,11 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   CHECK_THAT(r.err, Catch::Contains("3 points, 1 finished already, 2 finished by another build, kept (--keep-stale), 0 to run"));
   std::string csv = slurp(out / "results.csv");
   CHECK_THAT(csv, Catch::Contains("git_revision") && Catch::Contains("sim_hash") && Catch::Contains("0123456789ab") &&
-                      Catch::Contains("00000000deadbeef"));
+                      Catch::Contains("0000000000000123"));
+  // A hash of digits only is still text in results.sqlite, its leading zeros kept.
+  const auto q = run_process("sqlite3 " + (out / "results.sqlite").string() +
+                             " \"SELECT typeof(sim_hash), sim_hash FROM points WHERE sim_hash LIKE '0000%';\"");
+  if (q.exit_code == 0) CHECK(q.out == "text|0000000000000123\n");
   // Without --keep-stale both run again, into folders of this build.
   r = run_process(sweep + " " + f.string() + " --out " + out.string());
   CHECK(r.exit_code == 0);
@@ -101,7 +105,7 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
     CHECK_THAT(build.out, Catch::Contains(m.substr(from, to - from)));
   }
   csv = slurp(out / "results.csv");
-  CHECK_THAT(csv, !Catch::Contains("0123456789ab") && !Catch::Contains("00000000deadbeef"));
+  CHECK_THAT(csv, !Catch::Contains("0123456789ab") && !Catch::Contains("0000000000000123"));
   r = run_process(sweep + " " + f.string() + " --out " + out.string());
   CHECK_THAT(r.err, Catch::Contains("3 points, 3 finished already, 0 to run"));
   // A Slurm array task likewise reruns only another build's point, unless emitted with --keep-stale.
