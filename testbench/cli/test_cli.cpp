@@ -2,8 +2,13 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdint>
+#include <fstream>
+
+#include <fmt/format.h>
 
 #include "common/process.hpp"
+#include "testbench/cli/run_folder.hpp"
 
 using we::test::lines;
 using we::test::run_process;
@@ -21,6 +26,18 @@ TEST_CASE("cli: --help lists the subcommands, --version names SystemC", "[cli]")
   r = run_process(sim + " --version");
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("SystemC 2.3.4") && Catch::Contains("C++17"));
+}
+
+TEST_CASE("cli: build-info names the revision and the executable's content hash, as manifests do", "[cli]") {
+  const auto r = run_process(sim + " build-info");
+  REQUIRE(r.exit_code == 0);
+  std::ifstream exe(sim, std::ios::binary);
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 of the file, computed apart from the simulator
+  for (char c; exe.get(c);) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  CHECK_THAT(r.out, Catch::Contains(fmt::format("\"sim_hash\": \"{:016x}\"", h)) && Catch::Contains("\"git_revision\": \"") &&
+                        Catch::StartsWith("{\n") && Catch::EndsWith("}\n"));
+  const auto m = we::cli::manifest_json("test", 0);
+  CHECK_THAT(m, Catch::Contains("\"sim_hash\": \""));
 }
 
 TEST_CASE("cli: no or an unknown subcommand is a usage error, exit 2", "[cli][errors]") {
@@ -45,6 +62,18 @@ TEST_CASE("cli: config explain, list, dump and check", "[cli][config]") {
   CHECK_THAT(r.out, Catch::Contains("nodes: 9") && Catch::Contains("bandwidth: 64 Gb/s"));
   r = run_process(sim + " config check --config configs/warpengine.yaml");
   CHECK(r.exit_code == 0);
+  r = run_process(sim + " config explain tile_cache.capacity");
+  CHECK_THAT(r.out, Catch::Contains("prefixes: decimal (powers of 1000): kB") && Catch::Contains("binary (powers of 1024): KiB"));
+}
+
+TEST_CASE("cli: config check checks the --set overrides it is given", "[cli][config][errors]") {
+  auto r = run_process(sim + " config check --set ring.bandwidth=16");
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Catch::Contains("--set ring.bandwidth=16: ring.bandwidth: 16 has no unit; expected a bandwidth such as 16 Gb/s"));
+  r = run_process(sim + " config check --set 'ring.bandwidth=16 Gbps' --set nodes=8");
+  CHECK(r.exit_code == 0);
+  CHECK(r.out == "defaults with 2 --set overrides: ok\n");
 }
 
 TEST_CASE("cli: a bad config is one line naming file, line and key, exit 2", "[cli][errors]") {

@@ -1,7 +1,8 @@
 // scripts/sweep and scripts/report as a user meets them, on a unit scene: a sweep's points and
-// results table, resuming skips finished points, a killed sweep loses only its running points, a
-// bad sweep file (a non-finite or endless range, an alias, a name outside results/, a point twice)
-// is one line with file:line and nothing written, a Slurm array and merged folders, the report's tables.
+// results table, resuming skips finished points (but reruns another build's), a killed sweep loses
+// only its running points, a bad sweep file (a non-finite or endless range, an alias, a name outside
+// results/, a point twice) is one line with file:line and nothing written, a Slurm array and merged
+// folders, the report's tables.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -60,6 +61,81 @@ TEST_CASE("sweep: runs every point and tabulates figures beside the resolved con
   CHECK(slurp(fs::directory_iterator(out / "runs")->path() / "manifest.json") == manifest);
 }
 
+TEST_CASE("sweep: a point finished by another build is rerun, or kept with --keep-stale", "[sweep]") {
+  TempDir d;
+  const auto f = write_sweep(d.path, "stale", 2, "[vfc]");
+  const auto out = d.path / "out";
+  REQUIRE(run_process(sweep + " " + f.string() + " --out " + out.string()).exit_code == 0);
+  const auto build = run_process(std::string(WE_SIM_EXE) + " build-info");
+  REQUIRE(build.exit_code == 0);
+  std::vector<fs::path> runs;
+  for (const auto& e : fs::directory_iterator(out / "runs")) runs.push_back(e.path());
+  std::sort(runs.begin(), runs.end());
+  REQUIRE(runs.size() == 3);
+  // One point "made" by another revision, one by another binary of this revision.
+  const auto edit = [&](const fs::path& run, const std::string& field, const std::string& value) {
+    REQUIRE(run_process("sed -i 's/\"" + field + "\": \"[^\"]*\"/\"" + field + "\": \"" + value + "\"/' " +
+                        (run / "manifest.json").string()).exit_code == 0);
+    REQUIRE_THAT(slurp(run / "manifest.json"), Catch::Contains("\"" + field + "\": \"" + value + "\""));
+  };
+  const auto make_stale = [&] {
+    edit(runs[0], "git_revision", "0123456789ab");
+    edit(runs[1], "sim_hash", "0000000000000123");
+  };
+  make_stale();
+  auto r = run_process(sweep + " " + f.string() + " --keep-stale --out " + out.string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("3 points, 1 finished already, 2 finished by another build, kept (--keep-stale), 0 to run"));
+  std::string csv = slurp(out / "results.csv");
+  CHECK_THAT(csv, Catch::Contains("git_revision") && Catch::Contains("sim_hash") && Catch::Contains("0123456789ab") &&
+                      Catch::Contains("0000000000000123"));
+  // A hash of digits only is still text in results.sqlite, its leading zeros kept.
+  const auto q = run_process("sqlite3 " + (out / "results.sqlite").string() +
+                             " \"SELECT typeof(sim_hash), sim_hash FROM points WHERE sim_hash LIKE '0000%';\"");
+  if (q.exit_code == 0) CHECK(q.out == "text|0000000000000123\n");
+  // Without --keep-stale both run again, into folders of this build.
+  r = run_process(sweep + " " + f.string() + " --out " + out.string());
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("3 points, 1 finished already, 2 finished by another build, rerun, 2 to run"));
+  CHECK(complete_runs(out / "runs") == 3);
+  for (const auto& run : runs) {
+    const std::string m = slurp(run / "manifest.json");
+    const auto from = m.find("\"git_revision\""), to = m.find("\"systemc_version\"");  // the revision and sim_hash
+    CHECK_THAT(build.out, Catch::Contains(m.substr(from, to - from)));
+  }
+  csv = slurp(out / "results.csv");
+  CHECK_THAT(csv, !Catch::Contains("0123456789ab") && !Catch::Contains("0000000000000123"));
+  r = run_process(sweep + " " + f.string() + " --out " + out.string());
+  CHECK_THAT(r.err, Catch::Contains("3 points, 3 finished already, 0 to run"));
+  // A Slurm array task likewise reruns only another build's point, unless emitted with --keep-stale.
+  const auto slurm_tasks = [&](const std::string& more) {
+    REQUIRE(run_process(sweep + " " + f.string() + " --emit slurm --out " + out.string() + more).exit_code == 0);
+    for (int k = 0; k < 3; ++k)
+      CHECK(run_process("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + (out / "sweep.slurm").string()).exit_code == 0);
+  };
+  const std::string fresh = slurp(runs[1] / "manifest.json");
+  edit(runs[0], "git_revision", "0123456789ab");
+  slurm_tasks(" --keep-stale");
+  CHECK_THAT(slurp(runs[0] / "manifest.json"), Catch::Contains("0123456789ab"));
+  slurm_tasks("");
+  CHECK_THAT(slurp(runs[0] / "manifest.json"), !Catch::Contains("0123456789ab"));
+  CHECK(slurp(runs[1] / "manifest.json") == fresh);
+  // A stale point whose rerun fails is a failed point: the other build's figures are not kept as its.
+  edit(runs[2], "git_revision", "0123456789ab");
+  const fs::path broken = d.path / "broken-sim";
+  std::ofstream(broken) << "#!/bin/sh\n[ \"$1\" = run ] && { echo 'simulated failure' >&2; exit 1; }\nexec " << WE_SIM_EXE
+                        << " \"$@\"\n";
+  fs::permissions(broken, fs::perms::owner_all);
+  r = run_process("WARPENGINE_SIM=" + broken.string() + " " + WE_SOURCE_DIR + "/scripts/sweep " + f.string() + " --out " +
+                  out.string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("1 finished by another build, rerun, 1 to run") && Catch::Contains("simulated failure"));
+  CHECK_FALSE(fs::exists(runs[2]));
+  csv = slurp(out / "results.csv");
+  CHECK_THAT(csv, Catch::Contains(",failed,") && !Catch::Contains("0123456789ab"));
+}
+
 TEST_CASE("sweep: a killed sweep keeps its finished points and resumes with the rest", "[sweep]") {
   TempDir d;
   const auto f = write_sweep(d.path, "slow", 8);
@@ -115,7 +191,12 @@ TEST_CASE("sweep: a bad sweep file is one line naming file, line and key, exit 2
             "bad.yaml:3: set.b: YAML alias *a; expected values written out"},
            // Sweeps that would never end: refused before a list of points is made.
            {"axes:\n  nodes: {from: 1, to: 10000000, step: 1}\n", "bad.yaml:2: nodes: 1e+07 points; expected at most 10000 points"},
-           {"axes:\n  output.fov: {from: 1, to: 2, step: 1e-300}\n", "bad.yaml:2: output.fov: 1e+300 points; expected at most 10000"},
+           {"axes:\n  output.fov: {from: 1 deg, to: 2 deg, step: 1e-300 deg}\n", "bad.yaml:2: output.fov: 1e+300 points; expected at most 10000"},
+           // A quantity's range is in one unit.
+           {"axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 64 MB/s, step: 8 Gb/s}\n",
+            "bad.yaml:2: ring.bandwidth: units 'Gb/s', 'MB/s', 'Gb/s'; expected from, to and step in one unit"},
+           {"axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 64 Gb/s, step: fast}\n",
+            "bad.yaml:2: ring.bandwidth.step: expected a number, or a number with a unit (8 Gb/s)"},
            {"axes:\n  nodes: {from: 1, to: 200, step: 1}\n  tile.size: {from: 1, to: 100, step: 1}\n",
             "bad.yaml:1: axes: 20000 points in all; expected at most 10000 points"},
            // Names that would put the results outside results/.
@@ -203,4 +284,8 @@ TEST_CASE("sweep: zip groups move together, combine: zip zips every axis, --set 
   p = points("combine: zip\naxes:\n  nodes: [1, 2, 3]\n  scene.path: [typ, rot, typ]\n", " --set sim.frames=2");
   CHECK(std::count(p.begin(), p.end(), '{') == 4);
   CHECK_THAT(p, Catch::Contains("\"label\": \"nodes=2 scene.path=rot\"") && Catch::Contains("sim.frames=2"));
+  // A range of a quantity keeps its unit on every value: a bare number would be refused by the run.
+  p = points("axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 24 Gb/s, step: 8 Gb/s}\n  agp.latency: {from: 0.5 us, to: 1 us, step: 0.5 us}\n");
+  CHECK_THAT(p, Catch::Contains("\"ring.bandwidth=8 Gb/s agp.latency=0.5 us\"") &&
+                    Catch::Contains("\"ring.bandwidth=24 Gb/s agp.latency=1.0 us\""));
 }
