@@ -128,6 +128,9 @@ TEST_CASE("stability: the rot path, 90 degrees a second, against typ", "[stabili
                            " --set sim.fidelity=analytic --no-truth";
   const auto rot = run_well_defined(d.path / "rot", base + " --set scene.path=rot", 6);
   const auto typ = run_well_defined(d.path / "typ", base + " --set scene.path=typ", 6);
+  // Turning sweeps the tiles across the screen's regions, so more of them change node each frame
+  // than on the walk (measured: 512 against 292 a frame).
+  CHECK(rot.at("mean_peer_tiles") > 1.2 * typ.at("mean_peer_tiles"));
   record("rot_path", "node-to-node and host tiles a frame while turning at 90 deg/s, against the typ walk",
          {{"rot_mean_peer_tiles", rot.at("mean_peer_tiles")}, {"typ_mean_peer_tiles", typ.at("mean_peer_tiles")},
           {"rot_max_host_tiles", rot.at("max_host_tiles")}, {"typ_max_host_tiles", typ.at("max_host_tiles")}});
@@ -154,6 +157,10 @@ TEST_CASE("stability: greedy allocation every frame moves regions and storms the
                            " --set sim.fidelity=at --set nodes=8 --no-truth";
   const auto greedy = run_well_defined(d.path / "greedy", base + " --set host.allocation=greedy", 6);
   const auto stat = run_well_defined(d.path / "static", base + " --set host.allocation=static", 6);
+  // Greedy reallocation every frame balances the nodes better and moves regions, so more tiles go
+  // node to node (measured: imbalance 2.18 against 4.80, 445 against 378 peer tiles a frame).
+  CHECK(greedy.at("mean_peer_tiles") > stat.at("mean_peer_tiles"));
+  CHECK(greedy.at("mean_imbalance_time") < stat.at("mean_imbalance_time"));
   record("greedy_storm", "node-to-node tiles a frame, greedy every frame against static interleaving (8 nodes)",
          {{"greedy_mean_peer_tiles", greedy.at("mean_peer_tiles")}, {"greedy_max_peer_tiles", greedy.at("max_peer_tiles")},
           {"static_mean_peer_tiles", stat.at("mean_peer_tiles")}, {"static_max_peer_tiles", stat.at("max_peer_tiles")},
