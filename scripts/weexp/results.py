@@ -90,7 +90,7 @@ def point_row(point_id, label, run_dir):
     """The figures of a finished point: summary.json, wall time, mean frame time, resolved config."""
     with open(os.path.join(run_dir, "summary.json")) as f:
         row = {"point": point_id, "label": label, "status": "ok", "error": ""}
-        # An imbalance over a node with no work is infinite: C++ writes inf or nan, which JSON lacks.
+        # Earlier builds wrote an imbalance over an idle node as inf or nan, which JSON lacks (now null).
         text = re.sub(r"(?<=: )(-?)(inf|nan)\b", lambda m: m.group(1) + "Infinity" if m.group(2) == "inf" else "NaN", f.read())
         row.update(json.loads(text))
     manifest = read_manifest(run_dir)

@@ -4,8 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
+
+#include "testbench/cli/run_folder.hpp"
 
 namespace we::cli {
 namespace {
@@ -124,19 +129,42 @@ RunSummary summarize(const std::vector<FrameRecord>& frames) {
 }
 
 std::string summary_json(const RunSummary& s, const config::Config& cfg) {
-  return fmt::format(
-      "{{\n  \"scene\": \"{}\",\n  \"path\": \"{}\",\n  \"nodes\": {},\n  \"host_mode\": \"{}\",\n  \"fidelity\": \"{}\",\n"
-      "  \"detail\": \"{}\",\n  \"frames\": {},\n  \"sustained_fps_paper\": {:.4f},\n  \"sustained_fps_modeled\": {:.4f},\n"
-      "  \"worst_frame\": {},\n  \"worst_frame_bottleneck\": \"{}\",\n  \"mean_selected_tiles\": {:.2f},\n"
-      "  \"mean_tiles_per_pixel\": {:.6f},\n  \"mean_overlap\": {:.6f},\n  \"mean_error_pct\": {:.4f},\n"
-      "  \"mean_imbalance_tiles\": {:.6f},\n  \"mean_imbalance_time\": {:.6f},\n  \"mean_host_tiles\": {:.2f},\n"
-      "  \"max_host_tiles\": {:.0f},\n  \"mean_peer_tiles\": {:.2f},\n  \"max_peer_tiles\": {:.0f},\n  \"mean_n\": {:.4f},\n"
-      "  \"mean_psnr_dB\": {:.4f},\n  \"min_psnr_dB\": {:.4f},\n  \"mean_ssim\": {:.6f}\n}}\n",
-      cfg.text("scene.name"), cfg.text("scene.path"), cfg.integer("nodes"), cfg.choice("host.mode"),
-      cfg.choice("sim.fidelity"), cfg.choice("sim.detail"), s.frames, s.sustained_fps_paper, s.sustained_fps_modeled,
-      s.worst_frame, s.worst_bottleneck, s.mean_selected_tiles, s.mean_tiles_per_pixel, s.mean_overlap,
-      s.mean_error_percent, s.mean_imbalance_tiles, s.mean_imbalance_time, s.mean_host_tiles, s.max_host_tiles,
-      s.mean_peer_tiles, s.max_peer_tiles, s.mean_n, s.mean_psnr_db, s.min_psnr_db, s.mean_ssim);
+  // Written key by key: text through json_quote (a scene path may hold quotes), numbers with their
+  // decimals, and a figure without a finite value (an imbalance over an idle node) as null.
+  std::vector<std::pair<std::string, std::string>> fields;
+  const auto text = [&](const char* key, const std::string& v) { fields.emplace_back(key, json_quote(v)); };
+  const auto number = [&](const char* key, double v, int decimals) {
+    fields.emplace_back(key, std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("null"));
+  };
+  text("scene", cfg.text("scene.name"));
+  text("path", cfg.text("scene.path"));
+  number("nodes", double(cfg.integer("nodes")), 0);
+  text("host_mode", cfg.choice("host.mode"));
+  text("fidelity", cfg.choice("sim.fidelity"));
+  text("detail", cfg.choice("sim.detail"));
+  number("frames", double(s.frames), 0);
+  number("sustained_fps_paper", s.sustained_fps_paper, 4);
+  number("sustained_fps_modeled", s.sustained_fps_modeled, 4);
+  number("worst_frame", s.worst_frame, 0);
+  text("worst_frame_bottleneck", s.worst_bottleneck);
+  number("mean_selected_tiles", s.mean_selected_tiles, 2);
+  number("mean_tiles_per_pixel", s.mean_tiles_per_pixel, 6);
+  number("mean_overlap", s.mean_overlap, 6);
+  number("mean_error_pct", s.mean_error_percent, 4);
+  number("mean_imbalance_tiles", s.mean_imbalance_tiles, 6);
+  number("mean_imbalance_time", s.mean_imbalance_time, 6);
+  number("mean_host_tiles", s.mean_host_tiles, 2);
+  number("max_host_tiles", s.max_host_tiles, 0);
+  number("mean_peer_tiles", s.mean_peer_tiles, 2);
+  number("max_peer_tiles", s.max_peer_tiles, 0);
+  number("mean_n", s.mean_n, 4);
+  number("mean_psnr_dB", s.mean_psnr_db, 4);
+  number("min_psnr_dB", s.min_psnr_db, 4);
+  number("mean_ssim", s.mean_ssim, 6);
+  std::string out = "{\n";
+  for (std::size_t i = 0; i < fields.size(); ++i)
+    out += fmt::format("  \"{}\": {}{}\n", fields[i].first, fields[i].second, i + 1 < fields.size() ? "," : "");
+  return out + "}\n";
 }
 
 std::string summary_table(const RunSummary& s, const config::Config& cfg) {

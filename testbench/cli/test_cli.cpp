@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 
 #include <fmt/format.h>
 
 #include "common/process.hpp"
 #include "testbench/cli/run_folder.hpp"
+#include "testbench/cli/run_stats.hpp"
 
 using we::test::lines;
 using we::test::run_process;
@@ -139,4 +141,23 @@ TEST_CASE("bootstrap: a wrong tarball, a missing compiler or prefix is refused i
   r = run_process(env + "WARPENGINE_SYSTEMC_PREFIX=/nonexistent scripts/bootstrap");
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("has no lib/cmake/SystemCLanguage"));
+}
+
+TEST_CASE("cli: summary.json is JSON whatever the scene's name and however undefined a figure", "[cli][outputs]") {
+  we::config::Config cfg;
+  cfg.set("scene.name=my \"best\" scene\\v2.yaml");
+  we::cli::RunSummary s;
+  s.frames = 2;
+  s.mean_imbalance_time = std::numeric_limits<double>::infinity();  // a node without work
+  s.mean_imbalance_tiles = std::numeric_limits<double>::quiet_NaN();
+  const std::string json = we::cli::summary_json(s, cfg);
+  CHECK_THAT(json, Catch::Contains("\"scene\": \"my \\\"best\\\" scene\\\\v2.yaml\"") &&
+                       Catch::Contains("\"mean_imbalance_time\": null") && Catch::Contains("\"mean_imbalance_tiles\": null"));
+  TempDir d;
+  std::ofstream(d.path / "summary.json") << json;
+  // An independent parser: Python's, strict (no NaN or Infinity).
+  const auto r = run_process("python3 -c 'import json,sys; json.load(open(sys.argv[1]), parse_constant=lambda c: 1/0)' " +
+                             (d.path / "summary.json").string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
 }
