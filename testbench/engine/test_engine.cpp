@@ -347,9 +347,13 @@ TEST_CASE("engine: ring stops of depth 1 under saturation finish the frame, late
   REQUIRE(deep.finished());
   REQUIRE(shallow.stats().size() == 1);
   const double s = shallow.stats()[0].frame_time_s, d = deep.stats()[0].frame_time_s;
-  // Measured: 3.02 ms against 2.77 ms; node 1 warps 120 tiles of 20.3 us, so about 2.44 ms is its floor.
+  // Node 1 warps 120 tiles of 20.3 us, so about 2.44 ms is its floor.
   CHECK(shallow.frame_buffer().swaps() == 1);
-  CHECK(s > 1.05 * d);
+  // Measured: 2.773 ms against 2.768 ms (the stop took transactions 23 ms after their heads came,
+  // summed). Since each hop is reserved when its head arrives, a transfer already reserved on the
+  // link into the stop before a hold passes the blocked one, so head-of-line blocking costs less
+  // than when every hop was reserved at issue (3.02 against 2.77 ms then).
+  CHECK(s > d);
   CHECK(shallow.ring().stop(2).blocked() > sc_core::SC_ZERO_TIME);
   CHECK(deep.ring().stop(2).blocked() == sc_core::SC_ZERO_TIME);
   // Same work either way: the same bytes crossed the ring.
@@ -375,4 +379,27 @@ TEST_CASE("engine: analytic's frame is never shorter than a resource's busy time
   CHECK(st[0].frame_time_s >= st[0].ring_busiest_link_s);
   CHECK(st[0].nodes[0].tile_cache_busy_s == Approx(3 * 60 * 2048 / 133e6).epsilon(1e-6));
   CHECK(st[0].bottleneck == "node_0.tile_cache");
+}
+
+TEST_CASE("engine: at reserves every hop in time order, so a cold all-peer frame lasts about its busiest port's work",
+          "[engine][fidelity]") {
+  // Each of 4 nodes renders 400 tiles that its neighbour forwards: every tile-cache port reads 400
+  // tiles for a neighbour and writes 400 of its own (2 KB at 133 MB/s, 15.4 us each: 12.3 ms), all
+  // requested within the first 0.7 ms of AGP. A port that works whenever it has work ends the
+  // frame near its 12.3 ms; booked in issue order, each hop's reservation made when the host
+  // issued the tile, the ports sat idle behind reservations made for later.
+  FrameJob cold = frame({1, 1, 1, 1}, 400, TileSource::peer, 0);
+  for (std::size_t n = 0; n < 4; ++n)
+    for (auto& d : cold.nodes[n].deliveries) d.from = we::contract::NodeId(static_cast<int>((n + 1) % 4));
+  const auto st = simulate(config(4, "at"), {cold});
+  REQUIRE(st.size() == 1);
+  double busiest = 0;
+  for (const auto& nd : st[0].nodes) busiest = std::max(busiest, nd.tile_cache_busy_s);
+  CHECK(busiest == Approx(800 * 2048 / 133e6).epsilon(1e-6));
+  // At least the work, and within the last tile's warp and write, a region's filter and the four
+  // regions' pixels on the link into the frame buffer of it (measured: 12.65 ms; 28.3 ms when
+  // every hop was reserved at issue).
+  const double tail = seconds(4048) + 4 * 2048 / 133e6 + seconds(128 * 128) + 4 * 128 * 128 * 4 / 1e9;
+  CHECK(st[0].frame_time_s >= busiest);
+  CHECK(st[0].frame_time_s <= busiest + tail);
 }

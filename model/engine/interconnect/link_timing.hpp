@@ -22,10 +22,11 @@ class LinkTiming {
   // several links adds each link's latency but serializes once).
   sc_core::sc_time pass(sc_core::sc_time head, std::uint64_t bytes);
 
-  // The far end could not take the last transfer until `wait` after its head arrived (a full
-  // buffer): the link stays busy that much longer, so transfers behind it wait too (at `at`).
-  void stretch_last(const sc_core::sc_time& wait) {
-    if (contended_) free_at_ += wait;
+  // The far end could not take a transfer until `t` (a full buffer): the link is held until then,
+  // so transfers behind it wait too (at `at`). Held, not lengthened: a later hold of the same
+  // stretch of time does not add to it.
+  void hold_until(const sc_core::sc_time& t) {
+    if (contended_ && t > free_at_) free_at_ = t;
   }
 
   // A transfer over this link alone: when its last byte arrives.

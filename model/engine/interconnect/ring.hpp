@@ -3,13 +3,17 @@
 // a RingRoute extension naming its source and destination stop; every stop it passes adds its
 // outgoing link's hop latency (and, with contention, waits for the link); the destination adds the
 // serialization once and hands the transaction to its device.
-// With contention (`at`) a stop holds at most `buffer_depth` transactions waiting for its outgoing
-// link: one arriving at a full stop is taken only when the oldest waiting one leaves, and until
-// then it holds the link (or the feeder: AGP at the host stop) it came on, so back-pressure moves
-// upstream. Times are computed, not stepped, so a full ring slows down but cannot deadlock.
+// With contention (`at`) a stop takes each transaction at the time its head arrives (it waits in
+// the stop's arrival queue until then), so every link is reserved in time order, first come first
+// served, and never idles while a transfer offered to it waits. A stop holds at most
+// `buffer_depth` transactions waiting for its outgoing link: one arriving at a full stop is taken
+// only when the oldest waiting one leaves, and until then it holds the link (or the feeder: AGP at
+// the host stop) it came on, so back-pressure moves upstream. Times are computed when a
+// transaction is taken, so a full ring slows down but cannot deadlock.
 #pragma once
 
 #include <deque>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -37,6 +41,44 @@ struct RingRoute : tlm::tlm_extension<RingRoute> {
   void copy_from(const tlm::tlm_extension_base& other) override { *this = static_cast<const RingRoute&>(other); }
 };
 
+// One ring message as a TLM payload (no data is carried: the model times bytes, it does not copy
+// them); the extension lives as long as the payload.
+struct RingPayload {
+  tlm::tlm_generic_payload trans;
+  RingRoute route;
+  RingPayload(const RingRoute& r, unsigned bytes);
+  ~RingPayload() { trans.clear_extension(&route); }
+  RingPayload(const RingPayload&) = delete;
+  RingPayload& operator=(const RingPayload&) = delete;
+};
+
+// Transactions held until the time their head arrives, then handed to `take` in arrival order (at
+// equal times, in the order they were offered): what makes a receiver reserve its resources in
+// time order, whatever order the senders' threads ran in.
+class ArrivalQueue {
+ public:
+  struct Arrival {
+    RingRoute route;
+    unsigned bytes;
+  };
+  void offer(const tlm::tlm_generic_payload& trans, const sc_core::sc_time& delay);
+  sc_core::sc_event_queue& event() { return event_; }
+  // Hands every arrival due now to `take`.
+  template <class F>
+  void take_due(F&& take) {
+    const sc_core::sc_time now = sc_core::sc_time_stamp();
+    while (!due_.empty() && !(due_.begin()->first > now)) {
+      const Arrival a = due_.begin()->second;
+      due_.erase(due_.begin());
+      take(a);
+    }
+  }
+
+ private:
+  std::multimap<sc_core::sc_time, Arrival> due_;
+  sc_core::sc_event_queue event_;
+};
+
 class RingStop : public sc_core::sc_module {
  public:
   tlm_utils::simple_target_socket<RingStop> upstream;       // from the previous stop
@@ -56,8 +98,12 @@ class RingStop : public sc_core::sc_module {
   const sc_core::sc_time& blocked() const { return blocked_; }
 
  private:
-  void from_upstream(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) { route(trans, delay, upstream_link_); }
-  void from_device(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) { route(trans, delay, inject_feeder_); }
+  void from_upstream(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) { arrive(trans, delay, upstream_); }
+  void from_device(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) { arrive(trans, delay, injected_); }
+  // At `at` a transaction waits in its queue (one a feeder, for the back-pressure) until its head
+  // arrives; at lt it is routed at once.
+  void arrive(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay, ArrivalQueue& queue);
+  void take_arrivals();
   void route(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay, LinkTiming* feeder);
   int index_;
   LinkTiming link_;  // the link from this stop to the next
@@ -65,6 +111,7 @@ class RingStop : public sc_core::sc_module {
   std::deque<sc_core::sc_time> departures_;  // when the last depth_ transactions started on link_
   LinkTiming* upstream_link_ = nullptr;
   LinkTiming* inject_feeder_ = nullptr;
+  ArrivalQueue upstream_, injected_;
   sc_core::sc_time blocked_ = sc_core::SC_ZERO_TIME;
 };
 

@@ -4,22 +4,21 @@
 namespace we::model {
 
 void send_on_ring(tlm::tlm_fw_transport_if<>* socket, const RingRoute& route, unsigned bytes, sc_core::sc_time& delay) {
-  tlm::tlm_generic_payload trans;
-  RingRoute ext = route;
-  trans.set_command(tlm::TLM_WRITE_COMMAND);
-  trans.set_address(static_cast<sc_dt::uint64>(route.dst));
-  trans.set_data_ptr(nullptr);
-  trans.set_data_length(bytes);
-  trans.set_streaming_width(bytes);
-  trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-  trans.set_extension(&ext);
-  socket->b_transport(trans, delay);
-  trans.clear_extension(&ext);  // it lives on this stack frame
+  RingPayload p(route, bytes);
+  socket->b_transport(p.trans, delay);
 }
 
 NetworkInterface::NetworkInterface(sc_core::sc_module_name name, int stop, std::uint64_t tile_bytes, TileCache& cache)
     : sc_module(name), from_ring("from_ring"), to_ring("to_ring"), stop_(stop), tile_bytes_(tile_bytes), cache_(cache) {
   from_ring.register_b_transport(this, &NetworkInterface::b_transport);
+  SC_HAS_PROCESS(NetworkInterface);
+  SC_METHOD(take_arrivals);
+  sensitive << arriving_.event();
+  dont_initialize();
+}
+
+void NetworkInterface::take_arrivals() {
+  arriving_.take_due([this](const ArrivalQueue::Arrival& a) { receive(a.route, sc_core::SC_ZERO_TIME); });
 }
 
 bool NetworkInterface::arrival(contract::TileId tile, sc_core::sc_time& at) const {
@@ -37,6 +36,14 @@ void NetworkInterface::send(RingRoute route, unsigned bytes, sc_core::sc_time& d
 void NetworkInterface::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
   RingRoute* r = nullptr;
   trans.get_extension(r);
+  // With contention its tile-cache port is reserved in time order: a message waits until it arrives.
+  if (cache_.port().contended()) arriving_.offer(trans, delay);
+  else receive(*r, delay);
+  trans.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+void NetworkInterface::receive(const RingRoute& msg, const sc_core::sc_time& delay) {
+  const RingRoute* r = &msg;
   const sc_core::sc_time now = sc_core::sc_time_stamp();
   if (r->message == RingMessage::tile) {
     // The tile is usable once written into the tile cache.
@@ -52,7 +59,6 @@ void NetworkInterface::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_
     fwd.frame = r->frame;
     send(fwd, static_cast<unsigned>(tile_bytes_), d);
   }
-  trans.set_response_status(tlm::TLM_OK_RESPONSE);
 }
 
 }  // namespace we::model

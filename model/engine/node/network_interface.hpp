@@ -35,12 +35,17 @@ class NetworkInterface : public sc_core::sc_module {
 
  private:
   void b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
+  void take_arrivals();
+  // A message whose head arrives `delay` from now: a tile written into the cache, a forward read
+  // from it and sent on.
+  void receive(const RingRoute& msg, const sc_core::sc_time& delay);
 
   int stop_;
   std::uint64_t tile_bytes_;
   TileCache& cache_;
   std::unordered_map<contract::TileId, sc_core::sc_time> arrived_;
   sc_core::sc_event arrived_event_;
+  ArrivalQueue arriving_;  // at `at`
 };
 
 // Sends one ring message from `socket` (no data is carried: the model times bytes, it does not copy them).
