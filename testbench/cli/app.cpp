@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "host/host_model.hpp"
+#include "model/config/quoting.hpp"
 #include "testbench/cli/build_info.hpp"
 #include "testbench/cli/run_folder.hpp"
 
@@ -76,6 +77,13 @@ scenes::Scene open_scene(const config::Config& cfg) {
   scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
   scene.set_threads(host::worker_threads(cfg));
   return scene;
+}
+
+void require_ground_truth(const scenes::Scene& scene, const config::Config& cfg) {
+  if (!scene.has_geometry())
+    throw std::invalid_argument(fmt::format("scene.name: {}: no geometry, so no ground truth (the scene is images "
+                                            "only); expected --no-truth",
+                                            config::shown(cfg.text("scene.name"), config::kShownPath)));
 }
 
 std::string command_line(int argc, char** argv) {

@@ -43,6 +43,9 @@ void add_config_options(CLI::App& cmd, ConfigOptions& opts);
 
 // The config's scene (scene.name at scene.scale), ray casting on host::worker_threads(cfg) threads.
 scenes::Scene open_scene(const config::Config& cfg);
+// Refuses up front to judge frames of a scene that has no ground truth (images only: RGB-D frames,
+// EXR files), rather than after rendering them; `--no-truth` renders it.
+void require_ground_truth(const scenes::Scene& scene, const config::Config& cfg);
 
 // The command line as typed, for manifests.
 std::string command_line(int argc, char** argv);

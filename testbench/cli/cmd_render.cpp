@@ -1,6 +1,6 @@
 // `warpengine-sim render`: one frame by the golden renderer, the kernels without the architecture,
 // from the reference images of the camera's cell; written as EXR and PNG and measured against the
-// ray-cast ground truth.
+// ray-cast ground truth (with --no-truth, an image-only scene's frame, unmeasured).
 #include <chrono>
 #include <memory>
 
@@ -22,6 +22,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     std::string scene, path, out = "runs/render";
     int frame = 0;
     std::vector<double> eye, target;
+    bool no_truth = false;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("render", "render one frame with the golden renderer (no architecture) and compare "
@@ -33,6 +34,8 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
   auto* eye = cmd->add_option("--eye", opts->eye, "a camera given directly: its centre X,Y,Z")->delimiter(',')->expected(3);
   cmd->add_option("--target", opts->target, "... and the point it looks at X,Y,Z")->delimiter(',')->expected(3)->needs(eye);
   eye->needs("--target");
+  cmd->add_flag("--no-truth", opts->no_truth, "no ground truth (an image-only scene): write the frame, print what it "
+                                             "can without PSNR and SSIM");
   cmd->add_option("-o,--out", opts->out, "output folder (render.exr, render.png, truth.png, config.yaml, manifest.json)")
       ->capture_default_str();
   cmd->callback([opts, argc, argv] {
@@ -43,6 +46,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     if (!opts->path.empty()) co.sets.insert(co.sets.begin(), "scene.path=" + opts->path);
     const config::Config cfg = co.resolve();
     const scenes::Scene scene = open_scene(cfg);
+    if (!opts->no_truth) require_ground_truth(scene, cfg);
     ibrw::Camera camera;
     if (!opts->eye.empty()) {
       const auto res = cfg.resolution("output.resolution");
@@ -71,19 +75,22 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     rp.max_segments = static_cast<int>(cfg.integer("host.segments"));
     rp.threads = host::worker_threads(cfg);  // any count gives the same image
     const ibrw::RenderResult r = ibrw::render_golden(refs, camera, rp);
-    const int ss = static_cast<int>(cfg.integer("warpbuffer.supersampling"));
-    const ibrw::DepthImage truth = scene.ground_truth(camera, ss);
-
     scenes::write_color_image(folder.path("render.exr").string(), camera, r.image);
     scenes::write_png(folder.path("render.png").string(), r.image);
-    scenes::write_png(folder.path("truth.png").string(), truth.color);
+    std::string quality = fmt::format("holes {:.4f} of the pixels", r.stats.hole_fraction);
+    if (!opts->no_truth) {
+      const int ss = static_cast<int>(cfg.integer("warpbuffer.supersampling"));
+      const ibrw::DepthImage truth = scene.ground_truth(camera, ss);
+      scenes::write_png(folder.path("truth.png").string(), truth.color);
+      quality = fmt::format("PSNR {:.2f} dB, SSIM {:.4f}, {} (against the ray-cast truth, {}x{} rays a pixel)",
+                            ibrw::psnr(r.image, truth.color), ibrw::ssim(r.image, truth.color), quality, ss, ss);
+    }
     const std::string text = fmt::format(
         "{} {} reference images, {} reconstruction, {}x{}\n"
-        "  PSNR {:.2f} dB, SSIM {:.4f}, holes {:.4f} of the pixels (against the ray-cast truth, {}x{} rays a pixel)\n"
+        "  {}\n"
         "  {} primitives, {} bin entries, {} samples, {} subsamples, n = {:.2f} subsamples a sample\n",
         cfg.text("scene.name"), refs.size(), cfg.choice("reconstruction.method"), camera.width(), camera.height(),
-        ibrw::psnr(r.image, truth.color), ibrw::ssim(r.image, truth.color), r.stats.hole_fraction, ss, ss,
-        r.stats.primitives, r.stats.bin_entries, r.stats.samples, r.stats.subsamples, r.stats.n);
+        quality, r.stats.primitives, r.stats.bin_entries, r.stats.samples, r.stats.subsamples, r.stats.n);
     folder.write("render.txt", text);
     fmt::print("{}", text);
     fmt::print("outputs: {}\n", finish(folder, cfg, command_line(argc, argv), start).string());

@@ -191,6 +191,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     RunFolder folder(opts->out);
     const config::Config asked = opts->config.resolve();
     const scenes::Scene scene = open_scene(asked);
+    if (!opts->no_truth && asked.choice("sim.detail") == "image") require_ground_truth(scene, asked);
     refuse_if_too_big(estimate_path_memory(asked, host::output_frames(asked, scene)), available_memory());
     const std::vector<ibrw::Camera> cameras = host::output_path(asked, scene);
     refuse_if_too_big(estimate_run_memory(asked, scene, cameras, !opts->no_truth), available_memory());

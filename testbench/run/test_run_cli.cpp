@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -105,6 +106,41 @@ TEST_CASE("render cli: one golden frame with its quality figures, forward beatin
   r = run_process(sim + " render --scene step --set scene.scale=0.2 --frame 100000");
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("--frame 100000"));
+}
+
+// A scene of one EXR image and no geometry (as a user's own depth image is): there is no ground
+// truth, so render and run say so up front and, with --no-truth, write their frames.
+TEST_CASE("render and run cli: an image-only scene renders with --no-truth", "[render][run][cli][no-truth]") {
+  TempDir dir;
+  REQUIRE(run_process(sim + " scene truth sphere --eye 0,-3,0 --target 0,0,0 -o " + (dir.path / "ref").string()).exit_code == 0);
+  std::ofstream(dir.path / "s.yaml") << "name: images_only\noutput: {resolution: 96x64}\n"
+                                        "images:\n  - {name: a, file: ref/truth.exr}\n"
+                                        "paths:\n  - name: typ\n    keyframes:\n"
+                                        "      - {t: 0 s, eye: [0, -3, 0], target: [0, 0, 0]}\n"
+                                        "      - {t: 0.1 s, eye: [0.1, -3, 0], target: [0.1, 0, 0]}\n";
+  const std::string scene = " --set scene.name=" + (dir.path / "s.yaml").string();
+  for (const std::string command : {" render", " run --set sim.frames=2"}) {
+    INFO(command);
+    const auto refused = run_process(sim + command + scene + " -o " + (dir.path / "refused").string());
+    CHECK(refused.exit_code == 2);
+    CHECK(lines(refused.err) == 1);
+    CHECK_THAT(refused.err, Catch::Contains("no geometry, so no ground truth") && Catch::Contains("expected --no-truth"));
+    CHECK_FALSE(std::filesystem::exists(dir.path / "refused"));
+  }
+  const auto out = dir.path / "render";
+  auto r = run_process(sim + " render --no-truth --eye 0.1,-3,0 --target 0.1,0,0" + scene + " -o " + out.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(std::filesystem::exists(out / "render.exr"));
+  CHECK(std::filesystem::exists(out / "render.png"));
+  CHECK_FALSE(std::filesystem::exists(out / "truth.png"));
+  CHECK_THAT(r.out, Catch::Contains("holes ") && Catch::Contains("n = ") && !Catch::Contains("PSNR"));
+  r = run_process(sim + " run --no-truth --set sim.frames=2 --set sim.trace=false" + scene + " -o " + (dir.path / "run").string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(std::filesystem::exists(dir.path / "run/frames/0001.png"));
+  const std::string stats = slurp(dir.path / "run/stats.csv");
+  CHECK(lines(stats) == 3);
 }
 
 namespace {
