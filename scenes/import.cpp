@@ -406,7 +406,7 @@ struct RgbdFrame {
 RgbdFrame read_rgbd_description(const std::string& path) {
   YamlReader r(path, fs::path(path).parent_path().string());
   const YAML::Node root = load_yaml_file(path, "RGB-D frame description");
-  r.expect_map(root, "", {"color", "depth", "depth_scale", "intrinsics", "pose"});
+  r.expect_map(root, "", {"color", "depth", "depth_scale", "convention", "intrinsics", "pose"});
   RgbdFrame f;
   f.color = r.path(r.required(root, "", "color"), "color");
   f.depth = r.path(r.required(root, "", "depth"), "depth");
@@ -427,6 +427,18 @@ RgbdFrame read_rgbd_description(const std::string& path) {
     const auto v = r.numbers(k, "intrinsics", 4);
     if (!(v[0] > 0) || !(v[1] > 0)) r.fail(k, "intrinsics", "expected positive focal lengths [fx, fy, cx, cy]");
     f.k = {v[0], v[1], v[2], v[3]};
+  }
+  // OpenCV (TUM, Open3D, Kinect SDKs) puts pixel centres at integers, we at i + 1/2: its principal
+  // point is half a pixel short of ours (cx = 319.5 is the centre of a 640-wide image).
+  const std::string convention = root["convention"] ? r.text(root["convention"], "convention") : "opencv";
+  if (convention == "opencv") {
+    f.k.cx += 0.5;
+    f.k.cy += 0.5;
+  } else if (convention != "pixel_corner") {
+    r.fail(root["convention"], "convention",
+           fmt::format("{} is not a camera convention; expected opencv (pixel centres at integers) or pixel_corner "
+                       "(centres at i + 0.5)",
+                       config::quoted(convention)));
   }
   if (const YAML::Node p = root["pose"]) {
     // Camera to world, 4x4 by rows (16 numbers or 4 rows); the camera is x right, y down, z forward.

@@ -168,7 +168,7 @@ inline void write_png8(const std::filesystem::path& p, int width, int height, in
 // An RGB-D frame description naming `color` and `depth` beside it.
 inline void write_rgbd_yaml(const std::filesystem::path& p, const std::string& color, const std::string& depth) {
   write_bytes(p, "color: " + color + "\ndepth: " + depth + "\ndepth_scale: 1000\n"
-                 "intrinsics: {fx: 16, fy: 16, cx: 16, cy: 16}\n"
+                 "intrinsics: {fx: 16, fy: 16, cx: 15.5, cy: 15.5}\n"
                  "pose: [[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]]\n");
 }
 

@@ -59,7 +59,7 @@ TEST_CASE("input checks: an RGB-D frame whose pose mirrors", "[reliability][rgbd
   write_image_scene(dir.path / "scene.yaml", "frame.yaml");
   write_png8(dir.path / "color.png", 32, 32, 3);
   write_bytes(dir.path / "frame.yaml",
-              "color: color.png\ndepth: depth.png\nintrinsics: {fx: 16, fy: 16, cx: 16, cy: 16}\n"
+              "color: color.png\ndepth: depth.png\nintrinsics: {fx: 16, fy: 16, cx: 15.5, cy: 15.5}\n"
               "pose: [[-1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]]\n");
   expect_refused(dir, small + " --no-truth --set scene.name=" + (dir.path / "scene.yaml").string(),
                  (dir.path / "frame.yaml").string(),

@@ -6,7 +6,7 @@ add_executable(bench_scenes bench_scenes.cpp)
 target_compile_options(bench_scenes PRIVATE ${WE_WARNINGS})
 target_link_libraries(bench_scenes PRIVATE we_scenes benchmark::benchmark)
 
-# The `scene` commands, run as a user runs them.
-we_test(test_scene_cli SOURCES test_scene_cli.cpp DEPS we_scenes)
+# The `scene` commands, and `render` of an RGB-D frame, run as a user runs them.
+we_test(test_scene_cli SOURCES test_scene_cli.cpp test_rgbd_cli.cpp DEPS we_scenes)
 target_compile_definitions(test_scene_cli PRIVATE WE_SIM_EXE="$<TARGET_FILE:warpengine-sim>")
 add_dependencies(test_scene_cli warpengine-sim)

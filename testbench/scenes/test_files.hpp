@@ -85,7 +85,7 @@ inline void write_rgbd(const TempDir& dir, const std::string& extra = "", int de
   d[0] = 0;
   write_png16(dir.file("depth.png"), depth_width, 24, d);
   std::ofstream(dir.file("frame.yaml")) << "color: color.png\ndepth: depth.png\ndepth_scale: 1000\n"
-                                           "intrinsics: {fx: 30, fy: 31, cx: 16.5, cy: 11.5}\n"
+                                           "intrinsics: {fx: 30, fy: 31, cx: 15.5, cy: 11.5}\n"  // OpenCV: the centre
                                            "pose: [[0, 0, 1, 2], [-1, 0, 0, 3], [0, -1, 0, 1.5], [0, 0, 0, 1]]\n"
                                         << extra;
 }

@@ -120,6 +120,14 @@ TEST_CASE("scenes: an RGB-D frame becomes a reference image with its camera", "[
   CHECK(img.z(3, 5) == 2.5f);
   CHECK(img.z(20, 5) == 4.0f);
   CHECK(img.color.at(1, 0).y == Approx(scenes::srgb_decode(200 / 255.0f)).epsilon(1e-3));
+  // OpenCV's intrinsics (the default): its centre (15.5, 11.5) is ours, (16, 12).
+  CHECK(img.camera.intrinsics().cx == 16);
+  CHECK(img.camera.intrinsics().cy == 12);
+  write_rgbd(dir, "convention: pixel_corner\n");  // already ours: taken as they are
+  CHECK(scenes::read_rgbd_camera(dir.file("frame.yaml")).intrinsics().cx == 15.5);
+  write_rgbd(dir, "convention: opencv\n");
+  CHECK(scenes::read_rgbd_camera(dir.file("frame.yaml")).intrinsics().cx == 16);
+  write_rgbd(dir);
   // The pose is camera to world: the camera looks along world +x from (2, 3, 1.5), image down is -z.
   CHECK(img.camera.center() == glm::dvec3(2, 3, 1.5));
   CHECK(img.camera.forward().x == Approx(1));
@@ -154,6 +162,12 @@ TEST_CASE("scenes: bad RGB-D frames are errors naming the file and key", "[scene
     std::ofstream(dir.file("f2.json")) << R"({"color": "color.png", "depth": "depth.png", "intrinsics": [30, 30, 16, 12],)"
                                           "\n" R"( "pose": [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]})";
     REQUIRE_THROWS_WITH(scenes::read_rgbd_frame(dir.file("f2.json")), Contains(dir.file("f2.json") + ":2: pose: not a rigid camera-to-world transform"));
+  }
+  SECTION("an unknown camera convention") {
+    write_rgbd(dir, "convention: opengl\n");
+    REQUIRE_THROWS_WITH(scenes::read_rgbd_frame(dir.file("frame.yaml")),
+                        dir.file("frame.yaml") + ":6: convention: 'opengl' is not a camera convention; expected opencv "
+                                                 "(pixel centres at integers) or pixel_corner (centres at i + 0.5)");
   }
   SECTION("missing intrinsics") {
     std::ofstream(dir.file("f3.yaml")) << "color: c.png\ndepth: d.png\n";

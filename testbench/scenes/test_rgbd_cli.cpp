@@ -1,0 +1,88 @@
+// An RGB-D frame through `warpengine-sim render` as a user meets it: OpenCV's intrinsics converted
+// (the identity warp gives back the frame's own colour image), and unmeasured depth left out.
+#include <cmath>
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+#include <OpenEXR/ImfArray.h>
+#include <OpenEXR/ImfRgbaFile.h>
+
+#include "common/process.hpp"
+#include "model/ibrw/metrics.hpp"
+#include "scenes/import.hpp"
+#include "test_files.hpp"
+
+using Catch::Matchers::Contains;
+using we::test::lines;
+using we::test::run_process;
+using namespace we;
+using namespace we::scenes::test;
+
+namespace {
+const std::string sim = WE_SIM_EXE;
+constexpr int kW = 64, kH = 48;  // fx = fy = 32: a 90-degree field of view
+
+// A textured plane tilted away from the camera at 2 to 2.9 m, seen from the origin along world +y,
+// its intrinsics written in `convention` (OpenCV's centre of the image, (31.5, 23.5), by default);
+// `hole`: a 12 x 12 block of red pixels with no depth measured, in the middle.
+void write_frame(const TempDir& dir, const std::string& convention = "", bool hole = false) {
+  std::vector<unsigned char> rgb(kW * kH * 3);
+  std::vector<std::uint16_t> depth(kW * kH);
+  for (int j = 0; j < kH; ++j)
+    for (int i = 0; i < kW; ++i) {
+      const std::size_t p = std::size_t(j) * kW + i;
+      const bool unmeasured = hole && std::abs(i - 32) < 6 && std::abs(j - 24) < 6;
+      rgb[3 * p] = unmeasured ? 255 : static_cast<unsigned char>(30 + 25 * std::sin(0.7 * i));
+      rgb[3 * p + 1] = unmeasured ? 0 : static_cast<unsigned char>(140 + 70 * std::sin(0.9 * i + 0.5 * j));
+      rgb[3 * p + 2] = unmeasured ? 0 : static_cast<unsigned char>(130 + 80 * std::cos(0.6 * j + 0.3 * i));
+      depth[p] = unmeasured ? 0 : static_cast<std::uint16_t>(2000 + 10 * i + 5 * j);
+    }
+  stbi_write_png(dir.file("color.png").c_str(), kW, kH, 3, rgb.data(), kW * 3);
+  write_png16(dir.file("depth.png"), kW, kH, depth);
+  std::ofstream(dir.file("frame.yaml")) << "color: color.png\ndepth: depth.png\n"
+                                           "intrinsics: {fx: 32, fy: 32, cx: 31.5, cy: 23.5}\n"
+                                        << convention << "pose: [[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]]\n";
+  std::ofstream(dir.file("scene.yaml")) << "name: kinect\nimages:\n  - {name: k, file: frame.yaml}\n";
+}
+
+// `render --no-truth` of the frame's scene from a camera at (x, 0, 0) looking along +y, at the
+// frame's size and field of view: the rendered image, read back from render.exr.
+ibrw::Image render(const TempDir& dir, double x, const std::string& args = "") {
+  const std::string out = dir.file("render");
+  const auto r = run_process(sim + " render --no-truth --set scene.name=" + dir.file("scene.yaml") +
+                             fmt::format(" --set output.resolution={}x{} --set output.fov=90 --eye {},0,0 --target {},1,0",
+                                         kW, kH, x, x) +
+                             args + " -o " + out);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  Imf::RgbaInputFile file((out + "/render.exr").c_str());
+  Imf::Array2D<Imf::Rgba> px(kH, kW);
+  file.setFrameBuffer(&px[0][0], 1, kW);
+  file.readPixels(0, kH - 1);
+  ibrw::Image img(kW, kH);
+  for (int j = 0; j < kH; ++j)
+    for (int i = 0; i < kW; ++i) img.at(i, j) = {float(px[j][i].r), float(px[j][i].g), float(px[j][i].b)};
+  return img;
+}
+}  // namespace
+
+TEST_CASE("rgbd cli: a frame in OpenCV's convention warps at its own camera to its own colour image", "[scenes][rgbd][cli]") {
+  TempDir dir;
+  for (const std::string convention : {"", "convention: opencv\n"}) {
+    write_frame(dir, convention);
+    const double p = ibrw::psnr(render(dir, 0), scenes::read_rgbd_frame(dir.file("frame.yaml")).color);
+    INFO(convention << "PSNR " << p << " dB");
+    CHECK(p >= 45);
+  }
+  // The same numbers read as ours put the principal point half a pixel off: the warp resamples.
+  write_frame(dir, "convention: pixel_corner\n");
+  const double off = ibrw::psnr(render(dir, 0), scenes::read_rgbd_frame(dir.file("frame.yaml")).color);
+  INFO("PSNR " << off << " dB");
+  CHECK(off < 40);
+  write_frame(dir, "convention: centres\n");
+  const auto r = run_process(sim + " render --no-truth --set scene.name=" + dir.file("scene.yaml") + " --eye 0,0,0 --target 0,1,0");
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Contains(dir.file("frame.yaml") + ":4: convention: 'centres' is not a camera convention"));
+}
