@@ -317,8 +317,9 @@ std::vector<float> tile_depth_ranges(const ibrw::DepthImage& image, int tile) {
       float lo = std::numeric_limits<float>::infinity(), hi = 0;
       for (int j = ty * tile; j < std::min(h, (ty + 1) * tile); ++j)
         for (int i = tx * tile; i < std::min(w, (tx + 1) * tile); ++i) lo = std::min(lo, image.z(i, j)), hi = std::max(hi, image.z(i, j));
+      // std::min and std::max pass over NaN (no sample); a tile of no samples reads as sky.
       r.push_back(lo);
-      r.push_back(hi);
+      r.push_back(std::max(lo, hi));
     }
   return r;
 }
@@ -559,13 +560,14 @@ PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
       const float z = out.z(i, j);
       const glm::vec3& c = out.color.at(i, j);
       const int x = x0 + i, y = y0 + j;
-      if (std::isnan(z) || z < 0)
-        throw SceneError(fail(path_, fmt::format("bad depth {} at pixel ({}, {}); expected a depth >= 0 or +inf (sky)",
+      if (z < 0)
+        throw SceneError(fail(path_, fmt::format("bad depth {} at pixel ({}, {}); expected a depth >= 0, +inf (sky) "
+                                                 "or NaN (no sample)",
                                                  z, x, y)));
       if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b))
         throw SceneError(fail(path_, fmt::format("bad colour ({}, {}, {}) at pixel ({}, {}); expected finite R, G, B",
                                                  c.r, c.g, c.b, x, y)));
-      if (nx == 0) continue;
+      if (nx == 0 || std::isnan(z)) continue;  // no sample: in no range
       const std::size_t k = 2 * (static_cast<std::size_t>(y / range_tile_) * nx + x / range_tile_);
       if (!(z >= ranges_[k] && z <= ranges_[k + 1]))
         throw SceneError(fail(path_, fmt::format("depth {} at pixel ({}, {}) is outside its tile's range ({}, {}) in "

@@ -29,8 +29,9 @@ void write_depth_image(const std::string& path, const ibrw::DepthImage& image);
 void write_color_image(const std::string& path, const ibrw::Camera& camera, const ibrw::Image& image);
 
 // Reads and validates a depth image: a regular file, R, G, B and Z present, all full resolution, a
-// camera whose size matches the data window, no NaN or negative depth, no NaN or infinite colour,
-// header depth ranges that hold the pixels, some depth past the hither plane, the file complete.
+// camera whose size matches the data window, no negative depth (NaN is no sample: an unmeasured
+// pixel), no NaN or infinite colour, header depth ranges that hold the pixels' depths, some depth
+// past the hither plane, the file complete.
 // Throws SceneError naming the file and what is wrong.
 ibrw::DepthImage read_depth_image(const std::string& path);
 
@@ -67,11 +68,11 @@ class DepthImageReader {
 
   // The side of the tiles whose depth ranges are known without reading pixels (kRangeTile).
   int range_tile() const { return range_tile_; }
-  // (min, max) depth of tile (tx, ty) of range_tile() pixels (+inf for sky).
+  // (min, max) depth of tile (tx, ty) of range_tile() pixels (+inf for sky and for a tile of no samples).
   glm::vec2 depth_range(int tx, int ty) const;
 
-  // The window clipped to the image, validated: a NaN or negative depth, a NaN or infinite colour,
-  // or a depth outside its tile's header range is a SceneError.
+  // The window clipped to the image, validated: a negative depth, a NaN or infinite colour, or a
+  // depth outside its tile's header range is a SceneError.
   PixelWindow read(int x0, int y0, int width, int height) const;
 
  private:

@@ -491,7 +491,9 @@ ibrw::DepthImage read_rgbd_frame(const std::string& path) {
   for (std::size_t p = 0; p < img.depth.size(); ++p) {
     for (int c = 0; c < 3; ++c) img.color.rgb[p][c] = srgb_decode(color.get()[3 * p + c] / 255.0f);
     const stbi_us z = depth.get()[p];
-    img.depth[p] = z == 0 ? std::numeric_limits<float>::infinity() : static_cast<float>(z / f.depth_scale);
+    // 0: not measured (a sensor's shadow, glass, out of range), a hole; +inf (sky) would keep its
+    // colour at infinity, where it stays put as the camera moves.
+    img.depth[p] = z == 0 ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(z / f.depth_scale);
   }
   round_to_half(img.color);
   check_depths_reach_hither(path, img.depth);

@@ -38,7 +38,7 @@ SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const Mes
 // Reads an RGB-D frame description (YAML or JSON) and the images it names. Its intrinsics are
 // OpenCV's (pixel centres at integers) unless `convention: pixel_corner` (ours, centres at i + 0.5):
 // OpenCV's principal point is moved by half a pixel into ours. Depth 0 (no measurement) becomes
-// +inf (no sample). Throws SceneError naming the file (and line, key).
+// NaN: no sample (disparity_of). Throws SceneError naming the file (and line, key).
 ibrw::DepthImage read_rgbd_frame(const std::string& path);
 // Only its camera (reads the description, not the images).
 ibrw::Camera read_rgbd_camera(const std::string& path);

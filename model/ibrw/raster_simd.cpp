@@ -247,7 +247,7 @@ void WarpTile(WarpArrays& a) {
   const int N = int(hn::Lanes(dd));
   const std::size_t s = std::size_t(a.stride);
   double *axx = a.ax, *axy = a.ax + s + 16, *axz = a.ax + 2 * (s + 16);
-  const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0), inf = hn::Set(dd, HUGE_VAL);
+  const VD zero = hn::Zero(dd), one = hn::Set(dd, 1.0);
   const VD bx = hn::Set(dd, a.b[0]), by = hn::Set(dd, a.b[1]), bz = hn::Set(dd, a.b[2]), hither = hn::Set(dd, a.hither);
   const VD far = hn::Set(dd, double(1 << 24));
   const auto f255 = hn::Set(df, 255.0f), fhalf = hn::Set(df, 0.5f), f8192 = hn::Set(df, 8192.0f);
@@ -292,7 +292,7 @@ void WarpTile(WarpArrays& a) {
         cp = cbuf;
       }
       const VD z = hn::PromoteTo(dd, hn::LoadU(df, zp));
-      const VD d = hn::IfThenElseZero(hn::And(hn::Gt(z, zero), hn::Lt(z, inf)), hn::Div(one, z));
+      const VD d = hn::IfThenZeroElse(hn::Le(z, zero), hn::Div(one, z));  // disparity_of: 1 / inf = 0, NaN stays
       const VD h_x = hn::Add(hn::LoadU(dd, axx + i), hn::Mul(d, bx));
       const VD h_y = hn::Add(hn::LoadU(dd, axy + i), hn::Mul(d, by));
       const VD h_z = hn::Add(hn::LoadU(dd, axz + i), hn::Mul(d, bz));

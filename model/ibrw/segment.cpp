@@ -2,6 +2,7 @@
 #include "model/ibrw/segment.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "model/ibrw/warp.hpp"
 
@@ -19,7 +20,10 @@ std::vector<TileSegment> segment_tile(const DepthImage& ref, const TileCoord& ti
   std::vector<Sample> s;
   s.reserve(std::size_t(ni) * nj);
   for (int b = 0; b < nj; ++b)
-    for (int a = 0; a < ni; ++a) s.push_back({disparity_of(ref.z(tile.i0 + a, tile.j0 + b)), b * tile.size + a});
+    for (int a = 0; a < ni; ++a)
+      if (const double d = disparity_of(ref.z(tile.i0 + a, tile.j0 + b)); !std::isnan(d))  // absent: in no segment
+        s.push_back({d, b * tile.size + a});
+  if (s.empty()) return out;
   // Nearest first (larger disparity); ties by index keep it deterministic.
   std::sort(s.begin(), s.end(), [](const Sample& x, const Sample& y) { return x.d != y.d ? x.d > y.d : x.index < y.index; });
   std::vector<std::size_t> starts{0};  // group k is s[starts[k] .. starts[k + 1])

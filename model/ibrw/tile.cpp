@@ -2,6 +2,7 @@
 #include "model/ibrw/tile.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "model/ibrw/warp.hpp"
@@ -35,6 +36,7 @@ TileFrustum tile_frustum(const DepthImage& ref, const TileCoord& tile, const Ker
       if (mask && !mask[b * tile.size + a]) continue;
       const int i = tile.i0 + a, j = tile.j0 + b;
       const double d00 = disp(i, j);
+      if (std::isnan(d00)) continue;  // absent: draws nothing
       take(i, j, d00);
       const bool right = i + 1 < w, down = j + 1 < h;
       // The same three primitives the rasterizer may draw from this sample: its right edge, its

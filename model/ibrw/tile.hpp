@@ -10,6 +10,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "model/ibrw/image.hpp"
@@ -23,15 +24,16 @@ struct TileCoord {
   int size = 16;
 };
 
-// Disparities close enough to be the same surface (both sky counts as close).
+// Disparities close enough to be the same surface (both sky counts as close; an absent sample,
+// NaN, is close to nothing).
 inline bool disparities_connect(double d0, double d1, double max_step) {
   const double lo = d0 < d1 ? d0 : d1, hi = d0 < d1 ? d1 : d0;
   return hi - lo <= max_step * hi;
 }
 inline bool disparities_connect(double d0, double d1, double d2, double d3, double max_step) {
-  const double lo = std::min(std::min(d0, d1), std::min(d2, d3));  // never NaN: see disparity_of
+  const double lo = std::min(std::min(d0, d1), std::min(d2, d3));  // std::min drops a NaN operand
   const double hi = std::max(std::max(d0, d1), std::max(d2, d3));
-  return hi - lo <= max_step * hi;
+  return hi - lo <= max_step * hi && !std::isnan(d0 + d1 + d2 + d3);
 }
 
 // Everything a tile (or one segment of it) can write lies in this frustum: reference positions in

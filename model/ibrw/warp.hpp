@@ -16,8 +16,10 @@
 
 namespace we::ibrw {
 
-// Generalized disparity of a view-axis depth: 0 for sky (+inf) and for anything not in front.
-inline double disparity_of(float z) { return (z > 0 && std::isfinite(z)) ? 1.0 / static_cast<double>(z) : 0.0; }
+// Generalized disparity of a view-axis depth: 0 for sky (+inf) and for anything not in front; NaN
+// for NaN, a sample with no depth (an unmeasured range-finder pixel): its warp fails the hither
+// test, so it is absent, never sky.
+inline double disparity_of(float z) { return !(z <= 0) ? 1.0 / static_cast<double>(z) : 0.0; }
 
 struct WarpTransform {
   glm::dmat3 A{1.0};

@@ -2,6 +2,7 @@
 // tile's and still hold everything each segment writes.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -140,4 +141,26 @@ TEST_CASE("ibrw segment: random two-depth tiles, segment boxes conservative, the
   CHECK(total_violations == 0);
   CHECK(outside == 0);  // a segment's box never exceeds its tile's
   CHECK(double(shrunk) > 0.9 * double(trials));
+}
+
+// A sample with no depth (NaN: an unmeasured range-finder pixel) is absent, not sky: in no segment,
+// outside the tile's frustum, never warped; a tile of nothing but such samples has none of them.
+TEST_CASE("ibrw segment: samples without depth are in no segment, frustum or warp", "[ibrw][segment]") {
+  DepthImage im = wall(32, 3.f);
+  for (int j = 0; j < 16; ++j)
+    for (int i = 8; i < 16; ++i) im.depth[std::size_t(j) * 32 + i] = std::nanf("");  // the tile's right half
+  const KernelParams p;
+  const TileCoord tile{0, 0, 16};
+  const auto segs = segment_tile(im, tile, p);
+  REQUIRE(segs.size() == 1);
+  CHECK(segs[0].samples == 128);
+  const TileFrustum f = tile_frustum(im, tile, p);
+  CHECK(f.u1 == 7.5);  // the left half's last column: the absent half and the next tile's apron are not in it
+  CHECK(f.d_min == Approx(1 / 3.0));
+  TileRasterizer r(p);
+  CHECK(r.warp(im, tile, WarpTransform::between(im.camera, im.camera, p.supersampling)).samples == 128);
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) im.depth[std::size_t(j) * 32 + i] = std::nanf("");
+  CHECK(segment_tile(im, tile, p).empty());
+  CHECK(tile_frustum(im, tile, p).empty());
 }

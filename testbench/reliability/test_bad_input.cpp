@@ -105,10 +105,6 @@ TEST_CASE("bad input: EXR depth images are refused naming the file and the defec
     write_exr_channels(exr, {{"R", H}, {"G", H}, {"B", H}, {"Z", F, 2}});
     refused("channel Z is subsampled 2x2");
   }
-  SECTION("a NaN depth") {
-    write_exr_with_depth(exr, std::numeric_limits<float>::quiet_NaN());
-    refused("bad depth nan at pixel (3, 4)");
-  }
   SECTION("a negative depth (in the header's range of its tile, which is checked first)") {
     write_exr_with_depth(exr, -1.0f);
     refused("header attribute weTileDepthRange: tile (0, 0) has depth range (-1, 2)");

@@ -51,7 +51,7 @@ TEST_CASE("fuzz regressions: the bad EXRs of the bad-input test end in the EXR r
   write_exr_channels(exr(), {{"R", H}, {"G", H}, {"B", H}, {"Z", U}});
   write_exr_channels(exr(), {{"R", U}, {"G", H}, {"B", H}, {"Z", F}});
   write_exr_channels(exr(), {{"R", H}, {"G", H}, {"B", H}, {"Z", F, 2}});
-  we::test::write_exr_with_depth(exr(), std::numeric_limits<float>::quiet_NaN());
+  we::test::write_exr_with_depth(exr(), std::numeric_limits<float>::quiet_NaN());  // read since: no sample
   we::test::write_exr_with_depth(exr(), -1.0f);
   we::test::write_exr_declaring_size(exr(), 60000, 60000, 64 * 1024);
   we::test::write_exr_declaring_size(exr(), 60000, 60000);

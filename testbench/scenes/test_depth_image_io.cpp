@@ -174,10 +174,6 @@ TEST_CASE("scenes: bad depth images are one-line errors naming the file", "[scen
     write_exr(dir.file("nocam.exr"), {true, false});
     fails_with("nocam.exr", "no camera");
   }
-  SECTION("NaN depth") {
-    write_exr(dir.file("nan.exr"), {true, true, false, std::nanf("")});
-    fails_with("nan.exr", "bad depth nan at pixel (5, 0)");
-  }
   SECTION("negative depth") {
     write_exr(dir.file("neg.exr"), {true, true, false, -1.5f});
     fails_with("neg.exr", "bad depth -1.5 at pixel (5, 0)");
@@ -268,11 +264,31 @@ TEST_CASE("scenes: windows of a depth image read only what they need, equal to t
 TEST_CASE("scenes: a bad depth is found in the window that holds it", "[scenes][exr][tiles]") {
   scenes::test::TempDir dir;
   auto img = sample_image(70, 45);
-  img.depth[5] = std::nanf("");  // pixel (5, 0)
+  img.color.rgb[5].g = std::nanf("");  // pixel (5, 0)
   scenes::write_depth_image(dir.file("nan.exr"), img);
   const scenes::DepthImageReader r(dir.file("nan.exr"));  // the header is fine
   CHECK(r.read(0, 2, 8, 6).depth.size() == 48);
-  REQUIRE_THROWS_WITH(r.read(4, 0, 4, 4), dir.file("nan.exr") + ": bad depth nan at pixel (5, 0); expected a depth >= 0 or +inf (sky)");
+  REQUIRE_THROWS_WITH(r.read(4, 0, 4, 4), Catch::Matchers::StartsWith(dir.file("nan.exr") + ": bad colour (") &&
+                                              Catch::Matchers::EndsWith(") at pixel (5, 0); expected finite R, G, B"));
+}
+
+// NaN depth is a sample with no depth (an RGB-D frame's unmeasured pixel): it is written and read
+// back as it is, outside every tile's range; a tile of nothing else has sky's range, (+inf, +inf).
+TEST_CASE("scenes: depths that are not there (NaN) read back, in no tile's range", "[scenes][exr]") {
+  scenes::test::TempDir dir;
+  auto img = sample_image(40, 20);
+  for (int j = 0; j < 16; ++j)
+    for (int i = 0; i < 16; ++i) img.depth[std::size_t(j) * 40 + i] = std::nanf("");  // tile (0, 0)
+  img.depth[std::size_t(3) * 40 + 20] = std::nanf("");  // one pixel of tile (1, 0)
+  scenes::write_depth_image(dir.file("holes.exr"), img);
+  const auto back = scenes::read_depth_image(dir.file("holes.exr"));
+  CHECK(std::memcmp(back.depth.data(), img.depth.data(), img.depth.size() * sizeof(float)) == 0);
+  const scenes::DepthImageReader r(dir.file("holes.exr"));
+  CHECK(std::isinf(r.depth_range(0, 0).x));
+  CHECK(std::isinf(r.depth_range(0, 0).y));
+  const auto whole = scenes::tile_depth_ranges(img, 16);
+  CHECK(r.depth_range(1, 0) == glm::vec2(whole[2], whole[3]));
+  CHECK(std::isfinite(whole[2]));
 }
 
 TEST_CASE("scenes: a rendered frame is written with its camera and no Z", "[scenes][exr]") {

@@ -116,7 +116,7 @@ TEST_CASE("scenes: an RGB-D frame becomes a reference image with its camera", "[
   const auto img = scenes::read_rgbd_frame(dir.file("frame.yaml"));
   REQUIRE(img.width() == 32);
   REQUIRE(img.height() == 24);
-  CHECK(std::isinf(img.z(0, 0)));  // depth 0: no measurement
+  CHECK(std::isnan(img.z(0, 0)));  // depth 0: no measurement, no sample
   CHECK(img.z(3, 5) == 2.5f);
   CHECK(img.z(20, 5) == 4.0f);
   CHECK(img.color.at(1, 0).y == Approx(scenes::srgb_decode(200 / 255.0f)).epsilon(1e-3));

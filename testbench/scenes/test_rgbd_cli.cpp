@@ -43,20 +43,17 @@ void write_frame(const TempDir& dir, const std::string& convention = "", bool ho
   std::ofstream(dir.file("frame.yaml")) << "color: color.png\ndepth: depth.png\n"
                                            "intrinsics: {fx: 32, fy: 32, cx: 31.5, cy: 23.5}\n"
                                         << convention << "pose: [[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]]\n";
-  std::ofstream(dir.file("scene.yaml")) << "name: kinect\nimages:\n  - {name: k, file: frame.yaml}\n";
+  std::ofstream(dir.file("scene.yaml")) << "name: kinect\nimages:\n  - {name: k, file: frame.yaml}\n"
+                                           "paths:\n  - name: typ\n    keyframes:\n"
+                                           "      - {t: 0 s, eye: [0.3, 0, 0], target: [0.3, 1, 0]}\n"
+                                           "      - {t: 1 s, eye: [0.3, 0, 0], target: [0.3, 1, 0]}\n";
 }
 
-// `render --no-truth` of the frame's scene from a camera at (x, 0, 0) looking along +y, at the
-// frame's size and field of view: the rendered image, read back from render.exr.
-ibrw::Image render(const TempDir& dir, double x, const std::string& args = "") {
-  const std::string out = dir.file("render");
-  const auto r = run_process(sim + " render --no-truth --set scene.name=" + dir.file("scene.yaml") +
-                             fmt::format(" --set output.resolution={}x{} --set output.fov=90 --eye {},0,0 --target {},1,0",
-                                         kW, kH, x, x) +
-                             args + " -o " + out);
-  INFO(r.err);
-  REQUIRE(r.exit_code == 0);
-  Imf::RgbaInputFile file((out + "/render.exr").c_str());
+const std::string kOutput = fmt::format(" --set output.resolution={}x{} --set output.fov=90", kW, kH);
+
+// A frame's colour, from the EXR render and run write.
+ibrw::Image read_frame(const std::string& exr) {
+  Imf::RgbaInputFile file(exr.c_str());
   Imf::Array2D<Imf::Rgba> px(kH, kW);
   file.setFrameBuffer(&px[0][0], 1, kW);
   file.readPixels(0, kH - 1);
@@ -64,6 +61,17 @@ ibrw::Image render(const TempDir& dir, double x, const std::string& args = "") {
   for (int j = 0; j < kH; ++j)
     for (int i = 0; i < kW; ++i) img.at(i, j) = {float(px[j][i].r), float(px[j][i].g), float(px[j][i].b)};
   return img;
+}
+
+// `render --no-truth` of the frame's scene from a camera at (x, 0, 0) looking along +y, at the
+// frame's size and field of view: the rendered image, read back from render.exr.
+ibrw::Image render(const TempDir& dir, double x, const std::string& args = "") {
+  const std::string out = dir.file("render");
+  const auto r = run_process(sim + " render --no-truth --set scene.name=" + dir.file("scene.yaml") + kOutput +
+                             fmt::format(" --eye {},0,0 --target {},1,0", x, x) + args + " -o " + out);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  return read_frame(out + "/render.exr");
 }
 }  // namespace
 
@@ -85,4 +93,35 @@ TEST_CASE("rgbd cli: a frame in OpenCV's convention warps at its own camera to i
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
   CHECK_THAT(r.err, Contains(dir.file("frame.yaml") + ":4: convention: 'centres' is not a camera convention"));
+}
+
+// Unmeasured depth is a hole: from a camera moved 0.3 m sideways (the plane's samples move about 4
+// pixels, sky would not move at all), no pixel shows the unmeasured block's red, whole tiles or
+// segments, golden renderer or engine (the host's tile boxes and bins). Taken as sky (+inf), as it
+// was, 93 of the block's 121 pixels stayed red (all 121 at the identity).
+TEST_CASE("rgbd cli: depth 0 drops the sample: no ghost of its colour from a moved camera", "[scenes][rgbd][cli]") {
+  TempDir dir;
+  write_frame(dir, "", true);
+  const auto red = [](const ibrw::Image& img) {
+    std::size_t n = 0;
+    for (const glm::vec3& c : img.rgb) n += c.r > 0.5f && c.g < 0.1f && c.b < 0.1f;
+    return n;
+  };
+  CHECK(red(render(dir, 0)) == 0);  // the identity: the hole is filled from the plane around it
+  for (const char* mode : {"vfc", "vfcts"}) {
+    const ibrw::Image img = render(dir, 0.3, std::string(" --set host.mode=") + mode);
+    INFO(mode);
+    CHECK(red(img) == 0);
+    CHECK(img.at(60, 24).g > 0.1f);  // the plane is there
+  }
+  // The engine's first frame of the path (0.3 m aside); then from the frame written out as an EXR
+  // (scene generate -o), which keeps its holes as NaN and gives the host tile records.
+  REQUIRE(run_process(sim + " scene generate " + dir.file("scene.yaml") + " --all -o " + dir.file("exr")).exit_code == 0);
+  for (const char* scene : {"scene.yaml", "exr"}) {
+    const auto r = run_process(sim + " run --no-truth --set sim.frames=1 --set sim.trace=false --set host.mode=vfcts" +
+                               " --set scene.name=" + dir.file(scene) + kOutput + " -o " + dir.file("run"));
+    INFO(scene << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(red(read_frame(dir.file("run/frames/0000.exr"))) == 0);
+  }
 }
