@@ -116,7 +116,7 @@ Imf::FrameBuffer rgbz_frame_buffer(glm::vec3* rgb, float* z, std::ptrdiff_t orig
   fb.insert("R", Imf::Slice(Imf::FLOAT, c, px, px * stride));
   fb.insert("G", Imf::Slice(Imf::FLOAT, c + sizeof(float), px, px * stride));
   fb.insert("B", Imf::Slice(Imf::FLOAT, c + 2 * sizeof(float), px, px * stride));
-  fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z - origin), sizeof(float), sizeof(float) * stride));
+  if (z) fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z - origin), sizeof(float), sizeof(float) * stride));
   return fb;
 }
 
@@ -392,6 +392,23 @@ void write_color_image(const std::string& path, const ibrw::Camera& camera, cons
 }
 
 ibrw::Camera read_depth_image_camera(const std::string& path) { return DepthImageReader(path).camera(); }
+
+ibrw::Image read_color_image(const std::string& path) {
+  require_regular_file(path);
+  use_all_cores();
+  return with_exr_errors(path, [&] {
+    check_header(path);
+    Imf::InputFile in(path.c_str());
+    for (const char* c : {"R", "G", "B"})
+      if (!in.header().channels().findChannel(c))
+        throw SceneError(fail(path, fmt::format("missing channel {}; expected R, G, B (colour)", c)));
+    const auto& dw = in.header().dataWindow();
+    ibrw::Image img(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1);
+    in.setFrameBuffer(rgbz_frame_buffer(img.rgb.data(), nullptr, std::ptrdiff_t(dw.min.y) * img.width + dw.min.x, img.width));
+    in.readPixels(dw.min.y, dw.max.y);
+    return img;
+  });
+}
 
 ibrw::DepthImage read_depth_image(const std::string& path) {
   const DepthImageReader reader(path);

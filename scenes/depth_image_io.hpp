@@ -35,6 +35,10 @@ void write_color_image(const std::string& path, const ibrw::Camera& camera, cons
 // Throws SceneError naming the file and what is wrong.
 ibrw::DepthImage read_depth_image(const std::string& path);
 
+// The colour of an EXR (R, G, B in linear light; no Z or camera needed): a rendered frame, or a
+// photograph to compare one with. Throws SceneError naming the file.
+ibrw::Image read_color_image(const std::string& path);
+
 // Only the camera of a depth image (reads the header, not the pixels). Throws SceneError.
 ibrw::Camera read_depth_image_camera(const std::string& path);
 

@@ -500,4 +500,16 @@ ibrw::DepthImage read_rgbd_frame(const std::string& path) {
   return img;
 }
 
+ibrw::Image read_photo(const std::string& path) {
+  if (extension(path) == ".exr") return read_color_image(path);
+  require_regular_file(path);
+  int w = 0, h = 0, n = 0;
+  const std::unique_ptr<stbi_uc, void (*)(void*)> px(stbi_load(path.c_str(), &w, &h, &n, 3), stbi_image_free);
+  if (!px) throw SceneError(fmt::format("{}: cannot read: {}; expected a PNG, JPEG or EXR image", path, stbi_failure_reason()));
+  ibrw::Image img(w, h);
+  for (std::size_t p = 0; p < img.rgb.size(); ++p)
+    for (int c = 0; c < 3; ++c) img.rgb[p][c] = srgb_decode(px.get()[3 * p + c] / 255.0f);
+  return img;
+}
+
 }  // namespace we::scenes

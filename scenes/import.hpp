@@ -43,6 +43,10 @@ ibrw::DepthImage read_rgbd_frame(const std::string& path);
 // Only its camera (reads the description, not the images).
 ibrw::Camera read_rgbd_camera(const std::string& path);
 
+// A photograph of a view, to judge a rendered frame by: PNG or JPEG (sRGB, decoded to linear
+// light) or EXR (linear R, G, B). Throws SceneError naming the file.
+ibrw::Image read_photo(const std::string& path);
+
 // Whether a file name is an RGB-D frame description (.yaml, .yml, .json) rather than an EXR.
 bool is_rgbd_frame(const std::string& path);
 bool is_mesh_file(const std::string& path);

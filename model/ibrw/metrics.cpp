@@ -10,9 +10,9 @@ namespace we::ibrw {
 
 namespace {
 
-void check_same_size(const Image& a, const Image& b) {
-  if (a.width != b.width || a.height != b.height || a.rgb.empty())
-    throw std::invalid_argument("image metrics: images must be non-empty and the same size");
+void check_same_size(const Image& a, const Image& b, const std::vector<std::uint8_t>* skip) {
+  if (a.width != b.width || a.height != b.height || a.rgb.empty() || (skip && skip->size() != a.rgb.size()))
+    throw std::invalid_argument("image metrics: images (and the mask) must be non-empty and the same size");
 }
 
 std::vector<double> luma(const Image& im) {
@@ -26,20 +26,25 @@ std::vector<double> luma(const Image& im) {
 
 }  // namespace
 
-double psnr(const Image& a, const Image& b) {
-  check_same_size(a, b);
+double psnr(const Image& a, const Image& b, const std::vector<std::uint8_t>* skip) {
+  check_same_size(a, b, skip);
   double se = 0;
+  std::size_t n = 0;
   for (std::size_t k = 0; k < a.rgb.size(); ++k) {
+    if (skip && (*skip)[k]) continue;
     const glm::dvec3 d = glm::dvec3(glm::clamp(a.rgb[k], glm::vec3(0.f), glm::vec3(1.f))) -
                          glm::dvec3(glm::clamp(b.rgb[k], glm::vec3(0.f), glm::vec3(1.f)));
     se += glm::dot(d, d);
+    ++n;
   }
-  const double mse = se / (3.0 * double(a.rgb.size()));
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  const double mse = se / (3.0 * double(n));
   return mse == 0 ? std::numeric_limits<double>::infinity() : 10.0 * std::log10(1.0 / mse);
 }
 
-double ssim(const Image& a, const Image& b) {
-  check_same_size(a, b);
+double ssim(const Image& a, const Image& b, const std::vector<std::uint8_t>* skip) {
+  check_same_size(a, b, skip);
+  const auto skipped = [&](int i, int j) { return skip && (*skip)[std::size_t(j) * a.width + i]; };
   const std::vector<double> x = luma(a), y = luma(b);
   const int w = a.width, h = a.height;
   constexpr double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
@@ -63,15 +68,18 @@ double ssim(const Image& a, const Image& b) {
   };
   constexpr int kWin = 11;
   if (w < kWin || h < kWin) {
+    if (skipped(w / 2, h / 2)) return std::numeric_limits<double>::quiet_NaN();
     const std::vector<double> ones(std::size_t(std::max(w, h)), 1.0);
     return ssim_of(0, 0, w, h, ones.data(), ones.data());
   }
   double g[kWin];
   for (int k = 0; k < kWin; ++k) g[k] = std::exp(-0.5 * (k - 5) * (k - 5) / (1.5 * 1.5));
   double total = 0;
+  std::size_t n = 0;
   for (int j = 0; j + kWin <= h; ++j)
-    for (int i = 0; i + kWin <= w; ++i) total += ssim_of(i, j, kWin, kWin, g, g);
-  return total / (double(w - kWin + 1) * double(h - kWin + 1));
+    for (int i = 0; i + kWin <= w; ++i)
+      if (!skipped(i + kWin / 2, j + kWin / 2)) total += ssim_of(i, j, kWin, kWin, g, g), ++n;
+  return n == 0 ? std::numeric_limits<double>::quiet_NaN() : total / double(n);
 }
 
 double hole_fraction(const std::vector<std::uint8_t>& holes) {

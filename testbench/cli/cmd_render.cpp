@@ -1,6 +1,6 @@
 // `warpengine-sim render`: one frame by the golden renderer, the kernels without the architecture,
 // from the reference images of the camera's cell; written as EXR and PNG and measured against the
-// ray-cast ground truth (with --no-truth, an image-only scene's frame, unmeasured).
+// ray-cast ground truth (with --truth, against a photograph of the view; with --no-truth, unmeasured).
 #include <chrono>
 #include <memory>
 
@@ -9,7 +9,9 @@
 #include "host/host_model.hpp"
 #include "model/ibrw/metrics.hpp"
 #include "model/ibrw/render.hpp"
+#include "model/config/quoting.hpp"
 #include "scenes/depth_image_io.hpp"
+#include "scenes/import.hpp"
 #include "scenes/scene.hpp"
 #include "testbench/cli/app.hpp"
 #include "testbench/cli/run_folder.hpp"
@@ -19,7 +21,7 @@ namespace we::cli {
 void add_render_command(CLI::App& app, int argc, char** argv) {
   struct Options {
     ConfigOptions config;
-    std::string scene, path, out = "runs/render";
+    std::string scene, path, truth, out = "runs/render";
     int frame = 0;
     std::vector<double> eye, target;
     bool no_truth = false;
@@ -34,8 +36,11 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
   auto* eye = cmd->add_option("--eye", opts->eye, "a camera given directly: its centre X,Y,Z")->delimiter(',')->expected(3);
   cmd->add_option("--target", opts->target, "... and the point it looks at X,Y,Z")->delimiter(',')->expected(3)->needs(eye);
   eye->needs("--target");
-  cmd->add_flag("--no-truth", opts->no_truth, "no ground truth (an image-only scene): write the frame, print what it "
-                                             "can without PSNR and SSIM");
+  auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth, "no ground truth (an image-only scene): write the "
+                                                              "frame, print what it can without PSNR and SSIM");
+  cmd->add_option("--truth", opts->truth, "compare with this image of the view (PNG, JPEG or EXR; a photograph) instead "
+                                          "of the ray-cast truth: PSNR and SSIM over all pixels and over those covered")
+      ->excludes(no_truth);
   cmd->add_option("-o,--out", opts->out, "output folder (render.exr, render.png, truth.png, config.yaml, manifest.json)")
       ->capture_default_str();
   cmd->callback([opts, argc, argv] {
@@ -46,7 +51,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     if (!opts->path.empty()) co.sets.insert(co.sets.begin(), "scene.path=" + opts->path);
     const config::Config cfg = co.resolve();
     const scenes::Scene scene = open_scene(cfg);
-    if (!opts->no_truth) require_ground_truth(scene, cfg);
+    if (!opts->no_truth && opts->truth.empty()) require_ground_truth(scene, cfg);
     ibrw::Camera camera;
     if (!opts->eye.empty()) {
       const auto res = cfg.resolution("output.resolution");
@@ -78,7 +83,18 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     scenes::write_color_image(folder.path("render.exr").string(), camera, r.image);
     scenes::write_png(folder.path("render.png").string(), r.image);
     std::string quality = fmt::format("holes {:.4f} of the pixels", r.stats.hole_fraction);
-    if (!opts->no_truth) {
+    if (!opts->truth.empty()) {
+      const ibrw::Image photo = scenes::read_photo(opts->truth);
+      if (photo.width != camera.width() || photo.height != camera.height())
+        throw std::invalid_argument(fmt::format("--truth {}: {}x{} pixels; expected the frame's {}x{}",
+                                                config::shown(opts->truth, config::kShownPath), photo.width,
+                                                photo.height, camera.width(), camera.height()));
+      quality = fmt::format("PSNR {:.2f} dB, SSIM {:.4f} against {}; over the {:.4f} of the pixels covered PSNR {:.2f} "
+                            "dB, SSIM {:.4f}",
+                            ibrw::psnr(r.image, photo), ibrw::ssim(r.image, photo),
+                            config::shown(opts->truth, config::kShownPath), 1 - r.stats.hole_fraction,
+                            ibrw::psnr(r.image, photo, &r.holes), ibrw::ssim(r.image, photo, &r.holes));
+    } else if (!opts->no_truth) {
       const int ss = static_cast<int>(cfg.integer("warpbuffer.supersampling"));
       const ibrw::DepthImage truth = scene.ground_truth(camera, ss);
       scenes::write_png(folder.path("truth.png").string(), truth.color);

@@ -70,3 +70,26 @@ TEST_CASE("ibrw metrics: hole fraction", "[ibrw][metrics]") {
   CHECK(hole_fraction({}) == 0);
   CHECK(hole_fraction({0, 1, 0, 1, 1, 0, 0, 0}) == Approx(3.0 / 8));
 }
+
+// Against a real photograph only the pixels the warp covered say how good the warp is: a mask
+// (the holes) leaves pixels out of PSNR, and windows centred on them out of SSIM.
+TEST_CASE("ibrw metrics: PSNR and SSIM leave out the masked pixels", "[ibrw][metrics]") {
+  Image a(40, 30), b(40, 30);
+  std::vector<std::uint8_t> holes(a.rgb.size(), 0);
+  for (std::size_t k = 0; k < a.rgb.size(); ++k) {
+    a.rgb[k] = glm::vec3(0.25f + 0.5f * float(k % 7) / 7);
+    const bool hole = k % 40 < 10;  // the left quarter: black in b, as an unfilled hole
+    b.rgb[k] = hole ? glm::vec3(0.f) : a.rgb[k] + glm::vec3(0.01f, -0.01f, 0.01f);
+    holes[k] = hole;
+  }
+  CHECK(psnr(a, b) < 20);
+  CHECK(psnr(a, b, &holes) == Approx(40.0).margin(1e-3));
+  CHECK(ssim(a, b) < ssim(a, b, &holes));
+  const std::vector<std::uint8_t> none(a.rgb.size(), 0), all(a.rgb.size(), 1);
+  CHECK(psnr(a, b, &none) == psnr(a, b));
+  CHECK(ssim(a, b, &none) == ssim(a, b));
+  CHECK(std::isnan(psnr(a, b, &all)));
+  CHECK(std::isnan(ssim(a, b, &all)));
+  const std::vector<std::uint8_t> short_mask(10, 0);
+  CHECK_THROWS(psnr(a, b, &short_mask));
+}

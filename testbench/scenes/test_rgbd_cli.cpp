@@ -125,3 +125,39 @@ TEST_CASE("rgbd cli: depth 0 drops the sample: no ghost of its colour from a mov
     CHECK(red(read_frame(dir.file("run/frames/0000.exr"))) == 0);
   }
 }
+
+// A photograph of the view as the truth (--truth): PSNR and SSIM over every pixel and over those
+// the warp covered. At the identity the unmeasured block is the frame's only hole: the hole filling
+// paints it with the plane where the photograph is red, so only the covered pixels match.
+TEST_CASE("rgbd cli: render --truth compares with a photograph, over all pixels and the covered", "[scenes][rgbd][cli]") {
+  TempDir dir;
+  write_frame(dir, "", true);
+  const std::string args = " render --set scene.name=" + dir.file("scene.yaml") + kOutput + " --eye 0,0,0 --target 0,1,0";
+  auto r = run_process(sim + args + " --truth " + dir.file("color.png") + " -o " + dir.file("t"));
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto number_after = [&](const std::string& what, std::size_t from = 0) {
+    const std::size_t at = r.out.find(what, from);
+    REQUIRE(at != std::string::npos);
+    return std::stod(r.out.substr(at + what.size()));
+  };
+  const double all = number_after("PSNR "), covered_fraction = number_after("over the ");
+  const double covered = number_after("PSNR ", r.out.find("covered"));
+  INFO(r.out);
+  CHECK(covered_fraction == Approx(1 - 121.0 / (kW * kH)).margin(1e-4));
+  CHECK(covered >= 45);
+  CHECK(all < 30);
+  CHECK_FALSE(std::filesystem::exists(dir.file("t/truth.png")));
+  // An EXR frame is a truth too: the same render against itself, rounded to half there.
+  r = run_process(sim + args + " --truth " + dir.file("t/render.exr") + " -o " + dir.file("t2"));
+  REQUIRE(r.exit_code == 0);
+  CHECK(number_after("PSNR ") > 80);
+  stbi_write_png(dir.file("small.png").c_str(), 2, 2, 3, std::vector<unsigned char>(12, 0).data(), 6);
+  r = run_process(sim + args + " --truth " + dir.file("small.png"));
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Contains("--truth " + dir.file("small.png") + ": 2x2 pixels; expected the frame's 64x48"));
+  r = run_process(sim + args + " --truth " + dir.file("frame.yaml"));
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains(dir.file("frame.yaml") + ": cannot read"));
+}
