@@ -406,7 +406,7 @@ struct RgbdFrame {
 RgbdFrame read_rgbd_description(const std::string& path) {
   YamlReader r(path, fs::path(path).parent_path().string());
   const YAML::Node root = load_yaml_file(path, "RGB-D frame description");
-  r.expect_map(root, "", {"color", "depth", "depth_scale", "intrinsics", "pose"});
+  r.expect_map(root, "", {"color", "depth", "depth_scale", "convention", "intrinsics", "pose"});
   RgbdFrame f;
   f.color = r.path(r.required(root, "", "color"), "color");
   f.depth = r.path(r.required(root, "", "depth"), "depth");
@@ -427,6 +427,18 @@ RgbdFrame read_rgbd_description(const std::string& path) {
     const auto v = r.numbers(k, "intrinsics", 4);
     if (!(v[0] > 0) || !(v[1] > 0)) r.fail(k, "intrinsics", "expected positive focal lengths [fx, fy, cx, cy]");
     f.k = {v[0], v[1], v[2], v[3]};
+  }
+  // OpenCV (TUM, Open3D, Kinect SDKs) puts pixel centres at integers, we at i + 1/2: its principal
+  // point is half a pixel short of ours (cx = 319.5 is the centre of a 640-wide image).
+  const std::string convention = root["convention"] ? r.text(root["convention"], "convention") : "opencv";
+  if (convention == "opencv") {
+    f.k.cx += 0.5;
+    f.k.cy += 0.5;
+  } else if (convention != "pixel_corner") {
+    r.fail(root["convention"], "convention",
+           fmt::format("{} is not a camera convention; expected opencv (pixel centres at integers) or pixel_corner "
+                       "(centres at i + 0.5)",
+                       config::quoted(convention)));
   }
   if (const YAML::Node p = root["pose"]) {
     // Camera to world, 4x4 by rows (16 numbers or 4 rows); the camera is x right, y down, z forward.
@@ -479,10 +491,24 @@ ibrw::DepthImage read_rgbd_frame(const std::string& path) {
   for (std::size_t p = 0; p < img.depth.size(); ++p) {
     for (int c = 0; c < 3; ++c) img.color.rgb[p][c] = srgb_decode(color.get()[3 * p + c] / 255.0f);
     const stbi_us z = depth.get()[p];
-    img.depth[p] = z == 0 ? std::numeric_limits<float>::infinity() : static_cast<float>(z / f.depth_scale);
+    // 0: not measured (a sensor's shadow, glass, out of range), a hole; +inf (sky) would keep its
+    // colour at infinity, where it stays put as the camera moves.
+    img.depth[p] = z == 0 ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(z / f.depth_scale);
   }
   round_to_half(img.color);
   check_depths_reach_hither(path, img.depth);
+  return img;
+}
+
+ibrw::Image read_photo(const std::string& path) {
+  if (extension(path) == ".exr") return read_color_image(path);
+  require_regular_file(path);
+  int w = 0, h = 0, n = 0;
+  const std::unique_ptr<stbi_uc, void (*)(void*)> px(stbi_load(path.c_str(), &w, &h, &n, 3), stbi_image_free);
+  if (!px) throw SceneError(fmt::format("{}: cannot read: {}; expected a PNG, JPEG or EXR image", path, stbi_failure_reason()));
+  ibrw::Image img(w, h);
+  for (std::size_t p = 0; p < img.rgb.size(); ++p)
+    for (int c = 0; c < 3; ++c) img.rgb[p][c] = srgb_decode(px.get()[3 * p + c] / 255.0f);
   return img;
 }
 

@@ -35,11 +35,17 @@ struct MeshLayout {
 // a `typ` orbit and a `rot` turn. The scene's name is `name`.
 SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const MeshLayout& layout);
 
-// Reads an RGB-D frame description (YAML or JSON) and the images it names. Depth 0 (no
-// measurement) becomes +inf (no sample). Throws SceneError naming the file (and line, key).
+// Reads an RGB-D frame description (YAML or JSON) and the images it names. Its intrinsics are
+// OpenCV's (pixel centres at integers) unless `convention: pixel_corner` (ours, centres at i + 0.5):
+// OpenCV's principal point is moved by half a pixel into ours. Depth 0 (no measurement) becomes
+// NaN: no sample (disparity_of). Throws SceneError naming the file (and line, key).
 ibrw::DepthImage read_rgbd_frame(const std::string& path);
 // Only its camera (reads the description, not the images).
 ibrw::Camera read_rgbd_camera(const std::string& path);
+
+// A photograph of a view, to judge a rendered frame by: PNG or JPEG (sRGB, decoded to linear
+// light) or EXR (linear R, G, B). Throws SceneError naming the file.
+ibrw::Image read_photo(const std::string& path);
 
 // Whether a file name is an RGB-D frame description (.yaml, .yml, .json) rather than an EXR.
 bool is_rgbd_frame(const std::string& path);
