@@ -49,7 +49,7 @@ void write_frame(const TempDir& dir, const std::string& convention = "", bool ho
                                            "      - {t: 1 s, eye: [0.3, 0, 0], target: [0.3, 1, 0]}\n";
 }
 
-const std::string kOutput = fmt::format(" --set output.resolution={}x{} --set output.fov=90", kW, kH);
+const std::string kOutput = fmt::format(" --set output.resolution={}x{} --set output.fov=90deg", kW, kH);
 
 // A frame's colour, from the EXR render and run write.
 ibrw::Image read_frame(const std::string& exr) {
