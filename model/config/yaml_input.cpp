@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <map>
+#include <sstream>
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include "model/config/quoting.hpp"
 
@@ -69,23 +71,51 @@ class Checker {
   std::size_t budget_;
 };
 
+// Counts a text's documents, up to two: yaml-cpp's LoadAll never ends on some malformed inputs
+// (found by fuzzing: each call of the parser yields one more empty document, memory grows), so
+// the documents are counted by a parser that is stopped at the second, and the first is loaded.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  int started = 0;
+  YAML::Mark second;
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++started == 2) second = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 }  // namespace
 
 YAML::Node load_document(const std::string& text, const std::string& origin) {
   Checker check(text, origin);
   if (const auto nul = text.find('\0'); nul != std::string::npos)
     throw check.fail(check.line_of(nul), "a NUL byte; expected text");
-  std::vector<YAML::Node> docs;
+  YAML::Node doc;
+  int documents = 0;
+  DocumentCounter counter;
   try {
-    docs = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
+    doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw check.fail(e.mark.line + 1, fmt::format("malformed YAML: {}", e.msg));
   }
-  if (docs.empty()) return YAML::Node();
-  if (docs.size() > 1)
-    throw check.fail(check.separator_line(docs[1].Mark().line), "---: a second YAML document; expected one");
-  check.keys(docs[0], "");
-  return docs[0];
+  if (documents > 1) {
+    const int line = counter.started > 1 ? counter.second.line : 0;
+    const bool separated = text.rfind("---", 0) == 0 || text.find("\n---") != std::string::npos;
+    if (!separated) throw check.fail(line + 1, "malformed YAML: the parser cannot read past here; expected one document");
+    throw check.fail(check.separator_line(line), "---: a second YAML document; expected one");
+  }
+  check.keys(doc, "");
+  return doc;
 }
 
 }  // namespace we::config
