@@ -9,8 +9,11 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <mutex>
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 
 #include "scenes/atomic_file.hpp"
 #include "scenes/depth_image_io.hpp"
@@ -94,6 +97,27 @@ std::uint64_t ContentHash::digest() const {
 }
 
 std::uint64_t file_content_hash(const std::string& path) {
+  // Remembered by the file's identity and its last change: the scene cache's check and the host's
+  // tile records both ask for a cached image's hash, and a file is read once for both.
+  struct Seen {
+    dev_t dev;
+    ino_t ino;
+    off_t size;
+    long mtime_s, mtime_ns;
+    std::uint64_t hash;
+  };
+  static std::mutex seen_mutex;
+  static std::map<std::string, Seen> seen;
+  struct stat st {};
+  const bool known = ::stat(path.c_str(), &st) == 0;
+  const auto same = [&](const Seen& s) {
+    return s.dev == st.st_dev && s.ino == st.st_ino && s.size == st.st_size && s.mtime_s == st.st_mtim.tv_sec &&
+           s.mtime_ns == st.st_mtim.tv_nsec;
+  };
+  if (known) {
+    const std::lock_guard<std::mutex> lock(seen_mutex);
+    if (const auto it = seen.find(path); it != seen.end() && same(it->second)) return it->second.hash;
+  }
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw SceneError(fmt::format("{}: cannot open to hash its content", path));
   ContentHash h;
@@ -104,7 +128,12 @@ std::uint64_t file_content_hash(const std::string& path) {
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed) throw SceneError(fmt::format("{}: cannot read to hash its content", path));
-  return h.digest();
+  const std::uint64_t hash = h.digest();
+  if (known) {
+    const std::lock_guard<std::mutex> lock(seen_mutex);
+    seen[path] = {st.st_dev, st.st_ino, st.st_size, st.st_mtim.tv_sec, st.st_mtim.tv_nsec, hash};
+  }
+  return hash;
 }
 
 Scene::Scene(SceneDesc desc, std::shared_ptr<const Mesh> mesh, RenderOptions render)

@@ -21,6 +21,7 @@
 #include <pwd.h>
 #include <unistd.h>
 
+#include "model/config/quoting.hpp"
 #include "testbench/cli/build_info.hpp"
 
 namespace we::cli {
@@ -28,12 +29,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A path as one line: control characters (a newline in a folder name) shown as \xNN.
-std::string shown(const fs::path& p) {
-  std::string out;
-  for (unsigned char c : p.string()) out += c < 0x20 || c == 0x7f ? fmt::format("\\x{:02x}", c) : std::string(1, char(c));
-  return out;
-}
+// A path as a message shows it: one line whatever it holds (config::shown).
+std::string shown(const fs::path& p) { return config::shown(p.string(), config::kShownPath); }
 
 [[noreturn]] void refuse(const fs::path& p, const std::string& why) {
   throw OutputRefused(fmt::format("-o {}: {}", shown(p), why));
@@ -83,10 +80,6 @@ void check_folder(const fs::path& p) {
   if (const std::string why = folder_problem(p); !why.empty()) refuse(p, why);
 }
 
-// Who staged a folder: host, boot and the process (its pid and start time, so a reused pid is
-// not taken for the run). Written beside the staging folder, so it outlives the folder's rename.
-std::string owner_line(pid_t pid);
-
 std::string slurp_small(const fs::path& p, std::size_t max = 4096) {
   std::error_code ec;
   if (fs::symlink_status(p, ec).type() != fs::file_type::regular) return {};
@@ -111,6 +104,8 @@ std::string process_start(pid_t pid) {
   return field;
 }
 
+// Who staged a folder: host, boot and the process (its pid and start time, so a reused pid is
+// not taken for the run). Written beside the staging folder, so it outlives the folder's rename.
 std::string owner_line(pid_t pid) {
   char host[256] = "unknown";
   ::gethostname(host, sizeof host - 1);
@@ -303,6 +298,7 @@ const fs::path& finish(RunFolder& folder, const config::Config& cfg, const std::
   folder.write("config.yaml", cfg.to_yaml());
   return finish(folder, command_line, start, manifest_extra);
 }
+
 std::string json_quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {

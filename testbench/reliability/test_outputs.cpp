@@ -6,6 +6,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <string>
@@ -57,6 +58,22 @@ std::string long_run(const TempDir& dir, const fs::path& out) {
   return "/usr/bin/env WARPENGINE_CACHE=" + (dir.path / "cache").string() + " " + sim +
          " run --set scene.name=town --set scene.scale=0.03 --set output.resolution=160x108"
          " --set sim.trace=false --no-truth -o " + out.string();
+}
+
+// The long run into `out`, sent `signals` once it shows progress (SIGKILL if it never does).
+struct Stopped {
+  bool progressed;
+  int status;
+  std::string err;
+};
+Stopped stop_long_run(const TempDir& dir, const fs::path& out, std::initializer_list<int> signals) {
+  Spawned run(long_run(dir, out), dir.path / "err.txt");
+  const bool progressed = run.wait_for(": frame ");
+  if (!progressed) run.signal(SIGKILL);
+  for (const int sig : signals)
+    if (progressed) run.signal(sig);
+  const int status = run.wait();
+  return {progressed, status, run.err()};
 }
 
 std::set<std::string> names_in(const fs::path& dir) {
@@ -177,20 +194,13 @@ TEST_CASE("outputs: SIGTERM, SIGHUP and a second SIGINT remove the staging folde
   REQUIRE(earlier.count("stats.csv") == 1);
   for (const int sig : {SIGTERM, SIGHUP, SIGINT}) {
     DYNAMIC_SECTION("signal " << sig) {
-      Spawned run(long_run(dir, out), dir.path / "err.txt");
-      const bool progressed = run.wait_for(": frame ");
-      if (sig == SIGINT) {
-        run.signal(SIGINT);  // the first asks for a stop after the frame in flight ...
-        run.signal(SIGINT);  // ... the second ends the run now
-      } else {
-        run.signal(progressed ? sig : SIGKILL);
-      }
-      const int status = run.wait();
-      INFO(run.err());
-      REQUIRE(progressed);
+      // Two SIGINTs: the first asks for a stop after the frame in flight, the second ends the run now.
+      const Stopped r = sig == SIGINT ? stop_long_run(dir, out, {SIGINT, SIGINT}) : stop_long_run(dir, out, {sig});
+      INFO(r.err);
+      REQUIRE(r.progressed);
       // Stopped by the signal itself (so a batch system sees it), or at 130 when the two SIGINTs
       // came before the first was acted on.
-      CHECK((WIFSIGNALED(status) ? WTERMSIG(status) == sig : WEXITSTATUS(status) == 130));
+      CHECK((WIFSIGNALED(r.status) ? WTERMSIG(r.status) == sig : WEXITSTATUS(r.status) == 130));
       CHECK(results_of(out) == earlier);
       CHECK(names_in(dir.path) == std::set<std::string>{"cache", "err.txt", "run"});
     }
@@ -202,10 +212,7 @@ TEST_CASE("outputs: a staging folder left by a killed run is removed by the next
   TempDir dir;
   const auto out = dir.path / "run";
   const auto earlier = earlier_run(dir, out);
-  Spawned run(long_run(dir, out), dir.path / "err.txt");
-  REQUIRE(run.wait_for(": frame "));
-  run.signal(SIGKILL);  // as a power loss would: no handler runs
-  run.wait();
+  REQUIRE(stop_long_run(dir, out, {SIGKILL}).progressed);  // as a power loss would: no handler runs
   CHECK(results_of(out) == earlier);
   CHECK(names_in(dir.path).size() == 5);  // cache, err.txt, run, run.partial-PID and its .owner
   // A folder merely named like a staging folder, without an owner file, is someone else's.

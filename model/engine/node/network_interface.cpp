@@ -43,20 +43,19 @@ void NetworkInterface::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_
 }
 
 void NetworkInterface::receive(const RingRoute& msg, const sc_core::sc_time& delay) {
-  const RingRoute* r = &msg;
   const sc_core::sc_time now = sc_core::sc_time_stamp();
-  if (r->message == RingMessage::tile) {
+  if (msg.message == RingMessage::tile) {
     // The tile is usable once written into the tile cache.
-    arrived_[r->tile] = cache_.access(now + delay, tile_bytes_);
+    arrived_[msg.tile] = cache_.access(now + delay, tile_bytes_);
     arrived_event_.notify(sc_core::SC_ZERO_TIME);
-  } else if (r->message == RingMessage::forward_request) {
+  } else if (msg.message == RingMessage::forward_request) {
     // The host found the tile in this node's cache: read it and send it on to the peer.
     sc_core::sc_time d = cache_.access(now + delay, tile_bytes_) - now;
     RingRoute fwd;
-    fwd.dst = r->forward_to;
+    fwd.dst = msg.forward_to;
     fwd.message = RingMessage::tile;
-    fwd.tile = r->tile;
-    fwd.frame = r->frame;
+    fwd.tile = msg.tile;
+    fwd.frame = msg.frame;
     send(fwd, static_cast<unsigned>(tile_bytes_), d);
   }
 }
