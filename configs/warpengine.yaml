@@ -28,6 +28,8 @@ warp_array:
 region_accumulator:
   sample_processors: 4          # (2.4)
   subsample_cycles: 4           # a processor resolves a subsample in 4 cycles: 4 keep up with the warp array
+  queue_depth: 64               # subsamples a processor's input queue holds (at; not in the paper)
+  clear_cycles_per_pixel: 0     # clearing a warpbuffer half after the swap (0: read-and-clear; at)
 
 tile_cache:
   capacity: 256 Mbit            # one SDRAM chip: 16 Ktiles (3.2)
@@ -43,11 +45,12 @@ agp:
 ring:
   bandwidth: 8 Gb/s             # 8 to 64 Gb/s attainable (3.2)
   hop_latency: 10 ns
-  buffer_depth: 8               # transactions a stop holds for its outgoing link (at)
+  buffer_depth: 8               # messages a stop's transit buffer holds (at least 2; at)
 
 reconstruction:
   method: forward               # forward rasterization with offsets (2.4) | splat
   cycles_per_pixel: 1
+  steal_cycles_per_pixel: 1     # warpbuffer cycles each sample processor gives the reconstruction buffer a pixel (at)
 
 frame_buffer:
   pixel_bytes: 4 B

@@ -4,6 +4,7 @@
 // allocation and the tile-cache directory. Plain C++, below both: neither includes the other.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -23,9 +24,9 @@ struct TileDelivery {
 // One tile rendered into one region: its cost inputs for the warp array.
 struct TileJob {
   TileId tile;
-  std::uint32_t primitive = 0;     // index into the frame's primitives (the host's selection)
-  std::uint32_t samples = 256;     // samples of the tile (or segment) that the warp array warps
-  std::uint32_t subsamples = 0;    // subsamples it generates in this region (measured or predicted)
+  std::uint32_t primitive = 0;   // index into the frame's primitives (the host's selection)
+  std::uint32_t samples = 256;   // samples of the tile (or segment) that the warp array warps
+  std::uint32_t subsamples = 0;  // subsamples it generates in this region (measured or predicted)
 };
 
 struct RegionJob {
@@ -47,6 +48,27 @@ struct FrameJob {
   std::vector<NodeJob> nodes;  // one a node
   int regions = 0;             // region jobs in the frame; the frame buffer swaps when all have arrived
 };
+
+// The host's stream (paper 2.4, timing.md): every delivery that is not from a cache, round robin
+// over the nodes (each node's k-th such delivery in turn), so every node gets its first tiles early.
+struct StreamEntry {
+  std::size_t node;
+  const TileDelivery* delivery;
+};
+inline std::vector<StreamEntry> host_stream(const FrameJob& job) {
+  std::vector<std::vector<const TileDelivery*>> per_node(job.nodes.size());
+  std::size_t longest = 0;
+  for (std::size_t n = 0; n < job.nodes.size(); ++n) {
+    for (const auto& d : job.nodes[n].deliveries)
+      if (d.source != TileSource::cache) per_node[n].push_back(&d);
+    longest = std::max(longest, per_node[n].size());
+  }
+  std::vector<StreamEntry> stream;
+  for (std::size_t k = 0; k < longest; ++k)
+    for (std::size_t n = 0; n < per_node.size(); ++n)
+      if (k < per_node[n].size()) stream.push_back({n, per_node[n][k]});
+  return stream;
+}
 
 // Where the engine's host port gets its frames: one at a time, so a long path never holds more
 // than the frame in flight. next() returns null when the path is done; the job stays valid until

@@ -1,16 +1,15 @@
 // Closed-form frame timing: the lt model's arithmetic without its threads.
 #include "model/engine/analytic_engine.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <string>
 #include <unordered_map>
 #include <utility>
 
-#include <fmt/format.h>
-
 #include "model/engine/host_port.hpp"
 #include "model/engine/interconnect/link_timing.hpp"
-#include "model/engine/node/reconstruction_buffer.hpp"
 #include "model/engine/node/warp_array.hpp"
 
 namespace we::model {
@@ -23,15 +22,17 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
   const std::uint64_t tile_bytes = p.tile_bytes, region_pixels = p.region_pixels;
   const double bytes_per_pixel = p.pixel_bytes;
   // Uncontended links: each call is an idle link, as at lt.
-  LinkTiming agp(p.agp_bandwidth, p.agp_latency, false);
-  LinkTiming ring(p.ring_bandwidth, p.ring_hop_latency, false);
-  LinkTiming cache(p.tile_cache_bandwidth, sc_core::SC_ZERO_TIME, false);
+  LinkTiming agp(p.agp_bandwidth, p.agp_latency);
+  LinkTiming ring(p.ring_bandwidth, p.ring_hop_latency);
+  LinkTiming cache(p.tile_cache_bandwidth, sc_core::SC_ZERO_TIME);
   const bool warp_reads = p.warp_reads;
   const double cpp = p.reconstruction_cycles_per_pixel, clock = p.clock_hz;
   auto hops = [&](int from, int to) { return (to - from + stops) % stops; };
-  // A ring trip: each hop's latency, one serialization at the end (cut-through).
+  // A ring trip: each hop serializes the message and adds its latency (store and forward).
   auto ring_trip = [&](int from, int to, std::uint64_t bytes) {
-    return ring.latency() * static_cast<double>(hops(from, to)) + ring.serialization(bytes);
+    sc_time t = sc_core::SC_ZERO_TIME;
+    for (int h = 0; h < hops(from, to); ++h) t += ring.serialization(bytes) + ring.latency();
+    return t;
   };
 
   std::vector<FrameStats> out;
@@ -43,7 +44,8 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
     st.nodes.resize(static_cast<std::size_t>(nodes));
     std::vector<double> link_busy(static_cast<std::size_t>(stops), 0.0);
     auto ring_use = [&](int from, int to, std::uint64_t bytes) {
-      for (int s = from; s != to; s = (s + 1) % stops) link_busy[static_cast<std::size_t>(s)] += ring.serialization(bytes).to_seconds();
+      for (int s = from; s != to; s = (s + 1) % stops)
+        link_busy[static_cast<std::size_t>(s)] += ring.serialization(bytes).to_seconds();
       st.ring_bytes += bytes * static_cast<std::uint64_t>(hops(from, to));
     };
 
@@ -55,55 +57,59 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
     std::vector<std::unordered_map<contract::TileId, Arrival>> arrival(static_cast<std::size_t>(nodes));
     std::vector<double> cache_busy(static_cast<std::size_t>(nodes), 0.0);
     sc_time host_t = t0;
-    std::size_t longest = 0;
-    for (const auto& nj : job.nodes) longest = std::max(longest, nj.deliveries.size());
-    for (std::size_t k = 0; k < longest; ++k)
-      for (int n = 0; n < nodes; ++n) {
-        const auto& dl = job.nodes[static_cast<std::size_t>(n)].deliveries;
-        if (k >= dl.size() || dl[k].source == contract::TileSource::cache) continue;
-        const int dst = n + 1;
-        const std::uint64_t bytes = dl[k].source == contract::TileSource::host ? tile_bytes : kForwardRequestBytes;
-        sc_time at = host_t + agp.latency() + agp.serialization(bytes);
-        st.agp_busy_s += agp.serialization(bytes).to_seconds();
-        st.agp_bytes += bytes;
-        if (dl[k].source == contract::TileSource::host) {
-          ++st.host_tiles;
-          at += ring_trip(0, dst, tile_bytes);
-          ring_use(0, dst, tile_bytes);
-        } else {
-          ++st.peer_tiles;
-          const int peer = dl[k].from.value + 1;
-          at += ring_trip(0, peer, kForwardRequestBytes);
-          ring_use(0, peer, kForwardRequestBytes);
-          at += cache.serialization(tile_bytes);  // the peer reads it from its cache
-          cache_busy[static_cast<std::size_t>(peer - 1)] += cache.serialization(tile_bytes).to_seconds();
-          at += ring_trip(peer, dst, tile_bytes);
-          ring_use(peer, dst, tile_bytes);
-        }
-        at += cache.serialization(tile_bytes);  // written into the node's cache
-        cache_busy[static_cast<std::size_t>(n)] += cache.serialization(tile_bytes).to_seconds();
-        arrival[static_cast<std::size_t>(n)][dl[k].tile] = {at, dl[k].source};
-        host_t += agp.serialization(bytes);
+    for (const auto& [node, delivery] : contract::host_stream(job)) {
+      const int n = static_cast<int>(node);
+      const contract::TileDelivery& d = *delivery;
+      const int dst = n + 1;
+      const std::uint64_t bytes = d.source == contract::TileSource::host ? tile_bytes : kForwardRequestBytes;
+      sc_time at = host_t + agp.serialization(bytes) + agp.latency();
+      st.agp_busy_s += agp.serialization(bytes).to_seconds();
+      st.agp_bytes += bytes;
+      if (d.source == contract::TileSource::host) {
+        ++st.host_tiles;
+        at += ring_trip(0, dst, tile_bytes);
+        ring_use(0, dst, tile_bytes);
+      } else {
+        ++st.peer_tiles;
+        const int peer = d.from.value + 1;
+        at += ring_trip(0, peer, kForwardRequestBytes);
+        ring_use(0, peer, kForwardRequestBytes);
+        at += cache.serialization(tile_bytes);  // the peer reads it from its cache
+        cache_busy[static_cast<std::size_t>(peer - 1)] += cache.serialization(tile_bytes).to_seconds();
+        at += ring_trip(peer, dst, tile_bytes);
+        ring_use(peer, dst, tile_bytes);
       }
+      at += cache.serialization(tile_bytes);  // written into the node's cache
+      cache_busy[static_cast<std::size_t>(n)] += cache.serialization(tile_bytes).to_seconds();
+      arrival[static_cast<std::size_t>(n)][d.tile] = {at, d.source};
+      host_t += agp.serialization(bytes);
+    }
 
     // Each node's regions, then its reconstruction buffer and the pixels' trip to the frame buffer.
     sc_time swap = t0;
     for (int n = 0; n < nodes; ++n) {
       NodeFrameStats& ns = st.nodes[static_cast<std::size_t>(n)];
       const auto& nj = job.nodes[static_cast<std::size_t>(n)];
-      sc_time t = t0, rb_free = sc_core::SC_ZERO_TIME;
+      sc_time t = t0, rb_free = sc_core::SC_ZERO_TIME, warp_start = t0;
       for (const auto& region : nj.regions) {
         for (const auto& tile : region.tiles) {
+          sc_time ready = t0;
           if (auto it = arrival[static_cast<std::size_t>(n)].find(tile.tile);
-              it != arrival[static_cast<std::size_t>(n)].end() && it->second.at > t) {
-            (it->second.source == contract::TileSource::host ? ns.stall_host_s : ns.stall_peer_s) +=
-                (it->second.at - t).to_seconds();
-            t = it->second.at;
+              it != arrival[static_cast<std::size_t>(n)].end()) {
+            ready = it->second.at;
+            if (ready > t) {
+              (it->second.source == contract::TileSource::host ? ns.stall_host_s : ns.stall_peer_s) +=
+                  (ready - t).to_seconds();
+            }
           }
-          if (warp_reads) {
-            t += cache.serialization(tile_bytes);
+          sc_time ok = ready;
+          if (warp_reads) {  // loaded while the tile before is warped
+            ok = std::max(ready, warp_start) + cache.serialization(tile_bytes);
             cache_busy[static_cast<std::size_t>(n)] += cache.serialization(tile_bytes).to_seconds();
+            if (ok > std::max(t, ready)) ns.stall_cache_s += (ok - std::max(t, ready)).to_seconds();
           }
+          t = std::max(t, ok);
+          warp_start = t;
           const sc_time w = cycles.time(tile);
           ns.warp_s += w.to_seconds();
           t += w;
@@ -115,7 +121,7 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
         t = start;
         const std::uint64_t pixels = region.pixels(region_pixels);
         const auto pixel_bytes = static_cast<std::uint64_t>(static_cast<double>(pixels) * bytes_per_pixel);
-        const sc_time f = filter_time(pixels, cpp, clock);
+        const sc_time f = kernel_time(static_cast<double>(pixels) * cpp / clock);
         rb_free = start + f;
         ns.reconstruction_busy_s += f.to_seconds();
         swap = std::max(swap, rb_free + ring_trip(n + 1, fb_stop, pixel_bytes));

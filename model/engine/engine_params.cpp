@@ -2,11 +2,12 @@
 #include "model/engine/engine_params.hpp"
 
 #include "model/config/derived.hpp"
+#include "model/engine/interconnect/link_timing.hpp"
 
 namespace we::model {
 
 namespace {
-sc_core::sc_time seconds(double s) { return sc_core::sc_time(s, sc_core::SC_SEC); }
+sc_core::sc_time seconds(double s) { return kernel_time(s); }
 
 Fidelity fidelity_of(const std::string& name) {
   if (name == "analytic") return Fidelity::analytic;
@@ -29,6 +30,9 @@ EngineParams EngineParams::from(const config::Config& cfg) {
   p.output_cycles = static_cast<std::uint64_t>(cfg.integer("warp_array.output_cycles"));
   p.sample_processors = static_cast<int>(cfg.integer("region_accumulator.sample_processors"));
   p.subsample_cycles = static_cast<std::uint64_t>(cfg.integer("region_accumulator.subsample_cycles"));
+  p.queue_depth = static_cast<std::uint64_t>(cfg.integer("region_accumulator.queue_depth"));
+  p.clear_cycles_per_pixel = cfg.real("region_accumulator.clear_cycles_per_pixel");
+  p.steal_cycles_per_pixel = cfg.real("reconstruction.steal_cycles_per_pixel");
   p.tile_cache_bandwidth = config::tile_cache_tile_bandwidth(cfg);
   p.tile_cache_tiles = config::tile_cache_tiles(cfg);
   p.warp_reads = cfg.flag("tile_cache.warp_reads");

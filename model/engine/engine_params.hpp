@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-
 #include <systemc>
 
 #include "model/config/config.hpp"
@@ -28,6 +27,9 @@ struct EngineParams {
 
   int sample_processors = 4;
   std::uint64_t subsample_cycles = 4;
+  std::uint64_t queue_depth = 64;     // subsamples each sample processor's input queue holds (at)
+  double clear_cycles_per_pixel = 0;  // clearing a warpbuffer half, on every sample processor (at)
+  double steal_cycles_per_pixel = 1;  // the reconstruction buffer's reads of a half, on every sample processor (at)
 
   double tile_cache_bandwidth = 0;     // B/s left for tiles (config::tile_cache_tile_bandwidth)
   std::uint64_t tile_cache_tiles = 0;  // capacity in tiles (config::tile_cache_tiles)
@@ -42,7 +44,7 @@ struct EngineParams {
   double reconstruction_cycles_per_pixel = 1;
   double pixel_bytes = 4;  // a finished pixel on its way to the frame buffer
 
-  // Links and ports are reserved in time order (contention) at `at` only.
+  // Shared resources are processes serving queues (timing.md) at `at` only.
   bool contended() const { return fidelity == Fidelity::at; }
   // lt runs ahead of the kernel by up to a quantum.
   bool decoupled() const { return fidelity == Fidelity::lt; }

@@ -11,8 +11,16 @@ namespace we::model {
 HostPort::HostPort(sc_core::sc_module_name name, const EngineParams& p, std::vector<Node*> nodes, FrameBuffer& fb,
                    contract::FrameSource& frames, std::vector<FrameStats>& stats,
                    const std::function<void(FrameStats&)>& on_frame)
-    : sc_module(name), to_agp("to_agp"), nodes_(std::move(nodes)), fb_(fb), frames_(frames), stats_(stats),
-      decoupled_(p.decoupled()), tile_bytes_(p.tile_bytes), agp_seconds_per_byte_(1.0 / p.agp_bandwidth),
+    : sc_module(name),
+      to_agp("to_agp"),
+      nodes_(std::move(nodes)),
+      fb_(fb),
+      frames_(frames),
+      stats_(stats),
+      decoupled_(p.decoupled()),
+      contended_(p.contended()),
+      tile_bytes_(p.tile_bytes),
+      agp_(p.agp_bandwidth, p.agp_latency),
       on_frame_(on_frame) {
   SC_HAS_PROCESS(HostPort);
   SC_THREAD(run);
@@ -29,7 +37,8 @@ void HostPort::run() {
     const contract::FrameJob& job = *next;
     if (job.nodes.size() != nodes_.size())
       SC_REPORT_FATAL("warpengine/host_port", ("a frame has work for " + std::to_string(job.nodes.size()) +
-                                               " nodes; the engine has " + std::to_string(nodes_.size())).c_str());
+                                               " nodes; the engine has " + std::to_string(nodes_.size()))
+                                                  .c_str());
     time.sync();
     const sc_core::sc_time start = sc_core::sc_time_stamp();
     FrameStats& st = stats_.emplace_back();
@@ -42,35 +51,30 @@ void HostPort::run() {
       nodes_[n]->start(job.nodes[n], job.frame, st.nodes[n]);
     }
 
-    // Round robin over the nodes, so every node gets its first tiles early. The host's DMA streams
-    // back to back: it is ready for the next tile once this one has crossed AGP.
-    std::size_t longest = 0;
-    for (const auto& nj : job.nodes) longest = std::max(longest, nj.deliveries.size());
-    for (std::size_t k = 0; k < longest; ++k)
-      for (std::size_t n = 0; n < job.nodes.size(); ++n) {
-        const auto& deliveries = job.nodes[n].deliveries;
-        if (k >= deliveries.size() || deliveries[k].source == contract::TileSource::cache) continue;
-        const auto& d = deliveries[k];
-        RingRoute route;
-        route.src = 0;
-        route.frame = job.frame;
-        route.tile = d.tile;
-        unsigned bytes = static_cast<unsigned>(tile_bytes_);
-        if (d.source == contract::TileSource::host) {
-          route.dst = nodes_[n]->network_interface().stop();
-          route.message = RingMessage::tile;
-          ++st.host_tiles;
-        } else {
-          route.dst = nodes_[static_cast<std::size_t>(d.from.value)]->network_interface().stop();
-          route.message = RingMessage::forward_request;
-          route.forward_to = nodes_[n]->network_interface().stop();
-          bytes = kForwardRequestBytes;
-          ++st.peer_tiles;
-        }
-        sc_core::sc_time delay = time.offset();
-        send_on_ring(to_agp.operator->(), route, bytes, delay);
-        time.advance(sc_core::sc_time(bytes * agp_seconds_per_byte_, sc_core::SC_SEC));
+    // At `lt` the host's DMA streams back to back, ready for the next tile once this one has
+    // crossed AGP; at `at` it hands AGP the whole stream, which AGP sends as the ring takes it.
+    for (const auto& [n, delivery] : contract::host_stream(job)) {
+      const contract::TileDelivery& d = *delivery;
+      RingRoute route;
+      route.src = 0;
+      route.frame = job.frame;
+      route.tile = d.tile;
+      unsigned bytes = static_cast<unsigned>(tile_bytes_);
+      if (d.source == contract::TileSource::host) {
+        route.dst = nodes_[n]->network_interface().stop();
+        route.message = RingMessage::tile;
+        ++st.host_tiles;
+      } else {
+        route.dst = nodes_[static_cast<std::size_t>(d.from.value)]->network_interface().stop();
+        route.message = RingMessage::forward_request;
+        route.forward_to = nodes_[n]->network_interface().stop();
+        bytes = kForwardRequestBytes;
+        ++st.peer_tiles;
       }
+      sc_core::sc_time delay = time.offset();
+      send_on_ring(to_agp.operator->(), route, bytes, delay);
+      if (!contended_) time.advance(agp_.serialization(bytes));
+    }
 
     time.sync();
     if (!fb_.complete()) sc_core::wait(fb_.swapped());

@@ -3,15 +3,16 @@
 // requests to the nodes that hold the others. The next frame starts when the frame buffer swaps.
 #pragma once
 
-#include <functional>
-#include <vector>
-
-#include <systemc>
 #include <tlm_utils/simple_initiator_socket.h>
+
+#include <functional>
+#include <systemc>
+#include <vector>
 
 #include "model/contract/frame_job.hpp"
 #include "model/engine/engine_stats.hpp"
 #include "model/engine/frame_buffer.hpp"
+#include "model/engine/interconnect/link_timing.hpp"
 #include "model/engine/node/node.hpp"
 #include "model/engine/trace_layout.hpp"
 
@@ -36,9 +37,9 @@ class HostPort : public sc_core::sc_module {
   FrameBuffer& fb_;
   contract::FrameSource& frames_;
   std::vector<FrameStats>& stats_;
-  bool decoupled_;
+  bool decoupled_, contended_;
   std::uint64_t tile_bytes_;
-  double agp_seconds_per_byte_;
+  LinkTiming agp_;  // AGP's figures, to pace the stream at `lt`
   std::function<void(FrameStats&)> on_frame_;
   sc_core::sc_event done_;
   bool finished_ = false;

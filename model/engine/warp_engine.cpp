@@ -1,13 +1,13 @@
 // Building the engine, per-frame link accounting, and the bottleneck of each frame.
 #include "model/engine/warp_engine.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "model/engine/analytic_engine.hpp"
 
@@ -24,21 +24,21 @@ void write_text(const std::string& path, const std::string& text) {
 WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, contract::FrameSource& frames,
                        SubsampleSpread* spread)
     : sc_module(name),
-      ring_("ring", p.nodes + 2, p.ring_bandwidth, p.ring_hop_latency, p.contended(), p.ring_buffer_depth),
-      agp_("agp", LinkTiming(p.agp_bandwidth, p.agp_latency, p.contended())),
+      arbiter_(p.contended() ? &Arbiter::shared() : nullptr),
+      ring_("ring", p.nodes + 2, p.ring_bandwidth, p.ring_hop_latency, arbiter_, p.ring_buffer_depth),
+      agp_("agp", LinkTiming(p.agp_bandwidth, p.agp_latency), arbiter_, &ring_.stop(0).injection_slots()),
       fb_("frame_buffer") {
   const int n = p.nodes;
   std::vector<Node*> raw;
   for (int i = 0; i < n; ++i) {
-    nodes_.push_back(std::make_unique<Node>(fmt::format("node_{}", i).c_str(), p, i + 1, n + 1));
+    nodes_.push_back(std::make_unique<Node>(fmt::format("node_{}", i).c_str(), p, i + 1, n + 1, arbiter_));
     nodes_.back()->region_accumulator().set_spread(spread);
     raw.push_back(nodes_.back().get());
   }
-  host_ = std::make_unique<HostPort>("host_port", p, raw, fb_, frames, stats_,
-                                     [this](FrameStats& st) { frame_done(st); });
+  host_ =
+      std::make_unique<HostPort>("host_port", p, raw, fb_, frames, stats_, [this](FrameStats& st) { frame_done(st); });
   host_->to_agp.bind(agp_.from_host);
   agp_.to_ring.bind(ring_.stop(0).inject);
-  ring_.stop(0).set_inject_feeder(&agp_.timing());  // a full host stop holds AGP
   for (int i = 0; i < n; ++i) {
     ring_.stop(i + 1).eject.bind(nodes_[static_cast<std::size_t>(i)]->network_interface().from_ring);
     nodes_[static_cast<std::size_t>(i)]->network_interface().to_ring.bind(ring_.stop(i + 1).inject);
@@ -62,7 +62,9 @@ void WarpEngine::trace(TraceLayout& layout, bool tiles) {
   // One VCD scope a part, as the module hierarchy: warpengine.agp, warpengine.ring.host_to_node_0, ...
   const std::string top = name();
   const auto stop = [this](int i) {
-    return i == 0 ? std::string("host") : i == ring_.stops() - 1 ? std::string("frame_buffer") : fmt::format("node_{}", i - 1);
+    return i == 0                   ? std::string("host")
+           : i == ring_.stops() - 1 ? std::string("frame_buffer")
+                                    : fmt::format("node_{}", i - 1);
   };
   add(agp_.timing(), top + ".agp");
   for (int i = 0; i < ring_.stops(); ++i)
@@ -78,7 +80,8 @@ void WarpEngine::frame_done(FrameStats& st) {
   std::uint64_t ring_bytes = 0;
   for (int i = 0; i < ring_.stops(); ++i) {
     const LinkTiming& l = ring_.stop(i).link();
-    st.ring_busiest_link_s = std::max(st.ring_busiest_link_s, (l.busy() - ring_busy0_[static_cast<std::size_t>(i)]).to_seconds());
+    st.ring_busiest_link_s =
+        std::max(st.ring_busiest_link_s, (l.busy() - ring_busy0_[static_cast<std::size_t>(i)]).to_seconds());
     ring_busy0_[static_cast<std::size_t>(i)] = l.busy();
     ring_bytes += l.bytes();
   }
@@ -126,7 +129,8 @@ std::vector<FrameStats> simulate(const config::Config& cfg, contract::FrameSourc
     write_text(vcd_path + "_states.txt", state_filter());
   }
   if (!engine.finished())
-    throw std::runtime_error(fmt::format("the engine stopped after {} frames with work left (deadlock?)", engine.stats().size()));
+    throw std::runtime_error(
+        fmt::format("the engine stopped after {} frames with work left (deadlock?)", engine.stats().size()));
   return engine.stats();
 }
 

@@ -3,17 +3,17 @@
 #pragma once
 
 #include <memory>
+#include <systemc>
 #include <vector>
 
-#include <systemc>
-
-#include "model/contract/frame_job.hpp"
 #include "model/config/config.hpp"
+#include "model/contract/frame_job.hpp"
 #include "model/engine/engine_params.hpp"
 #include "model/engine/engine_stats.hpp"
 #include "model/engine/frame_buffer.hpp"
 #include "model/engine/host_port.hpp"
 #include "model/engine/interconnect/agp_link.hpp"
+#include "model/engine/interconnect/arbiter.hpp"
 #include "model/engine/interconnect/link_trace.hpp"
 #include "model/engine/interconnect/ring.hpp"
 #include "model/engine/node/node.hpp"
@@ -46,6 +46,7 @@ class WarpEngine : public sc_core::sc_module {
  private:
   void frame_done(FrameStats& st);
 
+  Arbiter* arbiter_;  // at `at`
   Ring ring_;
   AgpLink agp_;
   FrameBuffer fb_;
@@ -66,8 +67,8 @@ class WarpEngine : public sc_core::sc_module {
 // at it elaborates and simulates: once a process (a SystemC kernel does not restart); analytic
 // runs no kernel (and writes no trace).
 // With `vcd_path` (without its .vcd) the run is traced there at sim.trace_level; `spread` as for WarpEngine.
-std::vector<FrameStats> simulate(const config::Config& cfg, contract::FrameSource& frames, const std::string& vcd_path = {},
-                                 SubsampleSpread* spread = nullptr);
+std::vector<FrameStats> simulate(const config::Config& cfg, contract::FrameSource& frames,
+                                 const std::string& vcd_path = {}, SubsampleSpread* spread = nullptr);
 std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<contract::FrameJob>& frames,
                                  const std::string& vcd_path = {});
 

@@ -1,12 +1,11 @@
 // The region accumulator's sample processors against closed forms: an even spread costs nothing,
 // one busy processor serializes the tile's subsamples; the host frame's real spread is what the
 // warpbuffer receives.
-#include <catch2/catch.hpp>
+#include <fmt/format.h>
 
+#include <catch2/catch.hpp>
 #include <memory>
 #include <numeric>
-
-#include <fmt/format.h>
 
 #include "host/host_model.hpp"
 #include "model/engine/warp_engine.hpp"
@@ -47,7 +46,8 @@ std::vector<FrameJob> one_region(int tiles) {
 // Every tile's subsamples split over the processors by fixed weights.
 struct FixedSpread final : SubsampleSpread {
   std::vector<double> weights;
-  void spread(const we::contract::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) override {
+  void spread(const we::contract::RegionJob& region, const WarpbufferBanks& banks,
+              std::vector<BankLoad>& out) override {
     REQUIRE(static_cast<int>(weights.size()) == banks.processors());
     const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
     out.clear();
@@ -60,6 +60,8 @@ struct FixedSpread final : SubsampleSpread {
 };
 
 double cycles_s(double cycles) { return sc_core::sc_time(cycles / 300e6, sc_core::SC_SEC).to_seconds(); }
+// A tile of 8 x 256 subsamples: the warp and the output phase, each rounded to the picosecond.
+const double kTile = cycles_s(2000) + cycles_s(2048);
 
 // The region's filter (128 x 128 pixels at 1 cycle each) and its 64 KB over one hop to the frame buffer.
 double region_tail_s() { return cycles_s(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9; }
@@ -95,12 +97,13 @@ TEST_CASE("region accumulator: the bank counter puts every location on the proce
         counter.clear(load);
         counter.count_into(&load);
         we::ibrw::SubsampleChannels step;
-        step.x = 65536;  // one location to the right a subsample
+        step.x = 65536;                   // one location to the right a subsample
         for (int y = -1; y <= 11; ++y) {  // a row above and one below the counter: not counted
           we::ibrw::SubsampleChannels p;
           p.x = -65536, p.y = y * 65536;
           counter.span<true>(p, step, 15);  // from a column left of it to one right of it
-          for (int x = 0; x < 13 && y >= 0 && y < 11; ++x) ++expected[static_cast<std::size_t>(banks.of(x0 + x, y0 + y))];
+          for (int x = 0; x < 13 && y >= 0 && y < 11; ++x)
+            ++expected[static_cast<std::size_t>(banks.of(x0 + x, y0 + y))];
         }
         CHECK(load == expected);
       }
@@ -113,7 +116,8 @@ TEST_CASE("region accumulator: an even spread costs no stall, and analytic, lt a
   even.weights = {1, 1, 1, 1};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
-  WarpEngine lt("lt_engine", EngineParams::from(config("lt")), la), at("at_engine", EngineParams::from(config("at")), lb, &even);
+  WarpEngine lt("lt_engine", EngineParams::from(config("lt")), la),
+      at("at_engine", EngineParams::from(config("at")), lb, &even);
   sc_core::sc_start();
   const auto an = simulate(config("analytic"), frames);
   REQUIRE(at.stats().size() == 1);
@@ -121,7 +125,7 @@ TEST_CASE("region accumulator: an even spread costs no stall, and analytic, lt a
   CHECK(a.nodes[0].stall_bank_s == 0);
   CHECK(a.frame_time_s == lt.stats()[0].frame_time_s);
   CHECK(a.frame_time_s == an[0].frame_time_s);
-  CHECK(a.frame_time_s == Approx(20 * cycles_s(2000 + 8 * 256) + region_tail_s()).epsilon(1e-9));
+  CHECK(a.frame_time_s == Approx(20 * kTile + region_tail_s()).epsilon(1e-9));
   // Each processor resolved a quarter of the subsamples at 4 cycles each: the warp array's output time.
   const auto& acc = at.node(0).region_accumulator();
   for (int p = 0; p < 4; ++p) CHECK(acc.processor(p).subsamples() == 20 * 512);
@@ -129,24 +133,32 @@ TEST_CASE("region accumulator: an even spread costs no stall, and analytic, lt a
   CHECK(a.bottleneck == "node_0.warp_array");
 }
 
-TEST_CASE("region accumulator: subsamples all on one processor cost subsamples x subsample_cycles",
-          "[engine][accumulator]") {
+TEST_CASE(
+    "region accumulator: subsamples all on one processor cost subsamples x subsample_cycles, less the "
+    "queue's overlap with the next warp",
+    "[engine][accumulator]") {
   FixedSpread one;
   one.weights = {1, 0, 0, 0};
   const auto jobs = one_region(20);
   we::contract::FrameList frames(jobs);
   const auto st = simulate(config("at"), frames, {}, &one);
   REQUIRE(st.size() == 1);
-  // A tile: 2000 warp cycles, then 2048 subsamples through one processor at 4 cycles each.
-  CHECK(st[0].frame_time_s == Approx(20 * cycles_s(2000 + 2048 * 4) + region_tail_s()).epsilon(1e-9));
-  CHECK(st[0].nodes[0].stall_bank_s == Approx(20 * cycles_s(2048 * 4 - 2048)).epsilon(1e-9));
-  CHECK(st[0].nodes[0].warp_s == Approx(20 * cycles_s(2000 + 2048)).epsilon(1e-12));  // the cycle model's part
+  // A tile: 2000 warp cycles, then 2048 subsamples through one processor at 4 cycles each (8192).
+  // Its queue of 64 lets the warp array go on 256 cycles before the processor is done, so the
+  // next tile's warp ends 2000 - 256 = 1744 cycles after the processor finished: each tile after
+  // the first adds 1744 + 8192 = 9936 cycles, and the region swaps when the processor is done.
+  const double done = cycles_s(2000 + 8192 + 19 * 9936);
+  CHECK(st[0].frame_time_s == Approx(done + region_tail_s()).epsilon(1e-7));
+  // Each tile waits 8192 - 256 - 2048 cycles for the queue, and the region's end 256 for the backlog.
+  CHECK(st[0].nodes[0].stall_bank_s == Approx(cycles_s(20 * 5888 + 256)).epsilon(1e-7));
+  CHECK(st[0].nodes[0].warp_s == Approx(20 * kTile).epsilon(1e-12));  // the cycle model's part
   CHECK(st[0].bottleneck == "node_0.region_accumulator");
   // stats.csv's bank_stall_ms is that stall, in ms.
   std::vector<we::cli::FrameRecord> records(1);
   records[0].engine = st[0];
   CHECK(we::cli::longest_bank_stall_s(st[0]) == st[0].nodes[0].stall_bank_s);
-  CHECK_THAT(we::cli::stats_csv(records), Catch::Contains(fmt::format(",{:.6f},0,", st[0].nodes[0].stall_bank_s * 1e3)));  // then critical_node 0
+  CHECK_THAT(we::cli::stats_csv(records),
+             Catch::Contains(fmt::format(",{:.6f},0,", st[0].nodes[0].stall_bank_s * 1e3)));  // then critical_node 0
 }
 
 TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[engine][accumulator]") {
@@ -156,7 +168,7 @@ TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[
   we::contract::FrameList frames(jobs);
   const auto st = simulate(config("lt"), frames, {}, &one);
   CHECK(st[0].nodes[0].stall_bank_s == 0);
-  CHECK(st[0].frame_time_s == Approx(5 * cycles_s(4048) + region_tail_s()).epsilon(1e-9));
+  CHECK(st[0].frame_time_s == Approx(5 * kTile + region_tail_s()).epsilon(1e-9));
 }
 
 namespace {
@@ -170,12 +182,14 @@ struct TownFrame {
     cfg.set("output.resolution=200x136");
     cfg.set(allocation == "split" ? "nodes=4" : "nodes=2");
     cfg.set("host.allocation=" + allocation);
-    scene = std::make_unique<we::scenes::Scene>(we::scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale")));
+    scene =
+        std::make_unique<we::scenes::Scene>(we::scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale")));
   }
   // Plans the frame, counted by `render`'s first pass when given.
   void plan(we::host::BinRenderer* render = nullptr) {
     we::host::HostModel host(cfg, *scene);
-    frame = std::make_unique<we::host::HostFrame>(host.plan(we::host::output_path(cfg, *scene).front(), 0, true, render));
+    frame =
+        std::make_unique<we::host::HostFrame>(host.plan(we::host::output_path(cfg, *scene).front(), 0, true, render));
   }
   Config cfg;
   std::unique_ptr<we::scenes::Scene> scene;
@@ -208,14 +222,17 @@ TEST_CASE("region accumulator: the host frame's spread counts what each region's
       std::vector<BankLoad> loads;
       spread.spread(region, banks, loads);
       REQUIRE(loads.size() == region.tiles.size());
-      const int rx = region.region.value % layout.columns(), ry = region.region.value / layout.columns(), q = region.quadrant;
+      const int rx = region.region.value % layout.columns(), ry = region.region.value / layout.columns(),
+                q = region.quadrant;
       quadrant_jobs += q >= 0;
       for (std::size_t k = 0; k < region.tiles.size(); ++k) {
         // The same tile into the region's real warpbuffer: it counts every subsample that lands.
         const auto& p = frame.primitives[region.tiles[k].primitive];
         const auto& img = *frame.images.at(p.image);
-        if (q < 0) layout.prepare(wb, rx, ry);
-        else quarters.prepare(wb, 2 * rx + q % 2, 2 * ry + q / 2);
+        if (q < 0)
+          layout.prepare(wb, rx, ry);
+        else
+          quarters.prepare(wb, 2 * rx + q % 2, 2 * ry + q / 2);
         raster.warp(img, p.tile, we::ibrw::WarpTransform::between(img.camera, frame.camera, kp.supersampling), p.mask);
         raster.rasterize(wb);
         const std::uint64_t got = std::accumulate(loads[k].begin(), loads[k].end(), std::uint64_t{0});

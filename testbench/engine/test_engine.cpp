@@ -1,6 +1,5 @@
 // The engine against the cycle model and the link formulas, frame by frame.
 #include <catch2/catch.hpp>
-
 #include <sstream>
 
 #include "common/process.hpp"
@@ -51,6 +50,8 @@ FrameJob frame(const std::vector<int>& regions_per_node, int tiles, TileSource s
 }
 
 double seconds(double cycles) { return sc_core::sc_time(cycles / 300e6, sc_core::SC_SEC).to_seconds(); }
+// A tile of n = 8: the warp and the output phase (8 x 256 cycles), each rounded to the picosecond.
+const double kTile = seconds(2000) + seconds(8 * 256);
 
 }  // namespace
 
@@ -59,12 +60,12 @@ TEST_CASE("engine: a tile costs exactly the cycle model's 2000 + n x 256 cycles 
   REQUIRE(stats.size() == 1);
   const auto& n = stats[0].nodes[0];
   CHECK(n.tiles == 20);
-  CHECK(n.warp_s == Approx(20 * seconds(2000 + 8 * 256)).epsilon(1e-12));
+  CHECK(n.warp_s == Approx(20 * kTile).epsilon(1e-12));
   CHECK(n.stall_host_s == 0);
   CHECK(n.stall_peer_s == 0);
   // The frame: 20 tiles, then the region's filter (128 x 128 pixels at 1 cycle each) and its
   // 64 KB of pixels over one ring hop to the frame buffer.
-  const double expected = 20 * seconds(4048) + seconds(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9;
+  const double expected = 20 * kTile + seconds(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9;
   CHECK(stats[0].frame_time_s == Approx(expected).epsilon(1e-9));
   CHECK(stats[0].bottleneck == "node_0.warp_array");
 }
@@ -74,7 +75,7 @@ TEST_CASE("engine: a split region's quadrant filters and sends a quarter of a re
   // reconstruction and pixel transfer cover 64 x 64 pixels, at every fidelity.
   FrameJob f = frame({1}, 20, TileSource::cache);
   f.nodes[0].regions[0].quadrant = 2;
-  const double expected = 20 * seconds(4048) + seconds(64 * 64) + 10e-9 + 64 * 64 * 4 / 1e9;
+  const double expected = 20 * kTile + seconds(64 * 64) + 10e-9 + 64 * 64 * 4 / 1e9;
   for (const char* fidelity : {"lt", "analytic"}) {
     INFO(fidelity);
     const auto stats = simulate(config(1, fidelity), {f});
@@ -84,11 +85,13 @@ TEST_CASE("engine: a split region's quadrant filters and sends a quarter of a re
   }
 }
 
-TEST_CASE("engine: a tile from the host arrives after AGP, the ring's hops and the tile-cache write", "[engine][links]") {
+TEST_CASE("engine: a tile from the host arrives after AGP, the ring's hops and the tile-cache write",
+          "[engine][links]") {
   // Node 2 of 3 (ring stop 3) gets one tile from the host: AGP latency and 2 KB at 533 MB/s, three
-  // hops of 10 ns and 2 KB at 1 GB/s on the ring, then 2 KB into the tile cache at 133 MB/s.
+  // hops of 10 ns and 2 KB at 1 GB/s on the ring (each hop serializes the whole tile: store and
+  // forward), then 2 KB into the tile cache at 133 MB/s.
   const auto stats = simulate(config(3, "lt"), {frame({0, 0, 1}, 1, TileSource::host)});
-  const double arrival = 1e-6 + 2048 / 533e6 + 3 * 10e-9 + 2048 / 1e9 + 2048 / 133e6;
+  const double arrival = 1e-6 + 2048 / 533e6 + 3 * (10e-9 + 2048 / 1e9) + 2048 / 133e6;
   CHECK(stats[0].nodes[2].stall_host_s == Approx(arrival).epsilon(1e-6));
   CHECK(stats[0].nodes[2].stall_peer_s == 0);
   CHECK(stats[0].host_tiles == 1);
@@ -97,11 +100,14 @@ TEST_CASE("engine: a tile from the host arrives after AGP, the ring's hops and t
 
 TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine][fidelity]") {
   // One node whose regions are far apart in time and a 64 Gb/s ring, so no two transfers ever
-  // share a link or port. Two engines in one kernel must not interfere: both run side by side.
+  // share a link or port, and no work for the sample processors at the swap (which lt does not
+  // model). Two engines in one kernel must not interfere: both run side by side.
   const std::vector<FrameJob> frames = {frame({3}, 6, TileSource::cache, 0), frame({2}, 9, TileSource::cache, 1)};
   Config lt = config(1, "lt"), at = config(1, "at");
-  lt.set("ring.bandwidth=64 Gb/s");
-  at.set("ring.bandwidth=64 Gb/s");
+  for (Config* c : {&lt, &at}) {
+    c->set("ring.bandwidth=64 Gb/s");
+    c->set("reconstruction.steal_cycles_per_pixel=0");
+  }
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
   WarpEngine a("lt_engine", EngineParams::from(lt), la), b("at_engine", EngineParams::from(at), lb);
@@ -127,6 +133,7 @@ TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and 
   for (auto& d : mixed.nodes[2].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::contract::NodeId(0)};
   const std::vector<FrameJob> frames = {mixed, frame({1, 2, 1}, 3, TileSource::cache, 1)};
   Config lt = config(3, "lt"), an = config(3, "analytic");
+  for (Config* cfg : {&lt, &an}) cfg->set("frame_buffer.pixel_bytes=8 B");  // so the link into the frame buffer binds
   const auto c = simulate(an, frames);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames);
@@ -135,7 +142,7 @@ TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and 
   REQUIRE(c.size() == 2);
   for (std::size_t f = 0; f < 2; ++f) {
     INFO("frame " << f);
-    // Five regions' pixels cross the one link into the frame buffer: 5 x 64 KB at 1 GB/s is longer
+    // Five regions' pixels cross the one link into the frame buffer: 5 x 128 KB at 1 GB/s is longer
     // than lt's frame, which sees every link idle. analytic's roofline takes the link's busy time.
     CHECK(c[f].ring_busiest_link_s == Approx(a.stats()[f].ring_busiest_link_s));
     CHECK(a.stats()[f].frame_time_s < a.stats()[f].ring_busiest_link_s);
@@ -159,7 +166,8 @@ TEST_CASE("engine: at is slower than lt when the AGP link is contended", "[engin
   const std::vector<FrameJob> frames = {frame({2, 2, 2, 2}, 40, TileSource::host)};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
-  WarpEngine a("lt_engine", EngineParams::from(config(4, "lt")), la), b("at_engine", EngineParams::from(config(4, "at")), lb);
+  WarpEngine a("lt_engine", EngineParams::from(config(4, "lt")), la),
+      b("at_engine", EngineParams::from(config(4, "at")), lb);
   sc_core::sc_start();
   CHECK(b.stats()[0].frame_time_s > a.stats()[0].frame_time_s);
 }
@@ -170,12 +178,13 @@ TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and 
   // 4 ms of warping and 300 x 15.4 us = 4.6 ms of tile-cache writes a node: the host link sets the
   // pace. The frame before renders the same regions from tiles already cached.
   const std::vector<int> one_each(8, 1);
-  const auto stats = simulate(config(8, "at"), {frame(one_each, 300, TileSource::cache, 0),
-                                                frame(one_each, 300, TileSource::host, 1)});
+  const auto stats = simulate(config(8, "at"),
+                              {frame(one_each, 300, TileSource::cache, 0), frame(one_each, 300, TileSource::host, 1)});
   REQUIRE(stats.size() == 2);
   CHECK(stats[0].bottleneck == "node_0.warp_array");
   // Warping, then eight regions' 64 KB of pixels queueing on the ring to the frame buffer.
-  CHECK(stats[0].frame_time_s == Approx(300 * seconds(4048) + seconds(128 * 128) + 8 * 128 * 128 * 4 / 1e9).epsilon(0.01));
+  CHECK(stats[0].frame_time_s ==
+        Approx(300 * seconds(4048) + seconds(128 * 128) + 8 * 128 * 128 * 4 / 1e9).epsilon(0.01));
   CHECK(stats[1].bottleneck == "host_tiles");  // the critical node waited for the host's tiles most
   CHECK(stats[1].frame_time_s >= 2400 * 2048 / 533e6);
   CHECK(stats[1].frame_time_s > 1.9 * stats[0].frame_time_s);  // stretched: the same work took about twice as long
@@ -226,14 +235,15 @@ TEST_CASE("engine: the VCD trace at tiles level has every node's state and tile,
   const std::string base = (dir.path / "trace").string();
   Config cfg = config(2, "lt");
   cfg.set("sim.trace_level=tiles");
-  const auto stats = simulate(cfg, {frame({1, 1}, 3, TileSource::host, 0), frame({1, 1}, 3, TileSource::cache, 1)}, base);
+  const auto stats =
+      simulate(cfg, {frame({1, 1}, 3, TileSource::host, 0), frame({1, 1}, 3, TileSource::cache, 1)}, base);
   REQUIRE(stats.size() == 2);
   const std::string vcd = we::test::slurp(base + ".vcd");
   // Scopes follow the module hierarchy: warpengine.node_0.state is `state` in scope node_0.
-  for (const char* s : {"$scope module warpengine $end", "$scope module node_1 $end", "state [31:0]", "region [31:0]",
-                        "tile [31:0]", "$scope module agp $end", "$scope module host_to_node_0 $end",
-                        "$scope module node_1_to_frame_buffer $end", "$scope module frame_buffer_to_host $end", "frame [31:0]",
-                        "$scope module tile_cache $end", "busy"}) {
+  for (const char* s :
+       {"$scope module warpengine $end", "$scope module node_1 $end", "state [31:0]", "region [31:0]", "tile [31:0]",
+        "$scope module agp $end", "$scope module host_to_node_0 $end", "$scope module node_1_to_frame_buffer $end",
+        "$scope module frame_buffer_to_host $end", "frame [31:0]", "$scope module tile_cache $end", "busy"}) {
     INFO(s);
     CHECK_THAT(vcd, Catch::Contains(s));
   }
@@ -243,7 +253,8 @@ TEST_CASE("engine: the VCD trace at tiles level has every node's state and tile,
   const std::string gtkw = we::test::slurp(base + ".gtkw");
   CHECK_THAT(gtkw, Catch::Contains("[dumpfile] \"trace.vcd\"") &&
                        Catch::Contains("^1 trace_states.txt\n+{state} SystemC.warpengine.node_1.state[31:0]\n"));
-  CHECK_THAT(gtkw, Catch::Contains("+{ring/node_1_to_frame_buffer} SystemC.warpengine.ring.node_1_to_frame_buffer.busy\n"));
+  CHECK_THAT(gtkw,
+             Catch::Contains("+{ring/node_1_to_frame_buffer} SystemC.warpengine.ring.node_1_to_frame_buffer.busy\n"));
   CHECK_THAT(gtkw, Catch::Contains("-node_0\n") && Catch::Contains("-links\n") && Catch::Contains("-host\n"));
   std::istringstream lines(gtkw);
   int listed = 0;
@@ -256,7 +267,8 @@ TEST_CASE("engine: the VCD trace at tiles level has every node's state and tile,
     const auto dot = line.rfind('.');
     const std::string scope = line.substr(line.rfind('.', dot - 1) + 1, dot - line.rfind('.', dot - 1) - 1);
     INFO(line);
-    CHECK_THAT(vcd, Catch::Contains("$scope module " + scope + " $end") && Catch::Contains(" " + line.substr(dot + 1) + " "));
+    CHECK_THAT(
+        vcd, Catch::Contains("$scope module " + scope + " $end") && Catch::Contains(" " + line.substr(dot + 1) + " "));
   }
   CHECK(listed == 1 + 2 * 3 + 1 + 4 + 2);  // the frame; state, region, tile a node; AGP, 4 ring links, 2 tile caches
   const std::string states = we::test::slurp(base + "_states.txt");
@@ -268,7 +280,8 @@ TEST_CASE("engine: the VCD trace at tiles level has every node's state and tile,
 TEST_CASE("engine: the regions-level trace keeps states and regions, drops tiles and links, and is smaller",
           "[engine][trace]") {
   we::test::TempDir dir;
-  const std::vector<FrameJob> frames = {frame({2, 2, 2}, 20, TileSource::host, 0), frame({2, 2, 2}, 20, TileSource::cache, 1)};
+  const std::vector<FrameJob> frames = {frame({2, 2, 2}, 20, TileSource::host, 0),
+                                        frame({2, 2, 2}, 20, TileSource::cache, 1)};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   std::vector<std::unique_ptr<WarpEngine>> engines;
   std::vector<std::unique_ptr<we::contract::FrameList>> lists;
@@ -288,7 +301,8 @@ TEST_CASE("engine: the regions-level trace keeps states and regions, drops tiles
   for (std::size_t f = 0; f < 2; ++f)
     for (std::size_t e = 1; e < 3; ++e) {
       CHECK(engines[e]->stats()[f].frame_time_s == engines[0]->stats()[f].frame_time_s);
-      for (std::size_t n = 0; n < 3; ++n) CHECK(engines[e]->stats()[f].nodes[n].finish_s == engines[0]->stats()[f].nodes[n].finish_s);
+      for (std::size_t n = 0; n < 3; ++n)
+        CHECK(engines[e]->stats()[f].nodes[n].finish_s == engines[0]->stats()[f].nodes[n].finish_s);
     }
   const std::string regions = we::test::slurp((dir.path / "regions.vcd").string());
   const std::string tiles = we::test::slurp((dir.path / "tiles.vcd").string());
@@ -337,11 +351,12 @@ Config saturated_ring(int depth) {
 
 }  // namespace
 
-TEST_CASE("engine: ring stops of depth 1 under saturation finish the frame, later than deep ones", "[engine][ring]") {
+TEST_CASE("engine: ring stops of depth 2 under saturation finish the frame, later than deep ones", "[engine][ring]") {
   const auto frames = head_of_line_frame(60);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
-  WarpEngine shallow("shallow", EngineParams::from(saturated_ring(1)), la), deep("deep", EngineParams::from(saturated_ring(1000)), lb);
+  WarpEngine shallow("shallow", EngineParams::from(saturated_ring(2)), la),
+      deep("deep", EngineParams::from(saturated_ring(1000)), lb);
   sc_core::sc_start();
   REQUIRE(shallow.finished());  // no deadlock: every region reached the frame buffer
   REQUIRE(deep.finished());
@@ -349,13 +364,17 @@ TEST_CASE("engine: ring stops of depth 1 under saturation finish the frame, late
   const double s = shallow.stats()[0].frame_time_s, d = deep.stats()[0].frame_time_s;
   // Node 1 warps 120 tiles of 20.3 us, so about 2.44 ms is its floor.
   CHECK(shallow.frame_buffer().swaps() == 1);
-  // Measured: 2.773 ms against 2.768 ms (the stop took transactions 23 ms after their heads came,
-  // summed). Since each hop is reserved when its head arrives, a transfer already reserved on the
-  // link into the stop before a hold passes the blocked one, so head-of-line blocking costs less
-  // than when every hop was reserved at issue (3.02 against 2.77 ms then).
+  // Measured: 4.311 ms at depth 2 against 3.563 ms deep: a full stop holds the link feeding it,
+  // and what waits behind its head waits too (head-of-line blocking).
   CHECK(s > d);
-  CHECK(shallow.ring().stop(2).blocked() > sc_core::SC_ZERO_TIME);
-  CHECK(deep.ring().stop(2).blocked() == sc_core::SC_ZERO_TIME);
+  // The shallow stops filled and never held more than their depth; the deep ones held more.
+  std::uint64_t shallow_most = 0, deep_most = 0;
+  for (int i = 0; i < shallow.ring().stops(); ++i) {
+    shallow_most = std::max(shallow_most, shallow.ring().stop(i).transit_slots().high_water());
+    deep_most = std::max(deep_most, deep.ring().stop(i).transit_slots().high_water());
+  }
+  CHECK(shallow_most == 2);
+  CHECK(deep_most > 2);
   // Same work either way: the same bytes crossed the ring.
   CHECK(shallow.stats()[0].ring_bytes == deep.stats()[0].ring_bytes);
 }
@@ -397,8 +416,8 @@ TEST_CASE("engine: at reserves every hop in time order, so a cold all-peer frame
   for (const auto& nd : st[0].nodes) busiest = std::max(busiest, nd.tile_cache_busy_s);
   CHECK(busiest == Approx(800 * 2048 / 133e6).epsilon(1e-6));
   // At least the work, and within the last tile's warp and write, a region's filter and the four
-  // regions' pixels on the link into the frame buffer of it (measured: 12.65 ms; 28.3 ms when
-  // every hop was reserved at issue).
+  // regions' pixels on the link into the frame buffer of it (measured: 12.65 ms against the
+  // ports' 12.32 ms; 28.3 ms when every hop was reserved as the host issued it).
   const double tail = seconds(4048) + 4 * 2048 / 133e6 + seconds(128 * 128) + 4 * 128 * 128 * 4 / 1e9;
   CHECK(st[0].frame_time_s >= busiest);
   CHECK(st[0].frame_time_s <= busiest + tail);

@@ -1,13 +1,13 @@
 // Links and the ring against their closed forms: idle latency, saturated bandwidth.
 #include <catch2/catch.hpp>
 
+#include "model/engine/interconnect/agp_link.hpp"
 #include "model/engine/interconnect/ring.hpp"
-#include "model/engine/node/network_interface.hpp"
 
 using namespace we::model;
-using sc_core::sc_time;
 using sc_core::SC_NS;
 using sc_core::SC_SEC;
+using sc_core::sc_time;
 
 namespace {
 
@@ -42,12 +42,20 @@ struct Source : sc_core::sc_module {
   }
 };
 
+// Messages from a source through a fast AGP link (1 TB/s, no latency) into stop 0 of a ring of
+// 1 GB/s links with 10 ns hops.
 struct RingBench {
+  Arbiter* arbiter;
   Ring ring;
+  AgpLink agp;
   Source src{"src"};
   std::vector<std::unique_ptr<Sink>> sinks;
-  RingBench(int stops, bool contended) : ring("ring", stops, 1e9, sc_time(10, SC_NS), contended, 8) {
-    src.out.bind(ring.stop(0).inject);
+  RingBench(int stops, bool contended)
+      : arbiter(contended ? &Arbiter::shared() : nullptr),
+        ring("ring", stops, 1e9, sc_time(10, SC_NS), arbiter, 8),
+        agp("agp", LinkTiming(1e12, sc_core::SC_ZERO_TIME), arbiter, &ring.stop(0).injection_slots()) {
+    src.out.bind(agp.from_host);
+    agp.to_ring.bind(ring.stop(0).inject);
     for (int i = 0; i < stops; ++i) {
       sinks.push_back(std::make_unique<Sink>(("sink_" + std::to_string(i)).c_str()));
       ring.stop(i).eject.bind(sinks.back()->in);
@@ -57,14 +65,16 @@ struct RingBench {
 
 }  // namespace
 
-TEST_CASE("ring: an idle ring delivers in hops x hop latency, plus one serialization", "[engine][ring]") {
+TEST_CASE("ring: an idle ring delivers in hops x (serialization + hop latency): store and forward", "[engine][ring]") {
   RingBench b(6, false);
-  b.src.sends = {{3, 0}, {5, 0}, {1, 1000}};
+  b.src.sends = {{3, 0}, {5, 0}, {1, 1000}, {4, 1000}};
   sc_core::sc_start();
   REQUIRE(b.sinks[3]->arrivals.size() == 1);
+  const sc_time agp(1000 / 1e12, SC_SEC), hop = sc_time(10, SC_NS) + sc_time(1000 / 1e9, SC_SEC);  // 1 us at 1 GB/s
   CHECK(b.sinks[3]->arrivals[0] == sc_time(30, SC_NS));
   CHECK(b.sinks[5]->arrivals[0] == sc_time(50, SC_NS));
-  CHECK(b.sinks[1]->arrivals[0] == sc_time(10, SC_NS) + sc_time(1000 / 1e9, SC_SEC));  // 1 us at 1 GB/s
+  CHECK(b.sinks[1]->arrivals[0] == agp + hop);
+  CHECK(b.sinks[4]->arrivals[0] == agp + 4 * hop);  // every hop serializes the whole message
   CHECK(b.ring.hops(4, 1) == 3);
 }
 

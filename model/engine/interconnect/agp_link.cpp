@@ -1,17 +1,47 @@
-// AGP: the whole transfer crosses the link before the host stop sees its head.
+// AGP: a whole message crosses the link before the host stop sees it.
 #include "model/engine/interconnect/agp_link.hpp"
 
 namespace we::model {
 
-AgpLink::AgpLink(sc_core::sc_module_name name, const LinkTiming& timing)
-    : sc_module(name), from_host("from_host"), to_ring("to_ring"), timing_(timing) {
+AgpLink::AgpLink(sc_core::sc_module_name name, const LinkTiming& timing, Arbiter* arbiter, Slots* host_stop)
+    : sc_module(name),
+      from_host("from_host"),
+      to_ring("to_ring"),
+      timing_(timing),
+      arbiter_(arbiter),
+      host_stop_(host_stop) {
   from_host.register_b_transport(this, &AgpLink::b_transport);
+  if (arbiter_) {
+    SC_HAS_PROCESS(AgpLink);
+    SC_METHOD(decide);
+    sensitive << arbiter_->round();
+    dont_initialize();
+  }
 }
 
 void AgpLink::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
+  trans.set_response_status(tlm::TLM_OK_RESPONSE);
+  if (!arbiter_) {
+    const sc_core::sc_time now = sc_core::sc_time_stamp();
+    delay = timing_.transfer(now + delay, trans.get_data_length()) - now;
+    to_ring->b_transport(trans, delay);
+    return;
+  }
+  RingRoute* r = nullptr;
+  trans.get_extension(r);
+  sc_assert(r != nullptr && delay == sc_core::SC_ZERO_TIME);  // at `at` the host gives its stream now
+  queue_.push_back({*r, trans.get_data_length()});
+  arbiter_->wake();
+}
+
+void AgpLink::decide() {
   const sc_core::sc_time now = sc_core::sc_time_stamp();
-  delay = timing_.transfer(now + delay, trans.get_data_length()) - now;
-  to_ring->b_transport(trans, delay);
+  if (queue_.empty() || free_at_ > now || host_stop_->free() == 0) return;
+  const Queued m = queue_.front();
+  queue_.pop_front();
+  host_stop_->reserve();
+  sc_core::sc_time delay = arbiter_->start(timing_, free_at_, m.bytes);
+  send_on_ring(to_ring.operator->(), m.route, m.bytes, delay);
 }
 
 }  // namespace we::model

@@ -1,42 +1,43 @@
-// Timing of one shared resource that moves bytes (an AGP link, a ring link, a tile-cache port):
-// a transfer takes latency + bytes / bandwidth. With contention (fidelity `at`) transfers queue
-// behind each other; without (`lt`) each sees an idle link. Busy time is kept for utilization.
+// Timing of one resource that moves bytes (an AGP link, a ring link, a tile-cache port): a
+// transfer of b bytes keeps it busy serialization(b) and reaches the far end latency later. The
+// class holds the figures and counts what the resource did; who waits for it is the caller's:
+// at `lt` every transfer sees an idle link (transfer()), at `at` a server process decides when a
+// transfer starts and records it (record()). Durations are rounded to the kernel's picosecond once
+// each (timing.md: ps(x)).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
-
 #include <systemc>
 
 namespace we::model {
 
 class LinkTrace;
 
+// ps(x): `seconds` as the kernel's time, rounded to the nearest picosecond (half up), as timing.md states.
+inline sc_core::sc_time kernel_time(double seconds) {
+  return sc_core::sc_time::from_value(static_cast<sc_dt::uint64>(std::floor(seconds * 1e12 + 0.5)));
+}
+
 class LinkTiming {
  public:
   LinkTiming() = default;
-  LinkTiming(double bandwidth_bytes_per_s, sc_core::sc_time latency, bool contended)
-      : seconds_per_byte_(1.0 / bandwidth_bytes_per_s), latency_(latency), contended_(contended) {}
+  LinkTiming(double bandwidth_bytes_per_s, sc_core::sc_time latency)
+      : bandwidth_(bandwidth_bytes_per_s), latency_(latency) {}
 
-  // A transfer of `bytes` whose head is offered at absolute time `head`; returns when the head
-  // reaches the far end. The tail follows serialization(bytes) later (cut-through: a path of
-  // several links adds each link's latency but serializes once).
-  sc_core::sc_time pass(sc_core::sc_time head, std::uint64_t bytes);
-
-  // The far end could not take a transfer until `t` (a full buffer): the link is held until then,
-  // so transfers behind it wait too (at `at`). Held, not lengthened: a later hold of the same
-  // stretch of time does not add to it.
-  void hold_until(const sc_core::sc_time& t) {
-    if (contended_ && t > free_at_) free_at_ = t;
+  // An uncontended transfer starting at absolute time `start`: recorded, and when its last byte
+  // reaches the far end (store and forward: serialization, then latency).
+  sc_core::sc_time transfer(const sc_core::sc_time& start, std::uint64_t bytes) {
+    record(start, bytes);
+    return start + serialization(bytes) + latency_;
   }
-
-  // A transfer over this link alone: when its last byte arrives.
-  sc_core::sc_time transfer(sc_core::sc_time start, std::uint64_t bytes) { return pass(start, bytes) + serialization(bytes); }
+  // A transfer that starts at `start` (now or later), as a server decided.
+  void record(const sc_core::sc_time& start, std::uint64_t bytes);
 
   sc_core::sc_time serialization(std::uint64_t bytes) const {
-    return sc_core::sc_time(static_cast<double>(bytes) * seconds_per_byte_, sc_core::SC_SEC);
+    return kernel_time(static_cast<double>(bytes) / bandwidth_);
   }
   const sc_core::sc_time& latency() const { return latency_; }
-  bool contended() const { return contended_; }
   const sc_core::sc_time& busy() const { return busy_; }
   std::uint64_t bytes() const { return bytes_; }
   std::uint64_t transfers() const { return transfers_; }
@@ -44,10 +45,8 @@ class LinkTiming {
   void set_trace(LinkTrace* trace) { trace_ = trace; }
 
  private:
-  double seconds_per_byte_ = 0;
+  double bandwidth_ = 1;
   sc_core::sc_time latency_ = sc_core::SC_ZERO_TIME;
-  bool contended_ = false;
-  sc_core::sc_time free_at_ = sc_core::SC_ZERO_TIME;  // with contention: when the link is next idle
   sc_core::sc_time busy_ = sc_core::SC_ZERO_TIME;
   std::uint64_t bytes_ = 0;
   std::uint64_t transfers_ = 0;

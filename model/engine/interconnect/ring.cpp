@@ -1,4 +1,4 @@
-// Ring stops forward transactions hop by hop until their destination.
+// Ring stops: hops, buffers and each link's sending process.
 #include "model/engine/interconnect/ring.hpp"
 
 #include <string>
@@ -15,86 +15,109 @@ RingPayload::RingPayload(const RingRoute& r, unsigned bytes) : route(r) {
   trans.set_extension(&route);
 }
 
-void ArrivalQueue::offer(const tlm::tlm_generic_payload& trans, const sc_core::sc_time& delay) {
+void send_on_ring(tlm::tlm_fw_transport_if<>* socket, const RingRoute& route, unsigned bytes, sc_core::sc_time& delay) {
+  RingPayload p(route, bytes);
+  socket->b_transport(p.trans, delay);
+}
+
+namespace {
+const RingRoute& route_of(const tlm::tlm_generic_payload& trans) {
   RingRoute* r = nullptr;
   trans.get_extension(r);
   sc_assert(r != nullptr);
-  due_.emplace(sc_core::sc_time_stamp() + delay, Arrival{*r, trans.get_data_length()});
-  event_.notify(delay);
+  return *r;
 }
+}  // namespace
 
-RingStop::RingStop(sc_core::sc_module_name name, int index, const LinkTiming& link, int buffer_depth)
-    : sc_module(name), upstream("upstream"), downstream("downstream"), inject("inject"), eject("eject"),
-      index_(index), link_(link), depth_(static_cast<std::size_t>(buffer_depth)) {
+RingStop::RingStop(sc_core::sc_module_name name, int index, const LinkTiming& link, Arbiter* arbiter, int transit_depth,
+                   int injection_depth)
+    : sc_module(name),
+      upstream("upstream"),
+      downstream("downstream"),
+      inject("inject"),
+      eject("eject"),
+      index_(index),
+      link_(link),
+      arbiter_(arbiter),
+      transit_slots_(static_cast<std::uint64_t>(transit_depth)),
+      injection_slots_(injection_depth > 0 ? static_cast<std::uint64_t>(injection_depth) : Slots::unbounded) {
   upstream.register_b_transport(this, &RingStop::from_upstream);
   inject.register_b_transport(this, &RingStop::from_device);
-  SC_HAS_PROCESS(RingStop);
-  SC_METHOD(take_arrivals);
-  sensitive << upstream_.event() << injected_.event();
-  dont_initialize();
-}
-
-void RingStop::arrive(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay, ArrivalQueue& queue) {
-  if (link_.contended()) {
-    queue.offer(trans, delay);
-    trans.set_response_status(tlm::TLM_OK_RESPONSE);
-    return;
+  if (arbiter_) {
+    SC_HAS_PROCESS(RingStop);
+    SC_METHOD(decide);
+    sensitive << arbiter_->round();
+    dont_initialize();
   }
-  route(trans, delay, &queue == &upstream_ ? upstream_link_ : inject_feeder_);
 }
 
-void RingStop::take_arrivals() {
-  const auto take = [this](LinkTiming* feeder) {
-    return [this, feeder](const ArrivalQueue::Arrival& a) {
-      RingPayload p(a.route, a.bytes);
-      sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
-      route(p.trans, delay, feeder);
-    };
-  };
-  // Transit traffic first at equal times: what is on the ring goes before what joins it.
-  upstream_.take_due(take(upstream_link_));
-  injected_.take_due(take(inject_feeder_));
-}
-
-void RingStop::route(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay, LinkTiming* feeder) {
-  RingRoute* r = nullptr;
-  trans.get_extension(r);
-  sc_assert(r != nullptr);
-  if (r->dst == index_) {
-    // The tail arrives one serialization after the head (cut-through), then the device takes it.
-    delay += link_.serialization(trans.get_data_length());
+void RingStop::from_upstream(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
+  trans.set_response_status(tlm::TLM_OK_RESPONSE);
+  if (route_of(trans).dst == index_) {
     eject->b_transport(trans, delay);
     return;
   }
+  if (arbiter_)
+    hold(transit_, trans, delay);  // its slot was reserved when the hop started
+  else
+    hop(trans, delay);
+}
+
+void RingStop::from_device(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
+  trans.set_response_status(tlm::TLM_OK_RESPONSE);
+  if (!arbiter_) {
+    hop(trans, delay);
+    return;
+  }
+  // A bounded injection buffer's slot was reserved by its feeder when the transfer into it began.
+  if (!injection_slots_.bounded()) injection_slots_.reserve();
+  hold(injection_, trans, delay);
+}
+
+void RingStop::hold(std::multiset<BufferedMessage>& buffer, const tlm::tlm_generic_payload& trans,
+                    const sc_core::sc_time& delay) {
+  buffer.insert({sc_core::sc_time_stamp() + delay, route_of(trans), trans.get_data_length()});
+  arbiter_->wake(delay);
+}
+
+void RingStop::decide() {
   const sc_core::sc_time now = sc_core::sc_time_stamp();
-  const sc_core::sc_time head = now + delay;
-  sc_core::sc_time taken = head;
-  if (link_.contended()) {
-    // Full: a slot frees when the transaction depth_ places ahead starts on the outgoing link.
-    if (departures_.size() == depth_ && departures_.front() > taken) taken = departures_.front();
-    if (taken > head) {
-      blocked_ += taken - head;
-      if (feeder) feeder->hold_until(taken + feeder->serialization(trans.get_data_length()));
-    }
-  }
-  const sc_core::sc_time arrives = link_.pass(taken, trans.get_data_length());
-  if (link_.contended()) {
-    departures_.push_back(arrives - link_.latency());
-    if (departures_.size() > depth_) departures_.pop_front();
-  }
-  delay = arrives - now;
+  if (free_at_ > now) return;
+  const auto can_go = [&](const std::multiset<BufferedMessage>& buffer, std::uint64_t slots_needed) {
+    if (buffer.empty() || buffer.begin()->at > now) return false;
+    return buffer.begin()->route.dst == next_->index_ || next_->transit_slots_.free() >= slots_needed;
+  };
+  if (can_go(transit_, 1))
+    send(transit_, transit_slots_);
+  else if (can_go(injection_, 2))
+    send(injection_, injection_slots_);
+}
+
+void RingStop::send(std::multiset<BufferedMessage>& buffer, Slots& slots) {
+  const BufferedMessage m = *buffer.begin();
+  buffer.erase(buffer.begin());
+  arbiter_->release(slots);
+  if (m.route.dst != next_->index_) next_->transit_slots_.reserve();
+  sc_core::sc_time delay = arbiter_->start(link_, free_at_, m.bytes);
+  send_on_ring(downstream.operator->(), m.route, m.bytes, delay);
+}
+
+void RingStop::hop(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  delay = link_.transfer(now + delay, trans.get_data_length()) - now;
   downstream->b_transport(trans, delay);
 }
 
 Ring::Ring(sc_core::sc_module_name name, int stops, double bandwidth_bytes_per_s, sc_core::sc_time hop_latency,
-           bool contended, int buffer_depth)
+           Arbiter* arbiter, int buffer_depth)
     : sc_module(name) {
   for (int i = 0; i < stops; ++i)
     stops_.push_back(std::make_unique<RingStop>(("stop_" + std::to_string(i)).c_str(), i,
-                                                LinkTiming(bandwidth_bytes_per_s, hop_latency, contended), buffer_depth));
+                                                LinkTiming(bandwidth_bytes_per_s, hop_latency), arbiter, buffer_depth,
+                                                i == 0 ? buffer_depth : 0));
   for (int i = 0; i < stops; ++i) {
     stops_[static_cast<std::size_t>(i)]->downstream.bind(stop((i + 1) % stops).upstream);
-    stop((i + 1) % stops).set_upstream_link(&stop(i).link());
+    stops_[static_cast<std::size_t>(i)]->set_next(&stop((i + 1) % stops));
   }
 }
 

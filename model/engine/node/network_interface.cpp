@@ -3,22 +3,16 @@
 
 namespace we::model {
 
-void send_on_ring(tlm::tlm_fw_transport_if<>* socket, const RingRoute& route, unsigned bytes, sc_core::sc_time& delay) {
-  RingPayload p(route, bytes);
-  socket->b_transport(p.trans, delay);
-}
-
-NetworkInterface::NetworkInterface(sc_core::sc_module_name name, int stop, std::uint64_t tile_bytes, TileCache& cache)
-    : sc_module(name), from_ring("from_ring"), to_ring("to_ring"), stop_(stop), tile_bytes_(tile_bytes), cache_(cache) {
+NetworkInterface::NetworkInterface(sc_core::sc_module_name name, int stop, std::uint64_t tile_bytes, TileCache& cache,
+                                   bool contended)
+    : sc_module(name),
+      from_ring("from_ring"),
+      to_ring("to_ring"),
+      stop_(stop),
+      tile_bytes_(tile_bytes),
+      cache_(cache),
+      contended_(contended) {
   from_ring.register_b_transport(this, &NetworkInterface::b_transport);
-  SC_HAS_PROCESS(NetworkInterface);
-  SC_METHOD(take_arrivals);
-  sensitive << arriving_.event();
-  dont_initialize();
-}
-
-void NetworkInterface::take_arrivals() {
-  arriving_.take_due([this](const ArrivalQueue::Arrival& a) { receive(a.route, sc_core::SC_ZERO_TIME); });
 }
 
 bool NetworkInterface::arrival(contract::TileId tile, sc_core::sc_time& at) const {
@@ -33,31 +27,38 @@ void NetworkInterface::send(RingRoute route, unsigned bytes, sc_core::sc_time& d
   send_on_ring(to_ring.operator->(), route, bytes, delay);
 }
 
+void NetworkInterface::written(contract::TileId tile, const sc_core::sc_time& at) {
+  arrived_[tile] = at;
+  arrived_event_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void NetworkInterface::forward(contract::TileId tile, int to, const sc_core::sc_time& at) {
+  RingRoute fwd;
+  fwd.dst = to;
+  fwd.message = RingMessage::tile;
+  fwd.tile = tile;
+  fwd.frame = frame_;
+  sc_core::sc_time d = at - sc_core::sc_time_stamp();
+  send(fwd, static_cast<unsigned>(tile_bytes_), d);
+}
+
 void NetworkInterface::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
   RingRoute* r = nullptr;
   trans.get_extension(r);
-  // With contention its tile-cache port is reserved in time order: a message waits until it arrives.
-  if (cache_.port().contended()) arriving_.offer(trans, delay);
-  else receive(*r, delay);
   trans.set_response_status(tlm::TLM_OK_RESPONSE);
-}
-
-void NetworkInterface::receive(const RingRoute& msg, const sc_core::sc_time& delay) {
-  const sc_core::sc_time now = sc_core::sc_time_stamp();
-  if (msg.message == RingMessage::tile) {
-    // The tile is usable once written into the tile cache.
-    arrived_[msg.tile] = cache_.access(now + delay, tile_bytes_);
-    arrived_event_.notify(sc_core::SC_ZERO_TIME);
-  } else if (msg.message == RingMessage::forward_request) {
-    // The host found the tile in this node's cache: read it and send it on to the peer.
-    sc_core::sc_time d = cache_.access(now + delay, tile_bytes_) - now;
-    RingRoute fwd;
-    fwd.dst = msg.forward_to;
-    fwd.message = RingMessage::tile;
-    fwd.tile = msg.tile;
-    fwd.frame = msg.frame;
-    send(fwd, static_cast<unsigned>(tile_bytes_), d);
+  frame_ = r->frame;
+  const sc_core::sc_time at = sc_core::sc_time_stamp() + delay;
+  const bool tile = r->message == RingMessage::tile;
+  if (!tile && r->message != RingMessage::forward_request) return;
+  if (contended_) {  // the port serves it when its turn comes
+    cache_.request({at, tile ? TileCache::Use::write : TileCache::Use::forward, r->tile, r->forward_to});
+    return;
   }
+  const sc_core::sc_time end = cache_.access(at, tile_bytes_);
+  if (tile)
+    written(r->tile, end);
+  else
+    forward(r->tile, r->forward_to, end);
 }
 
 }  // namespace we::model

@@ -3,12 +3,12 @@
 // a tile from its cache and sending it to a peer, and sends finished pixels to the frame buffer.
 #pragma once
 
-#include <unordered_map>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
 
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_initiator_socket.h>
-#include <tlm_utils/simple_target_socket.h>
+#include <unordered_map>
 
 #include "model/contract/ids.hpp"
 #include "model/engine/interconnect/ring.hpp"
@@ -21,9 +21,9 @@ class NetworkInterface : public sc_core::sc_module {
   tlm_utils::simple_target_socket<NetworkInterface> from_ring;
   tlm_utils::simple_initiator_socket<NetworkInterface> to_ring;
 
-  NetworkInterface(sc_core::sc_module_name name, int stop, std::uint64_t tile_bytes, TileCache& cache);
+  NetworkInterface(sc_core::sc_module_name name, int stop, std::uint64_t tile_bytes, TileCache& cache, bool contended);
 
-  // When `tile` is in the tile cache, or SC_ZERO_TIME with false if it has not arrived this frame.
+  // When `tile` is (or will be, its write under way) in the tile cache; false if not yet known this frame.
   bool arrival(contract::TileId tile, sc_core::sc_time& at) const;
   const sc_core::sc_event& tile_arrived() const { return arrived_event_; }
   void new_frame() { arrived_.clear(); }
@@ -33,22 +33,21 @@ class NetworkInterface : public sc_core::sc_module {
 
   int stop() const { return stop_; }
 
+  // The tile-cache port's answers: a tile is in the cache at `at`; a forward's read ends at `at`
+  // and the tile goes on to stop `to`.
+  void written(contract::TileId tile, const sc_core::sc_time& at);
+  void forward(contract::TileId tile, int to, const sc_core::sc_time& at);
+
  private:
   void b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
-  void take_arrivals();
-  // A message whose head arrives `delay` from now: a tile written into the cache, a forward read
-  // from it and sent on.
-  void receive(const RingRoute& msg, const sc_core::sc_time& delay);
 
   int stop_;
   std::uint64_t tile_bytes_;
   TileCache& cache_;
+  bool contended_;
+  int frame_ = 0;
   std::unordered_map<contract::TileId, sc_core::sc_time> arrived_;
   sc_core::sc_event arrived_event_;
-  ArrivalQueue arriving_;  // at `at`
 };
-
-// Sends one ring message from `socket` (no data is carried: the model times bytes, it does not copy them).
-void send_on_ring(tlm::tlm_fw_transport_if<>* socket, const RingRoute& route, unsigned bytes, sc_core::sc_time& delay);
 
 }  // namespace we::model

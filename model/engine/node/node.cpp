@@ -1,4 +1,4 @@
-// The node's render loop.
+// The node's render loop, and its tile loader.
 #include "model/engine/node/node.hpp"
 
 #include <algorithm>
@@ -7,27 +7,56 @@
 
 namespace we::model {
 
-Node::Node(sc_core::sc_module_name name, const EngineParams& p, int stop, int frame_buffer_stop)
-    : sc_module(name), tile_bytes_(p.tile_bytes), region_pixels_(p.region_pixels), warp_reads_(p.warp_reads),
-      cache_("tile_cache", p),
-      ni_("network_interface", stop, tile_bytes_, cache_),
+Node::Node(sc_core::sc_module_name name, const EngineParams& p, int stop, int frame_buffer_stop, Arbiter* arbiter)
+    : sc_module(name),
+      tile_bytes_(p.tile_bytes),
+      region_pixels_(p.region_pixels),
+      warp_reads_(p.warp_reads),
+      contended_(arbiter != nullptr),
+      cache_("tile_cache", p, arbiter),
+      ni_("network_interface", stop, tile_bytes_, cache_, contended_),
       warp_("warp_array", p),
       rb_("reconstruction_buffer", p, ni_, frame_buffer_stop),
-      acc_("region_accumulator", p, rb_),
+      acc_("region_accumulator", p),
       decoupled_(p.decoupled()) {
   SC_HAS_PROCESS(Node);
   SC_THREAD(run);
+  if (contended_) {
+    cache_.set_served([this](const TileCache::Request& r, const sc_core::sc_time& end) {
+      switch (r.use) {
+        case TileCache::Use::write:
+          ni_.written(r.tile, end);
+          break;
+        case TileCache::Use::forward:
+          ni_.forward(r.tile, r.forward_to, end);
+          break;
+        case TileCache::Use::load:
+          load_end_ = end;
+          load_known_ = true;
+          load_served_.notify(sc_core::SC_ZERO_TIME);
+          break;
+      }
+    });
+    if (warp_reads_) SC_THREAD(load);
+  }
 }
 
 const char* Node::state_name(State s) {
   switch (s) {
-    case State::idle: return "idle";
-    case State::wait_tile: return "wait_tile";
-    case State::warping: return "warping";
-    case State::output: return "output";
-    case State::stall_cache: return "stall_cache";
-    case State::stall_buffer: return "stall_buffer";
-    case State::stall_bank: return "stall_bank";
+    case State::idle:
+      return "idle";
+    case State::wait_tile:
+      return "wait_tile";
+    case State::warping:
+      return "warping";
+    case State::output:
+      return "output";
+    case State::stall_cache:
+      return "stall_cache";
+    case State::stall_buffer:
+      return "stall_buffer";
+    case State::stall_bank:
+      return "stall_bank";
   }
   return "?";
 }
@@ -57,70 +86,133 @@ void Node::start(const contract::NodeJob& job, int frame, NodeFrameStats& stats)
   start_.notify(sc_core::SC_ZERO_TIME);
 }
 
+sc_core::sc_time Node::ready(const contract::TileId& tile, bool incoming, Timeline* time) {
+  sc_core::sc_time at = frame_start_;
+  if (!incoming) return at;
+  while (!ni_.arrival(tile, at)) {
+    if (time) time->sync();
+    sc_core::wait(ni_.tile_arrived());
+  }
+  return at;
+}
+
+void Node::load() {
+  for (;;) {
+    while (!load_pending_) sc_core::wait(load_start_);
+    load_pending_ = false;
+    for (std::size_t j = 0; j < tiles_.size(); ++j) {
+      // One tile ahead: tile j is loaded while tile j-1 is warped.
+      while (warp_started_.size() < j) sc_core::wait(warp_started_event_);
+      const sc_core::sc_time issue =
+          std::max(ready(tiles_[j].tile, tiles_[j].incoming, nullptr), j > 0 ? warp_started_[j - 1] : frame_start_);
+      if (issue > sc_core::sc_time_stamp()) sc_core::wait(issue - sc_core::sc_time_stamp());
+      load_known_ = false;
+      cache_.request({sc_core::sc_time_stamp(), TileCache::Use::load, tiles_[j].tile, 0});
+      while (!load_known_) sc_core::wait(load_served_);
+      loaded_.push_back(load_end_);
+      loaded_event_.notify(sc_core::SC_ZERO_TIME);
+    }
+  }
+}
+
 void Node::run() {
   Timeline time(decoupled_);
+  const CycleModel& cycles = warp_.model();
   for (;;) {
     set_state(time, State::idle, -1, -1, false);
     time.sync();
     while (!started_) sc_core::wait(start_);
     started_ = false;
-    const sc_core::sc_time frame_start = sc_core::sc_time_stamp();
+    frame_start_ = sc_core::sc_time_stamp();
     NodeFrameStats& st = *stats_;
-    acc_.new_frame();
+    acc_.new_frame(frame_start_);
     std::unordered_map<contract::TileId, contract::TileSource> incoming;
     for (const auto& d : job_->deliveries)
       if (d.source != contract::TileSource::cache) incoming.emplace(d.tile, d.source);
+    const bool loader = contended_ && warp_reads_;
+    if (loader) {
+      tiles_.clear();
+      warp_started_.clear();
+      loaded_.clear();
+      for (const auto& region : job_->regions)
+        for (const auto& tile : region.tiles) tiles_.push_back({tile.tile, incoming.count(tile.tile) > 0});
+      load_pending_ = true;
+      load_start_.notify(sc_core::SC_ZERO_TIME);
+    }
 
+    sc_core::sc_time free = frame_start_, warp_start = frame_start_;  // the warp array's, and its last tile's start
+    std::size_t j = 0;                                                // the tile's index in the frame
     for (const auto& region : job_->regions) {
       acc_.begin(region);
-      set_state(time, State::warping, region.region.value, -1, false);  // the region, as a whole
-      int index = 0;
-      for (const auto& tile : region.tiles) {
-        const int rid = region.region.value, tid = index++;
-        if (const auto in = incoming.find(tile.tile); in != incoming.end()) {
-          set_state(time, State::wait_tile, rid, tid);
-          const sc_core::sc_time before = time.now();
-          sc_core::sc_time at;
-          while (!ni_.arrival(tile.tile, at)) {
+      const int rid = region.region.value;
+      set_state(time, State::warping, rid, -1, false);  // the region, as a whole
+      for (std::size_t k = 0; k < region.tiles.size(); ++k, ++j) {
+        const contract::TileJob& tile = region.tiles[k];
+        const int tid = static_cast<int>(k);
+        const auto in = incoming.find(tile.tile);
+        const bool arriving = in != incoming.end();
+        set_state(time, State::wait_tile, rid, tid);
+        const sc_core::sc_time at = ready(tile.tile, arriving, &time);
+        sc_core::sc_time ok = at;
+        if (loader) {
+          while (loaded_.size() <= j) {
             time.sync();
-            sc_core::wait(ni_.tile_arrived());
+            sc_core::wait(loaded_event_);
           }
-          time.advance_to(at);
-          (in->second == contract::TileSource::host ? st.stall_host_s : st.stall_peer_s) += (time.now() - before).to_seconds();
+          ok = loaded_[j];
+        } else if (warp_reads_) {  // lt: an idle port, the load prefetched while the tile before is warped
+          ok = cache_.access(std::max(at, warp_start), tile_bytes_);
         }
-        if (warp_reads_) {  // the warp array loads the tile through the shared tile-cache port
-          set_state(time, State::stall_cache, rid, tid);
-          const sc_core::sc_time loaded = cache_.access(time.now(), tile_bytes_);
-          st.stall_cache_s += (loaded - time.now()).to_seconds();
-          time.advance_to(loaded);
+        const sc_core::sc_time start = std::max(free, ok);
+        if (start > free) {  // waiting: for the tile's arrival, then for its load
+          const sc_core::sc_time arrived = std::min(start, std::max(at, free));
+          (!arriving                                  ? st.stall_cache_s
+           : in->second == contract::TileSource::host ? st.stall_host_s
+                                                      : st.stall_peer_s) += (arrived - free).to_seconds();
+          st.stall_cache_s += (start - arrived).to_seconds();
+          if (start > arrived) {
+            time.advance_to(arrived);
+            set_state(time, State::stall_cache, rid, tid);
+          }
         }
-        // Warping, then outputting the subsamples: one rounding a tile, so the two phases add up.
-        const sc_core::sc_time w = warp_.time(tile);
-        const sc_core::sc_time warping = std::min(w, warp_.cycles_time(warp_.warp_cycles()));
-        st.warp_s += w.to_seconds();
+        if (loader) {
+          warp_started_.push_back(start);
+          warp_started_event_.notify(sc_core::SC_ZERO_TIME);
+        }
+        warp_start = start;
+        time.advance_to(start);
         set_state(time, State::warping, rid, tid);
-        time.advance(warping);
+        const sc_core::sc_time warped = start + cycles.warp_time(), output = cycles.output_time(tile);
+        time.advance_to(warped);
         set_state(time, State::output, rid, tid);
-        time.advance(w - warping);
-        // The output phase lasts until the busiest sample processor has resolved its share.
-        const std::uint64_t resolve = acc_.resolve_cycles(static_cast<std::size_t>(tid), tile);
-        if (resolve > warp_.cycles(tile) - warp_.warp_cycles()) {
-          const sc_core::sc_time stall = warp_.cycles_time(warp_.warp_cycles() + resolve) - w;
+        const sc_core::sc_time next = acc_.output(k, tile, warped, output);
+        st.warp_s += (cycles.warp_time() + output).to_seconds();
+        if (next > warped + output) {  // a sample processor's queue is full
+          time.advance_to(warped + output);
           set_state(time, State::stall_bank, rid, tid);
-          st.stall_bank_s += stall.to_seconds();
-          time.advance(stall);
+          st.stall_bank_s += (next - warped - output).to_seconds();
         }
+        time.advance_to(next);
+        free = next;
         ++st.tiles;
         st.subsamples += tile.subsamples;
       }
-      set_state(time, State::stall_buffer, region.region.value, -1, false);
-      const sc_core::sc_time go = acc_.swap({region.region.value, frame_, region.pixels(region_pixels_), {}}, time.now());
-      st.stall_buffer_s += (go - time.now()).to_seconds();
-      time.advance_to(go);
+      // The swap: once the processors are done and the reconstruction buffer has filtered the last region.
+      const sc_core::sc_time drained = acc_.drained(free), swap = std::max(drained, rb_.free_at());
+      if (drained > free) set_state(time, State::stall_bank, rid, -1, false);
+      st.stall_bank_s += (drained - free).to_seconds();
+      time.advance_to(drained);
+      if (swap > drained) set_state(time, State::stall_buffer, rid, -1, false);
+      st.stall_buffer_s += (swap - drained).to_seconds();
+      time.advance_to(swap);
+      const std::uint64_t pixels = region.pixels(region_pixels_);
+      rb_.filter(rid, frame_, pixels, swap);
+      acc_.swapped(swap, pixels);
+      free = swap;
       ++st.regions;
     }
-    st.finish_s = (time.now() - frame_start).to_seconds();
-    st.sample_processor_busy_s = warp_.cycles_time(acc_.busiest_cycles()).to_seconds();
+    st.finish_s = (free - frame_start_).to_seconds();
+    st.sample_processor_busy_s = cycles.cycles_time(static_cast<double>(acc_.busiest_cycles())).to_seconds();
   }
 }
 

@@ -1,15 +1,20 @@
 // A WarpEngine node (paper 2.4, Fig. 3): network interface, tile cache, warp array, region
 // accumulator and reconstruction buffer. Its thread renders the frame's regions in order: each
-// tile waits until it is in the tile cache, is read by the warp array, warped, and its subsamples
-// output to the region accumulator's sample processors (waiting for a busy one at `at`); at a
-// region's end the accumulator swaps its double-buffered warpbuffer into the reconstruction buffer.
+// tile waits until it is in the tile cache (and, with tile_cache.warp_reads, loaded by the warp
+// array through the cache port: at `at` a second process prefetches tile k+1 while tile k is
+// warped), is warped, and its subsamples output to the region accumulator's sample processors
+// (waiting for a full queue at `at`); at a region's end the accumulator swaps its double-buffered
+// warpbuffer into the reconstruction buffer once the processors are done and the buffer is free.
 #pragma once
 
 #include <systemc>
+#include <vector>
 
 #include "model/contract/frame_job.hpp"
 #include "model/engine/engine_params.hpp"
 #include "model/engine/engine_stats.hpp"
+#include "model/engine/interconnect/arbiter.hpp"
+#include "model/engine/interconnect/timeline.hpp"
 #include "model/engine/node/network_interface.hpp"
 #include "model/engine/node/reconstruction_buffer.hpp"
 #include "model/engine/node/region_accumulator.hpp"
@@ -21,7 +26,8 @@ namespace we::model {
 
 class Node : public sc_core::sc_module {
  public:
-  Node(sc_core::sc_module_name name, const EngineParams& p, int stop, int frame_buffer_stop);
+  // `arbiter` only at `at`.
+  Node(sc_core::sc_module_name name, const EngineParams& p, int stop, int frame_buffer_stop, Arbiter* arbiter);
 
   NetworkInterface& network_interface() { return ni_; }
   TileCache& tile_cache() { return cache_; }
@@ -37,7 +43,7 @@ class Node : public sc_core::sc_module {
     output = 3,
     stall_cache = 4,
     stall_buffer = 5,
-    stall_bank = 6,  // outputting, waiting for a busy sample processor
+    stall_bank = 6,  // outputting, waiting for a sample processor's full queue (or, at a region's end, its backlog)
   };
   static const char* state_name(State s);
 
@@ -50,12 +56,17 @@ class Node : public sc_core::sc_module {
 
  private:
   void run();
+  // At `at` with warp reads: loads the frame's tiles in order through the cache port, each once
+  // it is in the cache and the tile before it is being warped.
+  void load();
   // A traced state change; one of a tile's (`per_tile`) only when tiles are traced.
   void set_state(Timeline& time, State s, int region, int tile, bool per_tile = true);
+  // When the tile is in the tile cache (waiting until that is known), frame start for one it held.
+  sc_core::sc_time ready(const contract::TileId& tile, bool incoming, Timeline* time);
 
   std::uint64_t tile_bytes_;
   std::uint64_t region_pixels_;
-  bool warp_reads_;
+  bool warp_reads_, contended_;
   TileCache cache_;
   NetworkInterface ni_;
   WarpArray warp_;
@@ -69,6 +80,19 @@ class Node : public sc_core::sc_module {
   bool started_ = false;  // a start that came while the thread was not yet waiting is not lost
   bool tracing_ = false, tracing_tiles_ = false;
   sc_core::sc_signal<int> state_{"state"}, region_{"region"}, tile_{"tile"};
+
+  // The loader's side (at, warp reads): the frame's tiles in order, when each started warping
+  // (warp_started_) and when its load ends (loaded_).
+  struct FrameTile {
+    contract::TileId tile;
+    bool incoming;
+  };
+  sc_core::sc_time frame_start_;
+  std::vector<FrameTile> tiles_;
+  std::vector<sc_core::sc_time> warp_started_, loaded_;
+  sc_core::sc_event load_start_, warp_started_event_, loaded_event_, load_served_;
+  bool load_pending_ = false, load_known_ = false;
+  sc_core::sc_time load_end_;
 };
 
 }  // namespace we::model

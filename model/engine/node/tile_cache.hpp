@@ -1,33 +1,62 @@
 // A node's tile cache (paper 3.2): commodity SDRAM holding reference tiles and warp-array
-// instructions. Its port is shared by tiles arriving, tiles read by the warp array and tiles read
-// for forwarding to a peer; the share kept for instructions is not available to tiles.
+// instructions. Its port is shared by tiles arriving (writes), tiles read for forwarding to a peer
+// and, with tile_cache.warp_reads, the warp array's loads; the share kept for instructions is not
+// available to tiles. At `lt` every access sees an idle port; at `at` (timing.md) the port is a
+// process that serves the requests present, oldest first, one at a time.
 #pragma once
 
 #include <cstdint>
-
+#include <functional>
+#include <set>
 #include <systemc>
+#include <tuple>
 
+#include "model/contract/ids.hpp"
 #include "model/engine/engine_params.hpp"
+#include "model/engine/interconnect/arbiter.hpp"
 #include "model/engine/interconnect/link_timing.hpp"
 
 namespace we::model {
 
 class TileCache : public sc_core::sc_module {
  public:
-  TileCache(sc_core::sc_module_name name, const EngineParams& p)
-      : sc_module(name), port_(p.tile_cache_bandwidth, sc_core::SC_ZERO_TIME, p.contended()),
-        capacity_tiles_(p.tile_cache_tiles) {}
+  enum class Use : std::uint8_t { write, forward, load };  // in this order at equal times
+  struct Request {
+    sc_core::sc_time at;  // made at (present from then)
+    Use use = Use::write;
+    contract::TileId tile;
+    int forward_to = 0;  // a forward's destination stop
+    bool operator<(const Request& o) const {
+      return std::make_tuple(at.value(), static_cast<int>(use), tile.key(), forward_to) <
+             std::make_tuple(o.at.value(), static_cast<int>(o.use), o.tile.key(), o.forward_to);
+    }
+  };
+  // Told when a request starts, and when it will end.
+  using Served = std::function<void(const Request&, const sc_core::sc_time& end)>;
 
-  // One access of `bytes` offered at absolute time `at`; returns when it completes.
+  // `arbiter` only at `at`.
+  TileCache(sc_core::sc_module_name name, const EngineParams& p, Arbiter* arbiter);
+
+  // At `lt`: one access of `bytes` at absolute time `at`; when it completes.
   sc_core::sc_time access(sc_core::sc_time at, std::uint64_t bytes) { return port_.transfer(at, bytes); }
+  // At `at`: a request of a tile's bytes, made at r.at (now or later); `served` hears of it as it starts.
+  void request(const Request& r);
+  void set_served(Served served) { served_ = std::move(served); }
 
   std::uint64_t capacity_tiles() const { return capacity_tiles_; }
   const LinkTiming& port() const { return port_; }
   LinkTiming& port() { return port_; }
+  std::uint64_t queue_high_water() const { return high_water_; }
 
  private:
+  void decide();
   LinkTiming port_;
-  std::uint64_t capacity_tiles_;
+  std::uint64_t capacity_tiles_, tile_bytes_;
+  Arbiter* arbiter_;
+  std::multiset<Request> requests_;
+  Served served_;
+  sc_core::sc_time free_at_ = sc_core::SC_ZERO_TIME;
+  std::uint64_t high_water_ = 0;
 };
 
 }  // namespace we::model

@@ -4,29 +4,33 @@
 #pragma once
 
 #include <cstdint>
-
 #include <systemc>
 
 #include "model/contract/frame_job.hpp"
 #include "model/engine/engine_params.hpp"
+#include "model/engine/interconnect/link_timing.hpp"
 
 namespace we::model {
 
-// The cycle model alone, shared by the module and the analytic fidelity.
+// The cycle model alone, shared by the module and the analytic fidelity. Each phase is rounded
+// to the kernel's picosecond once (timing.md's cyc()), so every fidelity adds the same durations.
 class CycleModel {
  public:
   explicit CycleModel(const EngineParams& p)
-      : warp_cycles_(p.warp_cycles), output_cycles_(p.output_cycles), tile_samples_(p.tile_samples), clock_hz_(p.clock_hz) {}
-  std::uint64_t cycles(const contract::TileJob& t) const {
-    // Rounded up: a partial cycle is a whole one.
-    return warp_cycles_ + (t.subsamples * output_cycles_ + tile_samples_ - 1) / tile_samples_;
+      : warp_cycles_(p.warp_cycles),
+        output_cycles_(p.output_cycles),
+        tile_samples_(p.tile_samples),
+        clock_hz_(p.clock_hz) {}
+  // The output phase's cycles: output_cycles for each sample's worth of subsamples, a partial cycle a whole one.
+  std::uint64_t output_cycles(const contract::TileJob& t) const {
+    return (t.subsamples * output_cycles_ + tile_samples_ - 1) / tile_samples_;
   }
+  std::uint64_t cycles(const contract::TileJob& t) const { return warp_cycles_ + output_cycles(t); }
   std::uint64_t warp_cycles() const { return warp_cycles_; }
-  // Rounded to the kernel's time resolution once a tile, not once a cycle.
-  sc_core::sc_time time(const contract::TileJob& t) const { return cycles_time(cycles(t)); }
-  sc_core::sc_time cycles_time(std::uint64_t cycles) const {
-    return sc_core::sc_time(static_cast<double>(cycles) / clock_hz_, sc_core::SC_SEC);
-  }
+  sc_core::sc_time warp_time() const { return cycles_time(warp_cycles_); }
+  sc_core::sc_time output_time(const contract::TileJob& t) const { return cycles_time(output_cycles(t)); }
+  sc_core::sc_time time(const contract::TileJob& t) const { return warp_time() + output_time(t); }
+  sc_core::sc_time cycles_time(double cycles) const { return kernel_time(cycles / clock_hz_); }
 
  private:
   std::uint64_t warp_cycles_, output_cycles_, tile_samples_;
@@ -37,10 +41,7 @@ class WarpArray : public sc_core::sc_module {
  public:
   WarpArray(sc_core::sc_module_name name, const EngineParams& p) : sc_module(name), model_(p) {}
 
-  std::uint64_t cycles(const contract::TileJob& t) const { return model_.cycles(t); }
-  std::uint64_t warp_cycles() const { return model_.warp_cycles(); }
-  sc_core::sc_time time(const contract::TileJob& t) const { return model_.time(t); }
-  sc_core::sc_time cycles_time(std::uint64_t cycles) const { return model_.cycles_time(cycles); }
+  const CycleModel& model() const { return model_; }
 
  private:
   CycleModel model_;

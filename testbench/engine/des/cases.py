@@ -111,8 +111,9 @@ def make_case(rng, index):
         "tile_cache.warp_reads": rng.choice(("true", "false")),
         "tile.size": size,
         "tile.sample_bytes": "8 B",
-        "region.width": rng.randint(16, 128),
-        "region.height": rng.randint(16, 128),
+        # The config takes regions a whole number of tiles wide and high.
+        "region.width": size * rng.randint(max(1, 16 // size), 128 // size),
+        "region.height": size * rng.randint(max(1, 16 // size), 128 // size),
         "warp_array.clock": "%d Hz" % rng.randint(100_000_000, 600_000_000),
         "warp_array.warp_cycles": rng.randint(100, 3000),
         "warp_array.output_cycles": rng.randint(1, 512),

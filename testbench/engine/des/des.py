@@ -161,13 +161,11 @@ class Params:
         return ps(float(cycles) / self.clock)
 
     def pixels(self, quadrant):
-        # Reading: a quadrant job's px is the real quarter w x h / 4 (not an
-        # integer division, not (w/2) x (h/2)); px stays a double in
-        # floor(px x pixel_bytes), cyc(px x r) and ceil(px x (clear + s)).
+        # A quadrant job's px is floor(w x h / 4), as timing.md states.
         px = self.region_w * self.region_h
         if quadrant < 0:
             return px
-        return px / 4.0
+        return px // 4
 
 
 # ---------------------------------------------------------------------------

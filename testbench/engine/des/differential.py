@@ -89,7 +89,8 @@ def run_one(job):
         result["failure"] = "des.py failed: %s: %s" % (type(e).__name__, e)
         return result
     try:
-        proc = subprocess.run([engine, path], capture_output=True, text=True, timeout=ENGINE_TIMEOUT_S)
+        env = dict(os.environ, SC_COPYRIGHT_MESSAGE="DISABLE")  # SystemC's banner, not the engine's output
+        proc = subprocess.run([engine, path], capture_output=True, text=True, timeout=ENGINE_TIMEOUT_S, env=env)
     except subprocess.TimeoutExpired:
         result["failure"] = "engine timed out after %d s" % ENGINE_TIMEOUT_S
         return result

@@ -1,0 +1,64 @@
+// The same-instant rule of `at` (timing.md): everything that happens at an instant happens first
+// (arrivals, completions, the processes' reactions); then every shared resource (AGP, each ring
+// link, each tile-cache port) decides in rounds, each a process of its own woken by round(). In a
+// round every resource sees the buffers as they were when the round began, except what it reserves
+// itself: a slot freed in a round is free from the next one. So the outcome does not depend on the
+// order the kernel runs the resources' processes in, and an independent simulator can reproduce it.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <systemc>
+
+#include "model/engine/interconnect/link_timing.hpp"
+#include <vector>
+
+namespace we::model {
+
+// A buffer's slots, as the round rule sees them: reservations count at once, frees from the next round.
+class Slots {
+ public:
+  static constexpr std::uint64_t unbounded = std::numeric_limits<std::uint64_t>::max();
+  explicit Slots(std::uint64_t depth = unbounded) : depth_(depth) {}
+  std::uint64_t free() const { return depth_ - held_; }
+  bool bounded() const { return depth_ != unbounded; }
+  void reserve() {
+    ++held_;
+    if (held_ > high_water_) high_water_ = held_;
+  }
+  std::uint64_t held() const { return held_; }
+  std::uint64_t high_water() const { return high_water_; }  // the most slots held at once
+
+ private:
+  friend class Arbiter;
+  std::uint64_t depth_, held_ = 0, freeing_ = 0, high_water_ = 0;
+};
+
+class Arbiter : public sc_core::sc_module {
+ public:
+  // The simulation's arbiter, made on first use (during elaboration): one a kernel, since each
+  // would wait for the others' activity to end, and the rule is about the instant, not one engine.
+  static Arbiter& shared();
+
+  // Something may start `delay` from now (a message becomes present, a resource becomes idle, a
+  // request is made): decide then, after that instant's other activity.
+  void wake(const sc_core::sc_time& delay = sc_core::SC_ZERO_TIME) { wake_.notify(delay); }
+  // Resources decide when this fires; one that starts something calls started().
+  const sc_core::sc_event& round() const { return round_; }
+  void started() { progress_ = true; }
+  // A resource starts moving `bytes` over `link` now: recorded, busy until `free_at`, a round due
+  // then; returns when the last byte reaches the far end, from now.
+  sc_core::sc_time start(LinkTiming& link, sc_core::sc_time& free_at, std::uint64_t bytes);
+  // A slot of `slots` is freed: free from the next round.
+  void release(Slots& slots);
+
+ private:
+  explicit Arbiter(sc_core::sc_module_name name);
+  void settle();
+  sc_core::sc_event_queue wake_;
+  sc_core::sc_event again_, round_;
+  std::vector<Slots*> freeing_;
+  bool woken_ = false, progress_ = false;
+};
+
+}  // namespace we::model
