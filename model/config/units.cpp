@@ -155,7 +155,9 @@ std::string format_exact(double value, Dimension d, std::string_view unit) {
   const auto scale = d == Dimension::none ? std::optional<double>(1) : unit_scale(d, unit);
   const std::string suffix = d == Dimension::none ? "" : fmt::format(" {}", scale ? unit : base_unit(d));
   for (int digits = 1; digits <= 17; ++digits) {
-    const std::string n = fmt::format("{:.{}g}", value / scale.value_or(1), digits);
+    // The fewest significant digits, written as a person would ("70", not %g's "7e+01").
+    const std::string g = fmt::format("{:.{}g}", value / scale.value_or(1), digits);
+    const std::string n = fmt::format("{}", std::strtod(g.c_str(), nullptr));
     if (std::strtod(n.c_str(), nullptr) * scale.value_or(1) == value) return n + suffix;
   }
   return fmt::format("{:.17g}{}", value, d == Dimension::none ? "" : fmt::format(" {}", base_unit(d)));  // always reads back

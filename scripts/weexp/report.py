@@ -12,7 +12,6 @@ import glob
 import json
 import math
 import os
-import sqlite3
 import subprocess
 import sys
 
@@ -25,28 +24,6 @@ from weexp import paper, results  # noqa: E402
 
 FIDELITIES = ["analytic", "lt", "at"]
 DETAILS = ["predicted", "counts", "image"]
-
-
-def load(folders):
-    """{sweep name: ([point rows], {point id: [frame rows]})}."""
-    out = {}
-    for d in folders:
-        db_path = os.path.join(d, "results.sqlite")
-        pts = os.path.join(d, "points.json")
-        if not os.path.isfile(db_path):
-            continue
-        name = json.load(open(pts))["name"] if os.path.isfile(pts) else os.path.basename(os.path.normpath(d))
-        db = sqlite3.connect(db_path)
-        db.row_factory = sqlite3.Row
-        rows = [dict(r) for r in db.execute("SELECT * FROM points")]
-        frames = {}
-        if db.execute("SELECT name FROM sqlite_master WHERE name='frames'").fetchone():
-            for r in db.execute("SELECT * FROM frames ORDER BY point, frame"):
-                frames.setdefault(r["point"], []).append(dict(r))
-        db.close()
-        prev = out.get(name, ([], {}))
-        out[name] = (prev[0] + rows, {**prev[1], **frames})
-    return out
 
 
 def ok(rows):
@@ -391,7 +368,7 @@ class Report:
                     errs = [abs(a - b) / b * 100 for a, b in zip(t, tref) if b > 0]
                     err = sum(errs) / len(errs) if errs else float("nan")
                     fid, det = cfg(r, "sim.fidelity"), cfg(r, "sim.detail")
-                    ax.scatter(max(r["wall_per_frame_s"], 1e-4), max(err, 1e-4), marker=markers.get(fid, "x"),
+                    ax.scatter(max(r["wall_per_frame_s"] or 0, 1e-4), max(err, 1e-4), marker=markers.get(fid, "x"),
                                color=colors.get(det, "k"))
                     body.append([scene, fid, det, f"{r['wall_per_frame_s']:.3f}", f"{err:.3f}"])
             for fid, m in markers.items():
@@ -412,7 +389,7 @@ class Report:
         for name, (rows, _) in self.data.items():
             for r in ok(rows):
                 p = r.get("mean_psnr_dB")
-                if p is not None and p >= 0:
+                if p is not None:
                     pts.append((r, name))
         if not pts:
             self.md.append("No point rendered against ground truth: `scripts/sweep configs/paper/regions.yaml` (image "
@@ -474,7 +451,7 @@ class Report:
         with open(tmp, "w") as f:
             f.write("# WarpEngine: the paper's experiments, reproduced\n\n"
                     "Paper: Popescu et al., \"Sort-First Parallelism for Image-Based Rendering\"; its numbers are "
-                    "copied from its tables (section named in each heading). Figures: README.md's Outputs section "
+                    "copied from its tables (section named in each heading). Figures: docs/outputs.md "
                     "defines each (units, definitions). Results from `scripts/sweep configs/paper/*.yaml`.\n\n")
             f.write("".join(self.md))
         os.replace(tmp, os.path.join(self.out, "REPORT.md"))
@@ -501,7 +478,7 @@ def main(argv):
         print(f"report: error: {e}", file=sys.stderr)
         return 2
     os.makedirs(a.out, exist_ok=True)
-    rep = Report(load(folders), a.out)
+    rep = Report(results.load(folders), a.out)
     rep.efficiency()
     rep.resolution()
     rep.appendix1()

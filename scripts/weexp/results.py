@@ -4,17 +4,26 @@ A point is finished when its run folder OUT/runs/ID exists: `warpengine-sim run`
 under a staging name and renames it into place only when complete. Its manifest.json names the build
 that made it (git_revision, sim_hash); a point finished by another build is stale. A failed point
 leaves OUT/logs/ID.failed (exit code and last error line) and no run folder.
+
+A figure not measured is None: an empty cell in results.csv, NULL in results.sqlite, never -1. A
+key with a unit has two columns: cfg.KEY, its text ("8 Gb/s"), and cfg.KEY[UNIT], its value in the
+base unit (8e9 / 8 = 1e9 for cfg.ring.bandwidth[B/s]), as `warpengine-sim config values` gives them.
 """
 import csv
-
 import json
 import os
 import re
 import sqlite3
-
-import yaml
+import subprocess
 
 RUN_FILES = ("summary.json", "stats.csv", "config.yaml", "manifest.json")
+# The columns a sweep adds to each point's summary.json figures: name -> (unit, description). The
+# simulator's own figures are described in OUT/figures.json (`warpengine-sim stats docs --json`).
+POINT_COLUMNS = {
+    "wall_time_s": ("s", "the run's wall time, from its manifest.json"),
+    "wall_per_frame_s": ("s", "wall time / frames, start-up included"),
+    "mean_frame_time_ms": ("ms", "frame_time_ms, mean over frames"),
+}
 # Hex ids and hashes stay text in results.sqlite: one that happens to be all digits is no number.
 TEXT_COLUMNS = ("point", "git_revision", "sim_hash")
 
@@ -68,45 +77,54 @@ def read_manifest(run_dir):
         return {}
 
 
-def flatten(tree, prefix=""):
-    out = {}
-    for k, v in tree.items():
-        name = f"{prefix}.{k}" if prefix else str(k)
-        if isinstance(v, dict):
-            out.update(flatten(v, name))
-        elif isinstance(v, bool):
-            out[name] = "true" if v else "false"
-        else:
-            out[name] = v
-    return out
-
-
 def read_frames(run_dir):
     with open(os.path.join(run_dir, "stats.csv"), newline="") as f:
         return list(csv.DictReader(f))
 
 
-def point_row(point_id, label, run_dir):
-    """The figures of a finished point: summary.json, wall time, mean frame time, resolved config."""
+def read_summary(run_dir):
+    """summary.json; an undefined figure is None. Builds before the JSON library wrote a non-finite
+    figure as inf or nan, which JSON lacks: read as None too."""
     with open(os.path.join(run_dir, "summary.json")) as f:
-        row = {"point": point_id, "label": label, "status": "ok", "error": ""}
-        # Earlier builds wrote an imbalance over an idle node as inf or nan, which JSON lacks (now null).
-        text = re.sub(r"(?<=: )(-?)(inf|nan)\b", lambda m: m.group(1) + "Infinity" if m.group(2) == "inf" else "NaN", f.read())
-        row.update(json.loads(text))
+        text = f.read()
+    try:
+        return json.loads(text, parse_constant=lambda _: None)
+    except ValueError:
+        return json.loads(re.sub(r"(?<=: )-?(inf|nan)\b", "null", text))
+
+
+def config_columns(sim, run_dirs):
+    """{run folder: {"cfg.KEY": value, "cfg.KEY[UNIT]": number}} of the resolved config.yaml of each
+    run folder, from one `SIM config values` call."""
+    run_dirs = list(run_dirs)
+    if not run_dirs:
+        return {}
+    r = subprocess.run([sim, "config", "values"] + [os.path.join(d, "config.yaml") for d in run_dirs],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"{sim} config values: {(r.stderr.strip().splitlines() or ['exit code ' + str(r.returncode)])[-1]}")
+    out = {}
+    for d, line in zip(run_dirs, r.stdout.splitlines()):
+        out[d] = {"cfg." + k: ("true" if v else "false") if isinstance(v, bool) else v for k, v in json.loads(line).items()}
+    return out
+
+
+def point_row(point_id, label, run_dir, cfg_columns):
+    """The figures of a finished point: summary.json, wall time, mean frame time, resolved config
+    (cfg_columns: its config_columns)."""
+    row = {"point": point_id, "label": label, "status": "ok", "error": ""}
+    row.update(read_summary(run_dir))
     manifest = read_manifest(run_dir)
     frames = read_frames(run_dir)
     row["git_revision"], row["sim_hash"] = build_of(manifest)
-    row["wall_time_s"] = manifest.get("wall_time_s", 0.0)
-    row["wall_per_frame_s"] = row["wall_time_s"] / len(frames) if frames else 0.0
-    times = [float(r["frame_time_ms"]) for r in frames]
-    row["mean_frame_time_ms"] = sum(times) / len(times) if times else 0.0
+    row["wall_time_s"] = manifest.get("wall_time_s")
+    row["wall_per_frame_s"] = row["wall_time_s"] / len(frames) if frames and row["wall_time_s"] is not None else None
+    times = [float(r["frame_time_ms"]) for r in frames if r.get("frame_time_ms")]
+    row["mean_frame_time_ms"] = sum(times) / len(times) if times else None
     for k in ("fidelity_auto_choice", "fidelity_auto_error_pct"):
         if k in manifest:
             row[k] = manifest[k]
-    with open(os.path.join(run_dir, "config.yaml")) as f:
-        cfg = flatten(yaml.safe_load(f) or {})
-    for k, v in cfg.items():
-        row["cfg." + k] = v
+    row.update(cfg_columns)
     return row, frames
 
 
@@ -133,6 +151,33 @@ def _columns(rows):
                 cols.append(k)
     first = [c for c in cols if not c.startswith("cfg.")]
     return first + sorted(c for c in cols if c.startswith("cfg."))
+
+
+def write_figures(out_dir, sim):
+    """OUT/figures.json: every figure's name, unit and description, from the simulator's table."""
+    r = subprocess.run([sim, "stats", "docs", "--json"], capture_output=True, text=True)
+    if r.returncode != 0:  # a simulator without the table (an older build): the report labels by name only
+        return
+    figures = json.loads(r.stdout)
+    figures["point"] = [{"name": k, "unit": u, "description": d} for k, (u, d) in POINT_COLUMNS.items()]
+    def write(tmp):
+        with open(tmp, "w") as f:
+            json.dump(figures, f, indent=1)
+
+    _atomic(os.path.join(out_dir, "figures.json"), write)
+
+
+def figure_units(folders):
+    """{figure name: unit} from the result folders' figures.json, and the sweep's own columns."""
+    units = {k: u for k, (u, _) in POINT_COLUMNS.items()}
+    for d in folders:
+        try:
+            with open(os.path.join(d, "figures.json")) as f:
+                for scope in json.load(f).values():
+                    units.update({x["name"]: x["unit"] for x in scope})
+        except (OSError, ValueError):
+            pass
+    return units
 
 
 def write_tables(out_dir, rows, frames):
@@ -171,8 +216,10 @@ def write_tables(out_dir, rows, frames):
 
 
 def _sql(v):
-    """Numbers as numbers, everything else as text."""
-    if v is None or isinstance(v, (int, float)):
+    """Numbers as numbers, an empty cell (a figure not measured) as NULL, everything else as text."""
+    if v is None or v == "":
+        return None
+    if isinstance(v, (int, float)):
         return v
     if isinstance(v, bool):
         return int(v)
@@ -187,3 +234,25 @@ def _sql(v):
         return s
 
 
+def load(folders):
+    """The tables of sweep result folders: {sweep name: ([point rows], {point id: [frame rows]})}, from
+    each folder's results.sqlite (a figure not measured is None); folders of one sweep's name are
+    put together (a sweep run in parts)."""
+    out = {}
+    for d in folders:
+        db_path = os.path.join(d, "results.sqlite")
+        pts = os.path.join(d, "points.json")
+        if not os.path.isfile(db_path):
+            continue
+        name = json.load(open(pts))["name"] if os.path.isfile(pts) else os.path.basename(os.path.normpath(d))
+        db = sqlite3.connect(db_path)
+        db.row_factory = sqlite3.Row
+        rows = [dict(r) for r in db.execute("SELECT * FROM points")]
+        frames = {}
+        if db.execute("SELECT name FROM sqlite_master WHERE name='frames'").fetchone():
+            for r in db.execute("SELECT * FROM frames ORDER BY point, frame"):
+                frames.setdefault(r["point"], []).append(dict(r))
+        db.close()
+        prev = out.get(name, ([], {}))
+        out[name] = (prev[0] + rows, {**prev[1], **frames})
+    return out

@@ -15,6 +15,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -122,12 +123,14 @@ class Runner:
                 proc.terminate()
 
 
-def tabulate(out, points):
+def tabulate(out, points, sim):
     rows, frames = [], {}
+    done = [p for p in points if results.finished(os.path.join(out, "runs", p.id))]
+    columns = results.config_columns(sim, [os.path.join(out, "runs", p.id) for p in done])
     for p in points:
         run_dir = os.path.join(out, "runs", p.id)
-        if results.finished(run_dir):
-            row, fr = results.point_row(p.id, p.label, run_dir)
+        if run_dir in columns:
+            row, fr = results.point_row(p.id, p.label, run_dir, columns[run_dir])
             rows.append(row)
             frames[p.id] = fr
             continue
@@ -136,7 +139,23 @@ def tabulate(out, points):
             with open(failed) as f:
                 rows.append(results.failed_row(p.id, p.label, p.overrides, json.load(f)["error"]))
     results.write_tables(out, rows, frames)
+    results.write_figures(out, sim)
     return rows
+
+
+def check_points(sim, sweep):
+    """Every point's config checked by SIM before any runs: a bad one raises SweepError naming the point
+    and (the config's own error) the key."""
+    with tempfile.NamedTemporaryFile("w", suffix=".json", prefix="we-sweep-points-", delete=False) as f:
+        json.dump([{"point": p.label or p.id, "config": sweep.base or "", "set": [f"{k}={v}" for k, v in p.overrides]}
+                   for p in sweep.points], f)
+    try:
+        r = subprocess.run([sim, "config", "check", "--each", f.name], capture_output=True, text=True)
+    finally:
+        os.remove(f.name)
+    if r.returncode != 0:
+        lines = r.stderr.strip().splitlines() or [f"exit code {r.returncode}"]
+        raise SweepError(lines[-1].replace("warpengine-sim: error: ", "", 1) + "; nothing run")
 
 
 def write_points(out, sweep, sim):
@@ -226,6 +245,8 @@ def main(argv):
         sweep = Sweep(a.sweep, config_keys(a.sim), a.set)
         out = results.check_output(a.out or os.path.join(os.environ.get("WE_ROOT", "."), "results", sweep.name),
                                    "points.json", "sweep's result folder")
+        if not a.merge:
+            check_points(a.sim, sweep)
         for sub in ("runs", "logs"):
             os.makedirs(os.path.join(out, sub), exist_ok=True)
         write_points(out, sweep, a.sim)
@@ -234,7 +255,7 @@ def main(argv):
             return 0
         if a.merge:
             n = merge(out, sweep, a.merge)
-            rows = tabulate(out, sweep.points)
+            rows = tabulate(out, sweep.points, a.sim)
             missing = len(sweep.points) - sum(r["status"] == "ok" for r in rows)
             print(f"sweep: merged {n} run folders; {len(sweep.points) - missing}/{len(sweep.points)} points finished; "
                   f"results: {os.path.join(out, 'results.csv')}")
@@ -262,7 +283,7 @@ def main(argv):
         for f in [pool.submit(runner.run_point, p, progress) for p in todo]:
             f.result()
     progress.end()
-    rows = tabulate(out, sweep.points)
+    rows = tabulate(out, sweep.points, a.sim)
     if runner.stopping:
         print("sweep: interrupted; finished points are kept, run again to resume", file=sys.stderr)
         return 130

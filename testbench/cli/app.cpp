@@ -111,6 +111,7 @@ int run(int argc, char** argv) {
   add_cost_command(app, argc, argv);
   add_scene_commands(app, argc, argv);
   add_run_command(app, argc, argv);
+  add_stats_command(app);
   add_host_command(app, argc, argv);
   add_render_command(app, argc, argv);
   install_signal_handlers();

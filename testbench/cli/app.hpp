@@ -54,6 +54,7 @@ void add_config_commands(CLI::App& app);
 void add_cost_command(CLI::App& app, int argc, char** argv);
 void add_scene_commands(CLI::App& app, int argc, char** argv);
 void add_run_command(CLI::App& app, int argc, char** argv);
+void add_stats_command(CLI::App& app);
 void add_host_command(CLI::App& app, int argc, char** argv);
 void add_render_command(CLI::App& app, int argc, char** argv);
 

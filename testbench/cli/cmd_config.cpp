@@ -1,12 +1,71 @@
-// `warpengine-sim config list | explain | dump | check | docs`: the parameter table, for people.
+// `warpengine-sim config list | explain | dump | check | values | docs`: the parameter table, for
+// people, and the checks and columns a sweep asks of many configs at once.
 #include <cstdio>
+#include <fstream>
 #include <memory>
+#include <sstream>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "testbench/cli/app.hpp"
 
 namespace we::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+// A resolved config as a sweep's table has it: every key's value, a quantity's in its base unit
+// under "KEY[unit]" beside its text form under "KEY".
+ordered_json config_columns(const config::Config& c) {
+  ordered_json j = ordered_json::object();
+  for (const auto& p : config::param_table()) {
+    const std::string key(p.key);
+    switch (p.type) {
+      case config::ParamType::integer: j[key] = c.integer(key); break;
+      case config::ParamType::boolean: j[key] = c.flag(key); break;
+      case config::ParamType::real:
+        if (p.dim != config::Dimension::none) {
+          j[fmt::format("{}[{}]", key, config::base_unit(p.dim))] = c.real(key);
+          j[key] = c.value_text(key);
+        } else {
+          j[key] = c.real(key);
+        }
+        break;
+      default: j[key] = c.value_text(key);
+    }
+  }
+  return j;
+}
+
+std::string dumped(const ordered_json& j) { return j.dump(-1, ' ', false, ordered_json::error_handler_t::replace); }
+
+// `config check --each FILE`: every point of a sweep (a JSON list of {point, config, set}) checked
+// before any runs; the first bad one is one line naming it, and the config's error names the key.
+void check_each(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(fmt::format("--each {}: cannot open", file));
+  ordered_json points;
+  try {
+    points = ordered_json::parse(in);
+  } catch (const ordered_json::exception& e) {
+    throw std::invalid_argument(fmt::format("--each {}: expected a JSON list of points ({})", file, e.what()));
+  }
+  if (!points.is_array()) throw std::invalid_argument(fmt::format("--each {}: expected a JSON list of points", file));
+  for (const auto& p : points) {
+    ConfigOptions o;
+    o.path = p.value("config", std::string());
+    o.sets = p.value("set", std::vector<std::string>());
+    try {
+      o.resolve();
+    } catch (const std::exception& e) {
+      throw config::ConfigError(fmt::format("point '{}': {}", p.value("point", std::string("?")), e.what()));
+    }
+  }
+  fmt::print("{} points: ok\n", points.size());
+}
+
+}  // namespace
 
 void add_config_commands(CLI::App& app) {
   auto* config = app.add_subcommand("config", "inspect and check architecture configs");
@@ -35,14 +94,26 @@ void add_config_commands(CLI::App& app) {
   dump->callback([dump_opts] { fmt::print("{}", dump_opts->resolve().to_yaml()); });
 
   auto check_opts = std::make_shared<ConfigOptions>();
+  auto each = std::make_shared<std::string>();
   auto* check = config->add_subcommand("check", "validate a config; exit 2 with the first error");
   add_config_options(*check, *check_opts);
-  check->callback([check_opts] {
+  check->add_option("--each", *each, "check every point of a JSON list [{point, config, set: [KEY=VALUE...]}] instead "
+                                     "(what scripts/sweep does before running any)");
+  check->callback([check_opts, each] {
+    if (!each->empty()) return check_each(*each);
     check_opts->resolve();
     const std::size_t sets = check_opts->sets.size();
     // Says what was checked, so a --set that did not reach the check cannot pass for one that did.
     fmt::print("{}{}: ok\n", check_opts->path.empty() ? "defaults" : check_opts->path,
                sets == 0 ? "" : fmt::format(" with {} --set override{}", sets, sets == 1 ? "" : "s"));
+  });
+
+  auto files = std::make_shared<std::vector<std::string>>();
+  auto* values = config->add_subcommand("values", "each config file's resolved values as a JSON line: a quantity "
+                                                  "in its base unit as \"KEY[unit]\" and as text as \"KEY\"");
+  values->add_option("files", *files, "config files (a run folder's config.yaml)")->required();
+  values->callback([files] {
+    for (const auto& f : *files) fmt::print("{}\n", dumped(config_columns(config::Config::load(f))));
   });
 
   config->add_subcommand("docs", "the parameter table in Markdown (as in the README)")->callback([] {

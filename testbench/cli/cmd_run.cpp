@@ -174,6 +174,16 @@ class PathSource final : public contract::FrameSource {
 
 }  // namespace
 
+void add_stats_command(CLI::App& app) {
+  auto* stats = app.add_subcommand("stats", "the figures a run writes");
+  stats->require_subcommand(1);
+  auto json = std::make_shared<bool>(false);
+  auto* docs = stats->add_subcommand("docs", "every figure of stats.csv and summary.json with its unit and definition, "
+                                             "in Markdown (as in docs/outputs.md)");
+  docs->add_flag("--json", *json, "as JSON instead: {\"frame\": [{name, unit, description}...], \"summary\": [...]}");
+  docs->callback([json] { fmt::print("{}", *json ? figures_json() : figures_markdown()); });
+}
+
 void add_run_command(CLI::App& app, int argc, char** argv) {
   struct Options {
     ConfigOptions config;

@@ -1,16 +1,16 @@
-// Per-frame rows, the path's summary, and their text forms.
+// The table of a run's figures, and the outputs it drives: stats.csv, summary.json, the printed
+// summary and the docs' tables.
 #include "testbench/cli/run_stats.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
-
-#include "testbench/cli/run_folder.hpp"
+#include <nlohmann/json.hpp>
 
 namespace we::cli {
 namespace {
@@ -28,8 +28,30 @@ double ratio(const model::FrameStats& f, F value) {
   return lo == 0 ? std::numeric_limits<double>::infinity() : hi / lo;
 }
 
-// "-1" stands for "not measured" in the CSV, "n/a" in the table.
-std::string opt(double v, const char* f) { return v < 0 ? std::string("n/a") : fmt::format(fmt::runtime(f), v); }
+FigureValue maybe(const std::optional<double>& v) { return v ? FigureValue(*v) : FigureValue(); }
+FigureValue count(std::uint64_t v) { return static_cast<double>(v); }
+// A share of the frame's time, %; undefined for a frame that took no time.
+FigureValue percent_of_frame(double busy_s, const model::FrameStats& e) {
+  return e.frame_time_s > 0 ? FigureValue(100 * busy_s / e.frame_time_s) : FigureValue();
+}
+// A wait of the frame's critical node, ms; undefined in an empty frame (no critical node).
+FigureValue critical_wait_ms(const model::FrameStats& f, double model::NodeFrameStats::*wait) {
+  if (f.critical_node < 0) return {};
+  return f.nodes[static_cast<std::size_t>(f.critical_node)].*wait * 1e3;
+}
+
+// A value as text: stats.csv's cell (empty when undefined or NaN) or the printed summary's (n/a).
+std::string shown(const FigureValue& v, int decimals, const char* undefined) {
+  if (const auto* d = std::get_if<double>(&v)) return std::isnan(*d) ? undefined : fmt::format("{:.{}f}", *d, decimals);
+  if (const auto* s = std::get_if<std::string>(&v)) return *s;
+  return undefined;
+}
+
+std::string markdown_rows(const std::vector<const Figure*>& figures) {
+  std::string s = "| figure | unit | definition |\n|---|---|---|\n";
+  for (const Figure* f : figures) s += fmt::format("| `{}` | {} | {} |\n", f->name, *f->unit ? f->unit : "", f->description);
+  return s;
+}
 
 }  // namespace
 
@@ -50,32 +72,154 @@ double busiest_warp_s(const model::FrameStats& f) {
   return m;
 }
 
-// A wait of the frame's critical node, seconds (0 for an empty frame).
-double critical_wait(const model::FrameStats& f, double model::NodeFrameStats::*wait) {
-  return f.critical_node < 0 ? 0.0 : f.nodes[static_cast<std::size_t>(f.critical_node)].*wait;
+const std::vector<FrameFigure>& frame_figures() {
+  using R = const FrameRecord&;
+  static const std::vector<FrameFigure> table = {
+      {{"frame", "", "the frame's index along the path, from 0", 0}, [](R r) -> FigureValue { return double(r.engine.frame); }},
+      {{"frame_time_ms", "ms", "simulated time from the frame's start to the frame buffer's swap (every region's pixels in); "
+                               "the next frame starts then", 6},
+       [](R r) -> FigureValue { return r.engine.frame_time_s * 1e3; }},
+      {{"fps", "frames/s", "1 / frame time", 4},
+       [](R r) { return r.engine.frame_time_s > 0 ? FigureValue(1 / r.engine.frame_time_s) : FigureValue(); }},
+      {{"busiest_warp_ms", "ms", "warp-array time of the busiest node: the paper's measure of a frame (section 3.3)", 6},
+       [](R r) -> FigureValue { return busiest_warp_s(r.engine) * 1e3; }},
+      {{"selected_tiles", "tiles", "distinct reference-image tiles with a selected tile or segment (\"Sel. Tiles\", "
+                                   "section 3.1)", 0},
+       [](R r) { return count(r.host.selected_tiles); }},
+      {{"selected_primitives", "tiles or segments", "what was selected and binned: tiles (`vfc`) or tile segments "
+                                                    "(`vfcts`, `oc`)", 0},
+       [](R r) { return count(r.host.selected_primitives); }},
+      {{"tiles_per_pixel", "tiles/pixel", "selected tiles / output pixels", 6},
+       [](R r) -> FigureValue { return r.host.tiles_per_pixel; }},
+      {{"binned", "bin entries", "primitives in all region bins, counting a primitive once a region", 0},
+       [](R r) { return count(r.host.binned); }},
+      {{"overlap", "ratio", "binned / selected primitives: the overlap factor (section 3.1)", 6},
+       [](R r) -> FigureValue { return r.host.overlap; }},
+      {{"error_pct", "%", "bin entries where none of the primitive's samples warps into the region / all bin entries "
+                          "(section 3.1); measured by warping, so undefined at `sim.detail: predicted`", 4},
+       [](R r) { return r.host.error_percent < 0 ? FigureValue() : FigureValue(r.host.error_percent); }},
+      {{"host_tiles", "tiles", "tiles sent by the host over AGP (appendix 1)", 0}, [](R r) { return count(r.engine.host_tiles); }},
+      {{"peer_tiles", "tiles", "tiles forwarded node to node over the ring (appendix 1)", 0},
+       [](R r) { return count(r.engine.peer_tiles); }},
+      {{"cache_hits", "tiles", "tiles found in the node's own tile cache", 0}, [](R r) { return count(r.host.cache_hits); }},
+      {{"samples", "samples", "samples of the selected primitives", 0},
+       [](R r) { return count(static_cast<std::uint64_t>(r.host.samples)); }},
+      {{"subsamples", "subsamples", "subsamples the selected primitives generate", 0},
+       [](R r) { return count(static_cast<std::uint64_t>(r.host.subsamples)); }},
+      {{"n", "subsamples/sample", "subsamples / samples: the cycle model's n; undefined in a frame without samples", 4},
+       [](R r) {
+         return r.host.samples ? FigureValue(double(r.host.subsamples) / double(r.host.samples)) : FigureValue();
+       }},
+      {{"imbalance_tiles", "ratio", "busiest / least busy node by tiles warped, over nodes with at least one region "
+                                    "(section 3.3); inf when one of them warped none", 6},
+       [](R r) -> FigureValue { return imbalance_by_tiles(r.engine); }},
+      {{"imbalance_time", "ratio", "busiest / least busy node by warp-array time, over nodes with at least one region "
+                                   "(section 3.3)", 6},
+       [](R r) -> FigureValue { return imbalance_by_time(r.engine); }},
+      {{"agp_MB", "10^6 B", "bytes over AGP", 6}, [](R r) -> FigureValue { return double(r.engine.agp_bytes) / 1e6; }},
+      {{"agp_util_pct", "%", "AGP's busy time / frame time", 3}, [](R r) { return percent_of_frame(r.engine.agp_busy_s, r.engine); }},
+      {{"ring_MB", "10^6 B", "bytes over all ring links (a byte counts once a hop)", 6},
+       [](R r) -> FigureValue { return double(r.engine.ring_bytes) / 1e6; }},
+      {{"ring_busiest_util_pct", "%", "the busiest ring link's busy time / frame time", 3},
+       [](R r) { return percent_of_frame(r.engine.ring_busiest_link_s, r.engine); }},
+      {{"predicted_imbalance", "ratio", "busiest / least busy node by the allocator's predicted cycles", 6},
+       [](R r) -> FigureValue { return r.host.predicted_imbalance; }},
+      {{"bottleneck", "", "what the frame waited on: the cause the critical node (the last to hand over its last region) "
+                          "spent the most time on: `node_K.warp_array` (warping and outputting), `host_tiles` (waiting "
+                          "for tiles from the host), `peer_tiles` (waiting for tiles a peer forwards), `node_K.tile_cache` "
+                          "(its port), `node_K.region_accumulator` (a busy sample processor, modelled at `at` only), "
+                          "`node_K.reconstruction_buffer` (a full double buffer, or the last region's filtering and "
+                          "pixels); at `analytic`, where a resource's busy time exceeds the closed-form frame (its "
+                          "roofline), that resource: `agp`, `ring`, `node_K.tile_cache` or `node_K.reconstruction_buffer`",
+        0},
+       [](R r) -> FigureValue { return r.engine.bottleneck; }},
+      {{"psnr_dB", "dB", "PSNR of the frame against the ray-cast ground truth (2x2 rays a pixel); undefined when not "
+                         "rendered or without ground truth", 4},
+       [](R r) { return maybe(r.image.psnr_db); }},
+      {{"ssim", "ratio", "SSIM of the frame against the ground truth; undefined as PSNR is", 6},
+       [](R r) { return maybe(r.image.ssim); }},
+      {{"hole_fraction", "ratio", "pixels reconstruction found empty / all pixels; undefined when not rendered", 6},
+       [](R r) { return maybe(r.image.hole_fraction); }},
+      {{"bank_stall_ms", "ms", "the longest any node's warp array waited in the frame for busy sample processors (bank "
+                               "contention; 0 except at `at`)", 6},
+       [](R r) -> FigureValue { return longest_bank_stall_s(r.engine) * 1e3; }},
+      {{"critical_node", "", "the critical node's index (as for `bottleneck`); undefined in an empty frame", 0},
+       [](R r) { return r.engine.critical_node < 0 ? FigureValue() : FigureValue(double(r.engine.critical_node)); }},
+      {{"critical_wait_host_ms", "ms", "how long the critical node waited for tiles from the host; undefined in an "
+                                       "empty frame", 6},
+       [](R r) { return critical_wait_ms(r.engine, &model::NodeFrameStats::stall_host_s); }},
+      {{"critical_wait_peer_ms", "ms", "how long the critical node waited for tiles from peers; undefined in an empty "
+                                       "frame", 6},
+       [](R r) { return critical_wait_ms(r.engine, &model::NodeFrameStats::stall_peer_s); }},
+  };
+  return table;
+}
+
+const std::vector<SummaryFigure>& summary_figures() {
+  using S = const RunSummary&;
+  using C = const config::Config&;
+  static const std::vector<SummaryFigure> table = {
+      {{"scene", "", "`scene.name`", 0}, nullptr, [](S, C c) -> FigureValue { return c.text("scene.name"); }},
+      {{"path", "", "`scene.path`", 0}, nullptr, [](S, C c) -> FigureValue { return c.text("scene.path"); }},
+      {{"nodes", "", "`nodes`", 0}, nullptr, [](S, C c) -> FigureValue { return double(c.integer("nodes")); }},
+      {{"host_mode", "", "`host.mode`", 0}, nullptr, [](S, C c) -> FigureValue { return c.choice("host.mode"); }},
+      {{"fidelity", "", "`sim.fidelity` the run simulated at (at `auto`, the fidelity chosen)", 0}, nullptr,
+       [](S, C c) -> FigureValue { return c.choice("sim.fidelity"); }},
+      {{"detail", "", "`sim.detail`", 0}, nullptr, [](S, C c) -> FigureValue { return c.choice("sim.detail"); }},
+      {{"frames", "frames", "frames simulated", 0}, nullptr, [](S s, C) -> FigureValue { return double(s.frames); }},
+      {{"sustained_fps_paper", "frames/s", "the path's sustained fps as the paper gives it: 1 / the busiest node's "
+                                           "warp-array time in the worst frame (section 3.3)", 1},
+       "sustained fps (paper: busiest warp array)",
+       [](S s, C) { return s.sustained_fps_paper > 0 ? FigureValue(s.sustained_fps_paper) : FigureValue(); }},
+      {{"sustained_fps_modeled", "frames/s", "the sustained fps with every modeled bottleneck: 1 / the longest frame time",
+        1},
+       "sustained fps (every modeled bottleneck)",
+       [](S s, C) { return s.sustained_fps_modeled > 0 ? FigureValue(s.sustained_fps_modeled) : FigureValue(); }},
+      {{"worst_frame", "", "the frame with the longest frame time", 0}, "worst frame",
+       [](S s, C) { return s.frames ? FigureValue(double(s.worst_frame)) : FigureValue(); }},
+      {{"worst_frame_bottleneck", "", "that frame's `bottleneck`", 0}, "worst frame's bottleneck",
+       [](S s, C) { return s.frames ? FigureValue(s.worst_bottleneck) : FigureValue(); }},
+      {{"mean_selected_tiles", "tiles", "`selected_tiles`, mean over frames", 0}, "selected tiles a frame (mean)",
+       [](S s, C) -> FigureValue { return s.mean_selected_tiles; }},
+      {{"mean_tiles_per_pixel", "tiles/pixel", "`tiles_per_pixel`, mean over frames", 4}, "tiles a pixel (mean)",
+       [](S s, C) -> FigureValue { return s.mean_tiles_per_pixel; }},
+      {{"mean_overlap", "ratio", "`overlap`, mean over frames", 3}, "overlap factor (mean)",
+       [](S s, C) -> FigureValue { return s.mean_overlap; }},
+      {{"mean_error_pct", "%", "`error_pct`, mean over frames; undefined at `sim.detail: predicted`", 2},
+       "error, % of bin entries (mean)", [](S s, C) { return maybe(s.mean_error_percent); }},
+      {{"mean_imbalance_tiles", "ratio", "`imbalance_tiles`, mean over frames", 2}, "load imbalance by tiles (mean)",
+       [](S s, C) -> FigureValue { return s.mean_imbalance_tiles; }},
+      {{"mean_imbalance_time", "ratio", "`imbalance_time`, mean over frames", 2}, "load imbalance by time (mean)",
+       [](S s, C) -> FigureValue { return s.mean_imbalance_time; }},
+      {{"mean_host_tiles", "tiles", "`host_tiles`, mean over frames", 0}, "host-to-engine tiles a frame (mean)",
+       [](S s, C) -> FigureValue { return s.mean_host_tiles; }},
+      {{"max_host_tiles", "tiles", "`host_tiles`, max over frames", 0}, "host-to-engine tiles a frame (max)",
+       [](S s, C) -> FigureValue { return s.max_host_tiles; }},
+      {{"mean_peer_tiles", "tiles", "`peer_tiles`, mean over frames", 0}, "node-to-node tiles a frame (mean)",
+       [](S s, C) -> FigureValue { return s.mean_peer_tiles; }},
+      {{"max_peer_tiles", "tiles", "`peer_tiles`, max over frames", 0}, "node-to-node tiles a frame (max)",
+       [](S s, C) -> FigureValue { return s.max_peer_tiles; }},
+      {{"mean_n", "subsamples/sample", "`n`, mean over frames", 2}, "subsamples a sample (n, mean)",
+       [](S s, C) -> FigureValue { return s.mean_n; }},
+      {{"mean_psnr_dB", "dB", "`psnr_dB`, mean over the frames that have it; undefined without ground truth", 2},
+       "PSNR against ground truth (mean)", [](S s, C) { return maybe(s.mean_psnr_db); }},
+      {{"min_psnr_dB", "dB", "`psnr_dB`, min over the frames that have it", 2}, "PSNR against ground truth (min)",
+       [](S s, C) { return maybe(s.min_psnr_db); }},
+      {{"mean_ssim", "ratio", "`ssim`, mean over the frames that have it", 4}, "SSIM against ground truth (mean)",
+       [](S s, C) { return maybe(s.mean_ssim); }},
+  };
+  return table;
 }
 
 std::string stats_csv(const std::vector<FrameRecord>& frames) {
-  std::string s =
-      "frame,frame_time_ms,fps,busiest_warp_ms,selected_tiles,selected_primitives,tiles_per_pixel,binned,"
-      "overlap,error_pct,host_tiles,peer_tiles,cache_hits,samples,subsamples,n,imbalance_tiles,imbalance_time,"
-      "agp_MB,agp_util_pct,ring_MB,ring_busiest_util_pct,predicted_imbalance,bottleneck,psnr_dB,ssim,"
-      "hole_fraction,bank_stall_ms,critical_node,critical_wait_host_ms,critical_wait_peer_ms\n";
+  const auto& figures = frame_figures();
+  std::string s;
+  for (std::size_t i = 0; i < figures.size(); ++i) s += (i ? "," : "") + std::string(figures[i].name);
+  s += '\n';
   for (const auto& r : frames) {
-    const auto& e = r.engine;
-    const auto& h = r.host;
-    const double t = e.frame_time_s;
-    s += fmt::format("{},{:.6f},{:.4f},{:.6f},{},{},{:.6f},{},{:.6f},{:.4f},{},{},{},{},{},{:.4f},{:.6f},{:.6f},{:.6f},"
-                     "{:.3f},{:.6f},{:.3f},{:.6f},{},{:.4f},{:.6f},{:.6f},{:.6f},{},{:.6f},{:.6f}\n",
-                     e.frame, t * 1e3, t > 0 ? 1 / t : 0.0, busiest_warp_s(e) * 1e3, h.selected_tiles,
-                     h.selected_primitives, h.tiles_per_pixel, h.binned, h.overlap, h.error_percent, e.host_tiles,
-                     e.peer_tiles, h.cache_hits, h.samples, h.subsamples,
-                     h.samples ? double(h.subsamples) / double(h.samples) : 0.0, imbalance_by_tiles(e),
-                     imbalance_by_time(e), double(e.agp_bytes) / 1e6, t > 0 ? 100 * e.agp_busy_s / t : 0.0,
-                     double(e.ring_bytes) / 1e6, t > 0 ? 100 * e.ring_busiest_link_s / t : 0.0, h.predicted_imbalance,
-                     e.bottleneck, r.image.psnr_db, r.image.ssim, r.image.hole_fraction, longest_bank_stall_s(e) * 1e3,
-                     e.critical_node, critical_wait(e, &model::NodeFrameStats::stall_host_s) * 1e3,
-                     critical_wait(e, &model::NodeFrameStats::stall_peer_s) * 1e3);
+    for (std::size_t i = 0; i < figures.size(); ++i)
+      s += (i ? "," : "") + shown(figures[i].value(r), figures[i].decimals, "");
+    s += '\n';
   }
   return s;
 }
@@ -105,10 +249,10 @@ RunSummary summarize(const std::vector<FrameRecord>& frames) {
     s.max_peer_tiles = std::max(s.max_peer_tiles, double(r.engine.peer_tiles));
     s.mean_n += r.host.samples ? double(r.host.subsamples) / double(r.host.samples) : 0.0;
     if (r.host.error_percent >= 0) err_sum += r.host.error_percent, ++errors;
-    if (r.image.psnr_db >= 0) {
-      psnr_sum += r.image.psnr_db;
-      ssim_sum += r.image.ssim;
-      s.min_psnr_db = images == 0 ? r.image.psnr_db : std::min(s.min_psnr_db, r.image.psnr_db);
+    if (r.image.psnr_db) {
+      psnr_sum += *r.image.psnr_db;
+      ssim_sum += r.image.ssim.value_or(0);
+      s.min_psnr_db = images == 0 ? *r.image.psnr_db : std::min(*s.min_psnr_db, *r.image.psnr_db);
       ++images;
     }
   }
@@ -129,66 +273,49 @@ RunSummary summarize(const std::vector<FrameRecord>& frames) {
 }
 
 std::string summary_json(const RunSummary& s, const config::Config& cfg) {
-  // Written key by key: text through json_quote (a scene path may hold quotes), numbers with their
-  // decimals, and a figure without a finite value (an imbalance over an idle node) as null.
-  std::vector<std::pair<std::string, std::string>> fields;
-  const auto text = [&](const char* key, const std::string& v) { fields.emplace_back(key, json_quote(v)); };
-  const auto number = [&](const char* key, double v, int decimals) {
-    fields.emplace_back(key, std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : std::string("null"));
-  };
-  text("scene", cfg.text("scene.name"));
-  text("path", cfg.text("scene.path"));
-  number("nodes", double(cfg.integer("nodes")), 0);
-  text("host_mode", cfg.choice("host.mode"));
-  text("fidelity", cfg.choice("sim.fidelity"));
-  text("detail", cfg.choice("sim.detail"));
-  number("frames", double(s.frames), 0);
-  number("sustained_fps_paper", s.sustained_fps_paper, 4);
-  number("sustained_fps_modeled", s.sustained_fps_modeled, 4);
-  number("worst_frame", s.worst_frame, 0);
-  text("worst_frame_bottleneck", s.worst_bottleneck);
-  number("mean_selected_tiles", s.mean_selected_tiles, 2);
-  number("mean_tiles_per_pixel", s.mean_tiles_per_pixel, 6);
-  number("mean_overlap", s.mean_overlap, 6);
-  number("mean_error_pct", s.mean_error_percent, 4);
-  number("mean_imbalance_tiles", s.mean_imbalance_tiles, 6);
-  number("mean_imbalance_time", s.mean_imbalance_time, 6);
-  number("mean_host_tiles", s.mean_host_tiles, 2);
-  number("max_host_tiles", s.max_host_tiles, 0);
-  number("mean_peer_tiles", s.mean_peer_tiles, 2);
-  number("max_peer_tiles", s.max_peer_tiles, 0);
-  number("mean_n", s.mean_n, 4);
-  number("mean_psnr_dB", s.mean_psnr_db, 4);
-  number("min_psnr_dB", s.min_psnr_db, 4);
-  number("mean_ssim", s.mean_ssim, 6);
-  std::string out = "{\n";
-  for (std::size_t i = 0; i < fields.size(); ++i)
-    out += fmt::format("  \"{}\": {}{}\n", fields[i].first, fields[i].second, i + 1 < fields.size() ? "," : "");
-  return out + "}\n";
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& f : summary_figures()) {
+    const FigureValue v = f.value(s, cfg);
+    if (const auto* d = std::get_if<double>(&v)) {
+      if (!std::isfinite(*d)) j[f.name] = nullptr;  // JSON has no infinity
+      else if (f.decimals == 0 && *d == std::round(*d) && std::fabs(*d) < 9e15) j[f.name] = static_cast<std::int64_t>(*d);
+      else j[f.name] = *d;
+    } else if (const auto* t = std::get_if<std::string>(&v)) {
+      j[f.name] = *t;
+    } else {
+      j[f.name] = nullptr;
+    }
+  }
+  // A name that is not UTF-8 (a scene file's path) is written with U+FFFD, not refused.
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string summary_table(const RunSummary& s, const config::Config& cfg) {
   std::string t = fmt::format("{} along '{}', {} frames, {} nodes, {} selection, {} fidelity, {} detail\n",
                               cfg.text("scene.name"), cfg.text("scene.path"), s.frames, cfg.integer("nodes"),
                               cfg.choice("host.mode"), cfg.choice("sim.fidelity"), cfg.choice("sim.detail"));
-  auto row = [&](const char* what, const std::string& value, const char* unit) {
-    t += fmt::format("  {:<44} {:>12} {}\n", what, value, unit);
-  };
-  row("sustained fps (paper: busiest warp array)", fmt::format("{:.1f}", s.sustained_fps_paper), "frames/s");
-  row("sustained fps (every modeled bottleneck)", fmt::format("{:.1f}", s.sustained_fps_modeled), "frames/s");
-  row("worst frame / its bottleneck", fmt::format("{} / {}", s.worst_frame, s.worst_bottleneck), "");
-  row("selected tiles a frame", fmt::format("{:.0f}", s.mean_selected_tiles), "tiles");
-  row("overlap factor", fmt::format("{:.3f}", s.mean_overlap), "bin entries / distinct primitives");
-  row("error", opt(s.mean_error_percent, "{:.2f}"), "% of bin entries");
-  row("load imbalance by tiles / by time", fmt::format("{:.2f} / {:.2f}", s.mean_imbalance_tiles, s.mean_imbalance_time),
-      "busiest / least busy node");
-  row("host-to-engine tiles, mean / max", fmt::format("{:.0f} / {:.0f}", s.mean_host_tiles, s.max_host_tiles), "tiles a frame");
-  row("node-to-node tiles, mean / max", fmt::format("{:.0f} / {:.0f}", s.mean_peer_tiles, s.max_peer_tiles), "tiles a frame");
-  row("subsamples a sample (n)", fmt::format("{:.2f}", s.mean_n), "");
-  row("PSNR mean / min against ground truth", s.mean_psnr_db < 0 ? std::string("n/a")
-                                                                 : fmt::format("{:.2f} / {:.2f}", s.mean_psnr_db, s.min_psnr_db),
-      "dB");
+  for (const auto& f : summary_figures())
+    if (f.label)
+      t += fmt::format("  {:<44} {:>12}{}{}\n", f.label, shown(f.value(s, cfg), f.decimals, "n/a"), *f.unit ? " " : "", f.unit);
   return t;
+}
+
+std::string figures_json() {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  const auto add = [&](const char* scope, const Figure& f) {
+    j[scope].push_back({{"name", f.name}, {"unit", f.unit}, {"description", f.description}});
+  };
+  for (const auto& f : frame_figures()) add("frame", f);
+  for (const auto& f : summary_figures()) add("summary", f);
+  return j.dump(1) + "\n";
+}
+
+std::string figures_markdown() {
+  std::vector<const Figure*> frame, summary;
+  for (const auto& f : frame_figures()) frame.push_back(&f);
+  for (const auto& f : summary_figures()) summary.push_back(&f);
+  return "### stats.csv: a row a frame\n\n" + markdown_rows(frame) +
+         "\n### summary.json and the printed summary: the path\n\n" + markdown_rows(summary);
 }
 
 }  // namespace we::cli

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "common/process.hpp"
 #include "testbench/cli/run_folder.hpp"
@@ -153,6 +154,9 @@ TEST_CASE("cli: summary.json is JSON whatever the scene's name and however undef
   const std::string json = we::cli::summary_json(s, cfg);
   CHECK_THAT(json, Catch::Contains("\"scene\": \"my \\\"best\\\" scene\\\\v2.yaml\"") &&
                        Catch::Contains("\"mean_imbalance_time\": null") && Catch::Contains("\"mean_imbalance_tiles\": null"));
+  // Not measured (no ground truth, the predicted detail): null, never -1.
+  CHECK_THAT(json, Catch::Contains("\"mean_psnr_dB\": null") && Catch::Contains("\"mean_error_pct\": null") &&
+                       Catch::Contains("\"nodes\": 4,") && !Catch::Contains("-1"));
   TempDir d;
   std::ofstream(d.path / "summary.json") << json;
   // An independent parser: Python's, strict (no NaN or Infinity).
@@ -160,4 +164,83 @@ TEST_CASE("cli: summary.json is JSON whatever the scene's name and however undef
                              (d.path / "summary.json").string());
   INFO(r.err);
   CHECK(r.exit_code == 0);
+}
+
+TEST_CASE("cli: one table of figures makes stats.csv, summary.json, the printed summary and docs/outputs.md",
+          "[cli][outputs][docs]") {
+  const auto& frame = we::cli::frame_figures();
+  const auto& summary = we::cli::summary_figures();
+  std::vector<std::string> names;
+  for (const auto& f : frame) names.emplace_back(f.name);
+  for (const auto& f : summary) names.emplace_back(f.name);
+  CHECK(frame.size() == 31);
+  // stats.csv's header is the frame figures' names in order.
+  std::string header;
+  for (std::size_t i = 0; i < frame.size(); ++i) header += (i ? "," : "") + std::string(frame[i].name);
+  CHECK(we::cli::stats_csv({}) == header + "\n");
+  // summary.json's keys are the summary figures' names in order; the printed summary has a row for
+  // every figure with a label, with its unit.
+  we::config::Config cfg;
+  we::cli::FrameRecord r;
+  r.engine.frame_time_s = 0.01;
+  r.engine.critical_node = -1;
+  const auto s = we::cli::summarize({r});
+  const auto json = nlohmann::ordered_json::parse(we::cli::summary_json(s, cfg));
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : json.items()) keys.push_back(k);
+  REQUIRE(keys.size() == summary.size());
+  for (std::size_t i = 0; i < summary.size(); ++i) CHECK(keys[i] == summary[i].name);
+  const std::string printed = we::cli::summary_table(s, cfg);
+  for (const auto& f : summary)
+    if (f.label) {
+      INFO(f.name);
+      CHECK_THAT(printed, Catch::Contains(f.label));
+    }
+  CHECK_THAT(printed, Catch::Contains("n/a dB"));  // no ground truth: not a number
+  // An empty frame's critical node and waits are empty cells, not -1.
+  CHECK_THAT(we::cli::stats_csv({r}), Catch::EndsWith(",0.000000,,,\n"));
+  // Every figure is described, once; the docs page holds the generated tables (scripts/docs writes them).
+  for (const auto& f : frame) CHECK(std::string(f.description).size() > 5);
+  for (const auto& f : summary) CHECK(std::string(f.description).size() > 5);
+  std::sort(names.begin(), names.end());
+  CHECK(std::adjacent_find(names.begin(), names.end()) == names.end());
+  std::ifstream in("docs/outputs.md");
+  REQUIRE(in);
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(docs, Catch::Contains(we::cli::figures_markdown()));
+  const auto cmd = run_process(sim + " stats docs");
+  CHECK(cmd.exit_code == 0);
+  CHECK(cmd.out == we::cli::figures_markdown());
+  // And as JSON, for the sweep's figures.json (the report's axis labels).
+  const auto j = nlohmann::json::parse(run_process(sim + " stats docs --json").out);
+  REQUIRE(j["frame"].size() == frame.size());
+  REQUIRE(j["summary"].size() == summary.size());
+  CHECK(j["frame"][1]["name"] == "frame_time_ms");
+  CHECK(j["frame"][1]["unit"] == "ms");
+  CHECK(j["summary"][7]["name"] == summary[7].name);
+}
+
+TEST_CASE("cli: config check --each checks a sweep's points; config values gives SI columns", "[cli][config]") {
+  TempDir d;
+  std::ofstream(d.path / "points.json") << R"([{"point": "nodes=2", "config": "", "set": ["nodes=2"]},
+    {"point": "nodes=4 ring.bandwidth=16", "config": "", "set": ["nodes=4", "ring.bandwidth=16"]}])";
+  auto r = run_process(sim + " config check --each " + (d.path / "points.json").string());
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Catch::Contains("point 'nodes=4 ring.bandwidth=16': --set ring.bandwidth=16: ring.bandwidth: 16 has "
+                                    "no unit"));
+  std::ofstream(d.path / "points.json") << R"([{"point": "nodes=2", "set": ["nodes=2"]}])";
+  r = run_process(sim + " config check --each " + (d.path / "points.json").string());
+  CHECK(r.exit_code == 0);
+  CHECK(r.out == "1 points: ok\n");
+  std::ofstream(d.path / "c.yaml") << "ring:\n  bandwidth: 16 Gb/s\nnodes: 8\n";
+  r = run_process(sim + " config values " + (d.path / "c.yaml").string());
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["ring.bandwidth[B/s]"].get<double>() == Approx(2e9));
+  CHECK(j["ring.bandwidth"] == "16 Gb/s");
+  CHECK(j["nodes"] == 8);
+  CHECK(j["agp.latency[s]"].get<double>() == Approx(1e-6));
+  CHECK(j["sim.trace"] == true);
+  CHECK(j["host.mode"] == "vfc");
 }

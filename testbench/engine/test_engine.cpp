@@ -186,7 +186,8 @@ TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and 
   const auto summary = we::cli::summarize(records);
   CHECK(summary.worst_frame == 1);
   CHECK(summary.worst_bottleneck == "host_tiles");
-  CHECK_THAT(we::cli::summary_table(summary, config(8, "at")), Catch::Contains("1 / host_tiles"));
+  CHECK_THAT(we::cli::summary_table(summary, config(8, "at")), Catch::Contains("worst frame's bottleneck") &&
+                                                                   Catch::Contains("  host_tiles\n"));
 }
 
 TEST_CASE("engine: more nodes than regions leave the spares idle", "[engine][nodes]") {

@@ -18,14 +18,19 @@ namespace {
 const std::string sim = WE_SIM_EXE;
 const std::string small = " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
                           " --set sim.frames=3";
+// Runs the small box with `more` arguments into DIR/run, which must succeed; what it printed.
+we::test::ProcessResult run_small(const TempDir& dir, const std::string& more = "") {
+  const auto r = run_process(sim + " run" + small + more + " -o " + (dir.path / "run").string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  return r;
+}
 }  // namespace
 
 TEST_CASE("run cli: writes frames, stats, summary, trace, config and manifest", "[run][cli]") {
   TempDir dir;
   const auto out = dir.path / "run";
-  const auto r = run_process(sim + " run" + small + " -o " + out.string());
-  INFO(r.err);
-  REQUIRE(r.exit_code == 0);
+  const auto r = run_small(dir);
   CHECK_THAT(r.out, Catch::Contains("sustained fps") && Catch::Contains("overlap factor"));
   for (const char* f : {"frames/0000.png", "frames/0002.png", "frames/0002.exr", "stats.csv", "summary.json", "trace.vcd", "config.yaml",
                         "manifest.json"}) {
@@ -35,6 +40,39 @@ TEST_CASE("run cli: writes frames, stats, summary, trace, config and manifest", 
   CHECK(lines(slurp(out / "stats.csv")) == 4);  // header and three frames
   CHECK_THAT(slurp(out / "summary.json"), Catch::Contains("\"sustained_fps_paper\""));
   CHECK_THAT(slurp(out / "config.yaml"), Catch::Contains("name: box"));
+}
+
+// A figure the run did not measure is an empty cell and null, never -1 (which an average would count).
+TEST_CASE("run cli: figures not measured are empty in stats.csv and null in summary.json", "[run][cli][outputs]") {
+  TempDir dir;
+  const auto out = dir.path / "run";
+  const auto r = run_small(dir, " --set sim.detail=predicted --set sim.trace=false");
+  const std::string stats = slurp(out / "stats.csv");
+  std::istringstream in(stats);
+  std::string header, row;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  std::istringstream h(header);
+  for (std::string c; std::getline(h, c, ',');) names.push_back(c);
+  int rows = 0;
+  while (std::getline(in, row)) {
+    ++rows;
+    std::vector<std::string> cells;
+    std::istringstream l(row + ",");  // a trailing empty cell is a cell
+    for (std::string c; std::getline(l, c, ',');) cells.push_back(c);
+    REQUIRE(cells.size() == names.size());
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      INFO(names[k]);
+      const bool measured = names[k] != "error_pct" && names[k] != "psnr_dB" && names[k] != "ssim" && names[k] != "hole_fraction";
+      CHECK(cells[k].empty() == !measured);
+      CHECK(cells[k] != "-1");
+    }
+  }
+  CHECK(rows == 3);
+  const std::string summary = slurp(out / "summary.json");
+  CHECK_THAT(summary, Catch::Contains("\"mean_error_pct\": null") && Catch::Contains("\"mean_psnr_dB\": null") &&
+                          Catch::Contains("\"mean_ssim\": null") && !Catch::Contains("-1"));
+  CHECK_THAT(r.out, Catch::Contains("n/a %"));
 }
 
 TEST_CASE("run cli: the same config gives the same stats and frames, byte for byte", "[run][cli][determinism]") {

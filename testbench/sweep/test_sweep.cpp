@@ -21,13 +21,19 @@ namespace {
 const std::string sweep = std::string("WARPENGINE_SIM=") + WE_SIM_EXE + " " + WE_SOURCE_DIR + "/scripts/sweep";
 const std::string report = std::string("WARPENGINE_SIM=") + WE_SIM_EXE + " " + WE_SOURCE_DIR + "/scripts/report";
 
-// A sweep of the box: 2 frames, nodes 1 to 3 (a range) x two modes; `extra` appended to its set.
-fs::path write_sweep(const fs::path& dir, const std::string& name, int frames = 2, const std::string& modes = "[vfc, vfcts]") {
+// A sweep of the box at a small size, `frames` frames a point: `more_set` lines appended to its set, then its axes.
+fs::path write_box_sweep(const fs::path& dir, const std::string& name, int frames, const std::string& more_set,
+                         const std::string& axes) {
   const fs::path p = dir / (name + ".yaml");
   std::ofstream(p) << "name: " << name << "\nset:\n  scene.name: box\n  scene.scale: 0.1\n  output.resolution: 160x108\n"
-                   << "  sim.frames: " << frames << "\n  sim.trace: false\naxes:\n  nodes: {from: 1, to: 3, step: 1}\n"
-                   << "  host.mode: " << modes << "\nrun_args: [--no-truth]\n";
+                   << "  sim.frames: " << frames << "\n  sim.trace: false\n" << more_set << "axes:\n" << axes
+                   << "run_args: [--no-truth]\n";
   return p;
+}
+
+// A sweep of the box: 2 frames, nodes 1 to 3 (a range) x two modes.
+fs::path write_sweep(const fs::path& dir, const std::string& name, int frames = 2, const std::string& modes = "[vfc, vfcts]") {
+  return write_box_sweep(dir, name, frames, "", "  nodes: {from: 1, to: 3, step: 1}\n  host.mode: " + modes + "\n");
 }
 
 int complete_runs(const fs::path& runs) {
@@ -158,15 +164,67 @@ TEST_CASE("sweep: a killed sweep keeps its finished points and resumes with the 
 
 TEST_CASE("sweep: a failing point is reported as failed and the others run", "[sweep]") {
   TempDir d;
-  const auto f = write_sweep(d.path, "mixed", 2, "[vfc, nonsense]");
+  // A valid config whose run fails: the box has no such path (found when the point runs).
+  const auto f = write_box_sweep(d.path, "mixed", 2, "", "  nodes: {from: 1, to: 3, step: 1}\n  scene.path: [typ, nowhere]\n");
   const auto out = d.path / "out";
   const auto r = run_process(sweep + " " + f.string() + " --out " + out.string());
   CHECK(r.exit_code == 1);
   CHECK(complete_runs(out / "runs") == 3);
   const std::string csv = slurp(out / "results.csv");
   CHECK(lines(csv) == 7);
-  CHECK_THAT(csv, Catch::Contains(",failed,") && Catch::Contains("nonsense"));
-  CHECK_THAT(r.err, Catch::Contains("failed: nodes=1 host.mode=nonsense"));
+  CHECK_THAT(csv, Catch::Contains(",failed,") && Catch::Contains("nowhere"));
+  CHECK_THAT(r.err, Catch::Contains("failed: nodes=1 scene.path=nowhere"));
+}
+
+TEST_CASE("sweep: every point's config is checked before any runs", "[sweep][errors]") {
+  TempDir d;
+  const auto out = d.path / "out";
+  // The fourth point's bandwidth has no unit: one line naming the point and the key, nothing run or written.
+  const auto f = d.path / "bad.yaml";
+  std::ofstream(f) << "set:\n  scene.name: box\n  sim.frames: 1\naxes:\n  nodes: [1, 2]\n  ring.bandwidth: [8 Gb/s, 16]\n";
+  for (const std::string mode : {"", " --emit slurm"}) {
+    const auto r = run_process(sweep + " " + f.string() + mode + " --out " + out.string());
+    INFO(r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains("point 'nodes=1 ring.bandwidth=16'") && Catch::Contains("ring.bandwidth: 16 has no unit") &&
+                          Catch::Contains("nothing run"));
+    CHECK_FALSE(fs::exists(out));
+  }
+  // A key that fails the config's cross-field checks is found there too.
+  std::ofstream(f) << "set:\n  scene.name: box\naxes:\n  region.width: [128, 100]\n";
+  const auto r = run_process(sweep + " " + f.string() + " --out " + out.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("point 'region.width=100'") && Catch::Contains("region.width"));
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("sweep: results carry SI cfg columns beside the text, and empty cells for figures not measured",
+          "[sweep][results]") {
+  TempDir d;
+  const auto f = write_box_sweep(d.path, "units", 2, "  sim.detail: predicted\n", "  ring.bandwidth: [8 Gb/s, 2 GB/s]\n");
+  const auto out = d.path / "out";
+  const auto r = run_process(sweep + " " + f.string() + " --out " + out.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string csv = slurp(out / "results.csv");
+  CHECK_THAT(csv, Catch::Contains("cfg.ring.bandwidth,cfg.ring.bandwidth[B/s]") && Catch::Contains("cfg.agp.latency[s]") &&
+                      Catch::Contains(",8 Gb/s,1000000000.0") && Catch::Contains(",16 Gb/s,2000000000.0") &&
+                      !Catch::Contains(",-1"));
+  const auto q = run_process("sqlite3 " + (out / "results.sqlite").string() +
+                             " 'SELECT typeof(\"cfg.ring.bandwidth[B/s]\"), typeof(mean_error_pct), typeof(mean_psnr_dB) FROM points"
+                             " LIMIT 1; SELECT COUNT(*), COUNT(error_pct), AVG(frame_time_ms) > 0 FROM frames;'");
+  if (q.exit_code == 0) CHECK(q.out == "real|null|null\n4|0|1\n");
+  // Every figure's unit beside the tables, for plots' labels.
+  CHECK_THAT(slurp(out / "figures.json"), Catch::Contains("\"sustained_fps_modeled\"") && Catch::Contains("frames/s") &&
+                                              Catch::Contains("\"wall_per_frame_s\""));
+  // The Python reader gives None, never -1.
+  const auto py = run_process("cd " + std::string(WE_SOURCE_DIR) + "/scripts && /usr/bin/python3 -c 'import sys; "
+                              "from weexp import results; rows, frames = results.load([sys.argv[1]])[\"units\"]; "
+                              "print(rows[0][\"mean_error_pct\"], frames[rows[0][\"point\"]][0][\"psnr_dB\"])' " +
+                              out.string());
+  INFO(py.err);
+  CHECK(py.out == "None None\n");
 }
 
 TEST_CASE("sweep: a bad sweep file is one line naming file, line and key, exit 2", "[sweep][errors]") {
