@@ -1,11 +1,14 @@
-"""scripts/report: REPORT.md and PNG plots from sweep results, the paper's numbers beside ours.
+"""scripts/report: REPORT.md and PNG plots of any sweep's results, and the paper's numbers beside ours.
 
-    report.py [RESULTS...] [--out DIR] [--stability DIR] [--sim EXE] [--no-frames]
+    report.py [RESULTS...] [--out DIR] [--metric NAME...] [--stability DIR] [--sim EXE] [--no-frames]
 
-RESULTS are sweep result folders (default: every results/*/ with a results.sqlite). Each table is
-filled from the sweep of its name (configs/paper/NAME.yaml); a sweep not run leaves its section
-saying so. --stability: the stability suite's records (default build/*/stability). --sim: the
-simulator, to render a few frames beside their ground truth (skipped without it).
+RESULTS are sweep result folders (default: every results/*/ with a results.sqlite). Every sweep gets
+a table of its points and plots of the metrics (--metric, default anysweep.DEFAULT_METRICS) against
+each axis it swept, a colour for each value of the others; a sweep with a sim.fidelity or sim.detail
+axis also gets the speed-against-accuracy chart. The paper's tables and plots appear for the
+paper's sweeps (configs/paper/NAME.yaml) that are among the results, and only those. --stability:
+the stability suite's records (default build/*/stability). --sim: the simulator, to render a few
+frames beside their ground truth with the paper's sections (skipped without it).
 """
 import argparse
 import glob
@@ -20,7 +23,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from weexp import paper, results  # noqa: E402
+from weexp import anysweep, paper, results  # noqa: E402
+from weexp.anysweep import failed_note, table  # noqa: E402
 
 FIDELITIES = ["analytic", "lt", "at"]
 DETAILS = ["predicted", "counts", "image"]
@@ -41,28 +45,11 @@ def num(v, fmt="{:.3f}"):
     return fmt.format(v)
 
 
-def table(head, rows):
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
-    return "\n".join(lines) + "\n"
-
-
 def find(rows, **want):
     for r in rows:
         if all(cfg(r, k.replace("__", ".")) == str(v) for k, v in want.items()):
             return r
     return None
-
-
-def failed_note(rows):
-    bad = [r for r in rows if r.get("status") != "ok"]
-    if not bad:
-        return ""
-    by_error = {}
-    for r in bad:
-        by_error.setdefault(r["error"], []).append(r["label"])
-    return "".join(f"{len(labels)} point{'s' if len(labels) > 1 else ''} failed (`{labels[0]}`"
-                   f"{' and others' if len(labels) > 1 else ''}): {err}\n\n" for err, labels in by_error.items())
 
 
 def sizes_note(rows):
@@ -86,7 +73,6 @@ class Report:
         self.md.append(f"## {title}\n\n{intro}\n\n")
         rows, _ = self.sweep(name)
         if not rows:
-            self.md.append(f"Not run: `scripts/sweep configs/paper/{name}.yaml` (ours: n/a).\n\n")
             return []
         self.md.append(sizes_note(rows) + failed_note(rows))
         return ok(rows)
@@ -190,6 +176,8 @@ class Report:
                        "squared of scale 1's, so at scene.scale below 1 ours run faster than the paper's would.\n\n")
         if rows:
             self.fps_plot(rows)
+
+    def loadbalance_hires(self):
         rows = self.section("Load balance at higher resolutions (section 3.3, second table)", "loadbalance_hires",
                             "The town at XVGA and HDTV, static allocation.")
         body = self._lb(rows, paper.LOADBALANCE_HIRES, lambda k: k,
@@ -318,7 +306,7 @@ class Report:
             found = True
             break
         if not found:
-            self.md.append("Not run: `scripts/sweep configs/paper/communication.yaml`.\n\n")
+            self.md.append("No point of the town at VGA with vfc among these sweeps' points.\n\n")
 
     def frames(self, sim):
         self.md.append("## Rendered frames beside their ground truth\n\n")
@@ -342,49 +330,8 @@ class Report:
             self.md.append("\n")
 
     # ---- speed against accuracy ------------------------------------------------------------------
-    def speed_accuracy(self):
-        self.md.append("## Speed against accuracy\n\n### 1. The simulator's dial: fidelity and detail\n\n")
-        rows, frames = self.sweep("fidelity")
-        rows = ok(rows)
-        if not rows:
-            self.md.append("Not run: `scripts/sweep configs/paper/fidelity.yaml -j 1`.\n\n")
-        else:
-            self.md.append(sizes_note(rows))
-            self.md.append("Frame-time error: mean over frames of |frame time - at+image's| / at+image's frame time, %. "
-                           "Wall time a frame: the run's wall time (manifest.json) / its frames, start-up included.\n\n")
-            fig, ax = plt.subplots(figsize=(7, 4.5))
-            markers = {"analytic": "o", "lt": "s", "at": "^"}
-            colors = {"predicted": "C0", "counts": "C1", "image": "C2"}
-            body = []
-            for scene in sorted({cfg(r, "scene.name") for r in rows}):
-                ref = find(rows, scene__name=scene, sim__fidelity="at", sim__detail="image")
-                if not ref:
-                    continue
-                tref = [f["frame_time_ms"] for f in frames.get(ref["point"], [])]
-                for r in rows:
-                    if cfg(r, "scene.name") != scene:
-                        continue
-                    t = [f["frame_time_ms"] for f in frames.get(r["point"], [])]
-                    errs = [abs(a - b) / b * 100 for a, b in zip(t, tref) if b > 0]
-                    err = sum(errs) / len(errs) if errs else float("nan")
-                    fid, det = cfg(r, "sim.fidelity"), cfg(r, "sim.detail")
-                    ax.scatter(max(r["wall_per_frame_s"] or 0, 1e-4), max(err, 1e-4), marker=markers.get(fid, "x"),
-                               color=colors.get(det, "k"))
-                    body.append([scene, fid, det, f"{r['wall_per_frame_s']:.3f}", f"{err:.3f}"])
-            for fid, m in markers.items():
-                ax.scatter([], [], marker=m, color="gray", label=f"fidelity {fid}")
-            for det, c in colors.items():
-                ax.plot([], [], color=c, linewidth=6, label=f"detail {det}")
-            ax.set_xscale("log")
-            ax.set_yscale("log")
-            ax.set_xlabel("simulation wall time a frame (s)")
-            ax.set_ylabel("frame-time error against at + image (%, 1e-4: exact)")
-            ax.legend(fontsize=8, loc="center right")
-            ax.grid(alpha=0.3)
-            self.plot(fig, "speed_vs_accuracy_sim.png", "Simulation wall time a frame against frame-time error, every "
-                                                         "fidelity (marker) and detail (colour), every scene")
-            self.md.append(table(["scene", "fidelity", "detail", "wall s a frame", "frame-time error %"], body) + "\n")
-        self.md.append("### 2. The architecture's trade-off: modeled fps against image quality\n\n")
+    def fps_against_psnr(self):
+        """Modeled fps against PSNR over every sweep's points rendered against ground truth."""
         pts = []
         for name, (rows, _) in self.data.items():
             for r in ok(rows):
@@ -392,9 +339,8 @@ class Report:
                 if p is not None:
                     pts.append((r, name))
         if not pts:
-            self.md.append("No point rendered against ground truth: `scripts/sweep configs/paper/regions.yaml` (image "
-                           "detail, with truth).\n\n")
             return
+        self.md.append("## The architecture's trade-off: modeled fps against image quality\n\n")
         keys = ["host.mode", "nodes", "region.width", "region.height", "scene.scale", "reconstruction.method"]
         varying = [k for k in keys if len({cfg(r, k) for r, _ in pts}) > 1]
         fig, ax = plt.subplots(figsize=(8, 5))
@@ -409,6 +355,7 @@ class Report:
                 body.append([name] + [cfg(r, k) for k in varying] +
                             [f"{r['sustained_fps_modeled']:.1f}", f"{r['mean_psnr_dB']:.2f}"])
         ax.set_xscale("log")
+        anysweep.readable_y(ax, [r["mean_psnr_dB"] for r, _ in pts])
         ax.set_xlabel("modeled sustained fps (frames/s, every bottleneck)")
         ax.set_ylabel("mean PSNR against ground truth (dB)")
         ax.legend(fontsize=7)
@@ -434,14 +381,14 @@ class Report:
 
     # ---- stability -------------------------------------------------------------------------------
     def stability(self, folders):
-        self.md.append("## Where methods fail (the stability suite)\n\n")
         recs = []
         for d in folders:
             for p in sorted(glob.glob(os.path.join(d, "*.json"))):
-                recs.append(json.load(open(p)))
+                with open(p) as f:
+                    recs.append(json.load(f))
         if not recs:
-            self.md.append("No records: `ctest --test-dir build/default -L stability` writes them.\n\n")
             return
+        self.md.append("## Where methods fail (the stability suite)\n\n")
         self.md.append("Each case ran to completion with finite figures and complete outputs; what it measured:\n\n")
         body = [[r["case"], r["what"], ", ".join(f"{k} {v:.4g}" for k, v in r["figures"].items())] for r in recs]
         self.md.append(table(["case", "what", "figures"], body) + "\n")
@@ -449,12 +396,30 @@ class Report:
     def write(self):
         tmp = os.path.join(self.out, "REPORT.md.partial")
         with open(tmp, "w") as f:
-            f.write("# WarpEngine: the paper's experiments, reproduced\n\n"
-                    "Paper: Popescu et al., \"Sort-First Parallelism for Image-Based Rendering\"; its numbers are "
-                    "copied from its tables (section named in each heading). Figures: docs/outputs.md "
-                    "defines each (units, definitions). Results from `scripts/sweep configs/paper/*.yaml`.\n\n")
+            names = ", ".join(f"`{n}`" for n in self.data) or "none"
+            f.write("# WarpEngine: sweep report\n\n"
+                    f"Sweeps: {names}. Every figure (unit, definition) is described in docs/outputs.md; a metric "
+                    "not measured is n/a. Each sweep's points come first, plotted against the axes it swept; then, "
+                    "for the paper's experiments among them (`configs/paper/`), its numbers beside ours (Popescu et "
+                    "al., \"Sort-First Parallelism for Image-Based Rendering\", the section named in each heading).\n\n")
             f.write("".join(self.md))
         os.replace(tmp, os.path.join(self.out, "REPORT.md"))
+
+
+# The paper's experiments: the sweeps (configs/paper/NAME.yaml) each section reads, and the section.
+PAPER_SECTIONS = [
+    (("efficiency",), Report.efficiency),
+    (("resolution",), Report.resolution),
+    (("appendix1",), Report.appendix1),
+    (("appendix2",), Report.appendix2),
+    (("communication", "appendix2", "appendix1"), Report.communication_plot),
+    (("loadbalance",), Report.loadbalance),
+    (("loadbalance_hires",), Report.loadbalance_hires),
+    (("allocation",), Report.allocation),
+    (("greedy",), Report.greedy),
+    (("regions",), Report.regions),
+    (("regions", "quality"), Report.fps_against_psnr),
+]
 
 
 def main(argv):
@@ -465,6 +430,9 @@ def main(argv):
     ap.add_argument("--stability", nargs="*")
     ap.add_argument("--sim")
     ap.add_argument("--no-frames", action="store_true")
+    ap.add_argument("--metric", action="append", metavar="NAME",
+                    help="a figure to plot against the swept axes (repeatable): a column of results.csv, or "
+                         "frames.COLUMN for the mean over a point's frames of a stats.csv column")
     a = ap.parse_args(argv)
     folders = a.results or sorted(os.path.dirname(p) for p in glob.glob(os.path.join(root, "results", "*", "results.sqlite")))
     for d in folders:
@@ -478,18 +446,18 @@ def main(argv):
         print(f"report: error: {e}", file=sys.stderr)
         return 2
     os.makedirs(a.out, exist_ok=True)
-    rep = Report(results.load(folders), a.out)
-    rep.efficiency()
-    rep.resolution()
-    rep.appendix1()
-    rep.appendix2()
-    rep.communication_plot()
-    rep.loadbalance()
-    rep.allocation()
-    rep.greedy()
-    rep.regions()
-    rep.speed_accuracy()
-    rep.frames(None if a.no_frames else a.sim)
+    data = results.load(folders)
+    rep = Report(data, a.out)
+    units = results.figure_units(folders)
+    for name, (rows, frames) in data.items():
+        anysweep.sweep_section(rep, name, rows, frames, a.metric, units)
+        anysweep.speed_accuracy(rep, name, rows, frames)
+    # The paper's comparisons, each only where its sweep ran.
+    for names, section in PAPER_SECTIONS:
+        if any(n in data for n in names):
+            section(rep)
+    if any(n in data for names, _ in PAPER_SECTIONS for n in names):
+        rep.frames(None if a.no_frames else a.sim)
     rep.stability(stab)
     rep.write()
     print(f"report: {os.path.join(a.out, 'REPORT.md')} ({len(folders)} result folders)")

@@ -306,7 +306,7 @@ TEST_CASE("sweep: a Slurm job array of the points, and merging two machines' fol
   CHECK(lines(slurp(all / "results.csv")) == 7);
 }
 
-TEST_CASE("report: the paper's tables beside a sweep's results, and plots", "[sweep][report]") {
+TEST_CASE("report: the paper's tables beside a paper sweep's results, and only that sweep's", "[sweep][report]") {
   TempDir d;
   const auto f = write_sweep(d.path, "regions");
   const auto out = d.path / "out";
@@ -315,13 +315,53 @@ TEST_CASE("report: the paper's tables beside a sweep's results, and plots", "[sw
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const std::string md = slurp(d.path / "report" / "REPORT.md");
-  // Every paper table is there with the paper's numbers; the sweeps not given say how to run them.
-  CHECK_THAT(md, Catch::Contains("17056") && Catch::Contains("49890") && Catch::Contains("23077") &&
-                     Catch::Contains("10.62") && Catch::Contains("1.031") &&
-                     Catch::Contains("Not run: `scripts/sweep configs/paper/efficiency.yaml`"));
-  CHECK_THAT(md, Catch::Contains("## Region size") && Catch::Contains("overlap_vs_region.png"));
+  // The sweep's own section, then the paper's section of its name; none for the sweeps not run.
+  CHECK_THAT(md, Catch::Contains("## Sweep `regions`: 6 points over `nodes`, `host.mode`") &&
+                     Catch::Contains("## Region size") && Catch::Contains("overlap_vs_region.png"));
+  CHECK_THAT(md, !Catch::Contains("Not run") && !Catch::Contains("17056") && !Catch::Contains("Efficiency") &&
+                     !Catch::Contains("stability suite"));
   CHECK(fs::file_size(d.path / "report" / "overlap_vs_region.png") > 1000);
   CHECK(run_process(report + " " + (d.path / "nothing").string()).exit_code == 2);
+}
+
+TEST_CASE("report: any sweep's metrics against its axes, and speed against accuracy where it swept fidelity",
+          "[sweep][report]") {
+  TempDir d;
+  // A user's own 4-point sweep: nodes x ring bandwidth; and fidelity x detail.
+  const auto what_if = write_box_sweep(d.path, "what_if", 2, "", "  nodes: [2, 4]\n  ring.bandwidth: [1 Gb/s, 8 Gb/s]\n");
+  const auto dial = write_box_sweep(d.path, "dial", 2, "", "  sim.fidelity: [lt, at]\n  sim.detail: [predicted, counts]\n");
+  for (const auto& f : {what_if, dial})
+    REQUIRE(run_process(sweep + " " + f.string() + " --out " + (d.path / f.stem()).string()).exit_code == 0);
+  const auto rep = d.path / "report";
+  const auto r = run_process(report + " " + (d.path / "what_if").string() + " " + (d.path / "dial").string() + " --out " +
+                             rep.string() + " --metric sustained_fps_modeled --metric frames.ring_busiest_util_pct"
+                             " --metric mean_psnr_dB --no-frames --stability");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string md = slurp(rep / "REPORT.md");
+  INFO(md);
+  // A table of every point with the metrics asked for, labelled with their units.
+  CHECK_THAT(md, Catch::Contains("## Sweep `what_if`: 4 points over `nodes`, `ring.bandwidth`") &&
+                     Catch::Contains("| nodes | ring.bandwidth | sustained_fps_modeled (frames/s) | "
+                                     "frames.ring_busiest_util_pct (%) | status |") &&
+                     Catch::Contains("| 4 | 8 Gb/s | ") && Catch::Contains("Not measured in this sweep: `mean_psnr_dB`"));
+  // A plot a swept axis, and the speed-against-accuracy chart for the sweep of fidelity and detail only.
+  for (const char* png : {"what_if_vs_nodes.png", "what_if_vs_ring.bandwidth.png", "dial_vs_sim.fidelity.png",
+                          "dial_speed_vs_accuracy.png"}) {
+    INFO(png);
+    CHECK(fs::file_size(rep / png) > 10000);
+  }
+  CHECK_FALSE(fs::exists(rep / "what_if_speed_vs_accuracy.png"));
+  CHECK_THAT(md, Catch::Contains("### Sweep `dial`: the simulator's speed against its accuracy") &&
+                     Catch::Contains("| at | counts | ") && !Catch::Contains("Not run") && !Catch::Contains("paper |"));
+  // Readable axes: a metric over 0.007 dB has plain tick labels, no offset ("+2.54e1"), and a flat span.
+  const auto py = run_process(
+      "cd " + std::string(WE_SOURCE_DIR) + "/scripts && /usr/bin/python3 -c 'from weexp import anysweep; "
+      "import matplotlib.pyplot as plt; fig, ax = plt.subplots(); ax.plot([1, 2], [25.400, 25.407]); "
+      "anysweep.readable_y(ax, [25.400, 25.407]); fig.canvas.draw(); lo, hi = ax.get_ylim(); "
+      "print(repr(ax.yaxis.get_offset_text().get_text()), hi - lo > 0.5, ax.get_yticklabels()[1].get_text())'");
+  INFO(py.err);
+  CHECK_THAT(py.out, Catch::StartsWith("'' True 25"));
 }
 
 TEST_CASE("sweep: zip groups move together, combine: zip zips every axis, --set overrides every point", "[sweep]") {
