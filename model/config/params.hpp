@@ -47,7 +47,7 @@ std::string_view type_name(const ParamSpec& p);
 // Human-readable valid range or set of values ("1 to 1024", "vfc, vfcts or oc").
 std::string valid_values(const ParamSpec& p);
 
-// The parameters as a Markdown table (the README's configuration section).
+// The parameters as a Markdown table (docs/configuration.md's).
 std::string markdown_table();
 
 // Everything known about one key, for `warpengine-sim config explain KEY`.

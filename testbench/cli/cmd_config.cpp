@@ -116,7 +116,7 @@ void add_config_commands(CLI::App& app) {
     for (const auto& f : *files) fmt::print("{}\n", dumped(config_columns(config::Config::load(f))));
   });
 
-  config->add_subcommand("docs", "the parameter table in Markdown (as in the README)")->callback([] {
+  config->add_subcommand("docs", "the parameter table in Markdown (as in docs/configuration.md)")->callback([] {
     fmt::print("{}", config::markdown_table());
   });
 }

@@ -244,3 +244,24 @@ TEST_CASE("cli: config check --each checks a sweep's points; config values gives
   CHECK(j["sim.trace"] == true);
   CHECK(j["host.mode"] == "vfc");
 }
+
+TEST_CASE("cli: the README stays short, and every page and picture it links is there", "[cli][docs]") {
+  std::ifstream in("README.md");
+  REQUIRE(in);
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(lines(readme) < 150);
+  // Markdown links and images: ](path), the ones inside the repository.
+  int links = 0;
+  for (std::size_t at = readme.find("]("); at != std::string::npos; at = readme.find("](", at + 2)) {
+    const std::string target = readme.substr(at + 2, readme.find(')', at) - at - 2);
+    if (target.rfind("http", 0) == 0) continue;
+    INFO(target);
+    CHECK(std::filesystem::exists(target));
+    ++links;
+  }
+  CHECK(links >= 10);
+  CHECK_THAT(readme, Catch::Contains("docs/architecture.svg") && Catch::Contains("docs/first-what-if.png") &&
+                         Catch::Contains("scripts/demo ") && Catch::Contains("scripts/test ") &&
+                         Catch::Contains("Sort-First Parallelism for Image-Based Rendering"));
+  CHECK(std::filesystem::exists("LICENSE"));
+}

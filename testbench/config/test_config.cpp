@@ -169,12 +169,12 @@ TEST_CASE("config: a missing file is an error naming it", "[config][errors]") {
   CHECK_THROWS_WITH(Config::load("no/such/config.yaml"), Catch::Contains("no/such/config.yaml: cannot open"));
 }
 
-TEST_CASE("config: every key is documented and the README's table is the generated one", "[config][docs]") {
+TEST_CASE("config: every key is documented and docs/configuration.md's table is the generated one", "[config][docs]") {
   for (const auto& p : param_table()) {
     INFO(p.key);
     CHECK_FALSE(p.description.empty());
     CHECK(find_param(p.key) == &p);  // declared once
   }
-  const std::string readme = read_file("README.md");
-  CHECK_THAT(readme, Catch::Contains(markdown_table()));
+  const std::string docs = read_file("docs/configuration.md");
+  CHECK_THAT(docs, Catch::Contains(markdown_table()));
 }

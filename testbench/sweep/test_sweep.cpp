@@ -387,3 +387,13 @@ TEST_CASE("sweep: zip groups move together, combine: zip zips every axis, --set 
   CHECK_THAT(p, Catch::Contains("\"ring.bandwidth=8 Gb/s agp.latency=0.5 us\"") &&
                     Catch::Contains("\"ring.bandwidth=24 Gb/s agp.latency=1.0 us\""));
 }
+
+TEST_CASE("sweep: the README's first what-if is a valid sweep of 4 points", "[sweep][docs]") {
+  TempDir d;
+  const auto r = run_process(sweep + " " + WE_SOURCE_DIR + "/configs/examples/what_if.yaml --emit slurm --out " +
+                             (d.path / "out").string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("sweep: 4 points"));
+  CHECK_THAT(slurp(d.path / "out" / "points.json"), Catch::Contains("nodes=8 ring.bandwidth=1 Gb/s"));
+}
