@@ -21,13 +21,19 @@ namespace {
 const std::string sweep = std::string("WARPENGINE_SIM=") + WE_SIM_EXE + " " + WE_SOURCE_DIR + "/scripts/sweep";
 const std::string report = std::string("WARPENGINE_SIM=") + WE_SIM_EXE + " " + WE_SOURCE_DIR + "/scripts/report";
 
-// A sweep of the box: 2 frames, nodes 1 to 3 (a range) x two modes; `extra` appended to its set.
-fs::path write_sweep(const fs::path& dir, const std::string& name, int frames = 2, const std::string& modes = "[vfc, vfcts]") {
+// A sweep of the box at a small size, `frames` frames a point: `more_set` lines appended to its set, then its axes.
+fs::path write_box_sweep(const fs::path& dir, const std::string& name, int frames, const std::string& more_set,
+                         const std::string& axes) {
   const fs::path p = dir / (name + ".yaml");
   std::ofstream(p) << "name: " << name << "\nset:\n  scene.name: box\n  scene.scale: 0.1\n  output.resolution: 160x108\n"
-                   << "  sim.frames: " << frames << "\n  sim.trace: false\naxes:\n  nodes: {from: 1, to: 3, step: 1}\n"
-                   << "  host.mode: " << modes << "\nrun_args: [--no-truth]\n";
+                   << "  sim.frames: " << frames << "\n  sim.trace: false\n" << more_set << "axes:\n" << axes
+                   << "run_args: [--no-truth]\n";
   return p;
+}
+
+// A sweep of the box: 2 frames, nodes 1 to 3 (a range) x two modes.
+fs::path write_sweep(const fs::path& dir, const std::string& name, int frames = 2, const std::string& modes = "[vfc, vfcts]") {
+  return write_box_sweep(dir, name, frames, "", "  nodes: {from: 1, to: 3, step: 1}\n  host.mode: " + modes + "\n");
 }
 
 int complete_runs(const fs::path& runs) {
@@ -158,15 +164,67 @@ TEST_CASE("sweep: a killed sweep keeps its finished points and resumes with the 
 
 TEST_CASE("sweep: a failing point is reported as failed and the others run", "[sweep]") {
   TempDir d;
-  const auto f = write_sweep(d.path, "mixed", 2, "[vfc, nonsense]");
+  // A valid config whose run fails: the box has no such path (found when the point runs).
+  const auto f = write_box_sweep(d.path, "mixed", 2, "", "  nodes: {from: 1, to: 3, step: 1}\n  scene.path: [typ, nowhere]\n");
   const auto out = d.path / "out";
   const auto r = run_process(sweep + " " + f.string() + " --out " + out.string());
   CHECK(r.exit_code == 1);
   CHECK(complete_runs(out / "runs") == 3);
   const std::string csv = slurp(out / "results.csv");
   CHECK(lines(csv) == 7);
-  CHECK_THAT(csv, Catch::Contains(",failed,") && Catch::Contains("nonsense"));
-  CHECK_THAT(r.err, Catch::Contains("failed: nodes=1 host.mode=nonsense"));
+  CHECK_THAT(csv, Catch::Contains(",failed,") && Catch::Contains("nowhere"));
+  CHECK_THAT(r.err, Catch::Contains("failed: nodes=1 scene.path=nowhere"));
+}
+
+TEST_CASE("sweep: every point's config is checked before any runs", "[sweep][errors]") {
+  TempDir d;
+  const auto out = d.path / "out";
+  // The fourth point's bandwidth has no unit: one line naming the point and the key, nothing run or written.
+  const auto f = d.path / "bad.yaml";
+  std::ofstream(f) << "set:\n  scene.name: box\n  sim.frames: 1\naxes:\n  nodes: [1, 2]\n  ring.bandwidth: [8 Gb/s, 16]\n";
+  for (const std::string mode : {"", " --emit slurm"}) {
+    const auto r = run_process(sweep + " " + f.string() + mode + " --out " + out.string());
+    INFO(r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains("point 'nodes=1 ring.bandwidth=16'") && Catch::Contains("ring.bandwidth: 16 has no unit") &&
+                          Catch::Contains("nothing run"));
+    CHECK_FALSE(fs::exists(out));
+  }
+  // A key that fails the config's cross-field checks is found there too.
+  std::ofstream(f) << "set:\n  scene.name: box\naxes:\n  region.width: [128, 100]\n";
+  const auto r = run_process(sweep + " " + f.string() + " --out " + out.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Catch::Contains("point 'region.width=100'") && Catch::Contains("region.width"));
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("sweep: results carry SI cfg columns beside the text, and empty cells for figures not measured",
+          "[sweep][results]") {
+  TempDir d;
+  const auto f = write_box_sweep(d.path, "units", 2, "  sim.detail: predicted\n", "  ring.bandwidth: [8 Gb/s, 2 GB/s]\n");
+  const auto out = d.path / "out";
+  const auto r = run_process(sweep + " " + f.string() + " --out " + out.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string csv = slurp(out / "results.csv");
+  CHECK_THAT(csv, Catch::Contains("cfg.ring.bandwidth,cfg.ring.bandwidth[B/s]") && Catch::Contains("cfg.agp.latency[s]") &&
+                      Catch::Contains(",8 Gb/s,1000000000.0") && Catch::Contains(",16 Gb/s,2000000000.0") &&
+                      !Catch::Contains(",-1"));
+  const auto q = run_process("sqlite3 " + (out / "results.sqlite").string() +
+                             " 'SELECT typeof(\"cfg.ring.bandwidth[B/s]\"), typeof(mean_error_pct), typeof(mean_psnr_dB) FROM points"
+                             " LIMIT 1; SELECT COUNT(*), COUNT(error_pct), AVG(frame_time_ms) > 0 FROM frames;'");
+  if (q.exit_code == 0) CHECK(q.out == "real|null|null\n4|0|1\n");
+  // Every figure's unit beside the tables, for plots' labels.
+  CHECK_THAT(slurp(out / "figures.json"), Catch::Contains("\"sustained_fps_modeled\"") && Catch::Contains("frames/s") &&
+                                              Catch::Contains("\"wall_per_frame_s\""));
+  // The Python reader gives None, never -1.
+  const auto py = run_process("cd " + std::string(WE_SOURCE_DIR) + "/scripts && /usr/bin/python3 -c 'import sys; "
+                              "from weexp import results; rows, frames = results.load([sys.argv[1]])[\"units\"]; "
+                              "print(rows[0][\"mean_error_pct\"], frames[rows[0][\"point\"]][0][\"psnr_dB\"])' " +
+                              out.string());
+  INFO(py.err);
+  CHECK(py.out == "None None\n");
 }
 
 TEST_CASE("sweep: a bad sweep file is one line naming file, line and key, exit 2", "[sweep][errors]") {
@@ -248,7 +306,7 @@ TEST_CASE("sweep: a Slurm job array of the points, and merging two machines' fol
   CHECK(lines(slurp(all / "results.csv")) == 7);
 }
 
-TEST_CASE("report: the paper's tables beside a sweep's results, and plots", "[sweep][report]") {
+TEST_CASE("report: the paper's tables beside a paper sweep's results, and only that sweep's", "[sweep][report]") {
   TempDir d;
   const auto f = write_sweep(d.path, "regions");
   const auto out = d.path / "out";
@@ -257,13 +315,53 @@ TEST_CASE("report: the paper's tables beside a sweep's results, and plots", "[sw
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const std::string md = slurp(d.path / "report" / "REPORT.md");
-  // Every paper table is there with the paper's numbers; the sweeps not given say how to run them.
-  CHECK_THAT(md, Catch::Contains("17056") && Catch::Contains("49890") && Catch::Contains("23077") &&
-                     Catch::Contains("10.62") && Catch::Contains("1.031") &&
-                     Catch::Contains("Not run: `scripts/sweep configs/paper/efficiency.yaml`"));
-  CHECK_THAT(md, Catch::Contains("## Region size") && Catch::Contains("overlap_vs_region.png"));
+  // The sweep's own section, then the paper's section of its name; none for the sweeps not run.
+  CHECK_THAT(md, Catch::Contains("## Sweep `regions`: 6 points over `nodes`, `host.mode`") &&
+                     Catch::Contains("## Region size") && Catch::Contains("overlap_vs_region.png"));
+  CHECK_THAT(md, !Catch::Contains("Not run") && !Catch::Contains("17056") && !Catch::Contains("Efficiency") &&
+                     !Catch::Contains("stability suite"));
   CHECK(fs::file_size(d.path / "report" / "overlap_vs_region.png") > 1000);
   CHECK(run_process(report + " " + (d.path / "nothing").string()).exit_code == 2);
+}
+
+TEST_CASE("report: any sweep's metrics against its axes, and speed against accuracy where it swept fidelity",
+          "[sweep][report]") {
+  TempDir d;
+  // A user's own 4-point sweep: nodes x ring bandwidth; and fidelity x detail.
+  const auto what_if = write_box_sweep(d.path, "what_if", 2, "", "  nodes: [2, 4]\n  ring.bandwidth: [1 Gb/s, 8 Gb/s]\n");
+  const auto dial = write_box_sweep(d.path, "dial", 2, "", "  sim.fidelity: [lt, at]\n  sim.detail: [predicted, counts]\n");
+  for (const auto& f : {what_if, dial})
+    REQUIRE(run_process(sweep + " " + f.string() + " --out " + (d.path / f.stem()).string()).exit_code == 0);
+  const auto rep = d.path / "report";
+  const auto r = run_process(report + " " + (d.path / "what_if").string() + " " + (d.path / "dial").string() + " --out " +
+                             rep.string() + " --metric sustained_fps_modeled --metric frames.ring_busiest_util_pct"
+                             " --metric mean_psnr_dB --no-frames --stability");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string md = slurp(rep / "REPORT.md");
+  INFO(md);
+  // A table of every point with the metrics asked for, labelled with their units.
+  CHECK_THAT(md, Catch::Contains("## Sweep `what_if`: 4 points over `nodes`, `ring.bandwidth`") &&
+                     Catch::Contains("| nodes | ring.bandwidth | sustained_fps_modeled (frames/s) | "
+                                     "frames.ring_busiest_util_pct (%) | status |") &&
+                     Catch::Contains("| 4 | 8 Gb/s | ") && Catch::Contains("Not measured in this sweep: `mean_psnr_dB`"));
+  // A plot a swept axis, and the speed-against-accuracy chart for the sweep of fidelity and detail only.
+  for (const char* png : {"what_if_vs_nodes.png", "what_if_vs_ring.bandwidth.png", "dial_vs_sim.fidelity.png",
+                          "dial_speed_vs_accuracy.png"}) {
+    INFO(png);
+    CHECK(fs::file_size(rep / png) > 10000);
+  }
+  CHECK_FALSE(fs::exists(rep / "what_if_speed_vs_accuracy.png"));
+  CHECK_THAT(md, Catch::Contains("### Sweep `dial`: the simulator's speed against its accuracy") &&
+                     Catch::Contains("| at | counts | ") && !Catch::Contains("Not run") && !Catch::Contains("paper |"));
+  // Readable axes: a metric over 0.007 dB has plain tick labels, no offset ("+2.54e1"), and a flat span.
+  const auto py = run_process(
+      "cd " + std::string(WE_SOURCE_DIR) + "/scripts && /usr/bin/python3 -c 'from weexp import anysweep; "
+      "import matplotlib.pyplot as plt; fig, ax = plt.subplots(); ax.plot([1, 2], [25.400, 25.407]); "
+      "anysweep.readable_y(ax, [25.400, 25.407]); fig.canvas.draw(); lo, hi = ax.get_ylim(); "
+      "print(repr(ax.yaxis.get_offset_text().get_text()), hi - lo > 0.5, ax.get_yticklabels()[1].get_text())'");
+  INFO(py.err);
+  CHECK_THAT(py.out, Catch::StartsWith("'' True 25"));
 }
 
 TEST_CASE("sweep: zip groups move together, combine: zip zips every axis, --set overrides every point", "[sweep]") {
@@ -288,4 +386,14 @@ TEST_CASE("sweep: zip groups move together, combine: zip zips every axis, --set 
   p = points("axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 24 Gb/s, step: 8 Gb/s}\n  agp.latency: {from: 0.5 us, to: 1 us, step: 0.5 us}\n");
   CHECK_THAT(p, Catch::Contains("\"ring.bandwidth=8 Gb/s agp.latency=0.5 us\"") &&
                     Catch::Contains("\"ring.bandwidth=24 Gb/s agp.latency=1.0 us\""));
+}
+
+TEST_CASE("sweep: the README's first what-if is a valid sweep of 4 points", "[sweep][docs]") {
+  TempDir d;
+  const auto r = run_process(sweep + " " + WE_SOURCE_DIR + "/configs/examples/what_if.yaml --emit slurm --out " +
+                             (d.path / "out").string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("sweep: 4 points"));
+  CHECK_THAT(slurp(d.path / "out" / "points.json"), Catch::Contains("nodes=8 ring.bandwidth=1 Gb/s"));
 }
