@@ -42,11 +42,17 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
     FrameStats st;
     st.frame = job.frame;
     st.nodes.resize(static_cast<std::size_t>(nodes));
-    std::vector<double> link_busy(static_cast<std::size_t>(stops), 0.0);
+    for (const auto& name : link_names(nodes)) st.links.push_back({name, 0, 0, 0, std::nullopt});
+    // A transfer on link_names()'s k-th resource.
+    auto use = [&](std::size_t k, std::uint64_t bytes, const sc_time& ser) {
+      st.links[k].busy_s += ser.to_seconds();
+      st.links[k].bytes += bytes;
+      ++st.links[k].transfers;
+    };
+    const auto port = [stops](int n) { return static_cast<std::size_t>(1 + stops + n); };
     auto ring_use = [&](int from, int to, std::uint64_t bytes) {
       for (int s = from; s != to; s = (s + 1) % stops)
-        link_busy[static_cast<std::size_t>(s)] += ring.serialization(bytes).to_seconds();
-      st.ring_bytes += bytes * static_cast<std::uint64_t>(hops(from, to));
+        use(static_cast<std::size_t>(1 + s), bytes, ring.serialization(bytes));
     };
 
     // The host's stream, in the host port's round-robin order: when each tile is in its cache.
@@ -55,7 +61,6 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
       contract::TileSource source;
     };
     std::vector<std::unordered_map<contract::TileId, Arrival>> arrival(static_cast<std::size_t>(nodes));
-    std::vector<double> cache_busy(static_cast<std::size_t>(nodes), 0.0);
     sc_time host_t = t0;
     for (const auto& [node, delivery] : contract::host_stream(job)) {
       const int n = static_cast<int>(node);
@@ -63,8 +68,7 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
       const int dst = n + 1;
       const std::uint64_t bytes = d.source == contract::TileSource::host ? tile_bytes : kForwardRequestBytes;
       sc_time at = host_t + agp.serialization(bytes) + agp.latency();
-      st.agp_busy_s += agp.serialization(bytes).to_seconds();
-      st.agp_bytes += bytes;
+      use(0, bytes, agp.serialization(bytes));
       if (d.source == contract::TileSource::host) {
         ++st.host_tiles;
         at += ring_trip(0, dst, tile_bytes);
@@ -75,12 +79,12 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
         at += ring_trip(0, peer, kForwardRequestBytes);
         ring_use(0, peer, kForwardRequestBytes);
         at += cache.serialization(tile_bytes);  // the peer reads it from its cache
-        cache_busy[static_cast<std::size_t>(peer - 1)] += cache.serialization(tile_bytes).to_seconds();
+        use(port(peer - 1), tile_bytes, cache.serialization(tile_bytes));
         at += ring_trip(peer, dst, tile_bytes);
         ring_use(peer, dst, tile_bytes);
       }
       at += cache.serialization(tile_bytes);  // written into the node's cache
-      cache_busy[static_cast<std::size_t>(n)] += cache.serialization(tile_bytes).to_seconds();
+      use(port(n), tile_bytes, cache.serialization(tile_bytes));
       arrival[static_cast<std::size_t>(n)][d.tile] = {at, d.source};
       host_t += agp.serialization(bytes);
     }
@@ -105,7 +109,7 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
           sc_time ok = ready;
           if (warp_reads) {  // loaded while the tile before is warped
             ok = std::max(ready, warp_start) + cache.serialization(tile_bytes);
-            cache_busy[static_cast<std::size_t>(n)] += cache.serialization(tile_bytes).to_seconds();
+            use(port(n), tile_bytes, cache.serialization(tile_bytes));
             if (ok > std::max(t, ready)) ns.stall_cache_s += (ok - std::max(t, ready)).to_seconds();
           }
           t = std::max(t, ok);
@@ -129,30 +133,12 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
         ++ns.regions;
       }
       ns.finish_s = (t - t0).to_seconds();
-      ns.tile_cache_busy_s = cache_busy[static_cast<std::size_t>(n)];
     }
-    st.ring_busiest_link_s = *std::max_element(link_busy.begin(), link_busy.end());
+    sum_links(st);
     sc_time end = std::max(swap, host_t);  // the next frame starts when both are done
     st.frame_time_s = (end - t0).to_seconds();
     name_bottleneck(st);
-    // A roofline: no resource does more work in a frame than the frame lasts. Where the closed
-    // form (every transfer on an idle link) is shorter than some resource's busy time, the frame
-    // takes that long, and that resource is what it waited on.
-    std::pair<double, std::string> roof{st.agp_busy_s, "agp"};
-    const auto bound = [&roof](double busy, std::string name) {
-      if (busy > roof.first) roof = {busy, std::move(name)};
-    };
-    bound(st.ring_busiest_link_s, "ring");
-    for (int n = 0; n < nodes; ++n) {
-      const NodeFrameStats& ns = st.nodes[static_cast<std::size_t>(n)];
-      bound(ns.tile_cache_busy_s, fmt::format("node_{}.tile_cache", n));
-      bound(ns.reconstruction_busy_s, fmt::format("node_{}.reconstruction_buffer", n));
-    }
-    if (roof.first > st.frame_time_s) {
-      st.frame_time_s = roof.first;
-      st.bottleneck = roof.second;
-      end = t0 + sc_time(roof.first, sc_core::SC_SEC);
-    }
+    if (apply_roofline(st)) end = t0 + kernel_time(st.frame_time_s);
     frames.done(job, st.frame_time_s);
     out.push_back(std::move(st));
     t0 = end;

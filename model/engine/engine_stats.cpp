@@ -1,18 +1,46 @@
 // Naming a frame's bottleneck, the same way at every fidelity: what its critical path waited on.
 #include "model/engine/engine_stats.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <utility>
 
-#include <fmt/format.h>
-
 namespace we::model {
+
+std::vector<std::string> link_names(int nodes) {
+  const int stops = nodes + 2;
+  const auto stop = [stops](int i) {
+    return i == 0 ? std::string("host") : i == stops - 1 ? std::string("frame_buffer") : fmt::format("node_{}", i - 1);
+  };
+  std::vector<std::string> names = {"agp"};
+  for (int i = 0; i < stops; ++i) names.push_back(fmt::format("ring.{}_to_{}", stop(i), stop((i + 1) % stops)));
+  for (int n = 0; n < nodes; ++n) names.push_back(fmt::format("node_{}.tile_cache", n));
+  return names;
+}
+
+void sum_links(FrameStats& st) {
+  const std::size_t first_port = st.links.size() - st.nodes.size();
+  for (std::size_t k = 0; k < st.links.size(); ++k) {
+    const LinkFrameStats& l = st.links[k];
+    if (k == 0) {
+      st.agp_busy_s = l.busy_s;
+      st.agp_bytes = l.bytes;
+    } else if (k < first_port) {
+      st.ring_busiest_link_s = std::max(st.ring_busiest_link_s, l.busy_s);
+      st.ring_bytes += l.bytes;
+    } else {
+      st.nodes[k - first_port].tile_cache_busy_s = l.busy_s;
+    }
+  }
+}
 
 void name_bottleneck(FrameStats& st) {
   st.critical_node = -1;
   st.bottleneck = "none";
   for (std::size_t i = 0; i < st.nodes.size(); ++i)
-    if (st.nodes[i].regions > 0 && (st.critical_node < 0 || st.nodes[i].finish_s > st.nodes[static_cast<std::size_t>(st.critical_node)].finish_s))
+    if (st.nodes[i].regions > 0 &&
+        (st.critical_node < 0 || st.nodes[i].finish_s > st.nodes[static_cast<std::size_t>(st.critical_node)].finish_s))
       st.critical_node = static_cast<int>(i);
   if (st.critical_node < 0) return;
   const auto& nd = st.nodes[static_cast<std::size_t>(st.critical_node)];
@@ -30,6 +58,26 @@ void name_bottleneck(FrameStats& st) {
   double worst = 0;
   for (const auto& [seconds, name] : causes)
     if (seconds > worst) worst = seconds, st.bottleneck = name;
+}
+
+}  // namespace we::model
+
+namespace we::model {
+
+bool apply_roofline(FrameStats& st) {
+  std::pair<double, std::string> roof{st.agp_busy_s, "agp"};
+  const auto bound = [&roof](double busy, std::string name) {
+    if (busy > roof.first) roof = {busy, std::move(name)};
+  };
+  bound(st.ring_busiest_link_s, "ring");
+  for (std::size_t n = 0; n < st.nodes.size(); ++n) {
+    bound(st.nodes[n].tile_cache_busy_s, fmt::format("node_{}.tile_cache", n));
+    bound(st.nodes[n].reconstruction_busy_s, fmt::format("node_{}.reconstruction_buffer", n));
+  }
+  if (!(roof.first > st.frame_time_s)) return false;
+  st.frame_time_s = roof.first;
+  st.bottleneck = roof.second;
+  return true;
 }
 
 }  // namespace we::model

@@ -81,6 +81,9 @@ void HostPort::run() {
     if (fb_.swap_time() > sc_core::sc_time_stamp()) sc_core::wait(fb_.swap_time() - sc_core::sc_time_stamp());
     st.frame_time_s = (sc_core::sc_time_stamp() - start).to_seconds();
     if (on_frame_) on_frame_(st);
+    // At lt the stats may stretch the frame to a resource's busy time (a roofline): the next starts after it.
+    const sc_core::sc_time end = start + kernel_time(st.frame_time_s);
+    if (end > sc_core::sc_time_stamp()) sc_core::wait(end - sc_core::sc_time_stamp());
     frames_.done(job, st.frame_time_s);
   }
   finished_ = true;

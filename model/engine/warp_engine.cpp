@@ -24,6 +24,7 @@ void write_text(const std::string& path, const std::string& text) {
 WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, contract::FrameSource& frames,
                        SubsampleSpread* spread)
     : sc_module(name),
+      contended_(p.contended()),
       arbiter_(p.contended() ? &Arbiter::shared() : nullptr),
       ring_("ring", p.nodes + 2, p.ring_bandwidth, p.ring_hop_latency, arbiter_, p.ring_buffer_depth),
       agp_("agp", LinkTiming(p.agp_bandwidth, p.agp_latency), arbiter_, &ring_.stop(0).injection_slots()),
@@ -44,8 +45,13 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, cont
     nodes_[static_cast<std::size_t>(i)]->network_interface().to_ring.bind(ring_.stop(i + 1).inject);
   }
   ring_.stop(n + 1).eject.bind(fb_.from_ring);
-  ring_busy0_.assign(static_cast<std::size_t>(ring_.stops()), sc_core::SC_ZERO_TIME);
-  cache_busy0_.assign(nodes_.size(), sc_core::SC_ZERO_TIME);
+  counted_.push_back({&agp_.timing(), [this] { return agp_.take_queue_high_water(); }});
+  for (int i = 0; i < ring_.stops(); ++i)
+    counted_.push_back({&ring_.stop(i).link(), [this, i] { return ring_.stop(i).take_queue_high_water(); }});
+  for (auto& node : nodes_) {
+    TileCache& cache = node->tile_cache();
+    counted_.push_back({&cache.port(), [&cache] { return cache.take_queue_high_water(); }});
+  }
   rb_busy0_.assign(nodes_.size(), sc_core::SC_ZERO_TIME);
 }
 
@@ -53,51 +59,42 @@ void WarpEngine::trace(TraceLayout& layout, bool tiles) {
   host_->trace(layout);
   for (auto& n : nodes_) n->trace(layout, tiles);
   if (!tiles) return;  // links change a transfer at a time: a tile's detail
-  auto add = [&](LinkTiming& link, const std::string& name) {
+  // One VCD scope a part, as the module hierarchy: warpengine.agp, warpengine.ring.host_to_node_0, ...
+  const auto names = link_names(nodes());
+  for (std::size_t k = 0; k < counted_.size(); ++k) {
+    const std::string name = std::string(this->name()) + "." + names[k];
     std::string module = name + "_trace";
     std::replace(module.begin(), module.end(), '.', '_');  // module names may not hold dots
     link_traces_.push_back(std::make_unique<LinkTrace>(module.c_str(), layout, name + ".busy"));
-    link.set_trace(link_traces_.back().get());
-  };
-  // One VCD scope a part, as the module hierarchy: warpengine.agp, warpengine.ring.host_to_node_0, ...
-  const std::string top = name();
-  const auto stop = [this](int i) {
-    return i == 0                   ? std::string("host")
-           : i == ring_.stops() - 1 ? std::string("frame_buffer")
-                                    : fmt::format("node_{}", i - 1);
-  };
-  add(agp_.timing(), top + ".agp");
-  for (int i = 0; i < ring_.stops(); ++i)
-    add(ring_.stop(i).link(), fmt::format("{}.ring.{}_to_{}", top, stop(i), stop((i + 1) % ring_.stops())));
-  for (auto& n : nodes_) add(n->tile_cache().port(), std::string(n->name()) + ".tile_cache");
+    counted_[k].link->set_trace(link_traces_.back().get());
+  }
 }
 
 void WarpEngine::frame_done(FrameStats& st) {
-  st.agp_busy_s = (agp_.timing().busy() - agp_busy0_).to_seconds();
-  st.agp_bytes = agp_.timing().bytes() - agp_bytes0_;
-  agp_busy0_ = agp_.timing().busy();
-  agp_bytes0_ = agp_.timing().bytes();
-  std::uint64_t ring_bytes = 0;
-  for (int i = 0; i < ring_.stops(); ++i) {
-    const LinkTiming& l = ring_.stop(i).link();
-    st.ring_busiest_link_s =
-        std::max(st.ring_busiest_link_s, (l.busy() - ring_busy0_[static_cast<std::size_t>(i)]).to_seconds());
-    ring_busy0_[static_cast<std::size_t>(i)] = l.busy();
-    ring_bytes += l.bytes();
-  }
-  st.ring_bytes = ring_bytes - ring_bytes0_;
-  ring_bytes0_ = ring_bytes;
   // Tile caches serve forwards and reconstruction buffers filter after their node's own work is
   // done: both are counted when the frame is.
+  const auto names = link_names(nodes());
+  for (std::size_t k = 0; k < counted_.size(); ++k) {
+    Counted& c = counted_[k];
+    LinkFrameStats& l = st.links.emplace_back();
+    l.name = names[k];
+    l.busy_s = (c.link->busy() - c.busy0).to_seconds();
+    l.bytes = c.link->bytes() - c.bytes0;
+    l.transfers = c.link->transfers() - c.transfers0;
+    l.queue_high_water = c.take_high_water();
+    c.busy0 = c.link->busy();
+    c.bytes0 = c.link->bytes();
+    c.transfers0 = c.link->transfers();
+  }
+  sum_links(st);
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    const sc_core::sc_time busy = nodes_[i]->tile_cache().port().busy(), rb = nodes_[i]->reconstruction_buffer().busy();
-    st.nodes[i].tile_cache_busy_s = (busy - cache_busy0_[i]).to_seconds();
+    const sc_core::sc_time rb = nodes_[i]->reconstruction_buffer().busy();
     st.nodes[i].reconstruction_busy_s = (rb - rb_busy0_[i]).to_seconds();
-    cache_busy0_[i] = busy;
     rb_busy0_[i] = rb;
   }
 
   name_bottleneck(st);
+  if (!contended_) apply_roofline(st);  // at `at` the frame waits for every resource itself
 }
 
 std::vector<FrameStats> simulate(const config::Config& cfg, const std::vector<contract::FrameJob>& frames,

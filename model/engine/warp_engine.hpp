@@ -2,7 +2,9 @@
 // buffer on one ring. It only builds and binds; the parts own time, buffers and contention.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <optional>
 #include <systemc>
 #include <vector>
 
@@ -46,6 +48,7 @@ class WarpEngine : public sc_core::sc_module {
  private:
   void frame_done(FrameStats& st);
 
+  bool contended_;
   Arbiter* arbiter_;  // at `at`
   Ring ring_;
   AgpLink agp_;
@@ -54,12 +57,16 @@ class WarpEngine : public sc_core::sc_module {
   std::vector<FrameStats> stats_;
   std::unique_ptr<HostPort> host_;
   std::vector<std::unique_ptr<LinkTrace>> link_traces_;
-  // Counters at the start of the current frame, to report per-frame link figures.
-  sc_core::sc_time agp_busy0_;
-  std::uint64_t agp_bytes0_ = 0;
-  std::vector<sc_core::sc_time> ring_busy0_;
-  std::uint64_t ring_bytes0_ = 0;
-  std::vector<sc_core::sc_time> cache_busy0_, rb_busy0_;
+  // Every resource that moves bytes, in link_names() order, with its counters at the start of the
+  // current frame, to report per-frame figures.
+  struct Counted {
+    LinkTiming* link;
+    std::function<std::optional<std::uint64_t>()> take_high_water;
+    sc_core::sc_time busy0 = sc_core::SC_ZERO_TIME;
+    std::uint64_t bytes0 = 0, transfers0 = 0;
+  };
+  std::vector<Counted> counted_;
+  std::vector<sc_core::sc_time> rb_busy0_;
 };
 
 // Runs the frames through the engine at the config's sim.fidelity (its EngineParams made once,

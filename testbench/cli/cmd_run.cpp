@@ -1,6 +1,8 @@
 // `warpengine-sim run`: the main job. The host plans each frame of the scene's path, the engine
 // simulates it, and the run folder gets the frames, stats.csv, summary.json, trace.vcd, the
 // resolved config and the manifest.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -8,12 +10,10 @@
 #include <future>
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "host/frame_renderer.hpp"
 #include "host/host_model.hpp"
-#include "model/ibrw/metrics.hpp"
 #include "model/engine/warp_engine.hpp"
+#include "model/ibrw/metrics.hpp"
 #include "scenes/scene.hpp"
 #include "testbench/cli/app.hpp"
 #include "testbench/cli/fidelity_auto.hpp"
@@ -38,8 +38,14 @@ class PathSource final : public contract::FrameSource {
  public:
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
              const RunFolder& folder, bool truth)
-      : cfg_(cfg), scene_(scene), cameras_(std::move(cameras)), folder_(folder), host_(cfg, scene),
-        detail_(cfg.choice("sim.detail")), truth_(truth), threads_(host::worker_threads(cfg)),
+      : cfg_(cfg),
+        scene_(scene),
+        cameras_(std::move(cameras)),
+        folder_(folder),
+        host_(cfg, scene),
+        detail_(cfg.choice("sim.detail")),
+        truth_(truth),
+        threads_(host::worker_threads(cfg)),
         start_(std::chrono::steady_clock::now()) {
     // At `at` the sample processors' loads follow the frame's real subsamples where the detail
     // warps tiles: at the image detail counted as the workers render, at counts warped for it.
@@ -86,12 +92,12 @@ class PathSource final : public contract::FrameSource {
     if (failure_) std::rethrow_exception(failure_);
     writer_.finish();
     if (records_.size() < cameras_.size())
-      throw Interrupted(fmt::format("{} of {} frames done, {} not simulated; {} not written ({}), its temporary "
-                                    "folder removed",
-                                    records_.size(), cameras_.size(), cameras_.size() - records_.size(),
-                                    folder_.target().string(),
-                                    std::filesystem::exists(folder_.target()) ? "the earlier run there is untouched"
-                                                                              : "there was no earlier run there"));
+      throw Interrupted(
+          fmt::format("{} of {} frames done, {} not simulated; {} not written ({}), its temporary "
+                      "folder removed",
+                      records_.size(), cameras_.size(), cameras_.size() - records_.size(), folder_.target().string(),
+                      std::filesystem::exists(folder_.target()) ? "the earlier run there is untouched"
+                                                                : "there was no earlier run there"));
   }
 
   std::vector<FrameRecord>& records() { return records_; }
@@ -148,7 +154,8 @@ class PathSource final : public contract::FrameSource {
     if (s < 2 && next_ < cameras_.size()) return;
     shown_ = true;
     const double eta = s / double(next_) * double(cameras_.size() - next_);
-    std::fprintf(stderr, "\rwarpengine-sim: frame %zu/%zu, %.1f s, about %.0f s left   ", next_, cameras_.size(), s, eta);
+    std::fprintf(stderr, "\rwarpengine-sim: frame %zu/%zu, %.1f s, about %.0f s left   ", next_, cameras_.size(), s,
+                 eta);
     if (next_ == cameras_.size()) std::fprintf(stderr, "\n");
   }
 
@@ -168,7 +175,7 @@ class PathSource final : public contract::FrameSource {
   Planned current_;  // the frame the engine has
   std::vector<FrameRecord> records_;
   std::exception_ptr failure_;
-  bool shown_ = false;  // a progress line is on stderr
+  bool shown_ = false;          // a progress line is on stderr
   std::future<Planned> ahead_;  // frame next_, being planned; joined first when destroyed
 };
 
@@ -178,8 +185,9 @@ void add_stats_command(CLI::App& app) {
   auto* stats = app.add_subcommand("stats", "the figures a run writes");
   stats->require_subcommand(1);
   auto json = std::make_shared<bool>(false);
-  auto* docs = stats->add_subcommand("docs", "every figure of stats.csv and summary.json with its unit and definition, "
-                                             "in Markdown (as in docs/outputs.md)");
+  auto* docs = stats->add_subcommand("docs",
+                                     "every figure of stats.csv and summary.json with its unit and definition, "
+                                     "in Markdown (as in docs/outputs.md)");
   docs->add_flag("--json", *json, "as JSON instead: {\"frame\": [{name, unit, description}...], \"summary\": [...]}");
   docs->callback([json] { fmt::print("{}", *json ? figures_json() : figures_markdown()); });
 }
@@ -191,10 +199,13 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     bool no_truth = false;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("run", "simulate the scene's path through the WarpEngine and write a run folder "
-                                        "(frames, stats.csv, summary.json, trace.vcd, config.yaml, manifest.json)");
+  auto* cmd = app.add_subcommand(
+      "run",
+      "simulate the scene's path through the WarpEngine and write a run folder "
+      "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd, config.yaml, manifest.json)");
   add_config_options(*cmd, opts->config);
-  cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")->capture_default_str();
+  cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")
+      ->capture_default_str();
   cmd->add_flag("--no-truth", opts->no_truth, "skip the ground-truth comparison of rendered frames");
   cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
@@ -212,25 +223,30 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
       const FidelityChoice c = choose_fidelity(asked, std::filesystem::read_symlink("/proc/self/exe").string());
       cfg.set("sim.fidelity=" + c.fidelity);
       manifest_extra = c.manifest_fields(asked.real("sim.auto_bound"));
-      fmt::print(stderr, "warpengine-sim: sim.fidelity auto chose {} ({:.3f}% frame-time error against at on {} frames)\n",
+      fmt::print(stderr,
+                 "warpengine-sim: sim.fidelity auto chose {} ({:.3f}% frame-time error against at on {} frames)\n",
                  c.fidelity, c.error_pct, c.frames);
     }
 
     const InterruptScope sigint;
     PathSource source(cfg, scene, cameras, folder, !opts->no_truth);
     const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
-    const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
+    const auto engine =
+        model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
     source.finish();
     auto& records = source.records();
     for (std::size_t i = 0; i < records.size() && i < engine.size(); ++i) records[i].engine = engine[i];
 
     const RunSummary summary = summarize(records);
     folder.write("stats.csv", stats_csv(records));
+    folder.write("nodes.csv", nodes_csv(records));
+    folder.write("links.csv", links_csv(records));
     folder.write("summary.json", summary_json(summary, cfg));
     const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fmt::print("{}", summary_table(summary, cfg));
-    fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall, records.empty() ? 0.0 : wall / double(records.size()));
+    fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall,
+               records.empty() ? 0.0 : wall / double(records.size()));
     fmt::print("outputs: {}\n", where.string());
   });
 }

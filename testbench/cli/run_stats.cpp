@@ -2,15 +2,15 @@
 // summary and the docs' tables.
 #include "testbench/cli/run_stats.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 namespace we::cli {
 namespace {
@@ -49,7 +49,8 @@ std::string shown(const FigureValue& v, int decimals, const char* undefined) {
 
 std::string markdown_rows(const std::vector<const Figure*>& figures) {
   std::string s = "| figure | unit | definition |\n|---|---|---|\n";
-  for (const Figure* f : figures) s += fmt::format("| `{}` | {} | {} |\n", f->name, *f->unit ? f->unit : "", f->description);
+  for (const Figure* f : figures)
+    s += fmt::format("| `{}` | {} | {} |\n", f->name, *f->unit ? f->unit : "", f->description);
   return s;
 }
 
@@ -75,19 +76,27 @@ double busiest_warp_s(const model::FrameStats& f) {
 const std::vector<FrameFigure>& frame_figures() {
   using R = const FrameRecord&;
   static const std::vector<FrameFigure> table = {
-      {{"frame", "", "the frame's index along the path, from 0", 0}, [](R r) -> FigureValue { return double(r.engine.frame); }},
-      {{"frame_time_ms", "ms", "simulated time from the frame's start to the frame buffer's swap (every region's pixels in); "
-                               "the next frame starts then", 6},
+      {{"frame", "", "the frame's index along the path, from 0", 0},
+       [](R r) -> FigureValue { return double(r.engine.frame); }},
+      {{"frame_time_ms", "ms",
+        "simulated time from the frame's start to the frame buffer's swap (every region's pixels in); "
+        "the next frame starts then",
+        6},
        [](R r) -> FigureValue { return r.engine.frame_time_s * 1e3; }},
       {{"fps", "frames/s", "1 / frame time", 4},
        [](R r) { return r.engine.frame_time_s > 0 ? FigureValue(1 / r.engine.frame_time_s) : FigureValue(); }},
-      {{"busiest_warp_ms", "ms", "warp-array time of the busiest node: the paper's measure of a frame (section 3.3)", 6},
+      {{"busiest_warp_ms", "ms", "warp-array time of the busiest node: the paper's measure of a frame (section 3.3)",
+        6},
        [](R r) -> FigureValue { return busiest_warp_s(r.engine) * 1e3; }},
-      {{"selected_tiles", "tiles", "distinct reference-image tiles with a selected tile or segment (\"Sel. Tiles\", "
-                                   "section 3.1)", 0},
+      {{"selected_tiles", "tiles",
+        "distinct reference-image tiles with a selected tile or segment (\"Sel. Tiles\", "
+        "section 3.1)",
+        0},
        [](R r) { return count(r.host.selected_tiles); }},
-      {{"selected_primitives", "tiles or segments", "what was selected and binned: tiles (`vfc`) or tile segments "
-                                                    "(`vfcts`, `oc`)", 0},
+      {{"selected_primitives", "tiles or segments",
+        "what was selected and binned: tiles (`vfc`) or tile segments "
+        "(`vfcts`, `oc`)",
+        0},
        [](R r) { return count(r.host.selected_primitives); }},
       {{"tiles_per_pixel", "tiles/pixel", "selected tiles / output pixels", 6},
        [](R r) -> FigureValue { return r.host.tiles_per_pixel; }},
@@ -95,13 +104,17 @@ const std::vector<FrameFigure>& frame_figures() {
        [](R r) { return count(r.host.binned); }},
       {{"overlap", "ratio", "binned / selected primitives: the overlap factor (section 3.1)", 6},
        [](R r) -> FigureValue { return r.host.overlap; }},
-      {{"error_pct", "%", "bin entries where none of the primitive's samples warps into the region / all bin entries "
-                          "(section 3.1); measured by warping, so undefined at `sim.detail: predicted`", 4},
+      {{"error_pct", "%",
+        "bin entries where none of the primitive's samples warps into the region / all bin entries "
+        "(section 3.1); measured by warping, so undefined at `sim.detail: predicted`",
+        4},
        [](R r) { return r.host.error_percent < 0 ? FigureValue() : FigureValue(r.host.error_percent); }},
-      {{"host_tiles", "tiles", "tiles sent by the host over AGP (appendix 1)", 0}, [](R r) { return count(r.engine.host_tiles); }},
+      {{"host_tiles", "tiles", "tiles sent by the host over AGP (appendix 1)", 0},
+       [](R r) { return count(r.engine.host_tiles); }},
       {{"peer_tiles", "tiles", "tiles forwarded node to node over the ring (appendix 1)", 0},
        [](R r) { return count(r.engine.peer_tiles); }},
-      {{"cache_hits", "tiles", "tiles found in the node's own tile cache", 0}, [](R r) { return count(r.host.cache_hits); }},
+      {{"cache_hits", "tiles", "tiles found in the node's own tile cache", 0},
+       [](R r) { return count(r.host.cache_hits); }},
       {{"samples", "samples", "samples of the selected primitives", 0},
        [](R r) { return count(static_cast<std::uint64_t>(r.host.samples)); }},
       {{"subsamples", "subsamples", "subsamples the selected primitives generate", 0},
@@ -110,46 +123,60 @@ const std::vector<FrameFigure>& frame_figures() {
        [](R r) {
          return r.host.samples ? FigureValue(double(r.host.subsamples) / double(r.host.samples)) : FigureValue();
        }},
-      {{"imbalance_tiles", "ratio", "busiest / least busy node by tiles warped, over nodes with at least one region "
-                                    "(section 3.3); inf when one of them warped none", 6},
+      {{"imbalance_tiles", "ratio",
+        "busiest / least busy node by tiles warped, over nodes with at least one region "
+        "(section 3.3); inf when one of them warped none",
+        6},
        [](R r) -> FigureValue { return imbalance_by_tiles(r.engine); }},
-      {{"imbalance_time", "ratio", "busiest / least busy node by warp-array time, over nodes with at least one region "
-                                   "(section 3.3)", 6},
+      {{"imbalance_time", "ratio",
+        "busiest / least busy node by warp-array time, over nodes with at least one region "
+        "(section 3.3)",
+        6},
        [](R r) -> FigureValue { return imbalance_by_time(r.engine); }},
       {{"agp_MB", "10^6 B", "bytes over AGP", 6}, [](R r) -> FigureValue { return double(r.engine.agp_bytes) / 1e6; }},
-      {{"agp_util_pct", "%", "AGP's busy time / frame time", 3}, [](R r) { return percent_of_frame(r.engine.agp_busy_s, r.engine); }},
+      {{"agp_util_pct", "%", "AGP's busy time / frame time", 3},
+       [](R r) { return percent_of_frame(r.engine.agp_busy_s, r.engine); }},
       {{"ring_MB", "10^6 B", "bytes over all ring links (a byte counts once a hop)", 6},
        [](R r) -> FigureValue { return double(r.engine.ring_bytes) / 1e6; }},
       {{"ring_busiest_util_pct", "%", "the busiest ring link's busy time / frame time", 3},
        [](R r) { return percent_of_frame(r.engine.ring_busiest_link_s, r.engine); }},
       {{"predicted_imbalance", "ratio", "busiest / least busy node by the allocator's predicted cycles", 6},
        [](R r) -> FigureValue { return r.host.predicted_imbalance; }},
-      {{"bottleneck", "", "what the frame waited on: the cause the critical node (the last to hand over its last region) "
-                          "spent the most time on: `node_K.warp_array` (warping and outputting), `host_tiles` (waiting "
-                          "for tiles from the host), `peer_tiles` (waiting for tiles a peer forwards), `node_K.tile_cache` "
-                          "(its port), `node_K.region_accumulator` (a busy sample processor, modelled at `at` only), "
-                          "`node_K.reconstruction_buffer` (a full double buffer, or the last region's filtering and "
-                          "pixels); at `analytic`, where a resource's busy time exceeds the closed-form frame (its "
-                          "roofline), that resource: `agp`, `ring`, `node_K.tile_cache` or `node_K.reconstruction_buffer`",
+      {{"bottleneck", "",
+        "what the frame waited on: the cause the critical node (the last to hand over its last region) "
+        "spent the most time on: `node_K.warp_array` (warping and outputting), `host_tiles` (waiting "
+        "for tiles from the host), `peer_tiles` (waiting for tiles a peer forwards), `node_K.tile_cache` "
+        "(its port), `node_K.region_accumulator` (a busy sample processor, modelled at `at` only), "
+        "`node_K.reconstruction_buffer` (a full double buffer, or the last region's filtering and "
+        "pixels); at `analytic`, where a resource's busy time exceeds the closed-form frame (its "
+        "roofline), that resource: `agp`, `ring`, `node_K.tile_cache` or `node_K.reconstruction_buffer`",
         0},
        [](R r) -> FigureValue { return r.engine.bottleneck; }},
-      {{"psnr_dB", "dB", "PSNR of the frame against the ray-cast ground truth (2x2 rays a pixel); undefined when not "
-                         "rendered or without ground truth", 4},
+      {{"psnr_dB", "dB",
+        "PSNR of the frame against the ray-cast ground truth (2x2 rays a pixel); undefined when not "
+        "rendered or without ground truth",
+        4},
        [](R r) { return maybe(r.image.psnr_db); }},
       {{"ssim", "ratio", "SSIM of the frame against the ground truth; undefined as PSNR is", 6},
        [](R r) { return maybe(r.image.ssim); }},
       {{"hole_fraction", "ratio", "pixels reconstruction found empty / all pixels; undefined when not rendered", 6},
        [](R r) { return maybe(r.image.hole_fraction); }},
-      {{"bank_stall_ms", "ms", "the longest any node's warp array waited in the frame for busy sample processors (bank "
-                               "contention; 0 except at `at`)", 6},
+      {{"bank_stall_ms", "ms",
+        "the longest any node's warp array waited in the frame for busy sample processors (bank "
+        "contention; 0 except at `at`)",
+        6},
        [](R r) -> FigureValue { return longest_bank_stall_s(r.engine) * 1e3; }},
       {{"critical_node", "", "the critical node's index (as for `bottleneck`); undefined in an empty frame", 0},
        [](R r) { return r.engine.critical_node < 0 ? FigureValue() : FigureValue(double(r.engine.critical_node)); }},
-      {{"critical_wait_host_ms", "ms", "how long the critical node waited for tiles from the host; undefined in an "
-                                       "empty frame", 6},
+      {{"critical_wait_host_ms", "ms",
+        "how long the critical node waited for tiles from the host; undefined in an "
+        "empty frame",
+        6},
        [](R r) { return critical_wait_ms(r.engine, &model::NodeFrameStats::stall_host_s); }},
-      {{"critical_wait_peer_ms", "ms", "how long the critical node waited for tiles from peers; undefined in an empty "
-                                       "frame", 6},
+      {{"critical_wait_peer_ms", "ms",
+        "how long the critical node waited for tiles from peers; undefined in an empty "
+        "frame",
+        6},
        [](R r) { return critical_wait_ms(r.engine, &model::NodeFrameStats::stall_peer_s); }},
   };
   return table;
@@ -163,65 +190,182 @@ const std::vector<SummaryFigure>& summary_figures() {
       {{"path", "", "`scene.path`", 0}, nullptr, [](S, C c) -> FigureValue { return c.text("scene.path"); }},
       {{"nodes", "", "`nodes`", 0}, nullptr, [](S, C c) -> FigureValue { return double(c.integer("nodes")); }},
       {{"host_mode", "", "`host.mode`", 0}, nullptr, [](S, C c) -> FigureValue { return c.choice("host.mode"); }},
-      {{"fidelity", "", "`sim.fidelity` the run simulated at (at `auto`, the fidelity chosen)", 0}, nullptr,
+      {{"fidelity", "", "`sim.fidelity` the run simulated at (at `auto`, the fidelity chosen)", 0},
+       nullptr,
        [](S, C c) -> FigureValue { return c.choice("sim.fidelity"); }},
       {{"detail", "", "`sim.detail`", 0}, nullptr, [](S, C c) -> FigureValue { return c.choice("sim.detail"); }},
       {{"frames", "frames", "frames simulated", 0}, nullptr, [](S s, C) -> FigureValue { return double(s.frames); }},
-      {{"sustained_fps_paper", "frames/s", "the path's sustained fps as the paper gives it: 1 / the busiest node's "
-                                           "warp-array time in the worst frame (section 3.3)", 1},
+      {{"sustained_fps_paper", "frames/s",
+        "the path's sustained fps as the paper gives it: 1 / the busiest node's "
+        "warp-array time in the worst frame (section 3.3)",
+        1},
        "sustained fps (paper: busiest warp array)",
        [](S s, C) { return s.sustained_fps_paper > 0 ? FigureValue(s.sustained_fps_paper) : FigureValue(); }},
-      {{"sustained_fps_modeled", "frames/s", "the sustained fps with every modeled bottleneck: 1 / the longest frame time",
-        1},
+      {{"sustained_fps_modeled", "frames/s",
+        "the sustained fps with every modeled bottleneck: 1 / the longest frame time", 1},
        "sustained fps (every modeled bottleneck)",
        [](S s, C) { return s.sustained_fps_modeled > 0 ? FigureValue(s.sustained_fps_modeled) : FigureValue(); }},
-      {{"worst_frame", "", "the frame with the longest frame time", 0}, "worst frame",
+      {{"worst_frame", "", "the frame with the longest frame time", 0},
+       "worst frame",
        [](S s, C) { return s.frames ? FigureValue(double(s.worst_frame)) : FigureValue(); }},
-      {{"worst_frame_bottleneck", "", "that frame's `bottleneck`", 0}, "worst frame's bottleneck",
+      {{"worst_frame_bottleneck", "", "that frame's `bottleneck`", 0},
+       "worst frame's bottleneck",
        [](S s, C) { return s.frames ? FigureValue(s.worst_bottleneck) : FigureValue(); }},
-      {{"mean_selected_tiles", "tiles", "`selected_tiles`, mean over frames", 0}, "selected tiles a frame (mean)",
+      {{"mean_selected_tiles", "tiles", "`selected_tiles`, mean over frames", 0},
+       "selected tiles a frame (mean)",
        [](S s, C) -> FigureValue { return s.mean_selected_tiles; }},
-      {{"mean_tiles_per_pixel", "tiles/pixel", "`tiles_per_pixel`, mean over frames", 4}, "tiles a pixel (mean)",
+      {{"mean_tiles_per_pixel", "tiles/pixel", "`tiles_per_pixel`, mean over frames", 4},
+       "tiles a pixel (mean)",
        [](S s, C) -> FigureValue { return s.mean_tiles_per_pixel; }},
-      {{"mean_overlap", "ratio", "`overlap`, mean over frames", 3}, "overlap factor (mean)",
+      {{"mean_overlap", "ratio", "`overlap`, mean over frames", 3},
+       "overlap factor (mean)",
        [](S s, C) -> FigureValue { return s.mean_overlap; }},
       {{"mean_error_pct", "%", "`error_pct`, mean over frames; undefined at `sim.detail: predicted`", 2},
-       "error, % of bin entries (mean)", [](S s, C) { return maybe(s.mean_error_percent); }},
-      {{"mean_imbalance_tiles", "ratio", "`imbalance_tiles`, mean over frames", 2}, "load imbalance by tiles (mean)",
+       "error, % of bin entries (mean)",
+       [](S s, C) { return maybe(s.mean_error_percent); }},
+      {{"mean_imbalance_tiles", "ratio", "`imbalance_tiles`, mean over frames", 2},
+       "load imbalance by tiles (mean)",
        [](S s, C) -> FigureValue { return s.mean_imbalance_tiles; }},
-      {{"mean_imbalance_time", "ratio", "`imbalance_time`, mean over frames", 2}, "load imbalance by time (mean)",
+      {{"mean_imbalance_time", "ratio", "`imbalance_time`, mean over frames", 2},
+       "load imbalance by time (mean)",
        [](S s, C) -> FigureValue { return s.mean_imbalance_time; }},
-      {{"mean_host_tiles", "tiles", "`host_tiles`, mean over frames", 0}, "host-to-engine tiles a frame (mean)",
+      {{"mean_host_tiles", "tiles", "`host_tiles`, mean over frames", 0},
+       "host-to-engine tiles a frame (mean)",
        [](S s, C) -> FigureValue { return s.mean_host_tiles; }},
-      {{"max_host_tiles", "tiles", "`host_tiles`, max over frames", 0}, "host-to-engine tiles a frame (max)",
+      {{"max_host_tiles", "tiles", "`host_tiles`, max over frames", 0},
+       "host-to-engine tiles a frame (max)",
        [](S s, C) -> FigureValue { return s.max_host_tiles; }},
-      {{"mean_peer_tiles", "tiles", "`peer_tiles`, mean over frames", 0}, "node-to-node tiles a frame (mean)",
+      {{"mean_peer_tiles", "tiles", "`peer_tiles`, mean over frames", 0},
+       "node-to-node tiles a frame (mean)",
        [](S s, C) -> FigureValue { return s.mean_peer_tiles; }},
-      {{"max_peer_tiles", "tiles", "`peer_tiles`, max over frames", 0}, "node-to-node tiles a frame (max)",
+      {{"max_peer_tiles", "tiles", "`peer_tiles`, max over frames", 0},
+       "node-to-node tiles a frame (max)",
        [](S s, C) -> FigureValue { return s.max_peer_tiles; }},
-      {{"mean_n", "subsamples/sample", "`n`, mean over frames", 2}, "subsamples a sample (n, mean)",
+      {{"mean_n", "subsamples/sample", "`n`, mean over frames", 2},
+       "subsamples a sample (n, mean)",
        [](S s, C) -> FigureValue { return s.mean_n; }},
       {{"mean_psnr_dB", "dB", "`psnr_dB`, mean over the frames that have it; undefined without ground truth", 2},
-       "PSNR against ground truth (mean)", [](S s, C) { return maybe(s.mean_psnr_db); }},
-      {{"min_psnr_dB", "dB", "`psnr_dB`, min over the frames that have it", 2}, "PSNR against ground truth (min)",
+       "PSNR against ground truth (mean)",
+       [](S s, C) { return maybe(s.mean_psnr_db); }},
+      {{"min_psnr_dB", "dB", "`psnr_dB`, min over the frames that have it", 2},
+       "PSNR against ground truth (min)",
        [](S s, C) { return maybe(s.min_psnr_db); }},
-      {{"mean_ssim", "ratio", "`ssim`, mean over the frames that have it", 4}, "SSIM against ground truth (mean)",
+      {{"mean_ssim", "ratio", "`ssim`, mean over the frames that have it", 4},
+       "SSIM against ground truth (mean)",
        [](S s, C) { return maybe(s.mean_ssim); }},
   };
   return table;
 }
 
-std::string stats_csv(const std::vector<FrameRecord>& frames) {
-  const auto& figures = frame_figures();
+const std::vector<RowFigure>& node_figures() {
+  using F = const model::FrameStats&;
+  using I = std::size_t;
+  static const auto ms = [](F f, I n, double model::NodeFrameStats::*v) -> FigureValue { return f.nodes[n].*v * 1e3; };
+  static const std::vector<RowFigure> table = {
+      {{"frame", "", "the frame's index along the path, from 0", 0},
+       [](F f, I) -> FigureValue { return double(f.frame); }},
+      {{"node", "", "the node's index, from 0", 0}, [](F, I n) -> FigureValue { return double(n); }},
+      {{"regions", "region jobs", "region jobs the node rendered (a quadrant job counts one)", 0},
+       [](F f, I n) { return count(f.nodes[n].regions); }},
+      {{"tiles", "tiles", "tiles warped (a tile in two regions counts twice)", 0},
+       [](F f, I n) { return count(f.nodes[n].tiles); }},
+      {{"subsamples", "subsamples", "subsamples the warp array output", 0},
+       [](F f, I n) { return count(f.nodes[n].subsamples); }},
+      {{"warp_ms", "ms", "warp-array time: warping and outputting, the cycle model (section 3.3)", 6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::warp_s); }},
+      {{"wait_host_ms", "ms", "time the warp array waited for a tile from the host (AGP and the ring)", 6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::stall_host_s); }},
+      {{"wait_peer_ms", "ms", "time it waited for a tile a peer forwards (the peer's tile cache and the ring)", 6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::stall_peer_s); }},
+      {{"wait_cache_ms", "ms", "time it waited for its own tile-cache port (loads with `tile_cache.warp_reads`)", 6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::stall_cache_s); }},
+      {{"wait_sample_processor_ms", "ms",
+        "time it waited for a sample processor's full queue, or at a region's end "
+        "for their backlog (`at`)",
+        6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::stall_bank_s); }},
+      {{"wait_reconstruction_ms", "ms",
+        "time a finished region waited for the reconstruction buffer (the double "
+        "buffer full)",
+        6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::stall_buffer_s); }},
+      {{"finish_ms", "ms", "from the frame's start to its last region's hand-over to the reconstruction buffer", 6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::finish_s); }},
+      {{"tile_cache_busy_ms", "ms", "its tile-cache port's busy time: writes, forward reads and loads", 6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::tile_cache_busy_s); }},
+      {{"reconstruction_busy_ms", "ms", "its reconstruction buffer's filtering time", 6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::reconstruction_busy_s); }},
+      {{"sample_processor_busy_ms", "ms",
+        "its busiest sample processor's busy time resolving subsamples (`at`; 0 "
+        "where they are not modelled)",
+        6},
+       [](F f, I n) { return ms(f, n, &model::NodeFrameStats::sample_processor_busy_s); }},
+  };
+  return table;
+}
+
+const std::vector<RowFigure>& link_figures() {
+  using F = const model::FrameStats&;
+  using I = std::size_t;
+  static const std::vector<RowFigure> table = {
+      {{"frame", "", "the frame's index along the path, from 0", 0},
+       [](F f, I) -> FigureValue { return double(f.frame); }},
+      {{"link", "",
+        "`agp`, a ring link by the stops it joins (`ring.host_to_node_0`, ...), or a node's tile-cache port "
+        "(`node_0.tile_cache`)",
+        0},
+       [](F f, I k) -> FigureValue { return f.links[k].name; }},
+      {{"busy_ms", "ms", "time it moved bytes", 6}, [](F f, I k) -> FigureValue { return f.links[k].busy_s * 1e3; }},
+      {{"util_pct", "%", "busy time / frame time", 3}, [](F f, I k) { return percent_of_frame(f.links[k].busy_s, f); }},
+      {{"MB", "10^6 B", "bytes it moved (at a port: written and read)", 6},
+       [](F f, I k) -> FigureValue { return double(f.links[k].bytes) / 1e6; }},
+      {{"transfers", "transfers", "messages (at a port: accesses) it served", 0},
+       [](F f, I k) { return count(f.links[k].transfers); }},
+      {{"queue_high_water", "messages",
+        "the most messages (at a port: requests) waiting for it at once, those on their "
+        "way in included; `at` only, empty elsewhere",
+        0},
+       [](F f, I k) {
+         const auto& q = f.links[k].queue_high_water;
+         return q ? count(*q) : FigureValue();
+       }},
+  };
+  return table;
+}
+
+namespace {
+// A CSV of `figures`, a row for each (record, index < rows(record)).
+template <class Fig, class Rows, class Value>
+std::string csv(const std::vector<Fig>& figures, const std::vector<FrameRecord>& frames, Rows rows, Value value) {
   std::string s;
   for (std::size_t i = 0; i < figures.size(); ++i) s += (i ? "," : "") + std::string(figures[i].name);
   s += '\n';
-  for (const auto& r : frames) {
-    for (std::size_t i = 0; i < figures.size(); ++i)
-      s += (i ? "," : "") + shown(figures[i].value(r), figures[i].decimals, "");
-    s += '\n';
-  }
+  for (const auto& r : frames)
+    for (std::size_t row = 0; row < rows(r); ++row) {
+      for (std::size_t i = 0; i < figures.size(); ++i)
+        s += (i ? "," : "") + shown(value(figures[i], r, row), figures[i].decimals, "");
+      s += '\n';
+    }
   return s;
+}
+}  // namespace
+
+std::string stats_csv(const std::vector<FrameRecord>& frames) {
+  return csv(
+      frame_figures(), frames, [](const FrameRecord&) { return std::size_t{1}; },
+      [](const FrameFigure& f, const FrameRecord& r, std::size_t) { return f.value(r); });
+}
+
+std::string nodes_csv(const std::vector<FrameRecord>& frames) {
+  return csv(
+      node_figures(), frames, [](const FrameRecord& r) { return r.engine.nodes.size(); },
+      [](const RowFigure& f, const FrameRecord& r, std::size_t n) { return f.value(r.engine, n); });
+}
+
+std::string links_csv(const std::vector<FrameRecord>& frames) {
+  return csv(
+      link_figures(), frames, [](const FrameRecord& r) { return r.engine.links.size(); },
+      [](const RowFigure& f, const FrameRecord& r, std::size_t k) { return f.value(r.engine, k); });
 }
 
 RunSummary summarize(const std::vector<FrameRecord>& frames) {
@@ -277,9 +421,12 @@ std::string summary_json(const RunSummary& s, const config::Config& cfg) {
   for (const auto& f : summary_figures()) {
     const FigureValue v = f.value(s, cfg);
     if (const auto* d = std::get_if<double>(&v)) {
-      if (!std::isfinite(*d)) j[f.name] = nullptr;  // JSON has no infinity
-      else if (f.decimals == 0 && *d == std::round(*d) && std::fabs(*d) < 9e15) j[f.name] = static_cast<std::int64_t>(*d);
-      else j[f.name] = *d;
+      if (!std::isfinite(*d))
+        j[f.name] = nullptr;  // JSON has no infinity
+      else if (f.decimals == 0 && *d == std::round(*d) && std::fabs(*d) < 9e15)
+        j[f.name] = static_cast<std::int64_t>(*d);
+      else
+        j[f.name] = *d;
     } else if (const auto* t = std::get_if<std::string>(&v)) {
       j[f.name] = *t;
     } else {
@@ -296,7 +443,8 @@ std::string summary_table(const RunSummary& s, const config::Config& cfg) {
                               cfg.choice("host.mode"), cfg.choice("sim.fidelity"), cfg.choice("sim.detail"));
   for (const auto& f : summary_figures())
     if (f.label)
-      t += fmt::format("  {:<44} {:>12}{}{}\n", f.label, shown(f.value(s, cfg), f.decimals, "n/a"), *f.unit ? " " : "", f.unit);
+      t += fmt::format("  {:<44} {:>12}{}{}\n", f.label, shown(f.value(s, cfg), f.decimals, "n/a"), *f.unit ? " " : "",
+                       f.unit);
   return t;
 }
 
@@ -306,15 +454,20 @@ std::string figures_json() {
     j[scope].push_back({{"name", f.name}, {"unit", f.unit}, {"description", f.description}});
   };
   for (const auto& f : frame_figures()) add("frame", f);
+  for (const auto& f : node_figures()) add("node", f);
+  for (const auto& f : link_figures()) add("link", f);
   for (const auto& f : summary_figures()) add("summary", f);
   return j.dump(1) + "\n";
 }
 
 std::string figures_markdown() {
-  std::vector<const Figure*> frame, summary;
+  std::vector<const Figure*> frame, node, link, summary;
   for (const auto& f : frame_figures()) frame.push_back(&f);
+  for (const auto& f : node_figures()) node.push_back(&f);
+  for (const auto& f : link_figures()) link.push_back(&f);
   for (const auto& f : summary_figures()) summary.push_back(&f);
-  return "### stats.csv: a row a frame\n\n" + markdown_rows(frame) +
+  return "### stats.csv: a row a frame\n\n" + markdown_rows(frame) + "\n### nodes.csv: a row a node a frame\n\n" +
+         markdown_rows(node) + "\n### links.csv: a row a resource that moves bytes a frame\n\n" + markdown_rows(link) +
          "\n### summary.json and the printed summary: the path\n\n" + markdown_rows(summary);
 }
 

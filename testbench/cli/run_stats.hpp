@@ -70,16 +70,26 @@ struct SummaryFigure : Figure {
   FigureValue (*value)(const RunSummary&, const config::Config&);
 };
 
-// The figures, in the order of stats.csv's columns and summary.json's keys.
+// A figure of one node (nodes.csv) or one resource that moves bytes (links.csv) in a frame.
+struct RowFigure : Figure {
+  FigureValue (*value)(const model::FrameStats&, std::size_t row);
+};
+
+// The figures, in the order of stats.csv's, nodes.csv's and links.csv's columns and summary.json's keys.
 const std::vector<FrameFigure>& frame_figures();
 const std::vector<SummaryFigure>& summary_figures();
+const std::vector<RowFigure>& node_figures();
+const std::vector<RowFigure>& link_figures();
 
 std::string stats_csv(const std::vector<FrameRecord>& frames);
+// A row a node (a link) a frame.
+std::string nodes_csv(const std::vector<FrameRecord>& frames);
+std::string links_csv(const std::vector<FrameRecord>& frames);
 RunSummary summarize(const std::vector<FrameRecord>& frames);
 std::string summary_json(const RunSummary& s, const config::Config& cfg);
 std::string summary_table(const RunSummary& s, const config::Config& cfg);
 
-// The two tables of docs/outputs.md (stats.csv's columns, summary.json's keys), in Markdown.
+// The tables of docs/outputs.md (stats.csv's, nodes.csv's and links.csv's columns, summary.json's keys), in Markdown.
 std::string figures_markdown();
 // The same as JSON, for scripts: {"frame": [{"name", "unit", "description"}...], "summary": [...]}.
 std::string figures_json();

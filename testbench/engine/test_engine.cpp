@@ -143,11 +143,13 @@ TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and 
   for (std::size_t f = 0; f < 2; ++f) {
     INFO("frame " << f);
     // Five regions' pixels cross the one link into the frame buffer: 5 x 128 KB at 1 GB/s is longer
-    // than lt's frame, which sees every link idle. analytic's roofline takes the link's busy time.
+    // than the frame with every link idle. Both rooflines take the link's busy time, and the last
+    // node's finish is earlier than the frame's end.
     CHECK(c[f].ring_busiest_link_s == Approx(a.stats()[f].ring_busiest_link_s));
-    CHECK(a.stats()[f].frame_time_s < a.stats()[f].ring_busiest_link_s);
+    CHECK(a.stats()[f].frame_time_s == Approx(a.stats()[f].ring_busiest_link_s).epsilon(1e-12));
     CHECK(c[f].frame_time_s == Approx(a.stats()[f].ring_busiest_link_s).epsilon(1e-12));
     CHECK(c[f].bottleneck == "ring");
+    CHECK(a.stats()[f].bottleneck == "ring");
     CHECK(a.stats()[f].host_tiles == c[f].host_tiles);
     CHECK(a.stats()[f].peer_tiles == c[f].peer_tiles);
     CHECK(a.stats()[f].agp_bytes == c[f].agp_bytes);
@@ -195,8 +197,8 @@ TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and 
   const auto summary = we::cli::summarize(records);
   CHECK(summary.worst_frame == 1);
   CHECK(summary.worst_bottleneck == "host_tiles");
-  CHECK_THAT(we::cli::summary_table(summary, config(8, "at")), Catch::Contains("worst frame's bottleneck") &&
-                                                                   Catch::Contains("  host_tiles\n"));
+  CHECK_THAT(we::cli::summary_table(summary, config(8, "at")),
+             Catch::Contains("worst frame's bottleneck") && Catch::Contains("  host_tiles\n"));
 }
 
 TEST_CASE("engine: more nodes than regions leave the spares idle", "[engine][nodes]") {

@@ -1,5 +1,5 @@
 # The main job end to end: scene, host, engine and run folder together.
 we_test(test_run SYSTEMC SOURCES test_golden.cpp DEPS we_host we_engine we_scenes)
-we_test(test_run_cli SOURCES test_run_cli.cpp DEPS we_config)
+we_test(test_run_cli SOURCES test_run_cli.cpp test_run_properties.cpp DEPS we_config)
 target_compile_definitions(test_run_cli PRIVATE WE_SIM_EXE="$<TARGET_FILE:warpengine-sim>")
 add_dependencies(test_run_cli warpengine-sim)

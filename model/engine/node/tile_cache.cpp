@@ -23,6 +23,13 @@ void TileCache::request(const Request& r) {
   arbiter_->wake(r.at - sc_core::sc_time_stamp());
 }
 
+std::optional<std::uint64_t> TileCache::take_queue_high_water() {
+  if (!arbiter_) return std::nullopt;
+  const std::uint64_t most = high_water_;
+  high_water_ = requests_.size();
+  return most;
+}
+
 void TileCache::decide() {
   const sc_core::sc_time now = sc_core::sc_time_stamp();
   if (requests_.empty() || free_at_ > now || requests_.begin()->at > now) return;

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <set>
 #include <systemc>
 #include <tuple>
@@ -46,7 +47,8 @@ class TileCache : public sc_core::sc_module {
   std::uint64_t capacity_tiles() const { return capacity_tiles_; }
   const LinkTiming& port() const { return port_; }
   LinkTiming& port() { return port_; }
-  std::uint64_t queue_high_water() const { return high_water_; }
+  // At `at`: the most requests waiting at once since the last call (none at lt).
+  std::optional<std::uint64_t> take_queue_high_water();
 
  private:
   void decide();
