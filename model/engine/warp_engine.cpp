@@ -65,7 +65,7 @@ void WarpEngine::trace(TraceLayout& layout, bool tiles) {
     const std::string name = std::string(this->name()) + "." + names[k];
     std::string module = name + "_trace";
     std::replace(module.begin(), module.end(), '.', '_');  // module names may not hold dots
-    link_traces_.push_back(std::make_unique<LinkTrace>(module.c_str(), layout, name + ".busy"));
+    link_traces_.push_back(std::make_unique<LinkTrace>(module.c_str(), layout, name, arbiter_ != nullptr));
     counted_[k].link->set_trace(link_traces_.back().get());
   }
 }

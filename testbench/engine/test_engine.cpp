@@ -1,5 +1,7 @@
 // The engine against the cycle model and the link formulas, frame by frame.
 #include <catch2/catch.hpp>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "common/process.hpp"
@@ -424,4 +426,83 @@ TEST_CASE("engine: at reserves every hop in time order, so a cold all-peer frame
   const double tail = seconds(4048) + 4 * 2048 / 133e6 + seconds(128 * 128) + 4 * 128 * 128 * 4 / 1e9;
   CHECK(st[0].frame_time_s >= busiest);
   CHECK(st[0].frame_time_s <= busiest + tail);
+}
+
+namespace {
+// A VCD's value changes: for each signal (scope path and name, as "node_0.tile_cache.busy"), its
+// value from each time on, in ps.
+std::map<std::string, std::map<long long, long long>> vcd_changes(const std::string& vcd) {
+  std::map<std::string, std::string> name_of;  // VCD id -> name
+  std::map<std::string, std::map<long long, long long>> out;
+  std::vector<std::string> scopes;
+  std::istringstream in(vcd);
+  long long now = 0;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream w(line);
+    std::string first;
+    w >> first;
+    if (first == "$scope") {
+      std::string kind, name;
+      w >> kind >> name;
+      scopes.push_back(name);
+    } else if (first == "$upscope") {
+      scopes.pop_back();
+    } else if (first == "$var") {
+      std::string type, bits, id, name;
+      w >> type >> bits >> id >> name;
+      std::string path;
+      for (std::size_t i = 1; i < scopes.size(); ++i) path += scopes[i] + ".";  // below the top (SystemC)
+      name_of[id] = path + name;
+    } else if (!first.empty() && first[0] == '#') {
+      now = std::stoll(first.substr(1));
+    } else if (!first.empty() && first[0] == 'b') {
+      std::string id;
+      w >> id;
+      if (name_of.count(id)) out[name_of[id]][now] = std::stoll(first.substr(1), nullptr, 2);
+    } else if (!first.empty() && (first[0] == '0' || first[0] == '1') && name_of.count(first.substr(1))) {
+      out[name_of[first.substr(1)]][now] = first[0] - '0';
+    }
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("engine: at's trace shows no tile-cache port idle while a request waits for it",
+          "[engine][trace][fidelity]") {
+  // The cold all-peer frame: every port has writes and forward reads queued for most of the frame.
+  FrameJob cold = frame({1, 1, 1, 1}, 60, TileSource::peer, 0);
+  for (std::size_t n = 0; n < 4; ++n)
+    for (auto& d : cold.nodes[n].deliveries) d.from = we::contract::NodeId(static_cast<int>((n + 1) % 4));
+  we::test::TempDir dir;
+  const std::string base = (dir.path / "trace").string();
+  Config cfg = config(4, "at");
+  cfg.set("sim.trace_level=tiles");
+  simulate(cfg, {cold}, base);
+  const auto changes = vcd_changes(we::test::slurp(base + ".vcd"));
+  int ports = 0;
+  for (int n = 0; n < 4; ++n) {
+    const std::string port = "warpengine.node_" + std::to_string(n) + ".tile_cache.";
+    INFO(port);
+    REQUIRE(changes.count(port + "busy"));
+    REQUIRE(changes.count(port + "waiting"));
+    // Walk both signals' changes in time: a stretch where the port is idle and something waits is a fault.
+    long long busy = 0, waiting = 0, most = 0;
+    std::set<long long> times;
+    for (const auto& [t, v] : changes.at(port + "busy")) times.insert(t);
+    for (const auto& [t, v] : changes.at(port + "waiting")) times.insert(t);
+    long long idle_waiting_ps = 0, last = 0;
+    bool faulty = false;
+    for (long long t : times) {
+      if (faulty) idle_waiting_ps += t - last;
+      if (auto b = changes.at(port + "busy").find(t); b != changes.at(port + "busy").end()) busy = b->second;
+      if (auto q = changes.at(port + "waiting").find(t); q != changes.at(port + "waiting").end()) waiting = q->second;
+      most = std::max(most, waiting);
+      faulty = busy == 0 && waiting > 0;
+      last = t;
+    }
+    CHECK(idle_waiting_ps == 0);
+    CHECK(most > 1);  // requests did queue: the check had something to find
+    ++ports;
+  }
+  CHECK(ports == 4);
 }

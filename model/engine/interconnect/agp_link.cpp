@@ -46,12 +46,14 @@ std::optional<std::uint64_t> AgpLink::take_queue_high_water() {
 
 void AgpLink::decide() {
   const sc_core::sc_time now = sc_core::sc_time_stamp();
-  if (queue_.empty() || free_at_ > now || host_stop_->free() == 0) return;
-  const Queued m = queue_.front();
-  queue_.pop_front();
-  host_stop_->reserve();
-  sc_core::sc_time delay = arbiter_->start(timing_, free_at_, m.bytes);
-  send_on_ring(to_ring.operator->(), m.route, m.bytes, delay);
+  if (!queue_.empty() && !(free_at_ > now) && host_stop_->free() > 0) {
+    const Queued m = queue_.front();
+    queue_.pop_front();
+    host_stop_->reserve();
+    sc_core::sc_time delay = arbiter_->start(timing_, free_at_, m.bytes);
+    send_on_ring(to_ring.operator->(), m.route, m.bytes, delay);
+  }
+  timing_.waiting(static_cast<int>(queue_.size()));
 }
 
 }  // namespace we::model

@@ -13,4 +13,8 @@ void LinkTiming::record(const sc_core::sc_time& start, std::uint64_t bytes) {
   ++transfers_;
 }
 
+void LinkTiming::waiting(int n) {
+  if (trace_) trace_->waiting(n);
+}
+
 }  // namespace we::model

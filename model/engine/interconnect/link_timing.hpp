@@ -43,6 +43,9 @@ class LinkTiming {
   std::uint64_t transfers() const { return transfers_; }
   // Reports every transfer's busy interval to `trace` (nullptr: none, the default).
   void set_trace(LinkTrace* trace) { trace_ = trace; }
+  bool traced() const { return trace_ != nullptr; }
+  // At `at`: what waits for the resource now, for the trace.
+  void waiting(int n);
 
  private:
   double bandwidth_ = 1;

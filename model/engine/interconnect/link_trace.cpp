@@ -3,13 +3,14 @@
 
 namespace we::model {
 
-LinkTrace::LinkTrace(sc_core::sc_module_name name, TraceLayout& layout, const std::string& signal_name)
-    : sc_module(name), busy_("busy") {
+LinkTrace::LinkTrace(sc_core::sc_module_name name, TraceLayout& layout, const std::string& prefix, bool queues)
+    : sc_module(name), busy_("busy"), waiting_("waiting") {
   SC_HAS_PROCESS(LinkTrace);
   SC_METHOD(replay);
   sensitive << edges_event_;
   dont_initialize();
-  layout.add(busy_, signal_name, "links");
+  layout.add(busy_, prefix + ".busy", "links");
+  if (queues) layout.add(waiting_, prefix + ".waiting", "links");
 }
 
 void LinkTrace::busy(const sc_core::sc_time& start, const sc_core::sc_time& end) {
@@ -21,6 +22,8 @@ void LinkTrace::busy(const sc_core::sc_time& start, const sc_core::sc_time& end)
   edges_event_.notify(s - now);
   edges_event_.notify(end - now);
 }
+
+void LinkTrace::waiting(int n) { waiting_.write(n); }
 
 void LinkTrace::replay() {
   const sc_core::sc_time now = sc_core::sc_time_stamp();

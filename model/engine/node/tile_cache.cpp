@@ -32,10 +32,16 @@ std::optional<std::uint64_t> TileCache::take_queue_high_water() {
 
 void TileCache::decide() {
   const sc_core::sc_time now = sc_core::sc_time_stamp();
-  if (requests_.empty() || free_at_ > now || requests_.begin()->at > now) return;
-  const Request r = *requests_.begin();
-  requests_.erase(requests_.begin());
-  served_(r, now + arbiter_->start(port_, free_at_, tile_bytes_));
+  if (!requests_.empty() && !(free_at_ > now) && !(requests_.begin()->at > now)) {
+    const Request r = *requests_.begin();
+    requests_.erase(requests_.begin());
+    served_(r, now + arbiter_->start(port_, free_at_, tile_bytes_));
+  }
+  if (port_.traced()) {
+    int present = 0;
+    for (auto it = requests_.begin(); it != requests_.end() && !(it->at > now); ++it) ++present;
+    port_.waiting(present);
+  }
 }
 
 }  // namespace we::model
