@@ -35,6 +35,9 @@ int worker_threads(const config::Config& cfg) {
 
 ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_camera) {
   const auto res = cfg.resolution("output.resolution");
+  if (const auto k = config::output_intrinsics(cfg))
+    return ibrw::Camera(res.width, res.height, ibrw::Intrinsics{(*k)[0], (*k)[1], (*k)[2], (*k)[3]},
+                        path_camera.rotation(), path_camera.center());
   const double f = 0.5 * res.width / std::tan(0.5 * cfg.real("output.fov") * M_PI / 180.0);
   return ibrw::Camera(res.width, res.height, ibrw::Intrinsics{f, f, 0.5 * res.width, 0.5 * res.height},
                       path_camera.rotation(), path_camera.center());

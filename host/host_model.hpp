@@ -32,7 +32,8 @@ ibrw::KernelParams kernel_params(const config::Config& cfg);
 // The worker threads sim.threads asks for (0: one a core).
 int worker_threads(const config::Config& cfg);
 
-// The desired camera of a path camera at the config's output resolution and field of view.
+// The desired camera of a path camera at the config's output resolution and intrinsics (output.intrinsics,
+// or square pixels centred at output.fov).
 ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_camera);
 
 // The desired cameras of the config's scene.path at output.rate, cut to sim.frames (0: all).

@@ -5,5 +5,5 @@ find_package(ZLIB REQUIRED)  # PNG deflate (stb_impl.cpp)
 
 we_library(we_scenes
   SOURCES atomic_file.cpp depth_image_io.cpp mesh.cpp texture.cpp raycaster.cpp yaml_reader.cpp scene_file.cpp
-          generators.cpp import.cpp scene.cpp stb_impl.cpp
+          generators.cpp import.cpp sequence.cpp scene.cpp stb_impl.cpp
   DEPS we_ibrw we_config OpenEXR::OpenEXR embree yaml-cpp fmt::fmt ZLIB::ZLIB)

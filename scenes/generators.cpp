@@ -65,14 +65,14 @@ void add_walk(SceneDesc& d, const std::vector<dvec3>& points, double speed, doub
   const auto look = [&](const dvec3& from, const dvec3& to) { return ahead * (glm::normalize(to - from) - dvec3(0, 0, drop)); };
   for (std::size_t k = 0; k < points.size(); ++k) {
     if (k == 0) {
-      p.keyframes.push_back({0, points[0], points[0] + look(points[0], points[1])});
+      p.keyframes.push_back(Keyframe::look(0, points[0], points[0] + look(points[0], points[1])));
       continue;
     }
     t += glm::length(points[k] - points[k - 1]) / speed;
-    p.keyframes.push_back({t, points[k], points[k] + look(points[k - 1], points[k])});
+    p.keyframes.push_back(Keyframe::look(t, points[k], points[k] + look(points[k - 1], points[k])));
     if (k + 1 < points.size() && turn_s > 0) {
       t += turn_s;
-      p.keyframes.push_back({t, points[k], points[k] + look(points[k], points[k + 1])});
+      p.keyframes.push_back(Keyframe::look(t, points[k], points[k] + look(points[k], points[k + 1])));
     }
   }
   d.paths.push_back(p);
@@ -259,7 +259,7 @@ GeneratedScene unit(const GeneratorSpec& spec, SceneDesc base, Mesh mesh, const 
   const dvec3 side = glm::normalize(glm::cross(target - eye, dvec3(0, 0, 1)));
   CameraPath p;
   p.name = "typ";
-  p.keyframes = {{0, eye - 0.5 * side, target}, {1, eye + 0.5 * side, target}};
+  p.keyframes = {Keyframe::look(0, eye - 0.5 * side, target), Keyframe::look(1, eye + 0.5 * side, target)};
   d.paths.push_back(p);
   add_rotation(d, eye);
   return g;

@@ -372,7 +372,7 @@ SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const Mes
   typ.name = "typ";
   for (int k = 0; k <= 8; ++k) {
     const double a = 2 * M_PI * k / 8 + M_PI / 8;
-    typ.keyframes.push_back({1.5 * k, c + 1.15 * dist * glm::dvec3(std::cos(a) * std::cos(e / 2), std::sin(a) * std::cos(e / 2), std::sin(e / 2)), c});
+    typ.keyframes.push_back(Keyframe::look(1.5 * k, c + 1.15 * dist * glm::dvec3(std::cos(a) * std::cos(e / 2), std::sin(a) * std::cos(e / 2), std::sin(e / 2)), c));
   }
   d.paths.push_back(typ);
   CameraPath rot;
@@ -393,15 +393,6 @@ void require_image_file(const std::string& description, const char* key, const s
   if (const std::string what = config::regular_file_problem(image); !what.empty())
     throw SceneError(fmt::format("{}: {}: {}: {}", description, key, image, what));
 }
-
-struct RgbdFrame {
-  std::string color, depth;
-  double depth_scale = 1000;
-  ibrw::Intrinsics k;
-  glm::dmat3 rotation{1.0};
-  glm::dvec3 center{0.0};
-  int width = 0, height = 0;
-};
 
 RgbdFrame read_rgbd_description(const std::string& path) {
   YamlReader r(path, fs::path(path).parent_path().string());
@@ -472,8 +463,10 @@ ibrw::Camera read_rgbd_camera(const std::string& path) {
   return ibrw::Camera(f.width, f.height, f.k, f.rotation, f.center);
 }
 
-ibrw::DepthImage read_rgbd_frame(const std::string& path) {
-  const RgbdFrame f = read_rgbd_description(path);
+ibrw::DepthImage read_rgbd_frame(const std::string& path) { return read_rgbd_images(read_rgbd_description(path), path); }
+
+ibrw::DepthImage read_rgbd_images(const RgbdFrame& f, const std::string& path) {
+  require_image_file(path, "depth", f.depth);
   if (!stbi_is_16_bit(f.depth.c_str()))
     throw SceneError(fmt::format("{}: depth: {}: not a 16-bit image; expected a 16-bit PNG of depth x depth_scale", path, f.depth));
   int dw = 0, dh = 0, dn = 0, cw = 0, ch = 0, cn = 0;

@@ -40,6 +40,8 @@ SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const Mes
 // OpenCV's principal point is moved by half a pixel into ours. Depth 0 (no measurement) becomes
 // NaN: no sample (disparity_of). Throws SceneError naming the file (and line, key).
 ibrw::DepthImage read_rgbd_frame(const std::string& path);
+// The images of a frame described in memory (a sequence's); errors name `origin`.
+ibrw::DepthImage read_rgbd_images(const RgbdFrame& frame, const std::string& origin);
 // Only its camera (reads the description, not the images).
 ibrw::Camera read_rgbd_camera(const std::string& path);
 

@@ -19,6 +19,7 @@
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
 #include "scenes/input_file.hpp"
+#include "scenes/sequence.hpp"
 
 namespace we::scenes {
 namespace fs = std::filesystem;
@@ -207,6 +208,21 @@ Scene Scene::open(const std::string& name_or_file, double scale, const std::map<
     }
     return from_mesh(name_or_file, l, y_up);
   }
+  if (is_tum_sequence(name_or_file)) {
+    SequenceOptions so;
+    for (const auto& [k, v] : options) {
+      if (k == "every" && v >= 1 && v == std::floor(v)) so.every = static_cast<int>(v);
+      else if (k == "fx" && v > 0) so.k.fx = v;
+      else if (k == "fy" && v > 0) so.k.fy = v;
+      else if (k == "cx") so.k.cx = v;
+      else if (k == "cy") so.k.cy = v;
+      else if (k == "depth_factor" && v > 0) so.depth_factor = v;
+      else
+        throw SceneError(fmt::format("{}: option {}={}: unknown or out of range; expected every (a whole number >= 1), "
+                                     "fx, fy, cx, cy (OpenCV's, pixels), depth_factor (> 0)", name_or_file, k, v));
+    }
+    return Scene(read_tum_sequence(name_or_file, so));
+  }
   // A folder `scene generate --out` wrote stands for its scene.yaml.
   if (fs::is_directory(name_or_file) && fs::exists(fs::path(name_or_file) / "scene.yaml"))
     return from_file((fs::path(name_or_file) / "scene.yaml").string(), scale);
@@ -303,6 +319,7 @@ std::shared_ptr<const ibrw::DepthImage> Scene::image(std::size_t i) const {
   if (auto held = loaded_[i].lock()) return held;
   std::shared_ptr<const ibrw::DepthImage> img;
   if (s.file.empty()) img = made_locked(i);
+  else if (s.rgbd) img = std::make_shared<const ibrw::DepthImage>(read_rgbd_images(*s.rgbd, desc_.origin));
   else img = std::make_shared<const ibrw::DepthImage>(is_rgbd_frame(s.file) ? read_rgbd_frame(s.file) : read_depth_image(s.file));
   if (!s.file.empty()) check_file_size(s, img->camera);
   loaded_[i] = img;
@@ -318,7 +335,9 @@ std::shared_ptr<const DepthImageReader> Scene::reader(std::size_t i) const {
   // Opened without the lock, so that several threads open several images' headers at once; only
   // ray casting (made_locked) holds it.
   std::shared_ptr<const DepthImageReader> r;
-  if (!s.file.empty() && is_rgbd_frame(s.file)) {
+  if (s.rgbd) {
+    r = std::make_shared<const DepthImageReader>(std::make_shared<const ibrw::DepthImage>(read_rgbd_images(*s.rgbd, desc_.origin)));
+  } else if (!s.file.empty() && is_rgbd_frame(s.file)) {
     r = std::make_shared<const DepthImageReader>(std::make_shared<const ibrw::DepthImage>(read_rgbd_frame(s.file)));
   } else if (!s.file.empty()) {
     r = std::make_shared<const DepthImageReader>(s.file);
@@ -380,9 +399,7 @@ std::vector<std::size_t> Scene::cells_visited(const std::string& name, double ra
   const CameraPath& p = path(name);
   std::vector<std::size_t> cells;
   for (std::size_t k = 0, n = scenes::path_frames(p, rate_hz); k < n; ++k) {
-    glm::dvec3 eye, target;
-    p.pose(static_cast<double>(k) / rate_hz, eye, target);
-    if (const auto c = cell_of(eye); c && std::find(cells.begin(), cells.end(), *c) == cells.end()) cells.push_back(*c);
+    if (const auto c = cell_of(p.eye_at(static_cast<double>(k) / rate_hz)); c && std::find(cells.begin(), cells.end(), *c) == cells.end()) cells.push_back(*c);
   }
   return cells;
 }

@@ -9,11 +9,13 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <glm/gtc/quaternion.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include "model/config/quoting.hpp"
 #include "model/config/units.hpp"
 #include "scenes/error.hpp"
+#include "scenes/sequence.hpp"
 #include "scenes/yaml_reader.hpp"
 
 namespace we::scenes {
@@ -35,25 +37,44 @@ void SceneDesc::add_panorama(const std::string& n, const glm::dvec3& center, int
   for (std::size_t f = 0; f < ibrw::kCubeFaces.size(); ++f) {
     const auto face = ibrw::kCubeFaces[f];
     images.push_back({fmt::format("{}.{}", n, ibrw::cube_face_name(face)), n, static_cast<int>(f), "",
-                      ibrw::cube_face_camera(size, face, center)});
+                      ibrw::cube_face_camera(size, face, center), std::nullopt});
   }
 }
 
 void SceneDesc::add_image(const std::string& n, const ibrw::Camera& camera) {
-  images.push_back({n, n, -1, "", camera});
+  images.push_back({n, n, -1, "", camera, std::nullopt});
 }
 
-ibrw::Camera SceneDesc::output_camera(const glm::dvec3& eye, const glm::dvec3& target) const {
-  return ibrw::Camera::look_at(width, height, fov_deg, eye, target);
+ibrw::Camera SceneDesc::output_camera(const Pose& pose) const {
+  const double f = 0.5 * width / std::tan(glm::radians(fov_deg) * 0.5);
+  return ibrw::Camera(width, height, ibrw::Intrinsics{f, f, 0.5 * width, 0.5 * height}, pose.rotation, pose.eye);
 }
 
-void CameraPath::pose(double t, glm::dvec3& eye_out, glm::dvec3& target_out) const {
+namespace {
+glm::dmat3 keyframe_rotation(const Keyframe& k) {
+  if (k.rotation) return *k.rotation;
+  // Checked when the path was read: a keyframe's own up always gives a roll.
+  return *ibrw::look_at_rotation(k.target - k.eye, k.up);
+}
+}  // namespace
+
+glm::dvec3 CameraPath::eye_at(double t) const {
+  if (kind == Kind::rotation) return eye;
+  const double at = keyframes.front().t + std::clamp(t, 0.0, duration());
+  std::size_t k = 0;
+  while (k + 2 < keyframes.size() && keyframes[k + 1].t <= at) ++k;
+  const Keyframe& a = keyframes[k];
+  const Keyframe& b = keyframes[k + 1];
+  return glm::mix(a.eye, b.eye, std::clamp((at - a.t) / (b.t - a.t), 0.0, 1.0));
+}
+
+Pose CameraPath::pose(double t) const {
   if (kind == Kind::rotation) {
     const double yaw = glm::radians(yaw_deg + rate_deg_s * std::clamp(t, 0.0, duration_s));
     const double pitch = glm::radians(pitch_deg);
-    eye_out = eye;
-    target_out = eye + glm::dvec3(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), std::sin(pitch));
-    return;
+    // |pitch| < 90 degrees (checked when read): the vertical is never along the view.
+    const glm::dvec3 target = eye + glm::dvec3(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), std::sin(pitch));
+    return {eye, *ibrw::look_at_rotation(target - eye, {0, 0, 1})};
   }
   const double at = keyframes.front().t + std::clamp(t, 0.0, duration());
   std::size_t k = 0;
@@ -61,8 +82,17 @@ void CameraPath::pose(double t, glm::dvec3& eye_out, glm::dvec3& target_out) con
   const Keyframe& a = keyframes[k];
   const Keyframe& b = keyframes[k + 1];
   const double s = std::clamp((at - a.t) / (b.t - a.t), 0.0, 1.0);
-  eye_out = glm::mix(a.eye, b.eye, s);
-  target_out = glm::mix(a.target, b.target, s);
+  const glm::dvec3 eye = glm::mix(a.eye, b.eye, s);
+  if (a.rotation || b.rotation) {
+    const glm::dquat q = glm::slerp(glm::quat_cast(keyframe_rotation(a)), glm::quat_cast(keyframe_rotation(b)), s);
+    return {eye, glm::mat3_cast(q)};
+  }
+  const glm::dvec3 target = glm::mix(a.target, b.target, s), up = glm::mix(a.up, b.up, s);
+  const auto r = ibrw::look_at_rotation(target - eye, up);
+  if (!r)
+    throw SceneError(fmt::format("path '{}' at {:g} s, between keyframes {} and {}: {}", name, t, k, k + 1,
+                                 ibrw::look_at_defect(target - eye, up)));
+  return {eye, *r};
 }
 
 std::size_t path_frames(const CameraPath& path, double rate_hz) {
@@ -82,9 +112,11 @@ std::vector<ibrw::Camera> path_cameras(const SceneDesc& scene, const CameraPath&
   std::vector<ibrw::Camera> frames;
   frames.reserve(n);
   for (std::size_t k = 0; k < n; ++k) {
-    glm::dvec3 eye, target;
-    path.pose(static_cast<double>(k) / rate_hz, eye, target);
-    frames.push_back(scene.output_camera(eye, target));
+    try {
+      frames.push_back(scene.output_camera(path.pose(static_cast<double>(k) / rate_hz)));
+    } catch (const SceneError& e) {
+      throw SceneError(fmt::format("{}: frame {} of {}", scene.origin, k, e.what()));
+    }
   }
   return frames;
 }
@@ -117,13 +149,9 @@ class Reader : public YamlReader {
     if (n["intrinsics"] || n["rotation"] || n["center"]) {
       expect_map(n, key, {"size", "intrinsics", "rotation", "center"});
       const auto k = numbers(required(n, key, "intrinsics"), join(key, "intrinsics"), 4);
-      const auto r = numbers(required(n, key, "rotation"), join(key, "rotation"), 9);
+      const glm::dmat3 rot = rotation(required(n, key, "rotation"), join(key, "rotation"));
       const glm::dvec3 c = vec3(required(n, key, "center"), join(key, "center"));
       if (!(k[0] > 0) || !(k[1] > 0)) fail(n["intrinsics"], join(key, "intrinsics"), "expected positive focal lengths [fx, fy, cx, cy]");
-      const glm::dmat3 rot = matrix_by_rows(r, 3);
-      if (const auto why = rotation_defect(rot, 1e-6); !why.empty())
-        fail(n["rotation"], join(key, "rotation"),
-             fmt::format("not a rotation ({}); expected 9 numbers, the rows of an orthonormal matrix of determinant 1", why));
       return ibrw::Camera(w, h, ibrw::Intrinsics{k[0], k[1], k[2], k[3]}, rot, c);
     }
     expect_map(n, key, {"size", "fov", "eye", "target", "up"});
@@ -134,7 +162,24 @@ class Reader : public YamlReader {
     const glm::dvec3 up = n["up"] ? vec3(n["up"], join(key, "up")) : glm::dvec3(0, 0, 1);
     if (glm::length(up) == 0) fail(n["up"], join(key, "up"), "is zero; expected the direction up in the image");
     if (glm::length(target - eye) == 0) fail(n["target"], join(key, "target"), "equals eye; expected a point to look at");
+    check_up(n, key, target - eye, up);
     return ibrw::Camera::look_at(w, h, fov, eye, target, up);
+  }
+
+  // A look-at camera whose up (given, or the default +z) is along its view has no roll: refused,
+  // at its `up` or, when defaulted, at the camera.
+  void check_up(const YAML::Node& n, const std::string& key, const glm::dvec3& forward, const glm::dvec3& up) const {
+    const std::string why = ibrw::look_at_defect(forward, up);
+    if (why.empty()) return;
+    if (n["up"]) fail(n["up"], join(key, "up"), why);
+    fail(n, key, "the default " + why);
+  }
+
+  glm::dmat3 rotation(const YAML::Node& n, const std::string& key) const {
+    const glm::dmat3 rot = matrix_by_rows(numbers(n, key, 9), 3);
+    if (const auto why = rotation_defect(rot, 1e-6); !why.empty())
+      fail(n, key, fmt::format("not a rotation ({}); expected 9 numbers, the rows of an orthonormal matrix of determinant 1", why));
+    return rot;
   }
 
   void image(SceneDesc& s, const YAML::Node& n, const std::string& key) const {
@@ -153,7 +198,7 @@ class Reader : public YamlReader {
           std::string file = pattern;
           file.replace(file.find("{face}"), 6, ibrw::cube_face_name(ibrw::kCubeFaces[f]));
           s.images.push_back({fmt::format("{}.{}", name, ibrw::cube_face_name(ibrw::kCubeFaces[f])), name,
-                              static_cast<int>(f), file, std::nullopt});
+                              static_cast<int>(f), file, std::nullopt, std::nullopt});
         }
         if (pano["center"] && pano["size"]) {
           const glm::dvec3 c = vec3(pano["center"], join(pk, "center"));
@@ -166,7 +211,7 @@ class Reader : public YamlReader {
       }
       return;
     }
-    ImageSpec spec{name, name, -1, "", std::nullopt};
+    ImageSpec spec{name, name, -1, "", std::nullopt, std::nullopt};
     // A panorama's face written as an image of its own (as `scene generate` does) keeps its panorama.
     if (n["group"]) spec.group = text(n["group"], join(key, "group"));
     if (n["face"]) {
@@ -211,12 +256,22 @@ class Reader : public YamlReader {
       if (!kf.IsSequence() || kf.size() < 2) fail(kf, kk, "expected a list of at least two keyframes");
       for (std::size_t i = 0; i < kf.size(); ++i) {
         const std::string ek = fmt::format("{}[{}]", kk, i);
-        expect_map(kf[i], ek, {"t", "eye", "target"});
-        Keyframe k{seconds(required(kf[i], ek, "t"), join(ek, "t")), vec3(required(kf[i], ek, "eye"), join(ek, "eye")),
-                   vec3(required(kf[i], ek, "target"), join(ek, "target"))};
+        expect_map(kf[i], ek, {"t", "eye", "target", "up", "rotation", "photo"});
+        Keyframe k;
+        k.t = seconds(required(kf[i], ek, "t"), join(ek, "t"));
+        k.eye = vec3(required(kf[i], ek, "eye"), join(ek, "eye"));
+        if (kf[i]["rotation"]) {
+          if (kf[i]["target"] || kf[i]["up"]) fail(kf[i], ek, "expected a target (and up) or a rotation, not both");
+          k.rotation = rotation(kf[i]["rotation"], join(ek, "rotation"));
+        } else {
+          k.target = vec3(required(kf[i], ek, "target"), join(ek, "target"));
+          if (kf[i]["up"]) k.up = vec3(kf[i]["up"], join(ek, "up"));
+          if (glm::length(k.target - k.eye) == 0) fail(kf[i]["target"], join(ek, "target"), "equals eye; expected a point to look at");
+          check_up(kf[i], ek, k.target - k.eye, k.up);
+        }
+        if (kf[i]["photo"]) k.photo = path(kf[i]["photo"], join(ek, "photo"));
         if (!p.keyframes.empty() && !(k.t > p.keyframes.back().t))
           fail(kf[i]["t"], join(ek, "t"), fmt::format("{} s is not after the previous keyframe's {} s; expected increasing times", k.t, p.keyframes.back().t));
-        if (glm::length(k.target - k.eye) == 0) fail(kf[i]["target"], join(ek, "target"), "equals eye; expected a point to look at");
         p.keyframes.push_back(k);
       }
     } else {
@@ -243,8 +298,35 @@ class Reader : public YamlReader {
     s.paths.push_back(std::move(p));
   }
 
+  // `sequence: {tum: FOLDER, every: K, intrinsics: [fx, fy, cx, cy], depth_factor: F}`: a TUM RGB-D
+  // sequence (sequence.hpp), its intrinsics OpenCV's.
+  SceneDesc sequence(const YAML::Node& root, const YAML::Node& q) const {
+    expect_map(root, "", {"name", "sequence"});
+    expect_map(q, "sequence", {"tum", "every", "intrinsics", "depth_factor"});
+    SequenceOptions o;
+    const std::string folder = path(required(q, "sequence", "tum"), "sequence.tum");
+    if (q["every"]) {
+      const double k = positive(q["every"], "sequence.every");
+      if (k != std::floor(k)) fail(q["every"], "sequence.every", "expected a whole number of frames, 1 or more");
+      o.every = static_cast<int>(k);
+    }
+    if (q["intrinsics"]) {
+      const auto k = numbers(q["intrinsics"], "sequence.intrinsics", 4);
+      if (!(k[0] > 0) || !(k[1] > 0)) fail(q["intrinsics"], "sequence.intrinsics", "expected positive focal lengths [fx, fy, cx, cy]");
+      o.k = {k[0], k[1], k[2], k[3]};
+    }
+    if (q["depth_factor"]) o.depth_factor = positive(q["depth_factor"], "sequence.depth_factor");
+    if (!is_tum_sequence(folder))
+      fail(q["tum"], "sequence.tum", fmt::format("{} holds no rgb.txt, depth.txt and groundtruth.txt; expected a TUM "
+                                                 "RGB-D sequence's folder", config::quoted(folder)));
+    SceneDesc s = read_tum_sequence(folder, o);
+    if (root["name"]) s.name = text(root["name"], "name");
+    return s;
+  }
+
   SceneDesc scene(const YAML::Node& root) const {
-    expect_map(root, "", {"name", "generator", "output", "images", "cells", "paths"});
+    if (const auto q = root["sequence"]) return sequence(root, q);
+    expect_map(root, "", {"name", "generator", "output", "images", "cells", "paths", "sequence"});
     SceneDesc s;
     s.origin = origin_;
     s.name = root["name"] ? text(root["name"], "name") : fs::path(origin_).stem().string();
@@ -381,8 +463,20 @@ std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
           out << YAML::Flow << YAML::BeginMap << YAML::Key << "t" << YAML::Value << fmt::format("{} s", exact(k.t))
               << YAML::Key << "eye" << YAML::Value;
           emit_vec(out, k.eye);
-          out << YAML::Key << "target" << YAML::Value;
-          emit_vec(out, k.target);
+          if (k.rotation) {
+            out << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+            for (int row = 0; row < 3; ++row)
+              for (int col = 0; col < 3; ++col) out << exact((*k.rotation)[col][row]);
+            out << YAML::EndSeq;
+          } else {
+            out << YAML::Key << "target" << YAML::Value;
+            emit_vec(out, k.target);
+            if (k.up != glm::dvec3(0, 0, 1)) {
+              out << YAML::Key << "up" << YAML::Value;
+              emit_vec(out, k.up);
+            }
+          }
+          if (!k.photo.empty()) out << YAML::Key << "photo" << YAML::Value << relative_to(k.photo, base_dir);
           out << YAML::EndMap;
         }
         out << YAML::EndSeq;

@@ -14,12 +14,23 @@
 
 namespace we::scenes {
 
+// An RGB-D frame's images and camera, in our convention (intrinsics converted already).
+struct RgbdFrame {
+  std::string color, depth;  // 8-bit colour (sRGB), 16-bit depth x depth_scale (0: not measured)
+  double depth_scale = 1000;
+  ibrw::Intrinsics k;
+  glm::dmat3 rotation{1.0};  // world to camera
+  glm::dvec3 center{0.0};
+  int width = 0, height = 0;
+};
+
 struct ImageSpec {
   std::string name;   // unique; a panorama's faces are "<panorama>.px", ".nx", ... (cube_face_name)
   std::string group;  // the panorama's name for its faces; the image's own name otherwise
   int face = -1;      // index into ibrw::kCubeFaces for a panorama face, -1 otherwise
   std::string file;   // an EXR depth image (resolved path), or empty: ray cast from the scene's geometry
   std::optional<ibrw::Camera> camera;  // always known for ray-cast images; for files, from the header
+  std::optional<RgbdFrame> rgbd;       // a sequence's frame, described in memory (`file` its colour image)
 };
 
 // A box of the viewing volume and the reference images a camera inside it renders from.
@@ -32,13 +43,31 @@ struct Cell {
   }
 };
 
+// A keyframe's camera: at `eye`, looking at `target` with `up` up in its image, or turned by a
+// whole `rotation` (world to camera: its rows are the camera's x right, y down, z forward).
 struct Keyframe {
   double t = 0;  // seconds
-  glm::dvec3 eye{0.0}, target{0.0, 1.0, 0.0};
+  glm::dvec3 eye{0.0}, target{0.0, 1.0, 0.0}, up{0.0, 0.0, 1.0};
+  std::optional<glm::dmat3> rotation;  // when given, target and up are unused
+  std::string photo;  // a photograph of this view (resolved path), the truth of the frame at t; or empty
+
+  static Keyframe look(double t, const glm::dvec3& eye, const glm::dvec3& target) {
+    Keyframe k;
+    k.t = t, k.eye = eye, k.target = target;
+    return k;
+  }
 };
 
-// `keyframes`: eye and target interpolated linearly between keyframes (the paper's `typ`);
-// `rotation`: a camera turning about the vertical at `eye` at a constant rate (the paper's `rot`).
+// Where a path's camera is and how it is turned (rows of `rotation`: the camera's axes).
+struct Pose {
+  glm::dvec3 eye{0.0};
+  glm::dmat3 rotation{1.0};
+};
+
+// `keyframes`: between two look-at keyframes eye, target and up interpolated linearly (the paper's
+// `typ`); where either keyframe gives a rotation, the eye linearly and the rotation by slerp (a
+// look-at keyframe's turned into one); `rotation`: a camera turning about the vertical at `eye` at
+// a constant rate (the paper's `rot`).
 struct CameraPath {
   enum class Kind { keyframes, rotation };
   std::string name;
@@ -48,8 +77,11 @@ struct CameraPath {
   double rate_deg_s = 90, duration_s = 4, yaw_deg = 0, pitch_deg = 0;
 
   double duration() const { return kind == Kind::rotation ? duration_s : keyframes.back().t - keyframes.front().t; }
-  // Eye and target at time t seconds from the start (clamped to the path).
-  void pose(double t, glm::dvec3& eye_out, glm::dvec3& target_out) const;
+  // The camera at time t seconds from the start (clamped to the path). Throws SceneError naming the
+  // path and the time where the interpolated up is parallel to the view (no roll follows from it).
+  Pose pose(double t) const;
+  // Only the eye, which is always defined.
+  glm::dvec3 eye_at(double t) const;
 };
 
 // A built-in generator and its parameters; the scene's geometry comes from it.
@@ -74,8 +106,8 @@ struct SceneDesc {
   // Appends the six faces of a cube panorama (ray cast: `size` x `size` at `center`).
   void add_panorama(const std::string& name, const glm::dvec3& center, int size);
   void add_image(const std::string& name, const ibrw::Camera& camera);
-  // The output camera at eye looking at target.
-  ibrw::Camera output_camera(const glm::dvec3& eye, const glm::dvec3& target) const;
+  // The output camera (the scene's size and field of view) at a pose.
+  ibrw::Camera output_camera(const Pose& pose) const;
 };
 
 // Reads a scene file. Throws SceneError "file:line: key: what is wrong; expected ...".

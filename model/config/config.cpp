@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "model/config/derived.hpp"
 #include "model/config/input_file.hpp"
 #include "model/config/quoting.hpp"
 #include "model/config/yaml_input.hpp"
@@ -227,6 +228,7 @@ void Config::validate() const {
     throw fail("sim.quantum", fmt::format("{} is not shorter than a frame ({} at output.rate); expected less",
                                           format_quantity(real("sim.quantum"), Dimension::time, "ms"),
                                           format_quantity(1.0 / real("output.rate"), Dimension::time, "ms")));
+  output_intrinsics(*this);  // throws for what is not 'fx fy cx cy' or fov
   const long long chips = integer("tile_cache.chips");
   if (chips != 1 && chips != 2 && chips != 4)
     throw fail("tile_cache.chips", fmt::format("{} chips; expected 1, 2 or 4", chips));

@@ -2,7 +2,9 @@
 // forms alike (a tile's bytes, what a tile cache holds and moves).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 
 #include "model/config/config.hpp"
 
@@ -17,5 +19,10 @@ std::uint64_t tile_cache_tiles(const Config& cfg);
 // The tile cache's bandwidth left for tiles, B/s: chips x tile_cache.bandwidth, less the share kept
 // for the warp array's instructions (paper 3.2).
 double tile_cache_tile_bandwidth(const Config& cfg);
+
+// output.intrinsics as fx, fy, cx, cy in our convention (pixel centres at i + 0.5: output.convention
+// opencv's cx and cy plus 0.5), or none for `fov`. Throws ConfigError naming the key and its source
+// for anything but four finite numbers with positive focal lengths.
+std::optional<std::array<double, 4>> output_intrinsics(const Config& cfg);
 
 }  // namespace we::config

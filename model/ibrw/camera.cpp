@@ -2,6 +2,8 @@
 #include "model/ibrw/camera.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
 namespace we::ibrw {
 
@@ -16,18 +18,37 @@ Camera::Camera(int width, int height, const Intrinsics& k, const glm::dmat3& rot
   K_inv_ = glm::inverse(K_);
 }
 
+std::optional<glm::dmat3> look_at_rotation(const glm::dvec3& forward, const glm::dvec3& up) {
+  if (!(glm::length(forward) > 0) || !(glm::length(up) > 0)) return std::nullopt;
+  const glm::dvec3 z = glm::normalize(forward);
+  const glm::dvec3 across = glm::cross(z, up);
+  // Within about 0.06 degrees of the view axis the roll is set by rounding, not by the up given.
+  if (!(glm::length(across) > 1e-3 * glm::length(up))) return std::nullopt;
+  const glm::dvec3 x = glm::normalize(across);
+  const glm::dvec3 y = glm::cross(z, x);  // image down
+  // Rows of R are the camera axes; in glm's column-major storage that is the transpose.
+  return glm::transpose(glm::dmat3(x, y, z));
+}
+
+std::string look_at_defect(const glm::dvec3& forward, const glm::dvec3& up) {
+  if (look_at_rotation(forward, up)) return {};
+  if (!(glm::length(forward) > 0)) return "looks at its own centre; expected a target away from the eye";
+  if (!(glm::length(up) > 0)) return "up is zero; expected the direction up in the image";
+  const glm::dvec3 f = glm::normalize(forward);
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "up (%g, %g, %g) is parallel to the view direction (%.4g, %.4g, %.4g); expected an up vector across it "
+                "(an OpenCV camera looking down +z: up 0,-1,0)",
+                up.x, up.y, up.z, f.x + 0.0, f.y + 0.0, f.z + 0.0);
+  return text;
+}
+
 Camera Camera::look_at(int width, int height, double hfov_deg, const glm::dvec3& eye, const glm::dvec3& target,
                        const glm::dvec3& up) {
-  const glm::dvec3 z = glm::normalize(target - eye);
-  glm::dvec3 x = glm::cross(z, up);
-  if (glm::length(x) < 1e-12) x = glm::cross(z, glm::dvec3(1, 0, 0));  // looking along `up`
-  x = glm::normalize(x);
-  const glm::dvec3 y = glm::cross(z, x);  // image down
-  glm::dmat3 r;
-  // Rows of R are the camera axes; in glm's column-major storage that is the transpose.
-  r = glm::transpose(glm::dmat3(x, y, z));
+  const auto r = look_at_rotation(target - eye, up);
+  if (!r) throw std::invalid_argument(look_at_defect(target - eye, up));
   const double f = 0.5 * width / std::tan(glm::radians(hfov_deg) * 0.5);
-  return Camera(width, height, Intrinsics{f, f, 0.5 * width, 0.5 * height}, r, eye);
+  return Camera(width, height, Intrinsics{f, f, 0.5 * width, 0.5 * height}, *r, eye);
 }
 
 double Camera::hfov_deg() const {

@@ -10,6 +10,8 @@
 #pragma once
 
 #include <array>
+#include <optional>
+#include <string>
 #include <string_view>
 
 #include <glm/glm.hpp>
@@ -28,7 +30,8 @@ class Camera {
   Camera(int width, int height, const Intrinsics& k, const glm::dmat3& rotation, const glm::dvec3& center);
 
   // A camera at `eye` looking at `target`, `up` roughly up in the image, square pixels,
-  // horizontal field of view `hfov_deg`, principal point at the image centre.
+  // horizontal field of view `hfov_deg`, principal point at the image centre. Throws
+  // std::invalid_argument (look_at_defect's text) when `up` gives no roll: never a silent one.
   static Camera look_at(int width, int height, double hfov_deg, const glm::dvec3& eye, const glm::dvec3& target,
                         const glm::dvec3& up = {0, 0, 1});
 
@@ -60,6 +63,13 @@ class Camera {
   glm::dmat3 K_{1.0}, K_inv_{1.0}, R_{1.0};
   glm::dvec3 C_{0.0};
 };
+
+// The rotation (rows: the camera's x, y, z in world space) of a camera looking along `forward`
+// with `up` up in its image; none when `up` is zero or parallel to `forward` (no roll follows).
+std::optional<glm::dmat3> look_at_rotation(const glm::dvec3& forward, const glm::dvec3& up);
+// Why a look-at camera has no rotation ("up (0, 0, 1) is parallel to the view direction (0, 0,
+// 1); expected an up vector across it"), or empty when it has one.
+std::string look_at_defect(const glm::dvec3& forward, const glm::dvec3& up);
 
 // The six 90-degree faces of a cube panorama, in a fixed order.
 enum class CubeFace { pos_x, neg_x, pos_y, neg_y, pos_z, neg_z };

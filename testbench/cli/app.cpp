@@ -13,6 +13,7 @@
 
 #include "host/host_model.hpp"
 #include "model/config/quoting.hpp"
+#include "scenes/yaml_reader.hpp"
 #include "testbench/cli/build_info.hpp"
 #include "testbench/cli/run_folder.hpp"
 
@@ -29,6 +30,43 @@ void add_config_options(CLI::App& cmd, ConfigOptions& opts) {
   cmd.add_option("-c,--config", opts.path, "architecture config (YAML); default: the paper's defaults");
   cmd.add_option("--set", opts.sets, "override one key, KEY=VALUE (repeatable), e.g. --set ring.bandwidth='16 Gb/s'")
       ->take_all();
+}
+
+void add_pose_options(CLI::App& cmd, PoseOptions& opts) {
+  auto* eye = cmd.add_option("--eye", opts.eye, "a camera given directly: its centre X,Y,Z (with --target or --rotation)")
+                  ->delimiter(',')
+                  ->expected(3);
+  auto* target = cmd.add_option("--target", opts.target, "... the point it looks at, X,Y,Z")->delimiter(',')->expected(3)->needs(eye);
+  cmd.add_option("--up", opts.up, "... the direction up in its image, X,Y,Z (default 0,0,1; an OpenCV camera looking "
+                                  "down +z: 0,-1,0)")
+      ->delimiter(',')
+      ->expected(3)
+      ->needs(target);
+  auto* rotation = cmd.add_option("--rotation", opts.rotation, "... or its whole rotation, 9 numbers by rows, world to "
+                                                               "camera (rows: camera x right, y down, z forward)")
+                       ->delimiter(',')
+                       ->expected(9)
+                       ->needs(eye)
+                       ->excludes(target);
+  target->excludes(rotation);
+}
+
+scenes::Pose PoseOptions::pose() const {
+  const glm::dvec3 c{eye.at(0), eye.at(1), eye.at(2)};
+  if (!rotation.empty()) {
+    const glm::dmat3 r = scenes::matrix_by_rows(rotation, 3);
+    if (const auto why = scenes::rotation_defect(r, 1e-6); !why.empty())
+      throw std::invalid_argument(fmt::format("--rotation: not a rotation ({}); expected 9 numbers, the rows of an "
+                                              "orthonormal matrix of determinant 1", why));
+    return {c, r};
+  }
+  if (target.empty()) throw std::invalid_argument("--eye: expected --target (and --up) or --rotation with it");
+  const glm::dvec3 t{target[0], target[1], target[2]}, u{up.at(0), up.at(1), up.at(2)};
+  const auto r = ibrw::look_at_rotation(t - c, u);
+  if (!r)
+    throw std::invalid_argument(fmt::format("the camera --eye {:g},{:g},{:g} --target {:g},{:g},{:g}: {}", c.x, c.y, c.z,
+                                            t.x, t.y, t.z, ibrw::look_at_defect(t - c, u)));
+  return {c, *r};
 }
 
 namespace {
@@ -77,13 +115,6 @@ scenes::Scene open_scene(const config::Config& cfg) {
   scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
   scene.set_threads(host::worker_threads(cfg));
   return scene;
-}
-
-void require_ground_truth(const scenes::Scene& scene, const config::Config& cfg) {
-  if (!scene.has_geometry())
-    throw std::invalid_argument(fmt::format("scene.name: {}: no geometry, so no ground truth (the scene is images "
-                                            "only); expected --no-truth",
-                                            config::shown(cfg.text("scene.name"), config::kShownPath)));
 }
 
 std::string command_line(int argc, char** argv) {

@@ -41,11 +41,20 @@ struct ConfigOptions {
 };
 void add_config_options(CLI::App& cmd, ConfigOptions& opts);
 
+// A camera given on the command line: --eye X,Y,Z with --target X,Y,Z (and --up X,Y,Z, +z by
+// default) or --rotation (9 numbers by rows, world to camera: rows the camera's x right, y down, z
+// forward), as `render` and `scene truth` take it.
+struct PoseOptions {
+  std::vector<double> eye, target, up{0, 0, 1}, rotation;
+  bool given() const { return !eye.empty(); }
+  // Throws std::invalid_argument, one line naming the options, for a rotation that is not one or an
+  // up along the view (no roll follows from it: refused, never rolled silently).
+  scenes::Pose pose() const;
+};
+void add_pose_options(CLI::App& cmd, PoseOptions& opts);
+
 // The config's scene (scene.name at scene.scale), ray casting on host::worker_threads(cfg) threads.
 scenes::Scene open_scene(const config::Config& cfg);
-// Refuses up front to judge frames of a scene that has no ground truth (images only: RGB-D frames,
-// EXR files), rather than after rendering them; `--no-truth` renders it.
-void require_ground_truth(const scenes::Scene& scene, const config::Config& cfg);
 
 // The command line as typed, for manifests.
 std::string command_line(int argc, char** argv);

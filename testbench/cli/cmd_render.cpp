@@ -7,14 +7,13 @@
 #include <fmt/format.h>
 
 #include "host/host_model.hpp"
-#include "model/ibrw/metrics.hpp"
 #include "model/ibrw/render.hpp"
 #include "model/config/quoting.hpp"
 #include "scenes/depth_image_io.hpp"
-#include "scenes/import.hpp"
 #include "scenes/scene.hpp"
 #include "testbench/cli/app.hpp"
 #include "testbench/cli/run_folder.hpp"
+#include "testbench/cli/truth.hpp"
 
 namespace we::cli {
 
@@ -23,7 +22,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     ConfigOptions config;
     std::string scene, path, truth, out = "runs/render";
     int frame = 0;
-    std::vector<double> eye, target;
+    PoseOptions pose;
     bool no_truth = false;
   };
   auto opts = std::make_shared<Options>();
@@ -33,9 +32,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
   cmd->add_option("--scene", opts->scene, "the scene (sets scene.name)");
   cmd->add_option("--path", opts->path, "the camera path (sets scene.path)");
   cmd->add_option("--frame", opts->frame, "frame of the path, from 0")->check(CLI::NonNegativeNumber);
-  auto* eye = cmd->add_option("--eye", opts->eye, "a camera given directly: its centre X,Y,Z")->delimiter(',')->expected(3);
-  cmd->add_option("--target", opts->target, "... and the point it looks at X,Y,Z")->delimiter(',')->expected(3)->needs(eye);
-  eye->needs("--target");
+  add_pose_options(*cmd, opts->pose);
   auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth, "no ground truth (an image-only scene): write the "
                                                               "frame, print what it can without PSNR and SSIM");
   cmd->add_option("--truth", opts->truth, "compare with this image of the view (PNG, JPEG or EXR; a photograph) instead "
@@ -51,13 +48,13 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     if (!opts->path.empty()) co.sets.insert(co.sets.begin(), "scene.path=" + opts->path);
     const config::Config cfg = co.resolve();
     const scenes::Scene scene = open_scene(cfg);
-    if (!opts->no_truth && opts->truth.empty()) require_ground_truth(scene, cfg);
+    // Checked before the frame is rendered: a scene with no truth, a --truth that is not there.
+    const FrameTruth truth(cfg, scene, opts->no_truth, opts->truth, !opts->pose.given(),
+                           static_cast<std::size_t>(opts->frame), 1);
     ibrw::Camera camera;
-    if (!opts->eye.empty()) {
-      const auto res = cfg.resolution("output.resolution");
-      camera = ibrw::Camera::look_at(res.width, res.height, cfg.real("output.fov"),
-                                     {opts->eye[0], opts->eye[1], opts->eye[2]},
-                                     {opts->target[0], opts->target[1], opts->target[2]});
+    if (opts->pose.given()) {
+      const scenes::Pose pose = opts->pose.pose();
+      camera = host::output_camera(cfg, ibrw::Camera(1, 1, {}, pose.rotation, pose.eye));
     } else {
       const auto path = scene.path_cameras(cfg.text("scene.path"), cfg.real("output.rate"));
       if (opts->frame >= static_cast<int>(path.size()))
@@ -82,24 +79,20 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     const ibrw::RenderResult r = ibrw::render_golden(refs, camera, rp);
     scenes::write_color_image(folder.path("render.exr").string(), camera, r.image);
     scenes::write_png(folder.path("render.png").string(), r.image);
-    std::string quality = fmt::format("holes {:.4f} of the pixels", r.stats.hole_fraction);
-    if (!opts->truth.empty()) {
-      const ibrw::Image photo = scenes::read_photo(opts->truth);
-      if (photo.width != camera.width() || photo.height != camera.height())
-        throw std::invalid_argument(fmt::format("--truth {}: {}x{} pixels; expected the frame's {}x{}",
-                                                config::shown(opts->truth, config::kShownPath), photo.width,
-                                                photo.height, camera.width(), camera.height()));
+    ibrw::Image truth_image;
+    const ImageFigures fig = truth.judge(static_cast<std::size_t>(opts->frame), camera, r.image, r.holes, &truth_image);
+    std::string quality = fmt::format("holes {:.4f} of the pixels", *fig.hole_fraction);
+    if (truth.ray_cast()) {
+      scenes::write_png(folder.path("truth.png").string(), truth_image);
+      quality = fmt::format("PSNR {:.2f} dB, SSIM {:.4f}, {} (against the ray-cast truth, {}x{} rays a pixel); over "
+                            "the pixels covered PSNR {:.2f} dB, SSIM {:.4f}",
+                            *fig.psnr_db, *fig.ssim, quality, cfg.integer("warpbuffer.supersampling"),
+                            cfg.integer("warpbuffer.supersampling"), *fig.psnr_covered_db, *fig.ssim_covered);
+    } else if (truth.enabled()) {
       quality = fmt::format("PSNR {:.2f} dB, SSIM {:.4f} against {}; over the {:.4f} of the pixels covered PSNR {:.2f} "
                             "dB, SSIM {:.4f}",
-                            ibrw::psnr(r.image, photo), ibrw::ssim(r.image, photo),
-                            config::shown(opts->truth, config::kShownPath), 1 - r.stats.hole_fraction,
-                            ibrw::psnr(r.image, photo, &r.holes), ibrw::ssim(r.image, photo, &r.holes));
-    } else if (!opts->no_truth) {
-      const int ss = static_cast<int>(cfg.integer("warpbuffer.supersampling"));
-      const ibrw::DepthImage truth = scene.ground_truth(camera, ss);
-      scenes::write_png(folder.path("truth.png").string(), truth.color);
-      quality = fmt::format("PSNR {:.2f} dB, SSIM {:.4f}, {} (against the ray-cast truth, {}x{} rays a pixel)",
-                            ibrw::psnr(r.image, truth.color), ibrw::ssim(r.image, truth.color), quality, ss, ss);
+                            *fig.psnr_db, *fig.ssim, config::shown(truth.what(), config::kShownPath),
+                            *fig.covered_fraction, *fig.psnr_covered_db, *fig.ssim_covered);
     }
     const std::string text = fmt::format(
         "{} {} reference images, {} reconstruction, {}x{}\n"

@@ -12,7 +12,6 @@
 
 #include "host/frame_renderer.hpp"
 #include "host/host_model.hpp"
-#include "model/ibrw/metrics.hpp"
 #include "model/engine/warp_engine.hpp"
 #include "scenes/scene.hpp"
 #include "testbench/cli/app.hpp"
@@ -21,6 +20,7 @@
 #include "testbench/cli/run_folder.hpp"
 #include "testbench/cli/run_memory.hpp"
 #include "testbench/cli/run_stats.hpp"
+#include "testbench/cli/truth.hpp"
 #include "testbench/harness/subsample_spreads.hpp"
 
 namespace we::cli {
@@ -37,7 +37,7 @@ namespace {
 class PathSource final : public contract::FrameSource {
  public:
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
-             const RunFolder& folder, bool truth)
+             const RunFolder& folder, const FrameTruth& truth)
       : cfg_(cfg), scene_(scene), cameras_(std::move(cameras)), folder_(folder), host_(cfg, scene),
         detail_(cfg.choice("sim.detail")), truth_(truth), threads_(host::worker_threads(cfg)),
         start_(std::chrono::steady_clock::now()) {
@@ -130,14 +130,8 @@ class PathSource final : public contract::FrameSource {
       const std::string base = fmt::format("frames/{:04d}", job.frame);
       writer_.add(folder_.path(base + ".png").string(), folder_.path(base + ".exr").string(), current_.frame->camera,
                   renderer->image());
-      r.image.hole_fraction = ibrw::hole_fraction(renderer->holes());
-      if (truth_) {
-        // Supersampled like the warpbuffer, so an aliased truth does not count against a filtered frame.
-        const int ss = static_cast<int>(cfg_.integer("warpbuffer.supersampling"));
-        const ibrw::DepthImage truth = scene_.ground_truth(current_.frame->camera, ss);
-        r.image.psnr_db = ibrw::psnr(renderer->image(), truth.color);
-        r.image.ssim = ibrw::ssim(renderer->image(), truth.color);
-      }
+      r.image = truth_.judge(static_cast<std::size_t>(job.frame), current_.frame->camera, renderer->image(),
+                             renderer->holes());
     }
     records_.push_back(r);
     progress();
@@ -158,7 +152,7 @@ class PathSource final : public contract::FrameSource {
   const RunFolder& folder_;
   host::HostModel host_;
   std::string detail_;
-  bool truth_;
+  const FrameTruth& truth_;
   int threads_;
   std::chrono::steady_clock::time_point start_;
   std::size_t next_ = 0;
@@ -188,6 +182,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
   struct Options {
     ConfigOptions config;
     std::string out = "runs/latest";
+    std::string truth;
     bool no_truth = false;
   };
   auto opts = std::make_shared<Options>();
@@ -195,16 +190,28 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
                                         "(frames, stats.csv, summary.json, trace.vcd, config.yaml, manifest.json)");
   add_config_options(*cmd, opts->config);
   cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")->capture_default_str();
-  cmd->add_flag("--no-truth", opts->no_truth, "skip the ground-truth comparison of rendered frames");
+  auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth, "no truth (an image-only scene): write the frames, "
+                                                                "every figure but PSNR and SSIM");
+  cmd->add_option("--truth", opts->truth, "judge each frame by a photograph of its view instead of the ray-cast truth: "
+                                          "a pattern with {frame} (or {frame:04}), or a folder whose images sorted by "
+                                          "name are the frames' (PNG, JPEG or EXR); PSNR and SSIM over all pixels and "
+                                          "over those covered")
+      ->excludes(no_truth);
   cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
     RunFolder folder(opts->out);
     const config::Config asked = opts->config.resolve();
     const scenes::Scene scene = open_scene(asked);
-    if (!opts->no_truth && asked.choice("sim.detail") == "image") require_ground_truth(scene, asked);
-    refuse_if_too_big(estimate_path_memory(asked, host::output_frames(asked, scene)), available_memory());
+    if (!opts->truth.empty() && asked.choice("sim.detail") != "image")
+      throw std::invalid_argument(fmt::format("--truth: sim.detail is {}, which renders no frames to judge; expected "
+                                              "sim.detail: image", asked.choice("sim.detail")));
+    const std::size_t frames = host::output_frames(asked, scene);
+    // Checked before any frame is made; only the image detail renders frames to judge.
+    const FrameTruth truth(asked, scene, opts->no_truth || asked.choice("sim.detail") != "image", opts->truth, true, 0,
+                           frames);
+    refuse_if_too_big(estimate_path_memory(asked, frames), available_memory());
     const std::vector<ibrw::Camera> cameras = host::output_path(asked, scene);
-    refuse_if_too_big(estimate_run_memory(asked, scene, cameras, !opts->no_truth), available_memory());
+    refuse_if_too_big(estimate_run_memory(asked, scene, cameras, truth.ray_cast()), available_memory());
     // sim.fidelity auto: calibrate, then run at the choice; config.yaml keeps `auto`, the manifest the choice.
     config::Config cfg = asked;
     std::string manifest_extra;
@@ -217,14 +224,14 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     }
 
     const InterruptScope sigint;
-    PathSource source(cfg, scene, cameras, folder, !opts->no_truth);
+    PathSource source(cfg, scene, cameras, folder, truth);
     const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
     const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
     source.finish();
     auto& records = source.records();
     for (std::size_t i = 0; i < records.size() && i < engine.size(); ++i) records[i].engine = engine[i];
 
-    const RunSummary summary = summarize(records);
+    const RunSummary summary = summarize(records, truth.what());
     folder.write("stats.csv", stats_csv(records));
     folder.write("summary.json", summary_json(summary, cfg));
     const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);

@@ -86,13 +86,6 @@ std::vector<std::size_t> images_of_path(const scenes::Scene& s, const std::strin
   return {wanted.begin(), wanted.end()};
 }
 
-glm::dvec3 parse_point(const std::string& text, const char* option) {
-  glm::dvec3 p;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &p.x, &p.y, &p.z) != 3)
-    throw scenes::SceneError(fmt::format("{} {}: expected X,Y,Z", option, text));
-  return p;
-}
-
 void info(const scenes::Scene& s) {
   const auto& d = s.desc();
   fmt::print("scene {} ({})\n", d.name, d.origin);
@@ -191,7 +184,7 @@ void add_scene_commands(CLI::App& app, int argc, char** argv) {
     int frame = 0;
     int samples = 1;
     bool all_frames = false;
-    std::string eye, target;
+    PoseOptions pose;
     std::string out;
   };
   auto truth = std::make_shared<TruthOptions>();
@@ -202,18 +195,15 @@ void add_scene_commands(CLI::App& app, int argc, char** argv) {
   truth_cmd->add_option("--supersample", truth->samples, "N x N rays a pixel for colour (antialiasing); depth from the centre ray")
       ->check(CLI::Range(1, 16));
   truth_cmd->add_flag("--all-frames", truth->all_frames, "every frame of the path, as frames/NNNN.exr and .png");
-  truth_cmd->add_option("--eye", truth->eye, "a camera at X,Y,Z instead of a path's frame (with --target)");
-  truth_cmd->add_option("--target", truth->target, "the point the --eye camera looks at, X,Y,Z");
+  add_pose_options(*truth_cmd, truth->pose);
   truth_cmd->add_option("-o,--out", truth->out, "output folder (truth.exr, truth.png, or frames/)")->required();
   truth_cmd->callback([truth, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
     RunFolder folder(truth->out);
     const auto s = truth->scene.open();
     std::vector<ibrw::Camera> cams;
-    if (!truth->eye.empty() || !truth->target.empty()) {
-      if (truth->eye.empty() || truth->target.empty())
-        throw scenes::SceneError("--eye and --target: expected both, or neither (then a path's frame)");
-      cams.push_back(s.desc().output_camera(parse_point(truth->eye, "--eye"), parse_point(truth->target, "--target")));
+    if (truth->pose.given()) {
+      cams.push_back(s.desc().output_camera(truth->pose.pose()));
     } else {
       const auto frames = s.path_cameras(truth->path);
       if (truth->all_frames) {

@@ -133,13 +133,22 @@ const std::vector<FrameFigure>& frame_figures() {
                           "roofline), that resource: `agp`, `ring`, `node_K.tile_cache` or `node_K.reconstruction_buffer`",
         0},
        [](R r) -> FigureValue { return r.engine.bottleneck; }},
-      {{"psnr_dB", "dB", "PSNR of the frame against the ray-cast ground truth (2x2 rays a pixel); undefined when not "
-                         "rendered or without ground truth", 4},
+      {{"psnr_dB", "dB", "PSNR of the frame against its truth over all pixels: the ray-cast ground truth (2x2 rays "
+                         "a pixel), or the photograph of the view (`run --truth`, or the path's, a TUM sequence's "
+                         "held-out frame); undefined when not rendered or without truth", 4},
        [](R r) { return maybe(r.image.psnr_db); }},
-      {{"ssim", "ratio", "SSIM of the frame against the ground truth; undefined as PSNR is", 6},
+      {{"ssim", "ratio", "SSIM of the frame against its truth over all pixels; undefined as PSNR is", 6},
        [](R r) { return maybe(r.image.ssim); }},
       {{"hole_fraction", "ratio", "pixels reconstruction found empty / all pixels; undefined when not rendered", 6},
        [](R r) { return maybe(r.image.hole_fraction); }},
+      {{"psnr_covered_dB", "dB", "PSNR against the truth over the pixels the warp covered (holes, before filling, "
+                                 "left out); undefined as PSNR is, or when every pixel is a hole", 4},
+       [](R r) { return maybe(r.image.psnr_covered_db); }},
+      {{"ssim_covered", "ratio", "SSIM over the windows centred on covered pixels; undefined as `psnr_covered_dB` is", 6},
+       [](R r) { return maybe(r.image.ssim_covered); }},
+      {{"covered_fraction", "ratio", "pixels the warp covered / all pixels (1 - `hole_fraction`); given with the "
+                                     "truth's figures", 6},
+       [](R r) { return maybe(r.image.covered_fraction); }},
       {{"bank_stall_ms", "ms", "the longest any node's warp array waited in the frame for busy sample processors (bank "
                                "contention; 0 except at `at`)", 6},
        [](R r) -> FigureValue { return longest_bank_stall_s(r.engine) * 1e3; }},
@@ -207,6 +216,15 @@ const std::vector<SummaryFigure>& summary_figures() {
        [](S s, C) { return maybe(s.min_psnr_db); }},
       {{"mean_ssim", "ratio", "`ssim`, mean over the frames that have it", 4}, "SSIM against ground truth (mean)",
        [](S s, C) { return maybe(s.mean_ssim); }},
+      {{"truth", "", "what the frames were judged against: `ray cast`, `none`, the `--truth` pattern or folder, or "
+                     "the path's photographs", 0},
+       nullptr, [](S s, C) -> FigureValue { return s.truth; }},
+      {{"mean_psnr_covered_dB", "dB", "`psnr_covered_dB`, mean over the frames that have it", 2},
+       "PSNR over covered pixels (mean)", [](S s, C) { return maybe(s.mean_psnr_covered_db); }},
+      {{"mean_ssim_covered", "ratio", "`ssim_covered`, mean over the frames that have it", 4},
+       "SSIM over covered pixels (mean)", [](S s, C) { return maybe(s.mean_ssim_covered); }},
+      {{"mean_covered_fraction", "ratio", "`covered_fraction`, mean over the frames that have it", 4},
+       "covered fraction of the pixels (mean)", [](S s, C) { return maybe(s.mean_covered_fraction); }},
   };
   return table;
 }
@@ -224,12 +242,22 @@ std::string stats_csv(const std::vector<FrameRecord>& frames) {
   return s;
 }
 
-RunSummary summarize(const std::vector<FrameRecord>& frames) {
+RunSummary summarize(const std::vector<FrameRecord>& frames, const std::string& truth) {
   RunSummary s;
+  s.truth = truth;
   s.frames = frames.size();
   if (frames.empty()) return s;
   double worst_warp = 0, worst_time = 0, psnr_sum = 0, ssim_sum = 0, err_sum = 0;
   std::size_t images = 0, errors = 0;
+  // Each covered figure over the frames that have it (a frame wholly holes has no covered PSNR).
+  struct Mean {
+    double sum = 0;
+    std::size_t n = 0;
+    void add(const std::optional<double>& v) {
+      if (v && !std::isnan(*v)) sum += *v, ++n;
+    }
+    std::optional<double> value() const { return n ? std::optional<double>(sum / double(n)) : std::nullopt; }
+  } psnr_covered, ssim_covered, covered;
   for (const auto& r : frames) {
     const double w = busiest_warp_s(r.engine);
     if (w > worst_warp) worst_warp = w;
@@ -249,6 +277,9 @@ RunSummary summarize(const std::vector<FrameRecord>& frames) {
     s.max_peer_tiles = std::max(s.max_peer_tiles, double(r.engine.peer_tiles));
     s.mean_n += r.host.samples ? double(r.host.subsamples) / double(r.host.samples) : 0.0;
     if (r.host.error_percent >= 0) err_sum += r.host.error_percent, ++errors;
+    psnr_covered.add(r.image.psnr_covered_db);
+    ssim_covered.add(r.image.ssim_covered);
+    covered.add(r.image.covered_fraction);
     if (r.image.psnr_db) {
       psnr_sum += *r.image.psnr_db;
       ssim_sum += r.image.ssim.value_or(0);
@@ -267,6 +298,9 @@ RunSummary summarize(const std::vector<FrameRecord>& frames) {
   s.mean_n /= n;
   if (errors) s.mean_error_percent = err_sum / double(errors);
   if (images) s.mean_psnr_db = psnr_sum / double(images), s.mean_ssim = ssim_sum / double(images);
+  s.mean_psnr_covered_db = psnr_covered.value();
+  s.mean_ssim_covered = ssim_covered.value();
+  s.mean_covered_fraction = covered.value();
   s.sustained_fps_paper = worst_warp > 0 ? 1 / worst_warp : 0;
   s.sustained_fps_modeled = worst_time > 0 ? 1 / worst_time : 0;
   return s;

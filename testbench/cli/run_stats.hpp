@@ -15,9 +15,11 @@
 
 namespace we::cli {
 
-// What the image detail measured of a frame against ground truth (empty: not measured).
+// What the image detail measured of a frame against its truth (empty: not measured): over all
+// pixels, and over the pixels the warp covered (the holes before filling left out).
 struct ImageFigures {
   std::optional<double> psnr_db, ssim, hole_fraction;
+  std::optional<double> psnr_covered_db, ssim_covered, covered_fraction;
 };
 
 struct FrameRecord {
@@ -46,6 +48,8 @@ struct RunSummary {
   double mean_host_tiles = 0, max_host_tiles = 0, mean_peer_tiles = 0, max_peer_tiles = 0;
   double mean_n = 0;
   std::optional<double> mean_psnr_db, min_psnr_db, mean_ssim;  // none without ground truth
+  std::optional<double> mean_psnr_covered_db, mean_ssim_covered, mean_covered_fraction;
+  std::string truth = "none";  // what the frames were judged against (FrameTruth::what)
 };
 
 // A figure's value: undefined (not measured: empty in stats.csv, null in summary.json, n/a in the
@@ -75,7 +79,7 @@ const std::vector<FrameFigure>& frame_figures();
 const std::vector<SummaryFigure>& summary_figures();
 
 std::string stats_csv(const std::vector<FrameRecord>& frames);
-RunSummary summarize(const std::vector<FrameRecord>& frames);
+RunSummary summarize(const std::vector<FrameRecord>& frames, const std::string& truth = "none");
 std::string summary_json(const RunSummary& s, const config::Config& cfg);
 std::string summary_table(const RunSummary& s, const config::Config& cfg);
 

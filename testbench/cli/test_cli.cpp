@@ -173,7 +173,7 @@ TEST_CASE("cli: one table of figures makes stats.csv, summary.json, the printed 
   std::vector<std::string> names;
   for (const auto& f : frame) names.emplace_back(f.name);
   for (const auto& f : summary) names.emplace_back(f.name);
-  CHECK(frame.size() == 31);
+  CHECK(frame.size() == 34);
   // stats.csv's header is the frame figures' names in order.
   std::string header;
   for (std::size_t i = 0; i < frame.size(); ++i) header += (i ? "," : "") + std::string(frame[i].name);

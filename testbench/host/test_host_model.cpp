@@ -239,3 +239,37 @@ TEST_CASE("host: counting over 1, 2 and 3 threads gives the same primitives, fig
   CHECK(subsamples > 0);
   CHECK(most > 3 * 64);  // enough primitives that every thread takes some (64 a thread at least)
 }
+
+// A real second camera's calibration (OpenCV's convention: pixel centres at integers) as the
+// desired camera: its K is the calibration's with cx, cy moved half a pixel, and a point projects
+// where that camera puts it.
+TEST_CASE("host: output.intrinsics make the desired camera any pinhole, a known projection", "[host]") {
+  config::Config cfg;
+  cfg.set("output.resolution=64x48");
+  cfg.set("output.intrinsics=40 36 28.5 20.5");
+  cfg.validate();
+  const ibrw::Camera path_camera(1, 1, {}, glm::dmat3(1.0), {0, 0, 0});  // OpenCV's: looking down +z
+  ibrw::Camera c = host::output_camera(cfg, path_camera);
+  CHECK(c.width() == 64);
+  CHECK(c.height() == 48);
+  CHECK(c.intrinsics().fx == 40);
+  CHECK(c.intrinsics().fy == 36);
+  const glm::dvec3 p = c.project({0.1, 0.2, 2});
+  CHECK(p.x == Approx(40 * 0.05 + 29));  // 31: OpenCV's pixel 30.5, whose centre is at 31 in ours
+  CHECK(p.y == Approx(36 * 0.1 + 21));
+  CHECK(p.z == 2);
+  cfg.set("output.convention=pixel_corner");
+  c = host::output_camera(cfg, path_camera);
+  CHECK(c.intrinsics().cx == 28.5);
+  cfg.set("output.intrinsics=fov");  // the default: square pixels from output.fov, centred
+  c = host::output_camera(cfg, path_camera);
+  CHECK(c.intrinsics().cx == 32);
+  CHECK(c.hfov_deg() == Approx(70));
+  for (const char* bad : {"40 36 28.5", "40 36 28.5 20.5 1", "0 36 28.5 20.5", "40 36 nan 20.5", "wide"}) {
+    cfg.set(std::string("output.intrinsics=") + bad);
+    INFO(bad);
+    CHECK_THROWS_WITH(cfg.validate(), Catch::Contains("--set: output.intrinsics: '") &&
+                                          Catch::Contains("' is not four numbers with positive focal lengths; expected "
+                                                          "'fx fy cx cy' in pixels, or fov"));
+  }
+}

@@ -63,7 +63,8 @@ TEST_CASE("run cli: figures not measured are empty in stats.csv and null in summ
     REQUIRE(cells.size() == names.size());
     for (std::size_t k = 0; k < names.size(); ++k) {
       INFO(names[k]);
-      const bool measured = names[k] != "error_pct" && names[k] != "psnr_dB" && names[k] != "ssim" && names[k] != "hole_fraction";
+      const bool measured = names[k] != "error_pct" && names[k] != "psnr_dB" && names[k] != "ssim" && names[k] != "hole_fraction" &&
+                            names[k] != "psnr_covered_dB" && names[k] != "ssim_covered" && names[k] != "covered_fraction";
       CHECK(cells[k].empty() == !measured);
       CHECK(cells[k] != "-1");
     }
@@ -216,8 +217,8 @@ TEST_CASE("run cli: the image detail's timing and host columns are the counts de
     REQUIRE(run_process(run + " --set sim.detail=counts -o " + counts.string()).exit_code == 0);
     REQUIRE(run_process(run + " --set sim.detail=image -o " + image.string()).exit_code == 0);
     INFO(fidelity);
-    const auto a = csv_without(slurp(counts / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction"});
-    const auto b = csv_without(slurp(image / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction"});
+    const auto a = csv_without(slurp(counts / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction", "psnr_covered_dB", "ssim_covered", "covered_fraction"});
+    const auto b = csv_without(slurp(image / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction", "psnr_covered_dB", "ssim_covered", "covered_fraction"});
     REQUIRE(a.size() == 4);
     CHECK(a.front().size() == 28);  // 31 columns less the three of the image
     CHECK(a == b);

@@ -118,7 +118,7 @@ TEST_CASE("scenes: a scene written out reads back with the same cameras, bit for
 }
 
 TEST_CASE("scenes: scene-file errors name the file, line and key", "[scenes][file]") {
-  CHECK(error_of("name: x\nimagez: []\n") == "s.yaml:2: imagez: unknown key; expected one of name, generator, output, images, cells, paths");
+  CHECK(error_of("name: x\nimagez: []\n") == "s.yaml:2: imagez: unknown key; expected one of name, generator, output, images, cells, paths, sequence");
   CHECK(error_of("images:\n  - name: a\n    camera: {size: 8, fov: 70 deg, eye: [0, 0], target: [1, 0, 0]}\n") ==
         "s.yaml:3: images[0].camera.eye: expected a list of 3 numbers");
   CHECK(error_of("images:\n  - name: a\n    camera: {size: 8, fov: 70 furlongs, eye: [0, 0, 0], target: [1, 0, 0]}\n")
@@ -147,4 +147,67 @@ TEST_CASE("scenes: scene-file errors name the file, line and key", "[scenes][fil
 
 TEST_CASE("scenes: a scene file that cannot be opened says so", "[scenes][file]") {
   REQUIRE_THROWS_WITH(scenes::load_scene_file("/nonexistent/s.yaml"), "/nonexistent/s.yaml: cannot open scene file: no such file");
+}
+
+// An OpenCV camera looks down +z with y down its image: as a look-at keyframe it needs up -y (+z,
+// the default, is along its view), and it is the identity rotation. Both forms give the same
+// cameras, between keyframes too, and read back from a written file bit for bit.
+TEST_CASE("scenes: path keyframes take an up or a whole rotation and an up along the view is refused", "[scenes][file]") {
+  const auto s = parse("images: [{name: a, file: a.exr}]\npaths:\n"
+                       "  - name: up\n    keyframes:\n"
+                       "      - {t: 0 s, eye: [0, 0, 0], target: [0, 0, 1], up: [0, -1, 0]}\n"
+                       "      - {t: 1 s, eye: [1, 0, 0], target: [1, 0, 2], up: [0, -2, 0]}\n"
+                       "  - name: rot\n    keyframes:\n"
+                       "      - {t: 0 s, eye: [0, 0, 0], rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
+                       "      - {t: 1 s, eye: [1, 0, 0], rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
+                       "  - name: turn\n    keyframes:\n"
+                       "      - {t: 0 s, eye: [0, 0, 0], target: [0, 0, 1], up: [0, -1, 0]}\n"
+                       "      - {t: 1 s, eye: [0, 0, 0], rotation: [0, -1, 0, 1, 0, 0, 0, 0, 1]}\n");
+  const auto up = scenes::path_cameras(s, *s.find_path("up"));
+  const auto rot = scenes::path_cameras(s, *s.find_path("rot"));
+  REQUIRE(up.size() == rot.size());
+  for (std::size_t k = 0; k < up.size(); ++k) {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) CHECK(up[k].rotation()[a][b] == Approx(a == b ? 1.0 : 0.0).margin(1e-15));
+    CHECK(rot[k].rotation() == glm::dmat3(1.0));
+    CHECK(up[k].center() == rot[k].center());
+  }
+  // Halfway through a 90-degree roll about the view axis (slerp): 45 degrees.
+  const auto turn = scenes::path_cameras(s, *s.find_path("turn"));
+  const glm::dvec3 right = glm::transpose(turn[15].rotation())[0];
+  CHECK(right.x == Approx(std::sqrt(0.5)));
+  CHECK(right.y == Approx(-std::sqrt(0.5)));
+  CHECK(turn[15].forward().z == Approx(1));
+  scenes::test::TempDir dir;
+  std::ofstream(dir.file("s.yaml")) << scenes::to_yaml(s, dir.path().string());
+  const auto back = scenes::load_scene_file(dir.file("s.yaml"));
+  for (const char* name : {"up", "rot", "turn"}) {
+    const auto a = scenes::path_cameras(s, *s.find_path(name)), b = scenes::path_cameras(back, *back.find_path(name));
+    REQUIRE(a.size() == b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) CHECK(a[k].rotation() == b[k].rotation());
+  }
+
+  const std::string head = "images: [{name: a, file: a.exr}]\npaths:\n  - name: p\n    keyframes:\n";
+  CHECK(error_of(head + "      - {t: 0 s, eye: [0, 0, 0], target: [0, 0, 1]}\n      - {t: 1 s, eye: [1, 0, 0], target: [2, 0, 0]}\n") ==
+        "s.yaml:5: paths[0].keyframes[0]: the default up (0, 0, 1) is parallel to the view direction (0, 0, 1); "
+        "expected an up vector across it (an OpenCV camera looking down +z: up 0,-1,0)");
+  CHECK(error_of(head + "      - {t: 0 s, eye: [0, 0, 0], target: [1, 0, 0]}\n"
+                        "      - {t: 1 s, eye: [1, 0, 0], target: [2, 0, 0], up: [-3, 0, 0]}\n")
+            .rfind("s.yaml:6: paths[0].keyframes[1].up: up (-3, 0, 0) is parallel to the view direction (1, 0, 0)", 0) == 0);
+  CHECK(error_of(head + "      - {t: 0 s, eye: [0, 0, 0], target: [1, 0, 0], rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
+                        "      - {t: 1 s, eye: [1, 0, 0], target: [2, 0, 0]}\n") ==
+        "s.yaml:5: paths[0].keyframes[0]: expected a target (and up) or a rotation, not both");
+  CHECK(error_of(head + "      - {t: 0 s, eye: [0, 0, 0], rotation: [1, 0, 0, 0, 1, 0, 0, 0, -1]}\n"
+                        "      - {t: 1 s, eye: [1, 0, 0], target: [2, 0, 0]}\n")
+            .rfind("s.yaml:5: paths[0].keyframes[0].rotation: not a rotation (determinant -1", 0) == 0);
+  CHECK(error_of("images:\n  - name: a\n    camera: {size: 8, fov: 70 deg, eye: [0, 0, 0], target: [0, 0, -1]}\n")
+            .rfind("s.yaml:3: images[0].camera: the default up (0, 0, 1) is parallel to the view direction (0, 0, -1)", 0) == 0);
+  // Keyframes whose own ups are fine can pass through a view along the up between them: that
+  // frame is refused, naming the path, the time and the keyframes, rather than rolled.
+  const auto between = parse(head + "      - {t: 0 s, eye: [0, 0, 0], target: [1, 0, 1]}\n"
+                                    "      - {t: 1 s, eye: [0, 0, 0], target: [-1, 0, 1]}\n");
+  REQUIRE_THROWS_WITH(scenes::path_cameras(between, between.paths[0]),
+                      "s.yaml: frame 15 of path 'p' at 0.5 s, between keyframes 0 and 1: up (0, 0, 1) is parallel to "
+                      "the view direction (0, 0, 1); expected an up vector across it (an OpenCV camera looking down "
+                      "+z: up 0,-1,0)");
 }
