@@ -5,6 +5,8 @@ nodes: 4                        # 4 nodes, the 6x4 VGA regions interleaved over 
 output:
   resolution: VGA               # 720x486 (3.1)
   fov: 70 deg
+  intrinsics: fov               # or 'fx fy cx cy' in pixels: a real camera's calibration
+  convention: opencv            # output.intrinsics' pixel centres at integers (pixel_corner: ours)
   rate: 30 Hz
 
 tile:

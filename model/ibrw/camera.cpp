@@ -22,8 +22,8 @@ std::optional<glm::dmat3> look_at_rotation(const glm::dvec3& forward, const glm:
   if (!(glm::length(forward) > 0) || !(glm::length(up) > 0)) return std::nullopt;
   const glm::dvec3 z = glm::normalize(forward);
   const glm::dvec3 across = glm::cross(z, up);
-  // Within about 0.06 degrees of the view axis the roll is set by rounding, not by the up given.
-  if (!(glm::length(across) > 1e-3 * glm::length(up))) return std::nullopt;
+  // Within about 0.0001 degrees of the view axis the roll is set by rounding, not by the up given.
+  if (!(glm::length(across) > 1e-6 * glm::length(up))) return std::nullopt;
   const glm::dvec3 x = glm::normalize(across);
   const glm::dvec3 y = glm::cross(z, x);  // image down
   // Rows of R are the camera axes; in glm's column-major storage that is the transpose.

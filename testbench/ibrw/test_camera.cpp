@@ -59,8 +59,8 @@ TEST_CASE("ibrw camera: look_at refuses an up along the view; up -y looking down
   CHECK_FALSE(look_at_rotation({0, 0, 1}, {0, 0, 1}));
   CHECK_FALSE(look_at_rotation({0, 0, 2}, {0, 0, -5}));
   CHECK_FALSE(look_at_rotation({1, 0, 0}, {0, 0, 0}));
-  CHECK_FALSE(look_at_rotation({0.0001, 0, 1}, {0, 0, 1}));  // within 0.06 degrees: rounding's roll
-  CHECK(look_at_rotation({0.01, 0, 1}, {0, 0, 1}));
+  CHECK_FALSE(look_at_rotation({1e-8, 0, 1}, {0, 0, 1}));  // within 0.0001 degrees: rounding's roll
+  CHECK(look_at_rotation({0.001, 0, 1}, {0, 0, 1}));
   CHECK_THROWS_WITH(Camera::look_at(64, 48, 90, {1, 2, 3}, {1, 2, 4}),
                     "up (0, 0, 1) is parallel to the view direction (0, 0, 1); expected an up vector across it (an "
                     "OpenCV camera looking down +z: up 0,-1,0)");
