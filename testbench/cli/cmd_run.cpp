@@ -1,8 +1,6 @@
 // `warpengine-sim run`: the main job. The host plans each frame of the scene's path, the engine
 // simulates it, and the run folder gets the frames, stats.csv, summary.json, trace.vcd, the
 // resolved config and the manifest.
-#include <fmt/format.h>
-
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -10,10 +8,11 @@
 #include <future>
 #include <memory>
 
+#include <fmt/format.h>
+
 #include "host/frame_renderer.hpp"
 #include "host/host_model.hpp"
 #include "model/engine/warp_engine.hpp"
-#include "model/ibrw/metrics.hpp"
 #include "scenes/scene.hpp"
 #include "testbench/cli/app.hpp"
 #include "testbench/cli/fidelity_auto.hpp"
@@ -21,6 +20,7 @@
 #include "testbench/cli/run_folder.hpp"
 #include "testbench/cli/run_memory.hpp"
 #include "testbench/cli/run_stats.hpp"
+#include "testbench/cli/truth.hpp"
 #include "testbench/harness/subsample_spreads.hpp"
 
 namespace we::cli {
@@ -37,15 +37,9 @@ namespace {
 class PathSource final : public contract::FrameSource {
  public:
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
-             const RunFolder& folder, bool truth)
-      : cfg_(cfg),
-        scene_(scene),
-        cameras_(std::move(cameras)),
-        folder_(folder),
-        host_(cfg, scene),
-        detail_(cfg.choice("sim.detail")),
-        truth_(truth),
-        threads_(host::worker_threads(cfg)),
+             const RunFolder& folder, const FrameTruth& truth)
+      : cfg_(cfg), scene_(scene), cameras_(std::move(cameras)), folder_(folder), host_(cfg, scene),
+        detail_(cfg.choice("sim.detail")), truth_(truth), threads_(host::worker_threads(cfg)),
         start_(std::chrono::steady_clock::now()) {
     // At `at` the sample processors' loads follow the frame's real subsamples where the detail
     // warps tiles: at the image detail counted as the workers render, at counts warped for it.
@@ -92,12 +86,12 @@ class PathSource final : public contract::FrameSource {
     if (failure_) std::rethrow_exception(failure_);
     writer_.finish();
     if (records_.size() < cameras_.size())
-      throw Interrupted(
-          fmt::format("{} of {} frames done, {} not simulated; {} not written ({}), its temporary "
-                      "folder removed",
-                      records_.size(), cameras_.size(), cameras_.size() - records_.size(), folder_.target().string(),
-                      std::filesystem::exists(folder_.target()) ? "the earlier run there is untouched"
-                                                                : "there was no earlier run there"));
+      throw Interrupted(fmt::format("{} of {} frames done, {} not simulated; {} not written ({}), its temporary "
+                                    "folder removed",
+                                    records_.size(), cameras_.size(), cameras_.size() - records_.size(),
+                                    folder_.target().string(),
+                                    std::filesystem::exists(folder_.target()) ? "the earlier run there is untouched"
+                                                                              : "there was no earlier run there"));
   }
 
   std::vector<FrameRecord>& records() { return records_; }
@@ -136,14 +130,8 @@ class PathSource final : public contract::FrameSource {
       const std::string base = fmt::format("frames/{:04d}", job.frame);
       writer_.add(folder_.path(base + ".png").string(), folder_.path(base + ".exr").string(), current_.frame->camera,
                   renderer->image());
-      r.image.hole_fraction = ibrw::hole_fraction(renderer->holes());
-      if (truth_) {
-        // Supersampled like the warpbuffer, so an aliased truth does not count against a filtered frame.
-        const int ss = static_cast<int>(cfg_.integer("warpbuffer.supersampling"));
-        const ibrw::DepthImage truth = scene_.ground_truth(current_.frame->camera, ss);
-        r.image.psnr_db = ibrw::psnr(renderer->image(), truth.color);
-        r.image.ssim = ibrw::ssim(renderer->image(), truth.color);
-      }
+      r.image = truth_.judge(static_cast<std::size_t>(job.frame), current_.frame->camera, renderer->image(),
+                             renderer->holes());
     }
     records_.push_back(r);
     progress();
@@ -154,8 +142,7 @@ class PathSource final : public contract::FrameSource {
     if (s < 2 && next_ < cameras_.size()) return;
     shown_ = true;
     const double eta = s / double(next_) * double(cameras_.size() - next_);
-    std::fprintf(stderr, "\rwarpengine-sim: frame %zu/%zu, %.1f s, about %.0f s left   ", next_, cameras_.size(), s,
-                 eta);
+    std::fprintf(stderr, "\rwarpengine-sim: frame %zu/%zu, %.1f s, about %.0f s left   ", next_, cameras_.size(), s, eta);
     if (next_ == cameras_.size()) std::fprintf(stderr, "\n");
   }
 
@@ -165,7 +152,7 @@ class PathSource final : public contract::FrameSource {
   const RunFolder& folder_;
   host::HostModel host_;
   std::string detail_;
-  bool truth_;
+  const FrameTruth& truth_;
   int threads_;
   std::chrono::steady_clock::time_point start_;
   std::size_t next_ = 0;
@@ -175,7 +162,7 @@ class PathSource final : public contract::FrameSource {
   Planned current_;  // the frame the engine has
   std::vector<FrameRecord> records_;
   std::exception_ptr failure_;
-  bool shown_ = false;          // a progress line is on stderr
+  bool shown_ = false;  // a progress line is on stderr
   std::future<Planned> ahead_;  // frame next_, being planned; joined first when destroyed
 };
 
@@ -185,9 +172,8 @@ void add_stats_command(CLI::App& app) {
   auto* stats = app.add_subcommand("stats", "the figures a run writes");
   stats->require_subcommand(1);
   auto json = std::make_shared<bool>(false);
-  auto* docs = stats->add_subcommand("docs",
-                                     "every figure of stats.csv and summary.json with its unit and definition, "
-                                     "in Markdown (as in docs/outputs.md)");
+  auto* docs = stats->add_subcommand("docs", "every figure of stats.csv and summary.json with its unit and definition, "
+                                             "in Markdown (as in docs/outputs.md)");
   docs->add_flag("--json", *json, "as JSON instead: {\"frame\": [{name, unit, description}...], \"summary\": [...]}");
   docs->callback([json] { fmt::print("{}", *json ? figures_json() : figures_markdown()); });
 }
@@ -196,26 +182,36 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
   struct Options {
     ConfigOptions config;
     std::string out = "runs/latest";
+    std::string truth;
     bool no_truth = false;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand(
-      "run",
-      "simulate the scene's path through the WarpEngine and write a run folder "
-      "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd, config.yaml, manifest.json)");
+  auto* cmd = app.add_subcommand("run", "simulate the scene's path through the WarpEngine and write a run folder "
+                                        "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd, config.yaml, manifest.json)");
   add_config_options(*cmd, opts->config);
-  cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")
-      ->capture_default_str();
-  cmd->add_flag("--no-truth", opts->no_truth, "skip the ground-truth comparison of rendered frames");
+  cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")->capture_default_str();
+  auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth, "no truth (an image-only scene): write the frames, "
+                                                                "every figure but PSNR and SSIM");
+  cmd->add_option("--truth", opts->truth, "judge each frame by a photograph of its view instead of the ray-cast truth: "
+                                          "a pattern with {frame} (or {frame:04}), or a folder whose images sorted by "
+                                          "name are the frames' (PNG, JPEG or EXR); PSNR and SSIM over all pixels and "
+                                          "over those covered")
+      ->excludes(no_truth);
   cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
     RunFolder folder(opts->out);
     const config::Config asked = opts->config.resolve();
     const scenes::Scene scene = open_scene(asked);
-    if (!opts->no_truth && asked.choice("sim.detail") == "image") require_ground_truth(scene, asked);
-    refuse_if_too_big(estimate_path_memory(asked, host::output_frames(asked, scene)), available_memory());
+    if (!opts->truth.empty() && asked.choice("sim.detail") != "image")
+      throw std::invalid_argument(fmt::format("--truth: sim.detail is {}, which renders no frames to judge; expected "
+                                              "sim.detail: image", asked.choice("sim.detail")));
+    const std::size_t frames = host::output_frames(asked, scene);
+    // Checked before any frame is made; only the image detail renders frames to judge.
+    const FrameTruth truth(asked, scene, opts->no_truth || asked.choice("sim.detail") != "image", opts->truth, true, 0,
+                           frames);
+    refuse_if_too_big(estimate_path_memory(asked, frames), available_memory());
     const std::vector<ibrw::Camera> cameras = host::output_path(asked, scene);
-    refuse_if_too_big(estimate_run_memory(asked, scene, cameras, !opts->no_truth), available_memory());
+    refuse_if_too_big(estimate_run_memory(asked, scene, cameras, truth.ray_cast()), available_memory());
     // sim.fidelity auto: calibrate, then run at the choice; config.yaml keeps `auto`, the manifest the choice.
     config::Config cfg = asked;
     std::string manifest_extra;
@@ -223,21 +219,19 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
       const FidelityChoice c = choose_fidelity(asked, std::filesystem::read_symlink("/proc/self/exe").string());
       cfg.set("sim.fidelity=" + c.fidelity);
       manifest_extra = c.manifest_fields(asked.real("sim.auto_bound"));
-      fmt::print(stderr,
-                 "warpengine-sim: sim.fidelity auto chose {} ({:.3f}% frame-time error against at on {} frames)\n",
+      fmt::print(stderr, "warpengine-sim: sim.fidelity auto chose {} ({:.3f}% frame-time error against at on {} frames)\n",
                  c.fidelity, c.error_pct, c.frames);
     }
 
     const InterruptScope sigint;
-    PathSource source(cfg, scene, cameras, folder, !opts->no_truth);
+    PathSource source(cfg, scene, cameras, folder, truth);
     const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
-    const auto engine =
-        model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
+    const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
     source.finish();
     auto& records = source.records();
     for (std::size_t i = 0; i < records.size() && i < engine.size(); ++i) records[i].engine = engine[i];
 
-    const RunSummary summary = summarize(records);
+    const RunSummary summary = summarize(records, truth.what());
     folder.write("stats.csv", stats_csv(records));
     folder.write("nodes.csv", nodes_csv(records));
     folder.write("links.csv", links_csv(records));
@@ -245,8 +239,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fmt::print("{}", summary_table(summary, cfg));
-    fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall,
-               records.empty() ? 0.0 : wall / double(records.size()));
+    fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall, records.empty() ? 0.0 : wall / double(records.size()));
     fmt::print("outputs: {}\n", where.string());
   });
 }
