@@ -67,7 +67,9 @@ class Report:
         self.data, self.out, self.md = data, out, []
 
     def sweep(self, name):
-        return self.data.get(name, ([], {}))
+        """A sweep's (point rows, {point id: frames}); empty where it did not run."""
+        t = self.data.get(name)
+        return (t.points, t.frames_by_point()) if t else ([], {})
 
     def section(self, title, name, intro):
         self.md.append(f"## {title}\n\n{intro}\n\n")
@@ -333,7 +335,8 @@ class Report:
     def fps_against_psnr(self):
         """Modeled fps against PSNR over every sweep's points rendered against ground truth."""
         pts = []
-        for name, (rows, _) in self.data.items():
+        for name, t in self.data.items():
+            rows = t.points
             for r in ok(rows):
                 p = r.get("mean_psnr_dB")
                 if p is not None:
@@ -446,12 +449,13 @@ def main(argv):
         print(f"report: error: {e}", file=sys.stderr)
         return 2
     os.makedirs(a.out, exist_ok=True)
-    data = results.load(folders)
+    data = results.load_all(folders)
     rep = Report(data, a.out)
     units = results.figure_units(folders)
-    for name, (rows, frames) in data.items():
-        anysweep.sweep_section(rep, name, rows, frames, a.metric, units)
-        anysweep.speed_accuracy(rep, name, rows, frames)
+    for name, t in data.items():
+        frames = t.frames_by_point()
+        anysweep.sweep_section(rep, name, t.points, frames, a.metric, units)
+        anysweep.speed_accuracy(rep, name, t.points, frames)
     # The paper's comparisons, each only where its sweep ran.
     for names, section in PAPER_SECTIONS:
         if any(n in data for n in names):

@@ -234,25 +234,116 @@ def _sql(v):
         return s
 
 
-def load(folders):
-    """The tables of sweep result folders: {sweep name: ([point rows], {point id: [frame rows]})}, from
-    each folder's results.sqlite (a figure not measured is None); folders of one sweep's name are
-    put together (a sweep run in parts)."""
-    out = {}
-    for d in folders:
-        db_path = os.path.join(d, "results.sqlite")
-        pts = os.path.join(d, "points.json")
-        if not os.path.isfile(db_path):
-            continue
-        name = json.load(open(pts))["name"] if os.path.isfile(pts) else os.path.basename(os.path.normpath(d))
-        db = sqlite3.connect(db_path)
+CFG_SI = re.compile(r"^cfg\.(.+)\[(.+)\]$")
+
+
+class Tables:
+    """One sweep's tables, from its result folder's results.sqlite (a figure not measured is None).
+
+    name    the sweep's name (its points.json), else the folder's
+    folders the result folders read (several when a sweep ran in parts: load_all)
+    points  a dict a point, failed ones too: results.csv's row (status, error, label, every figure
+            of summary.json, wall time, git_revision, sim_hash, cfg.* columns)
+    frames  a dict a frame of every finished point: its stats.csv row, its point's id in "point"
+    config  {point id: {key: value}}, each finished point's resolved config: a key with a unit as
+            a float in its SI base unit (ring.bandwidth 1e9, in B/s), the others as read (nodes 4,
+            host.mode "vfc", sim.trace False)
+    units   {config key: its SI unit}, for the keys with one ("ring.bandwidth": "B/s")
+    figures {figure name: unit}, from the folder's figures.json and the sweep's own columns
+    tables  {table name: [rows]}: every table of results.sqlite, points and frames among them
+    """
+
+    def __init__(self, name, folders, tables, figures):
+        self.name, self.folders, self.tables, self.figures = name, list(folders), tables, figures
+        self.points = tables.get("points", [])
+        self.frames = tables.get("frames", [])
+        self.units, self.config = {}, {}
+        for r in self.points:
+            if r.get("status") != "ok":
+                continue
+            cfg = {}
+            for col, v in r.items():
+                if not col.startswith("cfg."):
+                    continue
+                m = CFG_SI.match(col)
+                if m:
+                    self.units[m.group(1)] = m.group(2)
+                    cfg[m.group(1)] = None if v is None else float(v)
+                elif col[4:] not in cfg:
+                    cfg[col[4:]] = {"true": True, "false": False}.get(v, v) if isinstance(v, str) else v
+            self.config[r["point"]] = cfg
+
+    def frames_of(self, point):
+        """The frames of one point, in order."""
+        return [f for f in self.frames if f.get("point") == point]
+
+    def frames_by_point(self):
+        """{point id: [its frames, in order]}."""
+        out = {}
+        for f in self.frames:
+            out.setdefault(f.get("point"), []).append(f)
+        return out
+
+    def to_pandas(self):
+        """{"points", "frames", "config", and every other table: a pandas DataFrame} (needs pandas);
+        config is a row a point, indexed by its id, a column a key in SI."""
+        import pandas as pd  # optional: the rest of weexp needs only the standard library
+        out = {k: pd.DataFrame(v) for k, v in self.tables.items()}
+        out.setdefault("points", pd.DataFrame(self.points))
+        out.setdefault("frames", pd.DataFrame(self.frames))
+        out["config"] = pd.DataFrame.from_dict(self.config, orient="index")
+        return out
+
+    def __repr__(self):
+        return (f"<weexp.results.Tables {self.name!r}: {len(self.points)} points, {len(self.frames)} frames, "
+                f"tables {sorted(self.tables)}>")
+
+
+def _read_db(folder):
+    db_path = os.path.join(folder, "results.sqlite")
+    if not os.path.isfile(db_path):
+        raise FileNotFoundError(f"{folder}: expected a sweep result folder (with results.sqlite)")
+    db = sqlite3.connect(db_path)
+    try:
         db.row_factory = sqlite3.Row
-        rows = [dict(r) for r in db.execute("SELECT * FROM points")]
-        frames = {}
-        if db.execute("SELECT name FROM sqlite_master WHERE name='frames'").fetchone():
-            for r in db.execute("SELECT * FROM frames ORDER BY point, frame"):
-                frames.setdefault(r["point"], []).append(dict(r))
+        names = [r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type='table' ORDER BY name")]
+        tables = {}
+        for t in names:
+            order = " ORDER BY point, frame" if t == "frames" else ""
+            tables[t] = [dict(r) for r in db.execute(f'SELECT * FROM "{t}"{order}')]
+    finally:
         db.close()
-        prev = out.get(name, ([], {}))
-        out[name] = (prev[0] + rows, {**prev[1], **frames})
+    return tables
+
+
+def sweep_name(folder):
+    """The sweep's name (its points.json), else the folder's name."""
+    try:
+        with open(os.path.join(folder, "points.json")) as f:
+            return json.load(f)["name"]
+    except (OSError, ValueError, KeyError):
+        return os.path.basename(os.path.normpath(folder))
+
+
+def load(folder):
+    """The tables of a sweep's result folder (scripts/sweep's --out, results/NAME): a Tables, whose
+    points, frames and config (each point's, in SI) are lists and dicts of the standard library.
+    FileNotFoundError for a folder without results.sqlite."""
+    return Tables(sweep_name(folder), [folder], _read_db(folder), figure_units([folder]))
+
+
+def load_all(folders):
+    """{sweep name: Tables} of several result folders; folders of one sweep's name are put together
+    (a sweep run in parts). A folder without results.sqlite is left out."""
+    parts = {}
+    for d in folders:
+        if os.path.isfile(os.path.join(d, "results.sqlite")):
+            parts.setdefault(sweep_name(d), []).append(d)
+    out = {}
+    for name, ds in parts.items():
+        merged = {}
+        for d in ds:
+            for t, rows in _read_db(d).items():
+                merged.setdefault(t, []).extend(rows)
+        out[name] = Tables(name, ds, merged, figure_units(ds))
     return out

@@ -220,8 +220,8 @@ TEST_CASE("sweep: results carry SI cfg columns beside the text, and empty cells 
                                               Catch::Contains("\"wall_per_frame_s\""));
   // The Python reader gives None, never -1.
   const auto py = run_process("cd " + std::string(WE_SOURCE_DIR) + "/scripts && /usr/bin/python3 -c 'import sys; "
-                              "from weexp import results; rows, frames = results.load([sys.argv[1]])[\"units\"]; "
-                              "print(rows[0][\"mean_error_pct\"], frames[rows[0][\"point\"]][0][\"psnr_dB\"])' " +
+                              "from weexp import results; t = results.load(sys.argv[1]); "
+                              "print(t.points[0][\"mean_error_pct\"], t.frames_of(t.points[0][\"point\"])[0][\"psnr_dB\"])' " +
                               out.string());
   INFO(py.err);
   CHECK(py.out == "None None\n");

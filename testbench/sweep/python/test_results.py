@@ -1,0 +1,154 @@
+"""weexp.results.load: a sweep's tables back for analysis, and weexp as an installed package.
+
+Runs without a build (`PYTHONPATH=scripts python3 -m unittest discover -s testbench/sweep/python`);
+with WARPENGINE_SIM set (CTest sets it) also on a real two-point sweep.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+
+from weexp import results  # noqa: E402
+
+
+def fixture(folder, name="tiny"):
+    """A result folder as scripts/sweep writes it: two finished points, one failed."""
+    os.makedirs(folder)
+    rows = [
+        {"point": "0a1", "label": "nodes=4", "status": "ok", "error": "", "sustained_fps_modeled": 25.7,
+         "mean_psnr_dB": None, "git_revision": "0123abc", "sim_hash": "0000000000000123",
+         "cfg.nodes": 4, "cfg.ring.bandwidth": "8 Gb/s", "cfg.ring.bandwidth[B/s]": 1e9,
+         "cfg.host.mode": "vfc", "cfg.sim.trace": "false"},
+        {"point": "0b2", "label": "nodes=8", "status": "ok", "error": "", "sustained_fps_modeled": 37.5,
+         "mean_psnr_dB": 31.5, "git_revision": "0123abc", "sim_hash": "0000000000000123",
+         "cfg.nodes": 8, "cfg.ring.bandwidth": "16 Gb/s", "cfg.ring.bandwidth[B/s]": 2e9,
+         "cfg.host.mode": "vfcts", "cfg.sim.trace": "true"},
+        results.failed_row("0c3", "nodes=99", [("nodes", "99")], "nodes: expected 1 to 64"),
+    ]
+    frames = {"0a1": [{"frame": "0", "frame_time_ms": "38.9", "error_pct": ""},
+                      {"frame": "1", "frame_time_ms": "39.1", "error_pct": "1.5"}],
+              "0b2": [{"frame": "0", "frame_time_ms": "26.6", "error_pct": "0.5"}]}
+    results.write_tables(folder, rows, frames)
+    with open(os.path.join(folder, "points.json"), "w") as f:
+        json.dump({"name": name, "points": []}, f)
+    with open(os.path.join(folder, "figures.json"), "w") as f:
+        json.dump({"summary": [{"name": "sustained_fps_modeled", "unit": "fps", "description": "..."}]}, f)
+
+
+class Load(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="weexp-test-")
+        self.out = os.path.join(self.tmp, "out")
+        fixture(self.out)
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp)
+
+    def test_points_frames_and_config_in_si(self):
+        t = results.load(self.out)
+        self.assertEqual(t.name, "tiny")
+        self.assertEqual([r["point"] for r in t.points], ["0a1", "0b2", "0c3"])
+        self.assertEqual([r["status"] for r in t.points], ["ok", "ok", "failed"])
+        self.assertEqual(t.points[0]["sustained_fps_modeled"], 25.7)
+        # Hashes stay text, their leading zeros kept; a figure not measured is None, never -1.
+        self.assertEqual(t.points[0]["sim_hash"], "0000000000000123")
+        self.assertIsNone(t.points[0]["mean_psnr_dB"])
+        self.assertEqual(len(t.frames), 3)
+        self.assertEqual([f["point"] for f in t.frames], ["0a1", "0a1", "0b2"])
+        self.assertIsNone(t.frames[0]["error_pct"])
+        self.assertEqual(t.frames[1]["error_pct"], 1.5)
+        self.assertEqual([f["frame"] for f in t.frames_of("0a1")], [0, 1])
+        self.assertEqual(sorted(t.frames_by_point()), ["0a1", "0b2"])
+        # Config: finished points only, a quantity in its SI base unit, the rest as read.
+        self.assertEqual(sorted(t.config), ["0a1", "0b2"])
+        self.assertEqual(t.config["0a1"], {"nodes": 4, "ring.bandwidth": 1e9, "host.mode": "vfc", "sim.trace": False})
+        self.assertEqual(t.config["0b2"]["ring.bandwidth"], 2e9)
+        self.assertIs(t.config["0b2"]["sim.trace"], True)
+        self.assertEqual(t.units, {"ring.bandwidth": "B/s"})
+        self.assertEqual(t.figures["sustained_fps_modeled"], "fps")
+        self.assertEqual(t.figures["wall_time_s"], "s")
+        self.assertEqual(sorted(t.tables), ["frames", "points"])
+        self.assertIn("3 points, 3 frames", repr(t))
+
+    def test_a_folder_without_results_is_an_error(self):
+        with self.assertRaisesRegex(FileNotFoundError, "expected a sweep result folder"):
+            results.load(self.tmp)
+
+    def test_load_all_puts_a_sweep_run_in_parts_together(self):
+        other = os.path.join(self.tmp, "other")
+        fixture(other)
+        part = os.path.join(self.tmp, "part")
+        fixture(part, name="another")
+        got = results.load_all([self.out, other, part, self.tmp])
+        self.assertEqual(sorted(got), ["another", "tiny"])
+        self.assertEqual(len(got["tiny"].points), 6)
+        self.assertEqual(len(got["tiny"].frames), 6)
+        self.assertEqual(got["tiny"].folders, [self.out, other])
+
+    def test_to_pandas(self):
+        try:
+            import pandas  # noqa: F401
+        except ImportError:
+            self.skipTest("pandas is not installed (Tables.to_pandas is optional)")
+        d = results.load(self.out).to_pandas()
+        self.assertEqual(len(d["points"]), 3)
+        self.assertEqual(d["config"].loc["0b2", "ring.bandwidth"], 2e9)
+
+
+@unittest.skipUnless(os.environ.get("WARPENGINE_SIM"), "WARPENGINE_SIM is not set (CTest sets it to the build's simulator)")
+class LoadARealSweep(unittest.TestCase):
+    def test_two_points(self):
+        with tempfile.TemporaryDirectory(prefix="weexp-test-") as tmp:
+            sweep = os.path.join(tmp, "bw.yaml")
+            with open(sweep, "w") as f:
+                f.write("name: bw\nset:\n  scene.name: box\n  scene.scale: 0.1\n  output.resolution: 160x108\n"
+                        "  sim.frames: 2\n  sim.trace: false\naxes:\n  ring.bandwidth: [8 Gb/s, 16 Gb/s]\n"
+                        "run_args: [--no-truth]\n")
+            out = os.path.join(tmp, "out")
+            r = subprocess.run([os.path.join(ROOT, "scripts", "sweep"), sweep, "-j", "1", "--out", out],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            t = results.load(out)
+            self.assertEqual(t.name, "bw")
+            self.assertEqual(len(t.points), 2)
+            self.assertEqual(len(t.frames), 4)
+            self.assertEqual(sorted(c["ring.bandwidth"] for c in t.config.values()), [1e9, 2e9])
+            self.assertEqual(t.units["ring.bandwidth"], "B/s")
+            self.assertTrue(all(isinstance(c["nodes"], int) for c in t.config.values()))
+            self.assertTrue(all(r["sustained_fps_modeled"] > 0 for r in t.points))
+            self.assertEqual(t.figures.get("sustained_fps_modeled"), "frames/s")
+
+
+@unittest.skipUnless(os.path.isfile("/usr/bin/python3"), "no /usr/bin/python3")
+class Installed(unittest.TestCase):
+    """`pip install -e .` offline, into a venv seeing Debian's packages, as pyproject.toml says."""
+
+    def test_pip_install_editable_offline(self):
+        with tempfile.TemporaryDirectory(prefix="weexp-venv-") as tmp:
+            venv = os.path.join(tmp, "venv")
+            r = subprocess.run(["/usr/bin/python3", "-m", "venv", "--system-site-packages", venv],
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                self.skipTest(f"no venv with pip (Debian's python3-venv): {r.stderr.strip().splitlines()[-1:]}")
+            r = subprocess.run([os.path.join(venv, "bin", "pip"), "install", "-q", "--no-build-isolation", "--no-index",
+                                "-e", ROOT], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            out = os.path.join(tmp, "out")
+            fixture(out)
+            code = ("import sys, weexp.results as w; t = w.load(sys.argv[1]); "
+                    "print(w.__file__, t.name, len(t.points), t.config['0a1']['ring.bandwidth'])")
+            r = subprocess.run([os.path.join(venv, "bin", "python"), "-c", code, out], capture_output=True, text=True,
+                               cwd=tmp, env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"})
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(r.stdout.split()[1:], ["tiny", "3", "1000000000.0"])
+            self.assertEqual(r.stdout.split()[0], os.path.join(ROOT, "scripts", "weexp", "results.py"))
+
+
+if __name__ == "__main__":
+    unittest.main()
