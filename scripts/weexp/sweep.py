@@ -1,6 +1,8 @@
 """scripts/sweep: runs a sweep file's points with warpengine-sim, resumably, and tabulates them.
 
-    sweep.py SIM SWEEP.yaml [-j N] [--out DIR] [--set KEY=VALUE...] [--keep-stale] [--emit slurm] [--merge DIR...]
+    sweep.py SIM SWEEP.yaml [-j N] [--out DIR] [--set KEY=VALUE...] [--keep-stale] [--merge DIR...]
+             [--emit slurm [--time T] [--mem M] [--cpus-per-task N] [--max-running N] [--partition P]
+              [--account A] [--sbatch OPTION...] [--submit-dir DIR]]
 
 OUT (default results/NAME) holds runs/ID (each point's run folder), logs/ID.log, logs/ID.failed,
 points.json (every point: id, label, overrides, command), results.csv and results.sqlite. A point
@@ -10,6 +12,7 @@ unless --keep-stale.
 import argparse
 import json
 import os
+import re
 import shlex
 import shutil
 import signal
@@ -19,6 +22,8 @@ import tempfile
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
+
+import yaml
 
 from weexp import results
 from weexp.sweepfile import Sweep, SweepError
@@ -166,44 +171,168 @@ def write_points(out, sweep, sim):
     os.replace(tmp, os.path.join(out, "points.json"))
 
 
-def emit_slurm(out, sweep, sim, keep_stale):
-    """A Slurm job array: task K runs point K into OUT/runs/ID unless this build (or, keep_stale, any) finished it."""
-    out_abs = os.path.abspath(out)
+SLURM_WORD = re.compile(r"^[A-Za-z0-9_.,:+@%=/-]+$")
+SLURM_TIME = re.compile(r"^(\d+-)?\d+(:\d+){0,2}$")
+SLURM_MEM = re.compile(r"^\d+[KMGT]?$")
+
+
+def slurm_options(a):
+    """The #SBATCH options of --emit slurm's arguments; SweepError for a malformed one."""
+    def check(flag, value, pattern, expected):
+        if value is not None and not pattern.match(value):
+            raise SweepError(f"{flag} {value!r}: expected {expected}")
+        return value
+    opts = []
+    for flag, value, pattern, expected in (
+            ("--time", a.time, SLURM_TIME, "Slurm's time limit: MINUTES, H:MM:SS or D-HH:MM"),
+            ("--mem", a.mem, SLURM_MEM, "memory a task: a whole number with K, M, G or T (Slurm's --mem)"),
+            ("--partition", a.partition, SLURM_WORD, "a partition name"),
+            ("--account", a.account, SLURM_WORD, "an account name")):
+        if check(flag, value, pattern, expected) is not None:
+            opts.append(f"{flag}={value}")
+    if a.cpus_per_task < 1:
+        raise SweepError(f"--cpus-per-task {a.cpus_per_task}: expected a positive number of CPUs a task")
+    opts.append(f"--cpus-per-task={a.cpus_per_task}")
+    for extra in a.sbatch:
+        if not extra.startswith("-") or any(c.isspace() for c in extra):
+            raise SweepError(f"--sbatch {extra!r}: expected one sbatch option without spaces, e.g. --sbatch=--qos=long")
+        opts.append(extra)
+    if a.max_running is not None and a.max_running < 1:
+        raise SweepError(f"--max-running {a.max_running}: expected a positive number of tasks at a time")
+    return opts
+
+
+def scene_jobs(sim, sweep):
+    """The distinct (scene.name, scene.scale, scene.path) of the sweep's points: what fills the scene cache."""
+    r = subprocess.run([sim, "config", "dump"] + (["--config", sweep.base] if sweep.base else []),
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SweepError(f"{sim} config dump: {(r.stderr.strip().splitlines() or ['exit code ' + str(r.returncode)])[-1]}")
+    base = (yaml.safe_load(r.stdout) or {}).get("scene", {})
+    out = []
+    for p in sweep.points:
+        o = dict(p.overrides)
+        s = tuple(str(o.get(f"scene.{k}", base.get(k))) for k in ("name", "scale", "path"))
+        if s not in out:
+            out.append(s)
+    return out
+
+
+def emit_slurm(out, sweep, sim, keep_stale, a):
+    """OUT/sweep.slurm: `sbatch OUT/sweep.slurm` from the submit folder fills the scene cache, then submits
+    the job array (task K runs point K unless this build, or with keep_stale any, finished it) and the
+    merge after it. Paths inside the submit folder are relative to it."""
+    opts = slurm_options(a)
+    submit = os.path.abspath(a.submit_dir or os.getcwd())
+    if not os.path.isdir(submit):
+        raise SweepError(f"--submit-dir {a.submit_dir}: expected an existing folder (the one sbatch runs from)")
+
+    def rel(path):
+        p = os.path.abspath(path)
+        return os.path.relpath(p, submit) if p == submit or p.startswith(submit.rstrip(os.sep) + os.sep) else p
+
+    root = os.environ.get("WE_ROOT") or os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    n = len(sweep.points)
+    array = f"0-{n - 1}" + (f"%{a.max_running}" if a.max_running else "")
     # The build fields of manifest.json and of `build-info` are the same lines, so grep compares them.
     done = "exit 0" if keep_stale else (
         """build() { grep -E '^  "(git_revision|sim_hash)": ' "$@"; }\n"""
-        """  [ "$(build "$run/manifest.json")" = "$("$sim" build-info | build)" ] && exit 0""")
+        """    [ "$(build "$run/manifest.json")" = "$("$sim" build-info | build)" ] && exit 0""")
     stale = ", nor one another build finished (--keep-stale)" if keep_stale else ""
     cases = []
     for i, p in enumerate(sweep.points):
-        cases.append(f"  {i}) id={p.id}; args=({shlex.join(p.args)}) ;;")
+        args = [rel(x) if sweep.base and x == sweep.base else x for x in p.args]
+        threads = "" if any(k == "sim.threads" for k, _ in p.overrides) else ' --set "sim.threads=$threads"'
+        cases.append(f"    {i}) id={p.id}; args=({shlex.join(args)}{threads}) ;;")
+    scenes = "\n".join(f"    \"$sim\" scene generate {shlex.join([name, '--scale', scale, '-p', path])}"
+                       for name, scale, path in scene_jobs(sim, sweep))
+    q = lambda path: shlex.quote(rel(path))
+    sbatch = "\n".join(f"#SBATCH {o}" for o in opts)
     script = f"""#!/bin/bash
-# Slurm job array of sweep '{sweep.name}' ({len(sweep.points)} points), written by scripts/sweep --emit slurm.
-# Submit: sbatch {out_abs}/sweep.slurm   Then tabulate: scripts/sweep {os.path.abspath(sweep.path)} --out {out_abs}
-# (a point this build finished is not run again{stale};
-# several machines' folders: scripts/sweep ... --merge DIR...).
+# Slurm job array of sweep '{sweep.name}' ({n} points), written by scripts/sweep --emit slurm.
+#
+#   cd {submit} && sbatch {q(out)}/sweep.slurm
+#
+# Paths are relative to that folder, the submit folder (or WE_SUBMIT_DIR=FOLDER at submission);
+# outside Slurm, to the current folder.
+# This job fills the scene cache once (every scene the points use), then submits the array, a
+# task a point ({array}: at most {a.max_running or 'all'} at a time), and after it the merge, which
+# tabulates {q(out)}/results.csv and results.sqlite; their job ids go to {q(out)}/logs/slurm-jobs.
+# A task skips a point this build finished{stale}; a task killed (its time limit)
+# leaves no staging folder: submit again to run what did not finish. Each point runs with
+# sim.threads = the task's CPUs (SLURM_CPUS_PER_TASK), unless the sweep sets sim.threads.
+# At submission: WARPENGINE_SIM=PATH runs that simulator, WARPENGINE_CACHE=FOLDER the scene cache
+# (default ~/.cache/warpengine-sim; on a file system every node sees). Stages by hand:
+# `bash sweep.slurm scenes-only`, `SLURM_ARRAY_TASK_ID=K bash sweep.slurm point`, `bash sweep.slurm merge`.
 #SBATCH --job-name=we-{sweep.name}
-#SBATCH --array=0-{len(sweep.points) - 1}
-#SBATCH --cpus-per-task=1
-#SBATCH --output={out_abs}/logs/slurm-%A_%a.log
+{sbatch}
+#SBATCH --output={rel(out)}/logs/slurm-%j.log
 set -euo pipefail
-sim=${{WARPENGINE_SIM:-{sim}}}
-case $SLURM_ARRAY_TASK_ID in
-{chr(10).join(cases)}
-  *) echo "no point $SLURM_ARRAY_TASK_ID" >&2; exit 2 ;;
-esac
-run="{out_abs}/runs/$id"
-if [ -f "$run/manifest.json" ]; then
-  {done}
+cd "${{WE_SUBMIT_DIR:-${{SLURM_SUBMIT_DIR:-.}}}}"
+out={q(out)}
+sim=${{WARPENGINE_SIM:-{q(sim)}}}
+threads=${{SLURM_CPUS_PER_TASK:-1}}
+if [ ! -f "$out/points.json" ]; then
+  echo "sweep.slurm: $PWD/$out/points.json: not found: submit from the folder the paths are relative to" \\
+    "({submit} when written) or set WE_SUBMIT_DIR=FOLDER" >&2
+  exit 2
 fi
-exec "$sim" "${{args[@]}}" -o "$run"
+stage=${{1:-scenes}}
+case $stage in
+  scenes|scenes-only)
+{scenes}
+    [ "$stage" = scenes-only ] && exit 0
+    if ! command -v sbatch >/dev/null; then
+      echo "sweep.slurm: no sbatch on $(hostname): submit the rest from the submit folder:" >&2
+      echo "  sbatch --array={array} $out/sweep.slurm point; then sbatch --dependency=afterany:ARRAY_JOB_ID $out/sweep.slurm merge" >&2
+      exit 1
+    fi
+    points=$(sbatch --parsable --job-name=we-{sweep.name}-points --array={array} \\
+      --output="$out/logs/slurm-%A_%a.log" "$out/sweep.slurm" point)
+    merge=$(sbatch --parsable --job-name=we-{sweep.name}-merge --dependency="afterany:${{points%%;*}}" \\
+      --output="$out/logs/slurm-%j.log" "$out/sweep.slurm" merge)
+    echo "scenes ${{SLURM_JOB_ID:-none}} points ${{points%%;*}} merge ${{merge%%;*}}" > "$out/logs/slurm-jobs"
+    echo "sweep.slurm: scene cache filled; submitted the array (job ${{points%%;*}}) and the merge (job ${{merge%%;*}})"
+    exit 0 ;;
+  point) ;;
+  merge)
+    WARPENGINE_SIM=$sim exec {q(os.path.join(root, "scripts", "sweep"))} {q(sweep.path)} --out "$out" --merge "$out" ;;
+  *) echo "sweep.slurm: stage '$stage': expected scenes, scenes-only, point or merge" >&2; exit 2 ;;
+esac
+case ${{SLURM_ARRAY_TASK_ID:?the point stage is a job array task}} in
+{chr(10).join(cases)}
+    *) echo "sweep.slurm: no point $SLURM_ARRAY_TASK_ID (0 to {n - 1})" >&2; exit 2 ;;
+esac
+run="$out/runs/$id"
+if [ -f "$run/manifest.json" ]; then
+    {done}
+fi
+# In the background, so that a SIGTERM (Slurm's at a time limit or scancel, sent to every process of
+# the job) reaches this shell at once: the simulator, signalled too, removes its staging folder and
+# ends. Forwarded only to a simulator still running 2 s later (this shell alone was signalled): a
+# second SIGTERM could end it before its cleanup. What a SIGKILL left is removed here.
+"$sim" "${{args[@]}}" -o "$run" &
+pid=$!
+signalled=0
+trap 'signalled=1; echo "sweep.slurm: point $id: signalled (a time limit or scancel)" >&2' TERM INT HUP
+rc=0
+wait "$pid" || rc=$?
+if [ "$signalled" = 1 ]; then  # the wait was cut short: the simulator's own status next
+  for _ in 1 2 3 4 5 6 7 8 9 10; do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+  kill -TERM "$pid" 2>/dev/null || true
+  rc=0
+  wait "$pid" || rc=$?
+fi
+rm -rf -- "$run.partial-$pid" "$run.partial-$pid.owner"
+[ "$rc" = 0 ] || echo "sweep.slurm: point $id: exit code $rc, not finished; submit again to rerun it" >&2
+exit "$rc"
 """
     path = os.path.join(out, "sweep.slurm")
     with open(path + ".partial", "w") as f:
         f.write(script)
     os.chmod(path + ".partial", 0o755)
     os.replace(path + ".partial", path)
-    return path
+    return path, submit
 
 
 def merge(out, sweep, dirs):
@@ -236,10 +365,28 @@ def main(argv):
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--keep-stale", action="store_true",
                     help="keep points finished by another build (git revision or binary) instead of rerunning them")
+    slurm = ap.add_argument_group("--emit slurm")
+    slurm.add_argument("--time", help="each job's time limit (sbatch --time: MINUTES, H:MM:SS, D-HH:MM)")
+    slurm.add_argument("--mem", help="each job's memory (sbatch --mem: 4G)")
+    slurm.add_argument("--cpus-per-task", type=int, default=1, help="CPUs a point (sim.threads); default 1")
+    slurm.add_argument("--max-running", type=int, metavar="N", help="at most N points at a time (the array's %%N)")
+    slurm.add_argument("--partition")
+    slurm.add_argument("--account")
+    slurm.add_argument("--sbatch", action="append", default=[], metavar="OPTION",
+                       help="another #SBATCH option (repeatable): --sbatch=--qos=long")
+    slurm.add_argument("--submit-dir", metavar="DIR",
+                       help="the folder sbatch runs from; the script's paths inside it are relative (default: here)")
     a = ap.parse_args(argv)
     if a.jobs < 1:
         ap.error("-j: expected a positive number of parallel runs")
+    given = [f for f, v in (("--time", a.time), ("--mem", a.mem), ("--cpus-per-task", a.cpus_per_task != 1),
+                            ("--max-running", a.max_running), ("--partition", a.partition), ("--account", a.account),
+                            ("--sbatch", a.sbatch), ("--submit-dir", a.submit_dir)) if v]
+    if given and a.emit != "slurm":
+        ap.error(f"{given[0]}: only with --emit slurm")
     try:
+        if a.emit == "slurm":
+            slurm_options(a)  # a bad option before anything is written
         if not os.path.isfile(a.sweep):
             raise SweepError(f"{a.sweep}: sweep file: expected an existing file")
         sweep = Sweep(a.sweep, config_keys(a.sim), a.set)
@@ -251,7 +398,10 @@ def main(argv):
             os.makedirs(os.path.join(out, sub), exist_ok=True)
         write_points(out, sweep, a.sim)
         if a.emit == "slurm":
-            print(f"sweep: {len(sweep.points)} points; job array: {emit_slurm(out, sweep, a.sim, a.keep_stale)}")
+            path, submit = emit_slurm(out, sweep, a.sim, a.keep_stale, a)
+            shown = os.path.relpath(path, submit) if path.startswith(submit.rstrip(os.sep) + os.sep) else path
+            print(f"sweep: {len(sweep.points)} points; job array: {path}\n"
+                  f"submit: cd {shlex.quote(submit)} && sbatch {shlex.quote(shown)}")
             return 0
         if a.merge:
             n = merge(out, sweep, a.merge)

@@ -118,7 +118,7 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   const auto slurm_tasks = [&](const std::string& more) {
     REQUIRE(run_process(sweep + " " + f.string() + " --emit slurm --out " + out.string() + more).exit_code == 0);
     for (int k = 0; k < 3; ++k)
-      CHECK(run_process("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + (out / "sweep.slurm").string()).exit_code == 0);
+      CHECK(run_process("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + (out / "sweep.slurm").string() + " point").exit_code == 0);
   };
   const std::string fresh = slurp(runs[1] / "manifest.json");
   edit(runs[0], "git_revision", "0123456789ab");
@@ -286,16 +286,18 @@ TEST_CASE("sweep: a Slurm job array of the points, and merging two machines' fol
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const std::string job = slurp(a / "sweep.slurm");
-  CHECK_THAT(job, Catch::Contains("#SBATCH --array=0-5") && Catch::Contains("SLURM_ARRAY_TASK_ID"));
+  CHECK_THAT(job, Catch::Contains("--array=0-5 ") && Catch::Contains("SLURM_ARRAY_TASK_ID") &&
+                      Catch::Contains("#SBATCH --cpus-per-task=1\n") && Catch::Contains("out=" + a.string() + "\n"));
   CHECK(complete_runs(a / "runs") == 0);
   // Two "machines" run the array's tasks 0-2 and 3-5; a merge puts them together.
   for (int k = 0; k < 6; ++k) {
     const auto dir = k < 3 ? a : b;
     fs::create_directories(dir / "runs");
     fs::create_directories(dir / "logs");
-    r = run_process("sed 's|" + a.string() + "/runs|" + dir.string() + "/runs|g' " + (a / "sweep.slurm").string() + " > " +
+    if (!fs::exists(dir / "points.json")) fs::copy_file(a / "points.json", dir / "points.json");
+    r = run_process("sed 's|^out=.*|out=" + dir.string() + "|' " + (a / "sweep.slurm").string() + " > " +
                     (dir / "task.sh").string() + " && SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " WARPENGINE_SIM=" + WE_SIM_EXE +
-                    " bash " + (dir / "task.sh").string());
+                    " bash " + (dir / "task.sh").string() + " point");
     CHECK(r.exit_code == 0);
   }
   CHECK(complete_runs(a / "runs") == 3);
