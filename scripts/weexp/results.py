@@ -77,9 +77,17 @@ def read_manifest(run_dir):
         return {}
 
 
-def read_frames(run_dir):
-    with open(os.path.join(run_dir, "stats.csv"), newline="") as f:
+def read_frames(run_dir, name="stats.csv"):
+    """A run's CSV table as dicts: stats.csv (a row a frame), nodes.csv or links.csv; [] for one the run lacks."""
+    path = os.path.join(run_dir, name)
+    if not os.path.isfile(path):  # nodes.csv and links.csv came after stats.csv
+        return []
+    with open(path, newline="") as f:
         return list(csv.DictReader(f))
+
+
+# The per-point tables of results.sqlite beyond points: table name -> the run's CSV it comes from.
+ROW_TABLES = {"frames": "stats.csv", "nodes": "nodes.csv", "links": "links.csv"}
 
 
 def read_summary(run_dir):
@@ -180,9 +188,11 @@ def figure_units(folders):
     return units
 
 
-def write_tables(out_dir, rows, frames):
-    """results.csv (a row a point) and results.sqlite (tables points and frames), atomically."""
+def write_tables(out_dir, rows, frames, per_point=None):
+    """results.csv (a row a point) and results.sqlite (tables points, frames and every table of
+    `per_point`, {table: {point id: [rows]}}, such as nodes and links), atomically."""
     cols = _columns(rows)
+    tables = {"frames": frames, **(per_point or {})}
 
     def csv_out(tmp):
         with open(tmp, "w", newline="") as f:
@@ -196,18 +206,17 @@ def write_tables(out_dir, rows, frames):
         db.execute(f"CREATE TABLE points ({', '.join(q(c) for c in cols)})")
         db.executemany(f"INSERT INTO points VALUES ({', '.join('?' for _ in cols)})",
                        [[r.get(c) if c in TEXT_COLUMNS else _sql(r.get(c)) for c in cols] for r in rows])
-        fcols = []
-        for fr in frames.values():
-            for r in fr:
-                for k in r:
-                    if k not in fcols:
-                        fcols.append(k)
-                break
-        if fcols:
-            db.execute(f"CREATE TABLE frames (point, {', '.join(q(c) for c in fcols)})")
-            for pid, fr in sorted(frames.items()):
-                db.executemany(f"INSERT INTO frames VALUES (?, {', '.join('?' for _ in fcols)})",
-                               [[pid] + [_sql(r.get(c)) for c in fcols] for r in fr])
+        for name, by_point in tables.items():
+            tcols = []
+            for table_rows in by_point.values():
+                for r in table_rows[:1]:
+                    tcols += [k for k in r if k not in tcols]
+            if not tcols:
+                continue
+            db.execute(f"CREATE TABLE {name} (point, {', '.join(q(c) for c in tcols)})")
+            for pid, table_rows in sorted(by_point.items()):
+                db.executemany(f"INSERT INTO {name} VALUES (?, {', '.join('?' for _ in tcols)})",
+                               [[pid] + [_sql(r.get(c)) for c in tcols] for r in table_rows])
         db.commit()
         db.close()
 
@@ -250,6 +259,8 @@ class Tables:
             host.mode "vfc", sim.trace False)
     units   {config key: its SI unit}, for the keys with one ("ring.bandwidth": "B/s")
     figures {figure name: unit}, from the folder's figures.json and the sweep's own columns
+    nodes   a dict a node a frame of every finished point: its nodes.csv row (work, waits by cause), "point"
+    links   a dict a link a frame: its links.csv row (AGP, ring links, tile-cache ports: busy, bytes, queue)
     tables  {table name: [rows]}: every table of results.sqlite, points and frames among them
     """
 
@@ -257,6 +268,8 @@ class Tables:
         self.name, self.folders, self.tables, self.figures = name, list(folders), tables, figures
         self.points = tables.get("points", [])
         self.frames = tables.get("frames", [])
+        self.nodes = tables.get("nodes", [])
+        self.links = tables.get("links", [])
         self.units, self.config = {}, {}
         for r in self.points:
             if r.get("status") != "ok":

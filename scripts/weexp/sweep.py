@@ -129,7 +129,7 @@ class Runner:
 
 
 def tabulate(out, points, sim):
-    rows, frames = [], {}
+    rows, frames, per_point = [], {}, {"nodes": {}, "links": {}}
     done = [p for p in points if results.finished(os.path.join(out, "runs", p.id))]
     columns = results.config_columns(sim, [os.path.join(out, "runs", p.id) for p in done])
     for p in points:
@@ -138,12 +138,14 @@ def tabulate(out, points, sim):
             row, fr = results.point_row(p.id, p.label, run_dir, columns[run_dir])
             rows.append(row)
             frames[p.id] = fr
+            for table in per_point:
+                per_point[table][p.id] = results.read_frames(run_dir, results.ROW_TABLES[table])
             continue
         failed = os.path.join(out, "logs", p.id + ".failed")
         if os.path.exists(failed):
             with open(failed) as f:
                 rows.append(results.failed_row(p.id, p.label, p.overrides, json.load(f)["error"]))
-    results.write_tables(out, rows, frames)
+    results.write_tables(out, rows, frames, per_point)
     results.write_figures(out, sim)
     return rows
 

@@ -118,6 +118,14 @@ class LoadARealSweep(unittest.TestCase):
             self.assertEqual(t.name, "bw")
             self.assertEqual(len(t.points), 2)
             self.assertEqual(len(t.frames), 4)
+            # A row a node (default 4) and a link (AGP, 6 ring links, 4 ports) a frame, numbers as numbers.
+            self.assertEqual(len(t.nodes), 2 * 2 * 4)
+            self.assertEqual(len(t.links), 2 * 2 * 11)
+            self.assertTrue(all(isinstance(r["busy_ms"], float) for r in t.links))
+            self.assertEqual({r["link"] for r in t.links if r["link"].startswith("ring.")}, {
+                "ring.host_to_node_0", "ring.node_0_to_node_1", "ring.node_1_to_node_2", "ring.node_2_to_node_3",
+                "ring.node_3_to_frame_buffer", "ring.frame_buffer_to_host"})
+            self.assertTrue(all(r["queue_high_water"] is None for r in t.links))  # lt queues nothing
             self.assertEqual(sorted(c["ring.bandwidth"] for c in t.config.values()), [1e9, 2e9])
             self.assertEqual(t.units["ring.bandwidth"], "B/s")
             self.assertTrue(all(isinstance(c["nodes"], int) for c in t.config.values()))
