@@ -12,6 +12,7 @@ output:
 tile:
   size: 16                      # 16x16 samples
   sample_bytes: 8 B             # colour and depth: 2 KB a tile (3.2)
+  apron: 0                      # 1: a 17x17 tile with the samples it shares with its neighbours
 
 region:
   width: 128                    # 128x128 pixels = 256x256 warpbuffer locations (3.1)

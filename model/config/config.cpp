@@ -219,7 +219,7 @@ void Config::validate() const {
     if (integer(key) % tile != 0)
       throw fail(key, fmt::format("{} is not a multiple of tile.size ({}); expected a multiple of {}",
                                   integer(key), tile, tile));
-  const double tile_bytes = static_cast<double>(tile * tile) * real("tile.sample_bytes");
+  const double tile_bytes = config::tile_bytes(*this);
   if (real("tile_cache.capacity") < tile_bytes)
     throw fail("tile_cache.capacity", fmt::format("{} holds less than one tile ({} B); expected at least {} B",
                                                   format_quantity(real("tile_cache.capacity"), Dimension::size, "B"),

@@ -11,7 +11,7 @@
 namespace we::config {
 
 double tile_bytes(const Config& cfg) {
-  const auto side = static_cast<double>(cfg.integer("tile.size"));
+  const auto side = static_cast<double>(cfg.integer("tile.size") + cfg.integer("tile.apron"));
   return side * side * cfg.real("tile.sample_bytes");
 }
 

@@ -10,7 +10,8 @@
 
 namespace we::config {
 
-// Bytes of one tile: tile.size^2 samples of tile.sample_bytes (2 KB at the paper's 16 x 16 x 8 B).
+// Bytes of one tile as it is moved and stored: (tile.size + tile.apron)^2 samples of
+// tile.sample_bytes (2 KB at the paper's 16 x 16 x 8 B; 2312 B with a one-sample apron).
 double tile_bytes(const Config& cfg);
 
 // Whole tiles one node's tile cache holds: tile_cache.chips x tile_cache.capacity / tile bytes.

@@ -96,6 +96,18 @@ const std::vector<ParamSpec> kTable = {
      {},
      "bytes a reference-image sample takes (colour and depth)",
      "3.2"},
+    {"tile.apron",
+     T::integer,
+     "0",
+     D::none,
+     "",
+     0,
+     4,
+     {},
+     "samples a tile carries beyond its side, shared with its neighbours, so the warp array can interpolate "
+     "across the seam: 1 makes a 16 x 16 tile 17 x 17 samples on every link and in the tile cache (0: the paper's "
+     "2 KB tile)",
+     "3.2"},
     {"region.width",
      T::integer,
      "128",

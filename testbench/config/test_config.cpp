@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "model/config/config.hpp"
+#include "model/config/derived.hpp"
 
 using namespace we::config;
 
@@ -177,4 +178,13 @@ TEST_CASE("config: every key is documented and docs/configuration.md's table is 
   }
   const std::string docs = read_file("docs/configuration.md");
   CHECK_THAT(docs, Catch::Contains(markdown_table()));
+}
+
+TEST_CASE("config: a tile's bytes are the paper's 2 KB, or 17 x 17 samples with a one-sample apron", "[config]") {
+  Config c;
+  CHECK(we::config::tile_bytes(c) == 16 * 16 * 8);
+  CHECK(we::config::tile_cache_tiles(c) == 16384);  // 16 Ktiles a 256 Mbit chip (paper 3.2)
+  c.set("tile.apron=1");
+  CHECK(we::config::tile_bytes(c) == 17 * 17 * 8);
+  CHECK(we::config::tile_cache_tiles(c) == 256 * 1024 * 1024 / 8 / (17 * 17 * 8));
 }

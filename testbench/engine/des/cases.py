@@ -111,6 +111,7 @@ def make_case(rng, index):
         "tile_cache.warp_reads": rng.choice(("true", "false")),
         "tile.size": size,
         "tile.sample_bytes": "8 B",
+        "tile.apron": rng.choice((0, 0, 1)),
         # The config takes regions a whole number of tiles wide and high.
         "region.width": size * rng.randint(max(1, 16 // size), 128 // size),
         "region.height": size * rng.randint(max(1, 16 // size), 128 // size),

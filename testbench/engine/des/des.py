@@ -127,8 +127,9 @@ class Params:
 
         size = _int(c["tile.size"])
         self.T = size * size  # tile samples
-        # TB = tile.size^2 x tile.sample_bytes, a double
-        self.TB = float(self.T) * _real(c["tile.sample_bytes"], "B")
+        # TB = (tile.size + tile.apron)^2 x tile.sample_bytes, a double (no apron in older cases)
+        side = size + _int(c.get("tile.apron", "0"))
+        self.TB = float(side * side) * _real(c["tile.sample_bytes"], "B")
 
         self.region_w = _int(c["region.width"])
         self.region_h = _int(c["region.height"])
