@@ -209,7 +209,13 @@ class SlurmArray(unittest.TestCase):
         self.addCleanup(self.cluster.stop)
         t0 = time.monotonic()
         print(file=sys.stderr)
-        self.cluster.start()
+        try:
+            self.cluster.start()
+        except (RuntimeError, OSError, subprocess.CalledProcessError) as e:
+            # A machine whose container cannot run Slurm's daemons (no root, no cgroups) says so and
+            # skips: the sweep's own Slurm tests without a cluster still run (weexp_emit).
+            say(f"weexp_slurm: SKIPPED, the one-machine cluster did not start here: {str(e).splitlines()[0]}")
+            self.skipTest("the one-machine Slurm cluster did not start")
         say(f"cluster: munged, slurmctld and slurmd ({self.cluster.version()}) on localhost, "
             f"{os.cpu_count()} CPUs, up in {time.monotonic() - t0:.1f} s")
 
