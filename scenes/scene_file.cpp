@@ -325,7 +325,9 @@ class Reader : public YamlReader {
   }
 
   SceneDesc scene(const YAML::Node& root) const {
-    if (const auto q = root["sequence"]) return sequence(root, q);
+    // A subscript of a node that is not a map throws yaml-cpp's own error: expect_map says what it is.
+    if (root.IsMap())
+      if (const auto q = root["sequence"]) return sequence(root, q);
     expect_map(root, "", {"name", "generator", "output", "images", "cells", "paths", "sequence"});
     SceneDesc s;
     s.origin = origin_;
