@@ -372,8 +372,8 @@ const std::vector<ParamSpec> kTable = {
      "write trace.vcd (node states, link busy, frame) at lt and at",
      ""},
     {"sim.trace_level", T::choice, "regions", D::none, "", 0, 0, "regions|tiles",
-     "trace.vcd's detail: each node's state and region a region at a time, or also every tile's states and every "
-     "link transfer's busy (large on long paths)",
+     "trace.vcd's detail: each node's state and region a region at a time and every link's and port's busy (and "
+     "at at what waits for it), or also every tile's states (large on long paths)",
      ""},
     {"sim.frames",
      T::integer,

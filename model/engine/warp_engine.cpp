@@ -58,7 +58,6 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, cont
 void WarpEngine::trace(TraceLayout& layout, bool tiles) {
   host_->trace(layout);
   for (auto& n : nodes_) n->trace(layout, tiles);
-  if (!tiles) return;  // links change a transfer at a time: a tile's detail
   // One VCD scope a part, as the module hierarchy: warpengine.agp, warpengine.ring.host_to_node_0, ...
   const auto names = link_names(nodes());
   for (std::size_t k = 0; k < counted_.size(); ++k) {

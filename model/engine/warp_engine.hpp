@@ -40,9 +40,10 @@ class WarpEngine : public sc_core::sc_module {
   const sc_core::sc_event& done() const { return host_->done(); }
   bool finished() const { return host_->finished(); }
 
-  // Traces every node's state and region and the frame number into `layout`'s file, and with
-  // `tiles` each node's per-tile states and tile index and every link's busy (ring links named by
-  // the stops they join: host, node_K, frame_buffer); call before the simulation starts.
+  // Traces the frame number, every node's state and region, and every resource's busy (and at `at`
+  // what waits for it: AGP, ring links named by the stops they join, tile-cache ports) into
+  // `layout`'s file, and with `tiles` each node's per-tile states and tile index; call before the
+  // simulation starts.
   void trace(TraceLayout& layout, bool tiles);
 
  private:

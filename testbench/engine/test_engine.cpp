@@ -282,7 +282,7 @@ TEST_CASE("engine: the VCD trace at tiles level has every node's state and tile,
     CHECK_THAT(states, Catch::Contains(s));
 }
 
-TEST_CASE("engine: the regions-level trace keeps states and regions, drops tiles and links, and is smaller",
+TEST_CASE("engine: the regions-level trace keeps states, regions and links, drops tiles, and is smaller",
           "[engine][trace]") {
   we::test::TempDir dir;
   const std::vector<FrameJob> frames = {frame({2, 2, 2}, 20, TileSource::host, 0),
@@ -315,8 +315,9 @@ TEST_CASE("engine: the regions-level trace keeps states and regions, drops tiles
   CHECK_THAT(regions, Catch::Contains("region [31:0]"));
   CHECK_THAT(regions, Catch::Contains("frame [31:0]"));
   CHECK_THAT(regions, !Catch::Contains("tile [31:0]"));
-  CHECK_THAT(regions, !Catch::Contains("busy"));
-  CHECK(regions.size() * 5 < tiles.size());
+  CHECK_THAT(regions, Catch::Contains("$scope module node_2_to_frame_buffer $end") && Catch::Contains("busy"));
+  INFO("regions " << regions.size() << " B, tiles " << tiles.size() << " B");
+  CHECK(regions.size() * 3 < tiles.size() * 2);  // measured: 11.1 against 22.8 KB
 }
 
 namespace {
@@ -324,7 +325,7 @@ namespace {
 // Head-of-line blocking on the ring: node 1 (stop 2) renders 2M costly host tiles while it
 // forwards M tiles each to nodes 2 and 4 and the host sends M tiles through it to node 3, so its
 // outgoing link carries 1.5 times what the links into it do while that lasts. A deep stop 2 keeps
-// the through traffic in its buffer and node 1's own tiles flow; a stop of depth 1 holds the link
+// the through traffic in its buffer and node 1's own tiles flow; a stop of depth 2 holds the link
 // into it, and node 1's tiles queue behind the blocked ones.
 std::vector<FrameJob> head_of_line_frame(int m) {
   FrameJob f;
