@@ -128,7 +128,7 @@ void FrameRenderer::render(std::size_t piece, ibrw::TileRasterizer& raster, ibrw
   const int x1 = std::min(grid_.width, x0 + grid_.region_width), y1 = std::min(grid_.height, y0 + grid_.region_height);
   at.layout.prepare(wb, at.rx, at.ry);
   for (std::size_t k = 0; k < pc.primitives.size(); ++k) {
-    const Primitive& p = frame_->primitives[pc.primitives[k]];
+    const SelectedPrimitive& p = frame_->primitives[pc.primitives[k]];
     const ibrw::DepthImage& ref = *frame_->images.at(p.image);
     const ibrw::TileWarpCounts c = raster.warp(ref, p.tile, frame_->transforms.at(p.image), p.mask);
     if (counts) (*counts)[k] = {c.subsamples, raster.lands_in(ref, p.tile, p.mask, x0, y0, x1, y1)};

@@ -313,7 +313,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     const ImageTiles& it = *held[m];
     const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
     for (std::uint32_t k : reaching[m])
-      for (const TileRecords::Primitive* e = it.records.begin(k); e != it.records.end(k); ++e) {
+      for (const TileRecords::SegmentRecord* e = it.records.begin(k); e != it.records.end(k); ++e) {
         const ibrw::WarpbufferBox b = ibrw::frustum_box(e->frustum, w, kp_, W, H);
         if (b.empty()) continue;
         const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size, static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
@@ -338,7 +338,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
                            hf.primitives.back().tile.i0 == c.tile.i0 && hf.primitives.back().tile.j0 == c.tile.j0;
     distinct_tiles += !same_tile;
     tile_of.push_back(distinct_tiles - 1);
-    hf.primitives.push_back(Primitive{image, c.tile, origin[k].second, c.mask, c.samples, 0});
+    hf.primitives.push_back(SelectedPrimitive{image, c.tile, origin[k].second, c.mask, c.samples, 0});
     boxes.push_back({double(c.box.x0), double(c.box.y0), double(c.box.x1), double(c.box.y1)});
   }
   // 4. Binning.
@@ -373,9 +373,9 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     };
     ibrw::run_threads(static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), selected.size() / (2 * kChunk) + 1)), work);
   } else {
-    for (Primitive& p : hf.primitives) p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
+    for (SelectedPrimitive& p : hf.primitives) p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
   }
-  for (const Primitive& p : hf.primitives) {
+  for (const SelectedPrimitive& p : hf.primitives) {
     fig.samples += p.samples;
     fig.subsamples += p.subsamples;
   }
@@ -447,7 +447,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     contract::RegionJob rj{u.region, {}, u.quadrant};
     for (std::uint32_t pi : u.quadrant < 0 ? bins.tiles[static_cast<std::size_t>(u.region.value)]
                                            : quadrant_bins.tiles[static_cast<std::size_t>(fine)]) {
-      const Primitive& p = hf.primitives[pi];
+      const SelectedPrimitive& p = hf.primitives[pi];
       const contract::TileId id{p.image, std::uint16_t(p.tile.i0 / kp_.tile_size), std::uint16_t(p.tile.j0 / kp_.tile_size), 0};
       // Segments travel and are cached as their whole tile: the engine waits for the tile.
       rj.tiles.push_back(contract::TileJob{id, pi, static_cast<std::uint32_t>(p.samples), static_cast<std::uint32_t>(p.subsamples)});

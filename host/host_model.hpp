@@ -42,7 +42,7 @@ std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::S
 std::size_t output_frames(const config::Config& cfg, const scenes::Scene& scene);
 
 // A selected tile or tile segment: what a bin entry points to.
-struct Primitive {
+struct SelectedPrimitive {
   std::uint32_t image = 0;              // scene image index
   ibrw::TileCoord tile;
   std::uint8_t segment = 0;
@@ -69,7 +69,7 @@ struct HostFrame {
   contract::FrameJob job;
   HostFigures figures;
   ibrw::Camera camera;
-  std::vector<Primitive> primitives;                                 // the frame's selection
+  std::vector<SelectedPrimitive> primitives;                                // the frame's selection
   std::map<std::uint32_t, std::shared_ptr<const ibrw::DepthImage>> images;  // held for the frame
   std::map<std::uint32_t, ibrw::WarpTransform> transforms;  // each image's warp to the desired view
 };

@@ -224,7 +224,7 @@ void TileRecords::save(const std::filesystem::path& file, const TileRecordsKey& 
     if (!known(k)) continue;
     put(out, static_cast<std::uint32_t>(k));
     put(out, count_[k]);
-    for (const Primitive* p = begin(k); p != end(k); ++p) {
+    for (const SegmentRecord* p = begin(k); p != end(k); ++p) {
       put(out, static_cast<std::int32_t>(p->samples));
       for (double v : {p->frustum.u0, p->frustum.v0, p->frustum.u1, p->frustum.v1, p->frustum.d_min, p->frustum.d_max})
         put(out, v);

@@ -28,7 +28,7 @@ struct TileRecordsKey {
 
 class TileRecords {
  public:
-  struct Primitive {
+  struct SegmentRecord {
     std::uint8_t segment = 0;
     int samples = 0;
     ibrw::TileFrustum frustum;
@@ -41,8 +41,8 @@ class TileRecords {
   bool known(std::size_t tile) const { return first_[tile] >= 0; }
   std::size_t count(std::size_t tile) const { return count_[tile]; }
   // Tile `tile`'s primitives (needs known(tile)). Masks stay where they are while the records live.
-  const Primitive* begin(std::size_t tile) const { return prims_.data() + first_[tile]; }
-  const Primitive* end(std::size_t tile) const { return begin(tile) + count_[tile]; }
+  const SegmentRecord* begin(std::size_t tile) const { return prims_.data() + first_[tile]; }
+  const SegmentRecord* end(std::size_t tile) const { return begin(tile) + count_[tile]; }
 
   // A whole tile, or its segments (masks copied), made from the pixels.
   void set_whole(std::size_t tile, int samples, const ibrw::TileFrustum& frustum);
@@ -65,7 +65,7 @@ class TileRecords {
   int tiles_x_ = 0, tiles_y_ = 0, tile_size_ = 16;
   std::vector<std::int32_t> first_;  // per tile: its first primitive in prims_, -1 not known
   std::vector<std::uint8_t> count_;  // per tile: its primitives
-  std::vector<Primitive> prims_;
+  std::vector<SegmentRecord> prims_;
   // Masks in fixed chunks, never moved: frames hold pointers to them.
   std::vector<std::unique_ptr<std::uint8_t[]>> mask_chunks_;
   std::size_t chunk_used_ = 0;

@@ -16,9 +16,10 @@ namespace we::ibrw {
 
 namespace {
 
-struct Primitive {
+// A prepared primitive that reaches the desired view, with its reference image and its box there.
+struct RenderPrimitive {
   int ref = 0;
-  const ReferenceTiles::Primitive* prepared = nullptr;
+  const ReferenceTiles::PreparedPrimitive* prepared = nullptr;
   WarpbufferBox box;
 };
 
@@ -101,16 +102,16 @@ RenderResult render_golden(const std::vector<const ReferenceTiles*>& refs, const
   // Every prepared primitive's box for this camera. Reference images are independent: each thread
   // takes every nthreads-th one, and their primitives are joined in image order, so the selection
   // does not depend on the thread count.
-  std::vector<std::vector<Primitive>> per_ref(refs.size());
+  std::vector<std::vector<RenderPrimitive>> per_ref(refs.size());
   split_items(params.threads, int(refs.size()), [&](int r) {
-    for (const ReferenceTiles::Primitive& p : refs[std::size_t(r)]->primitives()) {
+    for (const ReferenceTiles::PreparedPrimitive& p : refs[std::size_t(r)]->primitives()) {
       const WarpbufferBox box =
           frustum_box(p.frustum, transforms[std::size_t(r)], kp, layout.width_locations(), layout.height_locations());
       if (!box.empty()) per_ref[std::size_t(r)].push_back({r, &p, box});
     }
   });
-  std::vector<Primitive> prims;
-  for (const std::vector<Primitive>& rp : per_ref) prims.insert(prims.end(), rp.begin(), rp.end());
+  std::vector<RenderPrimitive> prims;
+  for (const std::vector<RenderPrimitive>& rp : per_ref) prims.insert(prims.end(), rp.begin(), rp.end());
 
   // Binning, in primitive order.
   const int cols = layout.columns(), rows = layout.rows();
@@ -150,7 +151,7 @@ RenderResult render_golden(const std::vector<const ReferenceTiles*>& refs, const
       const int rx = region % cols, ry = region / cols;
       layout.prepare(wb, rx, ry);
       for (std::uint32_t p : bins[std::size_t(region)]) {
-        const Primitive& prim = prims[p];
+        const RenderPrimitive& prim = prims[p];
         const ReferenceTiles& ref = *refs[std::size_t(prim.ref)];
         me.counts[p] = raster.warp(ref.image(), prim.prepared->tile, transforms[std::size_t(prim.ref)],
                                    ref.mask(*prim.prepared));

@@ -46,14 +46,15 @@ class ReferenceTiles {
  public:
   ReferenceTiles(const DepthImage& image, const RenderParams& params);
 
-  struct Primitive {
+  // A tile, or one of its segments, with its frustum: what a frame selects from.
+  struct PreparedPrimitive {
     TileCoord tile;
     int mask = -1;  // offset of its size x size sample mask in masks(), -1 for every sample of the tile
     TileFrustum frustum;
   };
   const DepthImage& image() const { return *image_; }
-  const std::vector<Primitive>& primitives() const { return prims_; }
-  const std::uint8_t* mask(const Primitive& p) const { return p.mask < 0 ? nullptr : masks_.data() + p.mask; }
+  const std::vector<PreparedPrimitive>& primitives() const { return prims_; }
+  const std::uint8_t* mask(const PreparedPrimitive& p) const { return p.mask < 0 ? nullptr : masks_.data() + p.mask; }
   // Whether these were made with the same tiling, disocclusion rule and segmentation as `params`
   // ask for (render_golden refuses others).
   bool prepared_for(const RenderParams& params) const;
@@ -63,7 +64,7 @@ class ReferenceTiles {
   int tile_size_, max_segments_;
   double max_disparity_step_;
   bool segments_;
-  std::vector<Primitive> prims_;
+  std::vector<PreparedPrimitive> prims_;
   std::vector<std::uint8_t> masks_;  // masks of segments that leave out some of their tile's samples
 };
 

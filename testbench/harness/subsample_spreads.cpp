@@ -30,7 +30,7 @@ void HostFrameSpread::spread(const contract::RegionJob& region, const Warpbuffer
   BankCounter counter = bank_counter(banks, at);
   out.resize(region.tiles.size());
   for (std::size_t k = 0; k < region.tiles.size(); ++k) {
-    const host::Primitive& p = frame_->primitives[region.tiles[k].primitive];
+    const host::SelectedPrimitive& p = frame_->primitives[region.tiles[k].primitive];
     raster_.warp(*frame_->images.at(p.image), p.tile, frame_->transforms.at(p.image), p.mask);
     count_banks(raster_, counter, out[k]);
   }

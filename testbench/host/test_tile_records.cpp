@@ -99,7 +99,7 @@ TEST_CASE("host: tile records read back are the kernels' segments and frusta, bi
         REQUIRE(back.count(k) == segs.size());
         multi += segs.size() > 1;
         for (std::size_t s = 0; s < segs.size(); ++s) {
-          const host::TileRecords::Primitive& p = back.begin(k)[s];
+          const host::TileRecords::SegmentRecord& p = back.begin(k)[s];
           CHECK(p.segment == s);
           CHECK(p.samples == segs[s].samples);
           CHECK(same_frustum(p.frustum, segs[s].frustum));
@@ -187,7 +187,7 @@ TEST_CASE("host: planning from saved tile records gives the frames of planning f
       for (std::size_t k = 0; k < cameras.size(); k += cameras.size() / 6) {
         out.frames.push_back(h.plan(cameras[k], static_cast<int>(k), k % 2 == 1));
         auto& m = out.masks.emplace_back();
-        for (const host::Primitive& p : out.frames.back().primitives)
+        for (const host::SelectedPrimitive& p : out.frames.back().primitives)
           m.push_back(p.mask ? std::string(reinterpret_cast<const char*>(p.mask), 16 * 16) : std::string());
       }
       return out;  // h saves its records here
@@ -210,7 +210,7 @@ TEST_CASE("host: planning from saved tile records gives the frames of planning f
         INFO(mode << ", frame " << a.job.frame);
         REQUIRE(a.primitives.size() == b.primitives.size());
         for (std::size_t p = 0; p < a.primitives.size(); ++p) {
-          const host::Primitive &x = a.primitives[p], &y = b.primitives[p];
+          const host::SelectedPrimitive &x = a.primitives[p], &y = b.primitives[p];
           CHECK((x.image == y.image && x.tile.i0 == y.tile.i0 && x.tile.j0 == y.tile.j0 && x.segment == y.segment &&
                  x.samples == y.samples && x.subsamples == y.subsamples));
           CHECK(from_pixels.masks[i][p] == other->masks[i][p]);
