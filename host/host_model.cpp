@@ -228,19 +228,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     for (std::uint32_t i : images)
       if (tiles_.find(i) == tiles_.end()) fresh.push_back(i);
     std::vector<ImageTiles> opened(fresh.size());
-    std::vector<std::exception_ptr> failed(fresh.size());
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> stop{false};
-    ibrw::run_threads(fresh.size() > 1 ? threads_ : 1, [&](int) {
-      for (std::size_t m; !stop && (m = next.fetch_add(1)) < fresh.size();) try {
-          opened[m] = open_image(fresh[m]);
-        } catch (...) {
-          failed[m] = std::current_exception();
-          stop = true;
-        }
-    });
-    for (const auto& e : failed)
-      if (e) std::rethrow_exception(e);
+    ibrw::for_each_item(threads_, fresh.size(), [&](std::size_t m) { opened[m] = open_image(fresh[m]); });
     for (std::size_t m = 0; m < fresh.size(); ++m) tiles_.emplace(fresh[m], std::move(opened[m]));
   }
 
@@ -286,19 +274,9 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
   for (const auto& u : unprepared) to_prepare += u.size();
   // Images are taken in order and none after a failure, so the first image that fails (a corrupt
   // file) is the one reported, as when reading on one thread.
-  std::atomic<std::size_t> next_image{0};
-  std::atomic<bool> stop{false};
-  std::vector<std::exception_ptr> failed(images.size());
-  ibrw::run_threads(to_prepare >= 64 ? threads_ : 1, [&](int) {
-    for (std::size_t m; !stop && (m = next_image.fetch_add(1)) < images.size();) try {
-        for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
-      } catch (...) {
-        failed[m] = std::current_exception();
-        stop = true;
-      }
+  ibrw::for_each_item(to_prepare >= 64 ? threads_ : 1, images.size(), [&](std::size_t m) {
+    for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
   });
-  for (const auto& e : failed)
-    if (e) std::rethrow_exception(e);
   // (c) The candidates, image by image, tile by tile, in row order.
   std::vector<Candidate>& candidates = candidates_;
   std::vector<std::pair<std::uint32_t, std::uint8_t>>& origin = origin_;  // image and segment of a candidate

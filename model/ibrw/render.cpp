@@ -23,15 +23,6 @@ struct RenderPrimitive {
   WarpbufferBox box;
 };
 
-// Runs item(k) for k in [0, n), every threads-th one on each thread.
-template <class Item>
-void split_items(int threads, int n, const Item& item) {
-  const int used = std::max(1, std::min(threads, n));
-  run_threads(used, [&](int t) {
-    for (int k = t; k < n; k += used) item(k);
-  });
-}
-
 }  // namespace
 
 ReferenceTiles::ReferenceTiles(const DepthImage& image, const RenderParams& params)
@@ -70,8 +61,8 @@ bool ReferenceTiles::prepared_for(const RenderParams& params) const {
 
 std::vector<ReferenceTiles> prepare_references(const std::vector<const DepthImage*>& refs, const RenderParams& params) {
   std::vector<std::unique_ptr<ReferenceTiles>> made(refs.size());
-  split_items(params.threads, int(refs.size()),
-              [&](int r) { made[std::size_t(r)] = std::make_unique<ReferenceTiles>(*refs[std::size_t(r)], params); });
+  for_each_item(params.threads, refs.size(),
+                [&](std::size_t r) { made[r] = std::make_unique<ReferenceTiles>(*refs[r], params); });
   std::vector<ReferenceTiles> out;
   out.reserve(refs.size());
   for (auto& m : made) out.push_back(std::move(*m));
@@ -99,15 +90,15 @@ RenderResult render_golden(const std::vector<const ReferenceTiles*>& refs, const
   for (const ReferenceTiles* r : refs)
     transforms.push_back(WarpTransform::between(r->image().camera, desired, kp.supersampling));
 
-  // Every prepared primitive's box for this camera. Reference images are independent: each thread
-  // takes every nthreads-th one, and their primitives are joined in image order, so the selection
-  // does not depend on the thread count.
+  // Every prepared primitive's box for this camera. Reference images are independent: the threads
+  // take them one at a time, and their primitives are joined in image order, so the selection does
+  // not depend on the thread count.
   std::vector<std::vector<RenderPrimitive>> per_ref(refs.size());
-  split_items(params.threads, int(refs.size()), [&](int r) {
-    for (const ReferenceTiles::PreparedPrimitive& p : refs[std::size_t(r)]->primitives()) {
+  for_each_item(params.threads, refs.size(), [&](std::size_t r) {
+    for (const ReferenceTiles::PreparedPrimitive& p : refs[r]->primitives()) {
       const WarpbufferBox box =
-          frustum_box(p.frustum, transforms[std::size_t(r)], kp, layout.width_locations(), layout.height_locations());
-      if (!box.empty()) per_ref[std::size_t(r)].push_back({r, &p, box});
+          frustum_box(p.frustum, transforms[r], kp, layout.width_locations(), layout.height_locations());
+      if (!box.empty()) per_ref[r].push_back({int(r), &p, box});
     }
   });
   std::vector<RenderPrimitive> prims;

@@ -1,8 +1,10 @@
 // Work shared over threads, for the kernels' callers (the golden renderer, the host's reading and
-// counting): work(t) for t in [0, threads), t = 0 on the calling thread.
+// counting): work(t) for t in [0, threads), t = 0 on the calling thread; or independent items
+// shared out over them, the first failure rethrown.
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <exception>
 #include <thread>
@@ -27,6 +29,29 @@ void run_threads(int threads, const Work& work) {
   for (int t = 1; t < n; ++t) helpers.emplace_back(guarded, t);
   guarded(0);
   for (auto& h : helpers) h.join();
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+}
+
+// Runs item(k) for every k in [0, n) on up to `threads` threads (at least one, at most n), the
+// calling thread among them. Items are taken in order, one at a time, and none is taken after one
+// throws; when all have stopped, the exception of the lowest k that threw is rethrown. Every item
+// below it was taken first and ran to its end, so the failure reported is the one a single thread
+// meets, whatever the thread count.
+template <class Item>
+void for_each_item(int threads, std::size_t n, const Item& item) {
+  std::vector<std::exception_ptr> failed(n);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  const std::size_t used = std::max<std::size_t>(1, std::min(static_cast<std::size_t>(std::max(threads, 1)), n));
+  run_threads(static_cast<int>(used), [&](int) {
+    for (std::size_t k; !stop && (k = next.fetch_add(1)) < n;) try {
+        item(k);
+      } catch (...) {
+        failed[k] = std::current_exception();
+        stop = true;
+      }
+  });
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
 }
