@@ -28,6 +28,17 @@ ibrw::KernelParams kernel_params(const config::Config& cfg) {
   return kp;
 }
 
+ibrw::RenderParams render_params(const config::Config& cfg) {
+  ibrw::RenderParams rp;
+  rp.kernel = kernel_params(cfg);
+  rp.region_width = static_cast<int>(cfg.integer("region.width"));
+  rp.region_height = static_cast<int>(cfg.integer("region.height"));
+  rp.segments = cfg.choice("host.mode") == "vfcts";
+  rp.max_segments = static_cast<int>(cfg.integer("host.segments"));
+  rp.threads = worker_threads(cfg);
+  return rp;
+}
+
 int worker_threads(const config::Config& cfg) {
   const auto n = static_cast<int>(cfg.integer("sim.threads"));
   return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

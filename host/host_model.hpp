@@ -21,6 +21,7 @@
 #include "model/ibrw/camera.hpp"
 #include "model/ibrw/image.hpp"
 #include "model/ibrw/params.hpp"
+#include "model/ibrw/render.hpp"
 #include "model/ibrw/tile.hpp"
 #include "scenes/scene.hpp"
 
@@ -31,6 +32,10 @@ ibrw::KernelParams kernel_params(const config::Config& cfg);
 
 // The worker threads sim.threads asks for (0: one a core).
 int worker_threads(const config::Config& cfg);
+
+// The golden renderer's parameters for the config: its kernels, regions, segments (host.mode vfcts,
+// at most host.segments a tile) and worker_threads (any count gives the same image).
+ibrw::RenderParams render_params(const config::Config& cfg);
 
 // The desired camera of a path camera at the config's output resolution and intrinsics (output.intrinsics,
 // or square pixels centred at output.fov).

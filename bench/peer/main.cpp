@@ -164,12 +164,7 @@ int run(int argc, char** argv) {
     throw std::invalid_argument(fmt::format("--frames {} --stride {}: path '{}' has only {} frames", frames, stride,
                                             cfg.text("scene.path"), path.size()));
 
-  we::ibrw::RenderParams rp;
-  rp.kernel = we::host::kernel_params(cfg);
-  rp.region_width = int(cfg.integer("region.width"));
-  rp.region_height = int(cfg.integer("region.height"));
-  rp.segments = cfg.choice("host.mode") == "vfcts";
-  rp.max_segments = int(cfg.integer("host.segments"));
+  we::ibrw::RenderParams rp = we::host::render_params(cfg);
   rp.threads = threads;
   const auto res = cfg.resolution("output.resolution");
   std::optional<we::peer::GlPeer> peer;

@@ -69,14 +69,7 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
       held.push_back(scene.image(i));
       refs.push_back(held.back().get());
     }
-    ibrw::RenderParams rp;
-    rp.kernel = host::kernel_params(cfg);
-    rp.region_width = static_cast<int>(cfg.integer("region.width"));
-    rp.region_height = static_cast<int>(cfg.integer("region.height"));
-    rp.segments = cfg.choice("host.mode") == "vfcts";
-    rp.max_segments = static_cast<int>(cfg.integer("host.segments"));
-    rp.threads = host::worker_threads(cfg);  // any count gives the same image
-    const ibrw::RenderResult r = ibrw::render_golden(refs, camera, rp);
+    const ibrw::RenderResult r = ibrw::render_golden(refs, camera, host::render_params(cfg));
     scenes::write_color_image(folder.path("render.exr").string(), camera, r.image);
     scenes::write_png(folder.path("render.png").string(), r.image);
     ibrw::Image truth_image;

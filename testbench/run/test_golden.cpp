@@ -68,9 +68,7 @@ void check_against_golden(const char* scene_name, const char* mode, int workers)
   Rendered run(cfg, scene, 3, workers);
   model::simulate(cfg, run);
   REQUIRE(run.images.size() == 3);
-  ibrw::RenderParams rp;
-  rp.kernel = host::kernel_params(cfg);
-  rp.segments = std::string(mode) == "vfcts";
+  const ibrw::RenderParams rp = host::render_params(cfg);
   for (std::size_t f = 0; f < run.cameras.size(); ++f) {
     std::vector<std::shared_ptr<const ibrw::DepthImage>> held;
     std::vector<const ibrw::DepthImage*> refs;
