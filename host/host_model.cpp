@@ -28,6 +28,17 @@ ibrw::KernelParams kernel_params(const config::Config& cfg) {
   return kp;
 }
 
+ibrw::RenderParams render_params(const config::Config& cfg) {
+  ibrw::RenderParams rp;
+  rp.kernel = kernel_params(cfg);
+  rp.region_width = static_cast<int>(cfg.integer("region.width"));
+  rp.region_height = static_cast<int>(cfg.integer("region.height"));
+  rp.segments = cfg.choice("host.mode") == "vfcts";
+  rp.max_segments = static_cast<int>(cfg.integer("host.segments"));
+  rp.threads = worker_threads(cfg);
+  return rp;
+}
+
 int worker_threads(const config::Config& cfg) {
   const auto n = static_cast<int>(cfg.integer("sim.threads"));
   return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -228,19 +239,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     for (std::uint32_t i : images)
       if (tiles_.find(i) == tiles_.end()) fresh.push_back(i);
     std::vector<ImageTiles> opened(fresh.size());
-    std::vector<std::exception_ptr> failed(fresh.size());
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> stop{false};
-    ibrw::run_threads(fresh.size() > 1 ? threads_ : 1, [&](int) {
-      for (std::size_t m; !stop && (m = next.fetch_add(1)) < fresh.size();) try {
-          opened[m] = open_image(fresh[m]);
-        } catch (...) {
-          failed[m] = std::current_exception();
-          stop = true;
-        }
-    });
-    for (const auto& e : failed)
-      if (e) std::rethrow_exception(e);
+    ibrw::for_each_item(threads_, fresh.size(), [&](std::size_t m) { opened[m] = open_image(fresh[m]); });
     for (std::size_t m = 0; m < fresh.size(); ++m) tiles_.emplace(fresh[m], std::move(opened[m]));
   }
 
@@ -286,19 +285,9 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
   for (const auto& u : unprepared) to_prepare += u.size();
   // Images are taken in order and none after a failure, so the first image that fails (a corrupt
   // file) is the one reported, as when reading on one thread.
-  std::atomic<std::size_t> next_image{0};
-  std::atomic<bool> stop{false};
-  std::vector<std::exception_ptr> failed(images.size());
-  ibrw::run_threads(to_prepare >= 64 ? threads_ : 1, [&](int) {
-    for (std::size_t m; !stop && (m = next_image.fetch_add(1)) < images.size();) try {
-        for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
-      } catch (...) {
-        failed[m] = std::current_exception();
-        stop = true;
-      }
+  ibrw::for_each_item(to_prepare >= 64 ? threads_ : 1, images.size(), [&](std::size_t m) {
+    for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
   });
-  for (const auto& e : failed)
-    if (e) std::rethrow_exception(e);
   // (c) The candidates, image by image, tile by tile, in row order.
   std::vector<Candidate>& candidates = candidates_;
   std::vector<std::pair<std::uint32_t, std::uint8_t>>& origin = origin_;  // image and segment of a candidate
@@ -313,7 +302,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     const ImageTiles& it = *held[m];
     const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
     for (std::uint32_t k : reaching[m])
-      for (const TileRecords::Primitive* e = it.records.begin(k); e != it.records.end(k); ++e) {
+      for (const TileRecords::SegmentRecord* e = it.records.begin(k); e != it.records.end(k); ++e) {
         const ibrw::WarpbufferBox b = ibrw::frustum_box(e->frustum, w, kp_, W, H);
         if (b.empty()) continue;
         const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size, static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
@@ -338,7 +327,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
                            hf.primitives.back().tile.i0 == c.tile.i0 && hf.primitives.back().tile.j0 == c.tile.j0;
     distinct_tiles += !same_tile;
     tile_of.push_back(distinct_tiles - 1);
-    hf.primitives.push_back(Primitive{image, c.tile, origin[k].second, c.mask, c.samples, 0});
+    hf.primitives.push_back(SelectedPrimitive{image, c.tile, origin[k].second, c.mask, c.samples, 0});
     boxes.push_back({double(c.box.x0), double(c.box.y0), double(c.box.x1), double(c.box.y1)});
   }
   // 4. Binning.
@@ -373,9 +362,9 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     };
     ibrw::run_threads(static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), selected.size() / (2 * kChunk) + 1)), work);
   } else {
-    for (Primitive& p : hf.primitives) p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
+    for (SelectedPrimitive& p : hf.primitives) p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
   }
-  for (const Primitive& p : hf.primitives) {
+  for (const SelectedPrimitive& p : hf.primitives) {
     fig.samples += p.samples;
     fig.subsamples += p.subsamples;
   }
@@ -447,7 +436,7 @@ HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, bool count, Bin
     contract::RegionJob rj{u.region, {}, u.quadrant};
     for (std::uint32_t pi : u.quadrant < 0 ? bins.tiles[static_cast<std::size_t>(u.region.value)]
                                            : quadrant_bins.tiles[static_cast<std::size_t>(fine)]) {
-      const Primitive& p = hf.primitives[pi];
+      const SelectedPrimitive& p = hf.primitives[pi];
       const contract::TileId id{p.image, std::uint16_t(p.tile.i0 / kp_.tile_size), std::uint16_t(p.tile.j0 / kp_.tile_size), 0};
       // Segments travel and are cached as their whole tile: the engine waits for the tile.
       rj.tiles.push_back(contract::TileJob{id, pi, static_cast<std::uint32_t>(p.samples), static_cast<std::uint32_t>(p.subsamples)});

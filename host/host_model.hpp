@@ -21,6 +21,7 @@
 #include "model/ibrw/camera.hpp"
 #include "model/ibrw/image.hpp"
 #include "model/ibrw/params.hpp"
+#include "model/ibrw/render.hpp"
 #include "model/ibrw/tile.hpp"
 #include "scenes/scene.hpp"
 
@@ -32,6 +33,10 @@ ibrw::KernelParams kernel_params(const config::Config& cfg);
 // The worker threads sim.threads asks for (0: one a core).
 int worker_threads(const config::Config& cfg);
 
+// The golden renderer's parameters for the config: its kernels, regions, segments (host.mode vfcts,
+// at most host.segments a tile) and worker_threads (any count gives the same image).
+ibrw::RenderParams render_params(const config::Config& cfg);
+
 // The desired camera of a path camera at the config's output resolution and intrinsics (output.intrinsics,
 // or square pixels centred at output.fov).
 ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_camera);
@@ -42,7 +47,7 @@ std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::S
 std::size_t output_frames(const config::Config& cfg, const scenes::Scene& scene);
 
 // A selected tile or tile segment: what a bin entry points to.
-struct Primitive {
+struct SelectedPrimitive {
   std::uint32_t image = 0;              // scene image index
   ibrw::TileCoord tile;
   std::uint8_t segment = 0;
@@ -69,7 +74,7 @@ struct HostFrame {
   contract::FrameJob job;
   HostFigures figures;
   ibrw::Camera camera;
-  std::vector<Primitive> primitives;                                 // the frame's selection
+  std::vector<SelectedPrimitive> primitives;                                // the frame's selection
   std::map<std::uint32_t, std::shared_ptr<const ibrw::DepthImage>> images;  // held for the frame
   std::map<std::uint32_t, ibrw::WarpTransform> transforms;  // each image's warp to the desired view
 };
