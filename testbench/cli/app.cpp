@@ -2,7 +2,9 @@
 #include "testbench/cli/app.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
+#include <ctime>
 #include <signal.h>
 #include <unistd.h>
 #include <cstdio>
@@ -78,16 +80,31 @@ void say(const char* s) { [[maybe_unused]] const auto n = ::write(2, s, std::str
 // SIGTERM (what Slurm sends at a time-out), SIGHUP, and SIGINT outside an InterruptScope or a
 // second time: the staging folder is removed (async-signal-safe), then the signal's default action
 // ends the process. A first SIGINT inside a scope only asks the work to stop.
+// 0: no handler has started removing the staging folder; 1: one is removing it; 2: it is removed.
+// A lock-free atomic, so its use in a handler is async-signal-safe.
+std::atomic<int> g_cleanup{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
 extern "C" void on_signal(int sig) {
   if (sig == SIGINT && g_graceful && !g_interrupted) {
     g_interrupted = 1;
     return;
   }
-  if (const char* target = remove_staging_in_signal_handler()) {
-    say(sig == SIGTERM ? "\nwarpengine-sim: terminated (SIGTERM): " : sig == SIGHUP ? "\nwarpengine-sim: hung up (SIGHUP): "
-                                                                                    : "\nwarpengine-sim: interrupted again (SIGINT): ");
-    say(target);
-    say(" not written, its temporary folder removed\n");
+  int none = 0;
+  if (g_cleanup.compare_exchange_strong(none, 1)) {
+    if (const char* target = remove_staging_in_signal_handler()) {
+      say(sig == SIGTERM ? "\nwarpengine-sim: terminated (SIGTERM): " : sig == SIGHUP ? "\nwarpengine-sim: hung up (SIGHUP): "
+                                                                                      : "\nwarpengine-sim: interrupted again (SIGINT): ");
+      say(target);
+      say(" not written, its temporary folder removed\n");
+    }
+    g_cleanup.store(2);
+  } else {
+    // A second signal, taken by another thread while the first handler still removes the folder:
+    // the process ends only once that is done (this thread's own handler cannot be the one waited
+    // for: the handler runs with the three signals blocked).
+    const timespec a_millisecond{0, 1000000};
+    while (g_cleanup.load() == 1) ::nanosleep(&a_millisecond, nullptr);
   }
   std::signal(sig, SIG_DFL);
   std::raise(sig);
@@ -98,6 +115,7 @@ void install_signal_handlers() {
   sa.sa_handler = on_signal;
   sa.sa_flags = SA_RESTART;
   sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&sa.sa_mask, sig);  // no handler interrupts its own thread's
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
 }
 }  // namespace

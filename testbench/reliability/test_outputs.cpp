@@ -207,6 +207,21 @@ TEST_CASE("outputs: SIGTERM, SIGHUP and a second SIGINT remove the staging folde
   }
 }
 
+TEST_CASE("outputs: two SIGTERMs at once still remove the staging folder before the run ends",
+          "[reliability][outputs][interrupt]") {
+  // A batch system may signal twice (its time-out, then its kill wait); a second handler taken by
+  // another thread waits for the first one's removal instead of ending the process under it.
+  TempDir dir;
+  const auto out = dir.path / "run";
+  const auto earlier = earlier_run(dir, out);
+  const Stopped r = stop_long_run(dir, out, {SIGTERM, SIGTERM});
+  INFO(r.err);
+  REQUIRE(r.progressed);
+  CHECK((WIFSIGNALED(r.status) && WTERMSIG(r.status) == SIGTERM));
+  CHECK(results_of(out) == earlier);
+  CHECK(names_in(dir.path) == std::set<std::string>{"cache", "err.txt", "run"});
+}
+
 TEST_CASE("outputs: a staging folder left by a killed run is removed by the next run into the same folder",
           "[reliability][outputs]") {
   TempDir dir;
