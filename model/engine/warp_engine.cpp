@@ -45,13 +45,9 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, cont
     nodes_[static_cast<std::size_t>(i)]->network_interface().to_ring.bind(ring_.stop(i + 1).inject);
   }
   ring_.stop(n + 1).eject.bind(fb_.from_ring);
-  counted_.push_back({&agp_.timing(), [this] { return agp_.take_queue_high_water(); }});
-  for (int i = 0; i < ring_.stops(); ++i)
-    counted_.push_back({&ring_.stop(i).link(), [this, i] { return ring_.stop(i).take_queue_high_water(); }});
-  for (auto& node : nodes_) {
-    TileCache& cache = node->tile_cache();
-    counted_.push_back({&cache.port(), [&cache] { return cache.take_queue_high_water(); }});
-  }
+  counted_.push_back({&agp_.timing()});
+  for (int i = 0; i < ring_.stops(); ++i) counted_.push_back({&ring_.stop(i).link()});
+  for (auto& node : nodes_) counted_.push_back({&node->tile_cache().port()});
   rb_busy0_.assign(nodes_.size(), sc_core::SC_ZERO_TIME);
 }
 
@@ -80,7 +76,7 @@ void WarpEngine::frame_done(FrameStats& st) {
     l.busy_s = (c.link->busy() - c.busy0).to_seconds();
     l.bytes = c.link->bytes() - c.bytes0;
     l.transfers = c.link->transfers() - c.transfers0;
-    l.queue_high_water = c.take_high_water();
+    if (contended_) l.queue_high_water = c.link->take_queue_high_water();  // lt queues nothing
     c.busy0 = c.link->busy();
     c.bytes0 = c.link->bytes();
     c.transfers0 = c.link->transfers();

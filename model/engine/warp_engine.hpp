@@ -2,9 +2,7 @@
 // buffer on one ring. It only builds and binds; the parts own time, buffers and contention.
 #pragma once
 
-#include <functional>
 #include <memory>
-#include <optional>
 #include <systemc>
 #include <vector>
 
@@ -62,7 +60,6 @@ class WarpEngine : public sc_core::sc_module {
   // current frame, to report per-frame figures.
   struct Counted {
     LinkTiming* link;
-    std::function<std::optional<std::uint64_t>()> take_high_water;
     sc_core::sc_time busy0 = sc_core::SC_ZERO_TIME;
     std::uint64_t bytes0 = 0, transfers0 = 0;
   };

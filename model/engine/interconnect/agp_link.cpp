@@ -1,8 +1,6 @@
 // AGP: a whole message crosses the link before the host stop sees it.
 #include "model/engine/interconnect/agp_link.hpp"
 
-#include <algorithm>
-
 namespace we::model {
 
 AgpLink::AgpLink(sc_core::sc_module_name name, const LinkTiming& timing, Arbiter* arbiter, Slots* host_stop)
@@ -33,15 +31,8 @@ void AgpLink::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& del
   trans.get_extension(r);
   sc_assert(r != nullptr && delay == sc_core::SC_ZERO_TIME);  // at `at` the host gives its stream now
   queue_.push_back({*r, trans.get_data_length()});
-  high_water_ = std::max<std::uint64_t>(high_water_, queue_.size());
+  timing_.queued(queue_.size());
   arbiter_->wake();
-}
-
-std::optional<std::uint64_t> AgpLink::take_queue_high_water() {
-  if (!arbiter_) return std::nullopt;
-  const std::uint64_t most = high_water_;
-  high_water_ = queue_.size();
-  return most;
 }
 
 void AgpLink::decide() {
@@ -49,6 +40,7 @@ void AgpLink::decide() {
   if (!queue_.empty() && !(free_at_ > now) && host_stop_->free() > 0) {
     const Queued m = queue_.front();
     queue_.pop_front();
+    timing_.queued(queue_.size());
     host_stop_->reserve();
     sc_core::sc_time delay = arbiter_->start(timing_, free_at_, m.bytes);
     send_on_ring(to_ring.operator->(), m.route, m.bytes, delay);

@@ -8,7 +8,6 @@
 #include <tlm_utils/simple_target_socket.h>
 
 #include <deque>
-#include <optional>
 #include <systemc>
 #include <tlm>
 
@@ -27,8 +26,6 @@ class AgpLink : public sc_core::sc_module {
   AgpLink(sc_core::sc_module_name name, const LinkTiming& timing, Arbiter* arbiter, Slots* host_stop);
   const LinkTiming& timing() const { return timing_; }
   LinkTiming& timing() { return timing_; }
-  // At `at`: the most of the host's messages waiting for AGP at once since the last call (none at lt).
-  std::optional<std::uint64_t> take_queue_high_water();
 
  private:
   void b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
@@ -42,7 +39,6 @@ class AgpLink : public sc_core::sc_module {
   };
   std::deque<Queued> queue_;
   sc_core::sc_time free_at_ = sc_core::SC_ZERO_TIME;
-  std::uint64_t high_water_ = 0;
 };
 
 }  // namespace we::model

@@ -46,6 +46,17 @@ class LinkTiming {
   bool traced() const { return trace_ != nullptr; }
   // At `at`: what waits for the resource now, for the trace.
   void waiting(int n);
+  // At `at`: `n` messages (requests, at a port) are held for it now, those on their way in included.
+  void queued(std::uint64_t n) {
+    queued_ = n;
+    if (n > high_water_) high_water_ = n;
+  }
+  // The most held at once since the last call.
+  std::uint64_t take_queue_high_water() {
+    const std::uint64_t most = high_water_;
+    high_water_ = queued_;
+    return most;
+  }
 
  private:
   double bandwidth_ = 1;
@@ -53,6 +64,7 @@ class LinkTiming {
   sc_core::sc_time busy_ = sc_core::SC_ZERO_TIME;
   std::uint64_t bytes_ = 0;
   std::uint64_t transfers_ = 0;
+  std::uint64_t queued_ = 0, high_water_ = 0;
   LinkTrace* trace_ = nullptr;
 };
 

@@ -1,7 +1,6 @@
 // Ring stops: hops, buffers and each link's sending process.
 #include "model/engine/interconnect/ring.hpp"
 
-#include <algorithm>
 #include <string>
 
 namespace we::model {
@@ -78,15 +77,8 @@ void RingStop::from_device(tlm::tlm_generic_payload& trans, sc_core::sc_time& de
 void RingStop::hold(std::multiset<BufferedMessage>& buffer, const tlm::tlm_generic_payload& trans,
                     const sc_core::sc_time& delay) {
   buffer.insert({sc_core::sc_time_stamp() + delay, route_of(trans), trans.get_data_length()});
-  high_water_ = std::max<std::uint64_t>(high_water_, transit_.size() + injection_.size());
+  link_.queued(transit_.size() + injection_.size());
   arbiter_->wake(delay);
-}
-
-std::optional<std::uint64_t> RingStop::take_queue_high_water() {
-  if (!arbiter_) return std::nullopt;
-  const std::uint64_t most = high_water_;
-  high_water_ = transit_.size() + injection_.size();
-  return most;
 }
 
 void RingStop::decide() {
@@ -105,6 +97,7 @@ void RingStop::decide() {
 void RingStop::send(std::multiset<BufferedMessage>& buffer, Slots& slots) {
   const BufferedMessage m = *buffer.begin();
   buffer.erase(buffer.begin());
+  link_.queued(transit_.size() + injection_.size());
   arbiter_->release(slots);
   if (m.route.dst != next_->index_) next_->transit_slots_.reserve();
   sc_core::sc_time delay = arbiter_->start(link_, free_at_, m.bytes);

@@ -15,7 +15,6 @@
 #include <tlm_utils/simple_target_socket.h>
 
 #include <memory>
-#include <optional>
 #include <set>
 #include <systemc>
 #include <tlm>
@@ -88,8 +87,6 @@ class RingStop : public sc_core::sc_module {
   Slots& transit_slots() { return transit_slots_; }
   Slots& injection_slots() { return injection_slots_; }
   void set_next(RingStop* next) { next_ = next; }
-  // At `at`: the most messages held for the link at once since the last call (none at lt).
-  std::optional<std::uint64_t> take_queue_high_water();
 
  private:
   void from_upstream(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
@@ -108,7 +105,6 @@ class RingStop : public sc_core::sc_module {
   std::multiset<BufferedMessage> transit_, injection_;
   Slots transit_slots_, injection_slots_;
   sc_core::sc_time free_at_ = sc_core::SC_ZERO_TIME;  // when the link is next idle
-  std::uint64_t high_water_ = 0;
 };
 
 class Ring : public sc_core::sc_module {

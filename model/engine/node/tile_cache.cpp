@@ -19,15 +19,8 @@ TileCache::TileCache(sc_core::sc_module_name name, const EngineParams& p, Arbite
 
 void TileCache::request(const Request& r) {
   requests_.insert(r);
-  if (requests_.size() > high_water_) high_water_ = requests_.size();
+  port_.queued(requests_.size());
   arbiter_->wake(r.at - sc_core::sc_time_stamp());
-}
-
-std::optional<std::uint64_t> TileCache::take_queue_high_water() {
-  if (!arbiter_) return std::nullopt;
-  const std::uint64_t most = high_water_;
-  high_water_ = requests_.size();
-  return most;
 }
 
 void TileCache::decide() {
@@ -35,6 +28,7 @@ void TileCache::decide() {
   if (!requests_.empty() && !(free_at_ > now) && !(requests_.begin()->at > now)) {
     const Request r = *requests_.begin();
     requests_.erase(requests_.begin());
+    port_.queued(requests_.size());
     served_(r, now + arbiter_->start(port_, free_at_, tile_bytes_));
   }
   if (port_.traced()) {

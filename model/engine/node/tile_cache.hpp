@@ -7,7 +7,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <set>
 #include <systemc>
 #include <tuple>
@@ -47,8 +46,6 @@ class TileCache : public sc_core::sc_module {
   std::uint64_t capacity_tiles() const { return capacity_tiles_; }
   const LinkTiming& port() const { return port_; }
   LinkTiming& port() { return port_; }
-  // At `at`: the most requests waiting at once since the last call (none at lt).
-  std::optional<std::uint64_t> take_queue_high_water();
 
  private:
   void decide();
@@ -58,7 +55,6 @@ class TileCache : public sc_core::sc_module {
   std::multiset<Request> requests_;
   Served served_;
   sc_core::sc_time free_at_ = sc_core::SC_ZERO_TIME;
-  std::uint64_t high_water_ = 0;
 };
 
 }  // namespace we::model
