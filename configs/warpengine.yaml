@@ -65,7 +65,7 @@ sim:
   frames: 0                     # 0: the whole path
   fidelity: lt                  # analytic | lt | at | auto
   auto_bound: 2                 # auto: the cheapest within 2 % of at's frame times
-  quantum: 1 us
+  quantum: 100 us                # lt: decoupling and bandwidth-charging window
   threads: 0                    # ray-casting worker threads, 0: one a core
 
 scene:

@@ -1,4 +1,4 @@
-// Closed-form frame timing: the lt model's arithmetic without its threads.
+// Closed-form frame timing: every transfer on an idle resource, then a roofline.
 #include "model/engine/analytic_engine.hpp"
 
 #include <fmt/format.h>

@@ -77,7 +77,7 @@ void HostPort::run() {
     }
 
     time.sync();
-    if (!fb_.complete()) sc_core::wait(fb_.swapped());
+    while (!fb_.complete()) sc_core::wait(fb_.swapped());  // a swap notified for a frame not waited on may be pending
     if (fb_.swap_time() > sc_core::sc_time_stamp()) sc_core::wait(fb_.swap_time() - sc_core::sc_time_stamp());
     st.frame_time_s = (sc_core::sc_time_stamp() - start).to_seconds();
     if (on_frame_) on_frame_(st);

@@ -48,6 +48,8 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, cont
   counted_.push_back({&agp_.timing()});
   for (int i = 0; i < ring_.stops(); ++i) counted_.push_back({&ring_.stop(i).link()});
   for (auto& node : nodes_) counted_.push_back({&node->tile_cache().port()});
+  if (p.decoupled())  // lt charges each resource by bandwidth, a quantum at a time
+    for (Counted& c : counted_) c.link->charge_window(p.quantum);
   rb_busy0_.assign(nodes_.size(), sc_core::SC_ZERO_TIME);
 }
 

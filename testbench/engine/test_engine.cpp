@@ -129,39 +129,47 @@ TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine]
   }
 }
 
-TEST_CASE("engine: analytic reproduces lt's timing, tile arrivals from host and peers included, bounded by capacity",
+TEST_CASE("engine: lt and analytic count the same work and respect capacity where a link binds",
           "[engine][fidelity]") {
   FrameJob mixed = frame({2, 1, 2}, 5, TileSource::host, 0);
   for (auto& d : mixed.nodes[2].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::contract::NodeId(0)};
   const std::vector<FrameJob> frames = {mixed, frame({1, 2, 1}, 3, TileSource::cache, 1)};
-  Config lt = config(3, "lt"), an = config(3, "analytic");
-  for (Config* cfg : {&lt, &an}) cfg->set("frame_buffer.pixel_bytes=8 B");  // so the link into the frame buffer binds
+  Config lt = config(3, "lt"), an = config(3, "analytic"), at = config(3, "at");
+  for (Config* cfg : {&lt, &an, &at}) cfg->set("frame_buffer.pixel_bytes=8 B");  // so the link into the frame buffer binds
+  lt.set("sim.quantum=1 us");  // a window shorter than a region's pixels on the link: lt sees them queue
   const auto c = simulate(an, frames);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
-  we::contract::FrameList la(frames);
+  we::contract::FrameList la(frames), lat(frames);
   WarpEngine a("lt_engine", EngineParams::from(lt), la);
+  WarpEngine t("at_engine", EngineParams::from(at), lat);
   sc_core::sc_start();
   REQUIRE(c.size() == 2);
   for (std::size_t f = 0; f < 2; ++f) {
     INFO("frame " << f);
+    const FrameStats &l = a.stats()[f], &x = t.stats()[f];
     // Five regions' pixels cross the one link into the frame buffer: 5 x 128 KB at 1 GB/s is longer
-    // than the frame with every link idle. Both rooflines take the link's busy time, and the last
-    // node's finish is earlier than the frame's end.
-    CHECK(c[f].ring_busiest_link_s == Approx(a.stats()[f].ring_busiest_link_s));
-    CHECK(a.stats()[f].frame_time_s == Approx(a.stats()[f].ring_busiest_link_s).epsilon(1e-12));
-    CHECK(c[f].frame_time_s == Approx(a.stats()[f].ring_busiest_link_s).epsilon(1e-12));
+    // than the frame with every link idle. analytic's roofline takes the link's busy time; lt
+    // charges the link by bandwidth, so its pixels arrive later than with an idle link, and no
+    // frame is shorter than the link's work, at any fidelity.
+    CHECK(c[f].ring_busiest_link_s == Approx(l.ring_busiest_link_s));
+    CHECK(c[f].frame_time_s == Approx(l.ring_busiest_link_s).epsilon(1e-12));
     CHECK(c[f].bottleneck == "ring");
-    CHECK(a.stats()[f].bottleneck == "ring");
-    CHECK(a.stats()[f].host_tiles == c[f].host_tiles);
-    CHECK(a.stats()[f].peer_tiles == c[f].peer_tiles);
-    CHECK(a.stats()[f].agp_bytes == c[f].agp_bytes);
-    CHECK(a.stats()[f].ring_bytes == c[f].ring_bytes);
+    CHECK(l.frame_time_s >= l.ring_busiest_link_s * (1 - 1e-12));
+    CHECK(x.frame_time_s >= x.ring_busiest_link_s * (1 - 1e-12));
+    // lt is its own approximation: it waits for the link where analytic only bounds the frame, so
+    // it comes closer to at; where every region's pixels are offered in one quantum (frame 1) none
+    // waits for another, and lt meets analytic's roofline (measured: at 0.944 / 0.619 ms, lt 0.729
+    // / 0.524, analytic 0.655 / 0.524).
+    CHECK(l.frame_time_s >= c[f].frame_time_s);
+    CHECK(std::abs(l.frame_time_s - x.frame_time_s) <= std::abs(c[f].frame_time_s - x.frame_time_s));
+    if (f == 0) CHECK(l.frame_time_s > c[f].frame_time_s * 1.05);
+    CHECK(l.host_tiles == c[f].host_tiles);
+    CHECK(l.peer_tiles == c[f].peer_tiles);
+    CHECK(l.agp_bytes == c[f].agp_bytes);
+    CHECK(l.ring_bytes == c[f].ring_bytes);
     for (std::size_t n = 0; n < 3; ++n) {
-      CHECK(a.stats()[f].nodes[n].finish_s == c[f].nodes[n].finish_s);
-      CHECK(a.stats()[f].nodes[n].stall_host_s == Approx(c[f].nodes[n].stall_host_s).margin(1e-15));
-      CHECK(a.stats()[f].nodes[n].stall_peer_s == Approx(c[f].nodes[n].stall_peer_s).margin(1e-15));
-      CHECK(a.stats()[f].nodes[n].tile_cache_busy_s == Approx(c[f].nodes[n].tile_cache_busy_s));
-      CHECK(a.stats()[f].nodes[n].reconstruction_busy_s == Approx(c[f].nodes[n].reconstruction_busy_s));
+      CHECK(l.nodes[n].tile_cache_busy_s == Approx(c[f].nodes[n].tile_cache_busy_s));
+      CHECK(l.nodes[n].reconstruction_busy_s == Approx(c[f].nodes[n].reconstruction_busy_s));
     }
   }
 }

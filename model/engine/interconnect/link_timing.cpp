@@ -1,6 +1,8 @@
 // Counting what a link did.
 #include "model/engine/interconnect/link_timing.hpp"
 
+#include <algorithm>
+
 #include "model/engine/interconnect/link_trace.hpp"
 
 namespace we::model {
@@ -11,6 +13,37 @@ void LinkTiming::record(const sc_core::sc_time& start, std::uint64_t bytes) {
   busy_ += ser;
   bytes_ += bytes;
   ++transfers_;
+}
+
+sc_core::sc_time LinkTiming::transfer(const sc_core::sc_time& start, std::uint64_t bytes) {
+  const sc_core::sc_time ser = serialization(bytes);
+  sc_core::sc_time begin = start;
+  if (window_ > sc_core::SC_ZERO_TIME) {
+    const sc_dt::uint64 q = window_.value(), current = sc_core::sc_time_stamp().value() / q;
+    for (; open_ < current; ++open_) {  // close the windows the kernel has passed
+      const auto it = charged_.find(open_);
+      const sc_dt::uint64 owed = owed_ + (it == charged_.end() ? 0 : it->second);
+      owed_ = owed > q ? owed - q : 0;
+      if (it != charged_.end()) charged_.erase(it);
+      if (owed_ > 0) owed_at_[open_ + 1] = owed_;
+      if (owed_ == 0 && (charged_.empty() || charged_.begin()->first >= current)) open_ = current - 1;
+    }
+    // Older than a frame can reach back: a prefetch dates back a tile's warp at most.
+    constexpr sc_dt::uint64 kept = 4096;
+    owed_at_.erase(owed_at_.begin(), owed_at_.lower_bound(current > kept ? current - kept : 0));
+    const sc_dt::uint64 w = start.value() / q;
+    sc_dt::uint64 owed = owed_;
+    if (w < current) {
+      const auto it = owed_at_.find(w);
+      owed = it == owed_at_.end() ? 0 : it->second;
+    }
+    begin = std::max(start, sc_core::sc_time::from_value(std::min(w, current) * q + owed));
+    // Dated back into a closed window, the transfer's work before the current window counts as done.
+    const sc_dt::uint64 end = begin.value() + ser.value(), from = std::max(begin.value(), current * q);
+    if (end > from) charged_[std::max(w, current)] += end - from;
+  }
+  record(begin, bytes);
+  return begin + ser + latency_;
 }
 
 void LinkTiming::waiting(int n) {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <systemc>
 
 namespace we::model {
@@ -25,12 +26,19 @@ class LinkTiming {
   LinkTiming(double bandwidth_bytes_per_s, sc_core::sc_time latency)
       : bandwidth_(bandwidth_bytes_per_s), latency_(latency) {}
 
-  // An uncontended transfer starting at absolute time `start`: recorded, and when its last byte
-  // reaches the far end (store and forward: serialization, then latency).
-  sc_core::sc_time transfer(const sc_core::sc_time& start, std::uint64_t bytes) {
-    record(start, bytes);
-    return start + serialization(bytes) + latency_;
-  }
+  // At `lt`: a transfer offered at absolute time `start` (not before now), recorded; returns when
+  // its last byte reaches the far end (store and forward: serialization, then latency). Time is cut
+  // into windows of charge_window() (lt's quantum), and each transfer's work is charged to the
+  // window it is offered in. A window is closed once the kernel is past it; the resource serves a
+  // window's length of work a window, so what it still owed when a window began follows from the
+  // closed ones alone, and a transfer starts once what was owed when its window began is done at
+  // full rate. One offered in a closed window (a prefetch dated back to when it could start, a
+  // thread behind the kernel after a wait) charges the current one with the part of its work that
+  // would run past the current window's start. So no queue orders the transfers, the outcome does not depend on
+  // the order threads run in, and over windows no resource does more work than its bandwidth
+  // allows. With no window (the default) every transfer sees an idle resource.
+  sc_core::sc_time transfer(const sc_core::sc_time& start, std::uint64_t bytes);
+  void charge_window(const sc_core::sc_time& window) { window_ = window; }
   // A transfer that starts at `start` (now or later), as a server decided.
   void record(const sc_core::sc_time& start, std::uint64_t bytes);
 
@@ -66,6 +74,13 @@ class LinkTiming {
   std::uint64_t transfers_ = 0;
   std::uint64_t queued_ = 0, high_water_ = 0;
   LinkTrace* trace_ = nullptr;
+  // lt's charging (ps): the window's length, the first open window, the work owed at its start,
+  // the work charged to each open window, and what was owed at the start of recent closed windows
+  // (those not listed owed nothing).
+  sc_core::sc_time window_ = sc_core::SC_ZERO_TIME;
+  sc_dt::uint64 open_ = 0;
+  sc_dt::uint64 owed_ = 0;
+  std::map<sc_dt::uint64, sc_dt::uint64> charged_, owed_at_;
 };
 
 }  // namespace we::model

@@ -21,6 +21,9 @@ Node::Node(sc_core::sc_module_name name, const EngineParams& p, int stop, int fr
       decoupled_(p.decoupled()) {
   SC_HAS_PROCESS(Node);
   SC_THREAD(run);
+  SC_METHOD(replay_state);
+  sensitive << change_event_;
+  dont_initialize();
   if (contended_) {
     cache_.set_served([this](const TileCache::Request& r, const sc_core::sc_time& end) {
       switch (r.use) {
@@ -70,12 +73,24 @@ void Node::trace(TraceLayout& layout, bool tiles) {
   if (tiles) layout.add(tile_, prefix + ".tile", group);
 }
 
-void Node::set_state(Timeline& time, State s, int region, int tile, bool per_tile) {
+void Node::set_state(const Timeline& time, State s, int region, int tile, bool per_tile) {
   if (!tracing_ || (per_tile && !tracing_tiles_)) return;
-  time.sync();  // a traced change lands at its true time; untraced runs keep their decoupling
-  state_.write(static_cast<int>(s));
-  region_.write(region);
-  if (tracing_tiles_) tile_.write(tile);
+  // Replayed at its true time, so tracing never makes the thread sync: traced or not, lt's threads
+  // reach the shared resources in the same order and every figure is the same.
+  const sc_core::sc_time at = time.now(), now = sc_core::sc_time_stamp();
+  changes_.push_back({at, static_cast<int>(s), region, tile});
+  change_event_.notify(at - now);
+}
+
+void Node::replay_state() {
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  while (!changes_.empty() && !(changes_.front().at > now)) {  // the last change of an instant shows
+    const StateChange& c = changes_.front();
+    state_.write(c.state);
+    region_.write(c.region);
+    if (tracing_tiles_) tile_.write(c.tile);
+    changes_.pop_front();
+  }
 }
 
 void Node::start(const contract::NodeJob& job, int frame, NodeFrameStats& stats) {
@@ -90,7 +105,10 @@ sc_core::sc_time Node::ready(const contract::TileId& tile, bool incoming, Timeli
   sc_core::sc_time at = frame_start_;
   if (!incoming) return at;
   while (!ni_.arrival(tile, at)) {
-    if (time) time->sync();
+    if (time && time->offset() > sc_core::SC_ZERO_TIME) {
+      time->sync();  // catching up may take long enough for the tile to become known: look again
+      continue;
+    }
     sc_core::wait(ni_.tile_arrived());
   }
   return at;

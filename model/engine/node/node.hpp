@@ -7,6 +7,7 @@
 // warpbuffer into the reconstruction buffer once the processors are done and the buffer is free.
 #pragma once
 
+#include <deque>
 #include <systemc>
 #include <vector>
 
@@ -60,7 +61,8 @@ class Node : public sc_core::sc_module {
   // it is in the cache and the tile before it is being warped.
   void load();
   // A traced state change; one of a tile's (`per_tile`) only when tiles are traced.
-  void set_state(Timeline& time, State s, int region, int tile, bool per_tile = true);
+  void set_state(const Timeline& time, State s, int region, int tile, bool per_tile = true);
+  void replay_state();
   // When the tile is in the tile cache (waiting until that is known), frame start for one it held.
   sc_core::sc_time ready(const contract::TileId& tile, bool incoming, Timeline* time);
 
@@ -80,6 +82,12 @@ class Node : public sc_core::sc_module {
   bool started_ = false;  // a start that came while the thread was not yet waiting is not lost
   bool tracing_ = false, tracing_tiles_ = false;
   sc_core::sc_signal<int> state_{"state"}, region_{"region"}, tile_{"tile"};
+  struct StateChange {
+    sc_core::sc_time at;
+    int state, region, tile;
+  };
+  std::deque<StateChange> changes_;  // traced changes not yet shown, in time order
+  sc_core::sc_event_queue change_event_;
 
   // The loader's side (at, warp reads): the frame's tiles in order, when each started warping
   // (warp_started_) and when its load ends (loaded_).
