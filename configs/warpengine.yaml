@@ -62,6 +62,7 @@ sim:
   detail: image                 # image | counts | predicted
   trace: true                   # trace.vcd
   trace_level: regions          # regions | tiles (per-tile states and link busy: large)
+  trace_format: vcd             # vcd | fst (converted by vcd2fst, from Debian's gtkwave package)
   frames: 0                     # 0: the whole path
   fidelity: lt                  # analytic | lt | at | auto
   auto_bound: 2                 # auto: the cheapest within 2 % of at's frame times

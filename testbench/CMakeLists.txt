@@ -11,6 +11,7 @@ add_custom_target(we_build_info ALL
 we_library(we_cli
   SOURCES cli/app.cpp cli/run_folder.cpp cli/run_memory.cpp cli/cmd_config.cpp cli/cmd_cost.cpp cli/cmd_scene.cpp cli/cmd_run.cpp
           cli/cmd_host.cpp cli/cmd_render.cpp cli/truth.cpp cli/run_stats.cpp cli/fidelity_auto.cpp cli/frame_writer.cpp
+          cli/spawn.cpp cli/trace_file.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp
   DEPS we_config we_analytic we_ibrw we_scenes we_host we_engine we_harness CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 add_dependencies(we_cli we_build_info)

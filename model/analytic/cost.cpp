@@ -107,30 +107,27 @@ std::string to_text(const CostReport& r) {
   return s;
 }
 
-std::string to_json(const CostReport& r) {
-  std::string s = "{\n  \"warping\": [\n";
-  for (std::size_t i = 0; i < r.warping.size(); ++i) {
-    const auto& w = r.warping[i];
-    s += fmt::format(
-        "    {{\"format\": \"{}\", \"paper_mpix\": {}, \"exact_mpix\": {}, \"mwarps_per_s_30hz\": {}, "
-        "\"mwarps_per_s_60hz\": {}, \"warpbuffer_gb_per_s_30hz\": {}, \"warpbuffer_gb_per_s_60hz\": {}}}{}\n",
-        w.format, w.paper_mpix, w.exact_mpix, w.mwarps_30, w.mwarps_60, w.gbytes_30, w.gbytes_60,
-        i + 1 < r.warping.size() ? "," : "");
-  }
-  s += fmt::format("  ],\n  \"tile_bytes\": {},\n  \"links\": [\n", r.tile_bytes);
-  for (std::size_t i = 0; i < r.links.size(); ++i) {
-    const auto& l = r.links[i];
-    s += fmt::format("    {{\"link\": \"{}\", \"bandwidth_bytes_per_s\": {}, \"tiles_per_frame_30hz\": {}, "
-                     "\"tiles_per_frame_60hz\": {}, \"tiles_per_frame_at_rate\": {}}}{}\n",
-                     l.link, l.bandwidth_bytes_per_s, l.tiles_at_30_hz, l.tiles_at_60_hz, l.tiles_at_rate,
-                     i + 1 < r.links.size() ? "," : "");
-  }
-  s += fmt::format("  ],\n  \"rate_hz\": {},\n  \"cycles_per_tile\": {},\n  \"subsamples_per_sample\": {},\n"
-                   "  \"clock_hz\": {},\n  \"tiles\": {},\n  \"frame_rates\": [",
-                   r.rate_hz, r.cycles_per_tile, r.subsamples_per_sample, r.clock_hz, r.tiles);
-  for (std::size_t i = 0; i < r.frame_rates.size(); ++i)
-    s += fmt::format("{}{{\"nodes\": {}, \"fps\": {}}}", i ? ", " : "", r.frame_rates[i].nodes, r.frame_rates[i].fps);
-  return s + "]\n}\n";
+nlohmann::ordered_json to_json(const CostReport& r) {
+  using nlohmann::ordered_json;
+  ordered_json warping = ordered_json::array(), links = ordered_json::array(), rates = ordered_json::array();
+  for (const auto& w : r.warping)
+    warping.push_back({{"format", w.format}, {"paper_mpix", w.paper_mpix}, {"exact_mpix", w.exact_mpix},
+                       {"mwarps_per_s_30hz", w.mwarps_30}, {"mwarps_per_s_60hz", w.mwarps_60},
+                       {"warpbuffer_gb_per_s_30hz", w.gbytes_30}, {"warpbuffer_gb_per_s_60hz", w.gbytes_60}});
+  for (const auto& l : r.links)
+    links.push_back({{"link", l.link}, {"bandwidth_bytes_per_s", l.bandwidth_bytes_per_s},
+                     {"tiles_per_frame_30hz", l.tiles_at_30_hz}, {"tiles_per_frame_60hz", l.tiles_at_60_hz},
+                     {"tiles_per_frame_at_rate", l.tiles_at_rate}});
+  for (const auto& f : r.frame_rates) rates.push_back({{"nodes", f.nodes}, {"fps", f.fps}});
+  return {{"warping", warping},
+          {"tile_bytes", r.tile_bytes},
+          {"links", links},
+          {"rate_hz", r.rate_hz},
+          {"cycles_per_tile", r.cycles_per_tile},
+          {"subsamples_per_sample", r.subsamples_per_sample},
+          {"clock_hz", r.clock_hz},
+          {"tiles", r.tiles},
+          {"frame_rates", rates}};
 }
 
 }  // namespace we::analytic

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "model/config/config.hpp"
 
 namespace we::analytic {
@@ -69,6 +71,7 @@ struct CostReport {
 CostReport cost_report(const config::Config& cfg, double tiles);
 
 std::string to_text(const CostReport& r);
-std::string to_json(const CostReport& r);
+// As JSON (cost.json); a figure that is not finite is null.
+nlohmann::ordered_json to_json(const CostReport& r);
 
 }  // namespace we::analytic

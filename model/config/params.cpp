@@ -369,7 +369,11 @@ const std::vector<ParamSpec> kTable = {
      0,
      0,
      {},
-     "write trace.vcd (node states, link busy, frame) at lt and at",
+     "write a trace (node states, link busy, frame) at lt and at: trace.vcd, or trace.fst by sim.trace_format",
+     ""},
+    {"sim.trace_format", T::choice, "vcd", D::none, "", 0, 0, "vcd|fst",
+     "the trace's file: trace.vcd, or trace.fst (GTKWave's compressed format, converted from the VCD with "
+     "vcd2fst from Debian's gtkwave package; trace.gtkw opens whichever is written)",
      ""},
     {"sim.trace_level", T::choice, "regions", D::none, "", 0, 0, "regions|tiles",
      "trace.vcd's detail: each node's state and region a region at a time and every link's and port's busy (and "

@@ -155,7 +155,7 @@ int run(int argc, char** argv) {
                                                 b.build_type));
   // What a run's manifest records of the build, for a sweep to tell its own runs from another build's.
   app.add_subcommand("build-info", "the build as JSON: version, git revision, sim_hash (the executable's content hash)")
-      ->callback([] { fmt::print("{{\n{}\n}}\n", build_json_fields()); });
+      ->callback([] { fmt::print("{}", json_text(build_json())); });
   add_config_commands(app);
   add_cost_command(app, argc, argv);
   add_scene_commands(app, argc, argv);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "testbench/cli/app.hpp"
+#include "testbench/cli/run_folder.hpp"
 
 namespace we::cli {
 namespace {
@@ -37,8 +38,6 @@ ordered_json config_columns(const config::Config& c) {
   }
   return j;
 }
-
-std::string dumped(const ordered_json& j) { return j.dump(-1, ' ', false, ordered_json::error_handler_t::replace); }
 
 // `config check --each FILE`: every point of a sweep (a JSON list of {point, config, set}) checked
 // before any runs; the first bad one is one line naming it, and the config's error names the key.
@@ -113,7 +112,7 @@ void add_config_commands(CLI::App& app) {
                                                   "in its base unit as \"KEY[unit]\" and as text as \"KEY\"");
   values->add_option("files", *files, "config files (a run folder's config.yaml)")->required();
   values->callback([files] {
-    for (const auto& f : *files) fmt::print("{}\n", dumped(config_columns(config::Config::load(f))));
+    for (const auto& f : *files) fmt::print("{}", json_text(config_columns(config::Config::load(f)), -1));
   });
 
   config->add_subcommand("docs", "the parameter table in Markdown (as in docs/configuration.md)")->callback([] {

@@ -33,7 +33,7 @@ void add_cost_command(CLI::App& app, int argc, char** argv) {
     const config::Config cfg = opts->config.resolve();
     const auto report = analytic::cost_report(cfg, opts->tiles);
     const std::string text = analytic::to_text(report);
-    const std::string json = analytic::to_json(report);
+    const std::string json = json_text(analytic::to_json(report));
     fmt::print("{}", opts->json ? json : text);
     if (!folder) return;
     folder->write("cost.txt", text);

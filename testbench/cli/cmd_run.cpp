@@ -1,7 +1,8 @@
 // `warpengine-sim run`: the main job. The host plans each frame of the scene's path, the engine
-// simulates it, and the run folder gets the frames, stats.csv, summary.json, trace.vcd, the
+// simulates it, and the run folder gets the frames, stats.csv, summary.json, trace.vcd (or .fst), the
 // resolved config and the manifest.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "testbench/cli/run_folder.hpp"
 #include "testbench/cli/run_memory.hpp"
 #include "testbench/cli/run_stats.hpp"
+#include "testbench/cli/trace_file.hpp"
 #include "testbench/cli/truth.hpp"
 #include "testbench/harness/subsample_spreads.hpp"
 
@@ -95,6 +97,8 @@ class PathSource final : public contract::FrameSource {
   }
 
   std::vector<FrameRecord>& records() { return records_; }
+  // When the first frame was done (its image made and judged): the run's start-up ends there.
+  std::chrono::steady_clock::time_point first_done() const { return first_done_; }
   model::SubsampleSpread* spread() {
     if (rendered_spread_) return rendered_spread_.get();
     return warped_spread_.get();
@@ -133,6 +137,7 @@ class PathSource final : public contract::FrameSource {
       r.image = truth_.judge(static_cast<std::size_t>(job.frame), current_.frame->camera, renderer->image(),
                              renderer->holes());
     }
+    if (records_.empty()) first_done_ = std::chrono::steady_clock::now();
     records_.push_back(r);
     progress();
   }
@@ -154,7 +159,7 @@ class PathSource final : public contract::FrameSource {
   std::string detail_;
   const FrameTruth& truth_;
   int threads_;
-  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point start_, first_done_;
   std::size_t next_ = 0;
   std::unique_ptr<harness::RenderedSpread> rendered_spread_;
   std::unique_ptr<harness::HostFrameSpread> warped_spread_;
@@ -187,7 +192,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
   };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("run", "simulate the scene's path through the WarpEngine and write a run folder "
-                                        "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd, config.yaml, manifest.json)");
+                                        "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd or .fst, config.yaml, manifest.json)");
   add_config_options(*cmd, opts->config);
   cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")->capture_default_str();
   auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth, "no truth (an image-only scene): write the frames, "
@@ -201,6 +206,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     RunFolder folder(opts->out);
     const config::Config asked = opts->config.resolve();
+    const std::string vcd2fst = trace_converter(asked);  // before any work: sim.trace_format fst needs it
     const scenes::Scene scene = open_scene(asked);
     if (!opts->truth.empty() && asked.choice("sim.detail") != "image")
       throw std::invalid_argument(fmt::format("--truth: sim.detail is {}, which renders no frames to judge; expected "
@@ -214,7 +220,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     refuse_if_too_big(estimate_run_memory(asked, scene, cameras, truth.ray_cast()), available_memory());
     // sim.fidelity auto: calibrate, then run at the choice; config.yaml keeps `auto`, the manifest the choice.
     config::Config cfg = asked;
-    std::string manifest_extra;
+    nlohmann::ordered_json manifest_extra = nlohmann::ordered_json::object();
     if (asked.choice("sim.fidelity") == "auto") {
       const FidelityChoice c = choose_fidelity(asked, std::filesystem::read_symlink("/proc/self/exe").string());
       cfg.set("sim.fidelity=" + c.fidelity);
@@ -228,6 +234,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
     const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
     source.finish();
+    if (trace && !vcd2fst.empty()) convert_trace(folder.path("trace"), vcd2fst);
     auto& records = source.records();
     for (std::size_t i = 0; i < records.size() && i < engine.size(); ++i) records[i].engine = engine[i];
 
@@ -236,6 +243,11 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     folder.write("nodes.csv", nodes_csv(records));
     folder.write("links.csv", links_csv(records));
     folder.write("summary.json", summary_json(summary, cfg));
+    // Start-up apart from a frame's cost, as scripts/bench parts them: opening the scene, loading its
+    // images and the first frame take this long; the frames after it take the rest of the wall time.
+    if (!records.empty())
+      manifest_extra["first_frame_wall_s"] =
+          std::round(std::chrono::duration<double>(source.first_done() - start).count() * 1e3) / 1e3;
     const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fmt::print("{}", summary_table(summary, cfg));

@@ -10,48 +10,14 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "testbench/cli/run_folder.hpp"
-
-extern char** environ;
+#include "testbench/cli/spawn.hpp"
 
 namespace we::cli {
 namespace fs = std::filesystem;
 namespace {
-
-// Runs `argv`, its output into `log`; returns the exit code (-1 if it did not exit).
-int spawn(const std::vector<std::string>& argv, const fs::path& log) {
-  posix_spawn_file_actions_t io;
-  posix_spawn_file_actions_init(&io);
-  posix_spawn_file_actions_addopen(&io, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&io, 1, 2);
-  posix_spawn_file_actions_addopen(&io, 0, "/dev/null", O_RDONLY, 0);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &io, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&io);
-  if (rc != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string last_line(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line, last;
-  while (std::getline(in, line, '\n')) {
-    const auto cr = line.find_last_of('\r');
-    if (cr != std::string::npos) line = line.substr(cr + 1);
-    if (!line.empty()) last = line;
-  }
-  return last;
-}
 
 // The frame_time_ms column of a run folder's stats.csv.
 std::vector<double> frame_times_ms(const fs::path& stats) {
@@ -91,14 +57,16 @@ std::size_t cheapest_within(const std::vector<std::pair<std::string, double>>& e
   return errors.size() - 1;
 }
 
-std::string FidelityChoice::manifest_fields(double bound_pct) const {
-  std::string all;
-  for (const auto& [name, err] : errors) all += fmt::format("{}\"{}\": {:.6f}", all.empty() ? "" : ", ", name, err);
-  return fmt::format(
-      "  \"fidelity_auto_choice\": {},\n  \"fidelity_auto_error_pct\": {:.6f},\n  \"fidelity_auto_bound_pct\": {:.6f},\n"
-      "  \"fidelity_auto_calibration_frames\": {},\n  \"fidelity_auto_errors_pct\": {{{}}},\n"
-      "  \"fidelity_auto_calibration_s\": {:.3f},\n",
-      json_quote(fidelity), error_pct, bound_pct, frames, all, wall_s);
+nlohmann::ordered_json FidelityChoice::manifest_fields(double bound_pct) const {
+  const auto rounded = [](double x, double unit) { return std::round(x / unit) * unit; };
+  nlohmann::ordered_json all = nlohmann::ordered_json::object();
+  for (const auto& [name, err] : errors) all[name] = rounded(err, 1e-6);
+  return {{"fidelity_auto_choice", fidelity},
+          {"fidelity_auto_error_pct", rounded(error_pct, 1e-6)},
+          {"fidelity_auto_bound_pct", rounded(bound_pct, 1e-6)},
+          {"fidelity_auto_calibration_frames", frames},
+          {"fidelity_auto_errors_pct", all},
+          {"fidelity_auto_calibration_s", rounded(wall_s, 1e-3)}};
 }
 
 FidelityChoice choose_fidelity(const config::Config& cfg, const std::string& exe) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "model/config/config.hpp"
 
 namespace we::cli {
@@ -21,8 +23,8 @@ struct FidelityChoice {
   std::vector<std::pair<std::string, double>> errors;  // every fidelity's error, cheapest first
   double wall_s = 0;     // time the calibration took
 
-  // The manifest's fields ("fidelity_auto_...": value lines, each ending in ",\n").
-  std::string manifest_fields(double bound_pct) const;
+  // The manifest's fields ("fidelity_auto_...").
+  nlohmann::ordered_json manifest_fields(double bound_pct) const;
 };
 
 // Picks the fidelity for `cfg` (whose sim.fidelity is auto), running this executable (`exe`) on the

@@ -3,6 +3,7 @@
 #include "testbench/cli/run_folder.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -287,32 +288,20 @@ const char* remove_staging_in_signal_handler() {
 }
 
 const fs::path& finish(RunFolder& folder, const std::string& command_line, std::chrono::steady_clock::time_point start,
-                       const std::string& manifest_extra) {
+                       const nlohmann::ordered_json& manifest_extra) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   folder.write("manifest.json", manifest_json(command_line, wall, manifest_extra));
   return folder.commit();
 }
 
 const fs::path& finish(RunFolder& folder, const config::Config& cfg, const std::string& command_line,
-                       std::chrono::steady_clock::time_point start, const std::string& manifest_extra) {
+                       std::chrono::steady_clock::time_point start, const nlohmann::ordered_json& manifest_extra) {
   folder.write("config.yaml", cfg.to_yaml());
   return finish(folder, command_line, start, manifest_extra);
 }
 
-std::string json_quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", c);
-        else out += c;
-    }
-  }
-  return out + "\"";
+std::string json_text(const nlohmann::ordered_json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 const std::string& sim_hash() {
@@ -328,24 +317,26 @@ const std::string& sim_hash() {
   return hash;
 }
 
-std::string build_json_fields() {
+nlohmann::ordered_json build_json() {
   const auto& b = build_info();
-  return fmt::format(
-      "  \"program\": \"warpengine-sim\",\n  \"version\": {},\n  \"git_revision\": {},\n  \"sim_hash\": {},\n"
-      "  \"systemc_version\": {},\n  \"compiler\": {},\n  \"cxx_standard\": {},\n  \"build_type\": {}",
-      json_quote(b.version), json_quote(b.git_revision), json_quote(sim_hash()), json_quote(b.systemc_version),
-      json_quote(b.compiler), json_quote(b.cxx_standard), json_quote(b.build_type));
+  return {{"program", "warpengine-sim"}, {"version", b.version}, {"git_revision", b.git_revision},
+          {"sim_hash", sim_hash()}, {"systemc_version", b.systemc_version}, {"compiler", b.compiler},
+          {"cxx_standard", b.cxx_standard}, {"build_type", b.build_type}};
 }
 
-std::string manifest_json(const std::string& command_line, double wall_time_s, const std::string& extra) {
+std::string manifest_json(const std::string& command_line, double wall_time_s, const nlohmann::ordered_json& extra) {
   const std::time_t now = std::time(nullptr);
   char started[32];
   std::strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   char host[256] = "unknown";
   ::gethostname(host, sizeof host - 1);
-  return fmt::format(
-      "{{\n{},\n  \"command_line\": {},\n  \"finished_utc\": {},\n  \"host\": {},\n{}  \"wall_time_s\": {:.3f}\n}}\n",
-      build_json_fields(), json_quote(command_line), json_quote(started), json_quote(host), extra, wall_time_s);
+  nlohmann::ordered_json j = build_json();
+  j["command_line"] = command_line;
+  j["finished_utc"] = started;
+  j["host"] = host;
+  for (const auto& [key, value] : extra.items()) j[key] = value;
+  j["wall_time_s"] = std::round(wall_time_s * 1e3) / 1e3;  // ms
+  return json_text(j);
 }
 
 }  // namespace we::cli

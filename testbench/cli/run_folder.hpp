@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "model/config/config.hpp"
 
 namespace we::cli {
@@ -66,25 +68,28 @@ const char* remove_staging_in_signal_handler();
 // can tell which binary made a run. Computed once, when first asked.
 const std::string& sim_hash();
 
-// The build as JSON object fields (program, version, git revision, sim_hash, SystemC, compiler, C++
-// standard, build type), one a line, without braces or a final comma: the manifest's first fields
-// and `warpengine-sim build-info`.
-std::string build_json_fields();
+// The build as a JSON object (program, version, git revision, sim_hash, SystemC, compiler, C++
+// standard, build type): the manifest's first fields and `warpengine-sim build-info`.
+nlohmann::ordered_json build_json();
 
-// The manifest beside every result: the build's fields, command line, finish time (UTC), host and
-// wall time in seconds, as JSON. `extra` holds more fields, each a
-// `  "key": value,\n` line (what `sim.fidelity: auto` chose).
-std::string manifest_json(const std::string& command_line, double wall_time_s, const std::string& extra = {});
+// The manifest beside every result: the build's fields, command line, finish time (UTC), host,
+// `extra`'s fields (what `sim.fidelity: auto` chose, the first frame's wall time) and wall time in
+// seconds, as JSON text.
+std::string manifest_json(const std::string& command_line, double wall_time_s,
+                          const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
 
 // Writes manifest.json (wall time from `start`) into the folder, and commits it. Returns the target.
 const std::filesystem::path& finish(RunFolder& folder, const std::string& command_line,
-                                    std::chrono::steady_clock::time_point start, const std::string& manifest_extra = {});
+                                    std::chrono::steady_clock::time_point start,
+                                    const nlohmann::ordered_json& manifest_extra = nlohmann::ordered_json::object());
 
 // The same, with config.yaml (the resolved config) written first.
 const std::filesystem::path& finish(RunFolder& folder, const config::Config& cfg, const std::string& command_line,
-                                    std::chrono::steady_clock::time_point start, const std::string& manifest_extra = {});
+                                    std::chrono::steady_clock::time_point start,
+                                    const nlohmann::ordered_json& manifest_extra = nlohmann::ordered_json::object());
 
-// JSON string literal for `s`.
-std::string json_quote(const std::string& s);
+// A JSON value as the command line writes every one: indented by `indent` (-1: on one line), a
+// final newline, bytes that are not UTF-8 replaced with U+FFFD (a path or scene name may hold any).
+std::string json_text(const nlohmann::ordered_json& j, int indent = 2);
 
 }  // namespace we::cli

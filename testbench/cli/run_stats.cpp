@@ -12,6 +12,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "testbench/cli/run_folder.hpp"
+
 namespace we::cli {
 namespace {
 
@@ -418,8 +420,7 @@ std::string summary_json(const RunSummary& s, const config::Config& cfg) {
       j[f.name] = nullptr;
     }
   }
-  // A name that is not UTF-8 (a scene file's path) is written with U+FFFD, not refused.
-  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+  return json_text(j);  // a name that is not UTF-8 (a scene file's path) is written with U+FFFD, not refused
 }
 
 std::string summary_table(const RunSummary& s, const config::Config& cfg) {
@@ -441,7 +442,7 @@ std::string figures_json() {
   for (const auto& f : node_figures()) add("node", f);
   for (const auto& f : link_figures()) add("link", f);
   for (const auto& f : summary_figures()) add("summary", f);
-  return j.dump(1) + "\n";
+  return json_text(j);
 }
 
 std::string figures_markdown() {

@@ -64,7 +64,13 @@ TEST_CASE("run folder: a folder without our manifest is never committed over", "
 }
 
 TEST_CASE("run folder: the manifest is JSON with the build's facts", "[cli][run_folder]") {
-  const auto m = we::cli::manifest_json("warpengine-sim cost --set \"x\"", 1.5);
-  CHECK_THAT(m, Catch::Contains("\"git_revision\"") && Catch::Contains("\"wall_time_s\": 1.500"));
-  CHECK_THAT(m, Catch::Contains("cost --set \\\"x\\\""));
+  const auto m = we::cli::manifest_json("warpengine-sim cost --set \"x\"", 1.5004, {{"first_frame_wall_s", 0.25}});
+  CHECK_THAT(m, Catch::Contains("\"git_revision\"") && Catch::Contains("cost --set \\\"x\\\""));
+  const auto j = nlohmann::ordered_json::parse(m);
+  CHECK(j["program"] == "warpengine-sim");
+  CHECK(j["wall_time_s"] == 1.5);  // to the ms
+  CHECK(j["first_frame_wall_s"] == 0.25);
+  CHECK(j.back() == 1.5);  // the extra fields before the wall time
+  // A command line that is not UTF-8 (a path) is written, with U+FFFD.
+  CHECK_NOTHROW(nlohmann::json::parse(we::cli::manifest_json("run -o \xff", 0)));
 }

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -99,6 +100,73 @@ TEST_CASE("run cli: every fidelity and detail runs and analytic writes no trace"
   }
   CHECK_FALSE(std::filesystem::exists(dir.path / "analytic" / "trace.vcd"));
   CHECK_FALSE(std::filesystem::exists(dir.path / "analytic" / "frames"));
+}
+
+namespace {
+// A VCD's signals ("SystemC.warpengine.node_0.state 32", sorted) and its times, what a viewer shows of it.
+std::pair<std::vector<std::string>, std::vector<std::string>> vcd_contents(const std::string& vcd) {
+  std::vector<std::string> scopes, signals, times;
+  std::istringstream in(vcd);
+  for (std::string word; in >> word;) {
+    if (word == "$scope") {
+      std::string kind, name;
+      in >> kind >> name;
+      scopes.push_back(name);
+    } else if (word == "$upscope") {
+      if (!scopes.empty()) scopes.pop_back();
+    } else if (word == "$var") {
+      std::string type, width, id, name, path;
+      in >> type >> width >> id >> name;
+      for (const auto& sc : scopes) path += sc + ".";
+      signals.push_back(path + name + " " + width);
+    } else if (word.size() > 1 && word[0] == '#' && word.find_first_not_of("0123456789", 1) == std::string::npos) {
+      times.push_back(word);  // not a signal named # (a value change "b10 #")
+    }
+  }
+  std::sort(signals.begin(), signals.end());
+  return {signals, times};
+}
+}  // namespace
+
+// Hidden from the default run: CTest runs it as run_cli_fst, skipped when it prints "skipped:".
+TEST_CASE("run cli: sim.trace_format fst writes trace.fst, the VCD's signals, and trace.gtkw opens it",
+          "[.fst][run][cli][trace]") {
+  TempDir dir;
+  const auto vcd = dir.path / "vcd", fst = dir.path / "fst";
+  // Without vcd2fst: one line naming it and the package, before any work, and no run folder.
+  auto r = run_process("PATH=/nonexistent " + sim + " run" + small + " --set sim.trace_format=fst -o " + fst.string());
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Catch::Contains("sim.trace_format: fst needs vcd2fst") && Catch::Contains("gtkwave"));
+  CHECK_FALSE(std::filesystem::exists(fst));
+  if (run_process("command -v vcd2fst && command -v fst2vcd").exit_code != 0) {
+    std::printf("skipped: vcd2fst or fst2vcd is not on PATH (Debian's gtkwave package)\n");
+    return;
+  }
+  const std::string at = " --set sim.fidelity=at";
+  REQUIRE(run_process(sim + " run" + small + at + " -o " + vcd.string()).exit_code == 0);
+  r = run_process(sim + " run" + small + at + " --set sim.trace_format=fst -o " + fst.string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_FALSE(std::filesystem::exists(fst / "trace.vcd"));
+  std::vector<std::string> left;  // nothing of the conversion stays behind
+  for (const auto& e : std::filesystem::directory_iterator(fst))
+    if (e.path().filename().string().rfind("trace", 0) == 0) left.push_back(e.path().filename().string());
+  std::sort(left.begin(), left.end());
+  CHECK(left == std::vector<std::string>{"trace.fst", "trace.gtkw", "trace_states.txt"});
+  CHECK(slurp(fst / "trace.fst").size() < slurp(vcd / "trace.vcd").size());
+  // fst2vcd gives back the VCD's signals at the VCD's times.
+  r = run_process("fst2vcd " + (fst / "trace.fst").string());
+  REQUIRE(r.exit_code == 0);
+  const auto back = vcd_contents(r.out), original = vcd_contents(slurp(vcd / "trace.vcd"));
+  CHECK(back.first.size() > 10);
+  CHECK(back.first == original.first);
+  CHECK(back.second == original.second);
+  // The save file is the VCD run's but for the file it opens.
+  std::string gtkw = slurp(vcd / "trace.gtkw");
+  gtkw.replace(gtkw.find("[dumpfile] \"trace.vcd\""), 22, "[dumpfile] \"trace.fst\"");
+  CHECK(slurp(fst / "trace.gtkw") == gtkw);
+  CHECK(slurp(fst / "stats.csv") == slurp(vcd / "stats.csv"));
 }
 
 TEST_CASE("run cli: an unknown scene or path is one line, exit 2, and no run folder", "[run][cli][errors]") {
