@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 from matplotlib.ticker import EngFormatter, FuncFormatter, LogLocator
 
 DEFAULT_METRICS = ("sustained_fps_modeled", "sustained_fps_paper", "mean_frame_time_ms", "mean_imbalance_time",
-                   "mean_psnr_dB", "wall_per_frame_s")
+                   "mean_psnr_dB", "startup_s", "wall_per_frame_beyond_startup_s")
 FIDELITY_RANK = {"analytic": 0, "lt": 1, "at": 2}
 DETAIL_RANK = {"predicted": 0, "counts": 1, "image": 2}
 ACCURACY_AXES = ("sim.fidelity", "sim.detail")
@@ -215,6 +215,16 @@ def reference_rank(r):
     return FIDELITY_RANK.get(fid, -1), DETAIL_RANK.get(text(r, "sim.detail"), -1)
 
 
+def frame_cost(r):
+    """A point's wall time a frame beyond start-up, and whether it is the whole run's a frame instead (True
+    where the run has no figure beyond start-up: one frame, or made before start-up was recorded)."""
+    beyond = r.get("wall_per_frame_beyond_startup_s")
+    if beyond is not None:
+        return beyond, False
+    whole = r.get("wall_per_frame_s")
+    return whole, whole is not None
+
+
 def speed_accuracy(rep, name, rows, frames):
     """Wall time a frame against frame-time error, for a sweep with a fidelity or detail axis: each point
     against the most accurate point (fidelity, then detail) of the same other axes' values."""
@@ -227,7 +237,10 @@ def speed_accuracy(rep, name, rows, frames):
                   "Frame-time error: the mean over frames of |frame time - the reference's| / the reference's, in %, "
                   "the reference being the most accurate point (fidelity, then detail) of the same "
                   + (", ".join(f"`{a}`" for a in others) if others else "sweep") +
-                  ". Wall time a frame: the run's wall time / its frames, start-up included.\n\n")
+                  ". Wall time a frame: a frame's cost beyond start-up, (the run's wall time - its start-up) / "
+                  "(its frames - 1), the start-up being the wall time until its first frame was done (opening the "
+                  "scene, loading its images, the first frame), as scripts/bench parts them; where a run has no "
+                  "such figure (one frame), its wall time / its frames, start-up included, marked *.\n\n")
     markers = {"analytic": "o", "lt": "s", "at": "^", "auto": "D"}
     colours = {"predicted": "C0", "counts": "C1", "image": "C2"}
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -239,12 +252,14 @@ def speed_accuracy(rep, name, rows, frames):
             t = [f.get("frame_time_ms") for f in frames.get(r["point"], [])]
             errs = [abs(a - b) / b * 100 for a, b in zip(t, tref) if a is not None and b]
             err = sum(errs) / len(errs) if errs else None
-            wall = r.get("wall_per_frame_s")
+            wall, whole = frame_cost(r)
             fid, det = text(r, "sim.fidelity"), text(r, "sim.detail")
             if wall is not None and err is not None:
                 ax.scatter(max(wall, 1e-4), max(err, 1e-4), marker=markers.get(fid, "x"), color=colours.get(det, "k"),
                            s=50)
-            body.append([text(r, a) for a in others] + [fid, det, fmt(wall), fmt(err), "yes" if r is ref else ""])
+            body.append([text(r, a) for a in others]
+                        + [fid, det, fmt(r.get("startup_s")), fmt(wall) + ("*" if whole else ""), fmt(err),
+                           "yes" if r is ref else ""])
     for fid in sorted({text(r, "sim.fidelity") for r in good}, key=lambda f: FIDELITY_RANK.get(f, 9)):
         ax.scatter([], [], marker=markers.get(fid, "x"), color="gray", label=f"fidelity {fid}")
     for det in sorted({text(r, "sim.detail") for r in good}, key=lambda d: DETAIL_RANK.get(d, 9)):
@@ -253,12 +268,14 @@ def speed_accuracy(rep, name, rows, frames):
     ax.set_yscale("log")
     readable_log(ax.xaxis)
     ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
-    ax.set_xlabel("simulation wall time a frame (s)")
+    ax.set_xlabel("simulation wall time a frame beyond start-up (s)")
     ax.set_ylabel("frame-time error (%)")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     rep.plot(fig, f"{re.sub(r'[^A-Za-z0-9_.-]', '_', name)}_speed_vs_accuracy.png",
-             f"Sweep {name}: simulation wall time a frame against frame-time error against the reference, a marker "
+             f"Sweep {name}: simulation wall time a frame beyond start-up against frame-time error against the "
+             f"reference, a marker "
              f"a fidelity, a colour a detail (an error of 0.0001%: exact, the reference itself)")
-    rep.md.append(table(others + ["fidelity", "detail", "wall s a frame", "frame-time error %", "reference"], body)
+    rep.md.append(table(others + ["fidelity", "detail", "start-up s", "wall s a frame beyond start-up",
+                                  "frame-time error %", "reference"], body)
                   + "\n")

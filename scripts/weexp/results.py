@@ -22,6 +22,10 @@ RUN_FILES = ("summary.json", "stats.csv", "config.yaml", "manifest.json")
 POINT_COLUMNS = {
     "wall_time_s": ("s", "the run's wall time, from its manifest.json"),
     "wall_per_frame_s": ("s", "wall time / frames, start-up included"),
+    "startup_s": ("s", "start-up: the wall time until the first frame was done (opening the scene, loading its "
+                       "images, the first frame), manifest.json's first_frame_wall_s; scripts/bench's 1-frame run"),
+    "wall_per_frame_beyond_startup_s": ("s", "a frame's cost beyond start-up: (wall time - start-up) / (frames - 1), "
+                                             "as scripts/bench counts it; empty for a run of one frame"),
     "mean_frame_time_ms": ("ms", "frame_time_ms, mean over frames"),
 }
 # Hex ids and hashes stay text in results.sqlite: one that happens to be all digits is no number.
@@ -117,6 +121,16 @@ def config_columns(sim, run_dirs):
     return out
 
 
+def beyond_startup(manifest, frames):
+    """(start-up s, s a frame beyond it) of a run: its wall time until the first frame was done, and the
+    rest of its wall time over the other frames; None where the run has no such figure (one frame, or a
+    run made before first_frame_wall_s was recorded)."""
+    wall, first = manifest.get("wall_time_s"), manifest.get("first_frame_wall_s")
+    if not isinstance(wall, (int, float)) or not isinstance(first, (int, float)):
+        return None, None
+    return first, (max(wall - first, 0.0) / (frames - 1) if frames > 1 else None)
+
+
 def point_row(point_id, label, run_dir, cfg_columns):
     """The figures of a finished point: summary.json, wall time, mean frame time, resolved config
     (cfg_columns: its config_columns)."""
@@ -127,6 +141,7 @@ def point_row(point_id, label, run_dir, cfg_columns):
     row["git_revision"], row["sim_hash"] = build_of(manifest)
     row["wall_time_s"] = manifest.get("wall_time_s")
     row["wall_per_frame_s"] = row["wall_time_s"] / len(frames) if frames and row["wall_time_s"] is not None else None
+    row["startup_s"], row["wall_per_frame_beyond_startup_s"] = beyond_startup(manifest, len(frames))
     times = [float(r["frame_time_ms"]) for r in frames if r.get("frame_time_ms")]
     row["mean_frame_time_ms"] = sum(times) / len(times) if times else None
     for k in ("fidelity_auto_choice", "fidelity_auto_error_pct"):

@@ -131,6 +131,53 @@ class LoadARealSweep(unittest.TestCase):
             self.assertTrue(all(isinstance(c["nodes"], int) for c in t.config.values()))
             self.assertTrue(all(r["sustained_fps_modeled"] > 0 for r in t.points))
             self.assertEqual(t.figures.get("sustained_fps_modeled"), "frames/s")
+            # Start-up apart from a frame's cost: the rest of the wall time is the second frame's.
+            for p in t.points:
+                self.assertGreater(p["startup_s"], 0)
+                self.assertAlmostEqual(p["wall_per_frame_beyond_startup_s"], p["wall_time_s"] - p["startup_s"], 6)
+            self.assertEqual(t.figures["wall_per_frame_beyond_startup_s"], "s")
+
+
+class StartUp(unittest.TestCase):
+    """Start-up apart from a frame's cost, as scripts/bench parts them, in the tables and the report."""
+
+    def test_beyond_startup_from_the_manifest(self):
+        self.assertEqual(results.beyond_startup({"wall_time_s": 3.0, "first_frame_wall_s": 1.0}, 5), (1.0, 0.5))
+        self.assertEqual(results.beyond_startup({"wall_time_s": 1.2, "first_frame_wall_s": 1.0}, 1), (1.0, None))
+        self.assertEqual(results.beyond_startup({"wall_time_s": 3.0}, 5), (None, None))  # an older run's manifest
+
+    def test_speed_against_accuracy_charts_the_cost_beyond_startup(self):
+        from weexp import anysweep
+
+        class Rep:
+            def __init__(self):
+                self.md, self.plots = [], []
+
+            def plot(self, fig, name, caption):
+                self.plots.append((name, caption, fig.axes[0].get_xlabel(), fig.axes[0].collections))
+
+        def point(pid, fid, startup, beyond, whole):
+            return {"point": pid, "label": f"sim.fidelity={fid}", "status": "ok", "cfg.sim.fidelity": fid,
+                    "cfg.sim.detail": "counts", "startup_s": startup, "wall_per_frame_beyond_startup_s": beyond,
+                    "wall_per_frame_s": whole}
+        # lt starts up in 2 s and then costs 0.01 s a frame; at costs 0.5 s a frame; an older lt run has
+        # no start-up recorded, so its whole wall time a frame stands in, marked.
+        rows = [point("a", "lt", 2.0, 0.01, 0.21), point("b", "at", 2.0, 0.5, 0.7), point("c", "analytic", None, None, 0.3)]
+        frames = {"a": [{"frame_time_ms": 11.0}], "b": [{"frame_time_ms": 10.0}], "c": [{"frame_time_ms": 12.0}]}
+        rep = Rep()
+        anysweep.speed_accuracy(rep, "dial", rows, frames)
+        md = "".join(rep.md)
+        self.assertIn("| fidelity | detail | start-up s | wall s a frame beyond start-up | frame-time error % | "
+                      "reference |", md)
+        self.assertIn("| lt | counts | 2 | 0.01 | 10 |  |", md)
+        self.assertIn("| at | counts | 2 | 0.5 | 0 | yes |", md)
+        self.assertIn("| analytic | counts | n/a | 0.3* | 20 |  |", md)
+        self.assertIn("beyond start-up", md)
+        [(name, caption, xlabel, dots)] = rep.plots
+        self.assertEqual(name, "dial_speed_vs_accuracy.png")
+        self.assertEqual(xlabel, "simulation wall time a frame beyond start-up (s)")
+        xs = sorted(float(c.get_offsets()[0][0]) for c in dots if len(c.get_offsets()))
+        self.assertEqual(xs, [0.01, 0.3, 0.5])
 
 
 @unittest.skipUnless(os.path.isfile("/usr/bin/python3"), "no /usr/bin/python3")

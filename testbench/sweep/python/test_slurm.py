@@ -32,7 +32,7 @@ SEARCH = os.environ.get("PATH", "") + ":/usr/sbin:/sbin"
 SIM = os.environ.get("WARPENGINE_SIM", "")
 # What a point's tables may differ in between two machines: the wall clock, and sim.threads (the
 # tasks run with their CPUs, the local sweep with one thread a core; results do not depend on it).
-MAY_DIFFER = {"wall_time_s", "wall_per_frame_s", "cfg.sim.threads"}
+MAY_DIFFER = {"wall_time_s", "wall_per_frame_s", "startup_s", "wall_per_frame_beyond_startup_s", "cfg.sim.threads"}
 
 
 def why_not():
