@@ -82,3 +82,6 @@ host:
   allocation: static            # regions interleaved over nodes (3.2); or greedy, quasi_static, split
   imbalance_bound: 1.2
   cache_policy: drop_unused     # a tile not used in a frame is dropped (3.2)
+  bin_header_bytes: 16 B        # the command that starts a region job on its node (over AGP and the ring)
+  bin_entry_bytes: 8 B          # and each tile it names
+  forward_request_bytes: 16 B   # the host asking a node to forward a tile from its cache

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "model/contract/ids.hpp"
@@ -49,24 +50,42 @@ struct FrameJob {
   int regions = 0;             // region jobs in the frame; the frame buffer swaps when all have arrived
 };
 
-// The host's stream (paper 2.4, timing.md): every delivery that is not from a cache, round robin
-// over the nodes (each node's k-th such delivery in turn), so every node gets its first tiles early.
+// The host's stream (paper 2.4, timing.md): each node's work list arrives as the command stream it
+// is. Node n's items are, for each of its region jobs in order, the job's bin (its command: the
+// tiles to warp) and then the deliveries that are not from a cache whose tile the node first uses
+// in that job; deliveries no job uses come last. The stream takes the nodes' items round robin
+// (each node's k-th item in turn), so every node gets its first bin and tiles early.
 struct StreamEntry {
   std::size_t node;
-  const TileDelivery* delivery;
+  const TileDelivery* delivery;  // null for a bin
+  std::size_t region = 0;        // a bin's region job, an index into the node's regions
 };
 inline std::vector<StreamEntry> host_stream(const FrameJob& job) {
-  std::vector<std::vector<const TileDelivery*>> per_node(job.nodes.size());
+  std::vector<std::vector<StreamEntry>> per_node(job.nodes.size());
   std::size_t longest = 0;
   for (std::size_t n = 0; n < job.nodes.size(); ++n) {
-    for (const auto& d : job.nodes[n].deliveries)
-      if (d.source != TileSource::cache) per_node[n].push_back(&d);
-    longest = std::max(longest, per_node[n].size());
+    const NodeJob& nj = job.nodes[n];
+    // The first region job using each tile.
+    std::unordered_map<TileId, std::size_t> first_use;
+    for (std::size_t r = 0; r < nj.regions.size(); ++r)
+      for (const auto& t : nj.regions[r].tiles) first_use.emplace(t.tile, r);
+    std::vector<std::vector<const TileDelivery*>> by_job(nj.regions.size() + 1);  // the last: used by none
+    for (const auto& d : nj.deliveries) {
+      if (d.source == TileSource::cache) continue;
+      const auto it = first_use.find(d.tile);
+      by_job[it == first_use.end() ? nj.regions.size() : it->second].push_back(&d);
+    }
+    auto& items = per_node[n];
+    for (std::size_t r = 0; r <= nj.regions.size(); ++r) {
+      if (r < nj.regions.size()) items.push_back({n, nullptr, r});
+      for (const TileDelivery* d : by_job[r]) items.push_back({n, d, r});
+    }
+    longest = std::max(longest, items.size());
   }
   std::vector<StreamEntry> stream;
   for (std::size_t k = 0; k < longest; ++k)
-    for (std::size_t n = 0; n < per_node.size(); ++n)
-      if (k < per_node[n].size()) stream.push_back({n, per_node[n][k]});
+    for (auto& items : per_node)
+      if (k < items.size()) stream.push_back(items[k]);
   return stream;
 }
 

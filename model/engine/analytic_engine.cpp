@@ -55,29 +55,41 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
         use(static_cast<std::size_t>(1 + s), bytes, ring.serialization(bytes));
     };
 
-    // The host's stream, in the host port's round-robin order: when each tile is in its cache.
+    // The host's stream, in the host port's round-robin order: when each region job's bin is at
+    // its node, and when each tile is in its cache.
     struct Arrival {
       sc_time at;
       contract::TileSource source;
     };
     std::vector<std::unordered_map<contract::TileId, Arrival>> arrival(static_cast<std::size_t>(nodes));
+    std::vector<std::vector<sc_time>> bin_at(static_cast<std::size_t>(nodes));
+    for (int n = 0; n < nodes; ++n) bin_at[static_cast<std::size_t>(n)].resize(job.nodes[static_cast<std::size_t>(n)].regions.size());
     sc_time host_t = t0;
-    for (const auto& [node, delivery] : contract::host_stream(job)) {
-      const int n = static_cast<int>(node);
-      const contract::TileDelivery& d = *delivery;
+    for (const contract::StreamEntry& e : contract::host_stream(job)) {
+      const int n = static_cast<int>(e.node);
       const int dst = n + 1;
-      const std::uint64_t bytes = d.source == contract::TileSource::host ? tile_bytes : kForwardRequestBytes;
+      const contract::TileDelivery* d = e.delivery;
+      const std::uint64_t bytes = !d ? p.bin_bytes(job.nodes[e.node].regions[e.region])
+                                  : d->source == contract::TileSource::host
+                                      ? tile_bytes
+                                      : static_cast<std::uint64_t>(p.forward_request_bytes);
       sc_time at = host_t + agp.serialization(bytes) + agp.latency();
       use(0, bytes, agp.serialization(bytes));
-      if (d.source == contract::TileSource::host) {
+      host_t += agp.serialization(bytes);
+      if (!d) {  // to the warp array's work list
+        bin_at[e.node][e.region] = at + ring_trip(0, dst, bytes);
+        ring_use(0, dst, bytes);
+        continue;
+      }
+      if (d->source == contract::TileSource::host) {
         ++st.host_tiles;
         at += ring_trip(0, dst, tile_bytes);
         ring_use(0, dst, tile_bytes);
       } else {
         ++st.peer_tiles;
-        const int peer = d.from.value + 1;
-        at += ring_trip(0, peer, kForwardRequestBytes);
-        ring_use(0, peer, kForwardRequestBytes);
+        const int peer = d->from.value + 1;
+        at += ring_trip(0, peer, bytes);
+        ring_use(0, peer, bytes);
         at += cache.serialization(tile_bytes);  // the peer reads it from its cache
         use(port(peer - 1), tile_bytes, cache.serialization(tile_bytes));
         at += ring_trip(peer, dst, tile_bytes);
@@ -85,8 +97,7 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
       }
       at += cache.serialization(tile_bytes);  // written into the node's cache
       use(port(n), tile_bytes, cache.serialization(tile_bytes));
-      arrival[static_cast<std::size_t>(n)][d.tile] = {at, d.source};
-      host_t += agp.serialization(bytes);
+      arrival[static_cast<std::size_t>(n)][d->tile] = {at, d->source};
     }
 
     // Each node's regions, then its reconstruction buffer and the pixels' trip to the frame buffer.
@@ -95,12 +106,18 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
       NodeFrameStats& ns = st.nodes[static_cast<std::size_t>(n)];
       const auto& nj = job.nodes[static_cast<std::size_t>(n)];
       sc_time t = t0, rb_free = sc_core::SC_ZERO_TIME, warp_start = t0;
-      for (const auto& region : nj.regions) {
+      for (std::size_t r = 0; r < nj.regions.size(); ++r) {
+        const contract::RegionJob& region = nj.regions[r];
+        const sc_time bin = bin_at[static_cast<std::size_t>(n)][r];  // the job starts with its bin
+        if (bin > t) {
+          ns.stall_host_s += (bin - t).to_seconds();
+          t = bin;
+        }
         for (const auto& tile : region.tiles) {
-          sc_time ready = t0;
+          sc_time ready = bin;
           if (auto it = arrival[static_cast<std::size_t>(n)].find(tile.tile);
               it != arrival[static_cast<std::size_t>(n)].end()) {
-            ready = it->second.at;
+            ready = std::max(bin, it->second.at);
             if (ready > t) {
               (it->second.source == contract::TileSource::host ? ns.stall_host_s : ns.stall_peer_s) +=
                   (ready - t).to_seconds();

@@ -41,6 +41,9 @@ EngineParams EngineParams::from(const config::Config& cfg) {
   p.ring_bandwidth = cfg.real("ring.bandwidth");
   p.ring_hop_latency = seconds(cfg.real("ring.hop_latency"));
   p.ring_buffer_depth = static_cast<int>(cfg.integer("ring.buffer_depth"));
+  p.bin_header_bytes = cfg.real("host.bin_header_bytes");
+  p.bin_entry_bytes = cfg.real("host.bin_entry_bytes");
+  p.forward_request_bytes = cfg.real("host.forward_request_bytes");
   p.reconstruction_cycles_per_pixel = cfg.real("reconstruction.cycles_per_pixel");
   p.pixel_bytes = cfg.real("frame_buffer.pixel_bytes");
   return p;

@@ -6,6 +6,7 @@
 #include <systemc>
 
 #include "model/config/config.hpp"
+#include "model/contract/frame_job.hpp"
 
 namespace we::model {
 
@@ -40,6 +41,12 @@ struct EngineParams {
   double ring_bandwidth = 0;  // B/s, each link
   sc_core::sc_time ring_hop_latency;
   int ring_buffer_depth = 8;
+
+  // The host's commands: a region job's bin (header, and an entry a tile), a forward request.
+  double bin_header_bytes = 16, bin_entry_bytes = 8, forward_request_bytes = 16;
+  std::uint64_t bin_bytes(const contract::RegionJob& job) const {
+    return static_cast<std::uint64_t>(bin_header_bytes + bin_entry_bytes * static_cast<double>(job.tiles.size()));
+  }
 
   double reconstruction_cycles_per_pixel = 1;
   double pixel_bytes = 4;  // a finished pixel on its way to the frame buffer

@@ -19,7 +19,7 @@ HostPort::HostPort(sc_core::sc_module_name name, const EngineParams& p, std::vec
       stats_(stats),
       decoupled_(p.decoupled()),
       contended_(p.contended()),
-      tile_bytes_(p.tile_bytes),
+      p_(p),
       agp_(p.agp_bandwidth, p.agp_latency),
       on_frame_(on_frame) {
   SC_HAS_PROCESS(HostPort);
@@ -51,24 +51,29 @@ void HostPort::run() {
       nodes_[n]->start(job.nodes[n], job.frame, st.nodes[n]);
     }
 
-    // At `lt` the host's DMA streams back to back, ready for the next tile once this one has
+    // At `lt` the host's DMA streams back to back, ready for the next message once this one has
     // crossed AGP; at `at` it hands AGP the whole stream, which AGP sends as the ring takes it.
-    for (const auto& [n, delivery] : contract::host_stream(job)) {
-      const contract::TileDelivery& d = *delivery;
+    for (const contract::StreamEntry& e : contract::host_stream(job)) {
+      const NetworkInterface& to = nodes_[e.node]->network_interface();
       RingRoute route;
       route.src = 0;
       route.frame = job.frame;
-      route.tile = d.tile;
-      unsigned bytes = static_cast<unsigned>(tile_bytes_);
-      if (d.source == contract::TileSource::host) {
-        route.dst = nodes_[n]->network_interface().stop();
+      route.dst = to.stop();
+      auto bytes = static_cast<unsigned>(p_.tile_bytes);
+      if (!e.delivery) {  // the region job's bin
+        route.message = RingMessage::bin;
+        route.region = static_cast<int>(e.region);
+        bytes = static_cast<unsigned>(p_.bin_bytes(job.nodes[e.node].regions[e.region]));
+      } else if (e.delivery->source == contract::TileSource::host) {
         route.message = RingMessage::tile;
+        route.tile = e.delivery->tile;
         ++st.host_tiles;
       } else {
-        route.dst = nodes_[static_cast<std::size_t>(d.from.value)]->network_interface().stop();
         route.message = RingMessage::forward_request;
-        route.forward_to = nodes_[n]->network_interface().stop();
-        bytes = kForwardRequestBytes;
+        route.tile = e.delivery->tile;
+        route.dst = nodes_[static_cast<std::size_t>(e.delivery->from.value)]->network_interface().stop();
+        route.forward_to = to.stop();
+        bytes = static_cast<unsigned>(p_.forward_request_bytes);
         ++st.peer_tiles;
       }
       sc_core::sc_time delay = time.offset();

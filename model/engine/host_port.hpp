@@ -1,6 +1,7 @@
-// The host's side of the engine (paper 2.4): for each frame it starts every node on its work list
-// and streams the tiles the directory said are missing: tiles from the host over AGP, and forward
-// requests to the nodes that hold the others. The next frame starts when the frame buffer swaps.
+// The host's side of the engine (paper 2.4): for each frame it starts every node and streams each
+// node's work over AGP as the command stream it is (contract::host_stream): each region job's bin,
+// and the tiles the directory said are missing: tiles from the host, and forward requests to the
+// nodes that hold the others. The next frame starts when the frame buffer swaps.
 #pragma once
 
 #include <tlm_utils/simple_initiator_socket.h>
@@ -38,7 +39,7 @@ class HostPort : public sc_core::sc_module {
   contract::FrameSource& frames_;
   std::vector<FrameStats>& stats_;
   bool decoupled_, contended_;
-  std::uint64_t tile_bytes_;
+  EngineParams p_;
   LinkTiming agp_;  // AGP's figures, to pace the stream at `lt`
   std::function<void(FrameStats&)> on_frame_;
   sc_core::sc_event done_;
@@ -46,8 +47,5 @@ class HostPort : public sc_core::sc_module {
   bool tracing_ = false;
   sc_core::sc_signal<int> frame_{"frame"};
 };
-
-// Bytes of the host's request that a node forward a tile to a peer.
-constexpr unsigned kForwardRequestBytes = 16;
 
 }  // namespace we::model

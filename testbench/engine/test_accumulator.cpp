@@ -65,6 +65,9 @@ const double kTile = cycles_s(2000) + cycles_s(2048);
 
 // The region's filter (128 x 128 pixels at 1 cycle each) and its 64 KB over one hop to the frame buffer.
 double region_tail_s() { return cycles_s(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9; }
+// Before it, the region job's bin (16 bytes and 8 a tile) from the host: AGP's 1 us and 533 MB/s,
+// one ring hop of 10 ns at 1 GB/s.
+double region_head_s(int tiles) { return 1e-6 + (16 + 8.0 * tiles) / 533e6 + 10e-9 + (16 + 8.0 * tiles) / 1e9; }
 
 }  // namespace
 
@@ -125,7 +128,7 @@ TEST_CASE("region accumulator: an even spread costs no stall, and analytic, lt a
   CHECK(a.nodes[0].stall_bank_s == 0);
   CHECK(a.frame_time_s == lt.stats()[0].frame_time_s);
   CHECK(a.frame_time_s == an[0].frame_time_s);
-  CHECK(a.frame_time_s == Approx(20 * kTile + region_tail_s()).epsilon(1e-9));
+  CHECK(a.frame_time_s == Approx(region_head_s(20) + 20 * kTile + region_tail_s()).margin(5e-12));
   // Each processor resolved a quarter of the subsamples at 4 cycles each: the warp array's output time.
   const auto& acc = at.node(0).region_accumulator();
   for (int p = 0; p < 4; ++p) CHECK(acc.processor(p).subsamples() == 20 * 512);
@@ -148,7 +151,7 @@ TEST_CASE(
   // next tile's warp ends 2000 - 256 = 1744 cycles after the processor finished: each tile after
   // the first adds 1744 + 8192 = 9936 cycles, and the region swaps when the processor is done.
   const double done = cycles_s(2000 + 8192 + 19 * 9936);
-  CHECK(st[0].frame_time_s == Approx(done + region_tail_s()).epsilon(1e-7));
+  CHECK(st[0].frame_time_s == Approx(region_head_s(20) + done + region_tail_s()).epsilon(1e-7));
   // Each tile waits 8192 - 256 - 2048 cycles for the queue, and the region's end 256 for the backlog.
   CHECK(st[0].nodes[0].stall_bank_s == Approx(cycles_s(20 * 5888 + 256)).epsilon(1e-7));
   CHECK(st[0].nodes[0].warp_s == Approx(20 * kTile).epsilon(1e-12));  // the cycle model's part
@@ -168,7 +171,7 @@ TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[
   we::contract::FrameList frames(jobs);
   const auto st = simulate(config("lt"), frames, {}, &one);
   CHECK(st[0].nodes[0].stall_bank_s == 0);
-  CHECK(st[0].frame_time_s == Approx(5 * kTile + region_tail_s()).epsilon(1e-9));
+  CHECK(st[0].frame_time_s == Approx(region_head_s(5) + 5 * kTile + region_tail_s()).margin(5e-12));
 }
 
 namespace {

@@ -54,6 +54,11 @@ FrameJob frame(const std::vector<int>& regions_per_node, int tiles, TileSource s
 double seconds(double cycles) { return sc_core::sc_time(cycles / 300e6, sc_core::SC_SEC).to_seconds(); }
 // A tile of n = 8: the warp and the output phase (8 x 256 cycles), each rounded to the picosecond.
 const double kTile = seconds(2000) + seconds(8 * 256);
+// A region job's bin of `tiles` tiles: its bytes (a 16-byte header and 8 a tile), and when it
+// reaches a node `hops` stops from the host: AGP's 1 us latency and 533 MB/s, each hop 10 ns and
+// 1 GB/s (store and forward).
+double bin_bytes(int tiles) { return 16 + 8.0 * tiles; }
+double bin_arrival(int tiles, int hops) { return 1e-6 + bin_bytes(tiles) / 533e6 + hops * (10e-9 + bin_bytes(tiles) / 1e9); }
 
 }  // namespace
 
@@ -63,11 +68,11 @@ TEST_CASE("engine: a tile costs exactly the cycle model's 2000 + n x 256 cycles 
   const auto& n = stats[0].nodes[0];
   CHECK(n.tiles == 20);
   CHECK(n.warp_s == Approx(20 * kTile).epsilon(1e-12));
-  CHECK(n.stall_host_s == 0);
+  CHECK(n.stall_host_s == Approx(bin_arrival(20, 1)).epsilon(1e-6));  // the node waits for its work list only
   CHECK(n.stall_peer_s == 0);
-  // The frame: 20 tiles, then the region's filter (128 x 128 pixels at 1 cycle each) and its
-  // 64 KB of pixels over one ring hop to the frame buffer.
-  const double expected = 20 * kTile + seconds(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9;
+  // The frame: the region job's bin from the host, 20 tiles, then the region's filter (128 x 128
+  // pixels at 1 cycle each) and its 64 KB of pixels over one ring hop to the frame buffer.
+  const double expected = bin_arrival(20, 1) + 20 * kTile + seconds(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9;
   CHECK(stats[0].frame_time_s == Approx(expected).epsilon(1e-9));
   CHECK(stats[0].bottleneck == "node_0.warp_array");
 }
@@ -77,27 +82,28 @@ TEST_CASE("engine: a split region's quadrant filters and sends a quarter of a re
   // reconstruction and pixel transfer cover 64 x 64 pixels, at every fidelity.
   FrameJob f = frame({1}, 20, TileSource::cache);
   f.nodes[0].regions[0].quadrant = 2;
-  const double expected = 20 * kTile + seconds(64 * 64) + 10e-9 + 64 * 64 * 4 / 1e9;
+  const double expected = bin_arrival(20, 1) + 20 * kTile + seconds(64 * 64) + 10e-9 + 64 * 64 * 4 / 1e9;
   for (const char* fidelity : {"lt", "analytic"}) {
     INFO(fidelity);
     const auto stats = simulate(config(1, fidelity), {f});
     REQUIRE(stats.size() == 1);
     CHECK(stats[0].nodes[0].reconstruction_busy_s == Approx(seconds(64 * 64)).epsilon(1e-9));
-    CHECK(stats[0].frame_time_s == Approx(expected).epsilon(1e-9));
+    CHECK(stats[0].frame_time_s == Approx(expected).margin(5e-12));  // each term rounded to the picosecond
   }
 }
 
 TEST_CASE("engine: a tile from the host arrives after AGP, the ring's hops and the tile-cache write",
           "[engine][links]") {
-  // Node 2 of 3 (ring stop 3) gets one tile from the host: AGP latency and 2 KB at 533 MB/s, three
-  // hops of 10 ns and 2 KB at 1 GB/s on the ring (each hop serializes the whole tile: store and
-  // forward), then 2 KB into the tile cache at 133 MB/s.
+  // Node 2 of 3 (ring stop 3) gets one tile from the host, after its region job's bin: AGP latency,
+  // the bin's 24 bytes and the tile's 2 KB at 533 MB/s, three hops of 10 ns and 2 KB at 1 GB/s on
+  // the ring (each hop serializes the whole tile: store and forward), then 2 KB into the tile
+  // cache at 133 MB/s.
   const auto stats = simulate(config(3, "lt"), {frame({0, 0, 1}, 1, TileSource::host)});
-  const double arrival = 1e-6 + 2048 / 533e6 + 3 * (10e-9 + 2048 / 1e9) + 2048 / 133e6;
+  const double arrival = 1e-6 + (bin_bytes(1) + 2048) / 533e6 + 3 * (10e-9 + 2048 / 1e9) + 2048 / 133e6;
   CHECK(stats[0].nodes[2].stall_host_s == Approx(arrival).epsilon(1e-6));
   CHECK(stats[0].nodes[2].stall_peer_s == 0);
   CHECK(stats[0].host_tiles == 1);
-  CHECK(stats[0].agp_bytes == 2048);
+  CHECK(stats[0].agp_bytes == 2048 + bin_bytes(1));
 }
 
 TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine][fidelity]") {
@@ -193,14 +199,16 @@ TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and 
   const auto stats = simulate(config(8, "at"),
                               {frame(one_each, 300, TileSource::cache, 0), frame(one_each, 300, TileSource::host, 1)});
   REQUIRE(stats.size() == 2);
-  CHECK(stats[0].bottleneck == "node_0.warp_array");
-  // Warping, then eight regions' 64 KB of pixels queueing on the ring to the frame buffer.
+  CHECK(stats[0].bottleneck == "node_7.warp_array");  // its bin is the last of eight on AGP
+  // The eight bins over AGP, warping, then eight regions' 64 KB of pixels queueing on the ring to
+  // the frame buffer.
   CHECK(stats[0].frame_time_s ==
-        Approx(300 * seconds(4048) + seconds(128 * 128) + 8 * 128 * 128 * 4 / 1e9).epsilon(0.01));
+        Approx(8 * bin_bytes(300) / 533e6 + 300 * seconds(4048) + seconds(128 * 128) + 8 * 128 * 128 * 4 / 1e9)
+            .epsilon(0.01));
   CHECK(stats[1].bottleneck == "host_tiles");  // the critical node waited for the host's tiles most
   CHECK(stats[1].frame_time_s >= 2400 * 2048 / 533e6);
   CHECK(stats[1].frame_time_s > 1.9 * stats[0].frame_time_s);  // stretched: the same work took about twice as long
-  CHECK(stats[1].agp_busy_s == Approx(2400 * 2048 / 533e6).epsilon(1e-6));
+  CHECK(stats[1].agp_busy_s == Approx((2400 * 2048 + 8 * bin_bytes(300)) / 533e6).epsilon(1e-6));
   // The run's summary: the worst frame is the transition, and its bottleneck the host's tiles.
   std::vector<we::cli::FrameRecord> records(2);
   for (std::size_t f = 0; f < 2; ++f) records[f].engine = stats[f];
@@ -238,7 +246,8 @@ TEST_CASE("engine: peers forward tiles they hold, over the ring, not AGP", "[eng
   const auto stats = simulate(config(2, "lt"), {f});
   CHECK(stats[0].peer_tiles == 4);
   CHECK(stats[0].host_tiles == 0);
-  CHECK(stats[0].agp_bytes == 4 * kForwardRequestBytes);
+  // Four forward requests and node 1's bin (its header, an entry for each of its four tiles) cross AGP.
+  CHECK(stats[0].agp_bytes == 4 * 16 + (16 + 4 * 8));
   CHECK(stats[0].nodes[1].tiles == 4);
 }
 

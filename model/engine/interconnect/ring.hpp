@@ -28,14 +28,14 @@
 namespace we::model {
 
 // In this order at equal times (timing.md's message keys).
-enum class RingMessage : std::uint8_t { tile, forward_request, pixels };
+enum class RingMessage : std::uint8_t { tile, forward_request, bin, pixels };
 
 struct RingRoute : tlm::tlm_extension<RingRoute> {
   int src = 0, dst = 0;
   RingMessage message = RingMessage::tile;
   contract::TileId tile;  // tile and forward_request
   int forward_to = 0;     // forward_request: the stop the tile goes to
-  int region = 0;         // pixels
+  int region = 0;         // pixels: the region; bin: the region job's index in the node's job
   int frame = 0;
 
   tlm::tlm_extension_base* clone() const override { return new RingRoute(*this); }
@@ -63,8 +63,8 @@ struct BufferedMessage {
   unsigned bytes;
   bool operator<(const BufferedMessage& o) const {
     const auto key = [](const BufferedMessage& m) {
-      const std::uint64_t id =
-          m.route.message == RingMessage::pixels ? static_cast<std::uint64_t>(m.route.region) : m.route.tile.key();
+      const bool regional = m.route.message == RingMessage::pixels || m.route.message == RingMessage::bin;
+      const std::uint64_t id = regional ? static_cast<std::uint64_t>(m.route.region) : m.route.tile.key();
       return std::make_tuple(m.at.value(), static_cast<int>(m.route.message), id, m.route.dst);
     };
     return key(*this) < key(o);

@@ -22,6 +22,13 @@ bool NetworkInterface::arrival(contract::TileId tile, sc_core::sc_time& at) cons
   return true;
 }
 
+bool NetworkInterface::bin_arrival(std::size_t job, sc_core::sc_time& at) const {
+  const auto it = bins_.find(job);
+  if (it == bins_.end()) return false;
+  at = it->second;
+  return true;
+}
+
 void NetworkInterface::send(RingRoute route, unsigned bytes, sc_core::sc_time& delay) {
   route.src = stop_;
   send_on_ring(to_ring.operator->(), route, bytes, delay);
@@ -48,6 +55,11 @@ void NetworkInterface::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_
   trans.set_response_status(tlm::TLM_OK_RESPONSE);
   frame_ = r->frame;
   const sc_core::sc_time at = sc_core::sc_time_stamp() + delay;
+  if (r->message == RingMessage::bin) {  // to the warp array's work list: no tile-cache access
+    bins_[static_cast<std::size_t>(r->region)] = at;
+    arrived_event_.notify(sc_core::SC_ZERO_TIME);
+    return;
+  }
   const bool tile = r->message == RingMessage::tile;
   if (!tile && r->message != RingMessage::forward_request) return;
   if (contended_) {  // the port serves it when its turn comes

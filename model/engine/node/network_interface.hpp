@@ -1,5 +1,6 @@
-// A node's network interface (paper 2.4): its ring stop's device. It takes in tiles (writing them
-// to the tile cache and noting when each is there), serves the host's forward requests by reading
+// A node's network interface (paper 2.4): its ring stop's device. It takes in the host's bins (the
+// node's work list, a region job at a time), tiles (writing them to the tile cache and noting when
+// each is there), serves the host's forward requests by reading
 // a tile from its cache and sending it to a peer, and sends finished pixels to the frame buffer.
 #pragma once
 
@@ -25,8 +26,14 @@ class NetworkInterface : public sc_core::sc_module {
 
   // When `tile` is (or will be, its write under way) in the tile cache; false if not yet known this frame.
   bool arrival(contract::TileId tile, sc_core::sc_time& at) const;
+  // When the bin of the frame's `job`-th region job arrived; false if it has not yet.
+  bool bin_arrival(std::size_t job, sc_core::sc_time& at) const;
+  // Notified when a tile's arrival or a bin becomes known.
   const sc_core::sc_event& tile_arrived() const { return arrived_event_; }
-  void new_frame() { arrived_.clear(); }
+  void new_frame() {
+    arrived_.clear();
+    bins_.clear();
+  }
 
   // Sends `bytes` to ring stop `dst` with the given route; `delay` in and out as in b_transport.
   void send(RingRoute route, unsigned bytes, sc_core::sc_time& delay);
@@ -47,6 +54,7 @@ class NetworkInterface : public sc_core::sc_module {
   bool contended_;
   int frame_ = 0;
   std::unordered_map<contract::TileId, sc_core::sc_time> arrived_;
+  std::unordered_map<std::size_t, sc_core::sc_time> bins_;
   sc_core::sc_event arrived_event_;
 };
 

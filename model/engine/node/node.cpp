@@ -101,17 +101,23 @@ void Node::start(const contract::NodeJob& job, int frame, NodeFrameStats& stats)
   start_.notify(sc_core::SC_ZERO_TIME);
 }
 
-sc_core::sc_time Node::ready(const contract::TileId& tile, bool incoming, Timeline* time) {
-  sc_core::sc_time at = frame_start_;
-  if (!incoming) return at;
-  while (!ni_.arrival(tile, at)) {
+template <class Known>
+sc_core::sc_time Node::when_known(Known known, Timeline* time) {
+  sc_core::sc_time at;
+  while (!known(at)) {
     if (time && time->offset() > sc_core::SC_ZERO_TIME) {
-      time->sync();  // catching up may take long enough for the tile to become known: look again
+      time->sync();  // catching up may take long enough for it to become known: look again
       continue;
     }
     sc_core::wait(ni_.tile_arrived());
   }
   return at;
+}
+
+sc_core::sc_time Node::ready(const contract::TileId& tile, bool incoming, std::size_t job, Timeline* time) {
+  const sc_core::sc_time bin = when_known([&](sc_core::sc_time& at) { return ni_.bin_arrival(job, at); }, time);
+  if (!incoming) return bin;
+  return std::max(bin, when_known([&](sc_core::sc_time& at) { return ni_.arrival(tile, at); }, time));
 }
 
 void Node::load() {
@@ -122,7 +128,8 @@ void Node::load() {
       // One tile ahead: tile j is loaded while tile j-1 is warped.
       while (warp_started_.size() < j) sc_core::wait(warp_started_event_);
       const sc_core::sc_time issue =
-          std::max(ready(tiles_[j].tile, tiles_[j].incoming, nullptr), j > 0 ? warp_started_[j - 1] : frame_start_);
+          std::max(ready(tiles_[j].tile, tiles_[j].incoming, tiles_[j].job, nullptr),
+                   j > 0 ? warp_started_[j - 1] : frame_start_);
       if (issue > sc_core::sc_time_stamp()) sc_core::wait(issue - sc_core::sc_time_stamp());
       load_known_ = false;
       cache_.request({sc_core::sc_time_stamp(), TileCache::Use::load, tiles_[j].tile, 0});
@@ -152,17 +159,26 @@ void Node::run() {
       tiles_.clear();
       warp_started_.clear();
       loaded_.clear();
-      for (const auto& region : job_->regions)
-        for (const auto& tile : region.tiles) tiles_.push_back({tile.tile, incoming.count(tile.tile) > 0});
+      for (std::size_t r = 0; r < job_->regions.size(); ++r)
+        for (const auto& tile : job_->regions[r].tiles) tiles_.push_back({tile.tile, incoming.count(tile.tile) > 0, r});
       load_pending_ = true;
       load_start_.notify(sc_core::SC_ZERO_TIME);
     }
 
     sc_core::sc_time free = frame_start_, warp_start = frame_start_;  // the warp array's, and its last tile's start
     std::size_t j = 0;                                                // the tile's index in the frame
-    for (const auto& region : job_->regions) {
+    for (std::size_t ri = 0; ri < job_->regions.size(); ++ri) {
+      const contract::RegionJob& region = job_->regions[ri];
       acc_.begin(region);
       const int rid = region.region.value;
+      // The region job starts once its bin, the host's command, is at the node.
+      const sc_core::sc_time bin =
+          when_known([&](sc_core::sc_time& at) { return ni_.bin_arrival(ri, at); }, &time);
+      if (bin > free) {
+        set_state(time, State::wait_tile, rid, -1, false);
+        st.stall_host_s += (bin - free).to_seconds();
+        free = bin;
+      }
       set_state(time, State::warping, rid, -1, false);  // the region, as a whole
       for (std::size_t k = 0; k < region.tiles.size(); ++k, ++j) {
         const contract::TileJob& tile = region.tiles[k];
@@ -170,7 +186,7 @@ void Node::run() {
         const auto in = incoming.find(tile.tile);
         const bool arriving = in != incoming.end();
         set_state(time, State::wait_tile, rid, tid);
-        const sc_core::sc_time at = ready(tile.tile, arriving, &time);
+        const sc_core::sc_time at = ready(tile.tile, arriving, ri, &time);
         sc_core::sc_time ok = at;
         if (loader) {
           while (loaded_.size() <= j) {

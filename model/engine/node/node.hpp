@@ -63,8 +63,12 @@ class Node : public sc_core::sc_module {
   // A traced state change; one of a tile's (`per_tile`) only when tiles are traced.
   void set_state(const Timeline& time, State s, int region, int tile, bool per_tile = true);
   void replay_state();
-  // When the tile is in the tile cache (waiting until that is known), frame start for one it held.
-  sc_core::sc_time ready(const contract::TileId& tile, bool incoming, Timeline* time);
+  // When a tile of the frame's `job`-th region job can be used (waiting until that is known): its
+  // job's bin is at the node and, if it is `incoming`, the tile is in the tile cache.
+  sc_core::sc_time ready(const contract::TileId& tile, bool incoming, std::size_t job, Timeline* time);
+  // Waits until known(at) is true (at `lt` syncing `time` first, then looking again); returns at.
+  template <class Known>
+  sc_core::sc_time when_known(Known known, Timeline* time);
 
   std::uint64_t tile_bytes_;
   std::uint64_t region_pixels_;
@@ -94,6 +98,7 @@ class Node : public sc_core::sc_module {
   struct FrameTile {
     contract::TileId tile;
     bool incoming;
+    std::size_t job;  // its region job
   };
   sc_core::sc_time frame_start_;
   std::vector<FrameTile> tiles_;

@@ -125,6 +125,9 @@ def make_case(rng, index):
         "reconstruction.cycles_per_pixel": _text(recon),
         "reconstruction.steal_cycles_per_pixel": _text(steal),
         "frame_buffer.pixel_bytes": "4 B",
+        "host.bin_header_bytes": "%d B" % rng.choice((16, 0, rng.randint(0, 64))),
+        "host.bin_entry_bytes": "%s B" % rng.choice(("8", "4", _text(_real(rng, 1, 16, 2)))),
+        "host.forward_request_bytes": "%d B" % rng.choice((16, rng.randint(1, 64))),
     }
     config = {k: (v if isinstance(v, str) else _text(v)) for k, v in config.items()}
 

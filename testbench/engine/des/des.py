@@ -147,15 +147,23 @@ class Params:
         self.r = _real(c["reconstruction.cycles_per_pixel"])
         self.s = _real(c["reconstruction.steal_cycles_per_pixel"])
         self.pixel_bytes = _real(c["frame_buffer.pixel_bytes"], "B")
+        # the host's commands (cases written before them have none: the defaults)
+        self.bin_header = _real(c.get("host.bin_header_bytes", "16 B"), "B")
+        self.bin_entry = _real(c.get("host.bin_entry_bytes", "8 B"), "B")
+        self.FR = float(math.floor(_real(c.get("host.forward_request_bytes", "16 B"), "B")))
 
         # durations used over and over
         self.agp_tile = ser(self.TB, self.agp_bw)
-        self.agp_fwd = ser(16.0, self.agp_bw)
+        self.agp_fwd = ser(self.FR, self.agp_bw)
         self.ring_tile = ser(self.TB, self.ring_bw)
-        self.ring_fwd = ser(16.0, self.ring_bw)
+        self.ring_fwd = ser(self.FR, self.ring_bw)
         self.port = ser(self.TB, self.C)
         self.cyc_W = self.cyc(self.W)
         self.cyc_Qc = self.cyc(self.Q * self.c)
+
+    def bin_bytes(self, tiles):
+        """A region job's bin: floor(header + entry x tiles) bytes."""
+        return float(math.floor(self.bin_header + self.bin_entry * tiles))
 
     def cyc(self, cycles):
         """cyc(c) = ps(c / clock), c a double."""
@@ -172,7 +180,7 @@ class Params:
 # ---------------------------------------------------------------------------
 # Messages and events
 
-TILE, FORWARD, PIXEL = 0, 1, 2  # message kinds, in key order
+TILE, FORWARD, BIN, PIXEL = 0, 1, 2, 3  # message kinds, in key order
 WRITE, FWDREQ, LOAD = 0, 1, 2  # tile-cache port request kinds, in order
 
 (EV_START, EV_AGP_FREE, EV_AGP_ENTER, EV_LINK_FREE, EV_HOP, EV_PORT_END,
@@ -184,7 +192,7 @@ class Msg:
 
     def __init__(self, kind, ident, dest, nbytes, requester=-1):
         self.kind = kind
-        self.ident = ident  # tile id, or region id for a pixel message
+        self.ident = ident  # tile id; region id for a pixel message; region job index for a bin
         self.dest = dest  # destination stop
         self.nbytes = nbytes
         self.requester = requester  # for a forward request: the node that wants the tile
@@ -192,7 +200,7 @@ class Msg:
         self.key = (kind, ident, dest)
 
     def __repr__(self):
-        return "Msg(%s %s -> stop %d)" % ("tile fwd pixel".split()[self.kind], self.ident, self.dest)
+        return "Msg(%s %s -> stop %d)" % ("tile fwd bin pixel".split()[self.kind], self.ident, self.dest)
 
 
 # ---------------------------------------------------------------------------
@@ -230,6 +238,9 @@ class NodeProc:
                 tiles.append((tile, subs, L))
             self.regions.append((int(rj["region"]), px, tiles))
         self.ready = {}  # tile -> its first write's end
+        self.bins = {}  # region job index -> its bin's arrival
+        self.region_open = False  # the current region job's bin has arrived and been taken
+        self.wait_bin = None
         t0 = sim.t0
         self.A = t0
         self.F = [t0] * p.P
@@ -243,10 +254,19 @@ class NodeProc:
         self.done = not self.regions
 
     def ready_time(self, tile):
+        """max(the bin of the current region job, the tile's own: T0 or its write's end)."""
+        B = self.bins[self.ri]
         src = self.sources.get(tile)
         if src is None or src == "cache":
-            return self.sim.t0
-        return self.ready.get(tile)
+            return max(B, self.sim.t0)
+        w = self.ready.get(tile)
+        return None if w is None else max(B, w)
+
+    def bin_arrived(self, job, now):
+        self.bins[job] = now
+        if self.wait_bin == job:
+            self.wait_bin = None
+            self.advance(now)
 
     def tile_written(self, tile, now):
         if tile not in self.ready:
@@ -260,10 +280,17 @@ class NodeProc:
         p = sim.p
         while self.ri < len(self.regions):
             region_id, px, tiles = self.regions[self.ri]
+            if not self.region_open:  # the region job starts with its bin: A = max(A, B_j)
+                if self.ri not in self.bins:
+                    self.wait_bin = self.ri
+                    return
+                self.A = max(self.A, self.bins[self.ri])
+                self.region_open = True
             if self.ti == len(tiles):
                 self._region_end(now, region_id, px)
                 self.ri += 1
                 self.ti = 0
+                self.region_open = False
                 continue
             tile, subs, L = tiles[self.ti]
             if self.phase == 0:
@@ -344,21 +371,34 @@ class FrameSim:
         if len(nodes) != N:
             raise ValueError("frame %s has %d nodes, config says %d" % (frame.get("frame"), len(nodes), N))
 
-        # The host stream: the deliveries that are not `cache`, round robin
-        # over the nodes.  Reading: "node n's k-th delivery" counts node n's
-        # non-cache deliveries (the filter comes first), so a cache delivery
-        # leaves no hole in the round robin.
+        # The host stream: node n's items are, for each of its region jobs j in
+        # order, j's bin and then its deliveries that are not `cache` whose tile
+        # the node first uses in job j (in delivery order); then those no job
+        # uses.  The stream takes the nodes' items round robin.
         per_node = []
         for n, job in enumerate(nodes):
-            mine = []
+            regions = job.get("regions") or []
+            first_use = {}
+            for j, rj in enumerate(regions):
+                for t in rj.get("tiles") or []:
+                    first_use.setdefault(int(t[0]), j)
+            by_job = [[] for _ in range(len(regions) + 1)]
             for d in job.get("deliveries") or []:
                 tile, source, frm = int(d[0]), str(d[1]), int(d[2])
                 if source == "host":
-                    mine.append(Msg(TILE, tile, n + 1, p.TB))
+                    m = Msg(TILE, tile, n + 1, p.TB)
                 elif source == "peer":
                     if not 0 <= frm < N:
                         raise ValueError("peer delivery from node %d" % frm)
-                    mine.append(Msg(FORWARD, tile, frm + 1, 16.0, requester=n))
+                    m = Msg(FORWARD, tile, frm + 1, p.FR, requester=n)
+                else:
+                    continue
+                by_job[first_use.get(tile, len(regions))].append(m)
+            mine = []
+            for j in range(len(regions) + 1):
+                if j < len(regions):
+                    mine.append(Msg(BIN, j, n + 1, p.bin_bytes(len(regions[j].get("tiles") or []))))
+                mine.extend(by_job[j])
             per_node.append(mine)
         self.stream = []
         k = 0
@@ -493,6 +533,8 @@ class FrameSim:
                 self.port_request(n, now, WRITE, msg.ident, -1)
             elif msg.kind == FORWARD:
                 self.port_request(n, now, FWDREQ, msg.ident, msg.requester)
+            elif msg.kind == BIN:  # to the warp array's work list: no port request
+                self.procs[n].bin_arrived(msg.ident, now)
             else:
                 raise RuntimeError("node %d got %r" % (n, msg))
         else:
@@ -532,7 +574,7 @@ class FrameSim:
                 self.agp_busy = True
                 self.host_reserved += 1
                 self.max_host_inject = max(self.max_host_inject, len(inject[0]) + self.host_reserved)
-                d = p.agp_tile if msg.kind == TILE else p.agp_fwd
+                d = p.agp_tile if msg.kind == TILE else p.agp_fwd if msg.kind == FORWARD else ser(msg.nbytes, p.agp_bw)
                 self.push(now + d, EV_AGP_FREE)
                 self.push(now + d + p.agp_lat, EV_AGP_ENTER, msg)
                 self._log(now, "agp_start", msg.kind, msg.ident, msg.dest)

@@ -62,6 +62,18 @@ def cyc(c):
     return ps(c / CLOCK)
 
 
+def bin_bytes(tiles):
+    """A region job's bin: a 16-byte header and 8 bytes a tile (the defaults)."""
+    return 16 + 8 * tiles
+
+
+def first_bin(tiles, hops=1):
+    """When a node's first bin reaches it, alone on BASE's AGP and ring: AGP's serialization and
+    latency, then `hops` store-and-forward hops."""
+    b = bin_bytes(tiles)
+    return ps(b / 200e6) + ps(1e-6) + hops * (ps(b / 1e9) + ps(30000e-12))
+
+
 class HostTiles(unittest.TestCase):
     """(a) One node's k host tiles on an otherwise idle ring of three nodes."""
 
@@ -87,15 +99,17 @@ class HostTiles(unittest.TestCase):
         self.assertGreaterEqual(a, r + Lh)  # a hop's buffer is empty again when the next tile comes
         self.assertGreaterEqual(a, 2 * w)
         self.assertGreaterEqual(a, cyc(2000) + cyc(256))
-        # tile i: AGP pipeline, then 3 store-and-forward hops (stop 0 -> 1 -> 2 -> 3)
-        arrive = [(i + 1) * a + La + 3 * (r + Lh) for i in range(self.K)]
+        # the region job's bin first, then tile i: AGP pipeline, then 3 store-and-forward hops
+        # (stop 0 -> 1 -> 2 -> 3)
+        ab = ps(bin_bytes(self.K) / 200e6)
+        arrive = [ab + (i + 1) * a + La + 3 * (r + Lh) for i in range(self.K)]
         return a, r, Lh, w, arrive
 
     def test_arrivals_and_end(self):
         a, r, Lh, w, arrive = self.figures()
         trace = []
         res = des.simulate(self.case("false"), trace=trace)
-        got = [t for (t, what, *rest) in trace if what == "arrive" and rest[0] == 3]
+        got = [t for (t, what, *rest) in trace if what == "arrive" and rest[0] == 3 and rest[1] == des.TILE]
         self.assertEqual(got, arrive)
         ready = [t + w for t in arrive]
         # WS = ready (the warp array is idle by then), A = WE + out, and the
@@ -133,22 +147,24 @@ class BackToBack(unittest.TestCase):
                     "deliveries": [[t, "host", -1] for t in range(n)],
                     "regions": [{"region": 0, "quadrant": -1, "tiles": [[t, 16] for t in range(n)]}]}]}]}
         a = ps(TB / 2e9)
+        ab = ps(bin_bytes(n) / 2e9)  # the region job's bin goes first
         La = ps(1e-6)
         r = ps(TB / 0.2e9)
         Lh = ps(50000e-12)
         self.assertLessEqual(a + La, 2 * r)  # AGP keeps the host's 2 injection slots filled
         trace = []
         des.simulate(case, trace=trace)
-        starts = [t for (t, what, *rest) in trace if what == "link_start" and rest[0] == 0]
-        arrivals = [t for (t, what, *rest) in trace if what == "arrive" and rest[0] == 1]
-        first = a + La
+        starts = [t for (t, what, *rest) in trace if what == "link_start" and rest[0] == 0 and rest[2] == des.TILE]
+        arrivals = [t for (t, what, *rest) in trace if what == "arrive" and rest[0] == 1 and rest[1] == des.TILE]
+        first = ab + a + La
         self.assertEqual(starts, [first + i * r for i in range(n)])
         self.assertEqual(arrivals, [first + (i + 1) * r + Lh for i in range(n)])
         self.assertEqual(arrivals[-1] - starts[0], n * r + Lh)
-        # AGP: two messages fill the host's two slots; from then on each
-        # starts at the instant the link frees a slot (the next round)
+        # AGP: the bin, then tiles back to back while the host's two slots have room (the bin leaves
+        # for the ring before tile 1 is due); from then on each starts at the instant the link
+        # frees a slot (the next round)
         agp = [t for (t, what, *rest) in trace if what == "agp_start"]
-        self.assertEqual(agp, [0, a, 2 * a] + [first + (i - 2) * r for i in range(3, n)])
+        self.assertEqual(agp, [0, ab, ab + a, ab + 2 * a] + [first + (i - 2) * r for i in range(3, n)])
 
 
 class WarpLoop(unittest.TestCase):
@@ -170,8 +186,9 @@ class WarpLoop(unittest.TestCase):
 
     def test_sum(self):
         res = self.run_case()
-        # out_j = cyc(ceil(s x 256 / 256)) = cyc(s); each processor's share s/4 x 2 cycles is less
-        SW1 = sum(cyc(2000) + cyc(s) for s in self.SUBS)
+        # region 0 starts with its bin; out_j = cyc(ceil(s x 256 / 256)) = cyc(s); each
+        # processor's share s/4 x 2 cycles is less
+        SW1 = first_bin(4) + sum(cyc(2000) + cyc(s) for s in self.SUBS)
         rb1 = SW1 + cyc(4096 * 2)
         # region 1 is one short tile: its swap waits for the reconstruction buffer
         self.assertLess(SW1 + cyc(2000) + cyc(512), rb1)
@@ -186,7 +203,7 @@ class WarpLoop(unittest.TestCase):
         res = self.run_case(region_accumulator__clear_cycles_per_pixel="0.5",
                             reconstruction__steal_cycles_per_pixel="0.25",
                             reconstruction__cycles_per_pixel="0.5")
-        SW1 = sum(cyc(2000) + cyc(s) for s in self.SUBS)
+        SW1 = first_bin(4) + sum(cyc(2000) + cyc(s) for s in self.SUBS)
         F = SW1 + cyc(math.ceil(4096 * 0.75)) + cyc(128 * 2)  # 512 subsamples, 128 a processor
         rb1 = SW1 + cyc(4096 * 0.5)
         self.assertGreater(F, rb1)
@@ -208,17 +225,18 @@ class Skew(unittest.TestCase):
     def test_q0(self):
         even = self.run_case(0, "even")
         skewed = self.run_case(0, "skewed")
-        # even: s/4 subsamples x 4 cycles = cyc(s) = out_j, so WS_{j+1} = WE_j + out_j
-        self.assertEqual(even, sum(cyc(2000) + cyc(s) for s in self.SUBS))
+        # even (after the region job's bin): s/4 subsamples x 4 cycles = cyc(s) = out_j, so
+        # WS_{j+1} = WE_j + out_j
+        self.assertEqual(even, first_bin(4) + sum(cyc(2000) + cyc(s) for s in self.SUBS))
         # skewed, Q = 0: the warp array waits for processor 0 after every tile
-        self.assertEqual(skewed, sum(cyc(2000) + cyc(4 * s) for s in self.SUBS))
+        self.assertEqual(skewed, first_bin(4) + sum(cyc(2000) + cyc(4 * s) for s in self.SUBS))
         self.assertEqual(skewed - even, sum(cyc(4 * s) - cyc(s) for s in self.SUBS))
 
     def test_short_queue(self):
         q = 32  # cyc(32 x 4) < cyc(W): processor 0 is idle again when the next tile is warped
         self.assertLess(cyc(4 * q), cyc(2000))
         skewed = self.run_case(q, "skewed")
-        head = sum(cyc(2000) + max(cyc(s), cyc(4 * s) - cyc(4 * q)) for s in self.SUBS[:-1])
+        head = first_bin(4) + sum(cyc(2000) + max(cyc(s), cyc(4 * s) - cyc(4 * q)) for s in self.SUBS[:-1])
         # the last tile: the swap waits for processor 0 to drain its queue
         self.assertEqual(skewed, head + cyc(2000) + cyc(4 * self.SUBS[-1]))
 
