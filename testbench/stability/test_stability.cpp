@@ -180,9 +180,10 @@ TEST_CASE("stability: lt on a saturated ring against at", "[stability]") {
     CHECK(at[k] >= lt[k] * (1 - 1e-9));  // contention only delays
     worst = std::max(worst, 100 * (at[k] - lt[k]) / at[k]);
   }
-  // lt fails here by a stated amount: bounded by the busiest link's work (its roofline) but blind
-  // to the order the queues impose, it is short of at, most in the cold first frame (measured:
-  // 11.7%, at's longest frame 899 ms; at VGA with 128x128 regions 12.2%, 4.1% and 0.01%).
+  // lt fails here by a stated amount: it charges each link by bandwidth, a quantum at a time, and
+  // is bounded by the busiest link's work (its roofline), but is blind to the order the queues and
+  // the depth-limited stops impose, so it is short of at, most in the cold first frame (measured:
+  // 21.2%, at's longest frame 905 ms).
   CHECK(worst > 5);
   record("lt_saturated_ring", "lt's frame-time error against at when the ring saturates (0.05 Gb/s links, greedy)",
          {{"lt_worst_error_pct", worst}, {"at_ring_busiest_util_pct_max", max_of(util)}, {"at_max_frame_time_ms", max_of(at)}});
