@@ -124,7 +124,6 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<con
       contract::TileDelivery d{id, contract::TileSource::host, contract::NodeId()};
       if (holds(contract::NodeId(n), id)) {
         d.source = contract::TileSource::cache;
-        ++t.cache_hits;
       } else {
         std::uint64_t* h = holders_of(id.key());
         // Nearest upstream holder: the ring runs n-1 -> n, so the fewest hops come from the
@@ -135,12 +134,16 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<con
             d.from = contract::NodeId(k);
             break;
           }
-        ++(d.source == contract::TileSource::peer ? t.peer_tiles : t.host_tiles);
         set(h, n);
       }
       out.push_back(d);
     }
   }
+  contract::SourceCounts counts;
+  for (const auto& out : t.by_node) counts.add(out);
+  t.host_tiles = counts.host;
+  t.peer_tiles = counts.peer;
+  t.cache_hits = counts.cache;
 
   for (int n = 0; n < nodes_; ++n) {
     NodeCache& c = caches_[static_cast<std::size_t>(n)];

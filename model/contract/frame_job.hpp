@@ -50,6 +50,22 @@ struct FrameJob {
   int regions = 0;             // region jobs in the frame; the frame buffer swaps when all have arrived
 };
 
+// How many deliveries come from each source (paper appendix 1's "Host" and "Nodes", and cache hits):
+// counted here only, for the host's figures and the engine's.
+struct SourceCounts {
+  std::size_t host = 0, peer = 0, cache = 0;
+  SourceCounts& add(const std::vector<TileDelivery>& deliveries) {
+    for (const auto& d : deliveries)
+      ++(d.source == TileSource::host ? host : d.source == TileSource::peer ? peer : cache);
+    return *this;
+  }
+};
+inline SourceCounts count_sources(const FrameJob& job) {
+  SourceCounts c;
+  for (const auto& n : job.nodes) c.add(n.deliveries);
+  return c;
+}
+
 // The host's stream (paper 2.4, timing.md): each node's work list arrives as the command stream it
 // is. Node n's items are, for each of its region jobs in order, the job's bin (its command: the
 // tiles to warp) and then the deliveries that are not from a cache whose tile the node first uses

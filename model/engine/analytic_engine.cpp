@@ -64,6 +64,9 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
     std::vector<std::unordered_map<contract::TileId, Arrival>> arrival(static_cast<std::size_t>(nodes));
     std::vector<std::vector<sc_time>> bin_at(static_cast<std::size_t>(nodes));
     for (int n = 0; n < nodes; ++n) bin_at[static_cast<std::size_t>(n)].resize(job.nodes[static_cast<std::size_t>(n)].regions.size());
+    const contract::SourceCounts sources = contract::count_sources(job);
+    st.host_tiles = sources.host;
+    st.peer_tiles = sources.peer;
     sc_time host_t = t0;
     for (const contract::StreamEntry& e : contract::host_stream(job)) {
       const int n = static_cast<int>(e.node);
@@ -82,11 +85,9 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
         continue;
       }
       if (d->source == contract::TileSource::host) {
-        ++st.host_tiles;
         at += ring_trip(0, dst, tile_bytes);
         ring_use(0, dst, tile_bytes);
       } else {
-        ++st.peer_tiles;
         const int peer = d->from.value + 1;
         at += ring_trip(0, peer, bytes);
         ring_use(0, peer, bytes);

@@ -51,6 +51,9 @@ void HostPort::run() {
       nodes_[n]->start(job.nodes[n], job.frame, st.nodes[n]);
     }
 
+    const contract::SourceCounts sources = contract::count_sources(job);
+    st.host_tiles = sources.host;
+    st.peer_tiles = sources.peer;
     // At `lt` the host's DMA streams back to back, ready for the next message once this one has
     // crossed AGP; at `at` it hands AGP the whole stream, which AGP sends as the ring takes it.
     for (const contract::StreamEntry& e : contract::host_stream(job)) {
@@ -67,14 +70,12 @@ void HostPort::run() {
       } else if (e.delivery->source == contract::TileSource::host) {
         route.message = RingMessage::tile;
         route.tile = e.delivery->tile;
-        ++st.host_tiles;
       } else {
         route.message = RingMessage::forward_request;
         route.tile = e.delivery->tile;
         route.dst = nodes_[static_cast<std::size_t>(e.delivery->from.value)]->network_interface().stop();
         route.forward_to = to.stop();
         bytes = static_cast<unsigned>(p_.forward_request_bytes);
-        ++st.peer_tiles;
       }
       sc_core::sc_time delay = time.offset();
       send_on_ring(to_agp.operator->(), route, bytes, delay);
