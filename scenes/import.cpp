@@ -1,4 +1,5 @@
-// Importing a user's data: PLY and OBJ meshes, and RGB-D frames (PNG/JPEG colour, 16-bit PNG depth).
+// Importing a user's data: meshes through Assimp (OBJ, PLY, glTF 2.0), and RGB-D frames (PNG/JPEG
+// colour, 16-bit PNG depth).
 #include "scenes/import.hpp"
 
 #include <algorithm>
@@ -7,8 +8,14 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
+#include <assimp/DefaultIOSystem.h>
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <fmt/format.h>
 #include <stb/stb_image.h>
 
@@ -30,86 +37,34 @@ std::string extension(const std::string& path) {
   return e;
 }
 
-// ---- PLY ---------------------------------------------------------------------------------------
+// ---- Meshes, through Assimp --------------------------------------------------------------------
 
-enum class PlyFormat { ascii, little, big };
+enum class Format { obj, ply, gltf };
 
-struct PlyProperty {
-  std::string name;
-  int bytes = 0;        // of the value (of the list's items for a list)
-  bool is_float = false, is_signed = false;
-  bool list = false;
-  int count_bytes = 0;  // of a list's length
-  bool count_signed = false;
-};
-
-struct PlyElement {
-  std::string name;
-  std::size_t count = 0;
-  std::vector<PlyProperty> props;
-};
-
-bool ply_type(const std::string& t, int& bytes, bool& is_float, bool& is_signed) {
-  static const struct {
-    const char* name;
-    int bytes;
-    bool f, s;
-  } types[] = {{"char", 1, false, true},    {"int8", 1, false, true},    {"uchar", 1, false, false},
-               {"uint8", 1, false, false},  {"short", 2, false, true},   {"int16", 2, false, true},
-               {"ushort", 2, false, false}, {"uint16", 2, false, false}, {"int", 4, false, true},
-               {"int32", 4, false, true},   {"uint", 4, false, false},   {"uint32", 4, false, false},
-               {"float", 4, true, true},    {"float32", 4, true, true},  {"double", 8, true, true},
-               {"float64", 8, true, true}};
-  for (const auto& x : types)
-    if (t == x.name) {
-      bytes = x.bytes, is_float = x.f, is_signed = x.s;
-      return true;
-    }
-  return false;
+std::optional<Format> mesh_format(const std::string& path) {
+  const auto e = extension(path);
+  if (e == ".obj") return Format::obj;
+  if (e == ".ply") return Format::ply;
+  if (e == ".gltf" || e == ".glb") return Format::gltf;
+  return std::nullopt;
 }
 
-// Reads the values of a PLY body, ASCII or binary, as doubles.
-class PlyValues {
+// Assimp's file access, opening only regular files: an MTL or a glTF buffer that names a FIFO
+// would block the open for good, a device stream forever (as for every other input, scenes/README.md).
+class RegularFiles : public Assimp::DefaultIOSystem {
  public:
-  PlyValues(std::istream& in, PlyFormat f, std::string path) : in_(in), format_(f), path_(std::move(path)) {}
-
-  double read(int bytes, bool is_float, bool is_signed, const std::string& where) {
-    if (format_ == PlyFormat::ascii) {
-      double v = 0;
-      if (!(in_ >> v)) throw SceneError(fmt::format("{}: {}: expected a number (file truncated?)", path_, where));
-      return v;
-    }
-    unsigned char b[8] = {};
-    if (!in_.read(reinterpret_cast<char*>(b), bytes))
-      throw SceneError(fmt::format("{}: {}: unexpected end of file (truncated?)", path_, where));
-    // Host order is little-endian on every machine we build for; swap big-endian files.
-    if (format_ == PlyFormat::big) std::reverse(b, b + bytes);
-    if (is_float) {
-      if (bytes == 4) {
-        float f;
-        std::memcpy(&f, b, 4);
-        return f;
-      }
-      double d;
-      std::memcpy(&d, b, 8);
-      return d;
-    }
-    std::uint64_t u = 0;
-    for (int i = bytes - 1; i >= 0; --i) u = (u << 8) | b[i];
-    if (is_signed && bytes < 8 && (u >> (8 * bytes - 1)) & 1) return static_cast<double>(static_cast<std::int64_t>(u) - (std::int64_t{1} << (8 * bytes)));
-    return static_cast<double>(u);
+  bool Exists(const char* file) const override { return config::regular_file_problem(file).empty(); }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    return config::regular_file_problem(file).empty() ? Assimp::DefaultIOSystem::Open(file, mode) : nullptr;
   }
-
- private:
-  std::istream& in_;
-  PlyFormat format_;
-  std::string path_;
 };
 
-// Colours in files are sRGB (8-bit: 0 to 255, float: 0 to 1); we keep linear.
-glm::vec3 file_color(double r, double g, double b, bool bytes) {
-  const float s = bytes ? 1.0f / 255.0f : 1.0f;
-  return {srgb_decode(static_cast<float>(r) * s), srgb_decode(static_cast<float>(g) * s), srgb_decode(static_cast<float>(b) * s)};
+// One line of Assimp's message (a few of its parsers end theirs with a newline).
+std::string one_line(std::string s) {
+  for (auto& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
 }
 
 // The polygon's vertices idx[i..j], closed by the edge from idx[j] to idx[i], as triangles: those of
@@ -117,220 +72,214 @@ glm::vec3 file_color(double r, double g, double b, bool bytes) {
 // comes out as a fan from its first vertex. A long polygon's triangles stay about as wide as they
 // are long, where a fan's are slivers across the whole polygon whose boxes every ray meets: a convex
 // 100000-vertex polygon took 17 s to ray cast as a fan (one frame, scale 1), 0.8 s split so. Time
-// and triangles (n - 2) are linear in n; the recursion is log2(n) deep.
-void add_polygon_part(Mesh& m, const std::vector<long>& idx, std::size_t i, std::size_t j) {
+// and triangles (n - 2) are linear in n; the recursion is log2(n) deep. (Assimp's own
+// aiProcess_Triangulate clips ears: a 400000-vertex polygon took over a minute.)
+void add_polygon_part(Mesh& m, const unsigned* idx, std::size_t i, std::size_t j, unsigned base) {
   while (j - i >= 2) {
     const std::size_t mid = (i + j + 1) / 2;
-    add_polygon_part(m, idx, i, mid);
-    m.triangles.push_back({static_cast<unsigned>(idx[i]), static_cast<unsigned>(idx[mid]), static_cast<unsigned>(idx[j])});
-    m.materials.push_back(Material::vertex_color);
+    add_polygon_part(m, idx, i, mid, base);
+    m.triangles.push_back(glm::uvec3(idx[i], idx[mid], idx[j]) + glm::uvec3(base));
     i = mid;
   }
 }
 
-void add_polygon(Mesh& m, const std::vector<long>& idx, const std::string& where) {
-  const auto n = static_cast<long>(m.positions.size());
-  for (long i : idx)
-    if (i < 0 || i >= n) throw SceneError(fmt::format("{}: vertex index {} out of range ({} vertices)", where, i, n));
-  add_polygon_part(m, idx, 0, idx.size() - 1);
+// Texels of an image file or of a model's embedded image, decoded from sRGB to linear light.
+Texture decode_texture(const std::string& name, const std::unique_ptr<stbi_uc, void (*)(void*)>& px, int w, int h) {
+  Texture t;
+  t.name = name;
+  t.width = w, t.height = h;
+  t.texels.resize(static_cast<std::size_t>(w) * h);
+  float lut[256];
+  for (int i = 0; i < 256; ++i) lut[i] = srgb_decode(static_cast<float>(i) / 255.0f);
+  for (std::size_t p = 0; p < t.texels.size(); ++p)
+    t.texels[p] = {lut[px.get()[3 * p]], lut[px.get()[3 * p + 1]], lut[px.get()[3 * p + 2]]};
+  return t;
 }
 
-Mesh read_ply(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(fmt::format("{}: cannot open mesh file", path));
-  std::string line;
-  std::getline(in, line);
-  if (line != "ply" && line != "ply\r") throw SceneError(fmt::format("{}:1: not a PLY file; expected 'ply' on the first line", path));
-  PlyFormat format = PlyFormat::ascii;
-  std::vector<PlyElement> elements;
-  int lineno = 1;
-  bool header_done = false;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream ls(line);
-    std::string word;
-    ls >> word;
-    const auto bad = [&](const std::string& what) { return SceneError(fmt::format("{}:{}: {}", path, lineno, what)); };
-    if (word == "format") {
-      std::string f;
-      ls >> f;
-      if (f == "ascii") format = PlyFormat::ascii;
-      else if (f == "binary_little_endian") format = PlyFormat::little;
-      else if (f == "binary_big_endian") format = PlyFormat::big;
-      else throw bad(fmt::format("format {}: expected ascii, binary_little_endian or binary_big_endian", f));
-    } else if (word == "element") {
-      PlyElement e;
-      long long count = -1;
-      // A count past long long (found by fuzzing) fails the stream and reads as its maximum.
-      if (!(ls >> e.name >> count) || count < 0) throw bad("element: expected a name and a count");
-      e.count = static_cast<std::size_t>(count);
-      elements.push_back(e);
-    } else if (word == "property") {
-      if (elements.empty()) throw bad("property before any element");
-      PlyProperty p;
-      std::string t;
-      ls >> t;
-      if (t == "list") {
-        std::string ct, it;
-        ls >> ct >> it >> p.name;
-        bool f = false;
-        if (!ply_type(ct, p.count_bytes, f, p.count_signed) || f || !ply_type(it, p.bytes, p.is_float, p.is_signed))
-          throw bad(fmt::format("property list {} {}: unknown types", ct, it));
-        p.list = true;
-      } else {
-        ls >> p.name;
-        if (!ply_type(t, p.bytes, p.is_float, p.is_signed)) throw bad(fmt::format("property {}: unknown type {}", p.name, t));
-      }
-      elements.back().props.push_back(p);
-    } else if (word == "end_header") {
-      header_done = true;
-      break;
-    } else if (word != "comment" && word != "obj_info" && !word.empty()) {
-      throw bad(fmt::format("unknown header line '{}'", word));
+// The base-colour texture a material names: embedded ("*0" in a .glb, or by file name) or a file
+// beside the model. Throws SceneError naming the model and the texture.
+Texture load_texture(const aiScene& scene, const std::string& model, const std::string& file) {
+  using Pixels = std::unique_ptr<stbi_uc, void (*)(void*)>;
+  int w = 0, h = 0, n = 0;
+  if (const aiTexture* e = scene.GetEmbeddedTexture(file.c_str())) {
+    const std::string name = fmt::format("embedded texture {}", config::quoted(file));
+    if (e->mHeight == 0) {  // a compressed image (PNG, JPEG) of mWidth bytes
+      Pixels px(stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(e->pcData), static_cast<int>(e->mWidth), &w, &h,
+                                      &n, 3),
+                stbi_image_free);
+      if (!px)
+        throw SceneError(
+            fmt::format("{}: {}: cannot decode: {}; expected a PNG or JPEG image", model, name, stbi_failure_reason()));
+      return decode_texture(name, px, w, h);
     }
+    Pixels px(static_cast<stbi_uc*>(std::malloc(3 * static_cast<std::size_t>(e->mWidth) * e->mHeight)), std::free);
+    for (std::size_t p = 0; p < static_cast<std::size_t>(e->mWidth) * e->mHeight; ++p)
+      px.get()[3 * p] = e->pcData[p].r, px.get()[3 * p + 1] = e->pcData[p].g, px.get()[3 * p + 2] = e->pcData[p].b;
+    return decode_texture(name, px, static_cast<int>(e->mWidth), static_cast<int>(e->mHeight));
   }
-  if (!header_done) throw SceneError(fmt::format("{}: no end_header (truncated?)", path));
-
-  Mesh m;
-  PlyValues values(in, format, path);
-  for (const auto& e : elements) {
-    const auto find = [&](std::initializer_list<const char*> names) {
-      for (std::size_t i = 0; i < e.props.size(); ++i)
-        for (const char* n : names)
-          if (e.props[i].name == n) return static_cast<int>(i);
-      return -1;
-    };
-    const int px = find({"x"}), py = find({"y"}), pz = find({"z"});
-    const int cr = find({"red", "r", "diffuse_red"}), cg = find({"green", "g", "diffuse_green"}), cb = find({"blue", "b", "diffuse_blue"});
-    const int fi = find({"vertex_indices", "vertex_index"});
-    const bool vertex = e.name == "vertex", face = e.name == "face";
-    if (vertex && (px < 0 || py < 0 || pz < 0)) throw SceneError(fmt::format("{}: element vertex has no x, y and z", path));
-    if (face && fi < 0) throw SceneError(fmt::format("{}: element face has no vertex_indices", path));
-    const bool colored = vertex && cr >= 0 && cg >= 0 && cb >= 0;
-    // An element without properties holds no bytes, whatever its count (found by fuzzing: a count
-    // of 2^63 - 1 spun here).
-    if (e.props.empty()) continue;
-    std::vector<double> row(e.props.size());
-    std::vector<long> idx;
-    for (std::size_t r = 0; r < e.count; ++r) {
-      const std::string where = fmt::format("{} {}", e.name, r);
-      for (std::size_t k = 0; k < e.props.size(); ++k) {
-        const auto& p = e.props[k];
-        if (!p.list) {
-          row[k] = values.read(p.bytes, p.is_float, p.is_signed, where);
-          continue;
-        }
-        const double n = values.read(p.count_bytes, false, p.count_signed, where);
-        if (n < 0 || n > 1e6) throw SceneError(fmt::format("{}: {}: list of {} items", path, where, n));
-        if (static_cast<int>(k) == fi) idx.clear();
-        for (int i = 0; i < static_cast<int>(n); ++i) {
-          const double v = values.read(p.bytes, p.is_float, p.is_signed, where);
-          if (static_cast<int>(k) != fi) continue;
-          // A float index (found by fuzzing: 7.8e31) must fit a long before it is one.
-          if (!(std::fabs(v) < 9.007199254740992e15))
-            throw SceneError(fmt::format("{}: {}: vertex index {} out of range", path, where, v));
-          idx.push_back(static_cast<long>(v));
-        }
-      }
-      if (vertex) {
-        m.positions.emplace_back(row[px], row[py], row[pz]);
-        if (colored) m.colors.push_back(file_color(row[cr], row[cg], row[cb], !e.props[cr].is_float));
-      } else if (face) {
-        if (idx.size() < 3)
-          throw SceneError(fmt::format("{}: face {}: {} vertices; expected at least 3", path, r, idx.size()));
-        add_polygon(m, idx, fmt::format("{}: face {}", path, r));
-      }
-    }
-  }
-  return m;
+  std::string rel = file;
+  std::replace(rel.begin(), rel.end(), '\\', '/');  // MTL files written on Windows
+  const std::string path = (fs::path(model).parent_path() / rel).string();
+  if (const std::string what = config::regular_file_problem(path); !what.empty())
+    throw SceneError(fmt::format("{}: texture {}: {}", model, path, what));
+  Pixels px(stbi_load(path.c_str(), &w, &h, &n, 3), stbi_image_free);
+  if (!px)
+    throw SceneError(fmt::format("{}: texture {}: cannot read: {}; expected a PNG or JPEG image", model, path,
+                                 stbi_failure_reason()));
+  return decode_texture(path, px, w, h);
 }
 
-// ---- OBJ ---------------------------------------------------------------------------------------
-
-Mesh read_obj(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(fmt::format("{}: cannot open mesh file", path));
-  Mesh m;
-  bool any_color = false, all_color = true;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    std::istringstream ls(line);
-    std::string word;
-    ls >> word;
-    if (word == "v") {
-      std::vector<double> v;
-      for (double x; ls >> x;) v.push_back(x);
-      if (v.size() != 3 && v.size() != 4 && v.size() != 6 && v.size() != 7)
-        throw SceneError(fmt::format("{}:{}: v: {} numbers; expected x y z, optionally w or r g b", path, lineno, v.size()));
-      m.positions.emplace_back(v[0], v[1], v[2]);
-      if (v.size() >= 6) {
-        m.colors.push_back(file_color(v[v.size() - 3], v[v.size() - 2], v[v.size() - 1], false));
-        any_color = true;
-      } else {
-        m.colors.emplace_back(0.5f);
-        all_color = false;
-      }
-    } else if (word == "f") {
-      std::vector<long> idx;
-      for (std::string tok; ls >> tok;) {
-        char* end = nullptr;
-        const long i = std::strtol(tok.c_str(), &end, 10);
-        if (end == tok.c_str() || i == 0) throw SceneError(fmt::format("{}:{}: f: '{}' is not a vertex index", path, lineno, tok));
-        // OBJ counts from 1; negative indices count back from the latest vertex.
-        idx.push_back(i > 0 ? i - 1 : static_cast<long>(m.positions.size()) + i);
-      }
-      if (idx.size() < 3) throw SceneError(fmt::format("{}:{}: f: {} vertices; expected at least 3", path, lineno, idx.size()));
-      add_polygon(m, idx, fmt::format("{}:{}: f", path, lineno));
-    }
-  }
-  if (!any_color || !all_color) m.colors.clear();
-  return m;
+// A material's base colour (glTF's baseColorFactor, else the diffuse colour) and its texture's
+// file, if any.
+glm::vec3 material_color(const aiMaterial& mat, std::string& texture) {
+  aiString file;
+  texture.clear();
+  if (mat.GetTexture(aiTextureType_BASE_COLOR, 0, &file) == AI_SUCCESS ||
+      mat.GetTexture(aiTextureType_DIFFUSE, 0, &file) == AI_SUCCESS)
+    texture = file.C_Str();
+  aiColor4D c(1, 1, 1, 1);
+  if (mat.Get(AI_MATKEY_BASE_COLOR, c) != AI_SUCCESS) mat.Get(AI_MATKEY_COLOR_DIFFUSE, c);
+  return {c.r, c.g, c.b};
 }
 
 // A mesh without colours gets a procedural field over its own size: textured, like the generators.
-void color_field(Mesh& m) {
+void color_field(Mesh& m, const std::vector<bool>& where) {
   glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
   for (const auto& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
   const float scale = 12.0f / std::max(glm::length(hi - lo), 1e-6f);
-  m.colors.clear();
-  for (const auto& p : m.positions) {
-    const glm::vec3 q = (p - lo) * scale;
+  for (std::size_t v = 0; v < m.positions.size(); ++v) {
+    if (!where[v]) continue;
+    const glm::vec3 q = (m.positions[v] - lo) * scale;
     const float a = value_noise(q, 3), b = value_noise(2.7f * q, 5);
-    m.colors.push_back(glm::mix(glm::vec3(0.75f, 0.6f, 0.35f), glm::vec3(0.2f, 0.35f, 0.6f), a) * (0.6f + 0.5f * b));
+    m.colors[v] = glm::mix(glm::vec3(0.75f, 0.6f, 0.35f), glm::vec3(0.2f, 0.35f, 0.6f), a) * (0.6f + 0.5f * b);
   }
+}
+
+// The meshes' data as Assimp read it, before anything uses it: every array there, every index in range.
+void check_indices(const aiScene& scene, const std::string& path) {
+  if (scene.mNumMeshes > 0 && !scene.mMeshes)
+    throw SceneError(fmt::format("{}: no mesh data; expected a mesh with faces", path));
+  for (unsigned mi = 0; mi < scene.mNumMeshes; ++mi) {
+    const aiMesh* a = scene.mMeshes[mi];
+    if (!a || (a->mNumVertices > 0 && !a->mVertices) || (a->mNumFaces > 0 && !a->mFaces))
+      throw SceneError(fmt::format("{}: mesh {}: no vertex or face data; expected a mesh with faces", path, mi));
+    for (unsigned f = 0; f < a->mNumFaces; ++f) {
+      const aiFace& face = a->mFaces[f];
+      if (face.mNumIndices > 0 && !face.mIndices)
+        throw SceneError(fmt::format("{}: face {}: no vertex indices; expected a polygon", path, f));
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= a->mNumVertices)
+          throw SceneError(
+              fmt::format("{}: face {}: vertex index {} out of range ({} vertices); expected indices below {} "
+                          "(is the file truncated or corrupt?)",
+                          path, f, face.mIndices[k], a->mNumVertices, a->mNumVertices));
+    }
+  }
+}
+
+Mesh convert(const aiScene& scene, const std::string& path, Format format) {
+  Mesh m;
+  // Colours, by what the file gives: a mesh's vertex colours (sRGB in OBJ and PLY, linear in
+  // glTF), else its material's texture (times its factor), else a colour of the file's own
+  // material, else (no colour anywhere: Assimp's default material) the procedural field.
+  std::vector<int> texture_of_material(scene.mNumMaterials, -2);  // -2: not loaded yet, -1: none
+  std::vector<bool> field;                                        // a vertex the procedural field colours
+  for (unsigned mi = 0; mi < scene.mNumMeshes; ++mi) {
+    const aiMesh& a = *scene.mMeshes[mi];
+    const auto base = static_cast<unsigned>(m.positions.size());
+    if (static_cast<std::size_t>(base) + a.mNumVertices > std::numeric_limits<unsigned>::max())
+      throw SceneError(fmt::format("{}: more than {} vertices", path, std::numeric_limits<unsigned>::max()));
+    const aiMaterial* mat = a.mMaterialIndex < scene.mNumMaterials ? scene.mMaterials[a.mMaterialIndex] : nullptr;
+    std::string texture_file;
+    glm::vec3 factor(1.0f);
+    bool own_color = false;
+    if (mat) {
+      factor = material_color(*mat, texture_file);
+      own_color = format != Format::ply && mat->GetName() != aiString(AI_DEFAULT_MATERIAL_NAME);
+    }
+    int texture = -1;
+    if (!a.HasVertexColors(0) && !texture_file.empty() && a.HasTextureCoords(0)) {
+      int& t = texture_of_material[a.mMaterialIndex];
+      if (t == -2) {
+        m.textures.push_back(load_texture(scene, path, texture_file));
+        m.textures.back().factor = factor;
+        t = static_cast<int>(m.textures.size()) - 1;
+      }
+      texture = t;
+    }
+    for (unsigned v = 0; v < a.mNumVertices; ++v) {
+      const aiVector3D& p = a.mVertices[v];
+      m.positions.emplace_back(p.x, p.y, p.z);
+      if (a.HasVertexColors(0)) {
+        const aiColor4D& c = a.mColors[0][v];
+        m.colors.push_back(format == Format::gltf ? glm::vec3(c.r, c.g, c.b)
+                                                  : glm::vec3(srgb_decode(c.r), srgb_decode(c.g), srgb_decode(c.b)));
+      } else {
+        m.colors.push_back(own_color ? factor : glm::vec3(0.5f));
+      }
+      field.push_back(!a.HasVertexColors(0) && texture < 0 && !own_color);
+      m.uvs.push_back(a.HasTextureCoords(0) ? glm::vec2(a.mTextureCoords[0][v].x, a.mTextureCoords[0][v].y)
+                                            : glm::vec2(0.0f));
+    }
+    for (unsigned f = 0; f < a.mNumFaces; ++f) {
+      const aiFace& face = a.mFaces[f];
+      if (face.mNumIndices < 3)
+        throw SceneError(fmt::format("{}: face {}{}: {} {}; expected at least 3 (a polygon; is the file truncated?)",
+                                     path, f, scene.mNumMeshes > 1 ? fmt::format(" of mesh {}", mi) : "",
+                                     face.mNumIndices, face.mNumIndices == 1 ? "vertex" : "vertices"));
+      const std::size_t before = m.triangles.size();
+      add_polygon_part(m, face.mIndices, 0, face.mNumIndices - 1, base);
+      m.materials.insert(m.materials.end(), m.triangles.size() - before,
+                         texture >= 0 ? Material::textured : Material::vertex_color);
+      m.texture_of.insert(m.texture_of.end(), m.triangles.size() - before, texture);
+    }
+  }
+  if (m.textures.empty()) m.uvs.clear(), m.texture_of.clear();
+  if (std::find(field.begin(), field.end(), true) != field.end()) color_field(m, field);
+  return m;
 }
 
 }  // namespace
 
-bool is_mesh_file(const std::string& path) {
-  const auto e = extension(path);
-  return e == ".ply" || e == ".obj";
-}
+bool is_mesh_file(const std::string& path) { return mesh_format(path).has_value(); }
 
 bool is_rgbd_frame(const std::string& path) {
   const auto e = extension(path);
   return e == ".yaml" || e == ".yml" || e == ".json";
 }
 
-Mesh read_mesh(const std::string& path, bool y_up) {
-  const auto e = extension(path);
-  if (e != ".ply" && e != ".obj") throw SceneError(fmt::format("{}: not a mesh file; expected .ply or .obj", path));
+Mesh read_mesh(const std::string& path, std::optional<bool> y_up) {
+  const auto format = mesh_format(path);
+  if (!format) throw SceneError(fmt::format("{}: not a mesh file; expected .obj, .ply, .gltf or .glb", path));
   require_regular_file(path);
-  Mesh m = e == ".ply" ? read_ply(path) : read_obj(path);
+  Assimp::Importer importer;
+  importer.SetIOHandler(new RegularFiles);  // the importer owns it
+  const auto unreadable = [&] {
+    return SceneError(fmt::format("{}: cannot read the mesh: {}; expected an OBJ, PLY, glTF 2.0 or GLB file with faces",
+                                  path, one_line(importer.GetErrorString())));
+  };
+  const aiScene* scene = importer.ReadFile(path, 0);
+  if (!scene) throw unreadable();
+  // Every index checked before Assimp's post-processing, which trusts them (joining vertices with
+  // a PLY face's index past the vertices crashed: corpus/fuzz/mesh/float_index_past_long), and
+  // here rather than by aiProcess_ValidateDataStructure, which refuses a polygon of more than
+  // 32767 vertices and an OBJ's two-vertex face for its own primitive flags.
+  check_indices(*scene, path);
+  // Vertices shared again (OBJ's are one a face corner) and node transforms applied (glTF's).
+  // Polygons are split here (add_polygon_part), not by aiProcess_Triangulate.
+  scene = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
+  if (!scene) throw unreadable();
+  Mesh m = convert(*scene, path, *format);
   if (m.triangles.empty()) throw SceneError(fmt::format("{}: no faces; expected a triangle or polygon mesh", path));
   // The ray caster works in single precision: a unit cube scaled by 1e12 keeps its 81 selected
   // tiles, by 1e13 it kept 38, by 1e18 Embree aborted on an invalid ray (a double read into a
   // float is +inf past 3.4e38).
   constexpr float kLargestCoordinate = 1e12f;
-  for (std::size_t v = 0; v < m.positions.size(); ++v) {
-    const glm::vec3& p = m.positions[v];
+  for (const glm::vec3& p : m.positions) {
     if (!(std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}) <= kLargestCoordinate))
-      throw SceneError(fmt::format("{}: vertex {} ({}, {}, {}): not finite or too large; expected coordinates within "
-                                   "+-{:g}",
-                                   path, v + (e == ".obj"), p.x, p.y, p.z, kLargestCoordinate));
+      throw SceneError(
+          fmt::format("{}: vertex ({}, {}, {}): not finite or too large; expected coordinates within +-{:g}", path, p.x,
+                      p.y, p.z, kLargestCoordinate));
   }
   const auto has_area = [&](const glm::uvec3& t) {
     const glm::dvec3 a(m.positions[t.x]), b(m.positions[t.y]), c(m.positions[t.z]);
@@ -340,25 +289,120 @@ Mesh read_mesh(const std::string& path, bool y_up) {
     throw SceneError(fmt::format("{}: all {} triangles have zero area (their vertices coincide or are collinear); "
                                  "expected a surface",
                                  path, m.triangles.size()));
-  if (y_up)
+  // glTF's world is +y up (its specification); a scan's often is too (`y_up`).
+  if (y_up.value_or(*format == Format::gltf))
     for (auto& p : m.positions) p = glm::vec3(p.x, -p.z, p.y);  // +y up becomes +z up, right-handed
-  if (m.colors.size() != m.positions.size()) color_field(m);
   return m;
 }
 
-SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const MeshLayout& l) {
+MeshLayout mesh_layout(const std::map<std::string, double>& options, double scale, const std::string& origin) {
+  MeshLayout l;
+  l.scale = scale;
+  for (const auto& [k, v] : options) {
+    if (k == "images" && v >= 1 && v <= 64 && v == std::floor(v))
+      l.images = static_cast<int>(v);
+    else if (k == "distance" && v > 1 && v <= 1e6)
+      l.distance = v;
+    else if (k == "elevation" && std::abs(v) < 90)
+      l.elevation = v;
+    else if (k == "top" && (v == 0 || v == 1))
+      l.top = v != 0;
+    else if (k == "inside" && (v == 0 || v == 1))
+      l.kind = v != 0 ? MeshLayout::Kind::inside : MeshLayout::Kind::ring;
+    else if (k == "spacing" && v > 0 && v <= 1e12)
+      l.spacing = v;
+    else if (k == "size" && v >= 1 && v <= 65536 && v == std::floor(v))
+      l.size = static_cast<int>(v);
+    else if (k == "y_up" && (v == 0 || v == 1))
+      l.y_up = v != 0;
+    else
+      throw SceneError(
+          fmt::format("{}: option {}={}: unknown or out of range; expected images (1 to 64), distance "
+                      "(> 1 radii), elevation (deg), top (0 or 1), inside (0 or 1), spacing (> 0), size "
+                      "(pixels), y_up (0 or 1)",
+                      origin, k, v));
+  }
+  return l;
+}
+
+SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const MeshLayout& l, int width, int height,
+                            double fov_deg) {
   glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
   for (const auto& p : mesh.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
   const glm::dvec3 c = 0.5 * (lo + hi);
   const double r = std::max(0.5 * glm::length(hi - lo), 1e-6);
-  const double dist = std::max(l.distance, 1.05) * r;
   SceneDesc d;
   d.name = name;
   d.origin = "mesh " + name;
-  // The bounding sphere fills the view with a margin.
-  const double fov = std::min(170.0, glm::degrees(2.2 * std::asin(r / dist)));
+  d.width = width, d.height = height, d.fov_deg = fov_deg;
   const double f_out = d.width / (2 * std::tan(glm::radians(d.fov_deg) / 2));
-  const int size = l.size > 0 ? l.size : std::max(16, 16 * static_cast<int>(std::lround(l.scale * f_out * 2 * std::tan(glm::radians(fov) / 2) / 16)));
+  // A square image of `fov` degrees sampled at the output's rate (times scale), whole 16-pixel tiles.
+  const auto side = [&](double fov) {
+    return l.size > 0 ? l.size
+                      : std::max(16, 16 * static_cast<int>(
+                                              std::lround(l.scale * f_out * 2 * std::tan(glm::radians(fov) / 2) / 16)));
+  };
+  if (l.kind == MeshLayout::Kind::inside) {
+    // Panoramas on a grid inside the bounds (the town's layout): n a side along each axis, at the
+    // centres of n equal parts; a cell between each 2 x 2 x 2 of them (fewer on an axis of one),
+    // the outer cells reaching the bounds.
+    const glm::dvec3 ext = glm::max(hi - lo, glm::dvec3(1e-6));
+    const double pitch = l.spacing > 0 ? l.spacing : std::max(ext.x, ext.y) / 3;
+    int n[3];
+    for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::clamp(std::lround(ext[a] / pitch), 1L, 16L));
+    const auto at = [&](int a, int i) { return lo[a] + (i + 0.5) * ext[a] / n[a]; };
+    const int face = side(90);  // a cube face is 2 f pixels
+    const auto pano = [&](int i, int j, int k) { return fmt::format("p{}_{}_{}", i, j, k); };
+    std::vector<glm::ivec3> grid;  // each image's panorama's place on the grid
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          d.add_panorama(pano(i, j, k), {at(0, i), at(1, j), at(2, k)}, face);
+          grid.resize(d.images.size(), glm::ivec3(i, j, k));
+        }
+    const auto segments = [&](int a) { return std::max(1, n[a] - 1); };
+    for (int ck = 0; ck < segments(2); ++ck)
+      for (int cj = 0; cj < segments(1); ++cj)
+        for (int ci = 0; ci < segments(0); ++ci) {
+          const int s[3] = {ci, cj, ck};
+          Cell cell;
+          cell.name = fmt::format("c{}_{}_{}", ci, cj, ck);
+          for (int a = 0; a < 3; ++a) {
+            cell.lo[a] = s[a] == 0 ? lo[a] : at(a, s[a]);
+            cell.hi[a] = s[a] == segments(a) - 1 ? hi[a] : at(a, s[a] + 1);
+          }
+          for (std::size_t im = 0; im < d.images.size(); ++im) {
+            bool corner = true;
+            for (int a = 0; a < 3; ++a)
+              corner = corner && (grid[im][a] == s[a] || (n[a] > 1 && grid[im][a] == s[a] + 1));
+            if (corner) cell.images.push_back(im);
+          }
+          d.cells.push_back(cell);
+        }
+    // A walk along the longer horizontal side at the first level, looking ahead; a turn at the centre.
+    const int along = ext.x >= ext.y ? 0 : 1;
+    glm::dvec3 a(c.x, c.y, at(2, 0)), b = a;
+    a[along] = lo[along] + 0.1 * ext[along];
+    b[along] = hi[along] - 0.1 * ext[along];
+    const glm::dvec3 ahead = glm::normalize(b - a);
+    CameraPath typ;
+    typ.name = "typ";
+    typ.keyframes = {Keyframe::look(0, a, a + ahead), Keyframe::look(4, b, b + ahead)};
+    d.paths.push_back(typ);
+    CameraPath rot;
+    rot.name = "rot";
+    rot.kind = CameraPath::Kind::rotation;
+    rot.eye = {c.x, c.y, at(2, 0)};
+    d.paths.push_back(rot);
+    return d;
+  }
+  const double dist = std::max(l.distance, 1.05) * r;
+  // The bounding sphere fills the view with a margin, and the view is wider than the output's by
+  // the angle between neighbours on the ring: a frame of the path between two of them sees nothing,
+  // object or background, that neither does.
+  const double fit = glm::degrees(2.2 * std::asin(r / dist));
+  const double fov = std::min(150.0, std::max(fit, d.fov_deg + 360.0 / l.images));
+  const int size = side(fov);
   const double e = glm::radians(l.elevation);
   for (int k = 0; k < l.images; ++k) {
     const double a = 2 * M_PI * k / l.images;

@@ -1,8 +1,10 @@
-// A user's own data: meshes (PLY, OBJ) become scenes with reference images placed around the
+// A user's own data: meshes (OBJ, PLY, glTF 2.0) become scenes with reference images placed around the
 // object; RGB-D frames (colour PNG/JPEG, 16-bit depth PNG, intrinsics and pose in YAML or JSON)
 // become reference images directly. Formats: scenes/README.md.
 #pragma once
 
+#include <map>
+#include <optional>
 #include <string>
 
 #include "model/ibrw/image.hpp"
@@ -11,29 +13,47 @@
 
 namespace we::scenes {
 
-// Reads a triangle mesh: PLY (ASCII or binary, either byte order) or OBJ, by extension. Polygons
-// are split into n - 2 triangles in linear time (fans for quads; a long polygon halved recursively,
-// so that its triangles are not slivers across it). A file that is not a regular file, a vertex
-// not finite or past 1e12 (where the ray caster's single precision gives out), or a mesh whose
-// triangles all have zero area is refused. Vertex colours are kept where present (PLY
-// red/green/blue, OBJ "v x y z r g b"); a mesh without them gets a procedural colour field, so that
-// its surfaces are textured.
-// `y_up`: the file's world has +y up (common for scans); it is turned to our +z up.
-// Throws SceneError naming the file (and line, for OBJ).
-Mesh read_mesh(const std::string& path, bool y_up = false);
+// Reads a triangle mesh through Assimp, by extension: OBJ (with its MTL: colours, map_Kd textures),
+// PLY (vertex colours; ASCII or binary) or glTF 2.0 (.gltf, .glb: base-colour factors and textures,
+// embedded or beside it; node transforms applied). Polygons are split into n - 2 triangles in
+// linear time (fans for quads; a long polygon halved recursively, so that its triangles are not
+// slivers across it). A file that is not a regular file, one Assimp cannot read, a face of fewer
+// than 3 vertices, a texture that cannot be read, a vertex not finite or past 1e12 (where the ray
+// caster's single precision gives out), or a mesh whose triangles all have zero area is refused.
+// Colours: vertex colours (sRGB in OBJ and PLY, linear in glTF), else the material's texture
+// (decoded from sRGB) times its factor, else the material's own colour; a mesh without any gets a
+// procedural colour field, so that its surfaces are textured.
+// `y_up`: the file's world has +y up (common for scans); it is turned to our +z up. Unset: glTF's
+// (+y up by its specification) is turned, the others are taken as +z up.
+// Throws SceneError naming the file.
+Mesh read_mesh(const std::string& path, std::optional<bool> y_up = std::nullopt);
 
 struct MeshLayout {
-  int images = 8;          // reference images on a ring around the object
-  double distance = 2.5;   // ring radius, in bounding-sphere radii
-  double elevation = 20;   // degrees above the object's centre
-  bool top = true;         // one more image from straight above
+  // ring: images on a ring around the object (and one above), for an object seen from outside;
+  // inside: cube panoramas on a grid inside its bounds, cells between them, for a level or a room.
+  enum class Kind { ring, inside };
+  Kind kind = Kind::ring;
+  int images = 8;          // ring: reference images around the object
+  double distance = 2.5;   // ring: its radius, in bounding-sphere radii
+  double elevation = 20;   // ring: degrees above the object's centre
+  bool top = true;         // ring: one more image from straight above
+  double spacing = 0;      // inside: the panoramas' pitch; 0: a third of the longer horizontal side
   int size = 0;            // image side in pixels; 0: the output's rate (reference_size at scale)
   double scale = 1;
+  std::optional<bool> y_up;  // read_mesh's: unset, glTF's +y up is turned to +z
 };
 
-// The layout of a scene around `mesh`: images around it (and above), one cell holding them all,
-// a `typ` orbit and a `rot` turn. The scene's name is `name`.
-SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const MeshLayout& layout);
+// A mesh's options (images, distance, elevation, top, inside, spacing, size, y_up: scenes/README.md)
+// as a layout at `scale`. Throws SceneError naming `origin` for an unknown or out-of-range one.
+MeshLayout mesh_layout(const std::map<std::string, double>& options, double scale, const std::string& origin);
+
+// The layout of a scene around (or inside) `mesh` for an output of width x height pixels and
+// `fov_deg` horizontally: the ring's images are wider than the output by the ring's angle between
+// neighbours, so that its field of view, background included, is covered from the path; one cell
+// holding them all (inside: a cell between each 2 x 2 x 2 panoramas), a `typ` path (an orbit; inside:
+// a walk along the longer side) and a `rot` turn. The scene's name is `name`.
+SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const MeshLayout& layout, int width = 720,
+                            int height = 486, double fov_deg = 70);
 
 // Reads an RGB-D frame description (YAML or JSON) and the images it names. Its intrinsics are
 // OpenCV's (pixel centres at integers) unless `convention: pixel_corner` (ours, centres at i + 0.5):

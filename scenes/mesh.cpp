@@ -6,9 +6,39 @@
 
 namespace we::scenes {
 
+glm::vec3 Texture::sample(const glm::vec2& uv) const {
+  // Texel centres at (i + 0.5) / width; rows from the top, v from the bottom.
+  const float x = uv.x * static_cast<float>(width) - 0.5f, y = (1.0f - uv.y) * static_cast<float>(height) - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const float ax = x - fx, ay = y - fy;
+  const auto wrap = [](float i, int n) {
+    const long k = static_cast<long>(i) % n;
+    return static_cast<std::size_t>(k < 0 ? k + n : k);
+  };
+  if (!(std::fabs(fx) < 1e9f) || !(std::fabs(fy) < 1e9f)) return factor * texels[0];  // a NaN or far-off uv
+  const std::size_t x0 = wrap(fx, width), x1 = wrap(fx + 1, width), y0 = wrap(fy, height), y1 = wrap(fy + 1, height);
+  const auto at = [&](std::size_t i, std::size_t j) { return texels[j * static_cast<std::size_t>(width) + i]; };
+  return factor * glm::mix(glm::mix(at(x0, y0), at(x1, y0), ax), glm::mix(at(x0, y1), at(x1, y1), ax), ay);
+}
+
 void Mesh::append(const Mesh& other) {
   const auto base = static_cast<unsigned>(positions.size());
+  const std::size_t triangles_before = triangles.size();
   const bool had_colors = !colors.empty() || positions.empty();
+  if (!other.uvs.empty() || !uvs.empty()) {  // texture coordinates where either part has them
+    uvs.resize(positions.size());
+    if (other.uvs.empty())
+      uvs.resize(positions.size() + other.positions.size());
+    else
+      uvs.insert(uvs.end(), other.uvs.begin(), other.uvs.end());
+  }
+  if (!other.texture_of.empty() || !texture_of.empty()) {
+    texture_of.resize(triangles_before, -1);
+    const auto first = static_cast<std::int32_t>(textures.size());
+    for (std::size_t t = 0; t < other.triangles.size(); ++t)
+      texture_of.push_back(other.texture_of.empty() || other.texture_of[t] < 0 ? -1 : first + other.texture_of[t]);
+  }
+  textures.insert(textures.end(), other.textures.begin(), other.textures.end());
   positions.insert(positions.end(), other.positions.begin(), other.positions.end());
   for (const auto& t : other.triangles) triangles.push_back(t + glm::uvec3(base));
   materials.insert(materials.end(), other.materials.begin(), other.materials.end());
@@ -23,6 +53,8 @@ void Mesh::add_quad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, 
   triangles.push_back({base, base + 2, base + 3});
   materials.insert(materials.end(), 2, m);
   colors.clear();
+  if (!uvs.empty()) uvs.resize(positions.size());
+  if (!texture_of.empty()) texture_of.resize(triangles.size(), -1);
 }
 
 void Mesh::add_oriented_box(const glm::vec3& c, const glm::vec3& h, const glm::mat3& axes, Material m) {

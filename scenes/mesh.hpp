@@ -1,8 +1,10 @@
 // Triangle meshes the generators build and the importers read: positions, a material a triangle,
-// optional vertex colours; and the shape builders the generators share.
+// optional vertex colours, texture coordinates and base-colour textures; and the shape builders
+// the generators share.
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -12,6 +14,7 @@ namespace we::scenes {
 // Procedural surfaces (texture.cpp). Colours are view-independent (diffuse), as IBRW assumes.
 enum class Material : std::uint8_t {
   vertex_color,  // the mesh's interpolated vertex colours
+  textured,      // the triangle's texture (Mesh::texture_of), sampled at its interpolated uvs
   checker,       // unit test surfaces: a checkerboard with fine noise
   brick,         // facades: brick courses with a window grid
   plaster,       // facades: painted plaster with a window grid
@@ -27,11 +30,24 @@ enum class Material : std::uint8_t {
   fabric,        // chair seats
 };
 
+// A base-colour texture in linear light (decoded from sRGB when read), times `factor`.
+struct Texture {
+  std::string name;  // the file, or the model's embedded "*0", for messages
+  int width = 0, height = 0;
+  std::vector<glm::vec3> texels;  // row-major from the top row
+  glm::vec3 factor{1.0f};
+  // Bilinear in linear light at (u, v), wrapping (repeat); v = 0 is the bottom row (OpenGL's, Assimp's).
+  glm::vec3 sample(const glm::vec2& uv) const;
+};
+
 struct Mesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::uvec3> triangles;
   std::vector<Material> materials;  // one a triangle
   std::vector<glm::vec3> colors;    // one a vertex, or empty
+  std::vector<glm::vec2> uvs;       // one a vertex, or empty
+  std::vector<Texture> textures;
+  std::vector<std::int32_t> texture_of;  // one a triangle (-1: none), or empty
 
   std::size_t size() const { return triangles.size(); }
   void append(const Mesh& other);

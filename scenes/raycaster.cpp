@@ -29,6 +29,12 @@ struct RayCaster::Embree {
 RayCaster::RayCaster(Mesh mesh) : mesh_(std::move(mesh)), embree_(std::make_unique<Embree>()) {
   if (mesh_.materials.size() != mesh_.triangles.size())
     throw SceneError(fmt::format("mesh: {} triangles but {} materials", mesh_.triangles.size(), mesh_.materials.size()));
+  for (std::size_t t = 0; t < mesh_.triangles.size(); ++t)
+    if (mesh_.materials[t] == Material::textured &&
+        (mesh_.uvs.size() != mesh_.positions.size() || t >= mesh_.texture_of.size() || mesh_.texture_of[t] < 0 ||
+         static_cast<std::size_t>(mesh_.texture_of[t]) >= mesh_.textures.size() ||
+         mesh_.textures[static_cast<std::size_t>(mesh_.texture_of[t])].texels.empty()))
+      throw SceneError(fmt::format("mesh: triangle {} is textured without texture coordinates or a texture", t));
   embree_->device = rtcNewDevice(nullptr);
   if (!embree_->device) throw SceneError("embree: cannot create a device");
   embree_->scene = rtcNewScene(embree_->device);
@@ -91,6 +97,12 @@ ibrw::DepthImage RayCaster::render(const ibrw::Camera& cam, const RenderOptions&
       const auto& t = mesh_.triangles[rh.hit.primID];
       const float a = rh.hit.u, b = rh.hit.v;
       color = light((1 - a - b) * mesh_.colors[t[0]] + a * mesh_.colors[t[1]] + b * mesh_.colors[t[2]], n);
+    } else if (m == Material::textured) {
+      // Bilinear in linear light at the hit's interpolated texture coordinates.
+      const auto& t = mesh_.triangles[rh.hit.primID];
+      const float a = rh.hit.u, b = rh.hit.v;
+      const glm::vec2 uv = (1 - a - b) * mesh_.uvs[t[0]] + a * mesh_.uvs[t[1]] + b * mesh_.uvs[t[2]];
+      color = light(mesh_.textures[static_cast<std::size_t>(mesh_.texture_of[rh.hit.primID])].sample(uv), n);
     } else {
       color = shade(m, glm::vec3(c) + rh.ray.tfar * glm::vec3(d), n);
     }

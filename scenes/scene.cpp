@@ -149,7 +149,16 @@ Scene::Scene(SceneDesc desc, std::shared_ptr<const Mesh> mesh, RenderOptions ren
     std::string bytes(reinterpret_cast<const char*>(mesh_->positions.data()), mesh_->positions.size() * sizeof(glm::vec3));
     bytes.append(reinterpret_cast<const char*>(mesh_->triangles.data()), mesh_->triangles.size() * sizeof(glm::uvec3));
     bytes.append(reinterpret_cast<const char*>(mesh_->colors.data()), mesh_->colors.size() * sizeof(glm::vec3));
+    bytes.append(reinterpret_cast<const char*>(mesh_->uvs.data()), mesh_->uvs.size() * sizeof(glm::vec2));
+    bytes.append(reinterpret_cast<const char*>(mesh_->texture_of.data()),
+                 mesh_->texture_of.size() * sizeof(std::int32_t));
     geometry_key_ += ";mesh=" + hash_hex(bytes);
+    for (const Texture& t : mesh_->textures) {  // texels by ContentHash: a texture is megabytes
+      ContentHash h;
+      h.update(t.texels.data(), t.texels.size() * sizeof(glm::vec3));
+      geometry_key_ += fmt::format(";texture={}x{}:{:016x}:{},{},{}", t.width, t.height, h.digest(), exact(t.factor.x),
+                                   exact(t.factor.y), exact(t.factor.z));
+    }
   }
 }
 
@@ -158,31 +167,56 @@ Scene Scene::from_generator(const GeneratorSpec& spec) {
   return Scene(std::move(g.desc), std::make_shared<const Mesh>(std::move(g.mesh)), g.render);
 }
 
-Scene Scene::from_file(const std::string& path, double scale) {
+Scene Scene::from_file(const std::string& path, double scale, const std::map<std::string, double>& options) {
   SceneDesc d = load_scene_file(path);
-  if (!d.generator) return Scene(std::move(d));
+  if (d.geometry) return from_geometry(std::move(d), path, scale, options);
+  if (!d.generator) {
+    if (!options.empty())
+      throw SceneError(
+          fmt::format("{}: option {}: the scene is images only; expected no options (or a generator or "
+                      "geometry to take them)",
+                      path, options.begin()->first));
+    return Scene(std::move(d));
+  }
   d.generator->scale *= scale;
+  for (const auto& [k, v] : options) d.generator->options[k] = v;  // the command line's win
   GeneratedScene g;
   try {
     g = scenes::generate(*d.generator, d.width, d.height, d.fov_deg);
   } catch (const SceneError& e) {
     throw SceneError(fmt::format("{}: {}", path, e.what()));
   }
-  // The file's own layout wins where it has one.
-  if (!d.images.empty()) {
-    g.desc.images = std::move(d.images);
-    g.desc.cells = std::move(d.cells);
-  } else if (!d.cells.empty()) {
-    throw SceneError(fmt::format("{}: cells: listed without images; cells name the file's own images", path));
-  }
-  if (!d.paths.empty()) g.desc.paths = std::move(d.paths);
-  g.desc.name = d.name;
-  g.desc.origin = d.origin;
+  own_layout(g.desc, std::move(d), path);
   return Scene(std::move(g.desc), std::make_shared<const Mesh>(std::move(g.mesh)), g.render);
 }
 
-Scene Scene::from_mesh(const std::string& path, const MeshLayout& layout, bool y_up) {
-  auto mesh = std::make_shared<const Mesh>(read_mesh(path, y_up));
+void Scene::own_layout(SceneDesc& made, SceneDesc&& file, const std::string& path) {
+  // The file's own layout wins where it has one.
+  if (!file.images.empty()) {
+    made.images = std::move(file.images);
+    made.cells = std::move(file.cells);
+  } else if (!file.cells.empty()) {
+    throw SceneError(fmt::format("{}: cells: listed without images; cells name the file's own images", path));
+  }
+  if (!file.paths.empty()) made.paths = std::move(file.paths);
+  made.name = file.name;
+  made.origin = file.origin;
+  if (file.geometry) made.geometry = std::move(file.geometry);
+}
+
+Scene Scene::from_geometry(SceneDesc d, const std::string& path, double scale,
+                           const std::map<std::string, double>& options) {
+  std::map<std::string, double> opts = d.geometry->options;
+  for (const auto& [k, v] : options) opts[k] = v;  // the command line's win
+  const MeshLayout layout = mesh_layout(opts, scale, path);
+  auto mesh = std::make_shared<const Mesh>(read_mesh(d.geometry->file, layout.y_up));
+  SceneDesc made = mesh_scene_layout(*mesh, d.name, layout, d.width, d.height, d.fov_deg);
+  own_layout(made, std::move(d), path);
+  return Scene(std::move(made), std::move(mesh));
+}
+
+Scene Scene::from_mesh(const std::string& path, const MeshLayout& layout) {
+  auto mesh = std::make_shared<const Mesh>(read_mesh(path, layout.y_up));
   SceneDesc d = mesh_scene_layout(*mesh, fs::path(path).stem().string(), layout);
   d.origin = path;
   return Scene(std::move(d), std::move(mesh));
@@ -190,24 +224,7 @@ Scene Scene::from_mesh(const std::string& path, const MeshLayout& layout, bool y
 
 Scene Scene::open(const std::string& name_or_file, double scale, const std::map<std::string, double>& options) {
   if (find_generator(name_or_file)) return from_generator({name_or_file, scale, options});
-  if (is_mesh_file(name_or_file)) {
-    MeshLayout l;
-    l.scale = scale;
-    bool y_up = false;
-    for (const auto& [k, v] : options) {
-      if (k == "images" && v >= 1 && v <= 64) l.images = static_cast<int>(v);
-      else if (k == "distance" && v > 1) l.distance = v;
-      else if (k == "elevation" && std::abs(v) < 90) l.elevation = v;
-      else if (k == "top") l.top = v != 0;
-      else if (k == "size" && v >= 1 && v <= 65536) l.size = static_cast<int>(v);
-      else if (k == "y_up") y_up = v != 0;
-      else
-        throw SceneError(fmt::format("{}: option {}={}: unknown or out of range; expected images (1 to 64), distance "
-                                     "(> 1 radii), elevation (deg), top (0 or 1), size (pixels), y_up (0 or 1)",
-                                     name_or_file, k, v));
-    }
-    return from_mesh(name_or_file, l, y_up);
-  }
+  if (is_mesh_file(name_or_file)) return from_mesh(name_or_file, mesh_layout(options, scale, name_or_file));
   if (is_tum_sequence(name_or_file)) {
     SequenceOptions so;
     for (const auto& [k, v] : options) {
@@ -225,10 +242,10 @@ Scene Scene::open(const std::string& name_or_file, double scale, const std::map<
   }
   // A folder `scene generate --out` wrote stands for its scene.yaml.
   if (fs::is_directory(name_or_file) && fs::exists(fs::path(name_or_file) / "scene.yaml"))
-    return from_file((fs::path(name_or_file) / "scene.yaml").string(), scale);
+    return from_file((fs::path(name_or_file) / "scene.yaml").string(), scale, options);
   if (fs::exists(name_or_file)) {
     require_regular_file(name_or_file);
-    return from_file(name_or_file, scale);
+    return from_file(name_or_file, scale, options);
   }
   std::string names;
   for (const auto& g : generator_list()) names += (names.empty() ? "" : ", ") + g.name;

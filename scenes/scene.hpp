@@ -56,14 +56,16 @@ std::uint64_t file_content_hash(const std::string& path);
 
 class Scene {
  public:
-  // A built-in generator by name, a mesh file (.ply, .obj; options images, distance, elevation, top,
-  // y_up, size), a scene file, or a folder holding scene.yaml; a scene file that names a generator takes its geometry (and,
-  // where it lists none, its images, cells and paths) at the generator's scale times `scale`. Throws SceneError.
+  // A built-in generator by name, a mesh file (.obj, .ply, .gltf, .glb; options images, distance,
+  // elevation, top, inside, spacing, size, y_up), a scene file, or a folder holding scene.yaml; a
+  // scene file that names a generator or a mesh (`geometry:`) takes its geometry (and, where it
+  // lists none, its images, cells and paths), a generator at its scale times `scale`; `options`
+  // override the file's generator or geometry options. Throws SceneError.
   static Scene open(const std::string& name_or_file, double scale = 1, const std::map<std::string, double>& options = {});
   static Scene from_generator(const GeneratorSpec& spec);
-  static Scene from_file(const std::string& path, double scale = 1);
-  // A mesh (PLY, OBJ) with reference images placed around it (import.hpp's MeshLayout).
-  static Scene from_mesh(const std::string& path, const MeshLayout& layout = {}, bool y_up = false);
+  static Scene from_file(const std::string& path, double scale = 1, const std::map<std::string, double>& options = {});
+  // A mesh (OBJ, PLY, glTF) with reference images placed around or inside it (import.hpp's MeshLayout).
+  static Scene from_mesh(const std::string& path, const MeshLayout& layout = {});
   // A scene of ready data (file images) and, optionally, geometry to ray cast.
   Scene(SceneDesc desc, std::shared_ptr<const Mesh> mesh = nullptr, RenderOptions render = {});
 
@@ -111,6 +113,11 @@ class Scene {
   void generate(const std::vector<std::size_t>& images, const std::function<void(std::size_t, std::size_t)>& progress = {}) const;
 
  private:
+  // A scene file's geometry: the mesh and, where the file lists none, its layout.
+  static Scene from_geometry(SceneDesc file, const std::string& path, double scale,
+                             const std::map<std::string, double>& options);
+  // The file's own images and cells, paths, name and origin in place of the made ones.
+  static void own_layout(SceneDesc& made, SceneDesc&& file, const std::string& path);
   const RayCaster& caster() const;
   // A ray-cast image from the cache, or made now and cached (where the cache can be written); with
   // mutex_ held.

@@ -328,7 +328,7 @@ class Reader : public YamlReader {
     // A subscript of a node that is not a map throws yaml-cpp's own error: expect_map says what it is.
     if (root.IsMap())
       if (const auto q = root["sequence"]) return sequence(root, q);
-    expect_map(root, "", {"name", "generator", "output", "images", "cells", "paths", "sequence"});
+    expect_map(root, "", {"name", "generator", "geometry", "output", "images", "cells", "paths", "sequence"});
     SceneDesc s;
     s.origin = origin_;
     s.name = root["name"] ? text(root["name"], "name") : fs::path(origin_).stem().string();
@@ -343,6 +343,24 @@ class Reader : public YamlReader {
       }
       if (spec.name.empty()) fail(g, "generator.name", "missing");
       s.generator = spec;
+    }
+    if (const auto g = root["geometry"]) {
+      // `geometry: mesh.glb` or `geometry: {file: mesh.glb, y_up: 1, images: 12, ...}`: a mesh file.
+      if (s.generator) fail(g, "geometry", "given with a generator; expected one source of geometry");
+      GeometrySpec spec;
+      if (g.IsMap()) {
+        for (const auto& kv : g) {
+          const auto k = key_name(kv.first, "geometry");
+          if (k == "file")
+            spec.file = path(kv.second, "geometry.file");
+          else
+            spec.options[k] = number(kv.second, "geometry." + k);
+        }
+        if (spec.file.empty()) fail(g, "geometry.file", "missing; expected a mesh file (.obj, .ply, .gltf or .glb)");
+      } else {
+        spec.file = path(g, "geometry");
+      }
+      s.geometry = spec;
     }
     if (const auto o = root["output"]) {
       expect_map(o, "output", {"resolution", "fov"});
@@ -368,7 +386,8 @@ class Reader : public YamlReader {
     });
     list("cells", [&](const YAML::Node& n, const std::string& key) { cell(s, n, key); });
     list("paths", [&](const YAML::Node& n, const std::string& key) { camera_path(s, n, key); });
-    if (s.images.empty() && !s.generator) fail(root, "images", "missing; expected reference images (or a generator)");
+    if (s.images.empty() && !s.generator && !s.geometry)
+      fail(root, "images", "missing; expected reference images (or a generator or geometry)");
     return s;
   }
 
@@ -419,6 +438,12 @@ std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
     out << YAML::Key << "name" << YAML::Value << s.generator->name << YAML::Key << "scale" << YAML::Value
         << exact(s.generator->scale);
     for (const auto& [k, v] : s.generator->options) out << YAML::Key << k << YAML::Value << exact(v);
+    out << YAML::EndMap;
+  }
+  if (s.geometry) {
+    out << YAML::Key << "geometry" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "file" << YAML::Value << relative_to(s.geometry->file, base_dir);
+    for (const auto& [k, v] : s.geometry->options) out << YAML::Key << k << YAML::Value << exact(v);
     out << YAML::EndMap;
   }
   out << YAML::Key << "output" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "resolution"

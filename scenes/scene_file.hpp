@@ -91,10 +91,18 @@ struct GeneratorSpec {
   std::map<std::string, double> options;  // generator-specific (scenes/README.md)
 };
 
+// A mesh file the scene's geometry comes from (import.hpp's read_mesh), and its options (the
+// mesh's layout, y_up).
+struct GeometrySpec {
+  std::string file;                       // resolved path
+  std::map<std::string, double> options;  // scenes/README.md
+};
+
 struct SceneDesc {
   std::string name;
   std::string origin;  // the scene file, or "generator NAME"
   std::optional<GeneratorSpec> generator;
+  std::optional<GeometrySpec> geometry;
   int width = 720, height = 486;  // output resolution
   double fov_deg = 70;            // output horizontal field of view
   std::vector<ImageSpec> images;

@@ -37,7 +37,9 @@ glm::vec3 window_color(const glm::vec2& uv) {
 glm::vec3 base_color(Material m, const glm::vec3& p, const glm::vec3& n) {
   const glm::vec2 uv = planar(p, n);
   switch (m) {
-    case Material::vertex_color: return glm::vec3(0.5f);
+    case Material::vertex_color:
+    case Material::textured:
+      return glm::vec3(0.5f);
     case Material::checker: {
       const int c = static_cast<int>(std::floor(uv.x * 2.0f) + std::floor(uv.y * 2.0f)) & 1;
       const float g = 0.8f + 0.2f * fbm(8.0f * p, 11);

@@ -33,7 +33,16 @@ std::string unknown_key_message(std::string_view key) {
   return msg + "; `warpengine-sim config list` shows every key";
 }
 
+// `scene.options.KEY`: the scene's own options, not in the parameter table (each scene checks its own).
+constexpr std::string_view kSceneOptions = "scene.options";
+
+bool is_scene_option(std::string_view key) {
+  return key.size() > kSceneOptions.size() + 1 && key.substr(0, kSceneOptions.size()) == kSceneOptions &&
+         key[kSceneOptions.size()] == '.';
+}
+
 bool is_section(std::string_view prefix) {
+  if (prefix == kSceneOptions) return true;
   for (const auto& p : param_table())
     if (p.key.size() > prefix.size() && p.key.substr(0, prefix.size()) == prefix && p.key[prefix.size()] == '.')
       return true;
@@ -94,7 +103,17 @@ void Config::merge_yaml(const std::string& text, const std::string& origin) {
                                       prefix.empty() ? "" : prefix + ": "));
       const std::string name = kv.first.Scalar();
       const std::string key = prefix.empty() ? name : prefix + "." + name;
-      if (const ParamSpec* p = find_param(key)) {
+      if (is_scene_option(key)) {
+        if (!kv.second.IsScalar())
+          throw ConfigError(fmt::format("{}: {}: expected a number, not a {}", where, key,
+                                        kv.second.IsMap()        ? "map"
+                                        : kv.second.IsSequence() ? "list"
+                                                                 : "null"));
+        if (const auto [first, fresh] = given.emplace(key, line); !fresh)
+          throw ConfigError(fmt::format("{}: {}: given a second time (first at line {}); expected each key once", where,
+                                        key, first->second));
+        assign_scene_option(key.substr(kSceneOptions.size() + 1), kv.second.Scalar(), where);
+      } else if (const ParamSpec* p = find_param(key)) {
         if (!kv.second.IsScalar())
           throw ConfigError(fmt::format("{}: {}: expected a {} value, not a {}", where, key, type_name(*p),
                                         kv.second.IsMap() ? "map" : kv.second.IsSequence() ? "list" : "null"));
@@ -119,6 +138,8 @@ void Config::set(std::string_view assignment) {
   if (eq == std::string_view::npos || eq == 0)
     throw ConfigError(fmt::format("--set {}: expected key=value", shown(assignment)));
   const std::string key(assignment.substr(0, eq));
+  if (is_scene_option(key))
+    return assign_scene_option(key.substr(kSceneOptions.size() + 1), std::string(assignment.substr(eq + 1)), "--set");
   const ParamSpec* p = find_param(key);
   if (!p) throw ConfigError(fmt::format("--set {}: {}", shown(assignment), unknown_key_message(key)));
   assign(*p, std::string(assignment.substr(eq + 1)), "--set");
@@ -185,6 +206,31 @@ void Config::assign(const ParamSpec& p, const std::string& text, const std::stri
   if ((p.type == ParamType::integer || p.type == ParamType::real) && (v.number < p.min || v.number > p.max))
     throw fail(fmt::format("{} is out of range", shown(text)));
   values_[std::string(p.key)] = std::move(v);
+}
+
+void Config::assign_scene_option(const std::string& name, const std::string& text, const std::string& where) {
+  const std::string key = fmt::format("{}.{}", kSceneOptions, name);
+  const std::string loc = where == "--set" ? fmt::format("--set {}={}", shown(key), shown(text)) : where;
+  bool word = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0]));
+  for (char c : name) word = word && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  if (!word)
+    throw ConfigError(fmt::format(
+        "{}: {}: not an option name; expected letters, digits and _ (e.g. scene.options.y_up)", loc, shown(key)));
+  std::string why;
+  const auto n = parse_quantity(text, Dimension::none, why);
+  if (!n || !std::isfinite(*n))
+    throw ConfigError(fmt::format("{}: {}: {}; expected a number (the scene's option: scenes/README.md)", loc, key,
+                                  n ? fmt::format("{} is not finite", shown(text)) : why));
+  Value v;
+  v.number = *n;
+  v.source = where;
+  scene_options_[name] = std::move(v);
+}
+
+std::map<std::string, double> Config::scene_options() const {
+  std::map<std::string, double> out;
+  for (const auto& [k, v] : scene_options_) out[k] = v.number;
+  return out;
 }
 
 const Config::Value& Config::at(std::string_view key, ParamType expected) const {
@@ -273,6 +319,15 @@ std::string Config::to_yaml() const {
     const std::string line = fmt::format("{:{}}{}: {}", "", 2 * (parts.size() - 1), parts.back(), value.c_str());
     out += fmt::format("{:<44} # {}{}\n", line, p.description,
                        v.source == "default" ? "" : fmt::format(" [{}]", v.source));
+    // The scene's options, in its section after its last declared key.
+    const bool last_of_scene =
+        p.key.substr(0, 6) == "scene." && (&p == &param_table().back() || (&p + 1)->key.substr(0, 6) != "scene.");
+    if (last_of_scene && !scene_options_.empty()) {
+      out += "  options:\n";
+      for (const auto& [k, o] : scene_options_)
+        out += fmt::format("{:<44} # the scene's option {} [{}]\n",
+                           fmt::format("    {}: {}", k, format_exact(o.number, Dimension::none, "")), k, o.source);
+    }
   }
   return out;
 }

@@ -47,6 +47,10 @@ class Config {
   const std::string& text(std::string_view key) const;
   Resolution resolution(std::string_view key) const;
 
+  // The scene's own options, `scene.options.KEY: NUMBER` (a generator's, a mesh's or a sequence's:
+  // scenes/README.md), each checked by the scene that takes it; empty by default.
+  std::map<std::string, double> scene_options() const;
+
   // Where the value came from: "default", "--set", or "file:line".
   const std::string& source(std::string_view key) const;
 
@@ -67,9 +71,12 @@ class Config {
   };
 
   void assign(const ParamSpec& p, const std::string& text, const std::string& where);
+  // `scene.options.<name>` = text, from `where`.
+  void assign_scene_option(const std::string& name, const std::string& text, const std::string& where);
   const Value& at(std::string_view key, ParamType expected) const;
 
   std::map<std::string, Value, std::less<>> values_;
+  std::map<std::string, Value, std::less<>> scene_options_;
 };
 
 }  // namespace we::config

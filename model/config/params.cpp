@@ -55,14 +55,7 @@ const std::vector<ParamSpec> kTable = {
      "the desired camera's intrinsics 'fx fy cx cy' in pixels (a real camera's, as its calibration gives them: "
      "see output.convention), or fov: square pixels, the principal point at the centre, fx from output.fov",
      ""},
-    {"output.convention",
-     T::choice,
-     "opencv",
-     D::none,
-     "",
-     0,
-     0,
-     "opencv|pixel_corner",
+    {"output.convention", T::choice, "opencv", D::none, "", 0, 0, "opencv|pixel_corner",
      "where output.intrinsics puts pixel centres: opencv (and TUM, Open3D) at integers, so cx = 319.5 is the centre "
      "of a 640-wide image; pixel_corner (ours, what scene files hold) at i + 0.5",
      ""},
@@ -429,7 +422,8 @@ const std::vector<ParamSpec> kTable = {
      0,
      0,
      {},
-     "built-in scene (town, helicopter, room, plane, box, step, sphere, sky), scene file, or mesh (.ply, .obj)",
+     "built-in scene (town, helicopter, room, plane, box, step, sphere, sky), scene file, or mesh (.obj, .ply, .gltf, "
+     ".glb)",
      "3"},
     {"scene.path",
      T::text,
@@ -608,9 +602,14 @@ std::string valid_values(const ParamSpec& p) {
 
 std::string markdown_table() {
   std::string s = "| key | type | default | valid | description | paper |\n|---|---|---|---|---|---|\n";
-  for (const auto& p : kTable)
+  for (const auto& p : kTable) {
     s += fmt::format("| `{}` | {} | `{}` | {} | {} | {} |\n", p.key, type_name(p), p.default_value, valid_values(p),
                      p.description, p.paper.empty() ? "" : fmt::format("§{}", p.paper));
+    if (p.key == "scene.scale")  // not a declared key: a family of them (Config::scene_options)
+      s += "| `scene.options.KEY` | number | (none) | what the scene takes | an option of the scene: a generator's "
+           "(`blocks`, `distance`, ...), a mesh's (`images`, `inside`, `y_up`, ...) or a sequence's (`every`, ...), "
+           "as `scene --option KEY=NUMBER` and `--option` of every command; scenes/README.md | |\n";
+  }
   return s;
 }
 

@@ -24,6 +24,7 @@ namespace we::cli {
 config::Config ConfigOptions::resolve() const {
   config::Config c = path.empty() ? config::Config() : config::Config::load(path);
   for (const auto& s : sets) c.set(s);
+  for (const auto& o : options) c.set("scene.options." + o);
   c.validate();
   return c;
 }
@@ -31,6 +32,9 @@ config::Config ConfigOptions::resolve() const {
 void add_config_options(CLI::App& cmd, ConfigOptions& opts) {
   cmd.add_option("-c,--config", opts.path, "architecture config (YAML); default: the paper's defaults");
   cmd.add_option("--set", opts.sets, "override one key, KEY=VALUE (repeatable), e.g. --set ring.bandwidth='16 Gb/s'")
+      ->take_all();
+  cmd.add_option("--option", opts.options,
+                 "a scene option, KEY=NUMBER (repeatable; sets scene.options.KEY), e.g. --option y_up=1")
       ->take_all();
 }
 
@@ -130,7 +134,7 @@ InterruptScope::~InterruptScope() { g_graceful = 0; }
 bool interrupted() { return g_interrupted != 0; }
 
 scenes::Scene open_scene(const config::Config& cfg) {
-  scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
+  scenes::Scene scene = scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"), cfg.scene_options());
   scene.set_threads(host::worker_threads(cfg));
   return scene;
 }

@@ -33,10 +33,11 @@ class InterruptScope {
 };
 bool interrupted();
 
-// --config FILE and --set KEY=VALUE, as every command that reads a config takes them.
+// --config FILE, --set KEY=VALUE and --option KEY=NUMBER, as every command that reads a config takes them.
 struct ConfigOptions {
   std::string path;               // empty: the built-in defaults (configs/warpengine.yaml)
   std::vector<std::string> sets;  // applied in order, after the file
+  std::vector<std::string> options;  // --option KEY=NUMBER: scene.options.KEY, after the sets
   config::Config resolve() const; // throws config::ConfigError
 };
 void add_config_options(CLI::App& cmd, ConfigOptions& opts);

@@ -188,3 +188,36 @@ TEST_CASE("config: a tile's bytes are the paper's 2 KB, or 17 x 17 samples with 
   CHECK(we::config::tile_bytes(c) == 17 * 17 * 8);
   CHECK(we::config::tile_cache_tiles(c) == 256 * 1024 * 1024 / 8 / (17 * 17 * 8));
 }
+
+TEST_CASE("config: scene.options.KEY holds the scene's own options, from a file or --set, and reads back",
+          "[config][scene]") {
+  Config c;
+  CHECK(c.scene_options().empty());
+  c.merge_yaml("scene:\n  name: bunny.ply\n  options:\n    y_up: 1\n    images: 12\n", "a.yaml");
+  c.set("scene.options.elevation=-10");
+  c.set("scene.options.images=6");  // --set after the file wins
+  const std::map<std::string, double> want{{"elevation", -10}, {"images", 6}, {"y_up", 1}};
+  CHECK(c.scene_options() == want);
+  Config back;
+  back.merge_yaml(c.to_yaml(), "dump.yaml");
+  CHECK(back.scene_options() == want);
+  CHECK(back.text("scene.name") == "bunny.ply");
+  Config dotted;
+  dotted.merge_yaml("scene.options.inside: 1\n", "b.yaml");
+  CHECK(dotted.scene_options().at("inside") == 1);
+}
+
+TEST_CASE("config: a scene option that is not a number, or not a name, is refused", "[config][errors][scene]") {
+  CHECK(
+      error_of_set("scene.options.y_up=yes") ==
+      "--set scene.options.y_up=yes: scene.options.y_up: 'yes' is not a number; expected a number (the scene's option: "
+      "scenes/README.md)");
+  CHECK_THAT(error_of_set("scene.options.y-up=1"),
+             Catch::StartsWith("--set scene.options.y-up=1: scene.options.y-up: not an option name"));
+  CHECK_THAT(error_of("scene:\n  options:\n    y_up: [1]\n"),
+             Catch::StartsWith("bad.yaml:3: scene.options.y_up: expected a number, not a list"));
+  CHECK_THAT(error_of("scene:\n  options:\n    y_up: 1\n    y_up: 0\n"), Catch::Contains("given a second time"));
+  CHECK_THAT(error_of("scene:\n  options: 3\n"),
+             Catch::Contains("scene.options: is a section; expected a map of its keys"));
+  CHECK_THAT(error_of_set("scene.options.images=nan"), Catch::Contains("'nan' is not a number"));
+}

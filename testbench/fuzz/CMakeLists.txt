@@ -28,7 +28,8 @@ target_include_directories(we_test_main PUBLIC ${PROJECT_SOURCE_DIR}/testbench)
 set(tb ${PROJECT_SOURCE_DIR}/testbench)
 we_test(test_readers_sanitized
   SOURCES ${tb}/config/test_units.cpp ${tb}/config/test_config.cpp ${tb}/scenes/test_depth_image_io.cpp
-          ${tb}/scenes/test_scene_file.cpp ${tb}/scenes/test_import.cpp ${tb}/reliability/test_fuzz_regressions.cpp
+          ${tb}/scenes/test_scene_file.cpp ${tb}/scenes/test_import.cpp ${tb}/scenes/test_mesh_import.cpp
+          ${tb}/reliability/test_fuzz_regressions.cpp
   DEPS we_fuzz_targets)
 target_include_directories(test_readers_sanitized PRIVATE ${tb}/scenes)
 target_compile_definitions(test_readers_sanitized PRIVATE WE_CORPUS_DIR="${tb}/reliability/corpus")

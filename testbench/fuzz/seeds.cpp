@@ -12,6 +12,7 @@
 #include "model/ibrw/camera.hpp"
 #include "reliability/bad_files.hpp"
 #include "scenes/depth_image_io.hpp"
+#include "scenes/test_meshes.hpp"  // testbench/scenes/
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -52,5 +53,7 @@ int main(int argc, char** argv) {
   const int idx[3] = {0, 1, 2};
   ply.write(reinterpret_cast<const char*>(&n), 1);
   ply.write(reinterpret_cast<const char*>(idx), sizeof idx);
+  // A GLB: a textured square, its PNG embedded.
+  we::scenes::test::write_textured_gltf((dir / "mesh").string(), true);
   return 0;
 }

@@ -1,6 +1,7 @@
 // The fuzz targets: each feeds one input to one reader and lets only that reader's error through.
 #include "testbench/fuzz/targets.hpp"
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -68,8 +69,15 @@ void exr_input(const std::uint8_t* data, std::size_t size) {
 }
 
 void mesh_input(const std::uint8_t* data, std::size_t size) {
-  const bool ply = size >= 3 && data[0] == 'p' && data[1] == 'l' && data[2] == 'y';
-  const std::string path = as_file(data, size, ply ? "input.ply" : "input.obj");
+  // By the first bytes, the name Assimp's reader is chosen by: PLY, GLB ("glTF"), glTF (JSON), OBJ.
+  const auto starts = [&](std::string_view s) {
+    return size >= s.size() && std::memcmp(data, s.data(), s.size()) == 0;
+  };
+  const char* name = starts("ply")    ? "input.ply"
+                     : starts("glTF") ? "input.glb"
+                     : starts("{")    ? "input.gltf"
+                                      : "input.obj";
+  const std::string path = as_file(data, size, name);
   try {
     (void)scenes::read_mesh(path, size % 2 == 1);
   } catch (const scenes::SceneError&) {

@@ -13,7 +13,7 @@ namespace we::fuzz {
 void config_input(const std::uint8_t* data, std::size_t size);      // an architecture config (YAML)
 void scene_file_input(const std::uint8_t* data, std::size_t size);  // a scene file (YAML), its paths sampled
 void exr_input(const std::uint8_t* data, std::size_t size);         // an EXR depth image, opened and read
-void mesh_input(const std::uint8_t* data, std::size_t size);        // a PLY (input starts "ply") or OBJ mesh
+void mesh_input(const std::uint8_t* data, std::size_t size);  // a PLY ("ply"), GLB ("glTF"), glTF ("{") or OBJ mesh
 
 // The target by name ("config", "scene_file", "exr", "mesh"), or nullptr.
 using Target = void (*)(const std::uint8_t*, std::size_t);

@@ -131,13 +131,16 @@ TEST_CASE("bad input: EXR depth images are refused naming the file and the defec
 TEST_CASE("bad input: meshes are refused naming the file (and line) and the defect", "[reliability][mesh]") {
   expect_each_refused(
       {
-          {"meshes/empty.obj", "no faces"},
-          {"meshes/empty.ply", "no faces"},
-          {"meshes/two_vertex_face.obj", ":6: f: 2 vertices; expected at least 3"},
+          // Assimp's own messages where it refuses the file (it gives no line numbers).
+          {"meshes/empty.obj",
+           "cannot read the mesh: OBJ-file is too small.; expected an OBJ, PLY, glTF 2.0 or GLB file with faces"},
+          {"meshes/empty.ply", "cannot read the mesh: Invalid .ply file: Unable to extract mesh data"},
+          {"meshes/two_vertex_face.obj", "face 1: 2 vertices; expected at least 3"},
           {"meshes/two_vertex_face.ply", "face 1: 2 vertices; expected at least 3"},
-          {"meshes/index_out_of_range.obj", ":4: f: vertex index 3 out of range (3 vertices)"},
-          {"meshes/nan_vertex.obj", ":2: v:"},
-          {"meshes/truncated.ply", "vertex 2: expected a number (file truncated?)"},
+          {"meshes/index_out_of_range.obj", "cannot read the mesh: OBJ: vertex index out of range"},
+          {"meshes/nan_vertex.obj", "vertex (nan, 0, 0): not finite or too large"},
+          // Assimp reads the last face's count from the missing vertex's place: a face of 1 vertex.
+          {"meshes/truncated.ply", "face 0: 1 vertex; expected at least 3 (a polygon; is the file truncated?)"},
       },
       small + " --set scene.name=");
 }

@@ -207,11 +207,13 @@ TEST_CASE("data checks: a scene cache that cannot be written: the run goes on wi
 TEST_CASE("data checks: meshes with no area or overflowing coordinates are refused", "[reliability][mesh][data]") {
   expect_each_refused(
       {
-          {"meshes/degenerate_faces.obj", "all 4 triangles have zero area (their vertices coincide or are collinear); "
-                                          "expected a surface"},
-          {"meshes/huge_vertex.obj", "vertex 2 (1e+31, 0, 0): not finite or too large; expected coordinates within "
-                                     "+-1e+12"},
-          {"meshes/infinite_vertex.ply", "vertex 1 (inf, 0, 0): not finite or too large"},
+          {"meshes/degenerate_faces.obj",
+           "all 4 triangles have zero area (their vertices coincide or are collinear); "
+           "expected a surface"},
+          {"meshes/huge_vertex.obj",
+           "vertex (1e+31, 0, 0): not finite or too large; expected coordinates within "
+           "+-1e+12"},
+          {"meshes/infinite_vertex.ply", "vertex (inf, 0, 0): not finite or too large"},
       },
       small + " --set scene.name=");
 }

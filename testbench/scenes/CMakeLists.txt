@@ -1,5 +1,5 @@
 # Tests of scenes/ (issue 3), and the generation benchmark (not a CTest case).
-we_test(test_scenes SOURCES test_depth_image_io.cpp test_scene_file.cpp test_generators.cpp test_import.cpp test_golden.cpp DEPS we_scenes)
+we_test(test_scenes SOURCES test_depth_image_io.cpp test_scene_file.cpp test_generators.cpp test_import.cpp test_mesh_import.cpp test_mesh_scenes.cpp test_golden.cpp DEPS we_scenes)
 
 find_package(benchmark REQUIRED)
 add_executable(bench_scenes bench_scenes.cpp)

@@ -46,7 +46,7 @@ TEST_CASE("scenes: a town frame renders from its cell's eight panoramas close to
 TEST_CASE("scenes: an imported mesh renders through the golden path", "[scenes][import][golden]") {
   TempDir dir;
   write_ply_ascii(dir.file("cube.ply"));
-  const auto s = scenes::Scene::open(dir.file("cube.ply"), 1, {{"images", 8}, {"size", 192}});
+  const auto s = scenes::Scene::open(dir.file("cube.ply"), 1, {{"images", 8}, {"size", 448}});
   std::vector<std::shared_ptr<const ibrw::DepthImage>> held;
   std::vector<const ibrw::DepthImage*> refs;
   const ibrw::Camera near_view = s.image_camera(1);
@@ -63,7 +63,9 @@ TEST_CASE("scenes: an imported mesh renders through the golden path", "[scenes][
   ibrw::Image got = out.image, want = truth.color;
   for (std::size_t q = 0; q < truth.depth.size(); ++q)
     if (std::isinf(truth.depth[q])) got.rgb[q] = want.rgb[q] = glm::vec3(0);
-  const double p = ibrw::psnr(got, want);  // 39 dB when written
+  // 34.3 dB: the ring's images are 115 degrees wide (the output's 70 and the ring's 45), 448 pixels;
+  // 39 dB when they fitted the object (47.5 degrees) at 192.
+  const double p = ibrw::psnr(got, want);
   if (const char* dump = std::getenv("WE_DUMP")) {
     scenes::write_png(std::string(dump) + "/golden.png", out.image);
     scenes::write_png(std::string(dump) + "/truth.png", truth.color);

@@ -1,4 +1,4 @@
-// Import of a user's data: PLY (ASCII and binary) and OBJ meshes become scenes; RGB-D frames
+// Import of a user's data: PLY (ASCII and binary) and OBJ meshes (through Assimp) become scenes; RGB-D frames
 // (colour PNG, 16-bit depth PNG, intrinsics and pose) become reference images; bad files are errors.
 #include <cmath>
 #include <cstdint>
@@ -18,6 +18,7 @@
 
 using namespace we;
 using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
 using namespace we::scenes::test;
 
 namespace {
@@ -86,28 +87,41 @@ TEST_CASE("scenes: OBJ meshes: polygons, negative indices, vertex colours or a c
                                       "f 1//1 2//1 3//1 4//1\nf -4 -2 -1\n";
   const auto m = scenes::read_mesh(dir.file("c.obj"));
   CHECK(m.triangles.size() == 3);
-  CHECK(m.triangles[2] == glm::uvec3(0, 2, 3));
-  CHECK(m.colors.at(1) == glm::vec3(0, 1, 0));
+  // "f -4 -2 -1": vertices 1, 3 and 4 (Assimp gives the face's corners their own vertices where
+  // their normals differ from the first face's).
+  const glm::uvec3 t = m.triangles[2];
+  CHECK(m.positions[t.x] == glm::vec3(0, 0, 0));
+  CHECK(m.positions[t.y] == glm::vec3(1, 1, 0));
+  CHECK(m.positions[t.z] == glm::vec3(0, 1, 0));
+  CHECK(m.colors.at(m.triangles[0].y) == glm::vec3(0, 1, 0));
   std::ofstream(dir.file("plain.obj")) << "v 0 0 0\nv 5 0 0\nv 5 5 0\nv 0 5 0\nf 1 2 3 4\n";
   const auto plain = scenes::read_mesh(dir.file("plain.obj"));
   REQUIRE(plain.colors.size() == 4);
   CHECK(plain.colors[0] != plain.colors[2]);  // textured, not flat
   const auto up = scenes::read_mesh(dir.file("c.obj"), true);
-  CHECK(up.positions[3] == glm::vec3(0, 0, 1));  // +y up turned to +z up
+  CHECK(up.positions[m.triangles[2].z] == glm::vec3(0, 0, 1));  // +y up turned to +z up
 }
 
 TEST_CASE("scenes: bad meshes are errors naming the file", "[scenes][import]") {
   scenes::test::TempDir dir;
   std::ofstream(dir.file("bad.obj")) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 7\n";
-  REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("bad.obj")), dir.file("bad.obj") + ":4: f: vertex index 6 out of range (3 vertices)");
+  REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("bad.obj")),
+                      dir.file("bad.obj") +
+                          ": cannot read the mesh: OBJ: vertex index out of range; "
+                          "expected an OBJ, PLY, glTF 2.0 or GLB file with faces");
   std::ofstream(dir.file("bad2.obj")) << "v 0 0\n";
-  REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("bad2.obj")), Contains(dir.file("bad2.obj") + ":1: v: 2 numbers"));
+  REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("bad2.obj")),
+                      Contains(dir.file("bad2.obj") + ": cannot read the mesh: "));
   write_ply_binary(dir.file("cut.ply"), false, true);
-  REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("cut.ply")), dir.file("cut.ply") + ": face 3: unexpected end of file (truncated?)");
+  // Assimp reads the missing faces from past the end: an index out of range.
+  REQUIRE_THROWS_WITH(
+      scenes::read_mesh(dir.file("cut.ply")),
+      StartsWith(dir.file("cut.ply") + ": face 3: vertex index ") && Contains("(is the file truncated or corrupt?)"));
   std::ofstream(dir.file("no.ply")) << "plyx\n";
-  REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("no.ply")), Contains("not a PLY file"));
+  REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("no.ply")),
+                      StartsWith(dir.file("no.ply") + ": cannot read the mesh: "));
   std::ofstream(dir.file("empty.obj")) << "v 0 0 0\n";
-  REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("empty.obj")), Contains("no faces"));
+  REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("empty.obj")), Contains(dir.file("empty.obj") + ": "));
 }
 
 TEST_CASE("scenes: an RGB-D frame becomes a reference image with its camera", "[scenes][import][rgbd]") {

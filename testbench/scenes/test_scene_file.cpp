@@ -118,7 +118,9 @@ TEST_CASE("scenes: a scene written out reads back with the same cameras, bit for
 }
 
 TEST_CASE("scenes: scene-file errors name the file, line and key", "[scenes][file]") {
-  CHECK(error_of("name: x\nimagez: []\n") == "s.yaml:2: imagez: unknown key; expected one of name, generator, output, images, cells, paths, sequence");
+  CHECK(error_of("name: x\nimagez: []\n") ==
+        "s.yaml:2: imagez: unknown key; expected one of name, generator, geometry, output, images, cells, paths, "
+        "sequence");
   CHECK(error_of("images:\n  - name: a\n    camera: {size: 8, fov: 70 deg, eye: [0, 0], target: [1, 0, 0]}\n") ==
         "s.yaml:3: images[0].camera.eye: expected a list of 3 numbers");
   CHECK(error_of("images:\n  - name: a\n    camera: {size: 8, fov: 70 furlongs, eye: [0, 0, 0], target: [1, 0, 0]}\n")
@@ -141,7 +143,7 @@ TEST_CASE("scenes: scene-file errors name the file, line and key", "[scenes][fil
   CHECK(error_of("images: [{name: a, file: a.exr}]\noutput: {resolution: SVGA}\n") ==
         "s.yaml:2: output.resolution: 'SVGA' is not a resolution; expected VGA, XVGA, HDTV or WxH");
   CHECK(error_of("images: [{name: a, file: a.exr}\n").rfind("s.yaml:2: malformed YAML", 0) == 0);
-  CHECK(error_of("name: x\n") == "s.yaml:1: images: missing; expected reference images (or a generator)");
+  CHECK(error_of("name: x\n") == "s.yaml:1: images: missing; expected reference images (or a generator or geometry)");
   CHECK(error_of("images:\n  - name: a\n") == "s.yaml:2: images[0]: expected a file, a camera, or a panorama (one of them)");
 }
 

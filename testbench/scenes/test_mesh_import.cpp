@@ -1,0 +1,179 @@
+// Meshes through Assimp: OBJ with its MTL and a map_Kd texture, glTF 2.0 (.gltf and .glb, the
+// texture beside it or embedded), PLY colours; the ray caster's bilinear texture sampling in linear
+// light, checked against the texture itself; and the files refused, each naming the file.
+#include <cmath>
+#include <fstream>
+
+#include <catch2/catch.hpp>
+#include <fmt/format.h>
+
+#include "model/ibrw/metrics.hpp"
+#include "scenes/depth_image_io.hpp"
+#include "scenes/error.hpp"
+#include "scenes/import.hpp"
+#include "scenes/raycaster.hpp"
+#include "scenes/scene.hpp"
+#include "scenes/texture.hpp"
+#include "test_meshes.hpp"
+#include "test_util.hpp"
+
+using namespace we;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+using namespace we::scenes::test;
+
+namespace {
+
+// The test's own expectation of the texture at (u, v): bilinear between the four nearest texel
+// centres, each decoded from sRGB first (linear light), v up from the bottom row.
+glm::vec3 expected_texture(const TestTexture& t, double u, double v) {
+  const double x = u * t.width - 0.5, y = (1 - v) * t.height - 0.5;
+  const int i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
+  const double a = x - i, b = y - j;
+  const auto texel = [&](int ii, int jj) {
+    ii = std::clamp(ii, 0, t.width - 1), jj = std::clamp(jj, 0, t.height - 1);
+    const unsigned char* p = &t.rgb[static_cast<std::size_t>(3 * (jj * t.width + ii))];
+    glm::dvec3 c;
+    for (int k = 0; k < 3; ++k) {
+      const double s = p[k] / 255.0;  // the sRGB transfer function, written out
+      c[k] = s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+    }
+    return c;
+  };
+  return glm::vec3((1 - b) * ((1 - a) * texel(i, j) + a * texel(i + 1, j)) +
+                   b * ((1 - a) * texel(i, j + 1) + a * texel(i + 1, j + 1)));
+}
+
+// The square seen face-on from above (image right +x, image up +y), magnified 2.3 times so that
+// pixel centres fall between texels; its true image computed from the texture: PSNR in dB.
+double square_psnr(const scenes::Mesh& mesh, double* worst = nullptr) {
+  const scenes::RayCaster caster(mesh);
+  const ibrw::Camera cam = ibrw::Camera::look_at(37, 29, 45, {0, 0, 2}, {0, 0, 0}, {0, 1, 0});
+  const ibrw::DepthImage got = caster.render(cam);
+  const TestTexture t;
+  ibrw::Image want(cam.width(), cam.height());
+  // The fixed sun's diffuse light on a face of normal +z, the same at every pixel of the square.
+  const float lit = scenes::light(glm::vec3(1.0f), glm::vec3(0, 0, 1)).x;
+  double max_error = 0;
+  for (int j = 0; j < cam.height(); ++j)
+    for (int i = 0; i < cam.width(); ++i) {
+      const glm::dvec3 d = cam.ray(i + 0.5, j + 0.5);
+      const glm::dvec3 p = cam.center() + (-cam.center().z / d.z) * d;  // on z = 0
+      REQUIRE(std::abs(p.x) < 1);
+      REQUIRE(std::abs(p.y) < 1);
+      const glm::vec3 c = lit * expected_texture(t, (p.x + 1) / 2, (p.y + 1) / 2);
+      want.at(i, j) = c;
+      const glm::vec3 e = glm::abs(got.color.at(i, j) - c);
+      max_error = std::max<double>(max_error, std::max({e.x, e.y, e.z}));
+    }
+  if (worst) *worst = max_error;
+  return ibrw::psnr(got.color, want);
+}
+
+}  // namespace
+
+TEST_CASE("mesh import: an OBJ with its MTL's map_Kd texture", "[scenes][import][mesh]") {
+  TempDir dir;
+  write_textured_obj(dir.path().string());
+  const auto m = scenes::read_mesh(dir.file("square.obj"));
+  REQUIRE(m.triangles.size() == 2);
+  REQUIRE(m.textures.size() == 1);
+  CHECK(m.textures[0].width == 16);
+  CHECK(m.textures[0].height == 12);
+  CHECK(m.textures[0].factor == glm::vec3(0.8f));                                // the MTL's Kd
+  CHECK(m.textures[0].texels[0].x == Approx(scenes::srgb_decode(20 / 255.0f)));  // decoded to linear light
+  CHECK(m.materials[0] == scenes::Material::textured);
+  REQUIRE(m.uvs.size() == m.positions.size());
+  for (std::size_t v = 0; v < m.positions.size(); ++v)  // u along x, v along y
+    CHECK(m.uvs[v] == (glm::vec2(m.positions[v]) + 1.0f) / 2.0f);
+}
+
+TEST_CASE("mesh import: textures sampled bilinearly in linear light match the texture (OBJ, glTF, GLB)",
+          "[scenes][import][mesh][texture]") {
+  TempDir dir;
+  write_textured_obj(dir.path().string());
+  write_textured_gltf(dir.path().string(), false);
+  write_textured_gltf(dir.path().string(), true);
+  for (const char* file : {"square.obj", "square.gltf", "square.glb"}) {
+    scenes::Mesh m = scenes::read_mesh(dir.file(file));
+    REQUIRE(m.textures.size() == 1);
+    m.textures[0].factor = glm::vec3(1.0f);  // the OBJ's Kd aside: the texture alone
+    double worst = 0;
+    const double p = square_psnr(m, &worst);
+    INFO(file << ": PSNR " << p << " dB, largest error " << worst);
+    CHECK(p >= 40);
+    CHECK(worst < 0.005);  // half rounding of colours near 1 (0.0005) and float ray hits
+  }
+  // The glTF square's positions are +y up in the file and +z up here; its v flipped by Assimp.
+  const auto obj = scenes::read_mesh(dir.file("square.obj")), glb = scenes::read_mesh(dir.file("square.glb"));
+  CHECK(glb.textures[0].name == "embedded texture '*0'");
+  CHECK(glb.positions.size() == 4);
+  for (const auto& p : glb.positions) CHECK(p.z == 0);
+}
+
+TEST_CASE("mesh import: a material's colour alone, and a texture times its factor", "[scenes][import][mesh]") {
+  TempDir dir;
+  write_textured_obj(dir.path().string());
+  // Kd alone: the material's colour, flat (no texture, no field).
+  std::ofstream(dir.file("flat.mtl")) << "newmtl red\nKd 0.7 0.1 0.1\n";
+  std::ofstream(dir.file("flat.obj")) << "mtllib flat.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n";
+  const auto flat = scenes::read_mesh(dir.file("flat.obj"));
+  REQUIRE(flat.colors.size() == 3);
+  for (const auto& c : flat.colors) CHECK(c == glm::vec3(0.7f, 0.1f, 0.1f));
+  CHECK(flat.textures.empty());
+  // A textured square scaled by its factor renders as the factor times the texture.
+  scenes::Mesh m = scenes::read_mesh(dir.file("square.obj"));
+  const scenes::RayCaster caster(m);
+  m.textures[0].factor = glm::vec3(1.0f);
+  const scenes::RayCaster plain(m);
+  const ibrw::Camera cam = ibrw::Camera::look_at(8, 8, 30, {0, 0, 2}, {0, 0, 0}, {0, 1, 0});
+  CHECK(caster.render(cam).color.at(3, 4).y == Approx(0.8f * plain.render(cam).color.at(3, 4).y).epsilon(2e-3));
+}
+
+TEST_CASE("mesh import: missing and broken files and textures are refused naming the file", "[scenes][import][mesh]") {
+  TempDir dir;
+  SECTION("no such mesh") {
+    REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("none.glb")), dir.file("none.glb") + ": no such file");
+  }
+  SECTION("not a mesh format") {
+    std::ofstream(dir.file("a.stl")) << "solid\n";
+    REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("a.stl")),
+                        dir.file("a.stl") + ": not a mesh file; expected .obj, .ply, .gltf or .glb");
+  }
+  SECTION("an MTL's texture that is not there") {
+    write_textured_obj(dir.path().string(), "gone.png");
+    REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("square.obj")),
+                        dir.file("square.obj") + ": texture " + dir.file("gone.png") + ": no such file");
+  }
+  SECTION("a texture that is not an image") {
+    write_textured_obj(dir.path().string());
+    std::ofstream(dir.file("tex.png")) << "not a PNG";
+    REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("square.obj")),
+                        StartsWith(dir.file("square.obj") + ": texture " + dir.file("tex.png") + ": cannot read: ") &&
+                            Contains("; expected a PNG or JPEG image"));
+  }
+  SECTION("a GLB whose embedded image is not an image") {
+    write_textured_gltf(dir.path().string(), true, std::string(64, 'x'));
+    REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("square.glb")),
+                        StartsWith(dir.file("square.glb") + ": embedded texture '*0': cannot decode: ") &&
+                            Contains("; expected a PNG or JPEG image"));
+  }
+  SECTION("a truncated GLB") {
+    write_textured_gltf(dir.path().string(), true);
+    std::filesystem::resize_file(dir.file("square.glb"), 100);
+    const std::string prefix = dir.file("square.glb") + ": cannot read the mesh: ";
+    REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("square.glb")),
+                        StartsWith(prefix) && Contains("; expected an OBJ, PLY, glTF 2.0 or GLB file with faces"));
+    try {
+      scenes::read_mesh(dir.file("square.glb"));
+    } catch (const scenes::SceneError& e) {
+      CHECK(std::string(e.what()).find('\n') == std::string::npos);  // one line
+    }
+  }
+  SECTION("a glTF whose buffer is missing") {
+    write_textured_gltf(dir.path().string(), false);
+    std::filesystem::remove(dir.file("square.bin"));
+    REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("square.gltf")),
+                        StartsWith(dir.file("square.gltf") + ": cannot read the mesh: "));
+  }
+}
