@@ -51,12 +51,24 @@ std::optional<Format> mesh_format(const std::string& path) {
 
 // Assimp's file access, opening only regular files: an MTL or a glTF buffer that names a FIFO
 // would block the open for good, a device stream forever (as for every other input, scenes/README.md).
+// It remembers the first file it was asked for and could not give: Assimp goes on without a
+// missing MTL, silently.
 class RegularFiles : public Assimp::DefaultIOSystem {
  public:
-  bool Exists(const char* file) const override { return config::regular_file_problem(file).empty(); }
+  bool Exists(const char* file) const override { return usable(file); }
   Assimp::IOStream* Open(const char* file, const char* mode) override {
-    return config::regular_file_problem(file).empty() ? Assimp::DefaultIOSystem::Open(file, mode) : nullptr;
+    return usable(file) ? Assimp::DefaultIOSystem::Open(file, mode) : nullptr;
   }
+  // The first file asked for that is not there or not a regular file, and why; empty if none.
+  std::string missing() const { return missing_; }
+
+ private:
+  bool usable(const char* file) const {
+    const std::string what = config::regular_file_problem(file);
+    if (!what.empty() && missing_.empty()) missing_ = fmt::format("{} (named by it): {}", file, what);
+    return what.empty();
+  }
+  mutable std::string missing_;
 };
 
 // One line of Assimp's message (a few of its parsers end theirs with a newline).
@@ -253,12 +265,15 @@ Mesh read_mesh(const std::string& path, std::optional<bool> y_up) {
   if (!format) throw SceneError(fmt::format("{}: not a mesh file; expected .obj, .ply, .gltf or .glb", path));
   require_regular_file(path);
   Assimp::Importer importer;
-  importer.SetIOHandler(new RegularFiles);  // the importer owns it
+  auto* files = new RegularFiles;
+  importer.SetIOHandler(files);  // the importer owns it
   const auto unreadable = [&] {
     return SceneError(fmt::format("{}: cannot read the mesh: {}; expected an OBJ, PLY, glTF 2.0 or GLB file with faces",
                                   path, one_line(importer.GetErrorString())));
   };
   const aiScene* scene = importer.ReadFile(path, 0);
+  // A file the model names (an MTL, a glTF buffer) that is not there: refused, not left out.
+  if (const std::string what = files->missing(); !what.empty()) throw SceneError(fmt::format("{}: {}", path, what));
   if (!scene) throw unreadable();
   // Every index checked before Assimp's post-processing, which trusts them (joining vertices with
   // a PLY face's index past the vertices crashed: corpus/fuzz/mesh/float_index_past_long), and

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include <catch2/catch.hpp>
+#include <sys/stat.h>
 #include <fmt/format.h>
 
 #include "model/ibrw/metrics.hpp"
@@ -174,6 +175,20 @@ TEST_CASE("mesh import: missing and broken files and textures are refused naming
     write_textured_gltf(dir.path().string(), false);
     std::filesystem::remove(dir.file("square.bin"));
     REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("square.gltf")),
-                        StartsWith(dir.file("square.gltf") + ": cannot read the mesh: "));
+                        dir.file("square.gltf") + ": " + dir.file("square.bin") + " (named by it): no such file");
+  }
+  SECTION("an OBJ whose MTL is missing (Assimp would go on without it)") {
+    write_textured_obj(dir.path().string());
+    std::filesystem::remove(dir.file("square.mtl"));
+    REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("square.obj")),
+                        dir.file("square.obj") + ": " + dir.file("square.mtl") + " (named by it): no such file");
+  }
+  SECTION("an OBJ whose MTL is a FIFO") {
+    write_textured_obj(dir.path().string());
+    std::filesystem::remove(dir.file("square.mtl"));
+    REQUIRE(::mkfifo(dir.file("square.mtl").c_str(), 0600) == 0);
+    REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("square.obj")),
+                        dir.file("square.obj") + ": " + dir.file("square.mtl") +
+                            " (named by it): is a FIFO (named pipe), not a regular file; expected a regular file");
   }
 }
