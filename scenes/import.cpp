@@ -113,18 +113,30 @@ Texture decode_texture(const std::string& name, const std::unique_ptr<stbi_uc, v
 Texture load_texture(const aiScene& scene, const std::string& model, const std::string& file) {
   using Pixels = std::unique_ptr<stbi_uc, void (*)(void*)>;
   int w = 0, h = 0, n = 0;
+  // Held as linear floats, 12 bytes a texel: 16384 a side is 3.2 GB.
+  constexpr unsigned kLargestSide = 16384;
+  const auto check_size = [&](const std::string& name, unsigned tw, unsigned th) {
+    if (tw > kLargestSide || th > kLargestSide)
+      throw SceneError(
+          fmt::format("{}: {}: {}x{} texels; expected at most {} a side", model, name, tw, th, kLargestSide));
+  };
   if (const aiTexture* e = scene.GetEmbeddedTexture(file.c_str())) {
     const std::string name = fmt::format("embedded texture {}", config::quoted(file));
+    if (!e->pcData || e->mWidth == 0 || e->mWidth > static_cast<unsigned>(std::numeric_limits<int>::max()))
+      throw SceneError(fmt::format("{}: {}: no data; expected an image", model, name));
+    if (e->mHeight > 0) check_size(name, e->mWidth, e->mHeight);
     if (e->mHeight == 0) {  // a compressed image (PNG, JPEG) of mWidth bytes
-      Pixels px(stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(e->pcData), static_cast<int>(e->mWidth), &w, &h,
-                                      &n, 3),
-                stbi_image_free);
+      const auto* bytes = reinterpret_cast<const stbi_uc*>(e->pcData);
+      if (stbi_info_from_memory(bytes, static_cast<int>(e->mWidth), &w, &h, &n))
+        check_size(name, static_cast<unsigned>(w), static_cast<unsigned>(h));
+      Pixels px(stbi_load_from_memory(bytes, static_cast<int>(e->mWidth), &w, &h, &n, 3), stbi_image_free);
       if (!px)
         throw SceneError(
             fmt::format("{}: {}: cannot decode: {}; expected a PNG or JPEG image", model, name, stbi_failure_reason()));
       return decode_texture(name, px, w, h);
     }
     Pixels px(static_cast<stbi_uc*>(std::malloc(3 * static_cast<std::size_t>(e->mWidth) * e->mHeight)), std::free);
+    if (!px) throw SceneError(fmt::format("{}: {}: {}x{} texels: out of memory", model, name, e->mWidth, e->mHeight));
     for (std::size_t p = 0; p < static_cast<std::size_t>(e->mWidth) * e->mHeight; ++p)
       px.get()[3 * p] = e->pcData[p].r, px.get()[3 * p + 1] = e->pcData[p].g, px.get()[3 * p + 2] = e->pcData[p].b;
     return decode_texture(name, px, static_cast<int>(e->mWidth), static_cast<int>(e->mHeight));
@@ -134,6 +146,7 @@ Texture load_texture(const aiScene& scene, const std::string& model, const std::
   const std::string path = (fs::path(model).parent_path() / rel).string();
   if (const std::string what = config::regular_file_problem(path); !what.empty())
     throw SceneError(fmt::format("{}: texture {}: {}", model, path, what));
+  if (stbi_info(path.c_str(), &w, &h, &n)) check_size(path, static_cast<unsigned>(w), static_cast<unsigned>(h));
   Pixels px(stbi_load(path.c_str(), &w, &h, &n, 3), stbi_image_free);
   if (!px)
     throw SceneError(fmt::format("{}: texture {}: cannot read: {}; expected a PNG or JPEG image", model, path,

@@ -3,10 +3,11 @@
 // light, checked against the texture itself; and the files refused, each naming the file.
 #include <cmath>
 #include <fstream>
+#include <vector>
 
 #include <catch2/catch.hpp>
-#include <sys/stat.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 
 #include "model/ibrw/metrics.hpp"
 #include "scenes/depth_image_io.hpp"
@@ -152,6 +153,14 @@ TEST_CASE("mesh import: missing and broken files and textures are refused naming
     REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("square.obj")),
                         StartsWith(dir.file("square.obj") + ": texture " + dir.file("tex.png") + ": cannot read: ") &&
                             Contains("; expected a PNG or JPEG image"));
+  }
+  SECTION("a texture past 16384 texels a side (3.2 GB as linear floats)") {
+    write_textured_obj(dir.path().string());
+    const std::vector<unsigned char> row(3 * 16385, 128);
+    REQUIRE(stbi_write_png(dir.file("tex.png").c_str(), 16385, 1, 3, row.data(), 3 * 16385));
+    REQUIRE_THROWS_WITH(
+        scenes::read_mesh(dir.file("square.obj")),
+        dir.file("square.obj") + ": " + dir.file("tex.png") + ": 16385x1 texels; expected at most 16384 a side");
   }
   SECTION("a GLB whose embedded image is not an image") {
     write_textured_gltf(dir.path().string(), true, std::string(64, 'x'));
