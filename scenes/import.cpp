@@ -71,6 +71,18 @@ class RegularFiles : public Assimp::DefaultIOSystem {
   mutable std::string missing_;
 };
 
+// Whether a PLY file's header ends (an `end_header` line within its first MiB): Assimp 5.2's PLY
+// reader spins for good on a header without one (found by fuzzing: corpus/fuzz/mesh/ply_without_end_header).
+bool ply_header_ends(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (std::size_t read = 0; read < (std::size_t{1} << 20) && std::getline(in, line); read += line.size() + 1) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == "end_header") return true;
+  }
+  return false;
+}
+
 // One line of Assimp's message (a few of its parsers end theirs with a newline).
 std::string one_line(std::string s) {
   for (auto& c : s)
@@ -202,13 +214,14 @@ void check_indices(const aiScene& scene, const std::string& path) {
   }
 }
 
-Mesh convert(const aiScene& scene, const std::string& path, Format format) {
+// The mesh as Assimp read it; `field`: the vertices the procedural colour field is for (coloured
+// once the positions are checked).
+Mesh convert(const aiScene& scene, const std::string& path, Format format, std::vector<bool>& field) {
   Mesh m;
   // Colours, by what the file gives: a mesh's vertex colours (sRGB in OBJ and PLY, linear in
   // glTF), else its material's texture (times its factor), else a colour of the file's own
   // material, else (no colour anywhere: Assimp's default material) the procedural field.
   std::vector<int> texture_of_material(scene.mNumMaterials, -2);  // -2: not loaded yet, -1: none
-  std::vector<bool> field;                                        // a vertex the procedural field colours
   for (unsigned mi = 0; mi < scene.mNumMeshes; ++mi) {
     const aiMesh& a = *scene.mMeshes[mi];
     const auto base = static_cast<unsigned>(m.positions.size());
@@ -260,7 +273,6 @@ Mesh convert(const aiScene& scene, const std::string& path, Format format) {
     }
   }
   if (m.textures.empty()) m.uvs.clear(), m.texture_of.clear();
-  if (std::find(field.begin(), field.end(), true) != field.end()) color_field(m, field);
   return m;
 }
 
@@ -284,6 +296,11 @@ Mesh read_mesh(const std::string& path, std::optional<bool> y_up) {
     return SceneError(fmt::format("{}: cannot read the mesh: {}; expected an OBJ, PLY, glTF 2.0 or GLB file with faces",
                                   path, one_line(importer.GetErrorString())));
   };
+  if (*format == Format::ply && !ply_header_ends(path))
+    throw SceneError(
+        fmt::format("{}: no end_header line in its first MiB; expected a PLY header ending in end_header "
+                    "(a truncated header?)",
+                    path));
   const aiScene* scene = importer.ReadFile(path, 0);
   // A file the model names (an MTL, a glTF buffer) that is not there: refused, not left out.
   if (const std::string what = files->missing(); !what.empty()) throw SceneError(fmt::format("{}: {}", path, what));
@@ -297,7 +314,8 @@ Mesh read_mesh(const std::string& path, std::optional<bool> y_up) {
   // Polygons are split here (add_polygon_part), not by aiProcess_Triangulate.
   scene = importer.ApplyPostProcessing(aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
   if (!scene) throw unreadable();
-  Mesh m = convert(*scene, path, *format);
+  std::vector<bool> field;
+  Mesh m = convert(*scene, path, *format, field);
   if (m.triangles.empty()) throw SceneError(fmt::format("{}: no faces; expected a triangle or polygon mesh", path));
   // The ray caster works in single precision: a unit cube scaled by 1e12 keeps its 81 selected
   // tiles, by 1e13 it kept 38, by 1e18 Embree aborted on an invalid ray (a double read into a
@@ -317,6 +335,7 @@ Mesh read_mesh(const std::string& path, std::optional<bool> y_up) {
     throw SceneError(fmt::format("{}: all {} triangles have zero area (their vertices coincide or are collinear); "
                                  "expected a surface",
                                  path, m.triangles.size()));
+  if (std::find(field.begin(), field.end(), true) != field.end()) color_field(m, field);  // of finite positions
   // glTF's world is +y up (its specification); a scan's often is too (`y_up`).
   if (y_up.value_or(*format == Format::gltf))
     for (auto& p : m.positions) p = glm::vec3(p.x, -p.z, p.y);  // +y up becomes +z up, right-handed

@@ -118,8 +118,11 @@ TEST_CASE("scenes: bad meshes are errors naming the file", "[scenes][import]") {
       scenes::read_mesh(dir.file("cut.ply")),
       StartsWith(dir.file("cut.ply") + ": face 3: vertex index ") && Contains("(is the file truncated or corrupt?)"));
   std::ofstream(dir.file("no.ply")) << "plyx\n";
+  // No end_header: refused before Assimp reads it (its PLY reader spins on such a header).
   REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("no.ply")),
-                      StartsWith(dir.file("no.ply") + ": cannot read the mesh: "));
+                      dir.file("no.ply") +
+                          ": no end_header line in its first MiB; expected a PLY header ending in "
+                          "end_header (a truncated header?)");
   std::ofstream(dir.file("empty.obj")) << "v 0 0 0\n";
   REQUIRE_THROWS_WITH(scenes::read_mesh(dir.file("empty.obj")), Contains(dir.file("empty.obj") + ": "));
 }
