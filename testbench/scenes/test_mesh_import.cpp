@@ -132,6 +132,26 @@ TEST_CASE("mesh import: a material's colour alone, and a texture times its facto
   CHECK(caster.render(cam).color.at(3, 4).y == Approx(0.8f * plain.render(cam).color.at(3, 4).y).epsilon(2e-3));
 }
 
+TEST_CASE("mesh import: glTF's baseColorFactor scales its texture; sampling wraps and survives a NaN uv",
+          "[scenes][import][mesh][texture]") {
+  TempDir dir;
+  write_textured_gltf(dir.path().string(), true, TestTexture().png(), {0.5f, 1, 0.25f});
+  const auto m = scenes::read_mesh(dir.file("square.glb"));
+  REQUIRE(m.textures.size() == 1);
+  CHECK(m.textures[0].factor == glm::vec3(0.5f, 1, 0.25f));
+  scenes::Texture t = m.textures[0];
+  t.factor = glm::vec3(1.0f);
+  const TestTexture want;
+  // Repeat: u = 1 is half way between the last column's centre and the first's, at row 0's centre.
+  const glm::vec2 uv(1, 1 - 0.5f / 12);
+  const glm::vec3 s = t.sample(uv);
+  CHECK(s.x == Approx(0.5f * (expected_texture(want, 15.5 / 16, uv.y).x + expected_texture(want, 0.5 / 16, uv.y).x))
+                   .epsilon(1e-4));
+  CHECK(t.sample({-1 + 0.5f / 16, uv.y}).x == Approx(expected_texture(want, 0.5 / 16, uv.y).x).epsilon(1e-4));
+  const glm::vec3 nan = t.sample({std::nanf(""), 0.5f});
+  CHECK(std::isfinite(nan.x));
+}
+
 TEST_CASE("mesh import: missing and broken files and textures are refused naming the file", "[scenes][import][mesh]") {
   TempDir dir;
   SECTION("no such mesh") {

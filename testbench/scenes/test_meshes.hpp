@@ -56,7 +56,9 @@ inline void write_textured_obj(const std::string& dir, const std::string& textur
 // The same square as glTF 2.0: +y up (ours z), so our (x, y, z) is glTF's (x, z, -y); glTF's v runs
 // down from the image's top, so its v is 1 - ours. `glb`: one binary file, the PNG embedded in its
 // buffer; otherwise square.gltf with square.bin and tex.png beside it.
-inline void write_textured_gltf(const std::string& dir, bool glb, const std::string& png = TestTexture().png()) {
+// `factor`: the material's baseColorFactor (RGB; alpha 1).
+inline void write_textured_gltf(const std::string& dir, bool glb, const std::string& png = TestTexture().png(),
+                                const float (&factor)[3] = {1, 1, 1}) {
   std::string bin;
   const auto put = [&](const void* p, std::size_t n) { bin.append(static_cast<const char*>(p), n); };
   for (const auto& p : kSquare) {
@@ -84,13 +86,14 @@ inline void write_textured_gltf(const std::string& dir, bool glb, const std::str
   std::string json = fmt::format(
       R"({{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],)"
       R"( "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "TEXCOORD_0": 1}}, "indices": 2, "material": 0}}]}}],)"
-      R"( "materials": [{{"pbrMetallicRoughness": {{"baseColorTexture": {{"index": 0}}, "metallicFactor": 0}}}}],)"
+      R"( "materials": [{{"pbrMetallicRoughness": {{"baseColorTexture": {{"index": 0}}, "metallicFactor": 0,)"
+      R"( "baseColorFactor": [{}, {}, {}, 1]}}}}],)"
       R"( "textures": [{{"source": 0}}], "images": [{}],)"
       R"( "buffers": [{{"byteLength": {}{}}}], "bufferViews": [{}],)"
       R"( "accessors": [{{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, 0, -1], "max": [1, 0, 1]}},)"
       R"( {{"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"}},)"
       R"( {{"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}}]}})",
-      image, bin.size(), glb ? "" : R"(, "uri": "square.bin")", views);
+      factor[0], factor[1], factor[2], image, bin.size(), glb ? "" : R"(, "uri": "square.bin")", views);
   if (!glb) {
     std::ofstream(dir + "/square.gltf") << json;
     std::ofstream(dir + "/square.bin", std::ios::binary) << bin;
