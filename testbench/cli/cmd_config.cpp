@@ -72,14 +72,25 @@ void add_config_commands(CLI::App& app) {
   config->require_subcommand(1);
 
   config->add_subcommand("list", "every key with its default and unit")->callback([] {
-    for (const auto& p : config::param_table())
+    for (const auto& p : config::param_table()) {
       fmt::print("{:<38} {:<12} {}\n", p.key, p.default_value, p.description);
+      if (p.key == "scene.scale")
+        fmt::print("{:<38} {:<12} {}\n", "scene.options.KEY", "(none)", "an option of the scene (--option KEY=NUMBER)");
+    }
   });
 
   auto key = std::make_shared<std::string>();
   auto* explain = config->add_subcommand("explain", "all that is known of one key: meaning, type, default, range");
   explain->add_option("key", *key, "the key, e.g. ring.bandwidth")->required();
   explain->callback([key] {
+    if (key->rfind("scene.options.", 0) == 0) {  // a family of keys, not in the table
+      fmt::print(
+          "{}\n  an option of the scene (scene.name): a generator's, a mesh's or a sequence's; each scene "
+          "checks its own (scenes/README.md)\n  type:    number\n  default: (none: the scene's own)\n  also:    "
+          "--option {}=NUMBER\n",
+          *key, key->substr(14));
+      return;
+    }
     const auto* p = config::find_param(*key);
     if (!p) {
       config::Config probe;

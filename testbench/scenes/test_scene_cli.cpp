@@ -1,5 +1,5 @@
 // `warpengine-sim scene ...` as a user meets it: list, info, generate (with a scene folder that
-// reads back), truth, and one-line errors with exit code 2.
+// reads back), truth, a mesh's options on the command line, and one-line errors with exit code 2.
 #include <algorithm>
 
 #include <catch2/catch.hpp>
@@ -7,6 +7,7 @@
 #include "common/process.hpp"
 #include "scenes/depth_image_io.hpp"
 #include "scenes/scene.hpp"
+#include "test_meshes.hpp"
 #include "test_util.hpp"
 
 using Catch::Matchers::Contains;
@@ -74,4 +75,28 @@ TEST_CASE("scenes: scene errors are one line and exit code 2", "[scenes][cli]") 
     CHECK_THAT(r.err, Contains("warpengine-sim: error: "));
   }
   CHECK_FALSE(std::filesystem::exists(dir.file("x")));
+}
+
+TEST_CASE("scenes: a mesh's options are --option of render (scene.options.KEY), refused in one line when wrong",
+          "[scenes][cli][mesh]") {
+  we::scenes::test::TempDir dir;
+  we::scenes::test::write_textured_gltf(dir.path().string(), true);
+  const std::string base = sim + " render --set scene.name=" + dir.file("square.glb") +
+                           " --set output.resolution=64x48 --set scene.scale=0.25 -o " + dir.file("out");
+  auto r = run_process(base + " --option images=4 --option top=0");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("4 reference images") && Contains("PSNR"));
+  CHECK_THAT(we::test::slurp(dir.path() / "out" / "config.yaml"),
+             Contains("  options:\n    images: 4") && Contains("top: 0"));
+  r = run_process(base + " --option sides=3");
+  CHECK(r.exit_code == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Contains(dir.file("square.glb") + ": option sides=3: unknown or out of range; expected images"));
+  r = run_process(base + " --set scene.options.y_up=yes");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains("scene.options.y_up: 'yes' is not a number"));
+  r = run_process(sim + " config explain scene.options.y_up");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("an option of the scene") && Contains("--option y_up=NUMBER"));
 }
