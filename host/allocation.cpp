@@ -1,12 +1,12 @@
 // The allocation policies: each is a few lines, and each keeps ties deterministic (lowest index).
 #include "host/allocation.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace we::host {
 namespace {
@@ -69,9 +69,12 @@ class Split final : public Allocator {
     auto pieces = [&] {
       std::vector<WorkUnit> units;
       for (std::size_t r = 0; r < regions; ++r) {
-        if (!cut[r]) units.push_back({contract::RegionId(static_cast<int>(r)), -1, contract::NodeId(0), in.region_cycles[r]});
+        if (!cut[r])
+          units.push_back({contract::RegionId(static_cast<int>(r)), -1, contract::NodeId(0), in.region_cycles[r]});
         else
-          for (int q = 0; q < 4; ++q) units.push_back({contract::RegionId(static_cast<int>(r)), q, contract::NodeId(0), in.quadrant_cycles[r][static_cast<std::size_t>(q)]});
+          for (int q = 0; q < 4; ++q)
+            units.push_back({contract::RegionId(static_cast<int>(r)), q, contract::NodeId(0),
+                             in.quadrant_cycles[r][static_cast<std::size_t>(q)]});
       }
       return units;
     };
@@ -92,8 +95,7 @@ class Split final : public Allocator {
       const int hi = static_cast<int>(std::max_element(load.begin(), load.end()) - load.begin());
       std::size_t bottleneck = regions;
       for (const auto& u : best)
-        if (u.node.value == hi && u.quadrant < 0 &&
-            (bottleneck == regions || u.cycles > in.region_cycles[bottleneck]))
+        if (u.node.value == hi && u.quadrant < 0 && (bottleneck == regions || u.cycles > in.region_cycles[bottleneck]))
           bottleneck = static_cast<std::size_t>(u.region.value);
       if (bottleneck == regions) break;
       cut[bottleneck] = true;
@@ -115,7 +117,8 @@ class QuasiStatic final : public Allocator {
   explicit QuasiStatic(double bound) : bound_(bound) {}
   const char* name() const override { return "quasi_static"; }
   std::vector<contract::NodeId> allocate(const AllocationInput& in) override {
-    std::vector<contract::NodeId> out = in.previous.size() == in.region_cycles.size() ? in.previous : StaticInterleaved().allocate(in);
+    std::vector<contract::NodeId> out =
+        in.previous.size() == in.region_cycles.size() ? in.previous : StaticInterleaved().allocate(in);
     for (auto& n : out)
       if (n.value >= in.nodes) n = contract::NodeId(n.value % in.nodes);  // the node count changed
     for (std::size_t moves = 0; moves < in.region_cycles.size(); ++moves) {
@@ -147,7 +150,8 @@ class QuasiStatic final : public Allocator {
 std::vector<WorkUnit> Allocator::allocate_units(const AllocationInput& in) {
   const std::vector<contract::NodeId> node = allocate(in);
   std::vector<WorkUnit> units;
-  for (std::size_t r = 0; r < node.size(); ++r) units.push_back({contract::RegionId(static_cast<int>(r)), -1, node[r], in.region_cycles[r]});
+  for (std::size_t r = 0; r < node.size(); ++r)
+    units.push_back({contract::RegionId(static_cast<int>(r)), -1, node[r], in.region_cycles[r]});
   return units;
 }
 
@@ -158,13 +162,16 @@ double predicted_imbalance(const std::vector<WorkUnit>& units, int nodes) {
   return predicted_imbalance(cycles, node, nodes);
 }
 
-std::vector<double> node_loads(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of, int nodes) {
+std::vector<double> node_loads(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of,
+                               int nodes) {
   std::vector<double> load(static_cast<std::size_t>(nodes), 0.0);
-  for (std::size_t r = 0; r < region_cycles.size(); ++r) load[static_cast<std::size_t>(node_of[r].value)] += region_cycles[r];
+  for (std::size_t r = 0; r < region_cycles.size(); ++r)
+    load[static_cast<std::size_t>(node_of[r].value)] += region_cycles[r];
   return load;
 }
 
-double predicted_imbalance(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of, int nodes) {
+double predicted_imbalance(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of,
+                           int nodes) {
   const auto load = node_loads(region_cycles, node_of, nodes);
   const double hi = *std::max_element(load.begin(), load.end());
   const double lo = *std::min_element(load.begin(), load.end());

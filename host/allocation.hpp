@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "model/contract/ids.hpp"
 #include "model/config/config.hpp"
+#include "model/contract/ids.hpp"
 
 namespace we::host {
 
@@ -47,9 +47,11 @@ std::unique_ptr<Allocator> make_allocator(const std::string& name, const config:
 
 // Predicted busiest / least busy node, by cycles (nodes with nothing count as 0: then +inf,
 // unless every node is idle, then 1).
-double predicted_imbalance(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of, int nodes);
+double predicted_imbalance(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of,
+                           int nodes);
 
-std::vector<double> node_loads(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of, int nodes);
+std::vector<double> node_loads(const std::vector<double>& region_cycles, const std::vector<contract::NodeId>& node_of,
+                               int nodes);
 
 // The same for pieces.
 double predicted_imbalance(const std::vector<WorkUnit>& units, int nodes);

@@ -6,13 +6,20 @@
 namespace we::host {
 
 BankCounter::BankCounter(const contract::WarpbufferBanks& banks, int x0, int y0, int width, int height)
-    : x0_(x0), y0_(y0), width_(width), height_(height), processors_(banks.processors()), column_(static_cast<std::size_t>(width)),
+    : x0_(x0),
+      y0_(y0),
+      width_(width),
+      height_(height),
+      processors_(banks.processors()),
+      column_(static_cast<std::size_t>(width)),
       row_(static_cast<std::size_t>(height)) {
   // of(x, y) = of(x, 0) + of(0, y): the column part steps by 1 and wraps at a, the row part by a
   // and wraps at a x b.
   const int a = banks.block_width(), p = banks.processors();
-  for (int x = 0, c = banks.of(x0, 0); x < width; ++x, c = c + 1 == a ? 0 : c + 1) column_[static_cast<std::size_t>(x)] = c;
-  for (int y = 0, r = banks.of(0, y0); y < height; ++y, r = r + a == p ? 0 : r + a) row_[static_cast<std::size_t>(y)] = r;
+  for (int x = 0, c = banks.of(x0, 0); x < width; ++x, c = c + 1 == a ? 0 : c + 1)
+    column_[static_cast<std::size_t>(x)] = c;
+  for (int y = 0, r = banks.of(0, y0); y < height; ++y, r = r + a == p ? 0 : r + a)
+    row_[static_cast<std::size_t>(y)] = r;
 }
 
 BankCounter bank_counter(const contract::WarpbufferBanks& banks, const FrameLayouts::Place& at) {

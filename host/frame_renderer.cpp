@@ -34,7 +34,8 @@ void FrameRenderer::set_frame(const HostFrame& frame) {
   if (!first) return;
   layouts_ = FrameLayouts(cfg_, frame.camera, kp_);
   const ibrw::RegionLayout& w = layouts_.whole;
-  grid_.emplace(w.width_locations(), w.height_locations(), w.region_width * w.supersampling, w.region_height * w.supersampling);
+  grid_.emplace(w.width_locations(), w.height_locations(), w.region_width * w.supersampling,
+                w.region_height * w.supersampling);
   image_ = ibrw::Image(frame.camera.width(), frame.camera.height());
   holes_.assign(static_cast<std::size_t>(frame.camera.width()) * frame.camera.height(), 0);
 }

@@ -58,7 +58,8 @@ class TileObserver {
  public:
   virtual ~TileObserver() = default;
   virtual void pieces(const std::vector<std::size_t>& tiles) = 0;
-  virtual void tile(std::size_t piece, std::size_t k, const ibrw::TileRasterizer& raster, const FrameLayouts::Place& at) = 0;
+  virtual void tile(std::size_t piece, std::size_t k, const ibrw::TileRasterizer& raster,
+                    const FrameLayouts::Place& at) = 0;
 };
 
 class FrameRenderer final : public BinRenderer {
@@ -93,7 +94,7 @@ class FrameRenderer final : public BinRenderer {
  private:
   struct Piece {
     contract::RegionId region;
-    int quadrant;                          // -1: the whole region
+    int quadrant;                           // -1: the whole region
     std::vector<std::uint32_t> primitives;  // in bin order
   };
   void set_frame(const HostFrame& frame);
@@ -109,8 +110,8 @@ class FrameRenderer final : public BinRenderer {
   const HostFrame* frame_ = nullptr;
   FrameLayouts layouts_;
   std::optional<RegionGrid> grid_;  // the whole regions, in locations (where a sample lands)
-  std::vector<Piece> pieces_;  // the first pass's regions (piece r: region r), then the second's jobs
-  std::size_t whole_ = 0;      // pieces the first pass rendered
+  std::vector<Piece> pieces_;       // the first pass's regions (piece r: region r), then the second's jobs
+  std::size_t whole_ = 0;           // pieces the first pass rendered
   std::vector<std::vector<EntryCounts>>* counts_ = nullptr;  // the first pass's results, during it
   std::unordered_map<const contract::RegionJob*, std::size_t> index_;
   ibrw::Image image_;

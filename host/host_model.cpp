@@ -12,8 +12,8 @@
 #include <thread>
 
 #include "host/bank_loads.hpp"
-#include "model/cost/cost.hpp"
 #include "model/config/derived.hpp"
+#include "model/cost/cost.hpp"
 #include "model/ibrw/box.hpp"
 #include "model/ibrw/raster.hpp"
 #include "model/ibrw/segment.hpp"
@@ -26,8 +26,8 @@ ibrw::KernelParams kernel_params(const config::Config& cfg) {
   ibrw::KernelParams kp;
   kp.supersampling = static_cast<int>(cfg.integer("warpbuffer.supersampling"));
   kp.tile_size = static_cast<int>(cfg.integer("tile.size"));
-  kp.reconstruction = cfg.choice("reconstruction.method") == "splat" ? ibrw::Reconstruction::splat
-                                                                     : ibrw::Reconstruction::forward;
+  kp.reconstruction =
+      cfg.choice("reconstruction.method") == "splat" ? ibrw::Reconstruction::splat : ibrw::Reconstruction::forward;
   return kp;
 }
 
@@ -59,7 +59,7 @@ ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_c
 
 std::vector<ibrw::Camera> output_path(const config::Config& cfg, const scenes::Scene& scene) {
   std::vector<ibrw::Camera> cameras = scene.path_cameras(cfg.text("scene.path"), cfg.real("output.rate"),
-                                                        static_cast<std::size_t>(cfg.integer("sim.frames")));
+                                                         static_cast<std::size_t>(cfg.integer("sim.frames")));
   for (auto& c : cameras) c = output_camera(cfg, c);
   return cameras;
 }
@@ -71,8 +71,12 @@ std::size_t output_frames(const config::Config& cfg, const scenes::Scene& scene)
 }
 
 HostModel::HostModel(const config::Config& cfg, const scenes::Scene& scene)
-    : cfg_(cfg), scene_(scene), kp_(kernel_params(cfg)), grid_(RegionGrid::from_config(cfg)),
-      selector_(make_tile_selector(cfg.choice("host.mode"), cfg, kp_)), max_segments_(static_cast<int>(cfg.integer("host.segments"))),
+    : cfg_(cfg),
+      scene_(scene),
+      kp_(kernel_params(cfg)),
+      grid_(RegionGrid::from_config(cfg)),
+      selector_(make_tile_selector(cfg.choice("host.mode"), cfg, kp_)),
+      max_segments_(static_cast<int>(cfg.integer("host.segments"))),
       nodes_(static_cast<int>(cfg.integer("nodes"))),
       threads_(worker_threads(cfg)),
       predicted_n_(cfg.real("warp_array.subsamples")),
@@ -125,7 +129,8 @@ struct PrimitiveEntries {
     at.resize(first.back());
     std::vector<std::size_t> next(start.begin(), start.end() - 1);
     for (std::size_t b = 0; b < bins.size(); ++b)
-      for (std::size_t k = 0; k < bins[b]->size(); ++k) at[next[(*bins[b])[k]]++] = {static_cast<std::uint32_t>(b), first[b] + k};
+      for (std::size_t k = 0; k < bins[b]->size(); ++k)
+        at[next[(*bins[b])[k]]++] = {static_cast<std::uint32_t>(b), first[b] + k};
   }
 };
 }  // namespace
@@ -171,16 +176,19 @@ HostModel::ImageTiles HostModel::open_image(std::uint32_t image) const {
     t.records.load(TileRecords::file_for(key), key);  // a missing, damaged or stale file: made again
     t.key = key;
   }
-  t.block_loaded.assign(static_cast<std::size_t>((W + kBlock - 1) / kBlock) * static_cast<std::size_t>((H + kBlock - 1) / kBlock), 0);
+  t.block_loaded.assign(
+      static_cast<std::size_t>((W + kBlock - 1) / kBlock) * static_cast<std::size_t>((H + kBlock - 1) / kBlock), 0);
   if (r.range_tile() == ts) {
     t.bounded = true;
     t.ranges.resize(n);
     for (int ty = 0; ty < t.tiles_y; ++ty)
-      for (int tx = 0; tx < t.tiles_x; ++tx) t.ranges[static_cast<std::size_t>(ty) * t.tiles_x + tx] = r.depth_range(tx, ty);
+      for (int tx = 0; tx < t.tiles_x; ++tx)
+        t.ranges[static_cast<std::size_t>(ty) * t.tiles_x + tx] = r.depth_range(tx, ty);
     // frustum_box is monotonic in its frustum (the box of the projected corners, padded by an
     // increasing function), so a group's or the image's empty box means every tile's is empty.
     t.groups_x = (t.tiles_x + kGroup - 1) / kGroup;
-    t.group_bound.resize(static_cast<std::size_t>(t.groups_x) * static_cast<std::size_t>((t.tiles_y + kGroup - 1) / kGroup));
+    t.group_bound.resize(static_cast<std::size_t>(t.groups_x) *
+                         static_cast<std::size_t>((t.tiles_y + kGroup - 1) / kGroup));
     for (int ty = 0; ty < t.tiles_y; ++ty)
       for (int tx = 0; tx < t.tiles_x; ++tx) {
         const ibrw::TileFrustum f = header_bound(t, tx, ty);
@@ -347,7 +355,8 @@ void HostModel::gather_candidates(const std::vector<std::uint32_t>& images, bool
         hf.transforms.emplace(images[m], ibrw::WarpTransform::between(it.reader->camera(), camera, kp_.supersampling))
             .first->second;
     const bool bounded = it.bounded;
-    if (bounded && ibrw::frustum_box(it.image_bound, w, kp_, W, H).empty()) continue;  // nothing of it can reach the view
+    if (bounded && ibrw::frustum_box(it.image_bound, w, kp_, W, H).empty())
+      continue;  // nothing of it can reach the view
     // Per group: -1 not tested yet, 0 its bound misses the view, 1 it meets it.
     std::vector<std::int8_t> group_meets(it.group_bound.size(), -1);
     for (int ty = 0; ty < it.tiles_y; ++ty)
@@ -355,15 +364,20 @@ void HostModel::gather_candidates(const std::vector<std::uint32_t>& images, bool
         const std::size_t k = static_cast<std::size_t>(ty) * it.tiles_x + tx;
         if (bounded) {
           std::int8_t& g = group_meets[static_cast<std::size_t>(ty / kGroup) * it.groups_x + tx / kGroup];
-          if (g < 0) g = !ibrw::frustum_box(it.group_bound[static_cast<std::size_t>(ty / kGroup) * it.groups_x + tx / kGroup], w, kp_, W, H).empty();
+          if (g < 0)
+            g = !ibrw::frustum_box(it.group_bound[static_cast<std::size_t>(ty / kGroup) * it.groups_x + tx / kGroup], w,
+                                   kp_, W, H)
+                     .empty();
           if (!g) continue;
           // A prepared tile with one primitive: its own box below is as cheap as the bound's, and
           // empty whenever the bound's is.
-          if (!(it.records.known(k) && it.records.count(k) == 1) && ibrw::frustum_box(header_bound(it, tx, ty), w, kp_, W, H).empty())
+          if (!(it.records.known(k) && it.records.count(k) == 1) &&
+              ibrw::frustum_box(header_bound(it, tx, ty), w, kp_, W, H).empty())
             continue;  // nothing of it can reach the view: its pixels are not read
         }
         reaching[m].push_back(static_cast<std::uint32_t>(k));
-        if (!it.records.known(k) || (pixels && !it.pixels_in[k])) unprepared[m].push_back(static_cast<std::uint32_t>(k));
+        if (!it.records.known(k) || (pixels && !it.pixels_in[k]))
+          unprepared[m].push_back(static_cast<std::uint32_t>(k));
       }
   }
   // (b) Their segments and frusta made where the records lack them, and their pixels read where
@@ -374,7 +388,8 @@ void HostModel::gather_candidates(const std::vector<std::uint32_t>& images, bool
   // Images are taken in order and none after a failure, so the first image that fails (a corrupt
   // file) is the one reported, as when reading on one thread.
   ibrw::for_each_item(to_prepare >= 64 ? threads_ : 1, images.size(), [&](std::size_t m) {
-    for (std::uint32_t k : unprepared[m]) prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
+    for (std::uint32_t k : unprepared[m])
+      prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
   });
   // (c) The candidates, image by image, tile by tile, in row order.
   std::vector<Candidate>& candidates = candidates_;
@@ -393,7 +408,8 @@ void HostModel::gather_candidates(const std::vector<std::uint32_t>& images, bool
       for (const TileRecords::SegmentRecord* e = it.records.begin(k); e != it.records.end(k); ++e) {
         const ibrw::WarpbufferBox b = ibrw::frustum_box(e->frustum, w, kp_, W, H);
         if (b.empty()) continue;
-        const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size, static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
+        const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size,
+                                   static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
         candidates.push_back({pixels ? it.image.get() : nullptr, &w, tile, e->mask, e->samples, e->frustum, b});
         origin.emplace_back(images[m], e->segment);
       }
@@ -418,11 +434,13 @@ void HostModel::count(const Selection& sel, const PlanDetail& detail, Binned& bi
   if (render) {
     render->render_bins(hf, bins, entries);
     for (std::size_t r = 0; r < bins.tiles.size(); ++r)
-      for (std::size_t k = 0; k < bins.tiles[r].size(); ++k) hf.primitives[bins.tiles[r][k]].subsamples = entries[r][k].subsamples;
+      for (std::size_t k = 0; k < bins.tiles[r].size(); ++k)
+        hf.primitives[bins.tiles[r][k]].subsamples = entries[r][k].subsamples;
   } else if (detail.counts()) {
     count_warps(sel, detail.loads(), binned, landed, hf);
   } else {
-    for (SelectedPrimitive& p : hf.primitives) p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
+    for (SelectedPrimitive& p : hf.primitives)
+      p.subsamples = static_cast<std::int64_t>(std::llround(predicted_n_ * p.samples));
   }
   for (const SelectedPrimitive& p : hf.primitives) {
     fig.samples += p.samples;
@@ -483,7 +501,8 @@ void HostModel::count_warps(const Selection& sel, const contract::WarpbufferBank
   std::atomic<std::size_t> next{0};
   auto work = [&](int) {
     ibrw::TileRasterizer raster(kp_);
-    std::vector<std::optional<BankCounter>> counters(bin_entries.first.empty() ? 0 : bin_entries.first.size() - 1);  // per bin, at its first entry
+    std::vector<std::optional<BankCounter>> counters(
+        bin_entries.first.empty() ? 0 : bin_entries.first.size() - 1);  // per bin, at its first entry
     for (std::size_t b; (b = next.fetch_add(kChunk)) < selected.size();)
       for (std::size_t i = b; i < std::min(b + kChunk, selected.size()); ++i) {
         const Candidate& c = candidates[selected[i]];
@@ -495,11 +514,14 @@ void HostModel::count_warps(const Selection& sel, const contract::WarpbufferBank
         for (std::size_t e = bin_entries.start[i]; e < bin_entries.start[i + 1]; ++e) {
           std::optional<BankCounter>& counter = counters[bin_entries.at[e].bin];
           if (!counter) counter.emplace(bank_counter(*banks, place_of(bin_entries.at[e].bin)));
-          count_banks(raster, *counter, &hf.loads.counts[bin_entries.at[e].entry * static_cast<std::size_t>(banks->processors())]);
+          count_banks(raster, *counter,
+                      &hf.loads.counts[bin_entries.at[e].entry * static_cast<std::size_t>(banks->processors())]);
         }
       }
   };
-  ibrw::run_threads(static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), selected.size() / (2 * kChunk) + 1)), work);
+  ibrw::run_threads(
+      static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), selected.size() / (2 * kChunk) + 1)),
+      work);
 }
 
 std::vector<WorkUnit> HostModel::allocate(const Binned& binned, HostFrame& hf) {
@@ -517,12 +539,14 @@ std::vector<WorkUnit> HostModel::allocate(const Binned& binned, HostFrame& hf) {
   AllocationInput in;
   in.nodes = nodes_;
   in.previous = previous_;
-  for (int r = 0; r < grid_.regions(); ++r) in.region_cycles.push_back(bin_cycles(bins.tiles[static_cast<std::size_t>(r)]));
+  for (int r = 0; r < grid_.regions(); ++r)
+    in.region_cycles.push_back(bin_cycles(bins.tiles[static_cast<std::size_t>(r)]));
   if (quadrants_) {
     for (int r = 0; r < grid_.regions(); ++r) {
       std::array<double, 4> q{};
       for (int k = 0; k < 4; ++k)
-        if (const int f = quadrant_bin(r, k); f >= 0) q[static_cast<std::size_t>(k)] = bin_cycles(quadrant_bins.tiles[static_cast<std::size_t>(f)]);
+        if (const int f = quadrant_bin(r, k); f >= 0)
+          q[static_cast<std::size_t>(k)] = bin_cycles(quadrant_bins.tiles[static_cast<std::size_t>(f)]);
       in.quadrant_cycles.push_back(q);
     }
   }
@@ -553,13 +577,16 @@ void HostModel::make_jobs(const std::vector<WorkUnit>& units, const Selection& s
     contract::RegionJob rj{u.region, {}, u.quadrant};
     if (loads)
       hf.loads.first[5 * static_cast<std::size_t>(u.region.value) + static_cast<std::size_t>(u.quadrant + 1)] =
-          binned.entries.first[u.quadrant < 0 ? static_cast<std::size_t>(u.region.value) : static_cast<std::size_t>(grid_.regions() + fine)];
+          binned.entries.first[u.quadrant < 0 ? static_cast<std::size_t>(u.region.value)
+                                              : static_cast<std::size_t>(grid_.regions() + fine)];
     for (std::uint32_t pi : u.quadrant < 0 ? bins.tiles[static_cast<std::size_t>(u.region.value)]
                                            : quadrant_bins.tiles[static_cast<std::size_t>(fine)]) {
       const SelectedPrimitive& p = hf.primitives[pi];
-      const contract::TileId id{p.image, std::uint16_t(p.tile.i0 / kp_.tile_size), std::uint16_t(p.tile.j0 / kp_.tile_size), 0};
+      const contract::TileId id{p.image, std::uint16_t(p.tile.i0 / kp_.tile_size),
+                                std::uint16_t(p.tile.j0 / kp_.tile_size), 0};
       // Segments travel and are cached as their whole tile: the engine waits for the tile.
-      rj.tiles.push_back(contract::TileJob{id, pi, static_cast<std::uint32_t>(p.samples), static_cast<std::uint32_t>(p.subsamples)});
+      rj.tiles.push_back(
+          contract::TileJob{id, pi, static_cast<std::uint32_t>(p.samples), static_cast<std::uint32_t>(p.subsamples)});
       std::uint64_t& bit = seen[sel.tile_of[pi] * words + n / 64];
       if (!((bit >> (n % 64)) & 1)) bit |= std::uint64_t{1} << (n % 64), needs[n].push_back(id);
     }

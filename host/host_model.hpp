@@ -13,12 +13,12 @@
 
 #include "host/allocation.hpp"
 #include "host/region_grid.hpp"
-#include "model/contract/frame_job.hpp"
-#include "model/contract/warpbuffer_banks.hpp"
 #include "host/tile_cache_directory.hpp"
 #include "host/tile_records.hpp"
 #include "host/tile_selection.hpp"
 #include "model/config/config.hpp"
+#include "model/contract/frame_job.hpp"
+#include "model/contract/warpbuffer_banks.hpp"
 #include "model/ibrw/camera.hpp"
 #include "model/ibrw/image.hpp"
 #include "model/ibrw/params.hpp"
@@ -49,12 +49,12 @@ std::size_t output_frames(const config::Config& cfg, const scenes::Scene& scene)
 
 // A selected tile or tile segment: what a bin entry points to.
 struct SelectedPrimitive {
-  std::uint32_t image = 0;              // scene image index
+  std::uint32_t image = 0;  // scene image index
   ibrw::TileCoord tile;
   std::uint8_t segment = 0;
-  const std::uint8_t* mask = nullptr;   // segment samples (null: the whole tile)
+  const std::uint8_t* mask = nullptr;  // segment samples (null: the whole tile)
   int samples = 0;
-  std::int64_t subsamples = 0;          // generated (counted or predicted)
+  std::int64_t subsamples = 0;  // generated (counted or predicted)
 };
 
 // The paper's host figures for one frame (section 3.1, appendix 1).
@@ -68,7 +68,7 @@ struct HostFigures {
   double error_percent = -1;            // rendered_nowhere / binned x 100; -1 when not counted
   std::size_t host_tiles = 0, peer_tiles = 0, cache_hits = 0;
   std::int64_t samples = 0, subsamples = 0;
-  double predicted_imbalance = 1;       // busiest / least busy node by predicted cycles
+  double predicted_imbalance = 1;  // busiest / least busy node by predicted cycles
 };
 
 // Where each tile job of a frame puts its subsamples among the region accumulator's sample
@@ -84,8 +84,9 @@ struct TileJobLoads {
   std::vector<std::size_t> first;
   // Tile job k of `job` (a job of the frame): its counts, processor by processor.
   const std::uint64_t* of(const contract::RegionJob& job, std::size_t k) const {
-    return counts.data() + (first[5 * static_cast<std::size_t>(job.region.value) + static_cast<std::size_t>(job.quadrant + 1)] + k) *
-                               static_cast<std::size_t>(processors);
+    return counts.data() +
+           (first[5 * static_cast<std::size_t>(job.region.value) + static_cast<std::size_t>(job.quadrant + 1)] + k) *
+               static_cast<std::size_t>(processors);
   }
 };
 
@@ -95,8 +96,8 @@ struct HostFrame {
   ibrw::Camera camera;
   std::vector<SelectedPrimitive> primitives;                                // the frame's selection
   std::map<std::uint32_t, std::shared_ptr<const ibrw::DepthImage>> images;  // held for the frame
-  std::map<std::uint32_t, ibrw::WarpTransform> transforms;  // each image's warp to the desired view
-  TileJobLoads loads;  // counted when plan was given `banks`
+  std::map<std::uint32_t, ibrw::WarpTransform> transforms;                  // each image's warp to the desired view
+  TileJobLoads loads;                                                       // counted when plan was given `banks`
 };
 
 // One bin entry as the warp that rendered it counted it: its primitive's subsamples (the same in
@@ -140,8 +141,8 @@ class PlanDetail {
     d.renderer_ = &renderer;
     return d;
   }
-  bool counts() const { return counts_; }                              // counted or rendered
-  BinRenderer* renderer() const { return renderer_; }                  // rendered only
+  bool counts() const { return counts_; }                            // counted or rendered
+  BinRenderer* renderer() const { return renderer_; }                // rendered only
   const contract::WarpbufferBanks* loads() const { return loads_; }  // counted with loads only
 
  private:
@@ -175,17 +176,17 @@ class HostModel {
     std::shared_ptr<const scenes::DepthImageReader> reader;
     std::shared_ptr<ibrw::DepthImage> image;  // null until a tile's pixels are needed
     int tiles_x = 0, tiles_y = 0;
-    bool bounded = false;                     // the header has the tiles' depth ranges (header_bound)
-    std::vector<glm::vec2> ranges;            // when bounded: each tile's (min, max) depth, row-major
+    bool bounded = false;           // the header has the tiles' depth ranges (header_bound)
+    std::vector<glm::vec2> ranges;  // when bounded: each tile's (min, max) depth, row-major
     // The header bound for the whole image and for each group of kGroup x kGroup tiles (row-major):
     // each holds its tiles' bounds, so a view its box misses skips all of them at once.
     ibrw::TileFrustum image_bound;
     int groups_x = 0;
     std::vector<ibrw::TileFrustum> group_bound;
-    std::vector<std::uint8_t> block_loaded;   // per kBlock x kBlock block of pixels
-    std::vector<std::uint8_t> pixels_in;      // per tile: its footprint's pixels read
+    std::vector<std::uint8_t> block_loaded;  // per kBlock x kBlock block of pixels
+    std::vector<std::uint8_t> pixels_in;     // per tile: its footprint's pixels read
     TileRecords records;
-    std::optional<TileRecordsKey> key;        // the records file's key (none for an image in memory)
+    std::optional<TileRecordsKey> key;  // the records file's key (none for an image in memory)
   };
   // An image of the cell as it enters: its header opened, its records loaded, its bounds made.
   ImageTiles open_image(std::uint32_t image) const;
@@ -207,7 +208,8 @@ class HostModel {
   void count_warps(const Selection& sel, const contract::WarpbufferBanks* banks, Binned& binned,
                    std::vector<std::vector<std::uint32_t>>& landed, HostFrame& hf);
   std::vector<WorkUnit> allocate(const Binned& binned, HostFrame& hf);
-  void make_jobs(const std::vector<WorkUnit>& units, const Selection& sel, const Binned& binned, bool loads, HostFrame& hf);
+  void make_jobs(const std::vector<WorkUnit>& units, const Selection& sel, const Binned& binned, bool loads,
+                 HostFrame& hf);
   // The half-size grid's region that is quadrant q of `region` (split allocation), -1 past the screen.
   int quadrant_bin(int region, int q) const;
   // Writes an image's records file when this run made tiles it lacked (best effort: a cache that

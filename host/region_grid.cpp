@@ -1,9 +1,9 @@
 // Region grid geometry and binning.
 #include "host/region_grid.hpp"
 
-#include <stdexcept>
-
 #include <fmt/format.h>
+
+#include <stdexcept>
 
 namespace we::host {
 
@@ -24,7 +24,8 @@ RegionGrid RegionGrid::from_config(const config::Config& cfg) {
 
 RegionRect RegionGrid::rect(contract::RegionId r) const {
   const int c = r.value % cols_, row = r.value / cols_;
-  return {c * region_w_, row * region_h_, std::min(width_, (c + 1) * region_w_), std::min(height_, (row + 1) * region_h_)};
+  return {c * region_w_, row * region_h_, std::min(width_, (c + 1) * region_w_),
+          std::min(height_, (row + 1) * region_h_)};
 }
 
 double Bins::overlap_factor() const {

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/contract/ids.hpp"
 #include "model/config/config.hpp"
+#include "model/contract/ids.hpp"
 
 namespace we::host {
 

@@ -1,10 +1,10 @@
 // Tile-cache directory: sources of each needed tile, and replacement at the end of a frame.
 #include "host/tile_cache_directory.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace we::host {
 
@@ -89,7 +89,9 @@ bool TileCacheDirectory::holds(contract::NodeId n, contract::TileId t) const {
   return caches_[static_cast<std::size_t>(n.value)].find(t.key()) != nullptr;
 }
 
-std::size_t TileCacheDirectory::resident(contract::NodeId n) const { return caches_[static_cast<std::size_t>(n.value)].size(); }
+std::size_t TileCacheDirectory::resident(contract::NodeId n) const {
+  return caches_[static_cast<std::size_t>(n.value)].size();
+}
 
 FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<contract::TileId>>& needs) {
   if (static_cast<int>(needs.size()) != nodes_)
@@ -104,7 +106,8 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<con
   std::vector<std::uint64_t>& bits = bits_;
   bits.clear();
   std::size_t expected = 0;
-  for (int n = 0; n < nodes_; ++n) expected += caches_[static_cast<std::size_t>(n)].size() + needs[static_cast<std::size_t>(n)].size();
+  for (int n = 0; n < nodes_; ++n)
+    expected += caches_[static_cast<std::size_t>(n)].size() + needs[static_cast<std::size_t>(n)].size();
   slot.reserve(expected);
   auto holders_of = [&](std::uint64_t key) {  // the tile's words, made empty if new
     const auto [at, added] = slot.try_emplace(key, bits.size() / words);
@@ -149,7 +152,7 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<con
     NodeCache& c = caches_[static_cast<std::size_t>(n)];
     if (policy_ == CachePolicy::drop_unused) c.clear();
     for (contract::TileId id : needs[static_cast<std::size_t>(n)]) c[id.key()] = ++uses_;
-    if (c.size() > capacity_) {  // the least recently used go
+    if (c.size() > capacity_) {                                     // the least recently used go
       std::vector<std::pair<std::uint64_t, std::uint64_t>> by_use;  // (last use, key)
       by_use.reserve(c.size());
       c.for_each([&](std::uint64_t key, std::uint64_t used) { by_use.emplace_back(used, key); });

@@ -14,8 +14,8 @@ namespace we::host {
 
 struct FrameTraffic {
   std::vector<std::vector<contract::TileDelivery>> by_node;  // in the order each node needs them
-  std::size_t host_tiles = 0;  // tiles sent by the host (paper appendix 1: "Host")
-  std::size_t peer_tiles = 0;  // tiles forwarded node to node ("Nodes")
+  std::size_t host_tiles = 0;                                // tiles sent by the host (paper appendix 1: "Host")
+  std::size_t peer_tiles = 0;                                // tiles forwarded node to node ("Nodes")
   std::size_t cache_hits = 0;
 };
 

@@ -8,15 +8,15 @@
 // everything before it.
 #include "host/tile_records.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <string>
 
-#include <fmt/format.h>
-
-#include "scenes/atomic_file.hpp"
 #include "model/config/input_file.hpp"
+#include "scenes/atomic_file.hpp"
 #include "scenes/scene.hpp"
 
 namespace we::host {
@@ -81,7 +81,9 @@ std::uint64_t checksum(const char* data, std::size_t bytes) {
 }  // namespace
 
 TileRecords::TileRecords(int tiles_x, int tiles_y, int tile_size)
-    : tiles_x_(tiles_x), tiles_y_(tiles_y), tile_size_(tile_size),
+    : tiles_x_(tiles_x),
+      tiles_y_(tiles_y),
+      tile_size_(tile_size),
       first_(static_cast<std::size_t>(tiles_x) * static_cast<std::size_t>(tiles_y), -1),
       count_(first_.size(), 0) {}
 
@@ -157,7 +159,8 @@ bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& 
   for (std::uint32_t r = 0; r < tiles; ++r) {
     const std::uint32_t k = c.get<std::uint32_t>();
     const std::size_t n = c.get<std::uint8_t>();
-    if (c.failed || k >= first_.size() || static_cast<std::int64_t>(k) <= previous || n < 1 || n > max_count) return false;
+    if (c.failed || k >= first_.size() || static_cast<std::int64_t>(k) <= previous || n < 1 || n > max_count)
+      return false;
     previous = k;
     const int i0 = static_cast<int>(k % static_cast<std::uint32_t>(tiles_x_)) * ts;
     const int j0 = static_cast<int>(k / static_cast<std::uint32_t>(tiles_x_)) * ts;
@@ -194,8 +197,10 @@ bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& 
       if (members != samples) return false;
     }
     if (total != ni * nj) return false;  // the primitives are the tile's samples, each once
-    if (key.segments) got.set_segments(k, segs);
-    else got.set_whole(k, total, whole);
+    if (key.segments)
+      got.set_segments(k, segs);
+    else
+      got.set_whole(k, total, whole);
   }
   if (c.failed || c.at != bytes.size() - sizeof sum) return false;
   prims_.reserve(prims_.size() + got.prims_.size());

@@ -21,8 +21,8 @@ struct TileRecordsKey {
   std::uint64_t content = 0;  // scenes::file_content_hash of the image's file
   int width = 0, height = 0;
   int tile_size = 16;
-  bool segments = false;      // segments (segment_tile) or whole tiles (tile_frustum)
-  int max_segments = 8;       // with segments only
+  bool segments = false;  // segments (segment_tile) or whole tiles (tile_frustum)
+  int max_segments = 8;   // with segments only
   double max_disparity_step = 0.1;
 };
 

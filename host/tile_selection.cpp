@@ -2,13 +2,13 @@
 // coincident-tile arbitration on top of the segments.
 #include "host/tile_selection.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "model/ibrw/raster.hpp"
 
@@ -58,7 +58,7 @@ Occluder as_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibr
   Occluder o;
   const ibrw::DepthImage& ref = *c.ref;
   const int ni = std::min(c.tile.size, ref.width() - c.tile.i0), nj = std::min(c.tile.size, ref.height() - c.tile.j0);
-  if (c.samples < ni * nj) return o;  // a part of a tile spanning several surfaces
+  if (c.samples < ni * nj) return o;           // a part of a tile spanning several surfaces
   raster.count(ref, c.tile, *c.warp, c.mask);  // corners only: nothing is rasterized
   const int fw = raster.footprint_width(), fh = raster.footprint_height();
   if (fw < 2 || fh < 2) return o;
@@ -150,9 +150,8 @@ class OcclusionCulling final : public TileSelector {
     // kept at its own depth (within the tolerance) shows the same surface again, and goes.
     std::vector<std::size_t> by_rate(kept.size());
     std::iota(by_rate.begin(), by_rate.end(), 0);
-    std::stable_sort(by_rate.begin(), by_rate.end(), [&](std::size_t a, std::size_t b) {
-      return occluders[a].badness < occluders[b].badness;
-    });
+    std::stable_sort(by_rate.begin(), by_rate.end(),
+                     [&](std::size_t a, std::size_t b) { return occluders[a].badness < occluders[b].badness; });
     buffer.clear();
     std::vector<std::size_t> out;
     for (std::size_t k : by_rate) {
@@ -192,7 +191,9 @@ double nearest_depth(const ibrw::TileFrustum& f, const ibrw::WarpTransform& w) {
 }
 
 OcclusionBuffer::OcclusionBuffer(int width, int height, int cell)
-    : cell_(cell), cols_((width + cell - 1) / cell), rows_((height + cell - 1) / cell),
+    : cell_(cell),
+      cols_((width + cell - 1) / cell),
+      rows_((height + cell - 1) / cell),
       depth_(static_cast<std::size_t>(cols_) * rows_, kInf) {}
 
 void OcclusionBuffer::clear() { std::fill(depth_.begin(), depth_.end(), kInf); }

@@ -30,10 +30,10 @@ struct Candidate {
   const ibrw::DepthImage* ref = nullptr;      // null when neither the selector nor the detail reads pixels
   const ibrw::WarpTransform* warp = nullptr;  // reference to desired warpbuffer locations
   ibrw::TileCoord tile;
-  const std::uint8_t* mask = nullptr;         // segment samples (null: the whole tile)
+  const std::uint8_t* mask = nullptr;  // segment samples (null: the whole tile)
   int samples = 0;
   ibrw::TileFrustum frustum;
-  ibrw::WarpbufferBox box;                    // non-empty
+  ibrw::WarpbufferBox box;  // non-empty
 };
 
 class TileSelector {

@@ -1,11 +1,11 @@
 // Atomic file writes: temporary name, then rename, so readers never see half a file.
 #include "scenes/atomic_file.hpp"
 
-#include <atomic>
-#include <fstream>
-
 #include <fmt/format.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <fstream>
 
 #include "scenes/error.hpp"
 

@@ -1,22 +1,6 @@
 // OpenEXR depth images with their camera in the header.
 #include "scenes/depth_image_io.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdint>
-#include <filesystem>
-#include <fstream>
-#include <limits>
-#include <map>
-#include <cstring>
-#include <memory>
-#include <mutex>
-#include <thread>
-#include <optional>
-#include <vector>
-
-#include <fmt/format.h>
-
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFloatVectorAttribute.h>
@@ -30,6 +14,21 @@
 #include <OpenEXR/ImfThreading.h>
 #include <OpenEXR/ImfTiledInputFile.h>
 #include <OpenEXR/ImfTiledOutputFile.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
 
 #include "model/ibrw/params.hpp"
 #include "scenes/atomic_file.hpp"
@@ -42,8 +41,8 @@ namespace {
 constexpr const char* kExactWorldToCamera = "weWorldToCamera";
 constexpr const char* kIntrinsics = "weIntrinsics";
 constexpr const char* kTileDepthRange = "weTileDepthRange";
-constexpr int kStorageTile = 64;  // the EXR's own tiles
-constexpr int kLargestSide = 65536;       // pixels: the largest image a scene file can declare
+constexpr int kStorageTile = 64;                 // the EXR's own tiles
+constexpr int kLargestSide = 65536;              // pixels: the largest image a scene file can declare
 constexpr std::uint64_t kDensestPacking = 1100;  // float bytes a file byte carries at most (deflate: 1032)
 
 // OpenEXR's camera space has y up where ours has y down: F = diag(1, -1, 1) maps one to the other.
@@ -115,7 +114,8 @@ Imf::FrameBuffer rgbz_frame_buffer(glm::vec3* rgb, float* z, std::ptrdiff_t orig
   fb.insert("R", Imf::Slice(Imf::FLOAT, c, px, px * stride));
   fb.insert("G", Imf::Slice(Imf::FLOAT, c + sizeof(float), px, px * stride));
   fb.insert("B", Imf::Slice(Imf::FLOAT, c + 2 * sizeof(float), px, px * stride));
-  if (z) fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z - origin), sizeof(float), sizeof(float) * stride));
+  if (z)
+    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z - origin), sizeof(float), sizeof(float) * stride));
   return fb;
 }
 
@@ -132,10 +132,14 @@ void use_all_cores() {
 
 const char* pixel_type_name(Imf::PixelType t) {
   switch (t) {
-    case Imf::HALF: return "half";
-    case Imf::FLOAT: return "float";
-    case Imf::UINT: return "uint";
-    default: return "of an unknown type";
+    case Imf::HALF:
+      return "half";
+    case Imf::FLOAT:
+      return "float";
+    case Imf::UINT:
+      return "uint";
+    default:
+      return "of an unknown type";
   }
 }
 
@@ -145,11 +149,14 @@ ibrw::Camera camera_from_header(const std::string& path, const Imf::Header& head
   glm::dmat3 rotation(1.0);
   glm::dvec3 center(0.0);
   std::optional<Imath::M44d> w2c;
-  if (const auto* a = header.findTypedAttribute<Imf::M44dAttribute>(kExactWorldToCamera)) w2c = a->value();
-  else if (Imf::hasWorldToCamera(header)) w2c = Imath::M44d(Imf::worldToCamera(header));
+  if (const auto* a = header.findTypedAttribute<Imf::M44dAttribute>(kExactWorldToCamera))
+    w2c = a->value();
+  else if (Imf::hasWorldToCamera(header))
+    w2c = Imath::M44d(Imf::worldToCamera(header));
   if (!w2c)
-    throw SceneError(fail(path, "no camera: the header has neither worldToCamera nor weWorldToCamera; expected a "
-                                "depth image written with its camera"));
+    throw SceneError(fail(path,
+                          "no camera: the header has neither worldToCamera nor weWorldToCamera; expected a "
+                          "depth image written with its camera"));
   camera_pose(*w2c, rotation, center);
 
   ibrw::Intrinsics k;
@@ -161,7 +168,7 @@ ibrw::Camera camera_from_header(const std::string& path, const Imf::Header& head
     const Imath::M44d ndc(Imf::worldToNDC(header));
     Imath::M44d e = *w2c;
     for (int i = 0; i < 4; ++i) e[i][1] = -e[i][1];  // back to y down
-    const Imath::M44d p = e.inverse() * ndc;       // row-vector form of P4
+    const Imath::M44d p = e.inverse() * ndc;         // row-vector form of P4
     k = {p[0][0] * width, p[1][1] * height, p[2][0] * width, p[2][1] * height};
   } else {
     throw SceneError(fail(path, "no camera intrinsics: the header has neither weIntrinsics nor worldToNDC"));
@@ -179,11 +186,14 @@ ibrw::Camera camera_from_header(const std::string& path, const Imf::Header& head
 // made it take 1.7 GB (found by fuzzing). Sizes must fit the file; fixed-size types must have
 // their size, a channel list and a string list must end where their size says.
 void check_header(const std::string& path) {
-  static const std::map<std::string, std::int32_t> fixed = {
-      {"box2i", 16}, {"box2f", 16}, {"chromaticities", 32}, {"compression", 1}, {"double", 8}, {"envmap", 1},
-      {"float", 4}, {"int", 4}, {"keycode", 28}, {"lineOrder", 1}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64},
-      {"m44d", 128}, {"rational", 8}, {"tiledesc", 9}, {"timecode", 8}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16},
-      {"v3i", 12}, {"v3f", 12}, {"v3d", 24}, {"deepImageState", 1}};
+  static const std::map<std::string, std::int32_t> fixed = {{"box2i", 16},      {"box2f", 16},   {"chromaticities", 32},
+                                                            {"compression", 1}, {"double", 8},   {"envmap", 1},
+                                                            {"float", 4},       {"int", 4},      {"keycode", 28},
+                                                            {"lineOrder", 1},   {"m33f", 36},    {"m33d", 72},
+                                                            {"m44f", 64},       {"m44d", 128},   {"rational", 8},
+                                                            {"tiledesc", 9},    {"timecode", 8}, {"v2i", 8},
+                                                            {"v2f", 8},         {"v2d", 16},     {"v3i", 12},
+                                                            {"v3f", 12},        {"v3d", 24},     {"deepImageState", 1}};
   // The file is read only as far as the walk goes (a header is kilobytes, its pixels megabytes):
   // `bytes` holds the file's first bytes, `total` is its size.
   std::ifstream in(path, std::ios::binary);
@@ -196,7 +206,7 @@ void check_header(const std::string& path) {
     in.read(bytes.data() + old, static_cast<std::streamsize>(want - old));
     bytes.resize(old + static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
   };
-  std::size_t at = 8;  // past the magic number and version
+  std::size_t at = 8;                  // past the magic number and version
   auto text = [&](std::string& out) {  // a zero-terminated name
     std::size_t end;
     while ((end = bytes.find('\0', at)) == std::string::npos && bytes.size() < total) {
@@ -236,7 +246,8 @@ void check_header(const std::string& path) {
       while (at < end && text(channel) && !channel.empty()) at += 16;
       if (at != end) throw bad(name, type, "does not end where its size says");
     } else if (type == "stringvector") {  // strings, each its length then its bytes
-      while (at + 4 <= end && int32(at) >= 0 && at + 4 + static_cast<std::size_t>(int32(at)) <= end) at += 4 + int32(at);
+      while (at + 4 <= end && int32(at) >= 0 && at + 4 + static_cast<std::size_t>(int32(at)) <= end)
+        at += 4 + int32(at);
       if (at != end) throw bad(name, type, "has a string past its end");
     } else if (type == "preview") {  // width, height, then 4 bytes a pixel
       const std::uint64_t px = size >= 8 ? std::uint64_t(std::uint32_t(int32(at))) * std::uint32_t(int32(at + 4)) : 0;
@@ -280,7 +291,8 @@ void check_header_ranges(const std::string& path, const std::vector<float>& r, i
 // each of its n parts at lo[k * stride], hi[k * stride] (tiles, or pixels with min = max): the warp
 // culls every such sample, so every frame would be black. A part of sky and surface (max +inf)
 // counts as reaching past the plane.
-void check_reaches_hither(const std::string& name, const float* lo, const float* hi, std::size_t n, std::size_t stride) {
+void check_reaches_hither(const std::string& name, const float* lo, const float* hi, std::size_t n,
+                          std::size_t stride) {
   const double hither = ibrw::KernelParams{}.hither;
   float largest = -1;  // the largest depth of a surface, while all are before the plane
   for (std::size_t k = 0; k < n; ++k) {
@@ -315,7 +327,8 @@ std::vector<float> tile_depth_ranges(const ibrw::DepthImage& image, int tile) {
     for (int tx = 0; tx < nx; ++tx) {
       float lo = std::numeric_limits<float>::infinity(), hi = 0;
       for (int j = ty * tile; j < std::min(h, (ty + 1) * tile); ++j)
-        for (int i = tx * tile; i < std::min(w, (tx + 1) * tile); ++i) lo = std::min(lo, image.z(i, j)), hi = std::max(hi, image.z(i, j));
+        for (int i = tx * tile; i < std::min(w, (tx + 1) * tile); ++i)
+          lo = std::min(lo, image.z(i, j)), hi = std::max(hi, image.z(i, j));
       // std::min and std::max pass over NaN (no sample); a tile of no samples reads as sky.
       r.push_back(lo);
       r.push_back(std::max(lo, hi));
@@ -336,8 +349,8 @@ void write_exr(const std::string& path, const ibrw::Camera& camera, const ibrw::
     throw SceneError(fail(path, fmt::format("cannot write a {}x{} image with {} colours and {} depths", w, h,
                                             color.rgb.size(), depth ? depth->size() : 0)));
   if (camera.width() != w || camera.height() != h)
-    throw SceneError(fail(path, fmt::format("camera is {}x{} but the image is {}x{}", camera.width(),
-                                            camera.height(), w, h)));
+    throw SceneError(
+        fail(path, fmt::format("camera is {}x{} but the image is {}x{}", camera.width(), camera.height(), w, h)));
   std::vector<Imath::half> rgb(3 * n);
   for (std::size_t p = 0; p < n; ++p)
     for (int k = 0; k < 3; ++k) rgb[3 * p + k] = Imath::half(color.rgb[p][k]);
@@ -363,8 +376,8 @@ void write_exr(const std::string& path, const ibrw::Camera& camera, const ibrw::
   if (depth) {
     header.insert(kTileDepthRange, Imf::FloatVectorAttribute(tile_depth_ranges(*with_depth, kRangeTile)));
     // OpenEXR's Slice takes a mutable pointer even for writing; it does not write through it.
-    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(depth->data())),
-                              sizeof(float), sizeof(float) * w));
+    fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(const_cast<float*>(depth->data())), sizeof(float),
+                              sizeof(float) * w));
   }
   use_all_cores();
   const auto tmp = temporary_beside(path);
@@ -403,7 +416,8 @@ ibrw::Image read_color_image(const std::string& path) {
         throw SceneError(fail(path, fmt::format("missing channel {}; expected R, G, B (colour)", c)));
     const auto& dw = in.header().dataWindow();
     ibrw::Image img(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1);
-    in.setFrameBuffer(rgbz_frame_buffer(img.rgb.data(), nullptr, std::ptrdiff_t(dw.min.y) * img.width + dw.min.x, img.width));
+    in.setFrameBuffer(
+        rgbz_frame_buffer(img.rgb.data(), nullptr, std::ptrdiff_t(dw.min.y) * img.width + dw.min.x, img.width));
     in.readPixels(dw.min.y, dw.max.y);
     return img;
   });
@@ -422,8 +436,8 @@ ibrw::DepthImage read_depth_image(const std::string& path) {
 // ---- DepthImageReader --------------------------------------------------------------------------
 
 struct DepthImageReader::File {
-  std::unique_ptr<Imf::InputFile> scanlines;    // any EXR
-  std::unique_ptr<Imf::TiledInputFile> tiles;   // a tiled one: windows read tile by tile
+  std::unique_ptr<Imf::InputFile> scanlines;   // any EXR
+  std::unique_ptr<Imf::TiledInputFile> tiles;  // a tiled one: windows read tile by tile
   Imath::Box2i data_window;
 };
 
@@ -432,7 +446,8 @@ DepthImageReader::DepthImageReader(const std::string& path) : path_(path), file_
   require_regular_file(path);
   with_exr_errors(path, [&] {
     bool tiled = false;
-    if (!Imf::isOpenExrFile(path.c_str(), tiled)) throw SceneError(fail(path, "not a readable OpenEXR file (truncated or corrupt?): no OpenEXR magic number"));
+    if (!Imf::isOpenExrFile(path.c_str(), tiled))
+      throw SceneError(fail(path, "not a readable OpenEXR file (truncated or corrupt?): no OpenEXR magic number"));
     check_header(path);
     const Imf::Header* header = nullptr;
     if (tiled) {
@@ -560,7 +575,8 @@ PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
       // Scanline files come a row at a time: read the window's rows whole, keep its columns.
       std::vector<glm::vec3> c(static_cast<std::size_t>(width()) * wh);
       std::vector<float> z(c.size());
-      const Imf::FrameBuffer rb = rgbz_frame_buffer(c.data(), z.data(), static_cast<std::ptrdiff_t>(fy0) * width() + dw.min.x, width());
+      const Imf::FrameBuffer rb =
+          rgbz_frame_buffer(c.data(), z.data(), static_cast<std::ptrdiff_t>(fy0) * width() + dw.min.x, width());
       file_->scanlines->setFrameBuffer(rb);
       file_->scanlines->readPixels(fy0, dw.min.y + y1 - 1);
       copy_out(c, z, width(), x0, 0);

@@ -3,12 +3,12 @@
 // EXR layout: channels R, G, B (half, linear) and Z (float, view-axis depth, +inf = no surface), one
 // part tiled in 64 x 64 tiles, ZIP (lossless), and each 16 x 16 tile's depth range in the header
 // (`weTileDepthRange`, float vector: min, max a tile, row-major), so that tile selection needs no
-// pixels and a run loads only the tiles it selects. Scanline files are read too. The camera is in the header twice: the standard OpenEXR attributes
-// `worldToCamera` and `worldToNDC` (M44f, row vectors, camera space left-handed with y up, NDC (0,0)
-// the display window's top-left corner and (1,1) its bottom-right), for other tools; and exactly, in
-// double precision, as `weWorldToCamera` (M44d, same convention) and `weIntrinsics` (M33d: K, the
-// pixel-space intrinsics of camera.hpp, as Imath row-vector matrix, i.e. K transposed). A reader
-// takes the exact attributes when present and falls back to the standard ones.
+// pixels and a run loads only the tiles it selects. Scanline files are read too. The camera is in the header twice: the
+// standard OpenEXR attributes `worldToCamera` and `worldToNDC` (M44f, row vectors, camera space left-handed with y up,
+// NDC (0,0) the display window's top-left corner and (1,1) its bottom-right), for other tools; and exactly, in double
+// precision, as `weWorldToCamera` (M44d, same convention) and `weIntrinsics` (M33d: K, the pixel-space intrinsics of
+// camera.hpp, as Imath row-vector matrix, i.e. K transposed). A reader takes the exact attributes when present and
+// falls back to the standard ones.
 #pragma once
 
 #include <memory>
@@ -58,7 +58,7 @@ struct PixelWindow {
 // plane is refused on opening (check_depths_reach_hither). Thread-safe; reads are serialized.
 class DepthImageReader {
  public:
-  explicit DepthImageReader(const std::string& path);  // throws SceneError
+  explicit DepthImageReader(const std::string& path);                        // throws SceneError
   explicit DepthImageReader(std::shared_ptr<const ibrw::DepthImage> image);  // an image in memory
   ~DepthImageReader();
   DepthImageReader(const DepthImageReader&) = delete;

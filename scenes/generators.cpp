@@ -2,10 +2,10 @@
 // field (Kamov), a reading room with shelves (two panoramas), and the unit scenes of the tests.
 #include "scenes/generators.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "scenes/error.hpp"
 #include "scenes/texture.hpp"
@@ -35,7 +35,8 @@ SceneDesc base_desc(const GeneratorSpec& spec, int width, int height, double fov
 
 int size_for(const SceneDesc& d, const GeneratorSpec& spec) { return reference_size(spec.scale, d.width, d.fov_deg); }
 
-void add_cell(SceneDesc& d, const std::string& name, const dvec3& lo, const dvec3& hi, const std::vector<std::string>& groups) {
+void add_cell(SceneDesc& d, const std::string& name, const dvec3& lo, const dvec3& hi,
+              const std::vector<std::string>& groups) {
   Cell c{name, lo, hi, {}};
   for (std::size_t i = 0; i < d.images.size(); ++i)
     for (const auto& g : groups)
@@ -62,7 +63,9 @@ void add_walk(SceneDesc& d, const std::vector<dvec3>& points, double speed, doub
   CameraPath p;
   p.name = "typ";
   double t = 0;
-  const auto look = [&](const dvec3& from, const dvec3& to) { return ahead * (glm::normalize(to - from) - dvec3(0, 0, drop)); };
+  const auto look = [&](const dvec3& from, const dvec3& to) {
+    return ahead * (glm::normalize(to - from) - dvec3(0, 0, drop));
+  };
   for (std::size_t k = 0; k < points.size(); ++k) {
     if (k == 0) {
       p.keyframes.push_back(Keyframe::look(0, points[0], points[0] + look(points[0], points[1])));
@@ -113,7 +116,8 @@ GeneratedScene town(const GeneratorSpec& spec, SceneDesc base) {
   const double z0 = 2, z1 = z0 + cell_height;
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) d.add_panorama(pano(i, j, k), dvec3(kStreet0 + kPitch * i, kStreet0 + kPitch * j, k ? z1 : z0), size);
+      for (int i = 0; i <= n; ++i)
+        d.add_panorama(pano(i, j, k), dvec3(kStreet0 + kPitch * i, kStreet0 + kPitch * j, k ? z1 : z0), size);
   // A cell between 8 panoramas: crossing into a neighbour keeps 4 and replaces 4.
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
@@ -139,13 +143,13 @@ GeneratedScene helicopter(const GeneratorSpec& spec, SceneDesc base) {
   GeneratedScene g{std::move(base), {}, {}};
   Mesh& m = g.mesh;
   m.add_quad({-150, -150, 0}, {150, -150, 0}, {150, 150, 0}, {-150, 150, 0}, Material::grass);
-  const float hz = 1.2f;  // hovering: the skids clear the ground
-  m.add_ellipsoid({0, 0, hz + 1.5f}, {5.0f, 1.3f, 1.4f}, 32, Material::paint);             // fuselage
-  m.add_ellipsoid({3.6f, 0, hz + 1.9f}, {1.6f, 1.0f, 0.9f}, 24, Material::metal);          // cockpit glazing
+  const float hz = 1.2f;                                                        // hovering: the skids clear the ground
+  m.add_ellipsoid({0, 0, hz + 1.5f}, {5.0f, 1.3f, 1.4f}, 32, Material::paint);  // fuselage
+  m.add_ellipsoid({3.6f, 0, hz + 1.9f}, {1.6f, 1.0f, 0.9f}, 24, Material::metal);             // cockpit glazing
   m.add_cylinder({-3.5f, 0, hz + 1.8f}, {-10.5f, 0, hz + 2.3f}, 0.35f, 12, Material::paint);  // tail boom
-  m.add_box({-10.8f, -0.08f, hz + 2.0f}, {-9.6f, 0.08f, hz + 4.0f}, Material::paint);       // fin
-  m.add_box({-10.6f, -2.0f, hz + 2.2f}, {-9.8f, 2.0f, hz + 2.32f}, Material::paint);        // stabiliser
-  m.add_box({-1.0f, -3.2f, hz + 1.3f}, {0.6f, 3.2f, hz + 1.45f}, Material::paint);          // stub wings
+  m.add_box({-10.8f, -0.08f, hz + 2.0f}, {-9.6f, 0.08f, hz + 4.0f}, Material::paint);         // fin
+  m.add_box({-10.6f, -2.0f, hz + 2.2f}, {-9.8f, 2.0f, hz + 2.32f}, Material::paint);          // stabiliser
+  m.add_box({-1.0f, -3.2f, hz + 1.3f}, {0.6f, 3.2f, hz + 1.45f}, Material::paint);            // stub wings
   // Coaxial rotors: two hubs, three thin blades each (the thin parts IBRW finds hard).
   m.add_cylinder({0, 0, hz + 2.8f}, {0, 0, hz + 4.4f}, 0.18f, 12, Material::metal);
   for (int r = 0; r < 2; ++r) {
@@ -158,7 +162,8 @@ GeneratedScene helicopter(const GeneratorSpec& spec, SceneDesc base) {
   }
   for (float side : {-1.0f, 1.0f}) {  // skids on struts
     m.add_cylinder({-2.0f, side * 1.3f, 0.35f}, {2.6f, side * 1.3f, 0.35f}, 0.07f, 8, Material::metal);
-    for (float x : {-1.2f, 1.6f}) m.add_cylinder({x, side * 1.3f, 0.35f}, {x, side * 0.8f, hz + 0.6f}, 0.05f, 8, Material::metal);
+    for (float x : {-1.2f, 1.6f})
+      m.add_cylinder({x, side * 1.3f, 0.35f}, {x, side * 0.8f, hz + 0.6f}, 0.05f, 8, Material::metal);
   }
   SceneDesc& d = g.desc;
   const int size = size_for(d, spec);
@@ -166,7 +171,9 @@ GeneratedScene helicopter(const GeneratorSpec& spec, SceneDesc base) {
   const dvec3 center(0, 0, hz + 2);
   for (int k = 0; k < 8; ++k) {
     const double a = 2 * M_PI * k / 8;
-    d.add_image(fmt::format("side{}", k), ibrw::Camera::look_at(size, size, 60, center + dvec3(dist * std::cos(a), dist * std::sin(a), 2.5), center));
+    d.add_image(
+        fmt::format("side{}", k),
+        ibrw::Camera::look_at(size, size, 60, center + dvec3(dist * std::cos(a), dist * std::sin(a), 2.5), center));
   }
   // From above: its tiles straddle the helicopter and the ground far below it.
   d.add_image("top", ibrw::Camera::look_at(size, size, 60, center + dvec3(0, 0, 1.5 * dist), center, {1, 0, 0}));
@@ -227,15 +234,19 @@ GeneratedScene room(const GeneratorSpec& spec, SceneDesc base) {
     const float cx = -4.5f + 4.5f * t;
     m.add_box({cx - 1.2f, -0.6f, 0.72f}, {cx + 1.2f, 0.6f, 0.78f}, Material::wood);
     for (float sx : {-1.1f, 1.1f})
-      for (float sy : {-0.5f, 0.5f}) m.add_box({cx + sx - 0.04f, sy - 0.04f, 0}, {cx + sx + 0.04f, sy + 0.04f, 0.72f}, Material::wood);
+      for (float sy : {-0.5f, 0.5f})
+        m.add_box({cx + sx - 0.04f, sy - 0.04f, 0}, {cx + sx + 0.04f, sy + 0.04f, 0.72f}, Material::wood);
     for (float sy : {-1.0f, 1.0f})
       for (float dx : {-0.6f, 0.6f}) {
         const float x = cx + dx, y = sy * 1.0f;
         m.add_box({x - 0.22f, y - 0.22f, 0.42f}, {x + 0.22f, y + 0.22f, 0.48f}, Material::fabric);
         const float yb = y + sy * 0.2f;
-        m.add_box({x - 0.22f, std::min(yb, yb + sy * 0.04f), 0.48f}, {x + 0.22f, std::max(yb, yb + sy * 0.04f), 0.95f}, Material::wood);
+        m.add_box({x - 0.22f, std::min(yb, yb + sy * 0.04f), 0.48f}, {x + 0.22f, std::max(yb, yb + sy * 0.04f), 0.95f},
+                  Material::wood);
         for (float lxo : {-0.18f, 0.18f})
-          for (float lyo : {-0.18f, 0.18f}) m.add_box({x + lxo - 0.02f, y + lyo - 0.02f, 0}, {x + lxo + 0.02f, y + lyo + 0.02f, 0.42f}, Material::metal);
+          for (float lyo : {-0.18f, 0.18f})
+            m.add_box({x + lxo - 0.02f, y + lyo - 0.02f, 0}, {x + lxo + 0.02f, y + lyo + 0.02f, 0.42f},
+                      Material::metal);
       }
   }
   SceneDesc& d = g.desc;
@@ -300,9 +311,9 @@ GeneratedScene sky(const GeneratorSpec& spec, SceneDesc base) {
 using Builder = GeneratedScene (*)(const GeneratorSpec&, SceneDesc);
 
 const std::map<std::string, Builder>& builders() {
-  static const std::map<std::string, Builder> b{{"town", town},     {"helicopter", helicopter}, {"room", room},
-                                                {"plane", plane},   {"box", box},               {"step", step},
-                                                {"sphere", sphere}, {"sky", sky}};
+  static const std::map<std::string, Builder> b{
+      {"town", town}, {"helicopter", helicopter}, {"room", room}, {"plane", plane}, {"box", box},
+      {"step", step}, {"sphere", sphere},         {"sky", sky}};
   return b;
 }
 
@@ -310,14 +321,17 @@ const std::map<std::string, Builder>& builders() {
 
 const std::vector<GeneratorInfo>& generator_list() {
   static const std::vector<GeneratorInfo> list{
-      {"town", "a grid of city blocks with textured facades and streets; panoramas on a regular 3D grid, a cell "
-               "between each 8 (the paper's Eurotown)",
+      {"town",
+       "a grid of city blocks with textured facades and streets; panoramas on a regular 3D grid, a cell "
+       "between each 8 (the paper's Eurotown)",
        {{"blocks", 4}, {"cell_height", 8}}},
-      {"helicopter", "a helicopter with thin rotor blades hovering over a field; eight images around it and one from "
-                     "above (the paper's Kamov)",
+      {"helicopter",
+       "a helicopter with thin rotor blades hovering over a field; eight images around it and one from "
+       "above (the paper's Kamov)",
        {{"distance", 18}}},
-      {"room", "a reading room with shelves, tables and chairs; two panoramas, optional range-finder noise on depth "
-               "(noise: standard deviation in metres)",
+      {"room",
+       "a reading room with shelves, tables and chairs; two panoramas, optional range-finder noise on depth "
+       "(noise: standard deviation in metres)",
        {{"noise", 0}}},
       {"plane", "unit: a checkered ground plane seen obliquely", {}},
       {"box", "unit: a checkered box against the sky", {}},
@@ -350,11 +364,12 @@ GeneratedScene generate(const GeneratorSpec& spec, int width, int height, double
     if (!info->options.count(k)) {
       std::string names;
       for (const auto& [o, d] : info->options) names += fmt::format("{}{}", names.empty() ? "" : ", ", o);
-      throw SceneError(fmt::format("generator {}: option {}: unknown; expected {}", spec.name, k,
-                                   names.empty() ? "none" : names));
+      throw SceneError(
+          fmt::format("generator {}: option {}: unknown; expected {}", spec.name, k, names.empty() ? "none" : names));
     }
   if (!(spec.scale > 0) || spec.scale > 16)
-    throw SceneError(fmt::format("generator {}: scale {}: expected a factor above 0 and at most 16", spec.name, spec.scale));
+    throw SceneError(
+        fmt::format("generator {}: scale {}: expected a factor above 0 and at most 16", spec.name, spec.scale));
   return builders().at(spec.name)(spec, base_desc(spec, width, height, fov_deg));
 }
 

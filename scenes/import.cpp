@@ -2,7 +2,15 @@
 // colour, 16-bit PNG depth).
 #include "scenes/import.hpp"
 
+#include <assimp/DefaultIOSystem.h>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+#include <stb/stb_image.h>
+
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -13,14 +21,6 @@
 #include <optional>
 #include <sstream>
 #include <vector>
-
-#include <assimp/DefaultIOSystem.h>
-#include <assimp/Importer.hpp>
-#include <assimp/material.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-#include <fmt/format.h>
-#include <stb/stb_image.h>
 
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
@@ -100,31 +100,35 @@ std::string ply_header_problem(const std::string& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     // Every hang found ended the file at its end_header, after a malformed line.
     if (line == "end_header")
-      return in.eof() ? fmt::format("header line {}: end_header ends the file without a line end; expected a line "
-                                    "end after it, then the data (is the file truncated?)",
-                                    n)
+      return in.eof() ? fmt::format(
+                            "header line {}: end_header ends the file without a line end; expected a line "
+                            "end after it, then the data (is the file truncated?)",
+                            n)
                       : "";
     std::istringstream words(line);
     std::string word, name, count, extra;
     words >> word >> name >> count >> extra;
     if (word == "element") {
       element = true;
-      const bool whole = !count.empty() && count.size() <= 19 && count.find_first_not_of("0123456789") == std::string::npos;
+      const bool whole =
+          !count.empty() && count.size() <= 19 && count.find_first_not_of("0123456789") == std::string::npos;
       if (!whole || !extra.empty())
         return fmt::format("header line {}: {}: expected element NAME COUNT, the count a whole number", n,
                            config::quoted(line));
       if (!ec && std::stoull(count) > bytes)
-        return fmt::format("header line {}: element {} of {} instances in a file of {} bytes; expected at most "
-                           "one instance a byte (is the count corrupt?)",
-                           n, config::quoted(name), count, bytes);
+        return fmt::format(
+            "header line {}: element {} of {} instances in a file of {} bytes; expected at most "
+            "one instance a byte (is the count corrupt?)",
+            n, config::quoted(name), count, bytes);
       if (const auto [at, first] = elements.emplace(name, n); !first)
         return fmt::format("header line {}: element {} declared again (first on line {}); expected each element once",
                            n, config::quoted(name), at->second);
     }
     if (word == "property" && !element)
-      return fmt::format("header line {}: a property before any element; expected each property line after the "
-                         "element line it belongs to",
-                         n);
+      return fmt::format(
+          "header line {}: a property before any element; expected each property line after the "
+          "element line it belongs to",
+          n);
   }
   return "no end_header line in its first MiB; expected a PLY header ending in end_header (a truncated header?)";
 }
@@ -150,9 +154,10 @@ std::string glb_problem(const std::string& path) {
     if (!in.read(reinterpret_cast<char*>(c), sizeof c)) break;
     const std::uintmax_t end = at + 8 + u32(c);
     if (end > bytes)
-      return fmt::format("GLB chunk at byte {} declares {} bytes, past the file's end at {}; expected chunks within "
-                         "the file (is it truncated?)",
-                         at, u32(c), bytes);
+      return fmt::format(
+          "GLB chunk at byte {} declares {} bytes, past the file's end at {}; expected chunks within "
+          "the file (is it truncated?)",
+          at, u32(c), bytes);
     at = end;
   }
   return "";
@@ -384,7 +389,8 @@ Mesh read_mesh(const std::string& path, std::optional<bool> y_up, bool mtl_kd_mu
                                   path, one_line(importer.GetErrorString())));
   };
   if (*format == Format::ply)
-    if (const std::string what = ply_header_problem(path); !what.empty()) throw SceneError(fmt::format("{}: {}", path, what));
+    if (const std::string what = ply_header_problem(path); !what.empty())
+      throw SceneError(fmt::format("{}: {}", path, what));
   if (*format == Format::gltf)
     if (const std::string what = glb_problem(path); !what.empty()) throw SceneError(fmt::format("{}: {}", path, what));
   const aiScene* scene = importer.ReadFile(path, 0);
@@ -418,9 +424,10 @@ Mesh read_mesh(const std::string& path, std::optional<bool> y_up, bool mtl_kd_mu
     return glm::length(glm::cross(b - a, c - a)) > 0;
   };
   if (std::none_of(m.triangles.begin(), m.triangles.end(), has_area))
-    throw SceneError(fmt::format("{}: all {} triangles have zero area (their vertices coincide or are collinear); "
-                                 "expected a surface",
-                                 path, m.triangles.size()));
+    throw SceneError(
+        fmt::format("{}: all {} triangles have zero area (their vertices coincide or are collinear); "
+                    "expected a surface",
+                    path, m.triangles.size()));
   if (std::find(field.begin(), field.end(), true) != field.end()) color_field(m, field);  // of finite positions
   // glTF's world is +y up (its specification); a scan's often is too (`y_up`).
   if (y_up.value_or(*format == Format::gltf))
@@ -541,7 +548,10 @@ SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const Mes
   const double e = glm::radians(l.elevation);
   for (int k = 0; k < l.images; ++k) {
     const double a = 2 * M_PI * k / l.images;
-    d.add_image(fmt::format("view{}", k), ibrw::Camera::look_at(size, size, fov, c + dist * glm::dvec3(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e)), c));
+    d.add_image(fmt::format("view{}", k),
+                ibrw::Camera::look_at(
+                    size, size, fov,
+                    c + dist * glm::dvec3(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e)), c));
   }
   if (l.top) d.add_image("top", ibrw::Camera::look_at(size, size, fov, c + glm::dvec3(0, 0, dist), c, {1, 0, 0}));
   Cell cell{"all", c - glm::dvec3(1.3 * dist), c + glm::dvec3(1.3 * dist), {}};
@@ -551,7 +561,10 @@ SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const Mes
   typ.name = "typ";
   for (int k = 0; k <= 8; ++k) {
     const double a = 2 * M_PI * k / 8 + M_PI / 8;
-    typ.keyframes.push_back(Keyframe::look(1.5 * k, c + 1.15 * dist * glm::dvec3(std::cos(a) * std::cos(e / 2), std::sin(a) * std::cos(e / 2), std::sin(e / 2)), c));
+    typ.keyframes.push_back(Keyframe::look(
+        1.5 * k,
+        c + 1.15 * dist * glm::dvec3(std::cos(a) * std::cos(e / 2), std::sin(a) * std::cos(e / 2), std::sin(e / 2)),
+        c));
   }
   d.paths.push_back(typ);
   CameraPath rot;
@@ -576,8 +589,9 @@ void require_image_file(const std::string& description, const char* key, const s
 RgbdFrame read_rgbd_description(const std::string& path) {
   YamlReader r(path, fs::path(path).parent_path().string());
   const YAML::Node root = load_yaml_file(path, "RGB-D frame description");
-  r.expect_map(root, "", {"color", "depth", "depth_scale", "disparity", "disparity_scale", "disparity_offset",
-                          "baseline", "convention", "intrinsics", "pose"});
+  r.expect_map(root, "",
+               {"color", "depth", "depth_scale", "disparity", "disparity_scale", "disparity_offset", "baseline",
+                "convention", "intrinsics", "pose"});
   RgbdFrame f;
   f.color = r.path(r.required(root, "", "color"), "color");
   // Depth, or a rectified stereo pair's disparity with the baseline that turns it into depth.
@@ -588,7 +602,8 @@ RgbdFrame read_rgbd_description(const std::string& path) {
     f.baseline = r.positive(r.required(root, "", "baseline"), "baseline");
     if (root["disparity_scale"]) f.disparity_scale = r.positive(root["disparity_scale"], "disparity_scale");
     if (root["disparity_offset"]) f.disparity_offset = r.number(root["disparity_offset"], "disparity_offset");
-    if (root["depth_scale"]) r.fail(root["depth_scale"], "depth_scale", "given with disparity; expected disparity_scale");
+    if (root["depth_scale"])
+      r.fail(root["depth_scale"], "depth_scale", "given with disparity; expected disparity_scale");
   } else {
     f.depth = r.path(r.required(root, "", "depth"), "depth");
     if (root["depth_scale"]) f.depth_scale = r.positive(root["depth_scale"], "depth_scale");
@@ -598,8 +613,10 @@ RgbdFrame read_rgbd_description(const std::string& path) {
   const YAML::Node k = r.required(root, "", "intrinsics");
   if (k.IsMap()) {
     r.expect_map(k, "intrinsics", {"fx", "fy", "cx", "cy"});
-    f.k = {r.positive(r.required(k, "intrinsics", "fx"), "intrinsics.fx"), r.positive(r.required(k, "intrinsics", "fy"), "intrinsics.fy"),
-           r.number(r.required(k, "intrinsics", "cx"), "intrinsics.cx"), r.number(r.required(k, "intrinsics", "cy"), "intrinsics.cy")};
+    f.k = {r.positive(r.required(k, "intrinsics", "fx"), "intrinsics.fx"),
+           r.positive(r.required(k, "intrinsics", "fy"), "intrinsics.fy"),
+           r.number(r.required(k, "intrinsics", "cx"), "intrinsics.cx"),
+           r.number(r.required(k, "intrinsics", "cy"), "intrinsics.cy")};
   } else if (k.IsSequence() && k.size() == 3) {  // the 3x3 matrix K, by rows
     std::vector<double> m;
     for (std::size_t i = 0; i < 3; ++i)
@@ -658,7 +675,9 @@ ibrw::Camera read_rgbd_camera(const std::string& path) {
   return ibrw::Camera(f.width, f.height, f.k, f.rotation, f.center);
 }
 
-ibrw::DepthImage read_rgbd_frame(const std::string& path) { return read_rgbd_images(read_rgbd_description(path), path); }
+ibrw::DepthImage read_rgbd_frame(const std::string& path) {
+  return read_rgbd_images(read_rgbd_description(path), path);
+}
 
 namespace {
 
@@ -688,14 +707,15 @@ ibrw::DepthImage read_rgbd_images(const RgbdFrame& f, const std::string& path) {
   int dw = 0, dh = 0, cw = 0, ch = 0, cn = 0;
   const bool stereo = !f.disparity.empty();
   const std::vector<std::uint16_t> levels =
-      stereo ? read_levels(path, "disparity", f.disparity, true, "an 8- or 16-bit PNG of disparity x disparity_scale", dw, dh)
+      stereo ? read_levels(path, "disparity", f.disparity, true, "an 8- or 16-bit PNG of disparity x disparity_scale",
+                           dw, dh)
              : read_levels(path, "depth", f.depth, false, "a 16-bit PNG of depth x depth_scale", dw, dh);
   require_image_file(path, "color", f.color);
   const std::unique_ptr<stbi_uc, void (*)(void*)> color(stbi_load(f.color.c_str(), &cw, &ch, &cn, 3), stbi_image_free);
   if (!color) throw SceneError(fmt::format("{}: color: {}: cannot read: {}", path, f.color, stbi_failure_reason()));
   if (cw != dw || ch != dh)
-    throw SceneError(fmt::format("{}: color is {}x{} but {} is {}x{}; expected the same size (registered frames)", path, cw,
-                                 ch, stereo ? "disparity" : "depth", dw, dh));
+    throw SceneError(fmt::format("{}: color is {}x{} but {} is {}x{}; expected the same size (registered frames)", path,
+                                 cw, ch, stereo ? "disparity" : "depth", dw, dh));
   ibrw::DepthImage img;
   img.camera = ibrw::Camera(dw, dh, f.k, f.rotation, f.center);
   img.color = ibrw::Image(dw, dh);
@@ -713,10 +733,11 @@ ibrw::DepthImage read_rgbd_images(const RgbdFrame& f, const std::string& path) {
       // A rectified pair's: the point is fx baseline / (its disparity in pixels) in front.
       const double d = z / f.disparity_scale + f.disparity_offset;
       if (!(d > 0))
-        throw SceneError(fmt::format("{}: disparity: {}: pixel ({}, {}): disparity {} + disparity_offset {} is not "
-                                     "positive; expected a point in front of the camera",
-                                     path, f.disparity, p % static_cast<std::size_t>(dw), p / static_cast<std::size_t>(dw),
-                                     z / f.disparity_scale, f.disparity_offset));
+        throw SceneError(
+            fmt::format("{}: disparity: {}: pixel ({}, {}): disparity {} + disparity_offset {} is not "
+                        "positive; expected a point in front of the camera",
+                        path, f.disparity, p % static_cast<std::size_t>(dw), p / static_cast<std::size_t>(dw),
+                        z / f.disparity_scale, f.disparity_offset));
       img.depth[p] = static_cast<float>(f.k.fx * f.baseline / d);
     }
   }
@@ -730,7 +751,9 @@ ibrw::Image read_photo(const std::string& path) {
   require_regular_file(path);
   int w = 0, h = 0, n = 0;
   const std::unique_ptr<stbi_uc, void (*)(void*)> px(stbi_load(path.c_str(), &w, &h, &n, 3), stbi_image_free);
-  if (!px) throw SceneError(fmt::format("{}: cannot read: {}; expected a PNG, JPEG or EXR image", path, stbi_failure_reason()));
+  if (!px)
+    throw SceneError(
+        fmt::format("{}: cannot read: {}; expected a PNG, JPEG or EXR image", path, stbi_failure_reason()));
   ibrw::Image img(w, h);
   for (std::size_t p = 0; p < img.rgb.size(); ++p)
     for (int c = 0; c < 3; ++c) img.rgb[p][c] = srgb_decode(px.get()[3 * p + c] / 255.0f);

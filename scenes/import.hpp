@@ -43,14 +43,14 @@ struct MeshLayout {
   // inside: cube panoramas on a grid inside its bounds, cells between them, for a level or a room.
   enum class Kind { ring, inside };
   Kind kind = Kind::ring;
-  int images = 8;          // ring: reference images around the object
-  double distance = 2.5;   // ring: its radius, in bounding-sphere radii
-  double elevation = 20;   // ring: degrees above the object's centre
-  bool top = true;         // ring: one more image from straight above
-  double spacing = 0;      // inside: the panoramas' pitch; 0: a third of the longer horizontal side
-  int size = 0;            // image side in pixels; 0: the output's rate (reference_size at scale)
+  int images = 8;         // ring: reference images around the object
+  double distance = 2.5;  // ring: its radius, in bounding-sphere radii
+  double elevation = 20;  // ring: degrees above the object's centre
+  bool top = true;        // ring: one more image from straight above
+  double spacing = 0;     // inside: the panoramas' pitch; 0: a third of the longer horizontal side
+  int size = 0;           // image side in pixels; 0: the output's rate (reference_size at scale)
   double scale = 1;
-  std::optional<bool> y_up;  // read_mesh's: unset, glTF's +y up is turned to +z
+  std::optional<bool> y_up;        // read_mesh's: unset, glTF's +y up is turned to +z
   bool mtl_kd_multiplies = false;  // read_mesh's: an OBJ's Kd times its map_Kd texture (option mtl_kd)
 };
 

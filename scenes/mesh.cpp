@@ -42,8 +42,10 @@ void Mesh::append(const Mesh& other) {
   positions.insert(positions.end(), other.positions.begin(), other.positions.end());
   for (const auto& t : other.triangles) triangles.push_back(t + glm::uvec3(base));
   materials.insert(materials.end(), other.materials.begin(), other.materials.end());
-  if (!other.colors.empty() && had_colors) colors.insert(colors.end(), other.colors.begin(), other.colors.end());
-  else colors.clear();  // colours only where every part has them
+  if (!other.colors.empty() && had_colors)
+    colors.insert(colors.end(), other.colors.begin(), other.colors.end());
+  else
+    colors.clear();  // colours only where every part has them
 }
 
 void Mesh::add_quad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d, Material m) {

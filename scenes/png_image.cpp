@@ -1,14 +1,14 @@
 // sRGB PNG previews of linear images, and the sRGB transfer functions.
 #include "scenes/png_image.hpp"
 
+#include <fmt/format.h>
+#include <stb/stb_image_write.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <system_error>
 #include <vector>
-
-#include <fmt/format.h>
-#include <stb/stb_image_write.h>
 
 #include "scenes/atomic_file.hpp"
 #include "scenes/error.hpp"

@@ -1,15 +1,15 @@
 // Embree 3 ray casting: one coherent primary ray a pixel, rows spread over threads.
 #include "scenes/raycaster.hpp"
 
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
 #include <thread>
 #include <vector>
-
-#include <embree3/rtcore.h>
-#include <fmt/format.h>
 
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
@@ -28,7 +28,8 @@ struct RayCaster::Embree {
 
 RayCaster::RayCaster(Mesh mesh) : mesh_(std::move(mesh)), embree_(std::make_unique<Embree>()) {
   if (mesh_.materials.size() != mesh_.triangles.size())
-    throw SceneError(fmt::format("mesh: {} triangles but {} materials", mesh_.triangles.size(), mesh_.materials.size()));
+    throw SceneError(
+        fmt::format("mesh: {} triangles but {} materials", mesh_.triangles.size(), mesh_.materials.size()));
   for (std::size_t t = 0; t < mesh_.triangles.size(); ++t)
     if (mesh_.materials[t] == Material::textured &&
         (mesh_.uvs.size() != mesh_.positions.size() || t >= mesh_.texture_of.size() || mesh_.texture_of[t] < 0 ||

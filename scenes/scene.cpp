@@ -2,6 +2,9 @@
 // depends on, and kept in memory only while used.
 #include "scenes/scene.hpp"
 
+#include <fmt/format.h>
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -11,9 +14,6 @@
 #include <iterator>
 #include <map>
 #include <mutex>
-
-#include <fmt/format.h>
-#include <sys/stat.h>
 
 #include "scenes/atomic_file.hpp"
 #include "scenes/depth_image_io.hpp"
@@ -140,13 +140,15 @@ std::uint64_t file_content_hash(const std::string& path) {
 Scene::Scene(SceneDesc desc, std::shared_ptr<const Mesh> mesh, RenderOptions render)
     : desc_(std::move(desc)), mesh_(std::move(mesh)), render_(render) {
   if (desc_.generator) {
-    geometry_key_ = fmt::format("{};{};scale={}", kGeneratorVersion, desc_.generator->name, exact(desc_.generator->scale));
+    geometry_key_ =
+        fmt::format("{};{};scale={}", kGeneratorVersion, desc_.generator->name, exact(desc_.generator->scale));
     for (const auto& [k, v] : desc_.generator->options) geometry_key_ += fmt::format(";{}={}", k, exact(v));
   }
   geometry_key_ += fmt::format(";noise={};seed={}", exact(render_.depth_noise), render_.noise_seed);
   if (mesh_ && !desc_.generator) {
     // Imported geometry: the hash covers the mesh itself.
-    std::string bytes(reinterpret_cast<const char*>(mesh_->positions.data()), mesh_->positions.size() * sizeof(glm::vec3));
+    std::string bytes(reinterpret_cast<const char*>(mesh_->positions.data()),
+                      mesh_->positions.size() * sizeof(glm::vec3));
     bytes.append(reinterpret_cast<const char*>(mesh_->triangles.data()), mesh_->triangles.size() * sizeof(glm::uvec3));
     bytes.append(reinterpret_cast<const char*>(mesh_->colors.data()), mesh_->colors.size() * sizeof(glm::vec3));
     bytes.append(reinterpret_cast<const char*>(mesh_->uvs.data()), mesh_->uvs.size() * sizeof(glm::vec2));
@@ -233,15 +235,23 @@ Scene Scene::open(const std::string& name_or_file, double scale, const std::map<
   if (is_tum_sequence(name_or_file)) {
     SequenceOptions so;
     for (const auto& [k, v] : options) {
-      if (k == "every" && v >= 1 && v == std::floor(v)) so.every = static_cast<int>(v);
-      else if (k == "fx" && v > 0) so.k.fx = v;
-      else if (k == "fy" && v > 0) so.k.fy = v;
-      else if (k == "cx") so.k.cx = v;
-      else if (k == "cy") so.k.cy = v;
-      else if (k == "depth_factor" && v > 0) so.depth_factor = v;
+      if (k == "every" && v >= 1 && v == std::floor(v))
+        so.every = static_cast<int>(v);
+      else if (k == "fx" && v > 0)
+        so.k.fx = v;
+      else if (k == "fy" && v > 0)
+        so.k.fy = v;
+      else if (k == "cx")
+        so.k.cx = v;
+      else if (k == "cy")
+        so.k.cy = v;
+      else if (k == "depth_factor" && v > 0)
+        so.depth_factor = v;
       else
-        throw SceneError(fmt::format("{}: option {}={}: unknown or out of range; expected every (a whole number >= 1), "
-                                     "fx, fy, cx, cy (OpenCV's, pixels), depth_factor (> 0)", name_or_file, k, v));
+        throw SceneError(
+            fmt::format("{}: option {}={}: unknown or out of range; expected every (a whole number >= 1), "
+                        "fx, fy, cx, cy (OpenCV's, pixels), depth_factor (> 0)",
+                        name_or_file, k, v));
     }
     return Scene(read_tum_sequence(name_or_file, so));
   }
@@ -267,9 +277,9 @@ ibrw::Camera Scene::image_camera(std::size_t i) const {
 std::string Scene::image_key(std::size_t i) const {
   const ibrw::Camera c = *desc_.images.at(i).camera;
   const auto& k = c.intrinsics();
-  std::string key = fmt::format("{};camera={}x{};k={},{},{},{};c={},{},{};r=", geometry_key_, c.width(), c.height(),
-                                exact(k.fx), exact(k.fy), exact(k.cx), exact(k.cy), exact(c.center().x),
-                                exact(c.center().y), exact(c.center().z));
+  std::string key =
+      fmt::format("{};camera={}x{};k={},{},{},{};c={},{},{};r=", geometry_key_, c.width(), c.height(), exact(k.fx),
+                  exact(k.fy), exact(k.cx), exact(k.cy), exact(c.center().x), exact(c.center().y), exact(c.center().z));
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) key += exact(c.rotation()[a][b]) + ",";
   return key;
@@ -290,7 +300,8 @@ std::string checksum_of(const fs::path& entry) { return fmt::format("{:016x}\n",
 
 // Whether the cache holds the entry as it was written.
 bool intact(const fs::path& entry) {
-  if (!config::regular_file_problem(entry.string()).empty() || !config::regular_file_problem(checksum_file(entry).string()).empty())
+  if (!config::regular_file_problem(entry.string()).empty() ||
+      !config::regular_file_problem(checksum_file(entry).string()).empty())
     return false;
   std::ifstream in(checksum_file(entry), std::ios::binary);
   const std::string stored{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -340,9 +351,13 @@ std::shared_ptr<const ibrw::DepthImage> Scene::image(std::size_t i) const {
   std::lock_guard<std::mutex> lock(*mutex_);
   if (auto held = loaded_[i].lock()) return held;
   std::shared_ptr<const ibrw::DepthImage> img;
-  if (s.file.empty()) img = made_locked(i);
-  else if (s.rgbd) img = std::make_shared<const ibrw::DepthImage>(read_rgbd_images(*s.rgbd, desc_.origin));
-  else img = std::make_shared<const ibrw::DepthImage>(is_rgbd_frame(s.file) ? read_rgbd_frame(s.file) : read_depth_image(s.file));
+  if (s.file.empty())
+    img = made_locked(i);
+  else if (s.rgbd)
+    img = std::make_shared<const ibrw::DepthImage>(read_rgbd_images(*s.rgbd, desc_.origin));
+  else
+    img = std::make_shared<const ibrw::DepthImage>(is_rgbd_frame(s.file) ? read_rgbd_frame(s.file)
+                                                                         : read_depth_image(s.file));
   if (!s.file.empty()) check_file_size(s, img->camera);
   loaded_[i] = img;
   return img;
@@ -358,7 +373,8 @@ std::shared_ptr<const DepthImageReader> Scene::reader(std::size_t i) const {
   // ray casting (made_locked) holds it.
   std::shared_ptr<const DepthImageReader> r;
   if (s.rgbd) {
-    r = std::make_shared<const DepthImageReader>(std::make_shared<const ibrw::DepthImage>(read_rgbd_images(*s.rgbd, desc_.origin)));
+    r = std::make_shared<const DepthImageReader>(
+        std::make_shared<const ibrw::DepthImage>(read_rgbd_images(*s.rgbd, desc_.origin)));
   } else if (!s.file.empty() && is_rgbd_frame(s.file)) {
     r = std::make_shared<const DepthImageReader>(std::make_shared<const ibrw::DepthImage>(read_rgbd_frame(s.file)));
   } else if (!s.file.empty()) {
@@ -374,7 +390,8 @@ std::shared_ptr<const DepthImageReader> Scene::reader(std::size_t i) const {
     }
     // From the file when the cache holds it, so that only the tiles a run selects are in memory;
     // in memory when the cache cannot be written.
-    r = in_cache ? std::make_shared<const DepthImageReader>(cache.string()) : std::make_shared<const DepthImageReader>(made);
+    r = in_cache ? std::make_shared<const DepthImageReader>(cache.string())
+                 : std::make_shared<const DepthImageReader>(made);
   }
   if (!s.file.empty()) check_file_size(s, r->camera());
   std::lock_guard<std::mutex> lock(*mutex_);
@@ -421,13 +438,16 @@ std::vector<std::size_t> Scene::cells_visited(const std::string& name, double ra
   const CameraPath& p = path(name);
   std::vector<std::size_t> cells;
   for (std::size_t k = 0, n = scenes::path_frames(p, rate_hz); k < n; ++k) {
-    if (const auto c = cell_of(p.eye_at(static_cast<double>(k) / rate_hz)); c && std::find(cells.begin(), cells.end(), *c) == cells.end()) cells.push_back(*c);
+    if (const auto c = cell_of(p.eye_at(static_cast<double>(k) / rate_hz));
+        c && std::find(cells.begin(), cells.end(), *c) == cells.end())
+      cells.push_back(*c);
   }
   return cells;
 }
 
 ibrw::DepthImage Scene::ground_truth(const ibrw::Camera& camera, int samples) const {
-  if (!mesh_) throw SceneError(fmt::format("{}: no geometry, so no ground truth (the scene is images only)", desc_.origin));
+  if (!mesh_)
+    throw SceneError(fmt::format("{}: no geometry, so no ground truth (the scene is images only)", desc_.origin));
   std::lock_guard<std::mutex> lock(*mutex_);
   RenderOptions exact_depth;  // the truth has no range-finder noise
   exact_depth.threads = render_.threads;
@@ -435,7 +455,8 @@ ibrw::DepthImage Scene::ground_truth(const ibrw::Camera& camera, int samples) co
   return caster().render(camera, exact_depth);
 }
 
-void Scene::generate(const std::vector<std::size_t>& images, const std::function<void(std::size_t, std::size_t)>& progress) const {
+void Scene::generate(const std::vector<std::size_t>& images,
+                     const std::function<void(std::size_t, std::size_t)>& progress) const {
   std::size_t done = 0;
   for (auto i : images) {
     if (desc_.images.at(i).file.empty() && !cached(i)) {  // files are there already

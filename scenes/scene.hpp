@@ -63,7 +63,8 @@ class Scene {
   // override the file's generator or geometry options. Throws SceneError.
   // `output`: the run's output camera, which a mesh's built-in layout (ring, inside) plans for; unset,
   // the scene file's `output` (or VGA at 70 degrees).
-  static Scene open(const std::string& name_or_file, double scale = 1, const std::map<std::string, double>& options = {},
+  static Scene open(const std::string& name_or_file, double scale = 1,
+                    const std::map<std::string, double>& options = {},
                     const std::optional<OutputView>& output = std::nullopt);
   static Scene from_generator(const GeneratorSpec& spec);
   static Scene from_file(const std::string& path, double scale = 1, const std::map<std::string, double>& options = {},
@@ -105,7 +106,8 @@ class Scene {
 
   const CameraPath& path(const std::string& name) const;  // throws SceneError naming the paths
   // The path's first `max_frames` cameras (0: all); path_frames counts them all without making them.
-  std::vector<ibrw::Camera> path_cameras(const std::string& name, double rate_hz = 30, std::size_t max_frames = 0) const;
+  std::vector<ibrw::Camera> path_cameras(const std::string& name, double rate_hz = 30,
+                                         std::size_t max_frames = 0) const;
   std::size_t path_frames(const std::string& name, double rate_hz = 30) const;
   // The cells the path's frames are in, in order of first visit.
   std::vector<std::size_t> cells_visited(const std::string& name, double rate_hz = 30) const;
@@ -116,7 +118,8 @@ class Scene {
   ibrw::DepthImage ground_truth(const ibrw::Camera& camera, int samples = 1) const;
 
   // Makes (or finds cached) the given images; `progress` is told (done, total) after each.
-  void generate(const std::vector<std::size_t>& images, const std::function<void(std::size_t, std::size_t)>& progress = {}) const;
+  void generate(const std::vector<std::size_t>& images,
+                const std::function<void(std::size_t, std::size_t)>& progress = {}) const;
 
  private:
   // A scene file's geometry: the mesh and, where the file lists none, its layout.

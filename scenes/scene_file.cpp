@@ -1,16 +1,16 @@
 // Scene files: YAML in, YAML out; every error one line naming the file, line and key.
 #include "scenes/scene_file.hpp"
 
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <glm/gtc/quaternion.hpp>
 #include <set>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <glm/gtc/quaternion.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "model/config/quoting.hpp"
 #include "model/config/units.hpp"
@@ -73,7 +73,8 @@ Pose CameraPath::pose(double t) const {
     const double yaw = glm::radians(yaw_deg + rate_deg_s * std::clamp(t, 0.0, duration_s));
     const double pitch = glm::radians(pitch_deg);
     // |pitch| < 90 degrees (checked when read): the vertical is never along the view.
-    const glm::dvec3 target = eye + glm::dvec3(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), std::sin(pitch));
+    const glm::dvec3 target =
+        eye + glm::dvec3(std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), std::sin(pitch));
     return {eye, *ibrw::look_at_rotation(target - eye, {0, 0, 1})};
   }
   const double at = keyframes.front().t + std::clamp(t, 0.0, duration());
@@ -100,8 +101,10 @@ std::size_t path_frames(const CameraPath& path, double rate_hz) {
   // A small tolerance so that a 2 s path at 30 Hz has 61 frames despite rounding.
   const double n = std::floor(path.duration() * rate_hz + 1e-9) + 1;
   if (!(n <= kMost))
-    throw SceneError(fmt::format("path '{}': lasts {:g} s, {:g} frames at {:g} Hz; expected at most {:g} frames "
-                                 "(keyframe times are in seconds)", path.name, path.duration(), n, rate_hz, kMost));
+    throw SceneError(
+        fmt::format("path '{}': lasts {:g} s, {:g} frames at {:g} Hz; expected at most {:g} frames "
+                    "(keyframe times are in seconds)",
+                    path.name, path.duration(), n, rate_hz, kMost));
   return static_cast<std::size_t>(n);
 }
 
@@ -131,19 +134,24 @@ class Reader : public YamlReader {
   void resolution(const YAML::Node& n, const std::string& key, int& w, int& h) const {
     std::string t = text(n, key);
     std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (t == "vga") w = 720, h = 486;
-    else if (t == "xvga") w = 1280, h = 1024;
-    else if (t == "hdtv") w = 2000, h = 1000;
+    if (t == "vga")
+      w = 720, h = 486;
+    else if (t == "xvga")
+      w = 1280, h = 1024;
+    else if (t == "hdtv")
+      w = 2000, h = 1000;
     else {
       std::istringstream in(t);
       char x = 0, extra = 0;
       if (!(in >> w >> x >> h) || x != 'x' || (in >> extra) || w < 1 || h < 1 || w > 16384 || h > 16384)
-        fail(n, key, fmt::format("{} is not a resolution; expected VGA, XVGA, HDTV or WxH", config::quoted(n.Scalar())));
+        fail(n, key,
+             fmt::format("{} is not a resolution; expected VGA, XVGA, HDTV or WxH", config::quoted(n.Scalar())));
     }
   }
 
   ibrw::Camera camera(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsMap()) fail(n, key, "expected a map: size with fov, eye and target, or with intrinsics, rotation and center");
+    if (!n.IsMap())
+      fail(n, key, "expected a map: size with fov, eye and target, or with intrinsics, rotation and center");
     int w = 0, h = 0;
     size2(required(n, key, "size"), join(key, "size"), w, h);
     if (n["intrinsics"] || n["rotation"] || n["center"]) {
@@ -151,7 +159,8 @@ class Reader : public YamlReader {
       const auto k = numbers(required(n, key, "intrinsics"), join(key, "intrinsics"), 4);
       const glm::dmat3 rot = rotation(required(n, key, "rotation"), join(key, "rotation"));
       const glm::dvec3 c = vec3(required(n, key, "center"), join(key, "center"));
-      if (!(k[0] > 0) || !(k[1] > 0)) fail(n["intrinsics"], join(key, "intrinsics"), "expected positive focal lengths [fx, fy, cx, cy]");
+      if (!(k[0] > 0) || !(k[1] > 0))
+        fail(n["intrinsics"], join(key, "intrinsics"), "expected positive focal lengths [fx, fy, cx, cy]");
       return ibrw::Camera(w, h, ibrw::Intrinsics{k[0], k[1], k[2], k[3]}, rot, c);
     }
     expect_map(n, key, {"size", "fov", "eye", "target", "up"});
@@ -161,7 +170,8 @@ class Reader : public YamlReader {
     const glm::dvec3 target = vec3(required(n, key, "target"), join(key, "target"));
     const glm::dvec3 up = n["up"] ? vec3(n["up"], join(key, "up")) : glm::dvec3(0, 0, 1);
     if (glm::length(up) == 0) fail(n["up"], join(key, "up"), "is zero; expected the direction up in the image");
-    if (glm::length(target - eye) == 0) fail(n["target"], join(key, "target"), "equals eye; expected a point to look at");
+    if (glm::length(target - eye) == 0)
+      fail(n["target"], join(key, "target"), "equals eye; expected a point to look at");
     check_up(n, key, target - eye, up);
     return ibrw::Camera::look_at(w, h, fov, eye, target, up);
   }
@@ -178,7 +188,9 @@ class Reader : public YamlReader {
   glm::dmat3 rotation(const YAML::Node& n, const std::string& key) const {
     const glm::dmat3 rot = matrix_by_rows(numbers(n, key, 9), 3);
     if (const auto why = rotation_defect(rot, 1e-6); !why.empty())
-      fail(n, key, fmt::format("not a rotation ({}); expected 9 numbers, the rows of an orthonormal matrix of determinant 1", why));
+      fail(n, key,
+           fmt::format("not a rotation ({}); expected 9 numbers, the rows of an orthonormal matrix of determinant 1",
+                       why));
     return rot;
   }
 
@@ -203,7 +215,8 @@ class Reader : public YamlReader {
         if (pano["center"] && pano["size"]) {
           const glm::dvec3 c = vec3(pano["center"], join(pk, "center"));
           const int size = size_value(pano["size"], join(pk, "size"));
-          for (std::size_t f = 0; f < 6; ++f) s.images[s.images.size() - 6 + f].camera = ibrw::cube_face_camera(size, ibrw::kCubeFaces[f], c);
+          for (std::size_t f = 0; f < 6; ++f)
+            s.images[s.images.size() - 6 + f].camera = ibrw::cube_face_camera(size, ibrw::kCubeFaces[f], c);
         }
       } else {
         s.add_panorama(name, vec3(required(pano, pk, "center"), join(pk, "center")),
@@ -218,7 +231,9 @@ class Reader : public YamlReader {
       const std::string f = text(n["face"], join(key, "face"));
       for (std::size_t k = 0; k < ibrw::kCubeFaces.size(); ++k)
         if (ibrw::cube_face_name(ibrw::kCubeFaces[k]) == f) spec.face = static_cast<int>(k);
-      if (spec.face < 0) fail(n["face"], join(key, "face"), fmt::format("{} is not a cube face; expected px, nx, py, ny, pz or nz", config::quoted(f)));
+      if (spec.face < 0)
+        fail(n["face"], join(key, "face"),
+             fmt::format("{} is not a cube face; expected px, nx, py, ny, pz or nz", config::quoted(f)));
     }
     if (n["file"]) spec.file = path(n["file"], join(key, "file"));
     if (n["camera"]) spec.camera = camera(n["camera"], join(key, "camera"));
@@ -231,9 +246,11 @@ class Reader : public YamlReader {
     c.name = n["name"] ? text(n["name"], join(key, "name")) : fmt::format("cell{}", s.cells.size());
     c.lo = vec3(required(n, key, "min"), join(key, "min"));
     c.hi = vec3(required(n, key, "max"), join(key, "max"));
-    if (c.lo.x > c.hi.x || c.lo.y > c.hi.y || c.lo.z > c.hi.z) fail(n["max"], join(key, "max"), "below min; expected max >= min on every axis");
+    if (c.lo.x > c.hi.x || c.lo.y > c.hi.y || c.lo.z > c.hi.z)
+      fail(n["max"], join(key, "max"), "below min; expected max >= min on every axis");
     const YAML::Node imgs = required(n, key, "images");
-    if (!imgs.IsSequence() || imgs.size() == 0) fail(imgs, join(key, "images"), "expected a list of image or panorama names");
+    if (!imgs.IsSequence() || imgs.size() == 0)
+      fail(imgs, join(key, "images"), "expected a list of image or panorama names");
     for (std::size_t i = 0; i < imgs.size(); ++i) {
       const std::string ik = fmt::format("{}[{}]", join(key, "images"), i);
       const std::string name = text(imgs[i], ik);
@@ -249,8 +266,11 @@ class Reader : public YamlReader {
     expect_map(n, key, {"name", "keyframes", "rotation"});
     CameraPath p;
     p.name = text(required(n, key, "name"), join(key, "name"));
-    if (s.find_path(p.name)) fail(n["name"], join(key, "name"), fmt::format("a second path named {}; expected unique names", config::quoted(p.name)));
-    if (static_cast<bool>(n["keyframes"]) == static_cast<bool>(n["rotation"])) fail(n, key, "expected keyframes or rotation (one of them)");
+    if (s.find_path(p.name))
+      fail(n["name"], join(key, "name"),
+           fmt::format("a second path named {}; expected unique names", config::quoted(p.name)));
+    if (static_cast<bool>(n["keyframes"]) == static_cast<bool>(n["rotation"]))
+      fail(n, key, "expected keyframes or rotation (one of them)");
     if (const auto kf = n["keyframes"]) {
       const std::string kk = join(key, "keyframes");
       if (!kf.IsSequence() || kf.size() < 2) fail(kf, kk, "expected a list of at least two keyframes");
@@ -266,12 +286,15 @@ class Reader : public YamlReader {
         } else {
           k.target = vec3(required(kf[i], ek, "target"), join(ek, "target"));
           if (kf[i]["up"]) k.up = vec3(kf[i]["up"], join(ek, "up"));
-          if (glm::length(k.target - k.eye) == 0) fail(kf[i]["target"], join(ek, "target"), "equals eye; expected a point to look at");
+          if (glm::length(k.target - k.eye) == 0)
+            fail(kf[i]["target"], join(ek, "target"), "equals eye; expected a point to look at");
           check_up(kf[i], ek, k.target - k.eye, k.up);
         }
         if (kf[i]["photo"]) k.photo = path(kf[i]["photo"], join(ek, "photo"));
         if (!p.keyframes.empty() && !(k.t > p.keyframes.back().t))
-          fail(kf[i]["t"], join(ek, "t"), fmt::format("{} s is not after the previous keyframe's {} s; expected increasing times", k.t, p.keyframes.back().t));
+          fail(kf[i]["t"], join(ek, "t"),
+               fmt::format("{} s is not after the previous keyframe's {} s; expected increasing times", k.t,
+                           p.keyframes.back().t));
         p.keyframes.push_back(k);
       }
     } else {
@@ -283,7 +306,8 @@ class Reader : public YamlReader {
       if (r["rate"]) {
         std::string t = text(r["rate"], join(rk, "rate"));
         const auto slash = t.rfind("/s");
-        if (slash == std::string::npos || slash + 2 != t.size()) fail(r["rate"], join(rk, "rate"), "expected an angular rate such as 90 deg/s");
+        if (slash == std::string::npos || slash + 2 != t.size())
+          fail(r["rate"], join(rk, "rate"), "expected an angular rate such as 90 deg/s");
         std::string why;
         const auto v = config::parse_quantity(t.substr(0, slash), config::Dimension::angle, why);
         if (!v) fail(r["rate"], join(rk, "rate"), fmt::format("{}; expected an angular rate such as 90 deg/s", why));
@@ -293,7 +317,8 @@ class Reader : public YamlReader {
       if (!(p.duration_s > 0)) fail(r["duration"], join(rk, "duration"), "expected a positive time");
       if (r["yaw"]) p.yaw_deg = angle(r["yaw"], join(rk, "yaw"));
       if (r["pitch"]) p.pitch_deg = angle(r["pitch"], join(rk, "pitch"));
-      if (std::abs(p.pitch_deg) >= 90) fail(r["pitch"], join(rk, "pitch"), "expected a pitch between -90 deg and 90 deg");
+      if (std::abs(p.pitch_deg) >= 90)
+        fail(r["pitch"], join(rk, "pitch"), "expected a pitch between -90 deg and 90 deg");
     }
     s.paths.push_back(std::move(p));
   }
@@ -312,13 +337,16 @@ class Reader : public YamlReader {
     }
     if (q["intrinsics"]) {
       const auto k = numbers(q["intrinsics"], "sequence.intrinsics", 4);
-      if (!(k[0] > 0) || !(k[1] > 0)) fail(q["intrinsics"], "sequence.intrinsics", "expected positive focal lengths [fx, fy, cx, cy]");
+      if (!(k[0] > 0) || !(k[1] > 0))
+        fail(q["intrinsics"], "sequence.intrinsics", "expected positive focal lengths [fx, fy, cx, cy]");
       o.k = {k[0], k[1], k[2], k[3]};
     }
     if (q["depth_factor"]) o.depth_factor = positive(q["depth_factor"], "sequence.depth_factor");
     if (!is_tum_sequence(folder))
-      fail(q["tum"], "sequence.tum", fmt::format("{} holds no rgb.txt, depth.txt and groundtruth.txt; expected a TUM "
-                                                 "RGB-D sequence's folder", config::quoted(folder)));
+      fail(q["tum"], "sequence.tum",
+           fmt::format("{} holds no rgb.txt, depth.txt and groundtruth.txt; expected a TUM "
+                       "RGB-D sequence's folder",
+                       config::quoted(folder)));
     SceneDesc s = read_tum_sequence(folder, o);
     if (root["name"]) s.name = text(root["name"], "name");
     return s;
@@ -337,9 +365,12 @@ class Reader : public YamlReader {
       GeneratorSpec spec;
       for (const auto& kv : g) {
         const auto k = key_name(kv.first, "generator");
-        if (k == "name") spec.name = text(kv.second, "generator.name");
-        else if (k == "scale") spec.scale = positive(kv.second, "generator.scale");
-        else spec.options[k] = number(kv.second, "generator." + k);
+        if (k == "name")
+          spec.name = text(kv.second, "generator.name");
+        else if (k == "scale")
+          spec.scale = positive(kv.second, "generator.scale");
+        else
+          spec.options[k] = number(kv.second, "generator." + k);
       }
       if (spec.name.empty()) fail(g, "generator.name", "missing");
       s.generator = spec;
@@ -367,7 +398,8 @@ class Reader : public YamlReader {
       if (o["resolution"]) resolution(o["resolution"], "output.resolution", s.width, s.height);
       if (o["fov"]) {
         s.fov_deg = angle(o["fov"], "output.fov");
-        if (s.fov_deg < 1 || s.fov_deg > 179) fail(o["fov"], "output.fov", fmt::format("{} deg; expected 1 deg to 179 deg", s.fov_deg));
+        if (s.fov_deg < 1 || s.fov_deg > 179)
+          fail(o["fov"], "output.fov", fmt::format("{} deg; expected 1 deg to 179 deg", s.fov_deg));
       }
     }
     const auto list = [&](const char* name, auto&& each) {
@@ -382,7 +414,8 @@ class Reader : public YamlReader {
       image(s, n, key);
       for (std::size_t i = before; i < s.images.size(); ++i)
         if (!names.insert(s.images[i].name).second)
-          fail(n["name"], join(key, "name"), fmt::format("a second image named {}; expected unique names", config::quoted(s.images[i].name)));
+          fail(n["name"], join(key, "name"),
+               fmt::format("a second image named {}; expected unique names", config::quoted(s.images[i].name)));
     });
     list("cells", [&](const YAML::Node& n, const std::string& key) { cell(s, n, key); });
     list("paths", [&](const YAML::Node& n, const std::string& key) { camera_path(s, n, key); });
@@ -390,7 +423,6 @@ class Reader : public YamlReader {
       fail(root, "images", "missing; expected reference images (or a generator or geometry)");
     return s;
   }
-
 };
 
 // Numbers with every digit needed to read back the same double.
@@ -454,7 +486,8 @@ std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
   for (const auto& im : s.images) {
     out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << im.name;
     if (im.group != im.name) out << YAML::Key << "group" << YAML::Value << im.group;
-    if (im.face >= 0) out << YAML::Key << "face" << YAML::Value << std::string(ibrw::cube_face_name(ibrw::kCubeFaces[im.face]));
+    if (im.face >= 0)
+      out << YAML::Key << "face" << YAML::Value << std::string(ibrw::cube_face_name(ibrw::kCubeFaces[im.face]));
     if (!im.file.empty()) out << YAML::Key << "file" << YAML::Value << relative_to(im.file, base_dir);
     if (im.camera) emit_camera(out, *im.camera);
     out << YAML::EndMap;

@@ -3,12 +3,11 @@
 // field of view; read from and written to scene files (YAML). Format: scenes/README.md.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "model/ibrw/camera.hpp"
 

@@ -1,15 +1,15 @@
 // TUM RGB-D sequences: association of colour, depth and pose by timestamp, and the scene they make.
 #include "scenes/sequence.hpp"
 
+#include <fmt/format.h>
+#include <stb/stb_image.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <fmt/format.h>
 #include <glm/gtc/quaternion.hpp>
-#include <stb/stb_image.h>
+#include <sstream>
 
 #include "model/config/quoting.hpp"
 #include "scenes/error.hpp"
@@ -40,9 +40,10 @@ std::vector<Stamped> read_list(const fs::path& file, std::size_t count, const ch
     if (!stamped || r.fields.size() != count)
       throw SceneError(fmt::format("{}:{}: {}; expected {}", file.string(), n, config::quoted(line), expected));
     if (!rows.empty() && !(r.t > rows.back().t))
-      throw SceneError(fmt::format("{}:{}: timestamp {} is not after the previous line's {}; expected increasing "
-                                   "timestamps", file.string(), n, s.str().substr(0, s.str().find_first_of(" \t")),
-                                   rows.back().t));
+      throw SceneError(
+          fmt::format("{}:{}: timestamp {} is not after the previous line's {}; expected increasing "
+                      "timestamps",
+                      file.string(), n, s.str().substr(0, s.str().find_first_of(" \t")), rows.back().t));
     rows.push_back(std::move(r));
   }
   return rows;
@@ -91,7 +92,8 @@ SceneDesc read_tum_sequence(const std::string& folder, const SequenceOptions& o)
         v[k] = std::strtod(truth[i].fields[static_cast<std::size_t>(k)].c_str(), &end);
         if (*end != '\0' || !std::isfinite(v[k]))
           throw SceneError(fmt::format("{}:{}: {} is not a number; expected 'timestamp tx ty tz qx qy qz qw'",
-                                       (dir / "groundtruth.txt").string(), n, config::quoted(truth[i].fields[static_cast<std::size_t>(k)])));
+                                       (dir / "groundtruth.txt").string(), n,
+                                       config::quoted(truth[i].fields[static_cast<std::size_t>(k)])));
       }
       const glm::dquat q(v[6], v[3], v[4], v[5]);  // glm: (w, x, y, z)
       if (std::abs(glm::length(q) - 1) > 1e-3)
@@ -113,7 +115,8 @@ SceneDesc read_tum_sequence(const std::string& folder, const SequenceOptions& o)
   for (const auto& c : rgb) {
     const Stamped* dp = nearest(depth, c.t, o.max_difference_s);
     // The pose at the colour frame's time, between the two ground-truth rows about it.
-    const auto it = std::lower_bound(truth.begin(), truth.end(), c.t, [](const Stamped& r, double v) { return r.t < v; });
+    const auto it =
+        std::lower_bound(truth.begin(), truth.end(), c.t, [](const Stamped& r, double v) { return r.t < v; });
     if (!dp || it == truth.end() || (it == truth.begin() && it->t != c.t)) continue;
     const std::size_t b = static_cast<std::size_t>(it - truth.begin()), a = b == 0 ? 0 : b - 1;
     if (truth[b].t - truth[a].t > 2 * o.max_difference_s + 1e-9 && truth[b].t != c.t) continue;
@@ -131,8 +134,8 @@ SceneDesc read_tum_sequence(const std::string& folder, const SequenceOptions& o)
       // The frame size from the first colour image's header (the rest must match: checked when read).
       int n = 0;
       if (!fs::is_regular_file(f.color) || !stbi_info(f.color.c_str(), &width, &height, &n))
-        throw SceneError(fmt::format("{}: {}: cannot read the colour image's size; expected a PNG or JPEG", d.origin,
-                                     f.color));
+        throw SceneError(
+            fmt::format("{}: {}: cannot read the colour image's size; expected a PNG or JPEG", d.origin, f.color));
     }
     f.width = width, f.height = height;
     Keyframe kf;
@@ -142,8 +145,12 @@ SceneDesc read_tum_sequence(const std::string& folder, const SequenceOptions& o)
     kf.photo = f.color;
     all.keyframes.push_back(kf);
     if (frames % o.every == 0) {
-      ImageSpec spec{fmt::format("f{}", frames), fmt::format("f{}", frames), -1, f.color,
-                     ibrw::Camera(f.width, f.height, f.k, f.rotation, f.center), f};
+      ImageSpec spec{fmt::format("f{}", frames),
+                     fmt::format("f{}", frames),
+                     -1,
+                     f.color,
+                     ibrw::Camera(f.width, f.height, f.k, f.rotation, f.center),
+                     f};
       d.images.push_back(spec);
     } else {
       kf.t = static_cast<double>(held.keyframes.size()) / 30.0;
@@ -152,8 +159,10 @@ SceneDesc read_tum_sequence(const std::string& folder, const SequenceOptions& o)
     ++frames;
   }
   if (d.images.empty())
-    throw SceneError(fmt::format("{}: no colour frame has a depth frame and a pose within {:g} s; expected an "
-                                 "associated sequence", d.origin, o.max_difference_s));
+    throw SceneError(
+        fmt::format("{}: no colour frame has a depth frame and a pose within {:g} s; expected an "
+                    "associated sequence",
+                    d.origin, o.max_difference_s));
   d.width = width, d.height = height;
   d.fov_deg = glm::degrees(2 * std::atan(0.5 * width / o.k.fx));
   // A path needs two keyframes: a single frame is held still for its 1/30 s.

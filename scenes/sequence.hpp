@@ -10,10 +10,10 @@
 namespace we::scenes {
 
 struct SequenceOptions {
-  int every = 10;                                 // every k-th associated frame is a reference image
-  ibrw::Intrinsics k{525, 525, 319.5, 239.5};     // OpenCV's convention, TUM's recommended defaults
-  double depth_factor = 5000;                     // depth PNG units a metre (TUM: 5000)
-  double max_difference_s = 0.02;                 // how far a depth or pose may be from its colour frame
+  int every = 10;                              // every k-th associated frame is a reference image
+  ibrw::Intrinsics k{525, 525, 319.5, 239.5};  // OpenCV's convention, TUM's recommended defaults
+  double depth_factor = 5000;                  // depth PNG units a metre (TUM: 5000)
+  double max_difference_s = 0.02;              // how far a depth or pose may be from its colour frame
 };
 
 // Whether `folder` holds a TUM sequence (rgb.txt, depth.txt and groundtruth.txt).

@@ -82,10 +82,12 @@ glm::vec3 base_color(Material m, const glm::vec3& p, const glm::vec3& n) {
     }
     case Material::paint: {
       const float c = fbm(0.8f * p, 37);
-      return c < 0.45f ? glm::vec3(0.25f, 0.3f, 0.18f) : c < 0.6f ? glm::vec3(0.45f, 0.42f, 0.3f)
-                                                                  : glm::vec3(0.15f, 0.17f, 0.12f);
+      return c < 0.45f  ? glm::vec3(0.25f, 0.3f, 0.18f)
+             : c < 0.6f ? glm::vec3(0.45f, 0.42f, 0.3f)
+                        : glm::vec3(0.15f, 0.17f, 0.12f);
     }
-    case Material::metal: return glm::vec3(0.3f, 0.32f, 0.35f) * (0.8f + 0.3f * fbm(10.0f * p, 41));
+    case Material::metal:
+      return glm::vec3(0.3f, 0.32f, 0.35f) * (0.8f + 0.3f * fbm(10.0f * p, 41));
     case Material::wood: {
       const float plank = std::floor(uv.x / 0.15f);
       const float ring = fract(4.0f * uv.y + 3.0f * value_noise(glm::vec3(uv * 2.0f, plank), 43));

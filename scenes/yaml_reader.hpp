@@ -2,16 +2,16 @@
 // naming the file, line and key path: "file:line: key: what is wrong; expected ...".
 #pragma once
 
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <glm/glm.hpp>
 #include <initializer_list>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
-#include <glm/glm.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "model/config/quoting.hpp"
 #include "model/config/units.hpp"
@@ -36,7 +36,8 @@ class YamlReader {
   }
 
   void expect_map(const YAML::Node& n, const std::string& key, std::initializer_list<const char*> allowed) const {
-    if (!n.IsMap()) fail(n, key, key.empty() && n.IsNull() ? "expected a map, not an empty document" : "expected a map");
+    if (!n.IsMap())
+      fail(n, key, key.empty() && n.IsNull() ? "expected a map, not an empty document" : "expected a map");
     for (const auto& kv : n) {
       const auto name = key_name(kv.first, key);
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return name == a; })) {
@@ -56,7 +57,8 @@ class YamlReader {
   static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
 
   const YAML::Node required(const YAML::Node& map, const std::string& key, const char* name) const {
-    if (!map.IsMap()) fail(map, key, fmt::format("expected a map with {}", name));  // yaml-cpp throws on a scalar's [name]
+    if (!map.IsMap())
+      fail(map, key, fmt::format("expected a map with {}", name));  // yaml-cpp throws on a scalar's [name]
     const YAML::Node n = map[name];
     if (!n) fail(map, join(key, name), "missing");
     return n;
@@ -71,7 +73,8 @@ class YamlReader {
     if (!n.IsScalar()) fail(n, key, fmt::format("expected {}", expected));
     std::string why;
     const auto v = config::parse_quantity(n.Scalar(), d, why);
-    if (!v || !std::isfinite(*v)) fail(n, key, fmt::format("{}; expected {}", why.empty() ? "not a number" : why, expected));
+    if (!v || !std::isfinite(*v))
+      fail(n, key, fmt::format("{}; expected {}", why.empty() ? "not a number" : why, expected));
     return *v;
   }
 
@@ -107,7 +110,8 @@ class YamlReader {
 
   int size_value(const YAML::Node& n, const std::string& key) const {
     const double v = number(n, key);
-    if (v != std::floor(v) || v < 1 || v > 65536) fail(n, key, fmt::format("{} is not a size; expected a whole number 1 to 65536", v));
+    if (v != std::floor(v) || v < 1 || v > 65536)
+      fail(n, key, fmt::format("{} is not a size; expected a whole number 1 to 65536", v));
     return static_cast<int>(v);
   }
 
@@ -126,9 +130,11 @@ class YamlReader {
   std::string path(const YAML::Node& n, const std::string& key) const {
     const std::filesystem::path p = text(n, key);
     const std::string& s = p.native();
-    if (s.find('\0') != std::string::npos) fail(n, key, fmt::format("{} holds a NUL byte; expected a file name", config::quoted(s)));
+    if (s.find('\0') != std::string::npos)
+      fail(n, key, fmt::format("{} holds a NUL byte; expected a file name", config::quoted(s)));
     if (s.size() > config::kShownPath)
-      fail(n, key, fmt::format("{} is longer than {} bytes; expected a file name", config::quoted(s), config::kShownPath));
+      fail(n, key,
+           fmt::format("{} is longer than {} bytes; expected a file name", config::quoted(s), config::kShownPath));
     return p.is_absolute() || base_.empty() ? p.string() : (std::filesystem::path(base_) / p).string();
   }
 

@@ -1,7 +1,6 @@
 // The warpengine-sim executable: our own main (it takes precedence over SystemC's) silences the
 // kernel's banner, so a command's output is only its own, then SystemC calls sc_main.
 #include <cstdlib>
-
 #include <systemc>
 
 #include "testbench/cli/app.hpp"

@@ -75,8 +75,8 @@ const Setup& setup() {
     for (int j0 = 0; j0 < s.ref.height(); j0 += 16)
       for (int i0 = 0; i0 < s.ref.width(); i0 += 16) {
         const TileCoord t{i0, j0, 16};
-        const WarpbufferBox b = frustum_box(tile_frustum(s.ref, t, s.params), s.w, s.params,
-                                            s.layout.width_locations(), s.layout.height_locations());
+        const WarpbufferBox b = frustum_box(tile_frustum(s.ref, t, s.params), s.w, s.params, s.layout.width_locations(),
+                                            s.layout.height_locations());
         tally_box.add(16 * 16, 0);
         if (b.empty() || b.x1 <= core.x0 || b.x0 >= core.x1 || b.y1 <= core.y0 || b.y0 >= core.y1) continue;
         s.tiles.push_back(t);
@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
                                                 {"rasterize_reference", &tally_reference},
                                                 {"reconstruct", &tally_reconstruct}};
   for (const auto& [name, t] : all)
-    std::fprintf(stderr, "tally %s %lld %lld %lld\n", name, (long long)t->samples.load(), (long long)t->subsamples.load(),
-                 (long long)t->pixels.load());
+    std::fprintf(stderr, "tally %s %lld %lld %lld\n", name, (long long)t->samples.load(),
+                 (long long)t->subsamples.load(), (long long)t->pixels.load());
   return 0;
 }

@@ -109,7 +109,7 @@ struct FrameResult {
   int frame = 0;
   std::size_t images = 0;
   double golden_s = 0, golden_cpu_s = 0, golden_faults = 0;  // medians
-  double prepare_s = 0;  // CPU seconds: prepare_references of the frame's cell (once a cell, untimed a frame)
+  double prepare_s = 0;       // CPU seconds: prepare_references of the frame's cell (once a cell, untimed a frame)
   std::int64_t prepared = 0;  // primitives prepared (tiles or segments with a non-empty frustum)
   bool new_cell = false;      // the first measured frame of its cell (prepare_s was measured here)
   we::ibrw::RenderStats golden;
@@ -254,9 +254,8 @@ int run(int argc, char** argv) {
 
   // peer.json: every figure of every frame; peer.md: the table.
   std::string json = "{\n";
-  json +=
-      fmt::format("  \"renderer\": {},\n  \"LP_NUM_THREADS\": {},\n  \"GLIBC_TUNABLES\": {},\n",
-                  quoted(renderer), quoted(env_or("LP_NUM_THREADS", "")), quoted(env_or("GLIBC_TUNABLES", "")));
+  json += fmt::format("  \"renderer\": {},\n  \"LP_NUM_THREADS\": {},\n  \"GLIBC_TUNABLES\": {},\n", quoted(renderer),
+                      quoted(env_or("LP_NUM_THREADS", "")), quoted(env_or("GLIBC_TUNABLES", "")));
   json += fmt::format("  \"scene\": {},\n  \"path\": {},\n  \"scale\": {},\n  \"width\": {},\n  \"height\": {},\n",
                       quoted(cfg.text("scene.name")), quoted(cfg.text("scene.path")), cfg.real("scene.scale"),
                       res.width, res.height);
@@ -269,8 +268,8 @@ int run(int argc, char** argv) {
       "llvmpipe time (target: at most 1/6 = 0.167, the golden renderer at least 6x "
       "faster). PSNR (dB) and SSIM of llvmpipe's image against the golden renderer's. tiles: primitives the golden "
       "renderer selected / tiles llvmpipe drew (the same rule: equal when both select alike).\n\n",
-      threads, renderer, env_or("LP_NUM_THREADS", "unset"), env_or("GLIBC_TUNABLES", "unset"),
-      cfg.text("scene.name"), cfg.text("scene.path"), res.width, res.height, cfg.real("scene.scale"), repeat);
+      threads, renderer, env_or("LP_NUM_THREADS", "unset"), env_or("GLIBC_TUNABLES", "unset"), cfg.text("scene.name"),
+      cfg.text("scene.path"), res.width, res.height, cfg.real("scene.scale"), repeat);
   std::string head = "| frame | images | golden wall (ms) | golden CPU (ms) | golden page faults |",
               rule = "|---|---|---|---|---|";
   for (const PeerMode& m : modes) {
@@ -315,8 +314,9 @@ int run(int argc, char** argv) {
       "at the first measured frame of each cell:";
   std::string sep = " ";
   for (const FrameResult& r : results)
-    if (r.new_cell) md += fmt::format("{}frame {} {:.1f} ms ({} primitives)", std::exchange(sep, ", "), r.frame,
-                                      1e3 * r.prepare_s, r.prepared);
+    if (r.new_cell)
+      md += fmt::format("{}frame {} {:.1f} ms ({} primitives)", std::exchange(sep, ", "), r.frame, 1e3 * r.prepare_s,
+                        r.prepared);
   md += ".\n";
   we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.json", json);
   we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.md", md);

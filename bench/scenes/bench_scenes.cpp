@@ -1,10 +1,10 @@
 // Benchmark: the town's generation of one cell at the paper's sampling rate (scale 1: eight
 // panoramas of six 1024 x 1024 faces), ray casting alone and with the EXR cache writes; rays/s.
-#include <filesystem>
-#include <set>
-
 #include <benchmark/benchmark.h>
 #include <unistd.h>
+
+#include <filesystem>
+#include <set>
 
 #include "scenes/depth_image_io.hpp"
 #include "scenes/scene.hpp"

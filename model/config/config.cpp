@@ -1,13 +1,13 @@
 // Loading, overriding, checking and dumping configs; every error is one line naming where and what.
 #include "model/config/config.hpp"
 
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <fstream>
 #include <optional>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "model/config/derived.hpp"
 #include "model/config/input_file.hpp"
@@ -99,8 +99,8 @@ void Config::merge_yaml(const std::string& text, const std::string& origin) {
       const int line = kv.first.Mark().line + 1;
       const std::string where = fmt::format("{}:{}", file, line);
       if (!kv.first.IsScalar())
-        throw ConfigError(fmt::format("{}: {}expected a key name, not a map or list", where,
-                                      prefix.empty() ? "" : prefix + ": "));
+        throw ConfigError(
+            fmt::format("{}: {}expected a key name, not a map or list", where, prefix.empty() ? "" : prefix + ": "));
       const std::string name = kv.first.Scalar();
       const std::string key = prefix.empty() ? name : prefix + "." + name;
       if (is_scene_option(key)) {
@@ -116,7 +116,9 @@ void Config::merge_yaml(const std::string& text, const std::string& origin) {
       } else if (const ParamSpec* p = find_param(key)) {
         if (!kv.second.IsScalar())
           throw ConfigError(fmt::format("{}: {}: expected a {} value, not a {}", where, key, type_name(*p),
-                                        kv.second.IsMap() ? "map" : kv.second.IsSequence() ? "list" : "null"));
+                                        kv.second.IsMap()        ? "map"
+                                        : kv.second.IsSequence() ? "list"
+                                                                 : "null"));
         if (const auto [first, fresh] = given.emplace(key, line); !fresh)
           throw ConfigError(fmt::format("{}: {}: given a second time (first at line {}); expected each key once", where,
                                         key, first->second));
@@ -174,9 +176,12 @@ void Config::assign(const ParamSpec& p, const std::string& text, const std::stri
     }
     case ParamType::boolean: {
       const std::string t = lower(text);
-      if (t == "true" || t == "yes" || t == "on") v.number = 1;
-      else if (t == "false" || t == "no" || t == "off") v.number = 0;
-      else throw fail(fmt::format("{} is not a boolean", quoted(text)));
+      if (t == "true" || t == "yes" || t == "on")
+        v.number = 1;
+      else if (t == "false" || t == "no" || t == "off")
+        v.number = 0;
+      else
+        throw fail(fmt::format("{} is not a boolean", quoted(text)));
       break;
     }
     case ParamType::choice: {
@@ -263,13 +268,13 @@ void Config::validate() const {
   const long long tile = integer("tile.size");
   for (const char* key : {"region.width", "region.height"})
     if (integer(key) % tile != 0)
-      throw fail(key, fmt::format("{} is not a multiple of tile.size ({}); expected a multiple of {}",
-                                  integer(key), tile, tile));
+      throw fail(key, fmt::format("{} is not a multiple of tile.size ({}); expected a multiple of {}", integer(key),
+                                  tile, tile));
   const double tile_bytes = config::tile_bytes(*this);
   if (real("tile_cache.capacity") < tile_bytes)
-    throw fail("tile_cache.capacity", fmt::format("{} holds less than one tile ({} B); expected at least {} B",
-                                                  format_quantity(real("tile_cache.capacity"), Dimension::size, "B"),
-                                                  tile_bytes, tile_bytes));
+    throw fail("tile_cache.capacity",
+               fmt::format("{} holds less than one tile ({} B); expected at least {} B",
+                           format_quantity(real("tile_cache.capacity"), Dimension::size, "B"), tile_bytes, tile_bytes));
   if (real("sim.quantum") >= 1.0 / real("output.rate"))
     throw fail("sim.quantum", fmt::format("{} is not shorter than a frame ({} at output.rate); expected less",
                                           format_quantity(real("sim.quantum"), Dimension::time, "ms"),
@@ -285,12 +290,16 @@ std::string Config::value_text(std::string_view key) const {
   if (!p) throw std::logic_error(fmt::format("config key '{}' is not declared", key));
   const Value& v = values_.find(key)->second;
   switch (p->type) {
-    case ParamType::integer: return fmt::format("{}", static_cast<long long>(v.number));
-    case ParamType::real: return format_exact(v.number, p->dim, p->unit);
-    case ParamType::boolean: return v.number != 0 ? "true" : "false";
+    case ParamType::integer:
+      return fmt::format("{}", static_cast<long long>(v.number));
+    case ParamType::real:
+      return format_exact(v.number, p->dim, p->unit);
+    case ParamType::boolean:
+      return v.number != 0 ? "true" : "false";
     case ParamType::choice:
     case ParamType::text:
-    case ParamType::resolution: return v.text;
+    case ParamType::resolution:
+      return v.text;
   }
   return {};
 }
@@ -308,8 +317,7 @@ std::string Config::to_yaml() const {
     }
     std::size_t same = 0;
     while (same < open.size() && same + 1 < parts.size() && open[same] == parts[same]) ++same;
-    for (std::size_t i = same; i + 1 < parts.size(); ++i)
-      out += fmt::format("{:{}}{}:\n", "", 2 * i, parts[i]);
+    for (std::size_t i = same; i + 1 < parts.size(); ++i) out += fmt::format("{:{}}{}:\n", "", 2 * i, parts[i]);
     open.assign(parts.begin(), parts.end() - 1);
 
     const Value& v = values_.find(p.key)->second;

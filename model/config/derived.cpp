@@ -1,10 +1,10 @@
 // Figures derived from several keys.
 #include "model/config/derived.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "model/config/quoting.hpp"
 
@@ -16,8 +16,8 @@ double tile_bytes(const Config& cfg) {
 }
 
 std::uint64_t tile_cache_tiles(const Config& cfg) {
-  return static_cast<std::uint64_t>(static_cast<double>(cfg.integer("tile_cache.chips")) * cfg.real("tile_cache.capacity") /
-                                    tile_bytes(cfg));
+  return static_cast<std::uint64_t>(static_cast<double>(cfg.integer("tile_cache.chips")) *
+                                    cfg.real("tile_cache.capacity") / tile_bytes(cfg));
 }
 
 double tile_cache_tile_bandwidth(const Config& cfg) {
@@ -38,9 +38,10 @@ std::optional<std::array<double, 4>> output_intrinsics(const Config& cfg) {
   for (double& v : k) ok = ok && (in >> v) && std::isfinite(v);
   if (!ok || (in >> extra) || !(k[0] > 0) || !(k[1] > 0)) {
     const std::string& src = cfg.source("output.intrinsics");
-    throw ConfigError(fmt::format("{}: output.intrinsics: {} is not four numbers with positive focal lengths; expected "
-                                  "'fx fy cx cy' in pixels, or fov",
-                                  src == "--set" ? std::string("--set") : src, quoted(text)));
+    throw ConfigError(
+        fmt::format("{}: output.intrinsics: {} is not four numbers with positive focal lengths; expected "
+                    "'fx fy cx cy' in pixels, or fov",
+                    src == "--set" ? std::string("--set") : src, quoted(text)));
   }
   if (cfg.choice("output.convention") == "opencv") k[2] += 0.5, k[3] += 0.5;
   return k;

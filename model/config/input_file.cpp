@@ -12,14 +12,27 @@ std::string regular_file_problem(const std::string& path) {
   const fs::file_status s = fs::status(path, ec);
   const char* kind = nullptr;
   switch (s.type()) {
-    case fs::file_type::regular: return {};
-    case fs::file_type::not_found: return "no such file";
-    case fs::file_type::directory: kind = "a folder"; break;
-    case fs::file_type::fifo: kind = "a FIFO (named pipe)"; break;
-    case fs::file_type::character: kind = "a character device"; break;
-    case fs::file_type::block: kind = "a block device"; break;
-    case fs::file_type::socket: kind = "a socket"; break;
-    default: return "cannot look at the file: " + (ec ? ec.message() : std::string("unknown file type"));
+    case fs::file_type::regular:
+      return {};
+    case fs::file_type::not_found:
+      return "no such file";
+    case fs::file_type::directory:
+      kind = "a folder";
+      break;
+    case fs::file_type::fifo:
+      kind = "a FIFO (named pipe)";
+      break;
+    case fs::file_type::character:
+      kind = "a character device";
+      break;
+    case fs::file_type::block:
+      kind = "a block device";
+      break;
+    case fs::file_type::socket:
+      kind = "a socket";
+      break;
+    default:
+      return "cannot look at the file: " + (ec ? ec.message() : std::string("unknown file type"));
   }
   return std::string("is ") + kind + ", not a regular file; expected a regular file";
 }

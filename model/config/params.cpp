@@ -315,7 +315,8 @@ const std::vector<ParamSpec> kTable = {
      1e6,
      {},
      "messages a ring stop's transit buffer holds, and its injection buffer (the host's messages, a node's forwarded "
-     "tiles); a full stop holds what feeds it; at least 2, for the bubble rule that keeps the ring free of deadlock (at fidelity)",
+     "tiles); a full stop holds what feeds it; at least 2, for the bubble rule that keeps the ring free of deadlock "
+     "(at fidelity)",
      "2.4"},
     {"reconstruction.method", T::choice, "forward", D::none, "", 0, 0, "forward|splat",
      "forward rasterization with subsample offsets (the WarpEngine's), or the one-location splat baseline", "2.4"},

@@ -20,16 +20,16 @@ enum class ParamType {
 };
 
 struct ParamSpec {
-  std::string_view key;            // dotted path: "ring.bandwidth" is `ring: {bandwidth: ...}`
+  std::string_view key;  // dotted path: "ring.bandwidth" is `ring: {bandwidth: ...}`
   ParamType type;
   std::string_view default_value;  // as a user would write it in the YAML file
   Dimension dim = Dimension::none;
-  std::string_view unit = {};      // unit the value is shown in (the paper's)
-  double min = 0;                  // valid range, inclusive, in the base unit of `dim`
+  std::string_view unit = {};  // unit the value is shown in (the paper's)
+  double min = 0;              // valid range, inclusive, in the base unit of `dim`
   double max = 0;
-  std::string_view choices = {};   // '|'-separated, for ParamType::choice
+  std::string_view choices = {};  // '|'-separated, for ParamType::choice
   std::string_view description = {};
-  std::string_view paper = {};     // where the default comes from
+  std::string_view paper = {};  // where the default comes from
 };
 
 const std::vector<ParamSpec>& param_table();

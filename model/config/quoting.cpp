@@ -1,9 +1,9 @@
 // Quoting user text for one-line messages.
 #include "model/config/quoting.hpp"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 namespace we::config {
 namespace {

@@ -2,12 +2,12 @@
 // the memory-chip Kbit, Mbit, Gbit).
 #include "model/config/units.hpp"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-
-#include <fmt/format.h>
 
 #include "model/config/quoting.hpp"
 
@@ -18,9 +18,9 @@ enum class Prefix { none, decimal, binary };
 
 struct Unit {
   std::string_view name;
-  double scale;                  // base units per one of these
+  double scale;  // base units per one of these
   Prefix prefix = Prefix::none;
-  bool alias = false;            // another accepted spelling, listed after the units themselves
+  bool alias = false;  // another accepted spelling, listed after the units themselves
 };
 
 constexpr auto dec = Prefix::decimal;
@@ -30,24 +30,45 @@ constexpr std::array frequency_units{Unit{"Hz", 1}, Unit{"kHz", 1e3, dec}, Unit{
                                      Unit{"GHz", 1e9, dec}};
 // Bytes and bits per second; 'B' is a byte, 'b' a bit, as in the paper (533 MB/s, 8 Gb/s). The
 // "ps" spellings are the datasheets' (Gbps: gigabits, GBps: gigabytes).
-constexpr std::array bandwidth_units{
-    Unit{"b/s", 0.125},           Unit{"kb/s", 125, dec},         Unit{"Mb/s", 125e3, dec},
-    Unit{"Gb/s", 125e6, dec},     Unit{"B/s", 1},                 Unit{"kB/s", 1e3, dec},
-    Unit{"MB/s", 1e6, dec},       Unit{"GB/s", 1e9, dec},         Unit{"KiB/s", 1024.0, bin},
-    Unit{"MiB/s", 1048576.0, bin}, Unit{"GiB/s", 1073741824.0, bin},
-    Unit{"Kb/s", 125, dec, true}, Unit{"KB/s", 1e3, dec, true},   Unit{"bps", 0.125, Prefix::none, true},
-    Unit{"kbps", 125, dec, true}, Unit{"Mbps", 125e3, dec, true}, Unit{"Gbps", 125e6, dec, true},
-    Unit{"kBps", 1e3, dec, true}, Unit{"MBps", 1e6, dec, true},   Unit{"GBps", 1e9, dec, true}};
-constexpr std::array time_units{Unit{"s", 1}, Unit{"ms", 1e-3, dec}, Unit{"us", 1e-6, dec},
-                                Unit{"ns", 1e-9, dec}, Unit{"ps", 1e-12, dec}};
+constexpr std::array bandwidth_units{Unit{"b/s", 0.125},
+                                     Unit{"kb/s", 125, dec},
+                                     Unit{"Mb/s", 125e3, dec},
+                                     Unit{"Gb/s", 125e6, dec},
+                                     Unit{"B/s", 1},
+                                     Unit{"kB/s", 1e3, dec},
+                                     Unit{"MB/s", 1e6, dec},
+                                     Unit{"GB/s", 1e9, dec},
+                                     Unit{"KiB/s", 1024.0, bin},
+                                     Unit{"MiB/s", 1048576.0, bin},
+                                     Unit{"GiB/s", 1073741824.0, bin},
+                                     Unit{"Kb/s", 125, dec, true},
+                                     Unit{"KB/s", 1e3, dec, true},
+                                     Unit{"bps", 0.125, Prefix::none, true},
+                                     Unit{"kbps", 125, dec, true},
+                                     Unit{"Mbps", 125e3, dec, true},
+                                     Unit{"Gbps", 125e6, dec, true},
+                                     Unit{"kBps", 1e3, dec, true},
+                                     Unit{"MBps", 1e6, dec, true},
+                                     Unit{"GBps", 1e9, dec, true}};
+constexpr std::array time_units{Unit{"s", 1}, Unit{"ms", 1e-3, dec}, Unit{"us", 1e-6, dec}, Unit{"ns", 1e-9, dec},
+                                Unit{"ps", 1e-12, dec}};
 // Kbit, Mbit and Gbit are binary, as memory chips are sized (a 256 Mbit SDRAM holds 2^28 bits);
 // Kibit, Mibit and Gibit say so explicitly.
-constexpr std::array size_units{
-    Unit{"B", 1},                Unit{"kB", 1e3, dec},           Unit{"MB", 1e6, dec},
-    Unit{"GB", 1e9, dec},        Unit{"KiB", 1024.0, bin},       Unit{"MiB", 1048576.0, bin},
-    Unit{"GiB", 1073741824.0, bin}, Unit{"bit", 0.125},          Unit{"Kbit", 128, bin},
-    Unit{"Mbit", 131072, bin},   Unit{"Gbit", 134217728, bin},   Unit{"KB", 1e3, dec, true},
-    Unit{"Kibit", 128, bin, true}, Unit{"Mibit", 131072, bin, true}, Unit{"Gibit", 134217728, bin, true}};
+constexpr std::array size_units{Unit{"B", 1},
+                                Unit{"kB", 1e3, dec},
+                                Unit{"MB", 1e6, dec},
+                                Unit{"GB", 1e9, dec},
+                                Unit{"KiB", 1024.0, bin},
+                                Unit{"MiB", 1048576.0, bin},
+                                Unit{"GiB", 1073741824.0, bin},
+                                Unit{"bit", 0.125},
+                                Unit{"Kbit", 128, bin},
+                                Unit{"Mbit", 131072, bin},
+                                Unit{"Gbit", 134217728, bin},
+                                Unit{"KB", 1e3, dec, true},
+                                Unit{"Kibit", 128, bin, true},
+                                Unit{"Mibit", 131072, bin, true},
+                                Unit{"Gibit", 134217728, bin, true}};
 constexpr std::array angle_units{Unit{"deg", 1}, Unit{"rad", 57.29577951308232},
                                  Unit{"degrees", 1, Prefix::none, true}};
 
@@ -74,12 +95,18 @@ std::string names_of(const std::array<Unit, N>& units, Keep keep) {
 template <typename F>
 auto with_units(Dimension d, F f) {
   switch (d) {
-    case Dimension::frequency: return f(frequency_units);
-    case Dimension::bandwidth: return f(bandwidth_units);
-    case Dimension::time: return f(time_units);
-    case Dimension::size: return f(size_units);
-    case Dimension::angle: return f(angle_units);
-    case Dimension::none: break;
+    case Dimension::frequency:
+      return f(frequency_units);
+    case Dimension::bandwidth:
+      return f(bandwidth_units);
+    case Dimension::time:
+      return f(time_units);
+    case Dimension::size:
+      return f(size_units);
+    case Dimension::angle:
+      return f(angle_units);
+    case Dimension::none:
+      break;
   }
   return f(std::array<Unit, 0>{});
 }
@@ -98,24 +125,36 @@ std::string_view trim(std::string_view s) {
 
 std::string_view base_unit(Dimension d) {
   switch (d) {
-    case Dimension::none: return "";
-    case Dimension::frequency: return "Hz";
-    case Dimension::bandwidth: return "B/s";
-    case Dimension::time: return "s";
-    case Dimension::size: return "B";
-    case Dimension::angle: return "deg";
+    case Dimension::none:
+      return "";
+    case Dimension::frequency:
+      return "Hz";
+    case Dimension::bandwidth:
+      return "B/s";
+    case Dimension::time:
+      return "s";
+    case Dimension::size:
+      return "B";
+    case Dimension::angle:
+      return "deg";
   }
   return "";
 }
 
 std::string_view dimension_name(Dimension d) {
   switch (d) {
-    case Dimension::none: return "number";
-    case Dimension::frequency: return "frequency";
-    case Dimension::bandwidth: return "bandwidth";
-    case Dimension::time: return "time";
-    case Dimension::size: return "size";
-    case Dimension::angle: return "angle";
+    case Dimension::none:
+      return "number";
+    case Dimension::frequency:
+      return "frequency";
+    case Dimension::bandwidth:
+      return "bandwidth";
+    case Dimension::time:
+      return "time";
+    case Dimension::size:
+      return "size";
+    case Dimension::angle:
+      return "angle";
   }
   return "";
 }
@@ -133,7 +172,8 @@ std::optional<double> parse_quantity(std::string_view text, Dimension d, std::st
     why = fmt::format("{} is not a number{}", quoted(s), d == Dimension::none ? "" : " with a unit");
     return std::nullopt;
   }
-  const std::string_view unit = trim(std::string_view(end, static_cast<std::size_t>(s.c_str() + s.size() - end)));  // past a NUL too
+  const std::string_view unit =
+      trim(std::string_view(end, static_cast<std::size_t>(s.c_str() + s.size() - end)));  // past a NUL too
   if (unit.empty()) return number;  // a bare number is in the base unit
   if (d == Dimension::none) {
     why = fmt::format("{} has a unit ({}) but this key takes a plain number", quoted(s), quoted(unit));
@@ -160,7 +200,8 @@ std::string format_exact(double value, Dimension d, std::string_view unit) {
     const std::string n = fmt::format("{}", std::strtod(g.c_str(), nullptr));
     if (std::strtod(n.c_str(), nullptr) * scale.value_or(1) == value) return n + suffix;
   }
-  return fmt::format("{:.17g}{}", value, d == Dimension::none ? "" : fmt::format(" {}", base_unit(d)));  // always reads back
+  return fmt::format("{:.17g}{}", value,
+                     d == Dimension::none ? "" : fmt::format(" {}", base_unit(d)));  // always reads back
 }
 
 bool is_unit(Dimension d, std::string_view unit) { return unit_scale(d, unit).has_value(); }

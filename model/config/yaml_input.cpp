@@ -1,12 +1,12 @@
 // Loading one YAML document with every defect located by line.
 #include "model/config/yaml_input.hpp"
 
+#include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <map>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <yaml-cpp/eventhandler.h>
 
 #include "model/config/quoting.hpp"
 
@@ -111,7 +111,8 @@ YAML::Node load_document(const std::string& text, const std::string& origin) {
   if (documents > 1) {
     const int line = counter.started > 1 ? counter.second.line : 0;
     const bool separated = text.rfind("---", 0) == 0 || text.find("\n---") != std::string::npos;
-    if (!separated) throw check.fail(line + 1, "malformed YAML: the parser cannot read past here; expected one document");
+    if (!separated)
+      throw check.fail(line + 1, "malformed YAML: the parser cannot read past here; expected one document");
     throw check.fail(check.separator_line(line), "---: a second YAML document; expected one");
   }
   check.keys(doc, "");

@@ -22,10 +22,10 @@ using RegionId = Id<struct RegionTag>;
 // A tile (or one depth segment of it) of a reference image: the unit the host selects, bins and
 // sends, and the unit a tile cache holds.
 struct TileId {
-  std::uint32_t image = 0;    // reference image index in the scene
-  std::uint16_t tile_x = 0;   // tile column and row in that image
+  std::uint32_t image = 0;   // reference image index in the scene
+  std::uint16_t tile_x = 0;  // tile column and row in that image
   std::uint16_t tile_y = 0;
-  std::uint8_t segment = 0;   // depth segment (0 for a whole tile)
+  std::uint8_t segment = 0;  // depth segment (0 for a whole tile)
 
   constexpr std::uint64_t key() const {
     return (std::uint64_t{image} << 40) | (std::uint64_t{tile_x} << 24) | (std::uint64_t{tile_y} << 8) | segment;

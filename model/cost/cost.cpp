@@ -1,9 +1,9 @@
 // Closed forms of the paper, and their table for `warpengine-sim cost`.
 #include "model/cost/cost.hpp"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include "model/config/derived.hpp"
 
@@ -46,8 +46,7 @@ CostReport cost_report(const config::Config& cfg, double tiles) {
   for (const auto& f : output_formats()) {
     const double exact = static_cast<double>(f.width) * f.height;
     const double paper = f.paper_mpix * 1e6;
-    r.warping.push_back({f.name, f.paper_mpix, exact / 1e6,
-                         warps_per_second(paper, kSamplesPerPixel, 30) / 1e6,
+    r.warping.push_back({f.name, f.paper_mpix, exact / 1e6, warps_per_second(paper, kSamplesPerPixel, 30) / 1e6,
                          warps_per_second(paper, kSamplesPerPixel, 60) / 1e6,
                          warpbuffer_bytes_per_second(paper, kSamplesPerPixel, kTableSubsamples, access, 30) / 1e9,
                          warpbuffer_bytes_per_second(paper, kSamplesPerPixel, kTableSubsamples, access, 60) / 1e9,
@@ -58,8 +57,8 @@ CostReport cost_report(const config::Config& cfg, double tiles) {
   r.tile_bytes = config::tile_bytes(cfg);
   r.rate_hz = cfg.real("output.rate");
   auto link = [&](std::string name, double bw) {
-    r.links.push_back({std::move(name), bw, tiles_per_frame(bw, r.tile_bytes, 30), tiles_per_frame(bw, r.tile_bytes, 60),
-                       tiles_per_frame(bw, r.tile_bytes, r.rate_hz)});
+    r.links.push_back({std::move(name), bw, tiles_per_frame(bw, r.tile_bytes, 30),
+                       tiles_per_frame(bw, r.tile_bytes, 60), tiles_per_frame(bw, r.tile_bytes, r.rate_hz)});
   };
   link("AGP (config)", cfg.real("agp.bandwidth"));
   link("AGP 2x", 533e6);
@@ -86,22 +85,26 @@ CostReport cost_report(const config::Config& cfg, double tiles) {
 }
 
 std::string to_text(const CostReport& r) {
-  std::string s = "Warping cost (paper 1.2: 2 samples a pixel; 16 subsamples a sample at the configured bytes an access)\n";
-  s += fmt::format("  {:<6} {:>10} {:>10} {:>12} {:>12} {:>10} {:>10}   {:>14} {:>13}\n", "format", "Mpix", "exact Mpix",
-                   "MWarps/s@30", "MWarps/s@60", "GB/s@30", "GB/s@60", "exact MWarps@30", "exact GB/s@30");
+  std::string s =
+      "Warping cost (paper 1.2: 2 samples a pixel; 16 subsamples a sample at the configured bytes an access)\n";
+  s +=
+      fmt::format("  {:<6} {:>10} {:>10} {:>12} {:>12} {:>10} {:>10}   {:>14} {:>13}\n", "format", "Mpix", "exact Mpix",
+                  "MWarps/s@30", "MWarps/s@60", "GB/s@30", "GB/s@60", "exact MWarps@30", "exact GB/s@30");
   for (const auto& w : r.warping)
     s += fmt::format("  {:<6} {:>10.1f} {:>10.3f} {:>12.1f} {:>12.1f} {:>10.2f} {:>10.2f}   {:>14.1f} {:>13.2f}\n",
                      w.format, w.paper_mpix, w.exact_mpix, w.mwarps_30, w.mwarps_60, w.gbytes_30, w.gbytes_60,
                      w.exact_mwarps_30, w.exact_gbytes_30);
-  s += fmt::format("\nTiles a frame each link carries (paper 3.2; a tile is {:g} B; Ktiles = 1024 tiles)\n", r.tile_bytes);
+  s += fmt::format("\nTiles a frame each link carries (paper 3.2; a tile is {:g} B; Ktiles = 1024 tiles)\n",
+                   r.tile_bytes);
   s += fmt::format("  {:<36} {:>12} {:>13} {:>13} {:>13}\n", "link", "MB/s", "Ktiles@30Hz", "Ktiles@60Hz",
                    fmt::format("Ktiles@{:g}Hz", r.rate_hz));
   for (const auto& l : r.links)
     s += fmt::format("  {:<36} {:>12.1f} {:>13.2f} {:>13.2f} {:>13.2f}\n", l.link, l.bandwidth_bytes_per_s / 1e6,
                      l.tiles_at_30_hz / 1024, l.tiles_at_60_hz / 1024, l.tiles_at_rate / 1024);
-  s += fmt::format("\nFrame rate of the warp-array cycle model (paper 3.3): {:g} tiles at {:g} cycles a tile (n = {:g}), "
-                   "{:g} MHz, perfect balance\n",
-                   r.tiles, r.cycles_per_tile, r.subsamples_per_sample, r.clock_hz / 1e6);
+  s += fmt::format(
+      "\nFrame rate of the warp-array cycle model (paper 3.3): {:g} tiles at {:g} cycles a tile (n = {:g}), "
+      "{:g} MHz, perfect balance\n",
+      r.tiles, r.cycles_per_tile, r.subsamples_per_sample, r.clock_hz / 1e6);
   s += fmt::format("  {:>6} {:>10}\n", "nodes", "fps");
   for (const auto& f : r.frame_rates) s += fmt::format("  {:>6} {:>10.1f}\n", f.nodes, f.fps);
   return s;
@@ -111,12 +114,18 @@ nlohmann::ordered_json to_json(const CostReport& r) {
   using nlohmann::ordered_json;
   ordered_json warping = ordered_json::array(), links = ordered_json::array(), rates = ordered_json::array();
   for (const auto& w : r.warping)
-    warping.push_back({{"format", w.format}, {"paper_mpix", w.paper_mpix}, {"exact_mpix", w.exact_mpix},
-                       {"mwarps_per_s_30hz", w.mwarps_30}, {"mwarps_per_s_60hz", w.mwarps_60},
-                       {"warpbuffer_gb_per_s_30hz", w.gbytes_30}, {"warpbuffer_gb_per_s_60hz", w.gbytes_60}});
+    warping.push_back({{"format", w.format},
+                       {"paper_mpix", w.paper_mpix},
+                       {"exact_mpix", w.exact_mpix},
+                       {"mwarps_per_s_30hz", w.mwarps_30},
+                       {"mwarps_per_s_60hz", w.mwarps_60},
+                       {"warpbuffer_gb_per_s_30hz", w.gbytes_30},
+                       {"warpbuffer_gb_per_s_60hz", w.gbytes_60}});
   for (const auto& l : r.links)
-    links.push_back({{"link", l.link}, {"bandwidth_bytes_per_s", l.bandwidth_bytes_per_s},
-                     {"tiles_per_frame_30hz", l.tiles_at_30_hz}, {"tiles_per_frame_60hz", l.tiles_at_60_hz},
+    links.push_back({{"link", l.link},
+                     {"bandwidth_bytes_per_s", l.bandwidth_bytes_per_s},
+                     {"tiles_per_frame_30hz", l.tiles_at_30_hz},
+                     {"tiles_per_frame_60hz", l.tiles_at_60_hz},
                      {"tiles_per_frame_at_rate", l.tiles_at_rate}});
   for (const auto& f : r.frame_rates) rates.push_back({{"nodes", f.nodes}, {"fps", f.fps}});
   return {{"warping", warping},

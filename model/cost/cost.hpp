@@ -2,10 +2,9 @@
 // frame, and the frame rate the warp-array cycle model allows. Pure functions of the config.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "model/config/config.hpp"
 
@@ -41,25 +40,25 @@ struct LinkBudget {
   double bandwidth_bytes_per_s;  // usable by tiles
   double tiles_at_30_hz;
   double tiles_at_60_hz;
-  double tiles_at_rate;          // at the config's output.rate
+  double tiles_at_rate;  // at the config's output.rate
 };
 
 struct CostReport {
   struct Warping {
     std::string format;
     double paper_mpix, exact_mpix;
-    double mwarps_30, mwarps_60;          // paper's megapixels
-    double gbytes_30, gbytes_60;          // paper's megapixels, 16 subsamples a sample
+    double mwarps_30, mwarps_60;              // paper's megapixels
+    double gbytes_30, gbytes_60;              // paper's megapixels, 16 subsamples a sample
     double exact_mwarps_30, exact_gbytes_30;  // the format's exact pixel count
   };
   std::vector<Warping> warping;
   std::vector<LinkBudget> links;
   double tile_bytes = 0;
   double rate_hz = 0;
-  double cycles_per_tile = 0;       // at warp_array.subsamples
+  double cycles_per_tile = 0;  // at warp_array.subsamples
   double subsamples_per_sample = 0;
   double clock_hz = 0;
-  double tiles = 0;                 // the workload the frame-rate rows are for
+  double tiles = 0;  // the workload the frame-rate rows are for
   struct FrameRate {
     int nodes;
     double fps;

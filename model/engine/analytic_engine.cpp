@@ -63,7 +63,8 @@ std::vector<FrameStats> simulate_analytic(const EngineParams& p, contract::Frame
     };
     std::vector<std::unordered_map<contract::TileId, Arrival>> arrival(static_cast<std::size_t>(nodes));
     std::vector<std::vector<sc_time>> bin_at(static_cast<std::size_t>(nodes));
-    for (int n = 0; n < nodes; ++n) bin_at[static_cast<std::size_t>(n)].resize(job.nodes[static_cast<std::size_t>(n)].regions.size());
+    for (int n = 0; n < nodes; ++n)
+      bin_at[static_cast<std::size_t>(n)].resize(job.nodes[static_cast<std::size_t>(n)].regions.size());
     const contract::SourceCounts sources = contract::count_sources(job);
     st.host_tiles = sources.host;
     st.peer_tiles = sources.peer;

@@ -2,9 +2,10 @@
 // last region of the frame has arrived.
 #pragma once
 
+#include <tlm_utils/simple_target_socket.h>
+
 #include <systemc>
 #include <tlm>
-#include <tlm_utils/simple_target_socket.h>
 
 namespace we::model {
 

@@ -1,10 +1,10 @@
 // The GTKWave save file of a trace, and the nodes' state names.
 #include "model/engine/trace_layout.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "model/engine/node/node.hpp"
 
@@ -17,12 +17,14 @@ constexpr unsigned kDecimal = 0x4 | 0x20, kSigned = 0x400 | 0x20, kTranslated = 
 constexpr unsigned kGroupBegin = 0x800000 | 0x200, kGroupEnd = 0x1000000 | 0x200;
 }  // namespace
 
-std::string TraceLayout::gtkw(const std::string& vcd_file, const std::string& filter_file, const sc_core::sc_time& span) const {
+std::string TraceLayout::gtkw(const std::string& vcd_file, const std::string& filter_file,
+                              const sc_core::sc_time& span) const {
   // GTKWave's zoom Z shows about 2^-Z / 200 time units (ps here) a pixel (measured on 3.3.118): the
   // span on the 600 or so pixels of its default window's waves.
   const double zoom = -std::log2(std::max(1.0, span.to_seconds() * 1e12) / 2.5);
-  std::string s = fmt::format("[*] warpengine-sim trace: gtkwave {}\n[dumpfile] \"{}\"\n[timestart] 0\n*{:.6f} -1{}\n",
-                              vcd_file.substr(0, vcd_file.rfind('.')) + ".gtkw", vcd_file, zoom, std::string(26 * 3, ' '));
+  std::string s =
+      fmt::format("[*] warpengine-sim trace: gtkwave {}\n[dumpfile] \"{}\"\n[timestart] 0\n*{:.6f} -1{}\n",
+                  vcd_file.substr(0, vcd_file.rfind('.')) + ".gtkw", vcd_file, zoom, std::string(26 * 3, ' '));
   std::string open;
   const auto close = [&] {
     if (!open.empty()) s += fmt::format("@{:x}\n-{}\n", kGroupEnd, open);
@@ -33,8 +35,10 @@ std::string TraceLayout::gtkw(const std::string& vcd_file, const std::string& fi
       open = sig.group;
       s += fmt::format("@{:x}\n-{}\n", kGroupBegin, open);
     }
-    if (sig.state) s += fmt::format("@{:x}\n^1 {}\n", kDecimal | kTranslated, filter_file);
-    else s += fmt::format("@{:x}\n", sig.bits > 1 ? kSigned : kDecimal);
+    if (sig.state)
+      s += fmt::format("@{:x}\n^1 {}\n", kDecimal | kTranslated, filter_file);
+    else
+      s += fmt::format("@{:x}\n", sig.bits > 1 ? kSigned : kDecimal);
     // SystemC's VCD writer puts every scope under "SystemC", and GTKWave names a vector with its
     // bits; the alias is the name below the group (a link's, not just `busy`).
     // GTKWave shows an alias's last dotted part only: a link's stops are joined by '/'.

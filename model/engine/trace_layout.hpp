@@ -3,10 +3,9 @@
 #pragma once
 
 #include <string>
+#include <systemc>
 #include <type_traits>
 #include <vector>
-
-#include <systemc>
 
 namespace we::model {
 

@@ -51,9 +51,7 @@ Camera Camera::look_at(int width, int height, double hfov_deg, const glm::dvec3&
   return Camera(width, height, Intrinsics{f, f, 0.5 * width, 0.5 * height}, *r, eye);
 }
 
-double Camera::hfov_deg() const {
-  return glm::degrees(std::atan(k_.cx / k_.fx) + std::atan((width_ - k_.cx) / k_.fx));
-}
+double Camera::hfov_deg() const { return glm::degrees(std::atan(k_.cx / k_.fx) + std::atan((width_ - k_.cx) / k_.fx)); }
 
 glm::dvec3 Camera::project(const glm::dvec3& world) const {
   const glm::dvec3 c = to_camera(world);
@@ -68,12 +66,18 @@ glm::dvec3 Camera::ray(double u, double v) const {
 
 std::string_view cube_face_name(CubeFace f) {
   switch (f) {
-    case CubeFace::pos_x: return "px";
-    case CubeFace::neg_x: return "nx";
-    case CubeFace::pos_y: return "py";
-    case CubeFace::neg_y: return "ny";
-    case CubeFace::pos_z: return "pz";
-    case CubeFace::neg_z: return "nz";
+    case CubeFace::pos_x:
+      return "px";
+    case CubeFace::neg_x:
+      return "nx";
+    case CubeFace::pos_y:
+      return "py";
+    case CubeFace::neg_y:
+      return "ny";
+    case CubeFace::pos_z:
+      return "pz";
+    case CubeFace::neg_z:
+      return "nz";
   }
   return "";
 }
@@ -82,12 +86,26 @@ Camera cube_face_camera(int size, CubeFace face, const glm::dvec3& center) {
   // Side faces keep world +z up in the image; the top and bottom faces take +y as image up.
   glm::dvec3 dir{1, 0, 0}, up{0, 0, 1};
   switch (face) {
-    case CubeFace::pos_x: dir = {1, 0, 0}; break;
-    case CubeFace::neg_x: dir = {-1, 0, 0}; break;
-    case CubeFace::pos_y: dir = {0, 1, 0}; break;
-    case CubeFace::neg_y: dir = {0, -1, 0}; break;
-    case CubeFace::pos_z: dir = {0, 0, 1}; up = {0, 1, 0}; break;
-    case CubeFace::neg_z: dir = {0, 0, -1}; up = {0, 1, 0}; break;
+    case CubeFace::pos_x:
+      dir = {1, 0, 0};
+      break;
+    case CubeFace::neg_x:
+      dir = {-1, 0, 0};
+      break;
+    case CubeFace::pos_y:
+      dir = {0, 1, 0};
+      break;
+    case CubeFace::neg_y:
+      dir = {0, -1, 0};
+      break;
+    case CubeFace::pos_z:
+      dir = {0, 0, 1};
+      up = {0, 1, 0};
+      break;
+    case CubeFace::neg_z:
+      dir = {0, 0, -1};
+      up = {0, 1, 0};
+      break;
   }
   return Camera::look_at(size, size, 90.0, center, center + dir, up);
 }

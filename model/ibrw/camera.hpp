@@ -10,11 +10,10 @@
 #pragma once
 
 #include <array>
+#include <glm/glm.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
-
-#include <glm/glm.hpp>
 
 namespace we::ibrw {
 

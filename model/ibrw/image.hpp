@@ -1,9 +1,8 @@
 // Images the kernels read and write: colour images, and reference depth images with their camera.
 #pragma once
 
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "model/ibrw/camera.hpp"
 

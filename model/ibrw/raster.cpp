@@ -44,8 +44,9 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
   fw_ = std::max(0, std::min(tile.size + 1, width - tile.i0));
   fh_ = std::max(0, std::min(tile.size + 1, height - tile.j0));
   if (ni == 0 || nj == 0) return {};
-  const TileWarpCounts counts = warp_target_ == kReferenceWarp ? warp_tile_reference<kSetUp>(ref, tile, w, mask, ni, nj)
-                                                                : simd_warp_footprint(ref, tile, w, mask, ni, nj, kSetUp);
+  const TileWarpCounts counts = warp_target_ == kReferenceWarp
+                                    ? warp_tile_reference<kSetUp>(ref, tile, w, mask, ni, nj)
+                                    : simd_warp_footprint(ref, tile, w, mask, ni, nj, kSetUp);
   if (kSetUp) {
     // Whole vectors past the last queued record index the footprint's first corner.
     for (std::size_t k = nrec_; k < nrec_ + 16; ++k) {
@@ -191,8 +192,8 @@ TileWarpCounts TileRasterizer::count(const DepthImage& ref, const TileCoord& til
   return landed_regions(count(ref, tile, w, mask), ref, tile, mask, grid, regions);
 }
 
-bool TileRasterizer::lands_in(const DepthImage& ref, const TileCoord& tile, const std::uint8_t* mask, int x0,
-                              int y0, int x1, int y1) const {
+bool TileRasterizer::lands_in(const DepthImage& ref, const TileCoord& tile, const std::uint8_t* mask, int x0, int y0,
+                              int x1, int y1) const {
   const int ni = std::max(0, std::min(tile.size, ref.width() - tile.i0));
   const int nj = std::max(0, std::min(tile.size, ref.height() - tile.j0));
   // x >= x0 is int(x) >= x0 for x0 >= 0, as LandedRegionCollector places a sample.
@@ -222,7 +223,7 @@ void TileRasterizer::queue_record(std::size_t k00, int code, int nu, int nv) {
 void TileRasterizer::set_up_records_reference() {
   const std::size_t n = nrec_, cap = cap_;
   const std::int32_t* __restrict queued = queued_.data();
-  const double *__restrict cx = fp_.x.data(), *__restrict cy = fp_.y.data();
+  const double* __restrict cx = fp_.x.data(), * __restrict cy = fp_.y.data();
   const float* __restrict cz = fp_.inv_z.data();
   std::int32_t* __restrict ints = ints_.data();
   float* __restrict floats = floats_.data();
@@ -234,8 +235,8 @@ void TileRasterizer::set_up_records_reference() {
     const int code = queued[kQCode * cap + k], nu = queued[kQNu * cap + k], nv = queued[kQNv * cap + k];
     const std::size_t k00 = std::size_t(queued[kQ00 * cap + k]), k10 = k00 + std::size_t(code & kRight);
     const std::size_t k01 = code & kDown ? k00 + std::size_t(stride_) : k00, k11 = k10 + k01 - k00;
-    const double x00 = cx[k00], y00 = cy[k00], x10 = cx[k10], y10 = cy[k10], x01 = cx[k01], y01 = cy[k01], x11 = cx[k11],
-                 y11 = cy[k11];
+    const double x00 = cx[k00], y00 = cy[k00], x10 = cx[k10], y10 = cy[k10], x01 = cx[k01], y01 = cy[k01],
+                 x11 = cx[k11], y11 = cy[k11];
     const double x_lo = std::min(std::min(x00, x10), std::min(x01, x11));
     const double x_hi = std::max(std::max(x00, x10), std::max(x01, x11));
     const double y_lo = std::min(std::min(y00, y10), std::min(y01, y11));

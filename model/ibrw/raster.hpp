@@ -121,8 +121,8 @@ class TileRasterizer {
   // sorted, distinct row-major indices in `regions` (cleared first). A bin entry whose region is
   // not among them is the paper's error (3.1: binned, yet no sample lands there). The tile stays
   // set up, so rasterize() may follow without warping again.
-  TileWarpCounts warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
-                      const std::uint8_t* mask, const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
+  TileWarpCounts warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w, const std::uint8_t* mask,
+                      const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
 
   // The same counts (and landed regions) for less: the footprint is warped (corner() gives x, y,
   // 1/z and validity; not the colour) and the quads are decided and counted, but nothing is set
@@ -130,8 +130,8 @@ class TileRasterizer {
   // (the `counts` detail, occlusion culling), which need no subsample.
   TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                        const std::uint8_t* mask = nullptr);
-  TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
-                       const std::uint8_t* mask, const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
+  TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w, const std::uint8_t* mask,
+                       const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
   // Whether any of the last warped tile's own samples (valid, in `mask`) lands in the locations
   // [x0, x1) x [y0, y1), x0, y0 >= 0: the landed-regions test for one region, stopping at the first
   // sample that lands (the image detail asks it of each bin entry's render warp).
@@ -167,7 +167,8 @@ class TileRasterizer {
   int footprint_height() const { return fh_; }
   Corner corner(int a, int b) const {
     const std::size_t k = std::size_t(b) * stride_ + a;
-    return {fp_.x[k], fp_.y[k], fp_.inv_z[k], {fp_.channel[0][k], fp_.channel[1][k], fp_.channel[2][k]}, fp_.valid[k] != 0};
+    return {
+        fp_.x[k], fp_.y[k], fp_.inv_z[k], {fp_.channel[0][k], fp_.channel[1][k], fp_.channel[2][k]}, fp_.valid[k] != 0};
   }
 
  private:
@@ -178,7 +179,17 @@ class TileRasterizer {
   // structure of arrays (the SIMD path loads one field of a vector of records at once): integer
   // field f of record k is ints_[f * cap_ + k], float field f is floats_[f * cap_ + k].
  public:
-  enum IntField { kOx, kOy, kNu, kNv, kStart, kDl = kStart + 5, kStep = kDl + 5, kDstep = kStep + 5, kIntFields = kDstep + 5 };
+  enum IntField {
+    kOx,
+    kOy,
+    kNu,
+    kNv,
+    kStart,
+    kDl = kStart + 5,
+    kStep = kDl + 5,
+    kDstep = kStep + 5,
+    kIntFields = kDstep + 5
+  };
   // (ox, oy): the integer location the channels are relative to; channels x, y, r, g, b.
   enum FloatField { kXlo, kXhi, kYlo, kYhi, kStartZ, kDlZ, kStepZ, kDstepZ, kFloatFields };
   // The corners' bounds relative to (ox, oy), and the z channel of start, dl, step, dstep.
@@ -237,7 +248,7 @@ class TileRasterizer {
     std::vector<std::int32_t> channel[3];
     std::vector<std::int64_t> valid, far;  // 0 or -1 (all bits: a SIMD mask of doubles)
   } fp_;
-  std::vector<double> scratch_;  // the SIMD warp's rows of A (u, v, 1) (raster_simd.cpp)
+  std::vector<double> scratch_;    // the SIMD warp's rows of A (u, v, 1) (raster_simd.cpp)
   std::vector<std::int64_t> own_;  // the SIMD decision's row of owned samples (0 or -1)
   // Queued records, structure of arrays like ints_ (field f of record k at f * cap_ + k), so that
   // set_up_records() steps through them in lockstep: c00, the code, n_u, n_v (queue_record).

@@ -18,12 +18,12 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "model/ibrw/raster.hpp"
-
 #include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+
+#include "model/ibrw/raster.hpp"
 
 #ifndef WE_IBRW_RASTER_SIMD_ONCE
 #define WE_IBRW_RASTER_SIMD_ONCE
@@ -64,8 +64,8 @@ struct WarpArrays {
   float* inv_z;
   std::int32_t* channel[3];
   std::int64_t *valid, *far;  // 0 or -1
-  double* ax;         // 3 (stride + 16)
-  std::int64_t* own;  // stride + 16
+  double* ax;                 // 3 (stride + 16)
+  std::int64_t* own;          // stride + 16
   std::int32_t *q00, *qcode, *qnu, *qnv;
   std::int64_t samples, subsamples;
   std::size_t nrec;
@@ -100,10 +100,10 @@ inline constexpr CompressTable kCompress = make_compress_table();
 HWY_BEFORE_NAMESPACE();
 namespace we::ibrw::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+using simd::LandedArrays;
 using simd::SetUpArrays;
 using simd::Target;
 using simd::WarpArrays;
-using simd::LandedArrays;
 
 // A mask's lanes as bits (lane l at bit l), for masks of up to 8 lanes.
 template <class D>
@@ -115,8 +115,7 @@ unsigned MaskBits(D d, hn::Mask<D> m) {
 }
 
 // Records [0, n) of the arrays (field stride cap) into the warpbuffer; returns the arrivals.
-std::int64_t RasterizeRecords(const std::int32_t* ints, const float* floats, std::size_t cap, std::size_t n,
-                              Target t) {
+std::int64_t RasterizeRecords(const std::int32_t* ints, const float* floats, std::size_t cap, std::size_t n, Target t) {
   using T = TileRasterizer;
   const hn::ScalableTag<std::int32_t> di;
   const hn::RebindToUnsigned<decltype(di)> du;
@@ -169,9 +168,9 @@ std::int64_t RasterizeRecords(const std::int32_t* ints, const float* floats, std
       VF pz = lz;
       for (int c = 0; c < max_nu; ++c) {
         const VI lxv = hn::ShiftRight<16>(px), lyv = hn::ShiftRight<16>(py);
-        const auto inside = hn::And(hn::And(row, hn::Lt(hn::Set(di, c), nu)),
-                                    hn::RebindMask(di, hn::And(hn::Lt(hn::BitCast(du, lxv), uw),
-                                                               hn::Lt(hn::BitCast(du, lyv), uh))));
+        const auto inside =
+            hn::And(hn::And(row, hn::Lt(hn::Set(di, c), nu)),
+                    hn::RebindMask(di, hn::And(hn::Lt(hn::BitCast(du, lxv), uw), hn::Lt(hn::BitCast(du, lyv), uh))));
         if (!hn::AllFalse(di, inside)) {
           arrivals += std::int64_t(hn::CountTrue(di, inside));
           const VI idx = hn::IfThenElseZero(inside, hn::Add(hn::Mul(lyv, vw), lxv));
@@ -360,9 +359,9 @@ void WarpTile(WarpArrays& a) {
       const VD d01 = hn::LoadU(dd, a.d + k + s), d11 = hn::LoadU(dd, a.d + k + s + 1);
       const MD has_right = hn::Lt(hn::Iota(dd, double(i + 1)), fw);
       const VD top = length(k, k + 1), left = length(k, k + s);
-      const MD right = hn::And(hn::And(hn::And(has_right, load_mask(a.valid + k + 1)),
-                                       connect(hn::Min(d00, d10), hn::Max(d00, d10))),
-                               hn::Le(top, max_edge));
+      const MD right = hn::And(
+          hn::And(hn::And(has_right, load_mask(a.valid + k + 1)), connect(hn::Min(d00, d10), hn::Max(d00, d10))),
+          hn::Le(top, max_edge));
       MD down = hn::And(hn::And(load_mask(a.valid + k + s), connect(hn::Min(d00, d01), hn::Max(d00, d01))),
                         hn::Le(left, max_edge));
       if (!has_down) down = hn::Lt(one, zero);  // none
@@ -372,8 +371,8 @@ void WarpTile(WarpArrays& a) {
                               hn::And(hn::Le(bottom, max_edge), hn::Le(rightside, max_edge)));
       const VD nu = hn::IfThenElse(hn::Or(quad, right), factor(hn::IfThenElse(quad, smax(top, bottom), top)), one);
       const VD nv = hn::IfThenElse(hn::Or(quad, down), factor(hn::IfThenElse(quad, smax(left, rightside), left)), one);
-      subsamples = hn::Add(subsamples,
-                           hn::IfThenElseZero(live, hn::IfThenElse(quad, hn::Mul(nu, nv), hn::Sub(hn::Add(nu, nv), one))));
+      subsamples = hn::Add(
+          subsamples, hn::IfThenElseZero(live, hn::IfThenElse(quad, hn::Mul(nu, nv), hn::Sub(hn::Add(nu, nv), one))));
       if (!a.set_up) continue;
       // The first record (the quad, or the top edge or the sample alone), and the left edge below
       // an unconnected sample; neither when one of its corners is far.
@@ -488,7 +487,8 @@ void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
   using T64 = hn::Rebind<std::int64_t, decltype(dd)>;
   const T64 d64;
   const VI izero = hn::Zero(di), ione = hn::Set(di, 1), stride = hn::Set(di, a.stride);
-  const VI right_bit = hn::Set(di, T::kRight), down_bit = hn::Set(di, T::kDown), first_row_bit = hn::Set(di, T::kFirstRow);
+  const VI right_bit = hn::Set(di, T::kRight), down_bit = hn::Set(di, T::kDown),
+           first_row_bit = hn::Set(di, T::kFirstRow);
   const auto fone = hn::Set(df, 1.0f), density_bias = hn::Set(df, a.density_bias);
   // Half h of a vector of 32-bit lanes, and a vector from its halves.
   auto half_of = [&](const VI& v, int h) {
@@ -524,8 +524,10 @@ void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
       auto gx = [&](int q) { return hn::GatherIndex(dd, a.x, dbl[q]); };
       auto gy = [&](int q) { return hn::GatherIndex(dd, a.y, dbl[q]); };
       const VD x00 = gx(0), y00 = gy(0), x10 = gx(1), y10 = gy(1), x01 = gx(2), y01 = gy(2), x11 = gx(3), y11 = gy(3);
-      const VD x_lo = hn::Min(hn::Min(x11, x01), hn::Min(x10, x00)), x_hi = hn::Max(hn::Max(x11, x01), hn::Max(x10, x00));
-      const VD y_lo = hn::Min(hn::Min(y11, y01), hn::Min(y10, y00)), y_hi = hn::Max(hn::Max(y11, y01), hn::Max(y10, y00));
+      const VD x_lo = hn::Min(hn::Min(x11, x01), hn::Min(x10, x00)),
+               x_hi = hn::Max(hn::Max(x11, x01), hn::Max(x10, x00));
+      const VD y_lo = hn::Min(hn::Min(y11, y01), hn::Min(y10, y00)),
+               y_hi = hn::Max(hn::Max(y11, y01), hn::Max(y10, y00));
       const VH ox = hn::Sub(hn::DemoteTo(dh, hn::Add(x00, far2)), far2_i);
       const VH oy = hn::Sub(hn::DemoteTo(dh, hn::Add(y00, far2)), far2_i);
       hn::StoreU(ox, dh, a.ints + T::kOx * cap + kh);
@@ -546,7 +548,8 @@ void SetUpRecords(const SetUpArrays& a, std::size_t cap, std::size_t n) {
     }
     auto colour = [&](int q, int ch) { return hn::GatherIndex(di, a.channel[ch], word[q]); };
     // The z-test key's scale (params.hpp, density_bias) and the factors' reciprocals, from the tables.
-    const auto bias = hn::Sub(fone, hn::Mul(density_bias, hn::Add(hn::GatherIndex(df, a.log2, nu), hn::GatherIndex(df, a.log2, nv))));
+    const auto bias =
+        hn::Sub(fone, hn::Mul(density_bias, hn::Add(hn::GatherIndex(df, a.log2, nu), hn::GatherIndex(df, a.log2, nv))));
     const auto iu = hn::GatherIndex(df, a.recip, nu), iv = hn::GatherIndex(df, a.recip, nv), iuv = hn::Mul(iu, iv);
     auto qz = [&](int q) { return hn::Mul(hn::GatherIndex(df, a.inv_z, word[q]), bias); };
     const auto z00 = qz(0), z10 = qz(1), z01 = qz(2), z11 = qz(3);
@@ -603,24 +606,40 @@ const std::vector<Compiled>& compiled() {
     __builtin_cpu_init();
     std::vector<Compiled> c;
 #if HWY_TARGETS & HWY_AVX3
-    c.push_back({{"AVX3"}, &N_AVX3::RasterizeRecords, &N_AVX3::SetUpRecords, &N_AVX3::WarpTile, &N_AVX3::LandedRegions,
+    c.push_back({{"AVX3"},
+                 &N_AVX3::RasterizeRecords,
+                 &N_AVX3::SetUpRecords,
+                 &N_AVX3::WarpTile,
+                 &N_AVX3::LandedRegions,
                  __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
-                     __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2")});
+                     __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                     __builtin_cpu_supports("bmi2")});
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    c.push_back({{"AVX2"}, &N_AVX2::RasterizeRecords, &N_AVX2::SetUpRecords, &N_AVX2::WarpTile, &N_AVX2::LandedRegions,
+    c.push_back({{"AVX2"},
+                 &N_AVX2::RasterizeRecords,
+                 &N_AVX2::SetUpRecords,
+                 &N_AVX2::WarpTile,
+                 &N_AVX2::LandedRegions,
                  __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
                      __builtin_cpu_supports("bmi2")});
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    c.push_back({{"SSE4"}, &N_SSE4::RasterizeRecords, &N_SSE4::SetUpRecords, &N_SSE4::WarpTile, &N_SSE4::LandedRegions,
+    c.push_back({{"SSE4"},
+                 &N_SSE4::RasterizeRecords,
+                 &N_SSE4::SetUpRecords,
+                 &N_SSE4::WarpTile,
+                 &N_SSE4::LandedRegions,
                  __builtin_cpu_supports("sse4.2") && __builtin_cpu_supports("ssse3") &&
                      __builtin_cpu_supports("pclmul") && __builtin_cpu_supports("aes")});
 #endif
-    c.push_back({{hwy::TargetName(HWY_STATIC_TARGET)}, &HWY_STATIC_DISPATCH(RasterizeRecords),
-                 &HWY_STATIC_DISPATCH(SetUpRecords), &HWY_STATIC_DISPATCH(WarpTile),
-                 &HWY_STATIC_DISPATCH(LandedRegions), true});
+    c.push_back({{hwy::TargetName(HWY_STATIC_TARGET)},
+                 &HWY_STATIC_DISPATCH(RasterizeRecords),
+                 &HWY_STATIC_DISPATCH(SetUpRecords),
+                 &HWY_STATIC_DISPATCH(WarpTile),
+                 &HWY_STATIC_DISPATCH(LandedRegions),
+                 true});
     return c;
   }();
   return all;
@@ -629,7 +648,7 @@ const std::vector<Compiled>& compiled() {
 // The best supported target, or the one named (std::invalid_argument when this processor has none
 // of that name; `what` names the caller).
 const Compiled& chosen(const char* target, const char* what) {
-  static const Compiled& best = [] () -> const Compiled& {
+  static const Compiled& best = []() -> const Compiled& {
     for (const Compiled& c : compiled())
       if (c.supported) return c;
     return compiled().back();
@@ -713,7 +732,8 @@ TileWarpCounts TileRasterizer::simd_warp_footprint(const DepthImage& ref, const 
 
 void TileRasterizer::simd_landed_regions(int ni, int nj, const std::uint8_t* mask, int mask_stride,
                                          LandedRegionCollector& c) {
-  const simd::LandedArrays a{fp_.x.data(), fp_.y.data(), fp_.valid.data(), mask, mask_stride, ni, nj, stride_, own_.data()};
+  const simd::LandedArrays a{fp_.x.data(), fp_.y.data(), fp_.valid.data(), mask,       mask_stride,
+                             ni,           nj,           stride_,          own_.data()};
   warp_kernels(warp_target_).landed(a, c);
 }
 

@@ -111,8 +111,10 @@ RenderResult render_golden(const std::vector<const ReferenceTiles*>& refs, const
   stats.primitives = std::int64_t(prims.size());
   for (std::uint32_t p = 0; p < prims.size(); ++p) {
     const WarpbufferBox& b = prims[p].box;
-    const int rx0 = b.x0 / (params.region_width * kp.supersampling), rx1 = (b.x1 - 1) / (params.region_width * kp.supersampling);
-    const int ry0 = b.y0 / (params.region_height * kp.supersampling), ry1 = (b.y1 - 1) / (params.region_height * kp.supersampling);
+    const int rx0 = b.x0 / (params.region_width * kp.supersampling),
+              rx1 = (b.x1 - 1) / (params.region_width * kp.supersampling);
+    const int ry0 = b.y0 / (params.region_height * kp.supersampling),
+              ry1 = (b.y1 - 1) / (params.region_height * kp.supersampling);
     for (int ry = ry0; ry <= std::min(ry1, rows - 1); ++ry)
       for (int rx = rx0; rx <= std::min(rx1, cols - 1); ++rx) {
         bins[std::size_t(ry) * cols + rx].push_back(p);
@@ -144,8 +146,8 @@ RenderResult render_golden(const std::vector<const ReferenceTiles*>& refs, const
       for (std::uint32_t p : bins[std::size_t(region)]) {
         const RenderPrimitive& prim = prims[p];
         const ReferenceTiles& ref = *refs[std::size_t(prim.ref)];
-        me.counts[p] = raster.warp(ref.image(), prim.prepared->tile, transforms[std::size_t(prim.ref)],
-                                   ref.mask(*prim.prepared));
+        me.counts[p] =
+            raster.warp(ref.image(), prim.prepared->tile, transforms[std::size_t(prim.ref)], ref.mask(*prim.prepared));
         raster.rasterize(wb);
       }
       me.arrivals += wb.arrivals();

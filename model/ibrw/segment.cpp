@@ -25,7 +25,8 @@ std::vector<TileSegment> segment_tile(const DepthImage& ref, const TileCoord& ti
         s.push_back({d, b * tile.size + a});
   if (s.empty()) return out;
   // Nearest first (larger disparity); ties by index keep it deterministic.
-  std::sort(s.begin(), s.end(), [](const Sample& x, const Sample& y) { return x.d != y.d ? x.d > y.d : x.index < y.index; });
+  std::sort(s.begin(), s.end(),
+            [](const Sample& x, const Sample& y) { return x.d != y.d ? x.d > y.d : x.index < y.index; });
   std::vector<std::size_t> starts{0};  // group k is s[starts[k] .. starts[k + 1])
   for (std::size_t k = 1; k < s.size(); ++k)
     if (!disparities_connect(s[k - 1].d, s[k].d, params.max_disparity_step)) starts.push_back(k);

@@ -14,7 +14,7 @@ namespace we::ibrw {
 struct TileSegment {
   std::vector<std::uint8_t> mask;  // size x size, row-major: 1 for the segment's samples
   int samples = 0;
-  TileFrustum frustum;             // tile_frustum of the mask (apron included by the same rule)
+  TileFrustum frustum;  // tile_frustum of the mask (apron included by the same rule)
 };
 
 // Sorts the tile's disparities and cuts wherever two consecutive ones would not connect

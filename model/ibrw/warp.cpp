@@ -15,9 +15,10 @@ WarpTransform WarpTransform::between(const Camera& reference, const Camera& desi
   return w;
 }
 
-void warp_grid(const WarpTransform& w, double u0, double v0, int nx, int ny, const double* d, int stride,
-               double hither, WarpedPoint* out) {
-  warp_grid_each(w, u0, v0, nx, ny, d, stride, hither, [=](int i, int j, const WarpedPoint& p) { out[j * stride + i] = p; });
+void warp_grid(const WarpTransform& w, double u0, double v0, int nx, int ny, const double* d, int stride, double hither,
+               WarpedPoint* out) {
+  warp_grid_each(w, u0, v0, nx, ny, d, stride, hither,
+                 [=](int i, int j, const WarpedPoint& p) { out[j * stride + i] = p; });
 }
 
 }  // namespace we::ibrw

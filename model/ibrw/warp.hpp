@@ -9,7 +9,6 @@
 #pragma once
 
 #include <cmath>
-
 #include <glm/glm.hpp>
 
 #include "model/ibrw/camera.hpp"
@@ -76,7 +75,7 @@ void warp_grid_each(const WarpTransform& w, double u0, double v0, int nx, int ny
   }
 }
 // The same into `out` (row stride `stride`).
-void warp_grid(const WarpTransform& w, double u0, double v0, int nx, int ny, const double* d, int stride,
-               double hither, WarpedPoint* out);
+void warp_grid(const WarpTransform& w, double u0, double v0, int nx, int ny, const double* d, int stride, double hither,
+               WarpedPoint* out);
 
 }  // namespace we::ibrw

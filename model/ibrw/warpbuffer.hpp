@@ -2,9 +2,8 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "model/ibrw/box.hpp"
 #include "model/ibrw/params.hpp"
@@ -32,7 +31,8 @@ struct SubsamplePayload {
 // nearer, sky is 0 and an empty location is kEmpty, so any subsample beats empty and any surface
 // beats sky; equal keys keep the smaller payload. Each location thus keeps the maximum of its
 // subsamples under one total order, and the warpbuffer does not depend on the order in which tiles
-// (or their subsamples) arrive: the engine may take its bins in any order and match the golden model. Reset reuses the storage: no allocation once it has grown to a region's size.
+// (or their subsamples) arrive: the engine may take its bins in any order and match the golden model. Reset reuses the
+// storage: no allocation once it has grown to a region's size.
 class Warpbuffer {
  public:
   static constexpr float kEmpty = -1.0f;
@@ -70,7 +70,7 @@ class Warpbuffer {
 // Regions on the desired image: region (rx, ry) owns pixels [rx W, (rx + 1) W) x [ry H, (ry + 1) H),
 // clipped to the image (the last column and row may be partial).
 struct RegionLayout {
-  int image_width = 0, image_height = 0;  // pixels
+  int image_width = 0, image_height = 0;        // pixels
   int region_width = 128, region_height = 128;  // pixels
   int supersampling = 2;
   int guard = 0;  // locations, KernelParams::guard()

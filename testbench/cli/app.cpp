@@ -1,18 +1,18 @@
 // Top of the command line: builds the subcommands and turns every user error into one line, exit 2.
 #include "testbench/cli/app.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <atomic>
-#include <csignal>
-#include <ctime>
+#include <fmt/format.h>
 #include <signal.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <exception>
-
-#include <fmt/format.h>
 
 #include "host/host_model.hpp"
 #include "model/config/derived.hpp"
@@ -41,17 +41,23 @@ void add_config_options(CLI::App& cmd, ConfigOptions& opts) {
 }
 
 void add_pose_options(CLI::App& cmd, PoseOptions& opts) {
-  auto* eye = cmd.add_option("--eye", opts.eye, "a camera given directly: its centre X,Y,Z (with --target or --rotation)")
-                  ->delimiter(',')
-                  ->expected(3);
-  auto* target = cmd.add_option("--target", opts.target, "... the point it looks at, X,Y,Z")->delimiter(',')->expected(3)->needs(eye);
-  cmd.add_option("--up", opts.up, "... the direction up in its image, X,Y,Z (default 0,0,1; an OpenCV camera looking "
-                                  "down +z: 0,-1,0)")
+  auto* eye =
+      cmd.add_option("--eye", opts.eye, "a camera given directly: its centre X,Y,Z (with --target or --rotation)")
+          ->delimiter(',')
+          ->expected(3);
+  auto* target = cmd.add_option("--target", opts.target, "... the point it looks at, X,Y,Z")
+                     ->delimiter(',')
+                     ->expected(3)
+                     ->needs(eye);
+  cmd.add_option("--up", opts.up,
+                 "... the direction up in its image, X,Y,Z (default 0,0,1; an OpenCV camera looking "
+                 "down +z: 0,-1,0)")
       ->delimiter(',')
       ->expected(3)
       ->needs(target);
-  auto* rotation = cmd.add_option("--rotation", opts.rotation, "... or its whole rotation, 9 numbers by rows, world to "
-                                                               "camera (rows: camera x right, y down, z forward)")
+  auto* rotation = cmd.add_option("--rotation", opts.rotation,
+                                  "... or its whole rotation, 9 numbers by rows, world to "
+                                  "camera (rows: camera x right, y down, z forward)")
                        ->delimiter(',')
                        ->expected(9)
                        ->needs(eye)
@@ -64,16 +70,18 @@ scenes::Pose PoseOptions::pose() const {
   if (!rotation.empty()) {
     const glm::dmat3 r = scenes::matrix_by_rows(rotation, 3);
     if (const auto why = scenes::rotation_defect(r, 1e-6); !why.empty())
-      throw std::invalid_argument(fmt::format("--rotation: not a rotation ({}); expected 9 numbers, the rows of an "
-                                              "orthonormal matrix of determinant 1", why));
+      throw std::invalid_argument(
+          fmt::format("--rotation: not a rotation ({}); expected 9 numbers, the rows of an "
+                      "orthonormal matrix of determinant 1",
+                      why));
     return {c, r};
   }
   if (target.empty()) throw std::invalid_argument("--eye: expected --target (and --up) or --rotation with it");
   const glm::dvec3 t{target[0], target[1], target[2]}, u{up.at(0), up.at(1), up.at(2)};
   const auto r = ibrw::look_at_rotation(t - c, u);
   if (!r)
-    throw std::invalid_argument(fmt::format("the camera --eye {:g},{:g},{:g} --target {:g},{:g},{:g}: {}", c.x, c.y, c.z,
-                                            t.x, t.y, t.z, ibrw::look_at_defect(t - c, u)));
+    throw std::invalid_argument(fmt::format("the camera --eye {:g},{:g},{:g} --target {:g},{:g},{:g}: {}", c.x, c.y,
+                                            c.z, t.x, t.y, t.z, ibrw::look_at_defect(t - c, u)));
   return {c, *r};
 }
 
@@ -99,8 +107,9 @@ extern "C" void on_signal(int sig) {
   int none = 0;
   if (g_cleanup.compare_exchange_strong(none, 1)) {
     if (const char* target = remove_staging_in_signal_handler()) {
-      say(sig == SIGTERM ? "\nwarpengine-sim: terminated (SIGTERM): " : sig == SIGHUP ? "\nwarpengine-sim: hung up (SIGHUP): "
-                                                                                      : "\nwarpengine-sim: interrupted again (SIGINT): ");
+      say(sig == SIGTERM  ? "\nwarpengine-sim: terminated (SIGTERM): "
+          : sig == SIGHUP ? "\nwarpengine-sim: hung up (SIGHUP): "
+                          : "\nwarpengine-sim: interrupted again (SIGINT): ");
       say(target);
       say(" not written, its temporary folder removed\n");
     }
@@ -161,13 +170,14 @@ std::string command_line(int argc, char** argv) {
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"warpengine-sim: a SystemC/TLM model of the WarpEngine, a sort-first parallel architecture for "
-               "image-based rendering by warping"};
+  CLI::App app{
+      "warpengine-sim: a SystemC/TLM model of the WarpEngine, a sort-first parallel architecture for "
+      "image-based rendering by warping"};
   app.require_subcommand(1);
   const auto& b = build_info();
-  app.set_version_flag("--version", fmt::format("warpengine-sim {} ({}), SystemC {}, {} C++{}, {}", b.version,
-                                                b.git_revision, b.systemc_version, b.compiler, b.cxx_standard,
-                                                b.build_type));
+  app.set_version_flag("--version",
+                       fmt::format("warpengine-sim {} ({}), SystemC {}, {} C++{}, {}", b.version, b.git_revision,
+                                   b.systemc_version, b.compiler, b.cxx_standard, b.build_type));
   // What a run's manifest records of the build, for a sweep to tell its own runs from another build's.
   app.add_subcommand("build-info", "the build as JSON: version, git revision, sim_hash (the executable's content hash)")
       ->callback([] { fmt::print("{}", json_text(build_json())); });

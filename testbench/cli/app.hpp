@@ -2,11 +2,10 @@
 // (a user error is one line on stderr and exit code 2).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "model/config/config.hpp"
 #include "scenes/scene.hpp"
@@ -35,10 +34,10 @@ bool interrupted();
 
 // --config FILE, --set KEY=VALUE and --option KEY=NUMBER, as every command that reads a config takes them.
 struct ConfigOptions {
-  std::string path;               // empty: the built-in defaults (configs/warpengine.yaml)
-  std::vector<std::string> sets;  // applied in order, after the file
+  std::string path;                  // empty: the built-in defaults (configs/warpengine.yaml)
+  std::vector<std::string> sets;     // applied in order, after the file
   std::vector<std::string> options;  // --option KEY=NUMBER: scene.options.KEY, after the sets
-  config::Config resolve() const; // throws config::ConfigError
+  config::Config resolve() const;    // throws config::ConfigError
 };
 void add_config_options(CLI::App& cmd, ConfigOptions& opts);
 

@@ -1,12 +1,12 @@
 // `warpengine-sim config list | explain | dump | check | values | docs`: the parameter table, for
 // people, and the checks and columns a sweep asks of many configs at once.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <sstream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "testbench/cli/app.hpp"
 #include "testbench/cli/run_folder.hpp"
@@ -23,8 +23,12 @@ ordered_json config_columns(const config::Config& c) {
   for (const auto& p : config::param_table()) {
     const std::string key(p.key);
     switch (p.type) {
-      case config::ParamType::integer: j[key] = c.integer(key); break;
-      case config::ParamType::boolean: j[key] = c.flag(key); break;
+      case config::ParamType::integer:
+        j[key] = c.integer(key);
+        break;
+      case config::ParamType::boolean:
+        j[key] = c.flag(key);
+        break;
       case config::ParamType::real:
         if (p.dim != config::Dimension::none) {
           j[fmt::format("{}[{}]", key, config::base_unit(p.dim))] = c.real(key);
@@ -33,7 +37,8 @@ ordered_json config_columns(const config::Config& c) {
           j[key] = c.real(key);
         }
         break;
-      default: j[key] = c.value_text(key);
+      default:
+        j[key] = c.value_text(key);
     }
   }
   return j;
@@ -107,8 +112,9 @@ void add_config_commands(CLI::App& app) {
   auto each = std::make_shared<std::string>();
   auto* check = config->add_subcommand("check", "validate a config; exit 2 with the first error");
   add_config_options(*check, *check_opts);
-  check->add_option("--each", *each, "check every point of a JSON list [{point, config, set: [KEY=VALUE...]}] instead "
-                                     "(what scripts/sweep does before running any)");
+  check->add_option("--each", *each,
+                    "check every point of a JSON list [{point, config, set: [KEY=VALUE...]}] instead "
+                    "(what scripts/sweep does before running any)");
   check->callback([check_opts, each] {
     if (!each->empty()) return check_each(*each);
     check_opts->resolve();
@@ -119,8 +125,9 @@ void add_config_commands(CLI::App& app) {
   });
 
   auto files = std::make_shared<std::vector<std::string>>();
-  auto* values = config->add_subcommand("values", "each config file's resolved values as a JSON line: a quantity "
-                                                  "in its base unit as \"KEY[unit]\" and as text as \"KEY\"");
+  auto* values = config->add_subcommand("values",
+                                        "each config file's resolved values as a JSON line: a quantity "
+                                        "in its base unit as \"KEY[unit]\" and as text as \"KEY\"");
   values->add_option("files", *files, "config files (a run folder's config.yaml)")->required();
   values->callback([files] {
     for (const auto& f : *files) fmt::print("{}", json_text(config_columns(config::Config::load(f)), -1));

@@ -1,9 +1,9 @@
 // `warpengine-sim cost`: the paper's closed forms evaluated for a config, printed and optionally saved.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <memory>
 #include <optional>
-
-#include <fmt/format.h>
 
 #include "model/cost/cost.hpp"
 #include "testbench/cli/app.hpp"
@@ -19,13 +19,15 @@ void add_cost_command(CLI::App& app, int argc, char** argv) {
     std::string out;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("cost", "the paper's closed forms for a config: warp rate, warpbuffer bandwidth, "
-                                         "tiles a frame each link carries, ideal frame rate");
+  auto* cmd = app.add_subcommand("cost",
+                                 "the paper's closed forms for a config: warp rate, warpbuffer bandwidth, "
+                                 "tiles a frame each link carries, ideal frame rate");
   add_config_options(*cmd, opts->config);
   cmd->add_option("--tiles", opts->tiles, "tiles a frame for the frame-rate rows (the paper's OC HDTV Eurotown: 22000)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", opts->json, "print JSON instead of the tables");
-  const auto* out = cmd->add_option("-o,--out", opts->out, "also write cost.json, cost.txt, config.yaml and manifest.json here");
+  const auto* out =
+      cmd->add_option("-o,--out", opts->out, "also write cost.json, cost.txt, config.yaml and manifest.json here");
   cmd->callback([opts, out, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
     std::optional<RunFolder> folder;

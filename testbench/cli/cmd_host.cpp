@@ -1,12 +1,12 @@
 // `warpengine-sim host`: the host alone along a path, no engine: the paper's section 3.1 table
 // (selected tiles, overlap, error) and appendix 1's communication table, for each selection mode.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "host/host_model.hpp"
 #include "scenes/scene.hpp"
@@ -31,11 +31,13 @@ void add_host_command(CLI::App& app, int argc, char** argv) {
     std::string out;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("host", "the host alone along the scene's path: the paper's efficiency table "
-                                         "(section 3.1) and communication table (appendix 1) for each selection mode");
+  auto* cmd = app.add_subcommand("host",
+                                 "the host alone along the scene's path: the paper's efficiency table "
+                                 "(section 3.1) and communication table (appendix 1) for each selection mode");
   add_config_options(*cmd, opts->config);
   cmd->add_option("--modes", opts->modes, "selection modes to compare")->delimiter(',')->capture_default_str();
-  const auto* out = cmd->add_option("-o,--out", opts->out, "also write host.csv (a row a frame and mode), config.yaml, manifest.json here");
+  const auto* out = cmd->add_option("-o,--out", opts->out,
+                                    "also write host.csv (a row a frame and mode), config.yaml, manifest.json here");
   cmd->callback([opts, out, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
     std::optional<RunFolder> folder;
@@ -48,8 +50,9 @@ void add_host_command(CLI::App& app, int argc, char** argv) {
     const scenes::Scene scene = open_scene(base);
     const std::vector<ibrw::Camera> cameras = host::output_path(base, scene);
 
-    std::string csv = "mode,frame,selected_tiles,selected_primitives,tiles_per_pixel,binned,overlap,error_pct,host_tiles,"
-                      "peer_tiles,cache_hits\n";
+    std::string csv =
+        "mode,frame,selected_tiles,selected_primitives,tiles_per_pixel,binned,overlap,error_pct,host_tiles,"
+        "peer_tiles,cache_hits\n";
     std::vector<ModeFigures> table;
     const std::size_t total = cameras.size() * opts->modes.size();
     std::size_t done = 0;
@@ -61,8 +64,9 @@ void add_host_command(CLI::App& app, int argc, char** argv) {
       f.mode = m;
       for (std::size_t k = 0; k < cameras.size(); ++k) {
         const host::HostFigures h = host.plan(cameras[k], static_cast<int>(k), host::PlanDetail::counted()).figures;
-        csv += fmt::format("{},{},{},{},{:.6f},{},{:.6f},{:.4f},{},{},{}\n", m, k, h.selected_tiles, h.selected_primitives,
-                           h.tiles_per_pixel, h.binned, h.overlap, h.error_percent, h.host_tiles, h.peer_tiles, h.cache_hits);
+        csv += fmt::format("{},{},{},{},{:.6f},{},{:.6f},{:.4f},{},{},{}\n", m, k, h.selected_tiles,
+                           h.selected_primitives, h.tiles_per_pixel, h.binned, h.overlap, h.error_percent, h.host_tiles,
+                           h.peer_tiles, h.cache_hits);
         f.selected += double(h.selected_tiles);
         f.tiles_per_pixel += h.tiles_per_pixel;
         f.overlap += h.overlap;
@@ -80,21 +84,24 @@ void add_host_command(CLI::App& app, int argc, char** argv) {
     }
     if (done) std::fprintf(stderr, "\n");
 
-    std::string text = fmt::format("{} along '{}', {} frames, {}x{} output, {}x{}-pixel regions, {} nodes ({} allocation)\n\n",
-                                   base.text("scene.name"), base.text("scene.path"), cameras.size(),
-                                   base.resolution("output.resolution").width, base.resolution("output.resolution").height,
-                                   base.integer("region.width"), base.integer("region.height"), base.integer("nodes"),
-                                   base.choice("host.allocation"));
+    std::string text = fmt::format(
+        "{} along '{}', {} frames, {}x{} output, {}x{}-pixel regions, {} nodes ({} allocation)\n\n",
+        base.text("scene.name"), base.text("scene.path"), cameras.size(), base.resolution("output.resolution").width,
+        base.resolution("output.resolution").height, base.integer("region.width"), base.integer("region.height"),
+        base.integer("nodes"), base.choice("host.allocation"));
     text += "Efficiency (paper 3.1; means over the path)\n";
-    text += fmt::format("  {:<8} {:>12} {:>14} {:>9} {:>10}\n", "mode", "sel. tiles", "tiles/pixel", "overlap", "error %");
+    text +=
+        fmt::format("  {:<8} {:>12} {:>14} {:>9} {:>10}\n", "mode", "sel. tiles", "tiles/pixel", "overlap", "error %");
     for (const auto& f : table)
       text += fmt::format("  {:<8} {:>12.0f} {:>14.4f} {:>9.3f} {:>10.2f}\n", f.mode, f.selected, f.tiles_per_pixel,
                           f.overlap, f.error);
-    text += fmt::format("\nCommunication (paper appendix 1; tiles a frame, {} cache policy)\n", base.choice("host.cache_policy"));
-    text += fmt::format("  {:<8} {:>10} {:>10} {:>11} {:>11}\n", "mode", "host avg", "host max", "nodes avg", "nodes max");
+    text += fmt::format("\nCommunication (paper appendix 1; tiles a frame, {} cache policy)\n",
+                        base.choice("host.cache_policy"));
+    text +=
+        fmt::format("  {:<8} {:>10} {:>10} {:>11} {:>11}\n", "mode", "host avg", "host max", "nodes avg", "nodes max");
     for (const auto& f : table)
-      text += fmt::format("  {:<8} {:>10.0f} {:>10.0f} {:>11.0f} {:>11.0f}\n", f.mode, f.host_mean, f.host_max, f.peer_mean,
-                          f.peer_max);
+      text += fmt::format("  {:<8} {:>10.0f} {:>10.0f} {:>11.0f} {:>11.0f}\n", f.mode, f.host_mean, f.host_max,
+                          f.peer_mean, f.peer_max);
     fmt::print("{}", text);
     if (!folder) return;
     folder->write("host.txt", text);

@@ -1,14 +1,14 @@
 // `warpengine-sim render`: one frame by the golden renderer, the kernels without the architecture,
 // from the reference images of the camera's cell; written as EXR and PNG and measured against the
 // ray-cast ground truth (with --truth, against a photograph of the view; with --no-truth, unmeasured).
+#include <fmt/format.h>
+
 #include <chrono>
 #include <memory>
 
-#include <fmt/format.h>
-
 #include "host/host_model.hpp"
-#include "model/ibrw/render.hpp"
 #include "model/config/quoting.hpp"
+#include "model/ibrw/render.hpp"
 #include "scenes/depth_image_io.hpp"
 #include "scenes/png_image.hpp"
 #include "scenes/scene.hpp"
@@ -27,19 +27,23 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     bool no_truth = false;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("render", "render one frame with the golden renderer (no architecture) and compare "
-                                           "it with the ground truth");
+  auto* cmd = app.add_subcommand("render",
+                                 "render one frame with the golden renderer (no architecture) and compare "
+                                 "it with the ground truth");
   add_config_options(*cmd, opts->config);
   cmd->add_option("--scene", opts->scene, "the scene (sets scene.name)");
   cmd->add_option("--path", opts->path, "the camera path (sets scene.path)");
   cmd->add_option("--frame", opts->frame, "frame of the path, from 0")->check(CLI::NonNegativeNumber);
   add_pose_options(*cmd, opts->pose);
-  auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth, "no ground truth (an image-only scene): write the "
-                                                              "frame, print what it can without PSNR and SSIM");
-  cmd->add_option("--truth", opts->truth, "compare with this image of the view (PNG, JPEG or EXR; a photograph) instead "
-                                          "of the ray-cast truth: PSNR and SSIM over all pixels and over those covered")
+  auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth,
+                                 "no ground truth (an image-only scene): write the "
+                                 "frame, print what it can without PSNR and SSIM");
+  cmd->add_option("--truth", opts->truth,
+                  "compare with this image of the view (PNG, JPEG or EXR; a photograph) instead "
+                  "of the ray-cast truth: PSNR and SSIM over all pixels and over those covered")
       ->excludes(no_truth);
-  cmd->add_option("-o,--out", opts->out, "output folder (render.exr, render.png, truth.png, config.yaml, manifest.json)")
+  cmd->add_option("-o,--out", opts->out,
+                  "output folder (render.exr, render.png, truth.png, config.yaml, manifest.json)")
       ->capture_default_str();
   cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
@@ -78,15 +82,17 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
     std::string quality = fmt::format("holes {:.4f} of the pixels", *fig.hole_fraction);
     if (truth.ray_cast()) {
       scenes::write_png(folder.path("truth.png").string(), truth_image);
-      quality = fmt::format("PSNR {:.2f} dB, SSIM {:.4f}, {} (against the ray-cast truth, {}x{} rays a pixel); over "
-                            "the pixels covered PSNR {:.2f} dB, SSIM {:.4f}",
-                            *fig.psnr_db, *fig.ssim, quality, cfg.integer("warpbuffer.supersampling"),
-                            cfg.integer("warpbuffer.supersampling"), *fig.psnr_covered_db, *fig.ssim_covered);
+      quality = fmt::format(
+          "PSNR {:.2f} dB, SSIM {:.4f}, {} (against the ray-cast truth, {}x{} rays a pixel); over "
+          "the pixels covered PSNR {:.2f} dB, SSIM {:.4f}",
+          *fig.psnr_db, *fig.ssim, quality, cfg.integer("warpbuffer.supersampling"),
+          cfg.integer("warpbuffer.supersampling"), *fig.psnr_covered_db, *fig.ssim_covered);
     } else if (truth.enabled()) {
-      quality = fmt::format("PSNR {:.2f} dB, SSIM {:.4f} against {}; over the {:.4f} of the pixels covered PSNR {:.2f} "
-                            "dB, SSIM {:.4f}",
-                            *fig.psnr_db, *fig.ssim, config::shown(truth.what(), config::kShownPath),
-                            *fig.covered_fraction, *fig.psnr_covered_db, *fig.ssim_covered);
+      quality = fmt::format(
+          "PSNR {:.2f} dB, SSIM {:.4f} against {}; over the {:.4f} of the pixels covered PSNR {:.2f} "
+          "dB, SSIM {:.4f}",
+          *fig.psnr_db, *fig.ssim, config::shown(truth.what(), config::kShownPath), *fig.covered_fraction,
+          *fig.psnr_covered_db, *fig.ssim_covered);
     }
     const std::string text = fmt::format(
         "{} {} reference images, {} reconstruction, {}x{}\n"

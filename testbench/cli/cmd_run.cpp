@@ -1,6 +1,8 @@
 // `warpengine-sim run`: the main job. The host plans each frame of the scene's path, the engine
 // simulates it, and the run folder gets the frames, stats.csv, summary.json, trace.vcd (or .fst), the
 // resolved config and the manifest.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,8 +10,6 @@
 #include <filesystem>
 #include <future>
 #include <memory>
-
-#include <fmt/format.h>
 
 #include "host/frame_renderer.hpp"
 #include "host/host_model.hpp"
@@ -40,8 +40,14 @@ class PathSource final : public contract::FrameSource {
  public:
   PathSource(const config::Config& cfg, const scenes::Scene& scene, std::vector<ibrw::Camera> cameras,
              const RunFolder& folder, const FrameTruth& truth)
-      : cfg_(cfg), scene_(scene), cameras_(std::move(cameras)), folder_(folder), host_(cfg, scene),
-        detail_(cfg.choice("sim.detail")), truth_(truth), threads_(host::worker_threads(cfg)),
+      : cfg_(cfg),
+        scene_(scene),
+        cameras_(std::move(cameras)),
+        folder_(folder),
+        host_(cfg, scene),
+        detail_(cfg.choice("sim.detail")),
+        truth_(truth),
+        threads_(host::worker_threads(cfg)),
         start_(std::chrono::steady_clock::now()) {
     // At `at` the sample processors' loads follow the frame's real subsamples where the detail
     // warps tiles, counted from the warps it makes anyway: at the image detail as the workers
@@ -90,12 +96,12 @@ class PathSource final : public contract::FrameSource {
     if (failure_) std::rethrow_exception(failure_);
     writer_.finish();
     if (records_.size() < cameras_.size())
-      throw Interrupted(fmt::format("{} of {} frames done, {} not simulated; {} not written ({}), its temporary "
-                                    "folder removed",
-                                    records_.size(), cameras_.size(), cameras_.size() - records_.size(),
-                                    folder_.target().string(),
-                                    std::filesystem::exists(folder_.target()) ? "the earlier run there is untouched"
-                                                                              : "there was no earlier run there"));
+      throw Interrupted(
+          fmt::format("{} of {} frames done, {} not simulated; {} not written ({}), its temporary "
+                      "folder removed",
+                      records_.size(), cameras_.size(), cameras_.size() - records_.size(), folder_.target().string(),
+                      std::filesystem::exists(folder_.target()) ? "the earlier run there is untouched"
+                                                                : "there was no earlier run there"));
   }
 
   std::vector<FrameRecord>& records() { return records_; }
@@ -121,7 +127,7 @@ class PathSource final : public contract::FrameSource {
       p.renderer = std::make_unique<host::FrameRenderer>(cfg_, threads_, p.loads.get());
     }
     const host::PlanDetail detail =
-        p.renderer ? host::PlanDetail::rendered(*p.renderer)
+        p.renderer               ? host::PlanDetail::rendered(*p.renderer)
         : detail_ == "predicted" ? host::PlanDetail::predicted()
                                  : host::PlanDetail::counted(warped_spread_ ? &warped_spread_->banks() : nullptr);
     p.frame = std::make_unique<host::HostFrame>(host_.plan(cameras_[k], static_cast<int>(k), detail));
@@ -152,7 +158,8 @@ class PathSource final : public contract::FrameSource {
     if (s < 2 && next_ < cameras_.size()) return;
     shown_ = true;
     const double eta = s / double(next_) * double(cameras_.size() - next_);
-    std::fprintf(stderr, "\rwarpengine-sim: frame %zu/%zu, %.1f s, about %.0f s left   ", next_, cameras_.size(), s, eta);
+    std::fprintf(stderr, "\rwarpengine-sim: frame %zu/%zu, %.1f s, about %.0f s left   ", next_, cameras_.size(), s,
+                 eta);
     if (next_ == cameras_.size()) std::fprintf(stderr, "\n");
   }
 
@@ -172,7 +179,7 @@ class PathSource final : public contract::FrameSource {
   Planned current_;  // the frame the engine has
   std::vector<FrameRecord> records_;
   std::exception_ptr failure_;
-  bool shown_ = false;  // a progress line is on stderr
+  bool shown_ = false;          // a progress line is on stderr
   std::future<Planned> ahead_;  // frame next_, being planned; joined first when destroyed
 };
 
@@ -182,8 +189,9 @@ void add_stats_command(CLI::App& app) {
   auto* stats = app.add_subcommand("stats", "the figures a run writes");
   stats->require_subcommand(1);
   auto json = std::make_shared<bool>(false);
-  auto* docs = stats->add_subcommand("docs", "every figure of stats.csv and summary.json with its unit and definition, "
-                                             "in Markdown (as in docs/outputs.md)");
+  auto* docs = stats->add_subcommand("docs",
+                                     "every figure of stats.csv and summary.json with its unit and definition, "
+                                     "in Markdown (as in docs/outputs.md)");
   docs->add_flag("--json", *json, "as JSON instead: {\"frame\": [{name, unit, description}...], \"summary\": [...]}");
   docs->callback([json] { fmt::print("{}", *json ? figures_json() : figures_markdown()); });
 }
@@ -196,16 +204,21 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     bool no_truth = false;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("run", "simulate the scene's path through the WarpEngine and write a run folder "
-                                        "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd or .fst, config.yaml, manifest.json)");
+  auto* cmd = app.add_subcommand(
+      "run",
+      "simulate the scene's path through the WarpEngine and write a run folder "
+      "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd or .fst, config.yaml, manifest.json)");
   add_config_options(*cmd, opts->config);
-  cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")->capture_default_str();
-  auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth, "no truth (an image-only scene): write the frames, "
-                                                                "every figure but PSNR and SSIM");
-  cmd->add_option("--truth", opts->truth, "judge each frame by a photograph of its view instead of the ray-cast truth: "
-                                          "a pattern with {frame} (or {frame:04}), or a folder whose images sorted by "
-                                          "name are the frames' (PNG, JPEG or EXR); PSNR and SSIM over all pixels and "
-                                          "over those covered")
+  cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")
+      ->capture_default_str();
+  auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth,
+                                 "no truth (an image-only scene): write the frames, "
+                                 "every figure but PSNR and SSIM");
+  cmd->add_option("--truth", opts->truth,
+                  "judge each frame by a photograph of its view instead of the ray-cast truth: "
+                  "a pattern with {frame} (or {frame:04}), or a folder whose images sorted by "
+                  "name are the frames' (PNG, JPEG or EXR); PSNR and SSIM over all pixels and "
+                  "over those covered")
       ->excludes(no_truth);
   cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
@@ -214,8 +227,10 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     const std::string vcd2fst = trace_converter(asked);  // before any work: sim.trace_format fst needs it
     const scenes::Scene scene = open_scene(asked);
     if (!opts->truth.empty() && asked.choice("sim.detail") != "image")
-      throw std::invalid_argument(fmt::format("--truth: sim.detail is {}, which renders no frames to judge; expected "
-                                              "sim.detail: image", asked.choice("sim.detail")));
+      throw std::invalid_argument(
+          fmt::format("--truth: sim.detail is {}, which renders no frames to judge; expected "
+                      "sim.detail: image",
+                      asked.choice("sim.detail")));
     const std::size_t frames = host::output_frames(asked, scene);
     // Checked before any frame is made; only the image detail renders frames to judge.
     const FrameTruth truth(asked, scene, opts->no_truth || asked.choice("sim.detail") != "image", opts->truth, true, 0,
@@ -230,14 +245,16 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
       const FidelityChoice c = choose_fidelity(asked, std::filesystem::read_symlink("/proc/self/exe").string());
       cfg.set("sim.fidelity=" + c.fidelity);
       manifest_extra = c.manifest_fields(asked.real("sim.auto_bound"));
-      fmt::print(stderr, "warpengine-sim: sim.fidelity auto chose {} ({:.3f}% frame-time error against at on {} frames)\n",
+      fmt::print(stderr,
+                 "warpengine-sim: sim.fidelity auto chose {} ({:.3f}% frame-time error against at on {} frames)\n",
                  c.fidelity, c.error_pct, c.frames);
     }
 
     const InterruptScope sigint;
     PathSource source(cfg, scene, cameras, folder, truth);
     const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
-    const auto engine = model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
+    const auto engine =
+        model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
     source.finish();
     if (trace && !vcd2fst.empty()) convert_trace(folder.path("trace"), vcd2fst);
     auto& records = source.records();
@@ -256,7 +273,8 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
     const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fmt::print("{}", summary_table(summary, cfg));
-    fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall, records.empty() ? 0.0 : wall / double(records.size()));
+    fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall,
+               records.empty() ? 0.0 : wall / double(records.size()));
     fmt::print("outputs: {}\n", where.string());
   });
 }

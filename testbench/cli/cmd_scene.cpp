@@ -1,13 +1,13 @@
 // `warpengine-sim scene list | info | generate | truth`: the built-in scenes and scene files, their
 // images made and cached, and ground-truth views of any camera.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <set>
-
-#include <fmt/format.h>
 
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
@@ -48,7 +48,8 @@ void add_scene_options(CLI::App& cmd, SceneOptions& o) {
   cmd.add_option("scene", o.scene, "a built-in scene (`warpengine-sim scene list`) or a scene file (YAML)")->required();
   cmd.add_option("-s,--scale", o.scale, "reference-image resolution factor of a built-in scene (1: the output's rate)")
       ->check(CLI::PositiveNumber);
-  cmd.add_option("--option", o.options, "a generator option, KEY=NUMBER (repeatable), e.g. --option blocks=3")->take_all();
+  cmd.add_option("--option", o.options, "a generator option, KEY=NUMBER (repeatable), e.g. --option blocks=3")
+      ->take_all();
 }
 
 // Progress on stderr, but only for work that has already taken two seconds.
@@ -63,7 +64,8 @@ class Progress {
     if (s < 2 && done < total) return;
     if (!shown_ && done == total && s < 2) return;
     shown_ = true;
-    fmt::print(stderr, "\r{}: {}/{} ({:.0f}%), {:.1f} s", what_, done, total, 100.0 * done / std::max<std::size_t>(total, 1), s);
+    fmt::print(stderr, "\r{}: {}/{} ({:.0f}%), {:.1f} s", what_, done, total,
+               100.0 * done / std::max<std::size_t>(total, 1), s);
     if (done == total) std::fputc('\n', stderr), ended_ = true;  // before the result goes to stdout
     std::fflush(stderr);
   }
@@ -110,7 +112,8 @@ void info(const scenes::Scene& s) {
   for (const auto& p : d.paths) {
     const auto frames = s.path_cameras(p.name);
     fmt::print("  {:<10} {}, {:.2f} s, {} frames at 30 Hz, visits {} cells, needs {} images\n", p.name,
-               p.kind == scenes::CameraPath::Kind::rotation ? fmt::format("rotation at {} deg/s", p.rate_deg_s) : fmt::format("{} keyframes", p.keyframes.size()),
+               p.kind == scenes::CameraPath::Kind::rotation ? fmt::format("rotation at {} deg/s", p.rate_deg_s)
+                                                            : fmt::format("{} keyframes", p.keyframes.size()),
                p.duration(), frames.size(), s.cells_visited(p.name).size(), images_of_path(s, p.name).size());
   }
 }
@@ -124,7 +127,6 @@ void add_list_command(CLI::App& scene) {
       fmt::print("{:<11} {}{}\n", g.name, g.description, opts.empty() ? "" : fmt::format(" (options:{})", opts));
     }
   });
-
 }
 
 void add_info_command(CLI::App& scene) {
@@ -132,7 +134,6 @@ void add_info_command(CLI::App& scene) {
   auto* info_cmd = scene.add_subcommand("info", "a scene's images, cells and paths, and what is already cached");
   add_scene_options(*info_cmd, *info_opts);
   info_cmd->callback([info_opts] { info(info_opts->open()); });
-
 }
 
 struct GenerateOptions {
@@ -149,7 +150,8 @@ void add_generate_command(CLI::App& scene, int argc, char** argv) {
   add_scene_options(*gen_cmd, gen->scene);
   gen_cmd->add_option("-p,--path", gen->path, "the path whose cells to generate (default typ)");
   gen_cmd->add_flag("--all", gen->all, "every image of the scene, not only a path's");
-  const auto* gen_out = gen_cmd->add_option("-o,--out", gen->out, "also write a self-contained scene folder: scene.yaml and images/*.exr");
+  const auto* gen_out = gen_cmd->add_option("-o,--out", gen->out,
+                                            "also write a self-contained scene folder: scene.yaml and images/*.exr");
   gen_cmd->add_flag("--previews", gen->previews, "with --out, a PNG preview beside each image");
   gen_cmd->callback([gen, gen_out, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
@@ -165,7 +167,8 @@ void add_generate_command(CLI::App& scene, int argc, char** argv) {
     Progress progress(fmt::format("generating {} images of {}", wanted.size(), s.name()));
     s.generate(wanted, [&](std::size_t done, std::size_t total) { progress(done, total); });
     const double secs = progress.seconds();
-    fmt::print("{}: {} images ready in {:.1f} s, cached in {}\n", s.name(), wanted.size(), secs, scenes::scene_cache_dir().string());
+    fmt::print("{}: {} images ready in {:.1f} s, cached in {}\n", s.name(), wanted.size(), secs,
+               scenes::scene_cache_dir().string());
     if (!folder) return;
     scenes::SceneDesc d = s.desc();
     const std::string base = folder->path("scene.yaml").parent_path().string();
@@ -181,7 +184,6 @@ void add_generate_command(CLI::App& scene, int argc, char** argv) {
     // Image files are written relative to the folder, so the scene reads the same once it is moved.
     fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(*folder, command_line(argc, argv), start).string());
   });
-
 }
 
 struct TruthOptions {
@@ -199,8 +201,11 @@ void add_truth_command(CLI::App& scene, int argc, char** argv) {
   auto* truth_cmd = scene.add_subcommand("truth", "ground truth: the true image of a camera, ray cast, as EXR and PNG");
   add_scene_options(*truth_cmd, truth->scene);
   truth_cmd->add_option("-p,--path", truth->path, "the path whose frame to render (default typ)");
-  truth_cmd->add_option("-f,--frame", truth->frame, "the frame of the path (30 Hz, from 0)")->check(CLI::NonNegativeNumber);
-  truth_cmd->add_option("--supersample", truth->samples, "N x N rays a pixel for colour (antialiasing); depth from the centre ray")
+  truth_cmd->add_option("-f,--frame", truth->frame, "the frame of the path (30 Hz, from 0)")
+      ->check(CLI::NonNegativeNumber);
+  truth_cmd
+      ->add_option("--supersample", truth->samples,
+                   "N x N rays a pixel for colour (antialiasing); depth from the centre ray")
       ->check(CLI::Range(1, 16));
   truth_cmd->add_flag("--all-frames", truth->all_frames, "every frame of the path, as frames/NNNN.exr and .png");
   add_pose_options(*truth_cmd, truth->pose);
@@ -218,8 +223,8 @@ void add_truth_command(CLI::App& scene, int argc, char** argv) {
         cams = frames;
       } else {
         if (static_cast<std::size_t>(truth->frame) >= frames.size())
-          throw scenes::SceneError(fmt::format("--frame {}: the path {} has frames 0 to {}", truth->frame, truth->path,
-                                               frames.size() - 1));
+          throw scenes::SceneError(
+              fmt::format("--frame {}: the path {} has frames 0 to {}", truth->frame, truth->path, frames.size() - 1));
         cams.push_back(frames[truth->frame]);
       }
     }

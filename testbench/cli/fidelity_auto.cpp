@@ -1,6 +1,9 @@
 // Calibration runs of `sim.fidelity: auto` and the choice among them.
 #include "testbench/cli/fidelity_auto.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,9 +11,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <unistd.h>
 
 #include "testbench/cli/run_folder.hpp"
 #include "testbench/cli/spawn.hpp"
@@ -72,7 +72,8 @@ nlohmann::ordered_json FidelityChoice::manifest_fields(double bound_pct) const {
 FidelityChoice choose_fidelity(const config::Config& cfg, const std::string& exe) {
   const auto start = std::chrono::steady_clock::now();
   const long long path_frames = cfg.integer("sim.frames");
-  const int frames = path_frames == 0 ? kCalibrationFrames : static_cast<int>(std::min<long long>(kCalibrationFrames, path_frames));
+  const int frames =
+      path_frames == 0 ? kCalibrationFrames : static_cast<int>(std::min<long long>(kCalibrationFrames, path_frames));
   const std::string detail = cfg.choice("sim.detail") == "image" ? "counts" : cfg.choice("sim.detail");
   Scratch tmp;
   const fs::path config = tmp.path / "config.yaml";
@@ -84,11 +85,12 @@ FidelityChoice choose_fidelity(const config::Config& cfg, const std::string& exe
     const fs::path out = tmp.path / f;
     const fs::path log = tmp.path / (f + ".log");
     const int rc = spawn({exe, "run", "--config", config.string(), "--set", "sim.fidelity=" + f, "--set",
-                          fmt::format("sim.frames={}", frames), "--set", "sim.detail=" + detail, "--set", "sim.trace=false",
-                          "--no-truth", "-o", out.string()},
+                          fmt::format("sim.frames={}", frames), "--set", "sim.detail=" + detail, "--set",
+                          "sim.trace=false", "--no-truth", "-o", out.string()},
                          log);
     if (rc != 0)
-      throw std::runtime_error(fmt::format("sim.fidelity auto: the {} calibration run failed (exit {}): {}", f, rc, last_line(log)));
+      throw std::runtime_error(
+          fmt::format("sim.fidelity auto: the {} calibration run failed (exit {}): {}", f, rc, last_line(log)));
     times.push_back(frame_times_ms(out / "stats.csv"));
   }
   FidelityChoice c;

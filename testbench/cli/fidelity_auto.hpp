@@ -4,10 +4,9 @@
 // executable on the run's resolved config, at counts detail (image detail times frames the same).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "model/config/config.hpp"
 
@@ -21,7 +20,7 @@ struct FidelityChoice {
   double error_pct = 0;  // its largest frame-time error against at over the calibration frames, %
   int frames = 0;        // calibration frames
   std::vector<std::pair<std::string, double>> errors;  // every fidelity's error, cheapest first
-  double wall_s = 0;     // time the calibration took
+  double wall_s = 0;                                   // time the calibration took
 
   // The manifest's fields ("fidelity_auto_...").
   nlohmann::ordered_json manifest_fields(double bound_pct) const;

@@ -2,8 +2,15 @@
 // ours, and the manifest written into each.
 #include "testbench/cli/run_folder.hpp"
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <pwd.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -14,13 +21,6 @@
 #include <stdexcept>
 #include <system_error>
 #include <vector>
-
-#include <csignal>
-#include <dirent.h>
-#include <fcntl.h>
-#include <fmt/format.h>
-#include <pwd.h>
-#include <unistd.h>
 
 #include "model/config/quoting.hpp"
 #include "testbench/cli/build_info.hpp"
@@ -39,12 +39,18 @@ std::string shown(const fs::path& p) { return config::shown(p.string(), config::
 
 const char* kind_of(fs::file_type t) {
   switch (t) {
-    case fs::file_type::regular: return "a file";
-    case fs::file_type::block: return "a block device";
-    case fs::file_type::character: return "a character device";
-    case fs::file_type::fifo: return "a FIFO";
-    case fs::file_type::socket: return "a socket";
-    default: return "not a folder";
+    case fs::file_type::regular:
+      return "a file";
+    case fs::file_type::block:
+      return "a block device";
+    case fs::file_type::character:
+      return "a character device";
+    case fs::file_type::fifo:
+      return "a FIFO";
+    case fs::file_type::socket:
+      return "a socket";
+    default:
+      return "not a folder";
   }
 }
 
@@ -101,7 +107,8 @@ std::string process_start(pid_t pid) {
   if (close == std::string::npos) return {};
   std::istringstream in(stat.substr(close + 1));
   std::string field;
-  for (int i = 3; i <= 22 && in >> field; ++i) {}
+  for (int i = 3; i <= 22 && in >> field; ++i) {
+  }
   return field;
 }
 
@@ -165,7 +172,8 @@ void remove_tree_at(int parent, const char* name, int depth) {
       for (long off = 0; off < n;) {
         const auto* d = reinterpret_cast<const dirent64*>(buffers[depth] + off);
         off += d->d_reclen;
-        if (std::strcmp(d->d_name, ".") != 0 && std::strcmp(d->d_name, "..") != 0) remove_tree_at(fd, d->d_name, depth + 1);
+        if (std::strcmp(d->d_name, ".") != 0 && std::strcmp(d->d_name, "..") != 0)
+          remove_tree_at(fd, d->d_name, depth + 1);
       }
     }
     ::close(fd);
@@ -208,7 +216,8 @@ fs::path checked_output(const std::string& out) {
   for (fs::path a = p.parent_path();; a = a.parent_path()) {
     const auto t = fs::status(a, ec).type();
     if (t == fs::file_type::directory) break;
-    if (t != fs::file_type::not_found) refuse(p, fmt::format("its parent {} is {}, not a folder", shown(a), kind_of(t)));
+    if (t != fs::file_type::not_found)
+      refuse(p, fmt::format("its parent {} is {}, not a folder", shown(a), kind_of(t)));
     if (a == a.root_path()) break;
   }
   return p;
@@ -269,7 +278,8 @@ const fs::path& RunFolder::commit() {
   // earlier one, now under the staging name, is removed after (or by the next run, if killed).
   const int flags = had_old ? RENAME_EXCHANGE : RENAME_NOREPLACE;
   if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), flags) != 0)
-    throw std::runtime_error(fmt::format("{}: cannot move results into place: {}", shown(target_), std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("{}: cannot move results into place: {}", shown(target_), std::strerror(errno)));
   committed_ = true;
   if (had_old) fs::remove_all(staging_, ec);
   return target_;
@@ -319,9 +329,10 @@ const std::string& sim_hash() {
 
 nlohmann::ordered_json build_json() {
   const auto& b = build_info();
-  return {{"program", "warpengine-sim"}, {"version", b.version}, {"git_revision", b.git_revision},
-          {"sim_hash", sim_hash()}, {"systemc_version", b.systemc_version}, {"compiler", b.compiler},
-          {"cxx_standard", b.cxx_standard}, {"build_type", b.build_type}};
+  return {{"program", "warpengine-sim"},          {"version", b.version},
+          {"git_revision", b.git_revision},       {"sim_hash", sim_hash()},
+          {"systemc_version", b.systemc_version}, {"compiler", b.compiler},
+          {"cxx_standard", b.cxx_standard},       {"build_type", b.build_type}};
 }
 
 std::string manifest_json(const std::string& command_line, double wall_time_s, const nlohmann::ordered_json& extra) {

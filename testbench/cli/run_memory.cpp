@@ -1,16 +1,15 @@
 // The run's memory estimate and its refusal.
 #include "testbench/cli/run_memory.hpp"
 
+#include <fmt/format.h>
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <stdexcept>
 #include <string>
-
-#include <sys/resource.h>
-
-#include <fmt/format.h>
 
 #include "testbench/cli/frame_writer.hpp"
 #include "testbench/cli/run_stats.hpp"
@@ -45,7 +44,8 @@ MemoryEstimate estimate_run_memory(const config::Config& cfg, const scenes::Scen
   }
   if (cfg.choice("sim.detail") != "image") return m;  // no pixels made: no warpbuffers, no frames
   const auto out = cfg.resolution("output.resolution");
-  const double rw = static_cast<double>(cfg.integer("region.width")), rh = static_cast<double>(cfg.integer("region.height"));
+  const double rw = static_cast<double>(cfg.integer("region.width")),
+               rh = static_cast<double>(cfg.integer("region.height"));
   const double regions = std::ceil(out.width / rw) * std::ceil(out.height / rh);
   const double ss = static_cast<double>(cfg.integer("warpbuffer.supersampling"));
   m.warpbuffers = std::min(static_cast<double>(cfg.integer("nodes")), regions) * rw * rh * ss * ss * 8.0;
@@ -76,7 +76,7 @@ std::optional<Available> available_memory() {
     double max = 0, current = 0;
     if (max_in >> max && current_in >> current) bound(max - current, "cgroup memory.max");  // "max" reads as no number
   }
-  rlimit as {};
+  rlimit as{};
   if (::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) {
     std::ifstream status("/proc/self/status");
     double vm_kb = 0;

@@ -2,15 +2,15 @@
 // summary and the docs' tables.
 #include "testbench/cli/run_stats.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "testbench/cli/run_folder.hpp"
 
@@ -51,7 +51,8 @@ std::string shown(const FigureValue& v, int decimals, const char* undefined) {
 
 std::string markdown_rows(const std::vector<const Figure*>& figures) {
   std::string s = "| figure | unit | definition |\n|---|---|---|\n";
-  for (const Figure* f : figures) s += fmt::format("| `{}` | {} | {} |\n", f->name, *f->unit ? f->unit : "", f->description);
+  for (const Figure* f : figures)
+    s += fmt::format("| `{}` | {} | {} |\n", f->name, *f->unit ? f->unit : "", f->description);
   return s;
 }
 
@@ -77,19 +78,27 @@ double busiest_warp_s(const model::FrameStats& f) {
 const std::vector<FrameFigure>& frame_figures() {
   using R = const FrameRecord&;
   static const std::vector<FrameFigure> table = {
-      {{"frame", "", "the frame's index along the path, from 0", 0}, [](R r) -> FigureValue { return double(r.engine.frame); }},
-      {{"frame_time_ms", "ms", "simulated time from the frame's start to the frame buffer's swap (every region's pixels in); "
-                               "the next frame starts then", 6},
+      {{"frame", "", "the frame's index along the path, from 0", 0},
+       [](R r) -> FigureValue { return double(r.engine.frame); }},
+      {{"frame_time_ms", "ms",
+        "simulated time from the frame's start to the frame buffer's swap (every region's pixels in); "
+        "the next frame starts then",
+        6},
        [](R r) -> FigureValue { return r.engine.frame_time_s * 1e3; }},
       {{"fps", "frames/s", "1 / frame time", 4},
        [](R r) { return r.engine.frame_time_s > 0 ? FigureValue(1 / r.engine.frame_time_s) : FigureValue(); }},
-      {{"busiest_warp_ms", "ms", "warp-array time of the busiest node: the paper's measure of a frame (section 3.3)", 6},
+      {{"busiest_warp_ms", "ms", "warp-array time of the busiest node: the paper's measure of a frame (section 3.3)",
+        6},
        [](R r) -> FigureValue { return busiest_warp_s(r.engine) * 1e3; }},
-      {{"selected_tiles", "tiles", "distinct reference-image tiles with a selected tile or segment (\"Sel. Tiles\", "
-                                   "section 3.1)", 0},
+      {{"selected_tiles", "tiles",
+        "distinct reference-image tiles with a selected tile or segment (\"Sel. Tiles\", "
+        "section 3.1)",
+        0},
        [](R r) { return count(r.host.selected_tiles); }},
-      {{"selected_primitives", "tiles or segments", "what was selected and binned: tiles (`vfc`) or tile segments "
-                                                    "(`vfcts`, `oc`)", 0},
+      {{"selected_primitives", "tiles or segments",
+        "what was selected and binned: tiles (`vfc`) or tile segments "
+        "(`vfcts`, `oc`)",
+        0},
        [](R r) { return count(r.host.selected_primitives); }},
       {{"tiles_per_pixel", "tiles/pixel", "selected tiles / output pixels", 6},
        [](R r) -> FigureValue { return r.host.tiles_per_pixel; }},
@@ -97,13 +106,17 @@ const std::vector<FrameFigure>& frame_figures() {
        [](R r) { return count(r.host.binned); }},
       {{"overlap", "ratio", "binned / selected primitives: the overlap factor (section 3.1)", 6},
        [](R r) -> FigureValue { return r.host.overlap; }},
-      {{"error_pct", "%", "bin entries where none of the primitive's samples warps into the region / all bin entries "
-                          "(section 3.1); measured by warping, so undefined at `sim.detail: predicted`", 4},
+      {{"error_pct", "%",
+        "bin entries where none of the primitive's samples warps into the region / all bin entries "
+        "(section 3.1); measured by warping, so undefined at `sim.detail: predicted`",
+        4},
        [](R r) { return r.host.error_percent < 0 ? FigureValue() : FigureValue(r.host.error_percent); }},
-      {{"host_tiles", "tiles", "tiles sent by the host over AGP (appendix 1)", 0}, [](R r) { return count(r.engine.host_tiles); }},
+      {{"host_tiles", "tiles", "tiles sent by the host over AGP (appendix 1)", 0},
+       [](R r) { return count(r.engine.host_tiles); }},
       {{"peer_tiles", "tiles", "tiles forwarded node to node over the ring (appendix 1)", 0},
        [](R r) { return count(r.engine.peer_tiles); }},
-      {{"cache_hits", "tiles", "tiles found in the node's own tile cache", 0}, [](R r) { return count(r.host.cache_hits); }},
+      {{"cache_hits", "tiles", "tiles found in the node's own tile cache", 0},
+       [](R r) { return count(r.host.cache_hits); }},
       {{"samples", "samples", "samples of the selected primitives", 0},
        [](R r) { return count(static_cast<std::uint64_t>(r.host.samples)); }},
       {{"subsamples", "subsamples", "subsamples the selected primitives generate", 0},
@@ -112,56 +125,75 @@ const std::vector<FrameFigure>& frame_figures() {
        [](R r) {
          return r.host.samples ? FigureValue(double(r.host.subsamples) / double(r.host.samples)) : FigureValue();
        }},
-      {{"imbalance_tiles", "ratio", "busiest / least busy node by tiles warped, over nodes with at least one region "
-                                    "(section 3.3); inf when one of them warped none", 6},
+      {{"imbalance_tiles", "ratio",
+        "busiest / least busy node by tiles warped, over nodes with at least one region "
+        "(section 3.3); inf when one of them warped none",
+        6},
        [](R r) -> FigureValue { return imbalance_by_tiles(r.engine); }},
-      {{"imbalance_time", "ratio", "busiest / least busy node by warp-array time, over nodes with at least one region "
-                                   "(section 3.3)", 6},
+      {{"imbalance_time", "ratio",
+        "busiest / least busy node by warp-array time, over nodes with at least one region "
+        "(section 3.3)",
+        6},
        [](R r) -> FigureValue { return imbalance_by_time(r.engine); }},
       {{"agp_MB", "10^6 B", "bytes over AGP", 6}, [](R r) -> FigureValue { return double(r.engine.agp_bytes) / 1e6; }},
-      {{"agp_util_pct", "%", "AGP's busy time / frame time", 3}, [](R r) { return percent_of_frame(r.engine.agp_busy_s, r.engine); }},
+      {{"agp_util_pct", "%", "AGP's busy time / frame time", 3},
+       [](R r) { return percent_of_frame(r.engine.agp_busy_s, r.engine); }},
       {{"ring_MB", "10^6 B", "bytes over all ring links (a byte counts once a hop)", 6},
        [](R r) -> FigureValue { return double(r.engine.ring_bytes) / 1e6; }},
       {{"ring_busiest_util_pct", "%", "the busiest ring link's busy time / frame time", 3},
        [](R r) { return percent_of_frame(r.engine.ring_busiest_link_s, r.engine); }},
       {{"predicted_imbalance", "ratio", "busiest / least busy node by the allocator's predicted cycles", 6},
        [](R r) -> FigureValue { return r.host.predicted_imbalance; }},
-      {{"bottleneck", "", "what the frame waited on: the cause the critical node (the last to hand over its last region) "
-                          "spent the most time on: `node_K.warp_array` (warping and outputting), `host_tiles` (waiting "
-                          "for tiles from the host), `peer_tiles` (waiting for tiles a peer forwards), `node_K.tile_cache` "
-                          "(its port), `node_K.region_accumulator` (a busy sample processor, modelled at `at` only), "
-                          "`node_K.reconstruction_buffer` (a full double buffer, or the last region's filtering and "
-                          "pixels), `ring` (at `at`: the ring not taking a region's pixels from the node's stop); at "
-                          "`analytic`, where a resource's busy time exceeds the closed-form frame (its "
-                          "roofline), that resource: `agp`, `ring`, `node_K.tile_cache` or `node_K.reconstruction_buffer`",
+      {{"bottleneck", "",
+        "what the frame waited on: the cause the critical node (the last to hand over its last region) "
+        "spent the most time on: `node_K.warp_array` (warping and outputting), `host_tiles` (waiting "
+        "for tiles from the host), `peer_tiles` (waiting for tiles a peer forwards), `node_K.tile_cache` "
+        "(its port), `node_K.region_accumulator` (a busy sample processor, modelled at `at` only), "
+        "`node_K.reconstruction_buffer` (a full double buffer, or the last region's filtering and "
+        "pixels), `ring` (at `at`: the ring not taking a region's pixels from the node's stop); at "
+        "`analytic`, where a resource's busy time exceeds the closed-form frame (its "
+        "roofline), that resource: `agp`, `ring`, `node_K.tile_cache` or `node_K.reconstruction_buffer`",
         0},
        [](R r) -> FigureValue { return r.engine.bottleneck; }},
-      {{"psnr_dB", "dB", "PSNR of the frame against its truth over all pixels: the ray-cast ground truth (2x2 rays "
-                         "a pixel), or the photograph of the view (`run --truth`, or the path's, a TUM sequence's "
-                         "held-out frame); undefined when not rendered or without truth", 4},
+      {{"psnr_dB", "dB",
+        "PSNR of the frame against its truth over all pixels: the ray-cast ground truth (2x2 rays "
+        "a pixel), or the photograph of the view (`run --truth`, or the path's, a TUM sequence's "
+        "held-out frame); undefined when not rendered or without truth",
+        4},
        [](R r) { return maybe(r.image.psnr_db); }},
       {{"ssim", "ratio", "SSIM of the frame against its truth over all pixels; undefined as PSNR is", 6},
        [](R r) { return maybe(r.image.ssim); }},
       {{"hole_fraction", "ratio", "pixels reconstruction found empty / all pixels; undefined when not rendered", 6},
        [](R r) { return maybe(r.image.hole_fraction); }},
-      {{"psnr_covered_dB", "dB", "PSNR against the truth over the pixels the warp covered (holes, before filling, "
-                                 "left out); undefined as PSNR is, or when every pixel is a hole", 4},
+      {{"psnr_covered_dB", "dB",
+        "PSNR against the truth over the pixels the warp covered (holes, before filling, "
+        "left out); undefined as PSNR is, or when every pixel is a hole",
+        4},
        [](R r) { return maybe(r.image.psnr_covered_db); }},
-      {{"ssim_covered", "ratio", "SSIM over the windows centred on covered pixels; undefined as `psnr_covered_dB` is", 6},
+      {{"ssim_covered", "ratio", "SSIM over the windows centred on covered pixels; undefined as `psnr_covered_dB` is",
+        6},
        [](R r) { return maybe(r.image.ssim_covered); }},
-      {{"covered_fraction", "ratio", "pixels the warp covered / all pixels (1 - `hole_fraction`); given with the "
-                                     "truth's figures", 6},
+      {{"covered_fraction", "ratio",
+        "pixels the warp covered / all pixels (1 - `hole_fraction`); given with the "
+        "truth's figures",
+        6},
        [](R r) { return maybe(r.image.covered_fraction); }},
-      {{"bank_stall_ms", "ms", "the longest any node's warp array waited in the frame for busy sample processors (bank "
-                               "contention; 0 except at `at`)", 6},
+      {{"bank_stall_ms", "ms",
+        "the longest any node's warp array waited in the frame for busy sample processors (bank "
+        "contention; 0 except at `at`)",
+        6},
        [](R r) -> FigureValue { return longest_bank_stall_s(r.engine) * 1e3; }},
       {{"critical_node", "", "the critical node's index (as for `bottleneck`); undefined in an empty frame", 0},
        [](R r) { return r.engine.critical_node < 0 ? FigureValue() : FigureValue(double(r.engine.critical_node)); }},
-      {{"critical_wait_host_ms", "ms", "how long the critical node waited for tiles from the host; undefined in an "
-                                       "empty frame", 6},
+      {{"critical_wait_host_ms", "ms",
+        "how long the critical node waited for tiles from the host; undefined in an "
+        "empty frame",
+        6},
        [](R r) { return critical_wait_ms(r.engine, &model::NodeFrameStats::stall_host_s); }},
-      {{"critical_wait_peer_ms", "ms", "how long the critical node waited for tiles from peers; undefined in an empty "
-                                       "frame", 6},
+      {{"critical_wait_peer_ms", "ms",
+        "how long the critical node waited for tiles from peers; undefined in an empty "
+        "frame",
+        6},
        [](R r) { return critical_wait_ms(r.engine, &model::NodeFrameStats::stall_peer_s); }},
   };
   return table;
@@ -175,59 +207,84 @@ const std::vector<SummaryFigure>& summary_figures() {
       {{"path", "", "`scene.path`", 0}, nullptr, [](S, C c) -> FigureValue { return c.text("scene.path"); }},
       {{"nodes", "", "`nodes`", 0}, nullptr, [](S, C c) -> FigureValue { return double(c.integer("nodes")); }},
       {{"host_mode", "", "`host.mode`", 0}, nullptr, [](S, C c) -> FigureValue { return c.choice("host.mode"); }},
-      {{"fidelity", "", "`sim.fidelity` the run simulated at (at `auto`, the fidelity chosen)", 0}, nullptr,
+      {{"fidelity", "", "`sim.fidelity` the run simulated at (at `auto`, the fidelity chosen)", 0},
+       nullptr,
        [](S, C c) -> FigureValue { return c.choice("sim.fidelity"); }},
       {{"detail", "", "`sim.detail`", 0}, nullptr, [](S, C c) -> FigureValue { return c.choice("sim.detail"); }},
       {{"frames", "frames", "frames simulated", 0}, nullptr, [](S s, C) -> FigureValue { return double(s.frames); }},
-      {{"sustained_fps_paper", "frames/s", "the path's sustained fps as the paper gives it: 1 / the busiest node's "
-                                           "warp-array time in the worst frame (section 3.3)", 1},
+      {{"sustained_fps_paper", "frames/s",
+        "the path's sustained fps as the paper gives it: 1 / the busiest node's "
+        "warp-array time in the worst frame (section 3.3)",
+        1},
        "sustained fps (paper: busiest warp array)",
        [](S s, C) { return s.sustained_fps_paper > 0 ? FigureValue(s.sustained_fps_paper) : FigureValue(); }},
-      {{"sustained_fps_modeled", "frames/s", "the sustained fps with every modeled bottleneck: 1 / the longest frame time",
-        1},
+      {{"sustained_fps_modeled", "frames/s",
+        "the sustained fps with every modeled bottleneck: 1 / the longest frame time", 1},
        "sustained fps (every modeled bottleneck)",
        [](S s, C) { return s.sustained_fps_modeled > 0 ? FigureValue(s.sustained_fps_modeled) : FigureValue(); }},
-      {{"worst_frame", "", "the frame with the longest frame time", 0}, "worst frame",
+      {{"worst_frame", "", "the frame with the longest frame time", 0},
+       "worst frame",
        [](S s, C) { return s.frames ? FigureValue(double(s.worst_frame)) : FigureValue(); }},
-      {{"worst_frame_bottleneck", "", "that frame's `bottleneck`", 0}, "worst frame's bottleneck",
+      {{"worst_frame_bottleneck", "", "that frame's `bottleneck`", 0},
+       "worst frame's bottleneck",
        [](S s, C) { return s.frames ? FigureValue(s.worst_bottleneck) : FigureValue(); }},
-      {{"mean_selected_tiles", "tiles", "`selected_tiles`, mean over frames", 0}, "selected tiles a frame (mean)",
+      {{"mean_selected_tiles", "tiles", "`selected_tiles`, mean over frames", 0},
+       "selected tiles a frame (mean)",
        [](S s, C) -> FigureValue { return s.mean_selected_tiles; }},
-      {{"mean_tiles_per_pixel", "tiles/pixel", "`tiles_per_pixel`, mean over frames", 4}, "tiles a pixel (mean)",
+      {{"mean_tiles_per_pixel", "tiles/pixel", "`tiles_per_pixel`, mean over frames", 4},
+       "tiles a pixel (mean)",
        [](S s, C) -> FigureValue { return s.mean_tiles_per_pixel; }},
-      {{"mean_overlap", "ratio", "`overlap`, mean over frames", 3}, "overlap factor (mean)",
+      {{"mean_overlap", "ratio", "`overlap`, mean over frames", 3},
+       "overlap factor (mean)",
        [](S s, C) -> FigureValue { return s.mean_overlap; }},
       {{"mean_error_pct", "%", "`error_pct`, mean over frames; undefined at `sim.detail: predicted`", 2},
-       "error, % of bin entries (mean)", [](S s, C) { return maybe(s.mean_error_percent); }},
-      {{"mean_imbalance_tiles", "ratio", "`imbalance_tiles`, mean over frames", 2}, "load imbalance by tiles (mean)",
+       "error, % of bin entries (mean)",
+       [](S s, C) { return maybe(s.mean_error_percent); }},
+      {{"mean_imbalance_tiles", "ratio", "`imbalance_tiles`, mean over frames", 2},
+       "load imbalance by tiles (mean)",
        [](S s, C) -> FigureValue { return s.mean_imbalance_tiles; }},
-      {{"mean_imbalance_time", "ratio", "`imbalance_time`, mean over frames", 2}, "load imbalance by time (mean)",
+      {{"mean_imbalance_time", "ratio", "`imbalance_time`, mean over frames", 2},
+       "load imbalance by time (mean)",
        [](S s, C) -> FigureValue { return s.mean_imbalance_time; }},
-      {{"mean_host_tiles", "tiles", "`host_tiles`, mean over frames", 0}, "host-to-engine tiles a frame (mean)",
+      {{"mean_host_tiles", "tiles", "`host_tiles`, mean over frames", 0},
+       "host-to-engine tiles a frame (mean)",
        [](S s, C) -> FigureValue { return s.mean_host_tiles; }},
-      {{"max_host_tiles", "tiles", "`host_tiles`, max over frames", 0}, "host-to-engine tiles a frame (max)",
+      {{"max_host_tiles", "tiles", "`host_tiles`, max over frames", 0},
+       "host-to-engine tiles a frame (max)",
        [](S s, C) -> FigureValue { return s.max_host_tiles; }},
-      {{"mean_peer_tiles", "tiles", "`peer_tiles`, mean over frames", 0}, "node-to-node tiles a frame (mean)",
+      {{"mean_peer_tiles", "tiles", "`peer_tiles`, mean over frames", 0},
+       "node-to-node tiles a frame (mean)",
        [](S s, C) -> FigureValue { return s.mean_peer_tiles; }},
-      {{"max_peer_tiles", "tiles", "`peer_tiles`, max over frames", 0}, "node-to-node tiles a frame (max)",
+      {{"max_peer_tiles", "tiles", "`peer_tiles`, max over frames", 0},
+       "node-to-node tiles a frame (max)",
        [](S s, C) -> FigureValue { return s.max_peer_tiles; }},
-      {{"mean_n", "subsamples/sample", "`n`, mean over frames", 2}, "subsamples a sample (n, mean)",
+      {{"mean_n", "subsamples/sample", "`n`, mean over frames", 2},
+       "subsamples a sample (n, mean)",
        [](S s, C) -> FigureValue { return s.mean_n; }},
       {{"mean_psnr_dB", "dB", "`psnr_dB`, mean over the frames that have it; undefined without ground truth", 2},
-       "PSNR against ground truth (mean)", [](S s, C) { return maybe(s.mean_psnr_db); }},
-      {{"min_psnr_dB", "dB", "`psnr_dB`, min over the frames that have it", 2}, "PSNR against ground truth (min)",
+       "PSNR against ground truth (mean)",
+       [](S s, C) { return maybe(s.mean_psnr_db); }},
+      {{"min_psnr_dB", "dB", "`psnr_dB`, min over the frames that have it", 2},
+       "PSNR against ground truth (min)",
        [](S s, C) { return maybe(s.min_psnr_db); }},
-      {{"mean_ssim", "ratio", "`ssim`, mean over the frames that have it", 4}, "SSIM against ground truth (mean)",
+      {{"mean_ssim", "ratio", "`ssim`, mean over the frames that have it", 4},
+       "SSIM against ground truth (mean)",
        [](S s, C) { return maybe(s.mean_ssim); }},
-      {{"truth", "", "what the frames were judged against: `ray cast`, `none`, the `--truth` pattern or folder, or "
-                     "the path's photographs", 0},
-       nullptr, [](S s, C) -> FigureValue { return s.truth; }},
+      {{"truth", "",
+        "what the frames were judged against: `ray cast`, `none`, the `--truth` pattern or folder, or "
+        "the path's photographs",
+        0},
+       nullptr,
+       [](S s, C) -> FigureValue { return s.truth; }},
       {{"mean_psnr_covered_dB", "dB", "`psnr_covered_dB`, mean over the frames that have it", 2},
-       "PSNR over covered pixels (mean)", [](S s, C) { return maybe(s.mean_psnr_covered_db); }},
+       "PSNR over covered pixels (mean)",
+       [](S s, C) { return maybe(s.mean_psnr_covered_db); }},
       {{"mean_ssim_covered", "ratio", "`ssim_covered`, mean over the frames that have it", 4},
-       "SSIM over covered pixels (mean)", [](S s, C) { return maybe(s.mean_ssim_covered); }},
+       "SSIM over covered pixels (mean)",
+       [](S s, C) { return maybe(s.mean_ssim_covered); }},
       {{"mean_covered_fraction", "ratio", "`covered_fraction`, mean over the frames that have it", 4},
-       "covered fraction of the pixels (mean)", [](S s, C) { return maybe(s.mean_covered_fraction); }},
+       "covered fraction of the pixels (mean)",
+       [](S s, C) { return maybe(s.mean_covered_fraction); }},
   };
   return table;
 }
@@ -417,9 +474,12 @@ std::string summary_json(const RunSummary& s, const config::Config& cfg) {
   for (const auto& f : summary_figures()) {
     const FigureValue v = f.value(s, cfg);
     if (const auto* d = std::get_if<double>(&v)) {
-      if (!std::isfinite(*d)) j[f.name] = nullptr;  // JSON has no infinity
-      else if (f.decimals == 0 && *d == std::round(*d) && std::fabs(*d) < 9e15) j[f.name] = static_cast<std::int64_t>(*d);
-      else j[f.name] = *d;
+      if (!std::isfinite(*d))
+        j[f.name] = nullptr;  // JSON has no infinity
+      else if (f.decimals == 0 && *d == std::round(*d) && std::fabs(*d) < 9e15)
+        j[f.name] = static_cast<std::int64_t>(*d);
+      else
+        j[f.name] = *d;
     } else if (const auto* t = std::get_if<std::string>(&v)) {
       j[f.name] = *t;
     } else {
@@ -435,7 +495,8 @@ std::string summary_table(const RunSummary& s, const config::Config& cfg) {
                               cfg.choice("host.mode"), cfg.choice("sim.fidelity"), cfg.choice("sim.detail"));
   for (const auto& f : summary_figures())
     if (f.label)
-      t += fmt::format("  {:<44} {:>12}{}{}\n", f.label, shown(f.value(s, cfg), f.decimals, "n/a"), *f.unit ? " " : "", f.unit);
+      t += fmt::format("  {:<44} {:>12}{}{}\n", f.label, shown(f.value(s, cfg), f.decimals, "n/a"), *f.unit ? " " : "",
+                       f.unit);
   return t;
 }
 

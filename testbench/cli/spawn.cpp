@@ -1,14 +1,14 @@
 // Child programs of the command line.
 #include "testbench/cli/spawn.hpp"
 
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
-
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 extern char** environ;
 

@@ -1,12 +1,11 @@
 // The warpengine-sim command line as a user meets it: help, version, config commands, cost, errors.
-#include <catch2/catch.hpp>
+#include <fmt/format.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstdint>
 #include <fstream>
 #include <limits>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "common/process.hpp"
@@ -37,8 +36,8 @@ TEST_CASE("cli: build-info names the revision and the executable's content hash,
   std::ifstream exe(sim, std::ios::binary);
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64 of the file, computed apart from the simulator
   for (char c; exe.get(c);) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  CHECK_THAT(r.out, Catch::Contains(fmt::format("\"sim_hash\": \"{:016x}\"", h)) && Catch::Contains("\"git_revision\": \"") &&
-                        Catch::StartsWith("{\n") && Catch::EndsWith("}\n"));
+  CHECK_THAT(r.out, Catch::Contains(fmt::format("\"sim_hash\": \"{:016x}\"", h)) &&
+                        Catch::Contains("\"git_revision\": \"") && Catch::StartsWith("{\n") && Catch::EndsWith("}\n"));
   const auto m = we::cli::manifest_json("test", 0);
   CHECK_THAT(m, Catch::Contains("\"sim_hash\": \""));
 }
@@ -66,14 +65,17 @@ TEST_CASE("cli: config explain, list, dump and check", "[cli][config]") {
   r = run_process(sim + " config check --config configs/warpengine.yaml");
   CHECK(r.exit_code == 0);
   r = run_process(sim + " config explain tile_cache.capacity");
-  CHECK_THAT(r.out, Catch::Contains("prefixes: decimal (powers of 1000): kB") && Catch::Contains("binary (powers of 1024): KiB"));
+  CHECK_THAT(r.out, Catch::Contains("prefixes: decimal (powers of 1000): kB") &&
+                        Catch::Contains("binary (powers of 1024): KiB"));
 }
 
 TEST_CASE("cli: config check checks the --set overrides it is given", "[cli][config][errors]") {
   auto r = run_process(sim + " config check --set ring.bandwidth=16");
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
-  CHECK_THAT(r.err, Catch::Contains("--set ring.bandwidth=16: ring.bandwidth: 16 has no unit; expected a bandwidth such as 16 Gb/s"));
+  CHECK_THAT(
+      r.err,
+      Catch::Contains("--set ring.bandwidth=16: ring.bandwidth: 16 has no unit; expected a bandwidth such as 16 Gb/s"));
   r = run_process(sim + " config check --set 'ring.bandwidth=16 Gbps' --set nodes=8");
   CHECK(r.exit_code == 0);
   CHECK(r.out == "defaults with 2 --set overrides: ok\n");
@@ -153,15 +155,17 @@ TEST_CASE("cli: summary.json is JSON whatever the scene's name and however undef
   s.mean_imbalance_tiles = std::numeric_limits<double>::quiet_NaN();
   const std::string json = we::cli::summary_json(s, cfg);
   CHECK_THAT(json, Catch::Contains("\"scene\": \"my \\\"best\\\" scene\\\\v2.yaml\"") &&
-                       Catch::Contains("\"mean_imbalance_time\": null") && Catch::Contains("\"mean_imbalance_tiles\": null"));
+                       Catch::Contains("\"mean_imbalance_time\": null") &&
+                       Catch::Contains("\"mean_imbalance_tiles\": null"));
   // Not measured (no ground truth, the predicted detail): null, never -1.
   CHECK_THAT(json, Catch::Contains("\"mean_psnr_dB\": null") && Catch::Contains("\"mean_error_pct\": null") &&
                        Catch::Contains("\"nodes\": 4,") && !Catch::Contains("-1"));
   TempDir d;
   std::ofstream(d.path / "summary.json") << json;
   // An independent parser: Python's, strict (no NaN or Infinity).
-  const auto r = run_process("python3 -c 'import json,sys; json.load(open(sys.argv[1]), parse_constant=lambda c: 1/0)' " +
-                             (d.path / "summary.json").string());
+  const auto r =
+      run_process("python3 -c 'import json,sys; json.load(open(sys.argv[1]), parse_constant=lambda c: 1/0)' " +
+                  (d.path / "summary.json").string());
   INFO(r.err);
   CHECK(r.exit_code == 0);
 }
@@ -227,8 +231,9 @@ TEST_CASE("cli: config check --each checks a sweep's points; config values gives
   auto r = run_process(sim + " config check --each " + (d.path / "points.json").string());
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
-  CHECK_THAT(r.err, Catch::Contains("point 'nodes=4 ring.bandwidth=16': --set ring.bandwidth=16: ring.bandwidth: 16 has "
-                                    "no unit"));
+  CHECK_THAT(r.err,
+             Catch::Contains("point 'nodes=4 ring.bandwidth=16': --set ring.bandwidth=16: ring.bandwidth: 16 has "
+                             "no unit"));
   std::ofstream(d.path / "points.json") << R"([{"point": "nodes=2", "set": ["nodes=2"]}])";
   r = run_process(sim + " config check --each " + (d.path / "points.json").string());
   CHECK(r.exit_code == 0);

@@ -11,8 +11,9 @@ using we::test::TempDir;
 
 namespace {
 const std::string sim = WE_SIM_EXE;
-const std::string small = " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
-                          " --set sim.frames=3 --set sim.trace=false --set sim.fidelity=auto --no-truth";
+const std::string small =
+    " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
+    " --set sim.frames=3 --set sim.trace=false --set sim.fidelity=auto --no-truth";
 }  // namespace
 
 TEST_CASE("fidelity auto: the cheapest fidelity within the bound, else the last", "[cli][fidelity]") {
@@ -31,18 +32,21 @@ TEST_CASE("fidelity auto: analytic when uncontended, recorded in the manifest", 
   REQUIRE(r.exit_code == 0);
   const std::string m = slurp(d.path / "run" / "manifest.json");
   CHECK_THAT(m, Catch::Contains("\"fidelity_auto_choice\": \"analytic\"") &&
-                    Catch::Contains("\"fidelity_auto_bound_pct\": 2.0") && Catch::Contains("\"fidelity_auto_calibration_frames\": 3"));
+                    Catch::Contains("\"fidelity_auto_bound_pct\": 2.0") &&
+                    Catch::Contains("\"fidelity_auto_calibration_frames\": 3"));
   CHECK_THAT(slurp(d.path / "run" / "summary.json"), Catch::Contains("\"fidelity\": \"analytic\""));
   CHECK_THAT(slurp(d.path / "run" / "config.yaml"), Catch::Contains("fidelity: auto"));
 }
 
 TEST_CASE("fidelity auto: at when the ring saturates, and its error is measured", "[cli][fidelity]") {
   TempDir d;
-  const auto r = run_process(sim + " run" + small + " --set 'ring.bandwidth=0.01 Gb/s' -o " + (d.path / "run").string());
+  const auto r =
+      run_process(sim + " run" + small + " --set 'ring.bandwidth=0.01 Gb/s' -o " + (d.path / "run").string());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const std::string m = slurp(d.path / "run" / "manifest.json");
-  CHECK_THAT(m, Catch::Contains("\"fidelity_auto_choice\": \"at\"") && Catch::Contains("\"fidelity_auto_error_pct\": 0.0"));
+  CHECK_THAT(
+      m, Catch::Contains("\"fidelity_auto_choice\": \"at\"") && Catch::Contains("\"fidelity_auto_error_pct\": 0.0"));
   // The cheaper fidelities were measured off by more than the bound.
   const auto lt = m.find("\"lt\": ");
   REQUIRE(lt != std::string::npos);

@@ -1,8 +1,7 @@
 // Frame files written off the critical path are the files written in place, and a failed write is
 // the writer's own one-line error.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 
 #include "common/process.hpp"
 #include "scenes/depth_image_io.hpp"

@@ -2,7 +2,6 @@
 // for the run's output camera (output.resolution, output.fov or output.intrinsics), not the
 // scene's default VGA at 70 degrees.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <string>

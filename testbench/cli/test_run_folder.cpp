@@ -1,6 +1,5 @@
 // Run folders appear whole or not at all, and replace only what this program wrote.
 #include <catch2/catch.hpp>
-
 #include <fstream>
 
 #include "common/process.hpp"

@@ -1,11 +1,11 @@
 // sim.trace_format fst: trace.vcd converted by vcd2fst.
 #include "testbench/cli/trace_file.hpp"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "testbench/cli/spawn.hpp"
 
@@ -17,8 +17,9 @@ std::string trace_converter(const config::Config& cfg) {
     return {};
   std::string exe = find_on_path("vcd2fst");
   if (exe.empty())
-    throw std::invalid_argument("sim.trace_format: fst needs vcd2fst, which is not on PATH: install Debian's gtkwave "
-                                "package (apt-get install gtkwave), or set sim.trace_format: vcd");
+    throw std::invalid_argument(
+        "sim.trace_format: fst needs vcd2fst, which is not on PATH: install Debian's gtkwave "
+        "package (apt-get install gtkwave), or set sim.trace_format: vcd");
   return exe;
 }
 

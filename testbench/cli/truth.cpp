@@ -1,12 +1,12 @@
 // A frame's truth and its figures, for `render` and `run` alike.
 #include "testbench/cli/truth.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "model/config/quoting.hpp"
 #include "model/ibrw/metrics.hpp"
@@ -47,7 +47,9 @@ bool is_image(const fs::path& p) {
 
 FrameTruth::FrameTruth(const config::Config& cfg, const scenes::Scene& scene, bool no_truth, const std::string& spec,
                        bool path_frames, std::size_t first, std::size_t count)
-    : spec_(spec), first_(first), scene_(&scene),
+    : spec_(spec),
+      first_(first),
+      scene_(&scene),
       supersampling_(static_cast<int>(cfg.integer("warpbuffer.supersampling"))) {
   if (no_truth) return;
   if (!spec.empty()) {
@@ -60,19 +62,25 @@ FrameTruth::FrameTruth(const config::Config& cfg, const scenes::Scene& scene, bo
         if (e.is_regular_file(ec) && is_image(e.path())) all.push_back(e.path().string());
       std::sort(all.begin(), all.end());
       if (all.size() < first + count)
-        throw std::invalid_argument(fmt::format("{}: {} images (.png, .jpg, .exr); expected one a frame, frames {} to {}",
-                                                option_, all.size(), first, first + count - 1));
+        throw std::invalid_argument(
+            fmt::format("{}: {} images (.png, .jpg, .exr); expected one a frame, frames {} to {}", option_, all.size(),
+                        first, first + count - 1));
       // Frame k is the folder's k-th image.
-      files_.assign(all.begin() + static_cast<std::ptrdiff_t>(first), all.begin() + static_cast<std::ptrdiff_t>(first + count));
+      files_.assign(all.begin() + static_cast<std::ptrdiff_t>(first),
+                    all.begin() + static_cast<std::ptrdiff_t>(first + count));
     } else {
       if (count > 1 && spec.find("{frame") == std::string::npos)
-        throw std::invalid_argument(fmt::format("{}: one image for {} frames; expected a pattern with {{frame}} or a "
-                                                "folder, an image a frame", option_, count));
+        throw std::invalid_argument(
+            fmt::format("{}: one image for {} frames; expected a pattern with {{frame}} or a "
+                        "folder, an image a frame",
+                        option_, count));
       for (std::size_t k = first; k < first + count; ++k) {
         files_.push_back(frame_file(spec, k));
         if (!fs::is_regular_file(files_.back(), ec))
-          throw std::invalid_argument(fmt::format("{}: {}: no such image (frame {}); expected a PNG, JPEG or EXR "
-                                                  "file", option_, shown_path(files_.back()), k));
+          throw std::invalid_argument(
+              fmt::format("{}: {}: no such image (frame {}); expected a PNG, JPEG or EXR "
+                          "file",
+                          option_, shown_path(files_.back()), k));
       }
     }
     return;
@@ -83,9 +91,10 @@ FrameTruth::FrameTruth(const config::Config& cfg, const scenes::Scene& scene, bo
   }
   // An image-only scene: its path's photographs, when every frame asked for falls on one.
   const auto no_truth_here = [&](const std::string& why) {
-    return std::invalid_argument(fmt::format("scene.name: {}: no geometry, so no ground truth (the scene is images "
-                                             "only){}; expected --no-truth or --truth",
-                                             shown_path(cfg.text("scene.name")), why));
+    return std::invalid_argument(
+        fmt::format("scene.name: {}: no geometry, so no ground truth (the scene is images "
+                    "only){}; expected --no-truth or --truth",
+                    shown_path(cfg.text("scene.name")), why));
   };
   if (!path_frames) throw no_truth_here("");
   const scenes::CameraPath& path = scene.path(cfg.text("scene.path"));
@@ -99,8 +108,8 @@ FrameTruth::FrameTruth(const config::Config& cfg, const scenes::Scene& scene, bo
     const auto kf = std::find_if(path.keyframes.begin(), path.keyframes.end(),
                                  [&](const scenes::Keyframe& f) { return std::abs(f.t - t) < 1e-6; });
     if (kf == path.keyframes.end())
-      throw no_truth_here(fmt::format(" and frame {} of path '{}' at {:g} Hz falls between its photographs", k,
-                                      path.name, rate));
+      throw no_truth_here(
+          fmt::format(" and frame {} of path '{}' at {:g} Hz falls between its photographs", k, path.name, rate));
     files_.push_back(kf->photo);
   }
   kind_ = Kind::photos;
@@ -109,9 +118,12 @@ FrameTruth::FrameTruth(const config::Config& cfg, const scenes::Scene& scene, bo
 
 std::string FrameTruth::what() const {
   switch (kind_) {
-    case Kind::none: return "none";
-    case Kind::ray_cast: return "ray cast";
-    case Kind::photos: return option_.rfind("--truth ", 0) == 0 ? spec_ : "the photographs of " + option_;
+    case Kind::none:
+      return "none";
+    case Kind::ray_cast:
+      return "ray cast";
+    case Kind::photos:
+      return option_.rfind("--truth ", 0) == 0 ? spec_ : "the photographs of " + option_;
   }
   return {};
 }

@@ -1,8 +1,13 @@
 // Runs a command line in a shell, as a user would, and captures what it printed and its exit code.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,11 +17,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <csignal>
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace we::test {
 
@@ -34,7 +34,9 @@ inline std::string slurp(const std::filesystem::path& p) {
 }
 
 // Lines in what a command printed: an error is one line.
-inline std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+inline std::size_t lines(const std::string& s) {
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
 
 inline ProcessResult run_process(const std::string& command) {
   const auto dir = std::filesystem::temp_directory_path();

@@ -1,6 +1,5 @@
 // Configs as users meet them: defaults, files, --set, and every kind of bad value refused clearly.
 #include <catch2/catch.hpp>
-
 #include <fstream>
 #include <sstream>
 
@@ -101,7 +100,8 @@ TEST_CASE("config: an unknown key names file, line and a suggestion", "[config][
   CHECK_THAT(e, Catch::StartsWith("bad.yaml:3: ring.bandwith: unknown key"));
   CHECK_THAT(e, Catch::Contains("did you mean ring.bandwidth?"));
   CHECK_THAT(error_of("node: 4\n"), Catch::Contains("did you mean nodes"));
-  CHECK_THAT(error_of_set("ring.bandwith=8 Gb/s"), Catch::StartsWith("--set ring.bandwith=8 Gb/s: ring.bandwith: unknown key"));
+  CHECK_THAT(error_of_set("ring.bandwith=8 Gb/s"),
+             Catch::StartsWith("--set ring.bandwith=8 Gb/s: ring.bandwith: unknown key"));
   CHECK_THAT(error_of("warp_array:\n  clok: 300 MHz\n"), Catch::Contains("did you mean warp_array.clock"));
 }
 
@@ -145,8 +145,10 @@ TEST_CASE("config: a value of a key with a dimension must carry a unit", "[confi
         "GBps accepted)");
   CHECK_THAT(error_of("agp:\n  latency: 5\n"),
              Catch::StartsWith("bad.yaml:2: agp.latency: 5 has no unit; expected a time such as 5 us (units: s, ms"));
-  CHECK_THAT(error_of("warp_array:\n  clock: 3e8\n"), Catch::StartsWith("bad.yaml:2: warp_array.clock: 3e8 has no unit"));
-  CHECK_THAT(error_of("output:\n  fov: 0\n"), Catch::Contains("output.fov: 0 has no unit; expected an angle such as 0 deg"));
+  CHECK_THAT(error_of("warp_array:\n  clock: 3e8\n"),
+             Catch::StartsWith("bad.yaml:2: warp_array.clock: 3e8 has no unit"));
+  CHECK_THAT(error_of("output:\n  fov: 0\n"),
+             Catch::Contains("output.fov: 0 has no unit; expected an angle such as 0 deg"));
   for (const auto& p : param_table()) {
     if (p.dim == Dimension::none) continue;
     INFO(p.key);

@@ -26,8 +26,8 @@ TEST_CASE("units: the paper's quantities parse to base units", "[config][units]"
 }
 
 TEST_CASE("units: the datasheets' spellings, and which prefixes are binary", "[config][units]") {
-  CHECK(parse("16 Gbps", Dimension::bandwidth) == Approx(2e9));    // gigabits
-  CHECK(parse("16 GBps", Dimension::bandwidth) == Approx(16e9));   // gigabytes
+  CHECK(parse("16 Gbps", Dimension::bandwidth) == Approx(2e9));   // gigabits
+  CHECK(parse("16 GBps", Dimension::bandwidth) == Approx(16e9));  // gigabytes
   CHECK(parse("100 Mbps", Dimension::bandwidth) == Approx(12.5e6));
   CHECK(parse("533 MBps", Dimension::bandwidth) == Approx(533e6));
   CHECK(parse("1 MiB/s", Dimension::bandwidth) == Approx(1048576));
@@ -36,7 +36,8 @@ TEST_CASE("units: the datasheets' spellings, and which prefixes are binary", "[c
   CHECK(parse("1 GiB", Dimension::size) == Approx(1073741824.0));
   CHECK(parse("256 Mibit", Dimension::size) == Approx(parse("256 Mbit", Dimension::size)));
   CHECK(parse("8 Kibit", Dimension::size) == Approx(1024));
-  CHECK_THAT(unit_names(Dimension::bandwidth), Catch::Contains("Gb/s") && Catch::Contains("Gbps, kBps, MBps, GBps accepted"));
+  CHECK_THAT(unit_names(Dimension::bandwidth),
+             Catch::Contains("Gb/s") && Catch::Contains("Gbps, kBps, MBps, GBps accepted"));
   const std::string sizes = prefix_names(Dimension::size);
   CHECK_THAT(sizes, Catch::Contains("decimal (powers of 1000): kB, MB, GB"));
   CHECK_THAT(sizes, Catch::Contains("binary (powers of 1024): KiB, MiB, GiB, Kbit, Mbit, Gbit"));

@@ -1,6 +1,5 @@
 // The closed forms against every number the paper prints for them (sections 1.2, 3.2, 3.3).
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "model/cost/cost.hpp"

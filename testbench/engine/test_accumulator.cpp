@@ -251,7 +251,8 @@ TEST_CASE("region accumulator: the spread counted while rendering is the host fr
   std::uint64_t total = 0;
   REQUIRE(counted.frame->job.nodes.size() == town.frame->job.nodes.size());
   for (std::size_t n = 0; n < town.frame->job.nodes.size(); ++n)
-    for (std::size_t j = 0; j < town.frame->job.nodes[n].regions.size(); ++j) {  // in the nodes' order, not the workers'
+    for (std::size_t j = 0; j < town.frame->job.nodes[n].regions.size();
+         ++j) {  // in the nodes' order, not the workers'
       const auto& region = town.frame->job.nodes[n].regions[j];
       REQUIRE(j < counted.frame->job.nodes[n].regions.size());
       const auto& same = counted.frame->job.nodes[n].regions[j];

@@ -58,7 +58,9 @@ const double kTile = seconds(2000) + seconds(8 * 256);
 // reaches a node `hops` stops from the host: AGP's 1 us latency and 533 MB/s, each hop 10 ns and
 // 1 GB/s (store and forward).
 double bin_bytes(int tiles) { return 16 + 8.0 * tiles; }
-double bin_arrival(int tiles, int hops) { return 1e-6 + bin_bytes(tiles) / 533e6 + hops * (10e-9 + bin_bytes(tiles) / 1e9); }
+double bin_arrival(int tiles, int hops) {
+  return 1e-6 + bin_bytes(tiles) / 533e6 + hops * (10e-9 + bin_bytes(tiles) / 1e9);
+}
 
 }  // namespace
 
@@ -135,13 +137,13 @@ TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine]
   }
 }
 
-TEST_CASE("engine: lt and analytic count the same work and respect capacity where a link binds",
-          "[engine][fidelity]") {
+TEST_CASE("engine: lt and analytic count the same work and respect capacity where a link binds", "[engine][fidelity]") {
   FrameJob mixed = frame({2, 1, 2}, 5, TileSource::host, 0);
   for (auto& d : mixed.nodes[2].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::contract::NodeId(0)};
   const std::vector<FrameJob> frames = {mixed, frame({1, 2, 1}, 3, TileSource::cache, 1)};
   Config lt = config(3, "lt"), an = config(3, "analytic"), at = config(3, "at");
-  for (Config* cfg : {&lt, &an, &at}) cfg->set("frame_buffer.pixel_bytes=8 B");  // so the link into the frame buffer binds
+  for (Config* cfg : {&lt, &an, &at})
+    cfg->set("frame_buffer.pixel_bytes=8 B");  // so the link into the frame buffer binds
   lt.set("sim.quantum=1 us");  // a window shorter than a region's pixels on the link: lt sees them queue
   const auto c = simulate(an, frames);
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   // (found only when they are read), so that mutations start at both checks.
   we::test::write_exr_with_ranges(dir / "exr" / "ranges_nan.exr",
                                   [](std::vector<float>& r) { r[0] = std::numeric_limits<float>::quiet_NaN(); });
-  we::test::write_exr_with_ranges(dir / "exr" / "ranges_narrow.exr", [](std::vector<float>& r) { r[6] = 2.5, r[7] = 3; });
+  we::test::write_exr_with_ranges(dir / "exr" / "ranges_narrow.exr",
+                                  [](std::vector<float>& r) { r[6] = 2.5, r[7] = 3; });
   // A binary little-endian PLY: one coloured triangle.
   std::ofstream ply(dir / "mesh" / "triangle.ply", std::ios::binary);
   ply << "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"

@@ -1,13 +1,13 @@
 // The fuzz targets: each feeds one input to one reader and lets only that reader's error through.
 #include "testbench/fuzz/targets.hpp"
 
+#include <OpenEXR/ImfThreading.h>
+#include <unistd.h>
+
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <OpenEXR/ImfThreading.h>
-#include <unistd.h>
 
 #include "model/config/config.hpp"
 #include "scenes/depth_image_io.hpp"

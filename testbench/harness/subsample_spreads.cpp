@@ -14,10 +14,12 @@ int sample_processors(const config::Config& cfg) {
 
 HostFrameSpread::HostFrameSpread(const config::Config& cfg) : banks_(sample_processors(cfg)) {}
 
-void HostFrameSpread::spread(const contract::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) {
+void HostFrameSpread::spread(const contract::RegionJob& region, const WarpbufferBanks& banks,
+                             std::vector<BankLoad>& out) {
   const host::TileJobLoads& loads = frame_->loads;
   if (banks.processors() != loads.processors)
-    throw std::logic_error("HostFrameSpread: the frame's loads are not counted on the region accumulator's sample processors");
+    throw std::logic_error(
+        "HostFrameSpread: the frame's loads are not counted on the region accumulator's sample processors");
   out.resize(region.tiles.size());
   for (std::size_t k = 0; k < region.tiles.size(); ++k) {
     const std::uint64_t* l = loads.of(region, k);
@@ -47,7 +49,8 @@ void RenderedSpread::set_frame(const host::FrameRenderer& renderer, const Render
   loads_ = &loads;
 }
 
-void RenderedSpread::spread(const contract::RegionJob& region, const WarpbufferBanks& banks, std::vector<BankLoad>& out) {
+void RenderedSpread::spread(const contract::RegionJob& region, const WarpbufferBanks& banks,
+                            std::vector<BankLoad>& out) {
   if (banks.processors() != loads_->processors())
     throw std::logic_error("RenderedSpread: the region accumulator's sample processors are not the config's");
   const std::size_t j = renderer_->index(region);

@@ -44,7 +44,8 @@ class RenderedLoads final : public host::TileObserver {
  public:
   explicit RenderedLoads(const config::Config& cfg);
   void pieces(const std::vector<std::size_t>& tiles) override;
-  void tile(std::size_t piece, std::size_t k, const ibrw::TileRasterizer& raster, const host::FrameLayouts::Place& at) override;
+  void tile(std::size_t piece, std::size_t k, const ibrw::TileRasterizer& raster,
+            const host::FrameLayouts::Place& at) override;
   int processors() const { return banks_.processors(); }
   // Piece `piece`'s loads, tile by tile (once it is rendered).
   const std::vector<BankLoad>& of(std::size_t piece) const { return loads_[piece]; }

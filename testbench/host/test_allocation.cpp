@@ -1,6 +1,5 @@
 // Region-to-node allocation policies.
 #include <catch2/catch.hpp>
-
 #include <random>
 
 #include "host/allocation.hpp"

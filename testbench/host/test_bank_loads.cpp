@@ -2,7 +2,6 @@
 // interleaving it tabulates, and a frame's loads against a count made directly with the kernels,
 // tile job by tile job, whole regions and split allocation's quadrants, on any thread count.
 #include <catch2/catch.hpp>
-
 #include <numeric>
 
 #include "host/bank_loads.hpp"
@@ -11,8 +10,7 @@
 
 using namespace we;
 
-TEST_CASE("host: the bank counter puts every location on the processor the interleaving gives it",
-          "[host][loads]") {
+TEST_CASE("host: the bank counter puts every location on the processor the interleaving gives it", "[host][loads]") {
   for (int processors : {1, 4, 6, 7, 8})
     for (int x0 : {-5, 0, 3})
       for (int y0 : {-3, 0, 2}) {
@@ -87,7 +85,8 @@ TEST_CASE("host: each tile job's loads are its warp's subsamples in its job's wa
     INFO("frame " << f);
     const host::HostFrame frame = counted.plan(cameras[f], static_cast<int>(f), host::PlanDetail::counted(&banks));
     // Two threads count the same loads; counting them changes nothing else of the plan.
-    CHECK(threaded.plan(cameras[f], static_cast<int>(f), host::PlanDetail::counted(&banks)).loads.counts == frame.loads.counts);
+    CHECK(threaded.plan(cameras[f], static_cast<int>(f), host::PlanDetail::counted(&banks)).loads.counts ==
+          frame.loads.counts);
     const host::HostFrame without = plain.plan(cameras[f], static_cast<int>(f), host::PlanDetail::counted());
     CHECK(without.loads.processors == 0);
     CHECK(without.figures.subsamples == frame.figures.subsamples);

@@ -1,9 +1,8 @@
 // The host along a small town's paths: split regions render the frame of whole ones, a cell
 // transition is the peak of host-to-engine traffic, and rotation raises node-to-node traffic
 // (the paper's appendix 2).
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstring>
 
 #include "host/frame_renderer.hpp"
@@ -115,7 +114,7 @@ TEST_CASE("host: counting from the render's first pass plans and renders what th
     for (const auto& node : fb.job.nodes)
       for (const auto& r : node.regions) quarters += r.quadrant >= 0;
   }
-  CHECK(nowhere > 0);  // the error figure is not trivially zero
+  CHECK(nowhere > 0);                                           // the error figure is not trivially zero
   if (std::string(allocation) == "split") CHECK(quarters > 0);  // the second pass rendered something
 }
 
@@ -143,7 +142,8 @@ TEST_CASE("host: split regions render the frame whole regions do, but for holes 
     CHECK(ra.holes == rb.holes);
     std::size_t differ = 0, differ_not_hole = 0;
     for (std::size_t p = 0; p < ra.image.rgb.size(); ++p)
-      if (std::memcmp(&ra.image.rgb[p], &rb.image.rgb[p], sizeof(glm::vec3)) != 0) ++differ, differ_not_hole += !rb.holes[p];
+      if (std::memcmp(&ra.image.rgb[p], &rb.image.rgb[p], sizeof(glm::vec3)) != 0)
+        ++differ, differ_not_hole += !rb.holes[p];
     INFO(differ << " pixels differ");
     CHECK(differ_not_hole == 0);
   }
@@ -165,11 +165,13 @@ TEST_CASE("host: a cell transition is the peak of host-to-engine traffic", "[hos
   }
   REQUIRE(std::count(transition.begin(), transition.end(), true) >= 1);
   // After the first frame (which loads everything), the busiest frame for AGP is a transition.
-  const auto peak = static_cast<std::size_t>(std::max_element(host_tiles.begin() + 1, host_tiles.end()) - host_tiles.begin());
+  const auto peak =
+      static_cast<std::size_t>(std::max_element(host_tiles.begin() + 1, host_tiles.end()) - host_tiles.begin());
   std::string where;
   for (std::size_t k = 0; k < transition.size(); ++k)
     if (transition[k]) where += std::to_string(k) + ": " + std::to_string(host_tiles[k]) + " ";
-  INFO("peak " << host_tiles[peak] << " tiles at frame " << peak << " of " << cameras.size() << "; transitions " << where);
+  INFO("peak " << host_tiles[peak] << " tiles at frame " << peak << " of " << cameras.size() << "; transitions "
+               << where);
   CHECK(transition[peak]);
 }
 
@@ -180,7 +182,8 @@ TEST_CASE("host: a 90-degree-a-second rotation raises node-to-node traffic over 
     cameras.resize(std::min<std::size_t>(cameras.size(), 60));
     host::HostModel h(cfg, town());
     double sum = 0;
-    for (std::size_t k = 0; k < cameras.size(); ++k) sum += double(h.plan(cameras[k], static_cast<int>(k), host::PlanDetail::predicted()).figures.peer_tiles);
+    for (std::size_t k = 0; k < cameras.size(); ++k)
+      sum += double(h.plan(cameras[k], static_cast<int>(k), host::PlanDetail::predicted()).figures.peer_tiles);
     return sum / double(cameras.size());
   };
   const double typ = mean_peer("typ"), rot = mean_peer("rot");
@@ -208,7 +211,8 @@ TEST_CASE("host: oc selects far fewer tiles than vfc on the town, and its frames
     tiles_vfc += double(fa.figures.selected_tiles);
     tiles_oc += double(fb.figures.selected_tiles);
     const double db = ibrw::psnr(render(oc, fb).image, render(vfc, fa).image);
-    INFO("frame " << k << ": " << fa.figures.selected_tiles << " -> " << fb.figures.selected_tiles << " tiles, PSNR of oc against vfc " << db << " dB");
+    INFO("frame " << k << ": " << fa.figures.selected_tiles << " -> " << fb.figures.selected_tiles
+                  << " tiles, PSNR of oc against vfc " << db << " dB");
     CHECK(db > 30);
   }
   // At this scale 0.62 (the full-size town: 0.40, host/README.md); vfcts alone selects all but a few.

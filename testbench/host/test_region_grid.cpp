@@ -1,6 +1,5 @@
 // Regions and binning: the paper's 6x4 VGA grid, box edges, and the analytic overlap on random boxes.
 #include <catch2/catch.hpp>
-
 #include <random>
 
 #include "host/region_grid.hpp"
@@ -29,14 +28,15 @@ TEST_CASE("region grid: VGA at 2x2 supersampling in 128x128-pixel regions is 6x4
   CHECK(last.y1 == 972);
 }
 
-TEST_CASE("region grid: a box covers the regions whose locations it touches, clipped to the screen", "[host][binning]") {
+TEST_CASE("region grid: a box covers the regions whose locations it touches, clipped to the screen",
+          "[host][binning]") {
   const RegionGrid g(512, 512, 256, 256);
   CHECK(overlapped(g, {10, 10, 256, 20}) == std::vector<int>{0});  // ends exactly on the edge: exclusive
   CHECK(overlapped(g, {10, 10, 256.5, 20}) == std::vector<int>{0, 1});
   CHECK(overlapped(g, {-100, -100, 1000, 1000}) == std::vector<int>{0, 1, 2, 3});
   CHECK(overlapped(g, {300, 300, 301, 301}) == std::vector<int>{3});
-  CHECK(overlapped(g, {600, 0, 700, 10}).empty());   // off screen
-  CHECK(overlapped(g, {5, 5, 5, 50}).empty());       // empty box
+  CHECK(overlapped(g, {600, 0, 700, 10}).empty());  // off screen
+  CHECK(overlapped(g, {5, 5, 5, 50}).empty());      // empty box
 }
 
 TEST_CASE("binning: duplication of random boxes matches (1 + w/W)(1 + h/H) within 1%", "[host][binning]") {

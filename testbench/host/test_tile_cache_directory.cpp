@@ -1,6 +1,5 @@
 // Where each tile a node needs comes from, frame after frame.
 #include <catch2/catch.hpp>
-
 #include <map>
 
 #include "host/tile_cache_directory.hpp"
@@ -35,7 +34,8 @@ TEST_CASE("directory: a tile two nodes need crosses AGP once, then the ring", "[
   CHECK(t.by_node[2][0].from == NodeId(1));
 }
 
-TEST_CASE("directory: drop_unused forgets a tile not used in a frame, lru keeps it within capacity", "[host][directory]") {
+TEST_CASE("directory: drop_unused forgets a tile not used in a frame, lru keeps it within capacity",
+          "[host][directory]") {
   TileCacheDirectory drop(1, CachePolicy::drop_unused, 16384);
   drop.resolve_frame({{tile(1), tile(2)}});
   drop.resolve_frame({{tile(2)}});

@@ -2,7 +2,6 @@
 // pixels, bit for bit; a damaged or stale file is never taken; and a host that starts from the files
 // plans the frames of one that makes every tile from the pixels.
 #include <catch2/catch.hpp>
-
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -52,7 +51,8 @@ Made make_all(const ibrw::DepthImage& ref, bool segments) {
       if (segments) {
         m.records.set_segments(k, ibrw::segment_tile(ref, tile, kp, m.key.max_segments));
       } else {
-        const int samples = std::min(kp.tile_size, ref.width() - tile.i0) * std::min(kp.tile_size, ref.height() - tile.j0);
+        const int samples =
+            std::min(kp.tile_size, ref.width() - tile.i0) * std::min(kp.tile_size, ref.height() - tile.j0);
         m.records.set_whole(k, samples, ibrw::tile_frustum(ref, tile, kp));
       }
     }
@@ -91,7 +91,8 @@ TEST_CASE("host: tile records read back are the kernels' segments and frusta, bi
         if (!segments) {
           REQUIRE(back.count(k) == 1);
           CHECK(back.begin(k)->mask == nullptr);
-          CHECK(back.begin(k)->samples == std::min(kp.tile_size, ref->width() - tile.i0) * std::min(kp.tile_size, ref->height() - tile.j0));
+          CHECK(back.begin(k)->samples ==
+                std::min(kp.tile_size, ref->width() - tile.i0) * std::min(kp.tile_size, ref->height() - tile.j0));
           CHECK(same_frustum(back.begin(k)->frustum, ibrw::tile_frustum(*ref, tile, kp)));
           continue;
         }
@@ -164,8 +165,10 @@ TEST_CASE("host: damaged or stale tile records are not taken", "[host][records]"
   }
 }
 
-TEST_CASE("host: planning from saved tile records gives the frames of planning from pixels, and damaged records are made again",
-          "[host][records]") {
+TEST_CASE(
+    "host: planning from saved tile records gives the frames of planning from pixels, and damaged records are made "
+    "again",
+    "[host][records]") {
   const scenes::test::TempDir dir;  // a cache of its own: its records start absent
   const scenes::Scene scene = scenes::Scene::open("town", 0.05);
   const auto tiles_dir = scenes::scene_cache_dir() / "tiles";
@@ -185,7 +188,8 @@ TEST_CASE("host: planning from saved tile records gives the frames of planning f
       Planned out;
       host::HostModel h(cfg, scene);
       for (std::size_t k = 0; k < cameras.size(); k += cameras.size() / 6) {
-        out.frames.push_back(h.plan(cameras[k], static_cast<int>(k), k % 2 == 1 ? host::PlanDetail::counted() : host::PlanDetail::predicted()));
+        out.frames.push_back(h.plan(cameras[k], static_cast<int>(k),
+                                    k % 2 == 1 ? host::PlanDetail::counted() : host::PlanDetail::predicted()));
         auto& m = out.masks.emplace_back();
         for (const host::SelectedPrimitive& p : out.frames.back().primitives)
           m.push_back(p.mask ? std::string(reinterpret_cast<const char*>(p.mask), 16 * 16) : std::string());

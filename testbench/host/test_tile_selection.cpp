@@ -1,8 +1,7 @@
 // Tile selection policies: the occlusion buffer, the nearest-depth bound, and oc on scenes whose
 // hidden and coincident tiles are known by construction (analytic planes, not the kernels).
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
@@ -63,7 +62,8 @@ bool keeps_visible(const Views& v, const std::vector<std::size_t>& selected, std
   for (std::size_t k = 0; k < v.candidates.size(); ++k) {
     const Candidate& c = v.candidates[k];
     if (v.image_of[k] != r) continue;
-    const int i = std::min(c.tile.i0 + c.tile.size / 2, c.ref->width() - 1), j = std::min(c.tile.j0 + c.tile.size / 2, c.ref->height() - 1);
+    const int i = std::min(c.tile.i0 + c.tile.size / 2, c.ref->width() - 1),
+              j = std::min(c.tile.j0 + c.tile.size / 2, c.ref->height() - 1);
     const auto p = ibrw::warp_point(*c.warp, i + 0.5, j + 0.5, ibrw::disparity_of(c.ref->z(i, j)), 1e-3);
     if (!(p.valid && p.x >= 0 && p.x < W && p.y >= 0 && p.y < H)) continue;
     ++onscreen;
@@ -156,7 +156,7 @@ TEST_CASE("tile selection: oc culls a wall hidden behind a nearer one, vfc keeps
   const auto vfc = per_image(v, make_tile_selector("vfc", config::Config(), kp)->select(v.candidates, W, H));
   const auto selected = make_tile_selector("oc", config::Config(), kp)->select(v.candidates, W, H);
   CHECK(vfc[1] > 0);
-  CHECK(per_image(v, selected)[1] == 0);      // all hidden
+  CHECK(per_image(v, selected)[1] == 0);       // all hidden
   CHECK(keeps_visible(v, selected, 0, W, H));  // nothing in front of the near wall
 }
 

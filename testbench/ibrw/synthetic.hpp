@@ -84,7 +84,8 @@ inline Scene ground_plane() {
 inline Scene two_depth_step(double x_wall = 4, double x_far = 12) {
   Scene s;
   s.surfaces.push_back({{x_far, -50, -50}, {0, 100, 0}, {0, 0, 100}, false, {0.9f, 1.0f, 0.8f}});
-  s.surfaces.push_back({{x_wall, -1.1, -3}, {0, 1.17, 0}, {0, 0, 6}, false, {1.0f, 0.8f, 0.9f}});  // edges off the tile grid
+  s.surfaces.push_back(
+      {{x_wall, -1.1, -3}, {0, 1.17, 0}, {0, 0, 6}, false, {1.0f, 0.8f, 0.9f}});  // edges off the tile grid
   return s;
 }
 

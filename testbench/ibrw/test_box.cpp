@@ -1,18 +1,17 @@
 // The tile box is conservative: nothing a tile's rasterization writes (its apron quads and the
 // reconstruction filter's reach included) falls outside it. Property tests over random tiles and
 // cameras, with the looseness of the boxes reported.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdio>
 #include <random>
 #include <vector>
 
+#include "box_check.hpp"
 #include "model/ibrw/box.hpp"
 #include "model/ibrw/raster.hpp"
 #include "model/ibrw/tile.hpp"
-#include "box_check.hpp"
 #include "synthetic.hpp"
 
 using namespace we::ibrw;
@@ -87,10 +86,18 @@ class TrialMaker {
         double z;
         const double s = double(i) / tile_size, r = double(j) / tile_size;
         switch (pattern) {
-          case 0: z = 1.0 / (1.0 / z_max + (1.0 / z_min - 1.0 / z_max) * std::clamp(a * s + b * r + c * s * r, 0.0, 1.0)); break;
-          case 1: z = U(rng_) < 0.5 ? z_min : z_max; break;
-          case 2: z = (s + r * c < a + 0.5 * b) ? z_min : z_max; break;
-          default: z = z_min + (z_max - z_min) * U(rng_); break;
+          case 0:
+            z = 1.0 / (1.0 / z_max + (1.0 / z_min - 1.0 / z_max) * std::clamp(a * s + b * r + c * s * r, 0.0, 1.0));
+            break;
+          case 1:
+            z = U(rng_) < 0.5 ? z_min : z_max;
+            break;
+          case 2:
+            z = (s + r * c < a + 0.5 * b) ? z_min : z_max;
+            break;
+          default:
+            z = z_min + (z_max - z_min) * U(rng_);
+            break;
         }
         float zf = float(z);
         if (sky_all || (sky_some && U(rng_) < 0.3)) zf = kSky;
@@ -117,7 +124,8 @@ class TrialMaker {
       }
       default:  // near the reference camera, looking roughly at the tile (or anywhere, 1 in 4)
         eye = rc + random_unit(rng_) * (z_min * 2 * U(rng_));
-        dir = U(rng_) < 0.25 ? random_unit(rng_) : glm::normalize(target - eye + random_unit(rng_) * glm::length(target - eye) * 0.3);
+        dir = U(rng_) < 0.25 ? random_unit(rng_)
+                             : glm::normalize(target - eye + random_unit(rng_) * glm::length(target - eye) * 0.3);
         break;
     }
     t.desired = Camera::look_at(dw, dh, fov, eye, eye + dir, random_unit(rng_));
@@ -184,10 +192,11 @@ Tally run_trials(unsigned seed, std::int64_t count, bool every, const std::vecto
 }
 
 void report(const char* what, Tally& t, double seconds) {
-  std::printf("%s: %lld tiles, %lld locations checked, %lld violations (%lld against the box shrunk by 1); "
-              "%lld culled, %lld boxes with nothing written on screen; %.1f s\n",
-              what, (long long)t.tiles, (long long)t.checked, (long long)t.violations, (long long)t.tight_violations,
-              (long long)t.culled, (long long)t.false_boxes, seconds);
+  std::printf(
+      "%s: %lld tiles, %lld locations checked, %lld violations (%lld against the box shrunk by 1); "
+      "%lld culled, %lld boxes with nothing written on screen; %.1f s\n",
+      what, (long long)t.tiles, (long long)t.checked, (long long)t.violations, (long long)t.tight_violations,
+      (long long)t.culled, (long long)t.false_boxes, seconds);
   const char* kinds[4] = {"generic", "camera inside frustum", "grazing across hither", "sky"};
   for (int k = 0; k < 4; ++k)
     std::printf("  looseness (box area / area actually affected), %s: mean %.2f over %lld tiles\n", kinds[k],
@@ -207,7 +216,8 @@ TEST_CASE("ibrw box: conservative over a million random tiles and cameras (span 
   // property does not depend on the size; small tiles buy more cameras for the time).
   const auto start = std::chrono::steady_clock::now();
   Tally t = run_trials(20261213, 1000000, false, {16, 4, 8, 4});
-  report("box property (span ends)", t, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  report("box property (span ends)", t,
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   CHECK(t.checked > 10000000);
   CHECK(t.violations == 0);
   CHECK(t.tight_violations > 0);
@@ -236,7 +246,8 @@ TEST_CASE("ibrw box: a tile wholly behind the desired camera is culled", "[ibrw]
   // Seen from the front, the same tile's box is where its corners project (an independent check).
   const Camera front = Camera::look_at(64, 64, 90, {-1, 0, 0}, {0, 0, 0});
   const WarpbufferBox b = frustum_box(f, WarpTransform::between(ref.camera, front, 2), p, 128, 128);
-  const glm::dvec3 c0 = front.project(ref.camera.unproject(16.5, 16.5, 5)), c1 = front.project(ref.camera.unproject(32.5, 32.5, 5));
+  const glm::dvec3 c0 = front.project(ref.camera.unproject(16.5, 16.5, 5)),
+                   c1 = front.project(ref.camera.unproject(32.5, 32.5, 5));
   CHECK(b.x0 <= int(std::floor(2 * c0.x)));
   CHECK(b.x0 >= int(std::floor(2 * c0.x)) - 1);
   CHECK(b.x1 >= int(std::floor(2 * c1.x)) + 1);
@@ -273,8 +284,8 @@ TEST_CASE("ibrw box: looseness on a textured ground plane seen from a nearby cam
         ++n;
       }
     }
-  std::printf("ground plane, small view change: mean box area / area affected %.3f over %d tiles on screen\n",
-              sum / n, n);
+  std::printf("ground plane, small view change: mean box area / area affected %.3f over %d tiles on screen\n", sum / n,
+              n);
   CHECK(bad == 0);
   CHECK(n > 50);
   CHECK(sum / n < 2.0);

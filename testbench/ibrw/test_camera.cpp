@@ -41,7 +41,7 @@ TEST_CASE("ibrw camera: the six cube faces cover every direction once", "[ibrw][
   // Each direction projects inside exactly one face (ties on edges aside).
   const glm::dvec3 c{0.5, -2, 1};
   for (const glm::dvec3 d : {glm::dvec3(1, 0.2, 0.3), glm::dvec3(-0.1, -1, 0.5), glm::dvec3(0.2, 0.3, 1),
-                              glm::dvec3(0.3, -0.4, -1), glm::dvec3(-1, 0.9, -0.8)}) {
+                             glm::dvec3(0.3, -0.4, -1), glm::dvec3(-1, 0.9, -0.8)}) {
     int inside = 0;
     for (CubeFace f : kCubeFaces) {
       const Camera cam = cube_face_camera(64, f, c);
@@ -54,7 +54,8 @@ TEST_CASE("ibrw camera: the six cube faces cover every direction once", "[ibrw][
 }
 
 // An up along the view gives no roll: refused, never replaced by another axis behind the caller's back.
-TEST_CASE("ibrw camera: look_at refuses an up along the view; up -y looking down +z is the identity", "[ibrw][camera]") {
+TEST_CASE("ibrw camera: look_at refuses an up along the view; up -y looking down +z is the identity",
+          "[ibrw][camera]") {
   CHECK(look_at_rotation({0, 0, 1}, {0, -1, 0}) == glm::dmat3(1.0));  // OpenCV's camera, world = camera axes
   CHECK_FALSE(look_at_rotation({0, 0, 1}, {0, 0, 1}));
   CHECK_FALSE(look_at_rotation({0, 0, 2}, {0, 0, -5}));

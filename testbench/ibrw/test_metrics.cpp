@@ -1,6 +1,5 @@
 // Image metrics: PSNR and SSIM against their formulas computed here, hole fraction.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 

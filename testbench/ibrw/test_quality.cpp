@@ -5,7 +5,6 @@
 // paper's sampling rate and the output is 360x243 (VGA's 720x486 halved), so the reference-to-output
 // sampling ratio is the one of the full-size run.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -55,8 +54,8 @@ TEST_CASE("ibrw quality: forward beats splat on the room's typ frames 144 and 16
     const ibrw::Image truth = scene.ground_truth(camera, 2).color;
     const Quality fwd = render(scene, camera, truth, ibrw::Reconstruction::forward);
     const Quality splat = render(scene, camera, truth, ibrw::Reconstruction::splat);
-    std::printf("room frame %d: PSNR forward %.3f dB, splat %.3f dB; holes forward %.4f, splat %.4f\n", frame,
-                fwd.psnr, splat.psnr, fwd.holes, splat.holes);
+    std::printf("room frame %d: PSNR forward %.3f dB, splat %.3f dB; holes forward %.4f, splat %.4f\n", frame, fwd.psnr,
+                splat.psnr, fwd.holes, splat.holes);
     CHECK(fwd.psnr > splat.psnr);
     CHECK(fwd.holes < splat.holes);
   }

@@ -1,7 +1,6 @@
 // Forward rasterization: interpolation factors, offsets, the z-test, disocclusion and n.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -9,9 +8,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "box_check.hpp"
 #include "model/ibrw/raster.hpp"
 #include "model/ibrw/warpbuffer.hpp"
-#include "box_check.hpp"
 #include "synthetic.hpp"
 
 using namespace we::ibrw;
@@ -31,7 +30,8 @@ struct RecordingSink : test::SinkExtent {
   void span(Ch p, const Ch& d, int n) {
     spans.emplace_back();
     for (int k = 0; k < n; ++k, p += d)
-      spans.back().push_back({ox + (p.x >> 16) + ((p.x >> 12) & 15) / 16.0, oy + (p.y >> 16) + ((p.y >> 12) & 15) / 16.0, p.z});
+      spans.back().push_back(
+          {ox + (p.x >> 16) + ((p.x >> 12) & 15) / 16.0, oy + (p.y >> 16) + ((p.y >> 12) & 15) / 16.0, p.z});
   }
   std::size_t count() const {
     std::size_t n = 0;
@@ -277,16 +277,16 @@ TEST_CASE("ibrw raster: the warpbuffer does not depend on the order tiles arrive
   } while (std::next_permutation(order, order + 3));
 }
 
-TEST_CASE("ibrw raster: the SIMD path leaves the reference's warpbuffer bit for bit, on every target", "[ibrw][raster]") {
+TEST_CASE("ibrw raster: the SIMD path leaves the reference's warpbuffer bit for bit, on every target",
+          "[ibrw][raster]") {
   // Two references of one textured ground plane and of a two-depth step (several references on one
   // surface make ties and many lanes on one location), random desired cameras from minification to
   // 8x magnification, and region warpbuffers of odd sizes and offsets so that records straddle them.
   const test::Scene plane = test::ground_plane(), step = test::two_depth_step();
-  const DepthImage refs[4] = {
-      render_analytic(plane, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5),
-      render_analytic(plane, Camera::look_at(96, 80, 70, {0.3, 0.2, 2.1}, {3, 0.1, 0}), 0.5),
-      render_analytic(step, Camera::look_at(96, 80, 70, {0, 0, 0}, {1, 0, 0}), 0.5),
-      render_analytic(step, Camera::look_at(96, 80, 75, {0.1, 0.3, 0.1}, {1, 0.2, 0}), 0.5)};
+  const DepthImage refs[4] = {render_analytic(plane, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5),
+                              render_analytic(plane, Camera::look_at(96, 80, 70, {0.3, 0.2, 2.1}, {3, 0.1, 0}), 0.5),
+                              render_analytic(step, Camera::look_at(96, 80, 70, {0, 0, 0}, {1, 0, 0}), 0.5),
+                              render_analytic(step, Camera::look_at(96, 80, 75, {0.1, 0.3, 0.1}, {1, 0.2, 0}), 0.5)};
   std::mt19937 rng(20261213);
   std::uniform_real_distribution<double> U(-1, 1);
   KernelParams p;
@@ -349,8 +349,13 @@ DepthImage adversarial_image(std::mt19937& rng, int width, int height) {
   std::vector<float> block_depth(std::size_t((width + 3) / 4) * ((height + 3) / 4));
   for (float& z : block_depth) {
     const float r = U(rng);
-    z = r < 0.08f ? HUGE_VALF : r < 0.1f ? 0.f : r < 0.11f ? -1.f : r < 0.12f ? std::nanf("") : r < 0.2f ? 0.002f * (1 + U(rng))
-        : r < 0.5f ? 3 * (1 + U(rng)) : 0.f;  // 0 here: the smooth plane
+    z = r < 0.08f   ? HUGE_VALF
+        : r < 0.1f  ? 0.f
+        : r < 0.11f ? -1.f
+        : r < 0.12f ? std::nanf("")
+        : r < 0.2f  ? 0.002f * (1 + U(rng))
+        : r < 0.5f  ? 3 * (1 + U(rng))
+                    : 0.f;  // 0 here: the smooth plane
   }
   for (int j = 0; j < height; ++j)
     for (int i = 0; i < width; ++i) {
@@ -375,8 +380,8 @@ void compare_warps(TileRasterizer& simd, TileRasterizer& scalar, const DepthImag
   auto bits = [](auto u, auto v) { return std::memcmp(&u, &v, sizeof u) == 0; };
   std::vector<std::uint32_t> simd_regions, scalar_regions;
   const int i0 = tile.i0, j0 = tile.j0;
-  const TileWarpCounts a = set_up ? simd.warp(ref, tile, wt, m, grid, simd_regions)
-                                  : simd.count(ref, tile, wt, m, grid, simd_regions);
+  const TileWarpCounts a =
+      set_up ? simd.warp(ref, tile, wt, m, grid, simd_regions) : simd.count(ref, tile, wt, m, grid, simd_regions);
   const TileWarpCounts b = set_up ? scalar.warp(ref, tile, wt, m, grid, scalar_regions)
                                   : scalar.count(ref, tile, wt, m, grid, scalar_regions);
   REQUIRE(a.samples == b.samples);
@@ -409,13 +414,15 @@ void compare_warps(TileRasterizer& simd, TileRasterizer& scalar, const DepthImag
   st.records += std::int64_t(n);
   for (std::size_t k = 0; k < n; ++k)
     st.edge_records += scalar.record_ints()[TileRasterizer::kNv * cr + k] == 1 ||
-                    scalar.record_ints()[TileRasterizer::kNu * cr + k] == 1;
+                       scalar.record_ints()[TileRasterizer::kNu * cr + k] == 1;
 }
 
 }  // namespace
 
-TEST_CASE("ibrw raster: the SIMD warp gives the reference's counts, footprint, regions and records bit for bit, on every target",
-          "[ibrw][raster]") {
+TEST_CASE(
+    "ibrw raster: the SIMD warp gives the reference's counts, footprint, regions and records bit for bit, on every "
+    "target",
+    "[ibrw][raster]") {
   // Textured planes, a two-depth step and adversarial images (above), random desired cameras from
   // minification to 8x magnification, behind the plane's horizon and among the samples (corners
   // behind the hither plane and far out), whole tiles, masked ones and partial ones at the image
@@ -461,17 +468,19 @@ TEST_CASE("ibrw raster: the SIMD warp gives the reference's counts, footprint, r
       const int size = trial % 3 == 0 ? 16 : trial % 3 == 1 ? 8 : 32;  // tile sizes: another stride, other tails
       for (int j0 = 0; j0 < ref.height(); j0 += size)
         for (int i0 = 0; i0 < ref.width(); i0 += size)
-          for (const std::uint8_t* m : {static_cast<const std::uint8_t*>(nullptr), static_cast<const std::uint8_t*>(thirds.data()),
-                                        static_cast<const std::uint8_t*>(noise.data())})
+          for (const std::uint8_t* m :
+               {static_cast<const std::uint8_t*>(nullptr), static_cast<const std::uint8_t*>(thirds.data()),
+                static_cast<const std::uint8_t*>(noise.data())})
             for (const bool set_up : {true, false}) {
               compare_warps(simd, scalar, ref, {i0, j0, size}, wt, m, grid, set_up, st);
             }
     }
   }
-  std::printf("SIMD warp against scalar: %lld samples, %lld records (%lld edges or points), %lld landed regions, "
-              "%lld corners behind the hither plane, %lld far out, %lld sky\n",
-              (long long)st.samples, (long long)st.records, (long long)st.edge_records, (long long)st.landed,
-              (long long)st.invalid, (long long)st.far, (long long)st.sky);
+  std::printf(
+      "SIMD warp against scalar: %lld samples, %lld records (%lld edges or points), %lld landed regions, "
+      "%lld corners behind the hither plane, %lld far out, %lld sky\n",
+      (long long)st.samples, (long long)st.records, (long long)st.edge_records, (long long)st.landed,
+      (long long)st.invalid, (long long)st.far, (long long)st.sky);
   CHECK(st.records > 20000);
   CHECK(st.edge_records > 1000);
   CHECK(st.landed > 1000);
@@ -481,7 +490,8 @@ TEST_CASE("ibrw raster: the SIMD warp gives the reference's counts, footprint, r
   CHECK_THROWS_AS(r.set_warp_target("no such target"), std::invalid_argument);
 }
 
-TEST_CASE("ibrw raster: the SIMD warp drops far corners' records as the reference does, on every target", "[ibrw][raster]") {
+TEST_CASE("ibrw raster: the SIMD warp drops far corners' records as the reference does, on every target",
+          "[ibrw][raster]") {
   // A wall seen edge-on: the desired camera sits 1e-6 (desired view axis) before a row of wall
   // samples, half a unit off the wall, and looks along the wall, so that row warps to |y| far
   // beyond 2^24 locations while the rows above stay near. Records of far corners are not queued.
@@ -505,7 +515,8 @@ TEST_CASE("ibrw raster: the SIMD warp drops far corners' records as the referenc
           compare_warps(simd, scalar, ref, {i0, j0, 16}, wt, nullptr, RegionGridSpec{144, 120, 48, 32}, true, st);
     }
   }
-  std::printf("SIMD warp against scalar, far corners: %lld far out, %lld records\n", (long long)st.far, (long long)st.records);
+  std::printf("SIMD warp against scalar, far corners: %lld far out, %lld records\n", (long long)st.far,
+              (long long)st.records);
   CHECK(st.far > 100);
   CHECK(st.records > 1000);
 }
@@ -555,7 +566,8 @@ TEST_CASE("ibrw raster: one warp gives the counts and the regions the tile's sam
             for (int b = 0; b < 16 && b + j0 < ref.height(); ++b)
               for (int a = 0; a < 16 && a + i0 < ref.width(); ++a) {
                 if (mask && !mask[b * 16 + a]) continue;
-                const WarpedPoint q = warp_point(w, i0 + a + 0.5, j0 + b + 0.5, disparity_of(ref.z(i0 + a, j0 + b)), p.hither);
+                const WarpedPoint q =
+                    warp_point(w, i0 + a + 0.5, j0 + b + 0.5, disparity_of(ref.z(i0 + a, j0 + b)), p.hither);
                 lands |= q.valid && q.x >= x0 && q.x < x1 && q.y >= y0 && q.y < y1;
               }
             if (lands) want.push_back(std::uint32_t(ry * grid.columns() + rx));

@@ -1,7 +1,6 @@
 // The golden renderer against analytically ray-cast ground truth: identity, small view changes,
 // forward rasterization against the splat baseline, and byte-for-byte determinism.
 #include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <cstring>
 
@@ -179,7 +178,8 @@ TEST_CASE("ibrw render: references prepared once render every frame as a one-off
       const std::vector<const ReferenceTiles*> ptrs{&prepared[0], &prepared[1]};
       for (const Camera& des : cams) {
         const RenderResult once = render_golden(refs, des, p), kept = render_golden(ptrs, des, p);
-        CHECK(std::memcmp(kept.image.rgb.data(), once.image.rgb.data(), once.image.rgb.size() * sizeof(glm::vec3)) == 0);
+        CHECK(std::memcmp(kept.image.rgb.data(), once.image.rgb.data(), once.image.rgb.size() * sizeof(glm::vec3)) ==
+              0);
         CHECK(kept.holes == once.holes);
         CHECK(kept.stats.primitives == once.stats.primitives);
         CHECK(kept.stats.bin_entries == once.stats.bin_entries);
@@ -215,5 +215,4 @@ TEST_CASE("ibrw render: a view across the six faces of a cube panorama", "[ibrw]
   report("cube panorama, across face edges", r, truth);
   CHECK(psnr(r.image, truth) >= 35);
   CHECK(r.stats.hole_fraction < 0.001);
-
 }

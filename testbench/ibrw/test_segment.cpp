@@ -1,7 +1,6 @@
 // Tile segmentation: separate surfaces become separate segments whose boxes are smaller than the
 // tile's and still hold everything each segment writes.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -74,7 +73,8 @@ TEST_CASE("ibrw segment: one surface is one segment, masks partition the tile, a
   for (std::size_t k = 1; k < segs.size(); ++k) CHECK(segs[k].frustum.d_max < segs[k - 1].frustum.d_min);
 }
 
-TEST_CASE("ibrw segment: a two-depth tile splits in two with boxes whose union is smaller, and conservative", "[ibrw][segment]") {
+TEST_CASE("ibrw segment: a two-depth tile splits in two with boxes whose union is smaller, and conservative",
+          "[ibrw][segment]") {
   KernelParams p;
   TileRasterizer r(p);
   DepthImage ref = wall(64, 20.f);
@@ -135,8 +135,9 @@ TEST_CASE("ibrw segment: random two-depth tiles, segment boxes conservative, the
     shrunk += area < whole.area();
     ratio += double(area) / double(whole.area());
   }
-  std::printf("random two-depth tiles: %lld trials, union of segment boxes smaller on %lld, mean union / whole box %.3f\n",
-              (long long)trials, (long long)shrunk, ratio / double(trials));
+  std::printf(
+      "random two-depth tiles: %lld trials, union of segment boxes smaller on %lld, mean union / whole box %.3f\n",
+      (long long)trials, (long long)shrunk, ratio / double(trials));
   CHECK(trials > 1000);
   CHECK(total_violations == 0);
   CHECK(outside == 0);  // a segment's box never exceeds its tile's

@@ -1,6 +1,5 @@
 // The McMillan and Bishop warp: incremental against direct, against Camera::project, edge cases.
 #include <catch2/catch.hpp>
-
 #include <random>
 #include <vector>
 

@@ -3,15 +3,6 @@
 // writer, so the one defect is the only thing wrong with it.
 #pragma once
 
-#include <cmath>
-#include <cstdint>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <limits>
-#include <string>
-#include <vector>
-
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFloatVectorAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -21,6 +12,15 @@
 #include <OpenEXR/ImfTiledInputFile.h>
 #include <OpenEXR/ImfTiledOutputFile.h>
 #include <stb/stb_image_write.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
 
 #include "common/process.hpp"
 #include "model/ibrw/camera.hpp"
@@ -51,7 +51,8 @@ struct ChannelSpec {
   Imf::PixelType type;
   int sampling = 1;
 };
-inline void write_exr_channels(const std::filesystem::path& p, const std::vector<ChannelSpec>& channels, float z = 2.0f) {
+inline void write_exr_channels(const std::filesystem::path& p, const std::vector<ChannelSpec>& channels,
+                               float z = 2.0f) {
   const auto good = p.string() + ".good.exr";
   scenes::write_depth_image(good, good_depth_image());
   const int w = 32, h = 32;
@@ -168,9 +169,10 @@ inline void write_png8(const std::filesystem::path& p, int width, int height, in
 
 // An RGB-D frame description naming `color` and `depth` beside it.
 inline void write_rgbd_yaml(const std::filesystem::path& p, const std::string& color, const std::string& depth) {
-  write_bytes(p, "color: " + color + "\ndepth: " + depth + "\ndepth_scale: 1000\n"
-                 "intrinsics: {fx: 16, fy: 16, cx: 15.5, cy: 15.5}\n"
-                 "pose: [[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]]\n");
+  write_bytes(p, "color: " + color + "\ndepth: " + depth +
+                     "\ndepth_scale: 1000\n"
+                     "intrinsics: {fx: 16, fy: 16, cx: 15.5, cy: 15.5}\n"
+                     "pose: [[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]]\n");
 }
 
 // A scene file of one reference image from `file` (an EXR or RGB-D frame), no geometry, and a

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,8 +16,9 @@ namespace we::test {
 inline const std::string sim = "timeout 60 " WE_SIM_EXE;
 inline const std::filesystem::path corpus = WE_CORPUS_DIR;
 // Small, so a good case (and a bad one that is found late) costs little.
-inline const std::string small = " --set scene.scale=0.1 --set output.resolution=64x48 --set nodes=2"
-                                 " --set sim.frames=2 --set sim.trace=false";
+inline const std::string small =
+    " --set scene.scale=0.1 --set output.resolution=64x48 --set nodes=2"
+    " --set sim.frames=2 --set sim.trace=false";
 
 // Runs `args` with `-o <dir>/run` and checks the refusal: exit 2, one line naming `file` and
 // containing `what`, and nothing in `dir` but the inputs the case made there. Returns the run.

@@ -2,7 +2,6 @@
 // one line on stderr that names the bad file and what is wrong with it, exit code 2, and no run
 // folder (nor a staging folder) left behind. Text cases live in corpus/; binary ones are made here.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <vector>
 
@@ -46,16 +45,16 @@ TEST_CASE("bad input: a missing image file is refused when the host first needs 
   TempDir dir;
   // Inside the simulation, where the kernel would make a multi-line report of it: still one line.
   const auto f = in_corpus("scenes/missing_image.yaml");
-  expect_refused(dir, small + " --no-truth --set scene.name=" + f, in_corpus("scenes/nowhere.exr"),
-                 "no such file");
+  expect_refused(dir, small + " --no-truth --set scene.name=" + f, in_corpus("scenes/nowhere.exr"), "no such file");
 }
 
 TEST_CASE("bad input: a good EXR runs, so each defect below is what the refusal is about", "[reliability][exr]") {
   TempDir dir;
   we::scenes::write_depth_image((dir.path / "a.exr").string(), good_depth_image());
   write_image_scene(dir.path / "scene.yaml", "a.exr");
-  const auto r = run_process(sim + " run" + small + " --no-truth --set scene.name=" + (dir.path / "scene.yaml").string() +
-                             " -o " + (dir.path / "run").string());
+  const auto r =
+      run_process(sim + " run" + small + " --no-truth --set scene.name=" + (dir.path / "scene.yaml").string() + " -o " +
+                  (dir.path / "run").string());
   INFO(r.err);
   CHECK(r.exit_code == 0);
   CHECK(fs::exists(dir.path / "run" / "stats.csv"));
@@ -146,7 +145,8 @@ TEST_CASE("bad input: meshes are refused naming the file (and line) and the defe
       small + " --set scene.name=");
 }
 
-TEST_CASE("bad input: RGB-D frames are refused naming the description, the image and the defect", "[reliability][rgbd]") {
+TEST_CASE("bad input: RGB-D frames are refused naming the description, the image and the defect",
+          "[reliability][rgbd]") {
   TempDir dir;
   const auto frame = dir.path / "frame.yaml";
   const auto scene = dir.path / "scene.yaml";

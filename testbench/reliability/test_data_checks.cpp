@@ -2,17 +2,16 @@
 // EXR's header depth ranges checked like its pixels, NaN colours, depths all before the hither
 // plane, inputs that are not regular files (a FIFO blocked forever), the scene cache's checksum and
 // a cache that cannot be written, degenerate and overflowing meshes, and a huge polygon.
-#include <catch2/catch.hpp>
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
-
-#include <sys/stat.h>
 
 #include "bad_files.hpp"
 #include "common/process.hpp"
@@ -71,8 +70,9 @@ TEST_CASE("data checks: an EXR's header tile depth ranges are checked, not trust
   }
   SECTION("a range too few") {
     write_exr_with_ranges(exr, [](std::vector<float>& r) { r.resize(6); });
-    refused("header attribute weTileDepthRange holds 6 numbers; expected 8, the (min, max) depth of each of the "
-            "image's 2x2 tiles of 16x16 pixels");
+    refused(
+        "header attribute weTileDepthRange holds 6 numbers; expected 8, the (min, max) depth of each of the "
+        "image's 2x2 tiles of 16x16 pixels");
   }
   SECTION("a valid-looking range narrower than its tile's pixels, found when they are read") {
     write_exr_with_ranges(exr, [](std::vector<float>& r) { r[6] = 2.5, r[7] = 3; });
@@ -85,11 +85,13 @@ TEST_CASE("data checks: NaN and infinite colours are refused like NaN depths", "
   const auto exr = dir.path / "a.exr";
   const std::string args = one_image_run(dir);
   SECTION("NaN") {
-    write_edited_exr(exr, [](we::ibrw::DepthImage& img) { img.color.at(3, 4).g = std::numeric_limits<float>::quiet_NaN(); });
+    write_edited_exr(exr,
+                     [](we::ibrw::DepthImage& img) { img.color.at(3, 4).g = std::numeric_limits<float>::quiet_NaN(); });
     expect_refused(dir, args, exr.string(), "bad colour (0.5, nan, 0.125) at pixel (3, 4); expected finite R, G, B");
   }
   SECTION("infinite") {
-    write_edited_exr(exr, [](we::ibrw::DepthImage& img) { img.color.at(3, 4).r = std::numeric_limits<float>::infinity(); });
+    write_edited_exr(exr,
+                     [](we::ibrw::DepthImage& img) { img.color.at(3, 4).r = std::numeric_limits<float>::infinity(); });
     expect_refused(dir, args, exr.string(), "bad colour (inf, 0.25, 0.125) at pixel (3, 4); expected finite R, G, B");
   }
 }
@@ -98,8 +100,9 @@ TEST_CASE("data checks: an image whose depths all lie before the hither plane is
   TempDir dir;
   const auto exr = dir.path / "a.exr";
   const std::string args = one_image_run(dir);
-  const std::string what = "every depth is below the hither plane (0.001; the largest is 1e-09), so the warp would "
-                           "cull every sample";
+  const std::string what =
+      "every depth is below the hither plane (0.001; the largest is 1e-09), so the warp would "
+      "cull every sample";
   SECTION("the project's tiled EXR, by its header's ranges") {
     write_edited_exr(exr, [](we::ibrw::DepthImage& img) { std::fill(img.depth.begin(), img.depth.end(), 1e-9f); });
     expect_refused(dir, args, exr.string(), what);
@@ -226,7 +229,8 @@ TEST_CASE("data checks: a polygon of 400000 vertices is split into n - 2 triangl
   constexpr int n = 400000;
   {
     std::ofstream out(obj);
-    for (int k = 0; k < n; ++k) out << "v " << std::cos(2 * M_PI * k / n) << ' ' << std::sin(2 * M_PI * k / n) << " 0\n";
+    for (int k = 0; k < n; ++k)
+      out << "v " << std::cos(2 * M_PI * k / n) << ' ' << std::sin(2 * M_PI * k / n) << " 0\n";
     out << 'f';
     for (int k = 1; k <= n; ++k) out << ' ' << k;
     out << '\n';

@@ -1,10 +1,9 @@
 // Every input the fuzzers found a fault with (corpus/fuzz/<target>/), and the bad-input corpus
-// itself (text files and bad_files.hpp's EXRs, the data checks' among them), replayed through the fuzz targets in-process: each
-// must now end in the reader's own error or a clean read. A regression shows as an escaping
-// exception, or under the asan and fuzz presets as a sanitizer report.
-#include <catch2/catch.hpp>
-
+// itself (text files and bad_files.hpp's EXRs, the data checks' among them), replayed through the fuzz targets
+// in-process: each must now end in the reader's own error or a clean read. A regression shows as an escaping exception,
+// or under the asan and fuzz presets as a sanitizer report.
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 
@@ -30,7 +29,8 @@ void replay(const char* target, const fs::path& folder) {
 }
 }  // namespace
 
-TEST_CASE("fuzz regressions: what the fuzzers found, and the corpus, end in the readers' own errors", "[reliability][fuzz]") {
+TEST_CASE("fuzz regressions: what the fuzzers found, and the corpus, end in the readers' own errors",
+          "[reliability][fuzz]") {
   CHECK(we::fuzz::find("nothing") == nullptr);
   for (const char* t : {"config", "scene_file", "exr", "mesh"}) replay(t, corpus / "fuzz" / t);
   replay("config", corpus / "configs");
@@ -38,7 +38,8 @@ TEST_CASE("fuzz regressions: what the fuzzers found, and the corpus, end in the 
   replay("mesh", corpus / "meshes");
 }
 
-TEST_CASE("fuzz regressions: the bad EXRs of the bad-input test end in the EXR reader's own errors", "[reliability][fuzz]") {
+TEST_CASE("fuzz regressions: the bad EXRs of the bad-input test end in the EXR reader's own errors",
+          "[reliability][fuzz]") {
   using we::test::write_exr_channels;
   constexpr auto H = Imf::HALF, F = Imf::FLOAT, U = Imf::UINT;
   const we::test::TempDir dir;
@@ -64,7 +65,8 @@ TEST_CASE("fuzz regressions: the bad EXRs of the bad-input test end in the EXR r
   write_exr_with_ranges(exr(), [](std::vector<float>& r) { r.resize(6); });
   write_exr_with_ranges(exr(), [](std::vector<float>& r) { r[6] = 2.5, r[7] = 3; });
   we::test::write_edited_exr(exr(), [](we::ibrw::DepthImage& img) { img.color.at(3, 4).g = std::nanf(""); });
-  we::test::write_edited_exr(exr(), [](we::ibrw::DepthImage& img) { std::fill(img.depth.begin(), img.depth.end(), 1e-9f); });
+  we::test::write_edited_exr(exr(),
+                             [](we::ibrw::DepthImage& img) { std::fill(img.depth.begin(), img.depth.end(), 1e-9f); });
   CHECK(n == 19);
   replay("exr", dir.path);
 }

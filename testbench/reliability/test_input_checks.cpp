@@ -4,7 +4,6 @@
 // a scene file's generator under scene.scale, and a run folder's config.yaml, which reproduces the
 // run whatever its values hold.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "bad_files.hpp"

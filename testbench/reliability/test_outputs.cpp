@@ -1,8 +1,10 @@
 // -o never destroys what the program did not write, and a fault leaves nothing behind: every
 // command with an output folder, run as a user runs it, against real files, folders, symlinks,
 // FIFOs and devices made here, and against SIGTERM, SIGHUP, a second SIGINT and kill -9.
-#include <catch2/catch.hpp>
+#include <sys/stat.h>
+#include <sys/wait.h>
 
+#include <catch2/catch.hpp>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -10,9 +12,6 @@
 #include <map>
 #include <set>
 #include <string>
-
-#include <sys/stat.h>
-#include <sys/wait.h>
 
 #include "common/process.hpp"
 
@@ -57,7 +56,8 @@ std::map<std::string, std::string> earlier_run(const TempDir& dir, const fs::pat
 std::string long_run(const TempDir& dir, const fs::path& out) {
   return "/usr/bin/env WARPENGINE_CACHE=" + (dir.path / "cache").string() + " " + sim +
          " run --set scene.name=town --set scene.scale=0.03 --set output.resolution=160x108"
-         " --set sim.trace=false --no-truth -o " + out.string();
+         " --set sim.trace=false --no-truth -o " +
+         out.string();
 }
 
 // The long run into `out`, sent `signals` once it shows progress (SIGKILL if it never does).
@@ -99,8 +99,10 @@ TEST_CASE("outputs: a folder the program did not write is refused before any wor
   }
 }
 
-TEST_CASE("outputs: a file, a FIFO, a device, a dangling symlink, a symlink to a file or to a folder not ours are refused and left as they were",
-          "[reliability][outputs]") {
+TEST_CASE(
+    "outputs: a file, a FIFO, a device, a dangling symlink, a symlink to a file or to a folder not ours are refused "
+    "and left as they were",
+    "[reliability][outputs]") {
   for (const auto& cmd : {kCommands[0], kCommands[3], kCommands[4]}) {
     DYNAMIC_SECTION(cmd) {
       TempDir dir;
@@ -143,8 +145,10 @@ TEST_CASE("outputs: a file, a FIFO, a device, a dangling symlink, a symlink to a
   CHECK(S_ISCHR(st.st_mode));
 }
 
-TEST_CASE("outputs: an empty path, the root, the home folder, the current folder, a file as parent, an unwritable "
-          "parent are refused up front", "[reliability][outputs]") {
+TEST_CASE(
+    "outputs: an empty path, the root, the home folder, the current folder, a file as parent, an unwritable "
+    "parent are refused up front",
+    "[reliability][outputs]") {
   TempDir dir;
   check_refused(run_process(sim + " cost -o ''"), "''", "expected a folder path");
   check_refused(run_process(sim + " cost -o /"), "/", "is the root folder");
@@ -160,7 +164,8 @@ TEST_CASE("outputs: an empty path, the root, the home folder, the current folder
   check_refused(c, (dir.path / "run").string(), "holds the current folder");
   const auto file = dir.path / "f";
   std::ofstream(file) << "x";
-  check_refused(run_process(sim + " cost -o " + (file / "out").string()), (file / "out").string(), "is a file, not a folder");
+  check_refused(run_process(sim + " cost -o " + (file / "out").string()), (file / "out").string(),
+                "is a file, not a folder");
   // /proc takes no new folders, even from root: the run fails at once, not after its work.
   const auto r = run_process(sim + " run --set scene.name=box --set scene.scale=0.1 --no-truth -o /proc/we-test/run");
   check_refused(r, "/proc/we-test/run", "cannot create");
@@ -245,7 +250,8 @@ TEST_CASE("outputs: scripts/sweep and scripts/report refuse an --out folder they
   fs::create_directories(u);
   std::ofstream(u / "notes.txt") << "mine";
   const auto sweep_file = dir.path / "s.yaml";
-  std::ofstream(sweep_file) << "name: s\nset:\n  scene.name: box\n  scene.scale: 0.1\n  sim.frames: 1\naxes:\n  nodes: [1, 2]\n";
+  std::ofstream(sweep_file)
+      << "name: s\nset:\n  scene.name: box\n  scene.scale: 0.1\n  sim.frames: 1\naxes:\n  nodes: [1, 2]\n";
   const std::string env = std::string("WARPENGINE_SIM=") + sim + " ";
   const auto s = run_process(env + WE_SOURCE_DIR + "/scripts/sweep " + sweep_file.string() + " --out " + u.string());
   INFO(s.err);

@@ -1,9 +1,12 @@
 // `warpengine-sim run` under stress: the same answer every time and at any thread count, an
 // interrupted run that leaves the earlier results alone, and a run too big for the machine
 // refused before it starts.
-#include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -12,10 +15,6 @@
 #include <sstream>
 #include <thread>
 #include <vector>
-
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "common/process.hpp"
 
@@ -30,8 +29,9 @@ TEST_CASE("determinism: twice, and at 1 and 2 worker threads, every result is th
           "[reliability][determinism]") {
   TempDir dir;
   // The town: many images and cells, so tile selection, allocation and ray casting all take part.
-  const std::string args = " run --set scene.name=town --set scene.scale=0.03 --set output.resolution=160x108"
-                           " --set sim.frames=4 --set sim.fidelity=at --set host.allocation=greedy";
+  const std::string args =
+      " run --set scene.name=town --set scene.scale=0.03 --set output.resolution=160x108"
+      " --set sim.frames=4 --set sim.fidelity=at --set host.allocation=greedy";
   // Each thread count ray casts into a cache of its own, so the images really are made at that count;
   // the second run at one thread reads them from its cache.
   const auto run = [&](int threads, const std::string& cache, const std::string& out) {
@@ -62,15 +62,20 @@ TEST_CASE("interrupt: SIGINT keeps the earlier run folder, removes the temporary
           "[reliability][interrupt]") {
   TempDir dir;
   const auto out = dir.path / "run";
-  const std::string small = " run --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108"
-                            " --set nodes=2 --set sim.frames=2 -o " + out.string();
+  const std::string small =
+      " run --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108"
+      " --set nodes=2 --set sim.frames=2 -o " +
+      out.string();
   REQUIRE(run_process(sim + small).exit_code == 0);
   const auto earlier = results_of(out);
   REQUIRE(earlier.count("stats.csv") == 1);
 
   // A long path (the town's, hundreds of frames) into the same folder, interrupted once it shows progress.
-  Spawned run(sim + " run --set scene.name=town --set scene.scale=0.03 --set output.resolution=160x108"
-                    " --set sim.trace=false --no-truth -o " + out.string(), dir.path / "err.txt");
+  Spawned run(sim +
+                  " run --set scene.name=town --set scene.scale=0.03 --set output.resolution=160x108"
+                  " --set sim.trace=false --no-truth -o " +
+                  out.string(),
+              dir.path / "err.txt");
   const bool progressed = run.wait_for(": frame ");
   run.signal(progressed ? SIGINT : SIGKILL);
   const int status = run.wait();
@@ -93,8 +98,9 @@ TEST_CASE("memory: a run bigger than the machine is refused with the estimate be
   TempDir dir;
   const auto out = dir.path / "run";
   // 16384 x 16384 pixels in 4096 x 4096 regions at 4 x 4 supersampling: 16 warpbuffers of 2.1 GB.
-  const auto r = run_process(sim + " run --set output.resolution=16384x16384 --set region.width=4096"
-                                   " --set region.height=4096 --set warpbuffer.supersampling=4 --set nodes=16 -o " +
+  const auto r = run_process(sim +
+                             " run --set output.resolution=16384x16384 --set region.width=4096"
+                             " --set region.height=4096 --set warpbuffer.supersampling=4 --set nodes=16 -o " +
                              out.string());
   INFO(r.err);
   CHECK(r.exit_code == 2);
@@ -108,9 +114,12 @@ TEST_CASE("memory: a run that fits the machine but not the process's address-spa
           "[reliability][memory]") {
   TempDir dir;
   // About 4.4 GB (a 2.1 GB warpbuffer, 1.5 GB of frames, the images): under the free memory, over 2 GB.
-  const auto r = run_process("ulimit -v 2000000 && " + sim + " run --set output.resolution=4096x4096 --set region.width=4096"
-                             " --set region.height=4096 --set warpbuffer.supersampling=4 --set nodes=1 --set sim.frames=1"
-                             " -o " + (dir.path / "run").string());
+  const auto r =
+      run_process("ulimit -v 2000000 && " + sim +
+                  " run --set output.resolution=4096x4096 --set region.width=4096"
+                  " --set region.height=4096 --set warpbuffer.supersampling=4 --set nodes=1 --set sim.frames=1"
+                  " -o " +
+                  (dir.path / "run").string());
   INFO(r.err);
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
@@ -125,10 +134,12 @@ TEST_CASE("paths: a keyframe a billion seconds away makes only the frames simula
     const auto p = dir.path / ("far_" + std::to_string(t.size()) + ".yaml");
     std::ofstream(p) << "name: far\ngenerator: {name: box, scale: 0.1}\npaths:\n  - name: typ\n    keyframes:\n"
                         "      - {t: 0 s, eye: [0, -3, 0.5], target: [0, 0, 0.5]}\n"
-                        "      - {t: " << t << " s, eye: [0, -2, 0.5], target: [0, 0, 0.5]}\n";
+                        "      - {t: "
+                     << t << " s, eye: [0, -2, 0.5], target: [0, 0, 0.5]}\n";
     return p.string();
   };
-  const std::string run = sim + " run --set output.resolution=160x108 --set sim.trace=false --no-truth --set scene.name=";
+  const std::string run =
+      sim + " run --set output.resolution=160x108 --set sim.trace=false --no-truth --set scene.name=";
   // 3e10 frames in all, two simulated: the run makes two cameras, not 3e10 (it runs in a 4 GB address space).
   const auto two = run_process("ulimit -v 4000000 && " + run + scene("1e9") + " --set sim.frames=2 -o " +
                                (dir.path / "two").string());
@@ -146,7 +157,8 @@ TEST_CASE("paths: a keyframe a billion seconds away makes only the frames simula
   INFO(far.err);
   CHECK(far.exit_code == 2);
   CHECK(lines(far.err) == 1);
-  CHECK_THAT(far.err, Catch::Contains("path 'typ': lasts 1e+300 s") && Catch::Contains("expected at most 1e+12 frames"));
+  CHECK_THAT(far.err,
+             Catch::Contains("path 'typ': lasts 1e+300 s") && Catch::Contains("expected at most 1e+12 frames"));
   CHECK_FALSE(fs::exists(dir.path / "far"));
   CHECK_FALSE(fs::exists(dir.path / "all"));
 }

@@ -1,12 +1,11 @@
 // The engine's image is the golden renderer's, byte for byte, and the run is deterministic.
 #include <catch2/catch.hpp>
-
 #include <cstring>
 
 #include "host/frame_renderer.hpp"
 #include "host/host_model.hpp"
-#include "model/ibrw/render.hpp"
 #include "model/engine/warp_engine.hpp"
+#include "model/ibrw/render.hpp"
 #include "scenes/scene.hpp"
 
 using namespace we;
@@ -40,13 +39,15 @@ struct Rendered : contract::FrameSource {
   Rendered(const config::Config& c, const scenes::Scene& s, int frames, int workers = 1)
       : cfg(c), scene(s), host(c, s), threads(workers) {
     const auto path = s.path_cameras(c.text("scene.path"));
-    for (int i = 0; i < frames; ++i) cameras.push_back(host::output_camera(c, path[std::size_t(i) * (path.size() - 1) / std::size_t(frames)]));
+    for (int i = 0; i < frames; ++i)
+      cameras.push_back(host::output_camera(c, path[std::size_t(i) * (path.size() - 1) / std::size_t(frames)]));
   }
   const contract::FrameJob* next() override {
     if (next_frame >= cameras.size()) return nullptr;
     renderer.reset();
     renderer = std::make_unique<host::FrameRenderer>(cfg, threads);  // its first pass counts the frame
-    frame = std::make_unique<host::HostFrame>(host.plan(cameras[next_frame], int(next_frame), host::PlanDetail::rendered(*renderer)));
+    frame = std::make_unique<host::HostFrame>(
+        host.plan(cameras[next_frame], int(next_frame), host::PlanDetail::rendered(*renderer)));
     ++next_frame;
     renderer->start(*frame);
     return &frame->job;
@@ -88,7 +89,8 @@ TEST_CASE("run: the engine's frames are the golden renderer's byte for byte (tow
   check_against_golden("town", "vfc", 1);
 }
 
-TEST_CASE("run: the engine's frames are the golden renderer's byte for byte (helicopter, vfcts, two render workers)", "[run][golden]") {
+TEST_CASE("run: the engine's frames are the golden renderer's byte for byte (helicopter, vfcts, two render workers)",
+          "[run][golden]") {
   check_against_golden("helicopter", "vfcts", 2);
 }
 

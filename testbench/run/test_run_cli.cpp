@@ -1,7 +1,6 @@
 // `warpengine-sim run` as a user meets it: the run folder, its files, determinism, bad input.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -17,8 +16,9 @@ using we::test::TempDir;
 
 namespace {
 const std::string sim = WE_SIM_EXE;
-const std::string small = " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
-                          " --set sim.frames=3";
+const std::string small =
+    " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
+    " --set sim.frames=3";
 // Runs the small box with `more` arguments into DIR/run, which must succeed; what it printed.
 we::test::ProcessResult run_small(const TempDir& dir, const std::string& more = "") {
   const auto r = run_process(sim + " run" + small + more + " -o " + (dir.path / "run").string());
@@ -33,8 +33,8 @@ TEST_CASE("run cli: writes frames, stats, summary, trace, config and manifest", 
   const auto out = dir.path / "run";
   const auto r = run_small(dir);
   CHECK_THAT(r.out, Catch::Contains("sustained fps") && Catch::Contains("overlap factor"));
-  for (const char* f : {"frames/0000.png", "frames/0002.png", "frames/0002.exr", "stats.csv", "summary.json", "trace.vcd", "config.yaml",
-                        "manifest.json"}) {
+  for (const char* f : {"frames/0000.png", "frames/0002.png", "frames/0002.exr", "stats.csv", "summary.json",
+                        "trace.vcd", "config.yaml", "manifest.json"}) {
     INFO(f);
     CHECK(std::filesystem::exists(out / f));
   }
@@ -64,8 +64,9 @@ TEST_CASE("run cli: figures not measured are empty in stats.csv and null in summ
     REQUIRE(cells.size() == names.size());
     for (std::size_t k = 0; k < names.size(); ++k) {
       INFO(names[k]);
-      const bool measured = names[k] != "error_pct" && names[k] != "psnr_dB" && names[k] != "ssim" && names[k] != "hole_fraction" &&
-                            names[k] != "psnr_covered_dB" && names[k] != "ssim_covered" && names[k] != "covered_fraction";
+      const bool measured = names[k] != "error_pct" && names[k] != "psnr_dB" && names[k] != "ssim" &&
+                            names[k] != "hole_fraction" && names[k] != "psnr_covered_dB" &&
+                            names[k] != "ssim_covered" && names[k] != "covered_fraction";
       CHECK(cells[k].empty() == !measured);
       CHECK(cells[k] != "-1");
     }
@@ -207,7 +208,8 @@ TEST_CASE("render cli: one golden frame with its quality figures, forward beatin
   }
   CHECK_THAT(r.out, Catch::Contains("PSNR") && Catch::Contains("n = "));
   auto psnr = [](const std::string& out) { return std::stod(out.substr(out.find("PSNR ") + 5)); };
-  const auto s = run_process(sim + " render" + opts + " --set reconstruction.method=splat -o " + (dir.path / "splat").string());
+  const auto s =
+      run_process(sim + " render" + opts + " --set reconstruction.method=splat -o " + (dir.path / "splat").string());
   REQUIRE(s.exit_code == 0);
   CHECK(psnr(r.out) > psnr(s.out));
   r = run_process(sim + " render --scene step --set scene.scale=0.2 --frame 100000");
@@ -219,7 +221,8 @@ TEST_CASE("render cli: one golden frame with its quality figures, forward beatin
 // truth, so render and run say so up front and, with --no-truth, write their frames.
 TEST_CASE("render and run cli: an image-only scene renders with --no-truth", "[render][run][cli][no-truth]") {
   TempDir dir;
-  REQUIRE(run_process(sim + " scene truth sphere --eye 0,-3,0 --target 0,0,0 -o " + (dir.path / "ref").string()).exit_code == 0);
+  REQUIRE(run_process(sim + " scene truth sphere --eye 0,-3,0 --target 0,0,0 -o " + (dir.path / "ref").string())
+              .exit_code == 0);
   std::ofstream(dir.path / "s.yaml") << "name: images_only\noutput: {resolution: 96x64}\n"
                                         "images:\n  - {name: a, file: ref/truth.exr}\n"
                                         "paths:\n  - name: typ\n    keyframes:\n"
@@ -231,7 +234,8 @@ TEST_CASE("render and run cli: an image-only scene renders with --no-truth", "[r
     const auto refused = run_process(sim + command + scene + " -o " + (dir.path / "refused").string());
     CHECK(refused.exit_code == 2);
     CHECK(lines(refused.err) == 1);
-    CHECK_THAT(refused.err, Catch::Contains("no geometry, so no ground truth") && Catch::Contains("expected --no-truth"));
+    CHECK_THAT(refused.err,
+               Catch::Contains("no geometry, so no ground truth") && Catch::Contains("expected --no-truth"));
     CHECK_FALSE(std::filesystem::exists(dir.path / "refused"));
   }
   const auto out = dir.path / "render";
@@ -242,7 +246,8 @@ TEST_CASE("render and run cli: an image-only scene renders with --no-truth", "[r
   CHECK(std::filesystem::exists(out / "render.png"));
   CHECK_FALSE(std::filesystem::exists(out / "truth.png"));
   CHECK_THAT(r.out, Catch::Contains("holes ") && Catch::Contains("n = ") && !Catch::Contains("PSNR"));
-  r = run_process(sim + " run --no-truth --set sim.frames=2 --set sim.trace=false" + scene + " -o " + (dir.path / "run").string());
+  r = run_process(sim + " run --no-truth --set sim.frames=2 --set sim.trace=false" + scene + " -o " +
+                  (dir.path / "run").string());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(std::filesystem::exists(dir.path / "run/frames/0001.png"));
@@ -276,17 +281,21 @@ std::vector<std::vector<std::string>> csv_without(const std::string& csv, const 
 // regions, so cut regions' quadrants render too; at `at` the sample processors' loads as well.
 TEST_CASE("run cli: the image detail's timing and host columns are the counts detail's", "[run][cli][detail]") {
   TempDir dir;
-  const std::string town = " --set scene.name=town --set scene.scale=0.1 --set output.resolution=200x136 --set nodes=8"
-                           " --set region.width=64 --set region.height=64 --set host.allocation=split --set sim.frames=3"
-                           " --set sim.trace=false --no-truth";
+  const std::string town =
+      " --set scene.name=town --set scene.scale=0.1 --set output.resolution=200x136 --set nodes=8"
+      " --set region.width=64 --set region.height=64 --set host.allocation=split --set sim.frames=3"
+      " --set sim.trace=false --no-truth";
   for (const char* fidelity : {"lt", "at"}) {
-    const auto counts = dir.path / (std::string(fidelity) + "-counts"), image = dir.path / (std::string(fidelity) + "-image");
+    const auto counts = dir.path / (std::string(fidelity) + "-counts"),
+               image = dir.path / (std::string(fidelity) + "-image");
     const std::string run = sim + " run" + town + " --set sim.fidelity=" + fidelity;
     REQUIRE(run_process(run + " --set sim.detail=counts -o " + counts.string()).exit_code == 0);
     REQUIRE(run_process(run + " --set sim.detail=image -o " + image.string()).exit_code == 0);
     INFO(fidelity);
-    const auto a = csv_without(slurp(counts / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction", "psnr_covered_dB", "ssim_covered", "covered_fraction"});
-    const auto b = csv_without(slurp(image / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction", "psnr_covered_dB", "ssim_covered", "covered_fraction"});
+    const auto a = csv_without(slurp(counts / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction", "psnr_covered_dB",
+                                                             "ssim_covered", "covered_fraction"});
+    const auto b = csv_without(slurp(image / "stats.csv"), {"psnr_dB", "ssim", "hole_fraction", "psnr_covered_dB",
+                                                            "ssim_covered", "covered_fraction"});
     REQUIRE(a.size() == 4);
     CHECK(a.front().size() == 28);  // 31 columns less the three of the image
     CHECK(a == b);
@@ -299,9 +308,10 @@ TEST_CASE("run cli: the image detail's timing and host columns are the counts de
 // sim.threads threads: one thread and two give the same run, its bank stalls included.
 TEST_CASE("run cli: at + counts gives the same run on one thread and on two", "[run][cli][detail][determinism]") {
   TempDir dir;
-  const std::string town = " --set scene.name=town --set scene.scale=0.1 --set output.resolution=200x136 --set nodes=8"
-                           " --set region.width=64 --set region.height=64 --set host.allocation=split --set sim.frames=3"
-                           " --set sim.trace=false --no-truth --set sim.fidelity=at --set sim.detail=counts";
+  const std::string town =
+      " --set scene.name=town --set scene.scale=0.1 --set output.resolution=200x136 --set nodes=8"
+      " --set region.width=64 --set region.height=64 --set host.allocation=split --set sim.frames=3"
+      " --set sim.trace=false --no-truth --set sim.fidelity=at --set sim.detail=counts";
   const auto one = dir.path / "one", two = dir.path / "two";
   REQUIRE(run_process(sim + " run" + town + " --set sim.threads=1 -o " + one.string()).exit_code == 0);
   REQUIRE(run_process(sim + " run" + town + " --set sim.threads=2 -o " + two.string()).exit_code == 0);

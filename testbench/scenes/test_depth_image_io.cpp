@@ -1,13 +1,4 @@
 // Depth-image EXR I/O: exact round trips, the camera in the header, and every bad input.
-#include <cmath>
-#include <cstring>
-#include <fstream>
-#include <array>
-#include <limits>
-#include <memory>
-
-#include <catch2/catch.hpp>
-
 #include <Imath/half.h>
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
@@ -17,6 +8,14 @@
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfTestFile.h>
 #include <stb/stb_image.h>
+
+#include <array>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <memory>
 
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
@@ -42,8 +41,8 @@ ibrw::DepthImage sample_image(int w = 24, int h = 16) {
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
       img.color.at(i, j) = {0.013f * i, 0.7f - 0.02f * j, 0.3333f};
-      img.depth[static_cast<std::size_t>(j) * w + i] = (i + j) % 7 == 0 ? std::numeric_limits<float>::infinity()
-                                                                         : 1.0f + 0.1234567f * i + 0.01f * j;
+      img.depth[static_cast<std::size_t>(j) * w + i] =
+          (i + j) % 7 == 0 ? std::numeric_limits<float>::infinity() : 1.0f + 0.1234567f * i + 0.01f * j;
     }
   scenes::round_to_half(img.color);
   return img;
@@ -71,7 +70,7 @@ void write_exr(const std::string& path, const BadFile& b, int w = 8, int h = 8) 
   Imf::FrameBuffer fb;
   const std::size_t hs = sizeof(Imath::half);
   fb.insert("R", b.subsample_r ? Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), hs, hs * w, 2, 2)
-                                : Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), hs, hs * w));
+                               : Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), hs, hs * w));
   fb.insert("G", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), hs, hs * w));
   fb.insert("B", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), hs, hs * w));
   if (b.z) fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), sizeof(float), sizeof(float) * w));
@@ -141,7 +140,8 @@ TEST_CASE("scenes: a camera read from the header projects a point to the right p
     Imf::addWorldToNDC(header, w2n);
     std::vector<float> z(640 * 480, 1.0f);
     Imf::FrameBuffer fb;
-    for (const char* c : {"R", "G", "B", "Z"}) fb.insert(c, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 4 * 640));
+    for (const char* c : {"R", "G", "B", "Z"})
+      fb.insert(c, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 4 * 640));
     {
       Imf::OutputFile out(dir.file("std.exr").c_str(), header);
       out.setFrameBuffer(fb);
@@ -234,11 +234,13 @@ TEST_CASE("scenes: windows of a depth image read only what they need, equal to t
     for (int j = 0; j < w.color.height; ++j)
       for (int i = 0; i < w.color.width; ++i)
         if (std::memcmp(&w.color.at(i, j), &all.color.at(w.x0 + i, w.y0 + j), sizeof(glm::vec3)) != 0 ||
-            std::memcmp(&w.depth[static_cast<std::size_t>(j) * w.color.width + i], &all.depth[static_cast<std::size_t>(w.y0 + j) * all.width() + w.x0 + i], 4) != 0)
+            std::memcmp(&w.depth[static_cast<std::size_t>(j) * w.color.width + i],
+                        &all.depth[static_cast<std::size_t>(w.y0 + j) * all.width() + w.x0 + i], 4) != 0)
           return false;
     return true;
   };
-  for (const auto& [x, y, w, h] : std::vector<std::array<int, 4>>{{0, 0, 16, 16}, {16, 32, 16, 13}, {5, 7, 30, 20}, {64, 32, 6, 13}, {60, 40, 50, 50}, {0, 0, 70, 45}}) {
+  for (const auto& [x, y, w, h] : std::vector<std::array<int, 4>>{
+           {0, 0, 16, 16}, {16, 32, 16, 13}, {5, 7, 30, 20}, {64, 32, 6, 13}, {60, 40, 50, 50}, {0, 0, 70, 45}}) {
     const auto a = tiled.read(x, y, w, h), b = memory.read(x, y, w, h);
     INFO("window " << x << ", " << y << ", " << w << " x " << h);
     CHECK(a.color.width == std::min(w, 70 - x));
@@ -253,7 +255,8 @@ TEST_CASE("scenes: windows of a depth image read only what they need, equal to t
     for (int tx = 0; tx < 5; ++tx) {
       float lo = std::numeric_limits<float>::infinity(), hi = 0;
       for (int j = ty * 16; j < std::min(45, ty * 16 + 16); ++j)
-        for (int i = tx * 16; i < std::min(70, tx * 16 + 16); ++i) lo = std::min(lo, img.z(i, j)), hi = std::max(hi, img.z(i, j));
+        for (int i = tx * 16; i < std::min(70, tx * 16 + 16); ++i)
+          lo = std::min(lo, img.z(i, j)), hi = std::max(hi, img.z(i, j));
       CHECK(tiled.depth_range(tx, ty) == glm::vec2(lo, hi));
       CHECK(memory.depth_range(tx, ty) == glm::vec2(lo, hi));
     }
@@ -280,7 +283,7 @@ TEST_CASE("scenes: depths that are not there (NaN) read back, in no tile's range
   auto img = sample_image(40, 20);
   for (int j = 0; j < 16; ++j)
     for (int i = 0; i < 16; ++i) img.depth[std::size_t(j) * 40 + i] = std::nanf("");  // tile (0, 0)
-  img.depth[std::size_t(3) * 40 + 20] = std::nanf("");  // one pixel of tile (1, 0)
+  img.depth[std::size_t(3) * 40 + 20] = std::nanf("");                                // one pixel of tile (1, 0)
   scenes::write_depth_image(dir.file("holes.exr"), img);
   const auto back = scenes::read_depth_image(dir.file("holes.exr"));
   CHECK(std::memcmp(back.depth.data(), img.depth.data(), img.depth.size() * sizeof(float)) == 0);

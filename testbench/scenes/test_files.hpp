@@ -1,33 +1,36 @@
 // Test files the scenes tests write: a coloured cube (PLY) and an RGB-D frame (PNGs and YAML).
 #pragma once
 
+#include <fmt/format.h>
+#include <stb/stb_image_write.h>
+
 #include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-#include <stb/stb_image_write.h>
-
-#include "test_util.hpp"
 #include "scenes/png_image.hpp"
+#include "test_util.hpp"
 
 namespace we::scenes::test {
 
-inline constexpr float kCube[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+inline constexpr float kCube[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                      {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
 constexpr int kQuads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
 
 inline std::string ply_header(const char* format) {
-  return fmt::format("ply\nformat {} 1.0\ncomment a unit cube\nelement vertex 8\nproperty float x\nproperty float y\n"
-                     "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nelement face 6\n"
-                     "property list uchar int vertex_indices\nend_header\n",
-                     format);
+  return fmt::format(
+      "ply\nformat {} 1.0\ncomment a unit cube\nelement vertex 8\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nelement face 6\n"
+      "property list uchar int vertex_indices\nend_header\n",
+      format);
 }
 
 inline void write_ply_ascii(const std::string& path) {
   std::ofstream out(path);
   out << ply_header("ascii");
-  for (int v = 0; v < 8; ++v) out << kCube[v][0] << " " << kCube[v][1] << " " << kCube[v][2] << " " << 30 * v << " 128 255\n";
+  for (int v = 0; v < 8; ++v)
+    out << kCube[v][0] << " " << kCube[v][1] << " " << kCube[v][2] << " " << 30 * v << " 128 255\n";
   for (const auto& q : kQuads) out << "4 " << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\n";
 }
 
@@ -71,14 +74,15 @@ inline void write_png16(const std::string& path, int w, int h, const std::vector
     return be32(static_cast<std::uint32_t>(data.size())) + type + data + be32(crc32(type + data));
   };
   const std::string ihdr = be32(w) + be32(h) + std::string("\x10\x00\x00\x00\x00", 5);
-  std::ofstream(path, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) << chunk("IHDR", ihdr) << chunk("IDAT", z)
-                                        << chunk("IEND", "");
+  std::ofstream(path, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) << chunk("IHDR", ihdr)
+                                        << chunk("IDAT", z) << chunk("IEND", "");
 }
 
 // A 32 x 24 RGB-D frame: depth 2.5 m on the left half, 4 m on the right, one pixel unmeasured.
 inline void write_rgbd(const TempDir& dir, const std::string& extra = "", int depth_width = 32) {
   std::vector<unsigned char> rgb(32 * 24 * 3);
-  for (std::size_t p = 0; p < 32 * 24; ++p) rgb[3 * p] = static_cast<unsigned char>(p % 256), rgb[3 * p + 1] = 200, rgb[3 * p + 2] = 10;
+  for (std::size_t p = 0; p < 32 * 24; ++p)
+    rgb[3 * p] = static_cast<unsigned char>(p % 256), rgb[3 * p + 1] = 200, rgb[3 * p + 2] = 10;
   stbi_write_png(dir.file("color.png").c_str(), 32, 24, 3, rgb.data(), 32 * 3);
   std::vector<std::uint16_t> d(static_cast<std::size_t>(depth_width) * 24);
   for (int j = 0; j < 24; ++j)

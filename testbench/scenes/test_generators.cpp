@@ -1,11 +1,10 @@
 // The generators and Scene: known depths of the unit scenes, textured surfaces, the town's cells,
 // the helicopter's images, the room's noise, laziness and the cache, ground truth.
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <set>
-
-#include <catch2/catch.hpp>
 
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
@@ -46,7 +45,7 @@ int sky_pixels(const ibrw::DepthImage& img) {
 }  // namespace
 
 TEST_CASE("scenes: reference images sample at the output's rate", "[scenes][generators]") {
-  scenes::test::TempDir dir;  // a private cache: the user's may hold the town already
+  scenes::test::TempDir dir;                          // a private cache: the user's may hold the town already
   CHECK(scenes::reference_size(1, 720, 70) == 1024);  // VGA at 70 degrees: 1K x 1K faces
   CHECK(scenes::reference_size(kTiny, 720, 70) == 48);
   CHECK(scenes::reference_size(0.001, 720, 70) == 16);
@@ -71,7 +70,8 @@ TEST_CASE("scenes: unit scenes have the depths their geometry says", "[scenes][g
     const auto img = s.image(0);
     for (int j = 0; j < img->height(); ++j)
       for (int i = 0; i < img->width(); ++i)
-        if (std::isfinite(img->z(i, j))) CHECK(std::abs(img->camera.unproject(i + 0.5, j + 0.5, img->z(i, j)).z) < 1e-3);
+        if (std::isfinite(img->z(i, j)))
+          CHECK(std::abs(img->camera.unproject(i + 0.5, j + 0.5, img->z(i, j)).z) < 1e-3);
     CHECK(texture_spread(*img) > 0.03);
   }
   SECTION("sphere: the centre pixel is 3 away, the corners are sky") {
@@ -139,7 +139,8 @@ TEST_CASE("scenes: ground truth of a reference camera is that reference image", 
   CHECK(same_pixels(scenes::read_depth_image(dir.file("truth.exr")), view));
 }
 
-TEST_CASE("scenes: town: panoramas on a 3D grid, a cell between 8, a neighbour shares 4", "[scenes][generators][town]") {
+TEST_CASE("scenes: town: panoramas on a 3D grid, a cell between 8, a neighbour shares 4",
+          "[scenes][generators][town]") {
   scenes::test::TempDir dir;
   const auto s = scenes::Scene::open("town", 0.03, {{"blocks", 3}});
   const auto& d = s.desc();
@@ -227,17 +228,19 @@ TEST_CASE("scenes: room: two panoramas, range-finder noise on depth only when as
 
 TEST_CASE("scenes: a scene file can name a generator and keep its own layout", "[scenes][generators][file]") {
   scenes::test::TempDir dir;
-  std::ofstream(dir.file("s.yaml")) << "name: mine\ngenerator: {name: sphere, scale: 0.05}\n"
-                                       "output: {resolution: 64x48, fov: 50 deg}\n"
-                                       "images:\n  - name: left\n    camera: {size: 16, fov: 60 deg, eye: [-4, 0, 0], target: [0, 0, 0]}\n";
+  std::ofstream(dir.file("s.yaml"))
+      << "name: mine\ngenerator: {name: sphere, scale: 0.05}\n"
+         "output: {resolution: 64x48, fov: 50 deg}\n"
+         "images:\n  - name: left\n    camera: {size: 16, fov: 60 deg, eye: [-4, 0, 0], target: [0, 0, 0]}\n";
   const auto s = scenes::Scene::open(dir.file("s.yaml"));
   REQUIRE(s.image_count() == 1);
   CHECK(s.name() == "mine");
   CHECK(s.image(0)->z(8, 8) == Approx(3).epsilon(5e-3));
   CHECK(s.path_cameras("typ").at(0).width() == 64);  // the generator's paths at the file's output
-  CHECK(s.images_for({0, 0, 0}).size() == 1);          // no cells: every image
+  CHECK(s.images_for({0, 0, 0}).size() == 1);        // no cells: every image
   std::ofstream(dir.file("bad.yaml")) << "generator: {name: sphere, sides: 3}\n";
   REQUIRE_THROWS_WITH(scenes::Scene::open(dir.file("bad.yaml")),
                       dir.file("bad.yaml") + ": generator sphere: option sides: unknown; expected none");
-  REQUIRE_THROWS_WITH(scenes::Scene::open("castle"), Catch::Matchers::StartsWith("castle: no such scene file or generator"));
+  REQUIRE_THROWS_WITH(scenes::Scene::open("castle"),
+                      Catch::Matchers::StartsWith("castle: no such scene file or generator"));
 }

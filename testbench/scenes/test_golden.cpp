@@ -1,11 +1,10 @@
 // Scenes through the golden renderer (model/ibrw): a town frame from its cell's panoramas, an
 // imported mesh and an imported RGB-D frame each render to an image close to the truth. These tie
 // the scenes' conventions (cube faces, depth, EXR cameras) to the kernels'.
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-
-#include <catch2/catch.hpp>
 
 #include "model/ibrw/metrics.hpp"
 #include "model/ibrw/render.hpp"
@@ -51,7 +50,8 @@ TEST_CASE("scenes: an imported mesh renders through the golden path", "[scenes][
   std::vector<std::shared_ptr<const ibrw::DepthImage>> held;
   std::vector<const ibrw::DepthImage*> refs;
   const ibrw::Camera near_view = s.image_camera(1);
-  const glm::dvec3 eye = near_view.center() + 0.2 * glm::normalize(glm::cross(near_view.forward(), glm::dvec3(0, 0, 1)));
+  const glm::dvec3 eye =
+      near_view.center() + 0.2 * glm::normalize(glm::cross(near_view.forward(), glm::dvec3(0, 0, 1)));
   const ibrw::Camera desired = ibrw::Camera::look_at(160, 128, 50, eye, {0.5, 0.5, 0.5});
   for (auto i : s.images_for(eye)) {
     held.push_back(s.image(i));

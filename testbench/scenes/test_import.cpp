@@ -1,13 +1,13 @@
 // Import of a user's data: PLY (ASCII and binary) and OBJ meshes (through Assimp) become scenes; RGB-D frames
 // (colour PNG, 16-bit depth PNG, intrinsics and pose) become reference images; bad files are errors.
+#include <fmt/format.h>
+#include <stb/stb_image_write.h>
+
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-
-#include <catch2/catch.hpp>
-#include <fmt/format.h>
-#include <stb/stb_image_write.h>
 
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
@@ -79,7 +79,8 @@ TEST_CASE("scenes: an imported mesh becomes a scene with images around it", "[sc
   }
   CHECK(s.cached(0));
   for (const auto& f : s.path_cameras("typ")) CHECK(s.cell_of(f.center()));
-  REQUIRE_THROWS_WITH(scenes::Scene::open(dir.file("cube.ply"), 1, {{"sides", 3}}), Contains("option sides=3: unknown"));
+  REQUIRE_THROWS_WITH(scenes::Scene::open(dir.file("cube.ply"), 1, {{"sides", 3}}),
+                      Contains("option sides=3: unknown"));
 }
 
 TEST_CASE("scenes: OBJ meshes: polygons, negative indices, vertex colours or a colour field", "[scenes][import]") {
@@ -197,25 +198,33 @@ TEST_CASE("scenes: bad RGB-D frames are errors naming the file and key", "[scene
   scenes::test::TempDir dir;
   SECTION("colour and depth of different sizes") {
     write_rgbd(dir, "", 30);
-    REQUIRE_THROWS_WITH(scenes::read_rgbd_frame(dir.file("frame.yaml")), dir.file("frame.yaml") + ": color is 32x24 but depth is 30x24; expected the same size (registered frames)");
+    REQUIRE_THROWS_WITH(
+        scenes::read_rgbd_frame(dir.file("frame.yaml")),
+        dir.file("frame.yaml") + ": color is 32x24 but depth is 30x24; expected the same size (registered frames)");
   }
   SECTION("an 8-bit depth image") {
     write_rgbd(dir);
-    std::filesystem::copy_file(dir.file("color.png"), dir.file("depth.png"), std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(dir.file("color.png"), dir.file("depth.png"),
+                               std::filesystem::copy_options::overwrite_existing);
     REQUIRE_THROWS_WITH(scenes::read_rgbd_frame(dir.file("frame.yaml")), Contains("depth.png: not a 16-bit image"));
   }
   SECTION("a bad key, a bad pose") {
     write_rgbd(dir, "colour: x.png\n");
-    REQUIRE_THROWS_WITH(scenes::read_rgbd_frame(dir.file("frame.yaml")), Contains(dir.file("frame.yaml") + ":6: colour: unknown key"));
-    std::ofstream(dir.file("f2.json")) << R"({"color": "color.png", "depth": "depth.png", "intrinsics": [30, 30, 16, 12],)"
-                                          "\n" R"( "pose": [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]})";
-    REQUIRE_THROWS_WITH(scenes::read_rgbd_frame(dir.file("f2.json")), Contains(dir.file("f2.json") + ":2: pose: not a rigid camera-to-world transform"));
+    REQUIRE_THROWS_WITH(scenes::read_rgbd_frame(dir.file("frame.yaml")),
+                        Contains(dir.file("frame.yaml") + ":6: colour: unknown key"));
+    std::ofstream(dir.file("f2.json"))
+        << R"({"color": "color.png", "depth": "depth.png", "intrinsics": [30, 30, 16, 12],)"
+           "\n"
+           R"( "pose": [2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]})";
+    REQUIRE_THROWS_WITH(scenes::read_rgbd_frame(dir.file("f2.json")),
+                        Contains(dir.file("f2.json") + ":2: pose: not a rigid camera-to-world transform"));
   }
   SECTION("an unknown camera convention") {
     write_rgbd(dir, "convention: opengl\n");
     REQUIRE_THROWS_WITH(scenes::read_rgbd_frame(dir.file("frame.yaml")),
-                        dir.file("frame.yaml") + ":6: convention: 'opengl' is not a camera convention; expected opencv "
-                                                 "(pixel centres at integers) or pixel_corner (centres at i + 0.5)");
+                        dir.file("frame.yaml") +
+                            ":6: convention: 'opengl' is not a camera convention; expected opencv "
+                            "(pixel centres at integers) or pixel_corner (centres at i + 0.5)");
   }
   SECTION("missing intrinsics") {
     std::ofstream(dir.file("f3.yaml")) << "color: c.png\ndepth: d.png\n";

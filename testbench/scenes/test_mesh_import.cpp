@@ -1,16 +1,16 @@
 // Meshes through Assimp: OBJ with its MTL and a map_Kd texture, glTF 2.0 (.gltf and .glb, the
 // texture beside it or embedded), PLY colours; the ray caster's bilinear texture sampling in linear
 // light, checked against the texture itself; and the files refused, each naming the file.
+#include <fmt/format.h>
+#include <sys/stat.h>
+
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 #include <vector>
-
-#include <catch2/catch.hpp>
-#include <fmt/format.h>
-#include <sys/stat.h>
 
 #include "model/ibrw/metrics.hpp"
 #include "scenes/depth_image_io.hpp"

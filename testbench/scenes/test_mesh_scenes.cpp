@@ -3,10 +3,9 @@
 // background is covered; panoramas inside a room or level), their options from the file and the
 // command line, the errors; and the scanned-object case measured: a frame of the path from the
 // ring's images against the ray-cast truth, over all pixels.
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
-
-#include <catch2/catch.hpp>
 
 #include "model/ibrw/metrics.hpp"
 #include "model/ibrw/render.hpp"

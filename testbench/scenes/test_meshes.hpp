@@ -3,14 +3,14 @@
 // and the texture they share.
 #pragma once
 
+#include <fmt/format.h>
+#include <stb/stb_image_write.h>
+
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
-#include <stb/stb_image_write.h>
 
 namespace we::scenes::test {
 

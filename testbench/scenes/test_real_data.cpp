@@ -4,15 +4,15 @@
 // the WarpEngine's forward rasterization must cover more of it than the splat baseline's point
 // warp, with no more error over the pixels covered. Skipped, saying why, without the package
 // (scripts/bootstrap installs it); CTest's real_data_aloe.
+#include <fmt/format.h>
+#include <stb/stb_image.h>
+
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
-
-#include <catch2/catch.hpp>
-#include <fmt/format.h>
-#include <stb/stb_image.h>
 
 #include "common/process.hpp"
 #include "scenes/import.hpp"
@@ -42,9 +42,10 @@ struct Figures {
 // `render` of the Aloe scene's frame (0: the left camera, 1: the right) with `method`, against
 // the frame's photograph: the covered fraction and PSNR over the covered pixels and over all.
 Figures render(const scenes::test::TempDir& dir, int frame, const std::string& method) {
-  const auto r = run_process(fmt::format("{} render -c scenes/real/aloe.config.yaml --frame {} --set "
-                                         "reconstruction.method={} -o {}",
-                                         sim, frame, method, dir.file(method + std::to_string(frame))));
+  const auto r =
+      run_process(fmt::format("{} render -c scenes/real/aloe.config.yaml --frame {} --set "
+                              "reconstruction.method={} -o {}",
+                              sim, frame, method, dir.file(method + std::to_string(frame))));
   INFO(r.out << r.err);
   REQUIRE(r.exit_code == 0);
   const auto number_after = [&](const std::string& what, std::size_t from) {
@@ -99,8 +100,9 @@ TEST_CASE("real data: forward rasterization covers more of the right photograph 
   CHECK(forward.psnr_covered >= splat.psnr_covered);
   // Not warping at all (the left camera's frame against the right photograph) is worse than both.
   scenes::test::TempDir unwarped_dir;
-  const auto r = run_process(fmt::format("{} render -c scenes/real/aloe.config.yaml --frame 0 --truth {}aloeR.jpg -o {}",
-                                         sim, kData, unwarped_dir.file("r")));
+  const auto r =
+      run_process(fmt::format("{} render -c scenes/real/aloe.config.yaml --frame 0 --truth {}aloeR.jpg -o {}", sim,
+                              kData, unwarped_dir.file("r")));
   REQUIRE(r.exit_code == 0);
   const double unwarped = std::stod(r.out.substr(r.out.find("PSNR ", r.out.find("covered")) + 5));
   std::printf("aloe unwarped: PSNR covered %.2f dB\n", unwarped);

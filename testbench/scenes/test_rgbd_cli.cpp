@@ -1,16 +1,14 @@
 // An RGB-D frame through `warpengine-sim render` as a user meets it: OpenCV's intrinsics converted
 // (the identity warp gives back the frame's own colour image), and unmeasured depth left out.
-#include <cmath>
-#include <fstream>
-#include <sstream>
-
-#include <algorithm>
-
-#include <catch2/catch.hpp>
-#include <glm/gtc/quaternion.hpp>
-
 #include <OpenEXR/ImfArray.h>
 #include <OpenEXR/ImfRgbaFile.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <glm/gtc/quaternion.hpp>
+#include <sstream>
 
 #include "common/process.hpp"
 #include "model/ibrw/metrics.hpp"
@@ -49,7 +47,8 @@ void write_frame(const TempDir& dir, const std::string& convention = "", bool ho
   write_png16(dir.file("depth.png"), kW, kH, depth);
   std::ofstream(dir.file("frame.yaml")) << "color: color.png\ndepth: depth.png\n"
                                            "intrinsics: {fx: 32, fy: 32, cx: 31.5, cy: 23.5}\n"
-                                        << convention << "pose: [[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]]\n";
+                                        << convention
+                                        << "pose: [[1, 0, 0, 0], [0, 0, 1, 0], [0, -1, 0, 0], [0, 0, 0, 1]]\n";
   std::ofstream(dir.file("scene.yaml")) << "name: kinect\nimages:\n  - {name: k, file: frame.yaml}\n"
                                            "paths:\n  - name: typ\n    keyframes:\n"
                                            "      - {t: 0 s, eye: [0.3, 0, 0], target: [0.3, 1, 0]}\n"
@@ -82,7 +81,8 @@ ibrw::Image render(const TempDir& dir, double x, const std::string& args = "") {
 }
 }  // namespace
 
-TEST_CASE("rgbd cli: a frame in OpenCV's convention warps at its own camera to its own colour image", "[scenes][rgbd][cli]") {
+TEST_CASE("rgbd cli: a frame in OpenCV's convention warps at its own camera to its own colour image",
+          "[scenes][rgbd][cli]") {
   TempDir dir;
   for (const std::string convention : {"", "convention: opencv\n"}) {
     write_frame(dir, convention);
@@ -96,7 +96,8 @@ TEST_CASE("rgbd cli: a frame in OpenCV's convention warps at its own camera to i
   INFO("PSNR " << off << " dB");
   CHECK(off < 40);
   write_frame(dir, "convention: centres\n");
-  const auto r = run_process(sim + " render --no-truth --set scene.name=" + dir.file("scene.yaml") + " --eye 0,0,0 --target 0,1,0");
+  const auto r = run_process(sim + " render --no-truth --set scene.name=" + dir.file("scene.yaml") +
+                             " --eye 0,0,0 --target 0,1,0");
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
   CHECK_THAT(r.err, Contains(dir.file("frame.yaml") + ":4: convention: 'centres' is not a camera convention"));
@@ -123,7 +124,8 @@ TEST_CASE("rgbd cli: depth 0 drops the sample: no ghost of its colour from a mov
   }
   // The engine's first frame of the path (0.3 m aside); then from the frame written out as an EXR
   // (scene generate -o), which keeps its holes as NaN and gives the host tile records.
-  REQUIRE(run_process(sim + " scene generate " + dir.file("scene.yaml") + " --all -o " + dir.file("exr")).exit_code == 0);
+  REQUIRE(run_process(sim + " scene generate " + dir.file("scene.yaml") + " --all -o " + dir.file("exr")).exit_code ==
+          0);
   for (const char* scene : {"scene.yaml", "exr"}) {
     const auto r = run_process(sim + " run --no-truth --set sim.frames=1 --set sim.trace=false --set host.mode=vfcts" +
                                " --set scene.name=" + dir.file(scene) + kOutput + " -o " + dir.file("run"));
@@ -136,10 +138,12 @@ TEST_CASE("rgbd cli: depth 0 drops the sample: no ghost of its colour from a mov
 // A photograph of the view as the truth (--truth): PSNR and SSIM over every pixel and over those
 // the warp covered. At the identity the unmeasured block is the frame's only hole: the hole filling
 // paints it with the plane where the photograph is red, so only the covered pixels match.
-TEST_CASE("rgbd cli: render --truth compares with a photograph, over all pixels and the covered", "[scenes][rgbd][cli]") {
+TEST_CASE("rgbd cli: render --truth compares with a photograph, over all pixels and the covered",
+          "[scenes][rgbd][cli]") {
   TempDir dir;
   write_frame(dir, "", true);
-  const std::string args = " render --set scene.name=" + dir.file("scene.yaml") + kOutput + " --eye 0,0,0 --target 0,1,0";
+  const std::string args =
+      " render --set scene.name=" + dir.file("scene.yaml") + kOutput + " --eye 0,0,0 --target 0,1,0";
   auto r = run_process(sim + args + " --truth " + dir.file("color.png") + " -o " + dir.file("t"));
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
@@ -203,8 +207,8 @@ TEST_CASE("rgbd cli: a camera down +z with up -y is the identity rotation and gi
           "[scenes][rgbd][cli]") {
   TempDir dir;
   write_opencv_frame(dir);
-  const std::string base = " --no-truth --set scene.name=" + dir.file("scene.yaml") +
-                           fmt::format(" --set output.resolution={}x{}", kW, kH);
+  const std::string base =
+      " --no-truth --set scene.name=" + dir.file("scene.yaml") + fmt::format(" --set output.resolution={}x{}", kW, kH);
   const std::string calibrated = base + " --set output.intrinsics='" + kCalibration + "'";
   const auto render_with = [&](const std::string& args, const std::string& out) {
     const auto r = run_process(sim + " render" + args + " -o " + dir.file(out));
@@ -228,7 +232,8 @@ TEST_CASE("rgbd cli: a camera down +z with up -y is the identity rotation and gi
 TEST_CASE("rgbd cli: an up along the view is refused, naming the camera, in one line", "[scenes][rgbd][cli]") {
   TempDir dir;
   write_opencv_frame(dir);
-  const std::string base = sim + " render --no-truth --set scene.name=" + dir.file("scene.yaml") + " -o " + dir.file("o");
+  const std::string base =
+      sim + " render --no-truth --set scene.name=" + dir.file("scene.yaml") + " -o " + dir.file("o");
   auto r = run_process(base + " --eye 0,0,0 --target 0,0,1");
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
@@ -261,10 +266,12 @@ TEST_CASE("rgbd cli: run --truth judges every frame of a path by its photograph"
   TempDir dir;
   write_opencv_frame(dir);
   std::filesystem::create_directories(dir.file("photos"));
-  for (const char* name : {"a.png", "b.png", "c.png"}) std::filesystem::copy_file(dir.file("color.png"), dir.file("photos/") + name);
+  for (const char* name : {"a.png", "b.png", "c.png"})
+    std::filesystem::copy_file(dir.file("color.png"), dir.file("photos/") + name);
   std::filesystem::copy_file(dir.file("color.png"), dir.file("photos/0001.png"));
-  const std::string run = sim + " run --set sim.frames=2 --set sim.trace=false --set scene.name=" + dir.file("scene.yaml") +
-                          fmt::format(" --set output.resolution={}x{} --set output.intrinsics='", kW, kH) + kCalibration + "'";
+  const std::string run =
+      sim + " run --set sim.frames=2 --set sim.trace=false --set scene.name=" + dir.file("scene.yaml") +
+      fmt::format(" --set output.resolution={}x{} --set output.intrinsics='", kW, kH) + kCalibration + "'";
   const auto column = [](const std::string& csv, const std::string& name, int row) {
     std::istringstream in(csv);
     std::string header, line;
@@ -310,7 +317,8 @@ TEST_CASE("rgbd cli: run --truth judges every frame of a path by its photograph"
   r = run_process(run + " --truth " + dir.file("one") + " -o " + dir.file("run3"));
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
-  CHECK_THAT(r.err, Contains("--truth " + dir.file("one") + ": 1 images (.png, .jpg, .exr); expected one a frame, frames 0 to 1"));
+  CHECK_THAT(r.err, Contains("--truth " + dir.file("one") +
+                             ": 1 images (.png, .jpg, .exr); expected one a frame, frames 0 to 1"));
   r = run_process(run + " --truth " + dir.file("color.png") + " -o " + dir.file("run3"));
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Contains("one image for 2 frames; expected a pattern with {frame} or a folder"));
@@ -349,15 +357,18 @@ void write_sequence(const TempDir& dir) {
     scenes::write_png(dir.file("seq/rgb/" + name), img.color);
     std::vector<std::uint16_t> d(img.depth.size());
     for (std::size_t p = 0; p < d.size(); ++p)
-      d[p] = std::isfinite(img.depth[p]) && img.depth[p] * 5000 < 65535 ? std::uint16_t(std::lround(img.depth[p] * 5000)) : 0;
+      d[p] = std::isfinite(img.depth[p]) && img.depth[p] * 5000 < 65535
+                 ? std::uint16_t(std::lround(img.depth[p] * 5000))
+                 : 0;
     write_png16(dir.file("seq/depth/" + dname), kSeqW, kSeqH, d);
     rgb << fmt::format("{:.6f} rgb/{}\n", t, name);
     depth << fmt::format("{:.6f} depth/{}\n", t + 0.005, dname);
     const glm::dquat q = glm::quat_cast(glm::transpose(c.rotation()));
-    truth << fmt::format("{:.6f} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", t, c.center().x, c.center().y,
-                         c.center().z, q.x, q.y, q.z, q.w);
+    truth << fmt::format("{:.6f} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", t, c.center().x,
+                         c.center().y, c.center().z, q.x, q.y, q.z, q.w);
   }
-  std::ofstream(dir.file("scene.yaml")) << "name: room_walk\nsequence: {tum: seq, every: 4, intrinsics: [100, 100, 63.5, 47.5]}\n";
+  std::ofstream(dir.file("scene.yaml"))
+      << "name: room_walk\nsequence: {tum: seq, every: 4, intrinsics: [100, 100, 63.5, 47.5]}\n";
 }
 }  // namespace
 
@@ -381,7 +392,9 @@ TEST_CASE("rgbd cli: a TUM RGB-D sequence warps its held-out frames from every 4
   std::getline(in, header);
   std::vector<std::string> names;
   for (std::istringstream h(header); std::getline(h, line, ',');) names.push_back(line);
-  const auto at = [&](const std::string& n) { return std::size_t(std::find(names.begin(), names.end(), n) - names.begin()); };
+  const auto at = [&](const std::string& n) {
+    return std::size_t(std::find(names.begin(), names.end(), n) - names.begin());
+  };
   int rows = 0;
   double worst_covered = 1e9, worst_all = 1e9, least_fraction = 1;
   while (std::getline(in, line)) {
@@ -405,6 +418,7 @@ TEST_CASE("rgbd cli: a TUM RGB-D sequence warps its held-out frames from every 4
   r = run_process(run + " -o " + dir.file("bad"));
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
-  CHECK_THAT(r.err, Contains(dir.file("seq/groundtruth.txt") + ":12: '1305031103.9 1 2 3 0 0 0'; expected 'timestamp tx ty tz qx qy qz qw' a line"));
+  CHECK_THAT(r.err, Contains(dir.file("seq/groundtruth.txt") +
+                             ":12: '1305031103.9 1 2 3 0 0 0'; expected 'timestamp tx ty tz qx qy qz qw' a line"));
   CHECK_FALSE(std::filesystem::exists(dir.file("bad")));
 }

@@ -1,7 +1,6 @@
 // `warpengine-sim scene ...` as a user meets it: list, info, generate (with a scene folder that
 // reads back), truth, a mesh's options on the command line, and one-line errors with exit code 2.
 #include <algorithm>
-
 #include <catch2/catch.hpp>
 
 #include "common/process.hpp"
@@ -49,7 +48,8 @@ TEST_CASE("scenes: scene generate makes a path's cells and writes a scene folder
   CHECK(files == 48);
   r = run_process(sim + " scene info " + out);  // the folder stands for its scene.yaml
   CHECK(r.exit_code == 0);
-  CHECK_THAT(r.out, Contains("108 (18 cameras or panoramas)") && Contains("48 ready"));  // the folder's files; the rest are made when first used
+  CHECK_THAT(r.out, Contains("108 (18 cameras or panoramas)") &&
+                        Contains("48 ready"));  // the folder's files; the rest are made when first used
 }
 
 TEST_CASE("scenes: scene truth writes EXR and PNG of a path's frame or of a camera", "[scenes][cli]") {
@@ -66,9 +66,9 @@ TEST_CASE("scenes: scene truth writes EXR and PNG of a path's frame or of a came
 
 TEST_CASE("scenes: scene errors are one line and exit code 2", "[scenes][cli]") {
   we::scenes::test::TempDir dir;
-  for (const std::string& args : std::vector<std::string>{"info castle", "info town --option blocks",
-                                   "truth sphere --frame 999 -o " + dir.file("x"),
-                                   "truth sphere --path nowhere -o " + dir.file("x"), "info sphere --option sides=3"}) {
+  for (const std::string& args : std::vector<std::string>{
+           "info castle", "info town --option blocks", "truth sphere --frame 999 -o " + dir.file("x"),
+           "truth sphere --path nowhere -o " + dir.file("x"), "info sphere --option sides=3"}) {
     const auto r = run_process(sim + " scene " + args);
     CHECK(r.exit_code == 2);
     CHECK(lines(r.err) == 1);

@@ -1,8 +1,7 @@
 // Scene files: what they describe, exact round trips, paths at 30 Hz, and errors naming file, line, key.
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
-
-#include <catch2/catch.hpp>
 
 #include "scenes/error.hpp"
 #include "scenes/scene_file.hpp"
@@ -131,40 +130,46 @@ TEST_CASE("scenes: scene-file errors name the file, line and key", "[scenes][fil
         "s.yaml:3: images[0].panorama.size: 0 is not a size; expected a whole number 1 to 65536");
   CHECK(error_of("images:\n  - name: a\n    file: a.exr\n  - name: a\n    file: b.exr\n") ==
         "s.yaml:4: images[1].name: a second image named 'a'; expected unique names");
-  CHECK(error_of("images:\n  - name: a\n    file: a.exr\ncells:\n  - min: [0, 0, 0]\n    max: [1, 1, 1]\n    images: [a, b]\n") ==
-        "s.yaml:7: cells[0].images[1]: no image or panorama named 'b'");
-  CHECK(error_of("images:\n  - name: a\n    file: a.exr\ncells:\n  - min: [0, 0, 0]\n    max: [1, -1, 1]\n    images: [a]\n") ==
-        "s.yaml:6: cells[0].max: below min; expected max >= min on every axis");
-  CHECK(error_of("images: [{name: a, file: a.exr}]\npaths:\n  - name: p\n    keyframes:\n      - {t: 1 s, eye: [0, 0, 0], target: [1, 0, 0]}\n"
+  CHECK(error_of("images:\n  - name: a\n    file: a.exr\ncells:\n  - min: [0, 0, 0]\n    max: [1, 1, 1]\n    images: "
+                 "[a, b]\n") == "s.yaml:7: cells[0].images[1]: no image or panorama named 'b'");
+  CHECK(error_of("images:\n  - name: a\n    file: a.exr\ncells:\n  - min: [0, 0, 0]\n    max: [1, -1, 1]\n    images: "
+                 "[a]\n") == "s.yaml:6: cells[0].max: below min; expected max >= min on every axis");
+  CHECK(error_of("images: [{name: a, file: a.exr}]\npaths:\n  - name: p\n    keyframes:\n      - {t: 1 s, eye: [0, 0, "
+                 "0], target: [1, 0, 0]}\n"
                  "      - {t: 1 s, eye: [1, 0, 0], target: [2, 0, 0]}\n") ==
         "s.yaml:6: paths[0].keyframes[1].t: 1 s is not after the previous keyframe's 1 s; expected increasing times");
-  CHECK(error_of("images: [{name: a, file: a.exr}]\npaths:\n  - name: r\n    rotation: {eye: [0, 0, 0], rate: 90 deg}\n") ==
+  CHECK(error_of(
+            "images: [{name: a, file: a.exr}]\npaths:\n  - name: r\n    rotation: {eye: [0, 0, 0], rate: 90 deg}\n") ==
         "s.yaml:4: paths[0].rotation.rate: expected an angular rate such as 90 deg/s");
   CHECK(error_of("images: [{name: a, file: a.exr}]\noutput: {resolution: SVGA}\n") ==
         "s.yaml:2: output.resolution: 'SVGA' is not a resolution; expected VGA, XVGA, HDTV or WxH");
   CHECK(error_of("images: [{name: a, file: a.exr}\n").rfind("s.yaml:2: malformed YAML", 0) == 0);
   CHECK(error_of("name: x\n") == "s.yaml:1: images: missing; expected reference images (or a generator or geometry)");
-  CHECK(error_of("images:\n  - name: a\n") == "s.yaml:2: images[0]: expected a file, a camera, or a panorama (one of them)");
+  CHECK(error_of("images:\n  - name: a\n") ==
+        "s.yaml:2: images[0]: expected a file, a camera, or a panorama (one of them)");
 }
 
 TEST_CASE("scenes: a scene file that cannot be opened says so", "[scenes][file]") {
-  REQUIRE_THROWS_WITH(scenes::load_scene_file("/nonexistent/s.yaml"), "/nonexistent/s.yaml: cannot open scene file: no such file");
+  REQUIRE_THROWS_WITH(scenes::load_scene_file("/nonexistent/s.yaml"),
+                      "/nonexistent/s.yaml: cannot open scene file: no such file");
 }
 
 // An OpenCV camera looks down +z with y down its image: as a look-at keyframe it needs up -y (+z,
 // the default, is along its view), and it is the identity rotation. Both forms give the same
 // cameras, between keyframes too, and read back from a written file bit for bit.
-TEST_CASE("scenes: path keyframes take an up or a whole rotation and an up along the view is refused", "[scenes][file]") {
-  const auto s = parse("images: [{name: a, file: a.exr}]\npaths:\n"
-                       "  - name: up\n    keyframes:\n"
-                       "      - {t: 0 s, eye: [0, 0, 0], target: [0, 0, 1], up: [0, -1, 0]}\n"
-                       "      - {t: 1 s, eye: [1, 0, 0], target: [1, 0, 2], up: [0, -2, 0]}\n"
-                       "  - name: rot\n    keyframes:\n"
-                       "      - {t: 0 s, eye: [0, 0, 0], rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
-                       "      - {t: 1 s, eye: [1, 0, 0], rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
-                       "  - name: turn\n    keyframes:\n"
-                       "      - {t: 0 s, eye: [0, 0, 0], target: [0, 0, 1], up: [0, -1, 0]}\n"
-                       "      - {t: 1 s, eye: [0, 0, 0], rotation: [0, -1, 0, 1, 0, 0, 0, 0, 1]}\n");
+TEST_CASE("scenes: path keyframes take an up or a whole rotation and an up along the view is refused",
+          "[scenes][file]") {
+  const auto s = parse(
+      "images: [{name: a, file: a.exr}]\npaths:\n"
+      "  - name: up\n    keyframes:\n"
+      "      - {t: 0 s, eye: [0, 0, 0], target: [0, 0, 1], up: [0, -1, 0]}\n"
+      "      - {t: 1 s, eye: [1, 0, 0], target: [1, 0, 2], up: [0, -2, 0]}\n"
+      "  - name: rot\n    keyframes:\n"
+      "      - {t: 0 s, eye: [0, 0, 0], rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
+      "      - {t: 1 s, eye: [1, 0, 0], rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
+      "  - name: turn\n    keyframes:\n"
+      "      - {t: 0 s, eye: [0, 0, 0], target: [0, 0, 1], up: [0, -1, 0]}\n"
+      "      - {t: 1 s, eye: [0, 0, 0], rotation: [0, -1, 0, 1, 0, 0, 0, 0, 1]}\n");
   const auto up = scenes::path_cameras(s, *s.find_path("up"));
   const auto rot = scenes::path_cameras(s, *s.find_path("rot"));
   REQUIRE(up.size() == rot.size());
@@ -190,12 +195,14 @@ TEST_CASE("scenes: path keyframes take an up or a whole rotation and an up along
   }
 
   const std::string head = "images: [{name: a, file: a.exr}]\npaths:\n  - name: p\n    keyframes:\n";
-  CHECK(error_of(head + "      - {t: 0 s, eye: [0, 0, 0], target: [0, 0, 1]}\n      - {t: 1 s, eye: [1, 0, 0], target: [2, 0, 0]}\n") ==
+  CHECK(error_of(head + "      - {t: 0 s, eye: [0, 0, 0], target: [0, 0, 1]}\n      - {t: 1 s, eye: [1, 0, 0], target: "
+                        "[2, 0, 0]}\n") ==
         "s.yaml:5: paths[0].keyframes[0]: the default up (0, 0, 1) is parallel to the view direction (0, 0, 1); "
         "expected an up vector across it (an OpenCV camera looking down +z: up 0,-1,0)");
   CHECK(error_of(head + "      - {t: 0 s, eye: [0, 0, 0], target: [1, 0, 0]}\n"
                         "      - {t: 1 s, eye: [1, 0, 0], target: [2, 0, 0], up: [-3, 0, 0]}\n")
-            .rfind("s.yaml:6: paths[0].keyframes[1].up: up (-3, 0, 0) is parallel to the view direction (1, 0, 0)", 0) == 0);
+            .rfind("s.yaml:6: paths[0].keyframes[1].up: up (-3, 0, 0) is parallel to the view direction (1, 0, 0)",
+                   0) == 0);
   CHECK(error_of(head + "      - {t: 0 s, eye: [0, 0, 0], target: [1, 0, 0], rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n"
                         "      - {t: 1 s, eye: [1, 0, 0], target: [2, 0, 0]}\n") ==
         "s.yaml:5: paths[0].keyframes[0]: expected a target (and up) or a rotation, not both");
@@ -203,11 +210,13 @@ TEST_CASE("scenes: path keyframes take an up or a whole rotation and an up along
                         "      - {t: 1 s, eye: [1, 0, 0], target: [2, 0, 0]}\n")
             .rfind("s.yaml:5: paths[0].keyframes[0].rotation: not a rotation (determinant -1", 0) == 0);
   CHECK(error_of("images:\n  - name: a\n    camera: {size: 8, fov: 70 deg, eye: [0, 0, 0], target: [0, 0, -1]}\n")
-            .rfind("s.yaml:3: images[0].camera: the default up (0, 0, 1) is parallel to the view direction (0, 0, -1)", 0) == 0);
+            .rfind("s.yaml:3: images[0].camera: the default up (0, 0, 1) is parallel to the view direction (0, 0, -1)",
+                   0) == 0);
   // Keyframes whose own ups are fine can pass through a view along the up between them: that
   // frame is refused, naming the path, the time and the keyframes, rather than rolled.
-  const auto between = parse(head + "      - {t: 0 s, eye: [0, 0, 0], target: [1, 0, 1]}\n"
-                                    "      - {t: 1 s, eye: [0, 0, 0], target: [-1, 0, 1]}\n");
+  const auto between = parse(head +
+                             "      - {t: 0 s, eye: [0, 0, 0], target: [1, 0, 1]}\n"
+                             "      - {t: 1 s, eye: [0, 0, 0], target: [-1, 0, 1]}\n");
   REQUIRE_THROWS_WITH(scenes::path_cameras(between, between.paths[0]),
                       "s.yaml: frame 15 of path 'p' at 0.5 s, between keyframes 0 and 1: up (0, 0, 1) is parallel to "
                       "the view direction (0, 0, 1); expected an up vector across it (an OpenCV camera looking down "

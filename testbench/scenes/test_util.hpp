@@ -1,11 +1,11 @@
 // Helpers of the scenes tests: a fresh temporary folder a test, the scene cache pointed into it.
 #pragma once
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-
-#include <unistd.h>
 
 namespace we::scenes::test {
 

@@ -3,9 +3,8 @@
 // only its running points, a bad sweep file (a non-finite or endless range, an alias, a name outside
 // results/, a point twice) is one line with file:line and nothing written, a Slurm array and merged
 // folders, the report's tables.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 
@@ -25,14 +24,17 @@ const std::string report = std::string("WARPENGINE_SIM=") + WE_SIM_EXE + " " + W
 fs::path write_box_sweep(const fs::path& dir, const std::string& name, int frames, const std::string& more_set,
                          const std::string& axes) {
   const fs::path p = dir / (name + ".yaml");
-  std::ofstream(p) << "name: " << name << "\nset:\n  scene.name: box\n  scene.scale: 0.1\n  output.resolution: 160x108\n"
-                   << "  sim.frames: " << frames << "\n  sim.trace: false\n" << more_set << "axes:\n" << axes
-                   << "run_args: [--no-truth]\n";
+  std::ofstream(p) << "name: " << name
+                   << "\nset:\n  scene.name: box\n  scene.scale: 0.1\n  output.resolution: 160x108\n"
+                   << "  sim.frames: " << frames << "\n  sim.trace: false\n"
+                   << more_set << "axes:\n"
+                   << axes << "run_args: [--no-truth]\n";
   return p;
 }
 
 // A sweep of the box: 2 frames, nodes 1 to 3 (a range) x two modes.
-fs::path write_sweep(const fs::path& dir, const std::string& name, int frames = 2, const std::string& modes = "[vfc, vfcts]") {
+fs::path write_sweep(const fs::path& dir, const std::string& name, int frames = 2,
+                     const std::string& modes = "[vfc, vfcts]") {
   return write_box_sweep(dir, name, frames, "", "  nodes: {from: 1, to: 3, step: 1}\n  host.mode: " + modes + "\n");
 }
 
@@ -81,7 +83,8 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   // One point "made" by another revision, one by another binary of this revision.
   const auto edit = [&](const fs::path& run, const std::string& field, const std::string& value) {
     REQUIRE(run_process("sed -i 's/\"" + field + "\": \"[^\"]*\"/\"" + field + "\": \"" + value + "\"/' " +
-                        (run / "manifest.json").string()).exit_code == 0);
+                        (run / "manifest.json").string())
+                .exit_code == 0);
     REQUIRE_THAT(slurp(run / "manifest.json"), Catch::Contains("\"" + field + "\": \"" + value + "\""));
   };
   const auto make_stale = [&] {
@@ -92,7 +95,8 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   auto r = run_process(sweep + " " + f.string() + " --keep-stale --out " + out.string());
   INFO(r.err);
   CHECK(r.exit_code == 0);
-  CHECK_THAT(r.err, Catch::Contains("3 points, 1 finished already, 2 finished by another build, kept (--keep-stale), 0 to run"));
+  CHECK_THAT(r.err, Catch::Contains(
+                        "3 points, 1 finished already, 2 finished by another build, kept (--keep-stale), 0 to run"));
   std::string csv = slurp(out / "results.csv");
   CHECK_THAT(csv, Catch::Contains("git_revision") && Catch::Contains("sim_hash") && Catch::Contains("0123456789ab") &&
                       Catch::Contains("0000000000000123"));
@@ -118,7 +122,9 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   const auto slurm_tasks = [&](const std::string& more) {
     REQUIRE(run_process(sweep + " " + f.string() + " --emit slurm --out " + out.string() + more).exit_code == 0);
     for (int k = 0; k < 3; ++k)
-      CHECK(run_process("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + (out / "sweep.slurm").string() + " point").exit_code == 0);
+      CHECK(
+          run_process("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + (out / "sweep.slurm").string() + " point")
+              .exit_code == 0);
   };
   const std::string fresh = slurp(runs[1] / "manifest.json");
   edit(runs[0], "git_revision", "0123456789ab");
@@ -130,13 +136,14 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   // A stale point whose rerun fails is a failed point: the other build's figures are not kept as its.
   edit(runs[2], "git_revision", "0123456789ab");
   const fs::path broken = d.path / "broken-sim";
-  std::ofstream(broken) << "#!/bin/sh\n[ \"$1\" = run ] && { echo 'simulated failure' >&2; exit 1; }\nexec " << WE_SIM_EXE
-                        << " \"$@\"\n";
+  std::ofstream(broken) << "#!/bin/sh\n[ \"$1\" = run ] && { echo 'simulated failure' >&2; exit 1; }\nexec "
+                        << WE_SIM_EXE << " \"$@\"\n";
   fs::permissions(broken, fs::perms::owner_all);
-  r = run_process("WARPENGINE_SIM=" + broken.string() + " " + WE_SOURCE_DIR + "/scripts/sweep " + f.string() + " --out " +
-                  out.string());
+  r = run_process("WARPENGINE_SIM=" + broken.string() + " " + WE_SOURCE_DIR + "/scripts/sweep " + f.string() +
+                  " --out " + out.string());
   CHECK(r.exit_code == 1);
-  CHECK_THAT(r.err, Catch::Contains("1 finished by another build, rerun, 1 to run") && Catch::Contains("simulated failure"));
+  CHECK_THAT(r.err,
+             Catch::Contains("1 finished by another build, rerun, 1 to run") && Catch::Contains("simulated failure"));
   CHECK_FALSE(fs::exists(runs[2]));
   csv = slurp(out / "results.csv");
   CHECK_THAT(csv, Catch::Contains(",failed,") && !Catch::Contains("0123456789ab"));
@@ -147,8 +154,9 @@ TEST_CASE("sweep: a killed sweep keeps its finished points and resumes with the 
   const auto f = write_sweep(d.path, "slow", 8);
   const auto out = d.path / "out";
   // Kill the sweep (SIGTERM) as soon as its first point is in place.
-  const auto r = run_process(sweep + " " + f.string() + " -j 1 --out " + out.string() + " & pid=$!; " +
-                             "until ls " + (out / "runs").string() + " 2>/dev/null | grep -qv partial; do sleep 0.05; done; "
+  const auto r = run_process(sweep + " " + f.string() + " -j 1 --out " + out.string() + " & pid=$!; " + "until ls " +
+                             (out / "runs").string() +
+                             " 2>/dev/null | grep -qv partial; do sleep 0.05; done; "
                              "kill -TERM $pid; wait $pid; echo rc=$?");
   CHECK_THAT(r.out, Catch::Contains("rc=130"));
   const int kept = complete_runs(out / "runs");
@@ -157,15 +165,18 @@ TEST_CASE("sweep: a killed sweep keeps its finished points and resumes with the 
   const auto again = run_process(sweep + " " + f.string() + " -j 2 --out " + out.string());
   INFO(again.err);
   CHECK(again.exit_code == 0);
-  CHECK_THAT(again.err, Catch::Contains(std::to_string(kept) + " finished already, " + std::to_string(6 - kept) + " to run"));
+  CHECK_THAT(again.err,
+             Catch::Contains(std::to_string(kept) + " finished already, " + std::to_string(6 - kept) + " to run"));
   CHECK(complete_runs(out / "runs") == 6);
-  for (const auto& e : fs::directory_iterator(out / "runs")) CHECK(e.path().filename().string().find("partial") == std::string::npos);
+  for (const auto& e : fs::directory_iterator(out / "runs"))
+    CHECK(e.path().filename().string().find("partial") == std::string::npos);
 }
 
 TEST_CASE("sweep: a failing point is reported as failed and the others run", "[sweep]") {
   TempDir d;
   // A valid config whose run fails: the box has no such path (found when the point runs).
-  const auto f = write_box_sweep(d.path, "mixed", 2, "", "  nodes: {from: 1, to: 3, step: 1}\n  scene.path: [typ, nowhere]\n");
+  const auto f =
+      write_box_sweep(d.path, "mixed", 2, "", "  nodes: {from: 1, to: 3, step: 1}\n  scene.path: [typ, nowhere]\n");
   const auto out = d.path / "out";
   const auto r = run_process(sweep + " " + f.string() + " --out " + out.string());
   CHECK(r.exit_code == 1);
@@ -181,14 +192,15 @@ TEST_CASE("sweep: every point's config is checked before any runs", "[sweep][err
   const auto out = d.path / "out";
   // The fourth point's bandwidth has no unit: one line naming the point and the key, nothing run or written.
   const auto f = d.path / "bad.yaml";
-  std::ofstream(f) << "set:\n  scene.name: box\n  sim.frames: 1\naxes:\n  nodes: [1, 2]\n  ring.bandwidth: [8 Gb/s, 16]\n";
+  std::ofstream(f)
+      << "set:\n  scene.name: box\n  sim.frames: 1\naxes:\n  nodes: [1, 2]\n  ring.bandwidth: [8 Gb/s, 16]\n";
   for (const std::string mode : {"", " --emit slurm"}) {
     const auto r = run_process(sweep + " " + f.string() + mode + " --out " + out.string());
     INFO(r.err);
     CHECK(r.exit_code == 2);
     CHECK(lines(r.err) == 1);
-    CHECK_THAT(r.err, Catch::Contains("point 'nodes=1 ring.bandwidth=16'") && Catch::Contains("ring.bandwidth: 16 has no unit") &&
-                          Catch::Contains("nothing run"));
+    CHECK_THAT(r.err, Catch::Contains("point 'nodes=1 ring.bandwidth=16'") &&
+                          Catch::Contains("ring.bandwidth: 16 has no unit") && Catch::Contains("nothing run"));
     CHECK_FALSE(fs::exists(out));
   }
   // A key that fails the config's cross-field checks is found there too.
@@ -202,27 +214,31 @@ TEST_CASE("sweep: every point's config is checked before any runs", "[sweep][err
 TEST_CASE("sweep: results carry SI cfg columns beside the text, and empty cells for figures not measured",
           "[sweep][results]") {
   TempDir d;
-  const auto f = write_box_sweep(d.path, "units", 2, "  sim.detail: predicted\n", "  ring.bandwidth: [8 Gb/s, 2 GB/s]\n");
+  const auto f =
+      write_box_sweep(d.path, "units", 2, "  sim.detail: predicted\n", "  ring.bandwidth: [8 Gb/s, 2 GB/s]\n");
   const auto out = d.path / "out";
   const auto r = run_process(sweep + " " + f.string() + " --out " + out.string());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const std::string csv = slurp(out / "results.csv");
-  CHECK_THAT(csv, Catch::Contains("cfg.ring.bandwidth,cfg.ring.bandwidth[B/s]") && Catch::Contains("cfg.agp.latency[s]") &&
-                      Catch::Contains(",8 Gb/s,1000000000.0") && Catch::Contains(",16 Gb/s,2000000000.0") &&
-                      !Catch::Contains(",-1"));
-  const auto q = run_process("sqlite3 " + (out / "results.sqlite").string() +
-                             " 'SELECT typeof(\"cfg.ring.bandwidth[B/s]\"), typeof(mean_error_pct), typeof(mean_psnr_dB) FROM points"
-                             " LIMIT 1; SELECT COUNT(*), COUNT(error_pct), AVG(frame_time_ms) > 0 FROM frames;'");
+  CHECK_THAT(csv, Catch::Contains("cfg.ring.bandwidth,cfg.ring.bandwidth[B/s]") &&
+                      Catch::Contains("cfg.agp.latency[s]") && Catch::Contains(",8 Gb/s,1000000000.0") &&
+                      Catch::Contains(",16 Gb/s,2000000000.0") && !Catch::Contains(",-1"));
+  const auto q = run_process(
+      "sqlite3 " + (out / "results.sqlite").string() +
+      " 'SELECT typeof(\"cfg.ring.bandwidth[B/s]\"), typeof(mean_error_pct), typeof(mean_psnr_dB) FROM points"
+      " LIMIT 1; SELECT COUNT(*), COUNT(error_pct), AVG(frame_time_ms) > 0 FROM frames;'");
   if (q.exit_code == 0) CHECK(q.out == "real|null|null\n4|0|1\n");
   // Every figure's unit beside the tables, for plots' labels.
   CHECK_THAT(slurp(out / "figures.json"), Catch::Contains("\"sustained_fps_modeled\"") && Catch::Contains("frames/s") &&
                                               Catch::Contains("\"wall_per_frame_s\""));
   // The Python reader gives None, never -1.
-  const auto py = run_process("cd " + std::string(WE_SOURCE_DIR) + "/scripts && /usr/bin/python3 -c 'import sys; "
-                              "from weexp import results; t = results.load(sys.argv[1]); "
-                              "print(t.points[0][\"mean_error_pct\"], t.frames_of(t.points[0][\"point\"])[0][\"psnr_dB\"])' " +
-                              out.string());
+  const auto py =
+      run_process("cd " + std::string(WE_SOURCE_DIR) +
+                  "/scripts && /usr/bin/python3 -c 'import sys; "
+                  "from weexp import results; t = results.load(sys.argv[1]); "
+                  "print(t.points[0][\"mean_error_pct\"], t.frames_of(t.points[0][\"point\"])[0][\"psnr_dB\"])' " +
+                  out.string());
   INFO(py.err);
   CHECK(py.out == "None None\n");
 }
@@ -237,19 +253,24 @@ TEST_CASE("sweep: a bad sweep file is one line naming file, line and key, exit 2
            {"axis:\n  nodes: [1]\n", "bad.yaml:1: axis: expected one of"},
            {"zip:\n  - {nodes: [1, 2], host.mode: [vfc]}\n", "bad.yaml:2: zip: expected lists of equal length"},
            {"axes: [1, 2\n", "bad.yaml:2: sweep file: expected YAML"},
-           {"axes:\n  nodes: [1]\n---\naxes:\n  nodes: [2]\n", "bad.yaml:3: sweep file: expected YAML (but found another document)"},
+           {"axes:\n  nodes: [1]\n---\naxes:\n  nodes: [2]\n",
+            "bad.yaml:3: sweep file: expected YAML (but found another document)"},
            // Non-finite ranges, which used to end in a traceback.
-           {"axes:\n  nodes: {from: .nan, to: 3, step: 1}\n", "bad.yaml:2: nodes.from: nan is not finite; expected a finite number"},
+           {"axes:\n  nodes: {from: .nan, to: 3, step: 1}\n",
+            "bad.yaml:2: nodes.from: nan is not finite; expected a finite number"},
            {"axes:\n  nodes: {from: 1, to: .inf, step: 1}\n", "bad.yaml:2: nodes.to: inf is not finite"},
            {"axes:\n  nodes: {from: 1, to: 3, step: .nan}\n", "bad.yaml:2: nodes.step: nan is not finite"},
-           {"set:\n  scene.name: caf\xe9\naxes:\n  nodes: [1]\n", "bad.yaml:2: sweep file: byte 0xe9 is not UTF-8; expected UTF-8 text"},
+           {"set:\n  scene.name: caf\xe9\naxes:\n  nodes: [1]\n",
+            "bad.yaml:2: sweep file: byte 0xe9 is not UTF-8; expected UTF-8 text"},
            // An alias bomb: 9^3 copies here, a billion with a few more lines.
            {"set:\n  a: &a [x, x, x, x, x, x, x, x, x]\n  b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a]\n"
             "  c: [*b, *b, *b, *b, *b, *b, *b, *b, *b]\naxes:\n  nodes: [1]\n",
             "bad.yaml:3: set.b: YAML alias *a; expected values written out"},
            // Sweeps that would never end: refused before a list of points is made.
-           {"axes:\n  nodes: {from: 1, to: 10000000, step: 1}\n", "bad.yaml:2: nodes: 1e+07 points; expected at most 10000 points"},
-           {"axes:\n  output.fov: {from: 1 deg, to: 2 deg, step: 1e-300 deg}\n", "bad.yaml:2: output.fov: 1e+300 points; expected at most 10000"},
+           {"axes:\n  nodes: {from: 1, to: 10000000, step: 1}\n",
+            "bad.yaml:2: nodes: 1e+07 points; expected at most 10000 points"},
+           {"axes:\n  output.fov: {from: 1 deg, to: 2 deg, step: 1e-300 deg}\n",
+            "bad.yaml:2: output.fov: 1e+300 points; expected at most 10000"},
            // A quantity's range is in one unit.
            {"axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 64 MB/s, step: 8 Gb/s}\n",
             "bad.yaml:2: ring.bandwidth: units 'Gb/s', 'MB/s', 'Gb/s'; expected from, to and step in one unit"},
@@ -262,9 +283,12 @@ TEST_CASE("sweep: a bad sweep file is one line naming file, line and key, exit 2
            {"name: /tmp/x\naxes:\n  nodes: [1]\n", "bad.yaml:1: name: '/tmp/x' is not one folder"},
            {"name: a/b\naxes:\n  nodes: [1]\n", "bad.yaml:1: name: 'a/b' is not one folder"},
            // The same point twice, and a key twice.
-           {"axes:\n  nodes: [1, 2, 1]\n", "bad.yaml:2: nodes: values 1 and 3 are the same point (nodes=1); expected distinct values"},
-           {"zip:\n  - {nodes: [1, 1], host.mode: [vfc, vfc]}\n", "bad.yaml:2: nodes: values 1 and 2 are the same point (nodes=1 host.mode=vfc)"},
-           {"axes:\n  nodes: [1]\n  nodes: [2]\n", "bad.yaml:3: nodes: given a second time (first at line 2); expected each key once"},
+           {"axes:\n  nodes: [1, 2, 1]\n",
+            "bad.yaml:2: nodes: values 1 and 3 are the same point (nodes=1); expected distinct values"},
+           {"zip:\n  - {nodes: [1, 1], host.mode: [vfc, vfc]}\n",
+            "bad.yaml:2: nodes: values 1 and 2 are the same point (nodes=1 host.mode=vfc)"},
+           {"axes:\n  nodes: [1]\n  nodes: [2]\n",
+            "bad.yaml:3: nodes: given a second time (first at line 2); expected each key once"},
            {"set:\n  ring.bandwidth: 8 Gb/s\n  ring:\n    bandwidth: 16 Gb/s\naxes:\n  nodes: [1]\n",
             "bad.yaml:4: ring.bandwidth: given a second time (first at line 2)"}}) {
     std::ofstream(f, std::ios::binary) << text;
@@ -296,8 +320,8 @@ TEST_CASE("sweep: a Slurm job array of the points, and merging two machines' fol
     fs::create_directories(dir / "logs");
     if (!fs::exists(dir / "points.json")) fs::copy_file(a / "points.json", dir / "points.json");
     r = run_process("sed 's|^out=.*|out=" + dir.string() + "|' " + (a / "sweep.slurm").string() + " > " +
-                    (dir / "task.sh").string() + " && SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " WARPENGINE_SIM=" + WE_SIM_EXE +
-                    " bash " + (dir / "task.sh").string() + " point");
+                    (dir / "task.sh").string() + " && SLURM_ARRAY_TASK_ID=" + std::to_string(k) +
+                    " WARPENGINE_SIM=" + WE_SIM_EXE + " bash " + (dir / "task.sh").string() + " point");
     CHECK(r.exit_code == 0);
   }
   CHECK(complete_runs(a / "runs") == 3);
@@ -313,7 +337,8 @@ TEST_CASE("report: the paper's tables beside a paper sweep's results, and only t
   const auto f = write_sweep(d.path, "regions");
   const auto out = d.path / "out";
   REQUIRE(run_process(sweep + " " + f.string() + " --out " + out.string()).exit_code == 0);
-  const auto r = run_process(report + " " + out.string() + " --out " + (d.path / "report").string() + " --no-frames --stability");
+  const auto r =
+      run_process(report + " " + out.string() + " --out " + (d.path / "report").string() + " --no-frames --stability");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const std::string md = slurp(d.path / "report" / "REPORT.md");
@@ -330,13 +355,16 @@ TEST_CASE("report: any sweep's metrics against its axes, and speed against accur
           "[sweep][report]") {
   TempDir d;
   // A user's own 4-point sweep: nodes x ring bandwidth; and fidelity x detail.
-  const auto what_if = write_box_sweep(d.path, "what_if", 2, "", "  nodes: [2, 4]\n  ring.bandwidth: [1 Gb/s, 8 Gb/s]\n");
-  const auto dial = write_box_sweep(d.path, "dial", 2, "", "  sim.fidelity: [lt, at]\n  sim.detail: [predicted, counts]\n");
+  const auto what_if =
+      write_box_sweep(d.path, "what_if", 2, "", "  nodes: [2, 4]\n  ring.bandwidth: [1 Gb/s, 8 Gb/s]\n");
+  const auto dial =
+      write_box_sweep(d.path, "dial", 2, "", "  sim.fidelity: [lt, at]\n  sim.detail: [predicted, counts]\n");
   for (const auto& f : {what_if, dial})
     REQUIRE(run_process(sweep + " " + f.string() + " --out " + (d.path / f.stem()).string()).exit_code == 0);
   const auto rep = d.path / "report";
-  const auto r = run_process(report + " " + (d.path / "what_if").string() + " " + (d.path / "dial").string() + " --out " +
-                             rep.string() + " --metric sustained_fps_modeled --metric frames.ring_busiest_util_pct"
+  const auto r = run_process(report + " " + (d.path / "what_if").string() + " " + (d.path / "dial").string() +
+                             " --out " + rep.string() +
+                             " --metric sustained_fps_modeled --metric frames.ring_busiest_util_pct"
                              " --metric mean_psnr_dB --no-frames --stability");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
@@ -346,7 +374,8 @@ TEST_CASE("report: any sweep's metrics against its axes, and speed against accur
   CHECK_THAT(md, Catch::Contains("## Sweep `what_if`: 4 points over `nodes`, `ring.bandwidth`") &&
                      Catch::Contains("| nodes | ring.bandwidth | sustained_fps_modeled (frames/s) | "
                                      "frames.ring_busiest_util_pct (%) | status |") &&
-                     Catch::Contains("| 4 | 8 Gb/s | ") && Catch::Contains("Not measured in this sweep: `mean_psnr_dB`"));
+                     Catch::Contains("| 4 | 8 Gb/s | ") &&
+                     Catch::Contains("Not measured in this sweep: `mean_psnr_dB`"));
   // A plot a swept axis, and the speed-against-accuracy chart for the sweep of fidelity and detail only.
   for (const char* png : {"what_if_vs_nodes.png", "what_if_vs_ring.bandwidth.png", "dial_vs_sim.fidelity.png",
                           "dial_speed_vs_accuracy.png"}) {
@@ -358,7 +387,8 @@ TEST_CASE("report: any sweep's metrics against its axes, and speed against accur
                      Catch::Contains("| at | counts | ") && !Catch::Contains("Not run") && !Catch::Contains("paper |"));
   // Readable axes: a metric over 0.007 dB has plain tick labels, no offset ("+2.54e1"), and a flat span.
   const auto py = run_process(
-      "cd " + std::string(WE_SOURCE_DIR) + "/scripts && /usr/bin/python3 -c 'from weexp import anysweep; "
+      "cd " + std::string(WE_SOURCE_DIR) +
+      "/scripts && /usr/bin/python3 -c 'from weexp import anysweep; "
       "import matplotlib.pyplot as plt; fig, ax = plt.subplots(); ax.plot([1, 2], [25.400, 25.407]); "
       "anysweep.readable_y(ax, [25.400, 25.407]); fig.canvas.draw(); lo, hi = ax.get_ylim(); "
       "print(repr(ax.yaxis.get_offset_text().get_text()), hi - lo > 0.5, ax.get_yticklabels()[1].get_text())'");
@@ -377,7 +407,8 @@ TEST_CASE("sweep: zip groups move together, combine: zip zips every axis, --set 
     return slurp(d.path / "out" / "points.json");
   };
   // A product of one axis (2 values) and one zip group (3 pairs): 6 points.
-  std::string p = points("axes:\n  host.mode: [vfc, vfcts]\nzip:\n  - {region.width: [128, 128, 64], region.height: [128, 64, 64]}\n");
+  std::string p = points(
+      "axes:\n  host.mode: [vfc, vfcts]\nzip:\n  - {region.width: [128, 128, 64], region.height: [128, 64, 64]}\n");
   CHECK_THAT(p, Catch::Contains("host.mode=vfcts region.width=64 region.height=64"));
   CHECK(std::count(p.begin(), p.end(), '{') == 7);  // the file and six points
   // combine: zip: 3 points, the i-th value of every axis together.
@@ -385,7 +416,9 @@ TEST_CASE("sweep: zip groups move together, combine: zip zips every axis, --set 
   CHECK(std::count(p.begin(), p.end(), '{') == 4);
   CHECK_THAT(p, Catch::Contains("\"label\": \"nodes=2 scene.path=rot\"") && Catch::Contains("sim.frames=2"));
   // A range of a quantity keeps its unit on every value: a bare number would be refused by the run.
-  p = points("axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 24 Gb/s, step: 8 Gb/s}\n  agp.latency: {from: 0.5 us, to: 1 us, step: 0.5 us}\n");
+  p = points(
+      "axes:\n  ring.bandwidth: {from: 8 Gb/s, to: 24 Gb/s, step: 8 Gb/s}\n  agp.latency: {from: 0.5 us, to: 1 us, "
+      "step: 0.5 us}\n");
   CHECK_THAT(p, Catch::Contains("\"ring.bandwidth=8 Gb/s agp.latency=0.5 us\"") &&
                     Catch::Contains("\"ring.bandwidth=24 Gb/s agp.latency=1.0 us\""));
 }

@@ -8,9 +8,9 @@
 
 #include <cstdint>
 #include <systemc>
+#include <vector>
 
 #include "model/engine/interconnect/link_timing.hpp"
-#include <vector>
 
 namespace we::model {
 

@@ -3,8 +3,9 @@
 // reserved in global time order.
 #pragma once
 
-#include <systemc>
 #include <tlm_utils/tlm_quantumkeeper.h>
+
+#include <systemc>
 
 namespace we::model {
 

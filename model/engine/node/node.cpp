@@ -131,9 +131,8 @@ void Node::load() {
     for (std::size_t j = 0; j < tiles_.size(); ++j) {
       // One tile ahead: tile j is loaded while tile j-1 is warped.
       while (warp_started_.size() < j) sc_core::wait(warp_started_event_);
-      const sc_core::sc_time issue =
-          std::max(ready(tiles_[j].tile, tiles_[j].incoming, tiles_[j].job, nullptr),
-                   j > 0 ? warp_started_[j - 1] : frame_start_);
+      const sc_core::sc_time issue = std::max(ready(tiles_[j].tile, tiles_[j].incoming, tiles_[j].job, nullptr),
+                                              j > 0 ? warp_started_[j - 1] : frame_start_);
       if (issue > sc_core::sc_time_stamp()) sc_core::wait(issue - sc_core::sc_time_stamp());
       load_known_ = false;
       cache_.request({sc_core::sc_time_stamp(), TileCache::Use::load, tiles_[j].tile, 0});
@@ -182,8 +181,8 @@ sc_core::sc_time Node::swap_time(int rid, const sc_core::sc_time& free, Timeline
 }
 
 sc_core::sc_time Node::tile_start(const contract::TileJob& tile, const contract::TileSource* source, std::size_t ri,
-                                  std::size_t j, int tid, const sc_core::sc_time& free, const sc_core::sc_time& warp_start,
-                                  Timeline& time, NodeFrameStats& st) {
+                                  std::size_t j, int tid, const sc_core::sc_time& free,
+                                  const sc_core::sc_time& warp_start, Timeline& time, NodeFrameStats& st) {
   const int rid = job_->regions[ri].region.value;
   const bool arriving = source != nullptr;
   set_state(time, State::wait_tile, rid, tid);

@@ -8,8 +8,8 @@
 #pragma once
 
 #include <deque>
-#include <unordered_map>
 #include <systemc>
+#include <unordered_map>
 #include <vector>
 
 #include "model/contract/frame_job.hpp"

@@ -16,8 +16,8 @@ namespace we::model {
 class ReconstructionBuffer : public sc_core::sc_module {
  public:
   // `contended` at `at`: the buffer is free once its pixels have left (left()), not once filtered.
-  ReconstructionBuffer(sc_core::sc_module_name name, const EngineParams& p, NetworkInterface& ni,
-                       int frame_buffer_stop, bool contended);
+  ReconstructionBuffer(sc_core::sc_module_name name, const EngineParams& p, NetworkInterface& ni, int frame_buffer_stop,
+                       bool contended);
 
   // When it can take the next region, once that is known (false while its pixels wait at the stop).
   bool free_at(sc_core::sc_time& at) const {

@@ -28,8 +28,8 @@ void TileCache::decide() {
   const auto present = [&](const std::multiset<Request>& q) { return !q.empty() && !(q.begin()->at > now); };
   if (!(free_at_ > now)) {
     // The first present request that can start: a forward needs an injection slot for its tile.
-    const bool forward = present(forwards_) && injection_->free() > 0 &&
-                         (!present(others_) || *forwards_.begin() < *others_.begin());
+    const bool forward =
+        present(forwards_) && injection_->free() > 0 && (!present(others_) || *forwards_.begin() < *others_.begin());
     std::multiset<Request>& q = forward ? forwards_ : others_;
     if (present(q)) {
       if (forward) injection_->reserve();
