@@ -9,11 +9,9 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 
 #include "host/bank_loads.hpp"
 #include "model/config/derived.hpp"
-#include "model/cost/cost.hpp"
 #include "model/ibrw/box.hpp"
 #include "model/ibrw/raster.hpp"
 #include "model/ibrw/segment.hpp"
@@ -44,7 +42,7 @@ ibrw::RenderParams render_params(const config::Config& cfg) {
 
 int worker_threads(const config::Config& cfg) {
   const auto n = static_cast<int>(cfg.integer("sim.threads"));
-  return n > 0 ? n : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return n > 0 ? n : ibrw::available_cores();
 }
 
 ibrw::Camera output_camera(const config::Config& cfg, const ibrw::Camera& path_camera) {
@@ -526,15 +524,14 @@ void HostModel::count_warps(const Selection& sel, const contract::WarpbufferBank
 
 std::vector<WorkUnit> HostModel::allocate(const Binned& binned, HostFrame& hf) {
   const Bins &bins = binned.bins, &quadrant_bins = binned.quadrant_bins;
-  // 5. Allocation from predicted region costs: warp cycles plus output cycles of the subsamples.
-  const double warp_cycles = static_cast<double>(cfg_.integer("warp_array.warp_cycles"));
-  const double output_cycles = static_cast<double>(cfg_.integer("warp_array.output_cycles"));
-  const double tile_samples = double(kp_.tile_size) * kp_.tile_size;
+  // 5. Allocation from predicted region costs: the warp array's cycles for each tile in its bin.
+  const contract::TileCycles cycles{std::uint64_t(cfg_.integer("warp_array.warp_cycles")),
+                                    std::uint64_t(cfg_.integer("warp_array.output_cycles")),
+                                    std::uint64_t(kp_.tile_size) * std::uint64_t(kp_.tile_size)};
   auto bin_cycles = [&](const std::vector<std::uint32_t>& bin) {
-    double c = 0;
-    for (std::uint32_t pi : bin)
-      c += cost::tile_cycles(double(hf.primitives[pi].subsamples) / tile_samples, warp_cycles, output_cycles);
-    return c;
+    std::uint64_t c = 0;
+    for (std::uint32_t pi : bin) c += cycles.of(hf.primitives[pi].subsamples);
+    return double(c);
   };
   AllocationInput in;
   in.nodes = nodes_;

@@ -27,10 +27,10 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include "model/ibrw/params.hpp"
+#include "model/ibrw/threads.hpp"
 #include "scenes/atomic_file.hpp"
 #include "scenes/error.hpp"
 #include "scenes/input_file.hpp"
@@ -124,7 +124,7 @@ Imf::FrameBuffer rgbz_frame_buffer(glm::vec3* rgb, float* z, std::ptrdiff_t orig
 void use_all_cores() {
   static std::once_flag once;
   std::call_once(once, [] {
-    Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    Imf::setGlobalThreadCount(ibrw::available_cores());
     Imf::Header::setMaxImageSize(kLargestSide, kLargestSide);
     Imf::Header::setMaxTileSize(kLargestSide, kLargestSide);
   });

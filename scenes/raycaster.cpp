@@ -5,12 +5,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
-#include <thread>
 #include <vector>
 
+#include "model/ibrw/threads.hpp"
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
 #include "scenes/texture.hpp"
@@ -137,16 +136,8 @@ ibrw::DepthImage RayCaster::render(const ibrw::Camera& cam, const RenderOptions&
     }
   };
 
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, h));
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int j = next++; j < h; j = next++) row(j);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  ibrw::for_each_item(options.threads > 0 ? options.threads : ibrw::available_cores(), std::size_t(std::max(h, 0)),
+                      [&](std::size_t j) { row(int(j)); });
   round_to_half(out.color);
   return out;
 }

@@ -27,7 +27,6 @@
 #include <map>
 #include <optional>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -36,6 +35,7 @@
 #include "model/config/config.hpp"
 #include "model/ibrw/metrics.hpp"
 #include "model/ibrw/render.hpp"
+#include "model/ibrw/threads.hpp"
 #include "scenes/atomic_file.hpp"
 #include "scenes/depth_image_io.hpp"
 #include "scenes/error.hpp"
@@ -123,7 +123,7 @@ int run(int argc, char** argv) {
   int frames = 5, stride = 30, repeat = 3;
   std::string supersampling = "x2";
   bool edge_rule = false, golden_only = false;
-  const int threads = std::max(1, int(std::thread::hardware_concurrency()));
+  const int threads = we::ibrw::available_cores();
   CLI::App app{
       "bench_peer: the golden renderer against Mesa's llvmpipe drawing the same reference images as "
       "triangle meshes, frame for frame"};

@@ -30,6 +30,18 @@ struct TileJob {
   std::uint32_t subsamples = 0;  // subsamples it generates in this region (measured or predicted)
 };
 
+// The warp array's cycles for a tile (paper 2.2): its warp, then output_cycles for each sample's
+// worth of the subsamples it generates, a partial cycle a whole one. The engine times tiles by it
+// and the host predicts regions' costs by it for allocation.
+struct TileCycles {
+  std::uint64_t warp = 0, output = 0, tile_samples = 1;
+
+  std::uint64_t output_of(std::uint64_t subsamples) const {
+    return (subsamples * output + tile_samples - 1) / tile_samples;
+  }
+  std::uint64_t of(std::uint64_t subsamples) const { return warp + output_of(subsamples); }
+};
+
 struct RegionJob {
   RegionId region;
   std::vector<TileJob> tiles;

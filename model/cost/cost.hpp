@@ -29,7 +29,8 @@ double warpbuffer_bytes_per_second(double pixels, double samples_per_pixel, doub
 // Tiles a link moves in one frame: usable bandwidth / (tile bytes x frame rate).
 double tiles_per_frame(double bandwidth_bytes_per_s, double tile_bytes, double rate_hz);
 
-// Warp-array cycles for one tile: warp_cycles + n x output_cycles (paper 3.3).
+// Warp-array cycles for a tile of n subsamples a sample on average: warp_cycles + n x output_cycles
+// (paper 3.3); a given tile's, which the engine and the host use, is contract::TileCycles.
 double tile_cycles(double subsamples_per_sample, double warp_cycles, double output_cycles);
 
 // Frames a second when `tiles` tiles of `cycles_per_tile` are shared perfectly over `nodes` nodes.

@@ -1,6 +1,7 @@
 // Work shared over threads, for the kernels' callers (the golden renderer, the host's reading and
-// counting): work(t) for t in [0, threads), t = 0 on the calling thread; or independent items
-// shared out over them, the first failure rethrown.
+// counting, the ray caster): work(t) for t in [0, threads), t = 0 on the calling thread; or
+// independent items shared out over them, the first failure rethrown. And how many threads the
+// process may run at once.
 #pragma once
 
 #include <algorithm>
@@ -9,8 +10,21 @@
 #include <exception>
 #include <thread>
 #include <vector>
+#ifdef __linux__
+#include <sched.h>
+#endif
 
 namespace we::ibrw {
+
+// The cores this process may run on: its affinity mask's (taskset, a batch job's or a container's
+// cpuset), which std::thread::hardware_concurrency, the machine's count, does not see; at least 1.
+inline int available_cores() {
+#ifdef __linux__
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+#endif
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 // Runs work(t) for every t in [0, threads) (at least one), each on its own thread, the calling
 // thread taking t = 0; waits for all, then rethrows the exception of the lowest t that threw.

@@ -17,23 +17,17 @@ namespace we::model {
 class CycleModel {
  public:
   explicit CycleModel(const EngineParams& p)
-      : warp_cycles_(p.warp_cycles),
-        output_cycles_(p.output_cycles),
-        tile_samples_(p.tile_samples),
-        clock_hz_(p.clock_hz) {}
-  // The output phase's cycles: output_cycles for each sample's worth of subsamples, a partial cycle a whole one.
-  std::uint64_t output_cycles(const contract::TileJob& t) const {
-    return (t.subsamples * output_cycles_ + tile_samples_ - 1) / tile_samples_;
-  }
-  std::uint64_t cycles(const contract::TileJob& t) const { return warp_cycles_ + output_cycles(t); }
-  std::uint64_t warp_cycles() const { return warp_cycles_; }
-  sc_core::sc_time warp_time() const { return cycles_time(warp_cycles_); }
-  sc_core::sc_time output_time(const contract::TileJob& t) const { return cycles_time(output_cycles(t)); }
+      : tile_{p.warp_cycles, p.output_cycles, p.tile_samples}, clock_hz_(p.clock_hz) {}
+  std::uint64_t output_cycles(const contract::TileJob& t) const { return tile_.output_of(t.subsamples); }
+  std::uint64_t cycles(const contract::TileJob& t) const { return tile_.of(t.subsamples); }
+  std::uint64_t warp_cycles() const { return tile_.warp; }
+  sc_core::sc_time warp_time() const { return cycles_time(double(tile_.warp)); }
+  sc_core::sc_time output_time(const contract::TileJob& t) const { return cycles_time(double(output_cycles(t))); }
   sc_core::sc_time time(const contract::TileJob& t) const { return warp_time() + output_time(t); }
   sc_core::sc_time cycles_time(double cycles) const { return kernel_time(cycles / clock_hz_); }
 
  private:
-  std::uint64_t warp_cycles_, output_cycles_, tile_samples_;
+  contract::TileCycles tile_;
   double clock_hz_;
 };
 
