@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include "model/config/input_file.hpp"
@@ -124,31 +125,61 @@ std::filesystem::path TileRecords::file_for(const TileRecordsKey& key) {
          fmt::format("{:016x}-{:016x}.tiles", key.content, checksum(params.data(), params.size()));
 }
 
-bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& key) {
-  if (!config::regular_file_problem(file.string()).empty()) return false;  // missing, or a FIFO that would block
+namespace {
+
+// A records file's bytes when its header is `key`'s (all but the tile count) and its checksum (of
+// everything before it, in its last 8 bytes) holds; else nothing. `records` is where they begin.
+std::optional<std::string> checked_bytes(const std::filesystem::path& file, const TileRecordsKey& key,
+                                         std::size_t& records) {
+  if (!config::regular_file_problem(file.string()).empty()) return {};  // missing, or a FIFO that would block
   std::string bytes;
   {
     std::ifstream in(file, std::ios::binary | std::ios::ate);
-    if (!in) return false;
+    if (!in) return {};
     bytes.resize(static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg())));
     in.seekg(0);
-    if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return false;
+    if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()))) return {};
   }
   std::string expected;
   put_header(expected, key, 0);
-  const std::size_t header = expected.size();
-  // The header's key (all but the tile count), and the checksum of everything before it.
-  if (bytes.size() < header + sizeof(std::uint64_t) ||
-      std::memcmp(bytes.data(), expected.data(), header - sizeof(std::uint32_t)) != 0)
-    return false;
+  records = expected.size() - sizeof(std::uint32_t);
+  if (bytes.size() < expected.size() + sizeof(std::uint64_t) ||
+      std::memcmp(bytes.data(), expected.data(), records) != 0)
+    return {};
   std::uint64_t sum;
   std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
-  if (sum != checksum(bytes.data(), bytes.size() - sizeof sum)) return false;
+  if (sum != checksum(bytes.data(), bytes.size() - sizeof sum)) return {};
+  return bytes;
+}
 
+// A segment's mask from its bits (ts x ts, row-major, least significant first): false when a
+// member lies outside the tile's ni x nj samples in the image or the members are not `samples`.
+bool unpack_mask(const unsigned char* bits, int ts, int ni, int nj, int samples, std::vector<std::uint8_t>& mask) {
+  mask.assign(static_cast<std::size_t>(ts) * ts, 0);
+  int members = 0;
+  for (int b = 0; b < ts; ++b)
+    for (int a = 0; a < ts; ++a) {
+      const std::size_t q = static_cast<std::size_t>(b) * ts + a;
+      const std::uint8_t bit = (bits[q / 8] >> (q % 8)) & 1;
+      if (bit && (a >= ni || b >= nj)) return false;
+      mask[q] = bit;
+      members += bit;
+    }
+  return members == samples;
+}
+
+}  // namespace
+
+bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& key) {
+  std::size_t records = 0;
+  const std::optional<std::string> read = checked_bytes(file, key, records);
+  if (!read) return false;
+  const std::string& bytes = *read;
+  const std::size_t sum_bytes = sizeof(std::uint64_t);
   const int ts = tile_size_;
   const std::size_t mask_bytes = (static_cast<std::size_t>(ts) * ts + 7) / 8;
   const std::size_t max_count = key.segments ? static_cast<std::size_t>(std::max(1, key.max_segments)) : 1;
-  Cursor c{bytes, header - sizeof(std::uint32_t)};
+  Cursor c{bytes, records};
   const std::uint32_t tiles = c.get<std::uint32_t>();
   if (tiles > first_.size()) return false;
   // Parsed into fresh records first, so a damaged file leaves this one as it was.
@@ -180,21 +211,10 @@ bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& 
         continue;
       }
       const unsigned char* bits = c.take(mask_bytes);
-      if (!bits) return false;
       ibrw::TileSegment& s = segs[p];
       s.samples = samples;
       s.frustum = f;
-      s.mask.assign(static_cast<std::size_t>(ts) * ts, 0);
-      int members = 0;
-      for (int b = 0; b < ts; ++b)
-        for (int a = 0; a < ts; ++a) {
-          const std::size_t q = static_cast<std::size_t>(b) * ts + a;
-          const std::uint8_t bit = (bits[q / 8] >> (q % 8)) & 1;
-          if (bit && (a >= ni || b >= nj)) return false;  // a member outside the image
-          s.mask[q] = bit;
-          members += bit;
-        }
-      if (members != samples) return false;
+      if (!bits || !unpack_mask(bits, ts, ni, nj, samples, s.mask)) return false;
     }
     if (total != ni * nj) return false;  // the primitives are the tile's samples, each once
     if (key.segments)
@@ -202,7 +222,12 @@ bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& 
     else
       got.set_whole(k, total, whole);
   }
-  if (c.failed || c.at != bytes.size() - sizeof sum) return false;
+  if (c.failed || c.at != bytes.size() - sum_bytes) return false;
+  adopt(std::move(got));
+  return true;
+}
+
+void TileRecords::adopt(TileRecords&& got) {
   prims_.reserve(prims_.size() + got.prims_.size());
   for (std::size_t k = 0; k < first_.size(); ++k) {
     if (!got.known(k) || known(k)) continue;
@@ -212,9 +237,8 @@ bool TileRecords::load(const std::filesystem::path& file, const TileRecordsKey& 
   }
   // The masks move with their chunks (pointers into them stay good), ahead of the chunk being
   // filled; with none being filled, the next mask starts a chunk of its own.
-  if (mask_chunks_.empty()) chunk_used_ = std::max(kMaskChunk, static_cast<std::size_t>(ts) * ts);
+  if (mask_chunks_.empty()) chunk_used_ = std::max(kMaskChunk, static_cast<std::size_t>(tile_size_) * tile_size_);
   for (auto& chunk : got.mask_chunks_) mask_chunks_.insert(mask_chunks_.begin(), std::move(chunk));
-  return true;
 }
 
 void TileRecords::save(const std::filesystem::path& file, const TileRecordsKey& key) const {

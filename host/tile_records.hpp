@@ -61,6 +61,8 @@ class TileRecords {
 
  private:
   std::uint8_t* new_mask();
+  // The tiles of `got` (read from a file) that these records do not know yet, with their masks.
+  void adopt(TileRecords&& got);
 
   int tiles_x_ = 0, tiles_y_ = 0, tile_size_ = 16;
   std::vector<std::int32_t> first_;  // per tile: its first primitive in prims_, -1 not known

@@ -103,26 +103,22 @@ void Config::merge_yaml(const std::string& text, const std::string& origin) {
             fmt::format("{}: {}expected a key name, not a map or list", where, prefix.empty() ? "" : prefix + ": "));
       const std::string name = kv.first.Scalar();
       const std::string key = prefix.empty() ? name : prefix + "." + name;
+      // A key's value, once: `expected` names what it must be.
+      auto scalar_once = [&](const std::string& expected) {
+        if (!kv.second.IsScalar())
+          throw ConfigError(fmt::format("{}: {}: expected {}, not a {}", where, key, expected,
+                                        kv.second.IsMap()        ? "map"
+                                        : kv.second.IsSequence() ? "list"
+                                                                 : "null"));
+        if (const auto [first, fresh] = given.emplace(key, line); !fresh)
+          throw ConfigError(fmt::format("{}: {}: given a second time (first at line {}); expected each key once", where,
+                                        key, first->second));
+        return kv.second.Scalar();
+      };
       if (is_scene_option(key)) {
-        if (!kv.second.IsScalar())
-          throw ConfigError(fmt::format("{}: {}: expected a number, not a {}", where, key,
-                                        kv.second.IsMap()        ? "map"
-                                        : kv.second.IsSequence() ? "list"
-                                                                 : "null"));
-        if (const auto [first, fresh] = given.emplace(key, line); !fresh)
-          throw ConfigError(fmt::format("{}: {}: given a second time (first at line {}); expected each key once", where,
-                                        key, first->second));
-        assign_scene_option(key.substr(kSceneOptions.size() + 1), kv.second.Scalar(), where);
+        assign_scene_option(key.substr(kSceneOptions.size() + 1), scalar_once("a number"), where);
       } else if (const ParamSpec* p = find_param(key)) {
-        if (!kv.second.IsScalar())
-          throw ConfigError(fmt::format("{}: {}: expected a {} value, not a {}", where, key, type_name(*p),
-                                        kv.second.IsMap()        ? "map"
-                                        : kv.second.IsSequence() ? "list"
-                                                                 : "null"));
-        if (const auto [first, fresh] = given.emplace(key, line); !fresh)
-          throw ConfigError(fmt::format("{}: {}: given a second time (first at line {}); expected each key once", where,
-                                        key, first->second));
-        assign(*p, kv.second.Scalar(), where);
+        assign(*p, scalar_once(fmt::format("a {} value", type_name(*p))), where);
       } else if (is_section(key)) {
         if (!kv.second.IsMap())
           throw ConfigError(fmt::format("{}: {}: is a section; expected a map of its keys", where, key));

@@ -6,6 +6,37 @@
 
 namespace we::ibrw {
 
+// Hole filling, pass by pass from the state before each pass, so the order does not matter.
+void RegionReconstructor::fill_holes(int pw, int ph, std::int64_t left) {
+  for (int pass = 0; pass < params_.hole_fill_passes && left > 0; ++pass) {
+    next_ = color_;
+    next_hole_ = hole_;
+    for (int pj = 0; pj < ph; ++pj)
+      for (int pi = 0; pi < pw; ++pi) {
+        const std::size_t k = std::size_t(pj) * pw + pi;
+        if (!hole_[k]) continue;
+        glm::vec3 sum(0.f);
+        int m = 0;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            const int qi = pi + di, qj = pj + dj;
+            if ((di == 0 && dj == 0) || qi < 0 || qj < 0 || qi >= pw || qj >= ph) continue;
+            const std::size_t q = std::size_t(qj) * pw + qi;
+            if (hole_[q]) continue;
+            sum += color_[q];
+            ++m;
+          }
+        if (m) {
+          next_[k] = sum / float(m);
+          next_hole_[k] = 0;
+          --left;
+        }
+      }
+    color_.swap(next_);
+    hole_.swap(next_hole_);
+  }
+}
+
 ReconstructCounts RegionReconstructor::reconstruct(const Warpbuffer& wb, const RegionLayout& layout, int rx, int ry,
                                                    Image& out, std::vector<std::uint8_t>* holes) {
   ReconstructCounts counts;
@@ -64,35 +95,7 @@ ReconstructCounts RegionReconstructor::reconstruct(const Warpbuffer& wb, const R
       for (int pi = 0; pi < pw; ++pi)
         (*holes)[std::size_t(py0 + pj) * out.width + px0 + pi] = hole_[std::size_t(pj) * pw + pi];
 
-  // Hole filling, pass by pass from the state before each pass, so the order does not matter.
-  std::int64_t left = counts.hole_pixels;
-  for (int pass = 0; pass < params_.hole_fill_passes && left > 0; ++pass) {
-    next_ = color_;
-    next_hole_ = hole_;
-    for (int pj = 0; pj < ph; ++pj)
-      for (int pi = 0; pi < pw; ++pi) {
-        const std::size_t k = std::size_t(pj) * pw + pi;
-        if (!hole_[k]) continue;
-        glm::vec3 sum(0.f);
-        int m = 0;
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int di = -1; di <= 1; ++di) {
-            const int qi = pi + di, qj = pj + dj;
-            if ((di == 0 && dj == 0) || qi < 0 || qj < 0 || qi >= pw || qj >= ph) continue;
-            const std::size_t q = std::size_t(qj) * pw + qi;
-            if (hole_[q]) continue;
-            sum += color_[q];
-            ++m;
-          }
-        if (m) {
-          next_[k] = sum / float(m);
-          next_hole_[k] = 0;
-          --left;
-        }
-      }
-    color_.swap(next_);
-    hole_.swap(next_hole_);
-  }
+  fill_holes(pw, ph, counts.hole_pixels);
   for (int pj = 0; pj < ph; ++pj)
     for (int pi = 0; pi < pw; ++pi) out.at(px0 + pi, py0 + pj) = color_[std::size_t(pj) * pw + pi];
   return counts;

@@ -39,6 +39,9 @@ class RegionReconstructor {
                                 std::vector<std::uint8_t>* holes = nullptr);
 
  private:
+  // Fills the pw x ph region's `left` holes from their neighbours, hole_fill_passes passes at most.
+  void fill_holes(int pw, int ph, std::int64_t left);
+
   KernelParams params_;
   std::vector<glm::vec3> color_, next_;
   std::vector<std::uint8_t> hole_, next_hole_;

@@ -77,70 +77,65 @@ RenderResult render_golden(const std::vector<const DepthImage*>& refs, const Cam
   return render_golden(ptrs, desired, params);
 }
 
-RenderResult render_golden(const std::vector<const ReferenceTiles*>& refs, const Camera& desired,
-                           const RenderParams& params) {
-  const KernelParams& kp = params.kernel;
-  for (const ReferenceTiles* r : refs)
-    if (!r->prepared_for(params))
-      throw std::invalid_argument(
-          "render_golden: a reference image was prepared with another tile size, disocclusion step or segmentation");
-  const RegionLayout layout =
-      RegionLayout::of(desired.width(), desired.height(), kp, params.region_width, params.region_height);
-  std::vector<WarpTransform> transforms;
-  for (const ReferenceTiles* r : refs)
-    transforms.push_back(WarpTransform::between(r->image().camera, desired, kp.supersampling));
+namespace {
 
-  // Every prepared primitive's box for this camera. Reference images are independent: the threads
-  // take them one at a time, and their primitives are joined in image order, so the selection does
-  // not depend on the thread count.
+// Every prepared primitive's box for this camera. Reference images are independent: the threads
+// take them one at a time, and their primitives are joined in image order, so the selection does
+// not depend on the thread count.
+std::vector<RenderPrimitive> select_primitives(const std::vector<const ReferenceTiles*>& refs,
+                                               const std::vector<WarpTransform>& transforms, const RegionLayout& layout,
+                                               const RenderParams& params) {
   std::vector<std::vector<RenderPrimitive>> per_ref(refs.size());
   for_each_item(params.threads, refs.size(), [&](std::size_t r) {
     for (const ReferenceTiles::PreparedPrimitive& p : refs[r]->primitives()) {
       const WarpbufferBox box =
-          frustum_box(p.frustum, transforms[r], kp, layout.width_locations(), layout.height_locations());
+          frustum_box(p.frustum, transforms[r], params.kernel, layout.width_locations(), layout.height_locations());
       if (!box.empty()) per_ref[r].push_back({int(r), &p, box});
     }
   });
   std::vector<RenderPrimitive> prims;
   for (const std::vector<RenderPrimitive>& rp : per_ref) prims.insert(prims.end(), rp.begin(), rp.end());
+  return prims;
+}
 
-  // Binning, in primitive order.
-  const int cols = layout.columns(), rows = layout.rows();
+// Each region's primitives, in primitive order: those whose boxes overlap it.
+std::vector<std::vector<std::uint32_t>> bin_primitives(const std::vector<RenderPrimitive>& prims,
+                                                       const RegionLayout& layout, const RenderParams& params) {
+  const int cols = layout.columns(), rows = layout.rows(), ss = params.kernel.supersampling;
   std::vector<std::vector<std::uint32_t>> bins(std::size_t(cols) * rows);
-  RenderStats stats;
-  stats.primitives = std::int64_t(prims.size());
   for (std::uint32_t p = 0; p < prims.size(); ++p) {
     const WarpbufferBox& b = prims[p].box;
-    const int rx0 = b.x0 / (params.region_width * kp.supersampling),
-              rx1 = (b.x1 - 1) / (params.region_width * kp.supersampling);
-    const int ry0 = b.y0 / (params.region_height * kp.supersampling),
-              ry1 = (b.y1 - 1) / (params.region_height * kp.supersampling);
+    const int rx0 = b.x0 / (params.region_width * ss), rx1 = (b.x1 - 1) / (params.region_width * ss);
+    const int ry0 = b.y0 / (params.region_height * ss), ry1 = (b.y1 - 1) / (params.region_height * ss);
     for (int ry = ry0; ry <= std::min(ry1, rows - 1); ++ry)
-      for (int rx = rx0; rx <= std::min(rx1, cols - 1); ++rx) {
-        bins[std::size_t(ry) * cols + rx].push_back(p);
-        ++stats.bin_entries;
-      }
+      for (int rx = rx0; rx <= std::min(rx1, cols - 1); ++rx) bins[std::size_t(ry) * cols + rx].push_back(p);
   }
+  return bins;
+}
 
-  RenderResult result;
-  result.image = Image(desired.width(), desired.height());
-  result.holes.assign(std::size_t(desired.width()) * desired.height(), 0);
+// What one thread of render_regions counted.
+struct RegionCounts {
+  std::vector<TileWarpCounts> counts;  // per primitive, samples = -1 until warped
+  std::int64_t arrivals = 0, holes = 0, empty = 0;
+};
 
-  // Regions, split over threads by index; each thread owns its warpbuffer, rasterizer and
-  // reconstructor, and writes only its regions' pixels, so the image does not depend on threads.
-  struct PerThread {
-    std::vector<TileWarpCounts> counts;  // per primitive, samples = -1 until warped
-    std::int64_t arrivals = 0, holes = 0, empty = 0;
-  };
-  const int nthreads = std::max(1, std::min(params.threads, cols * rows));
-  std::vector<PerThread> per(static_cast<std::size_t>(nthreads));
-  auto work = [&](int t) {
-    PerThread& me = per[std::size_t(t)];
+// Regions, split over threads by index; each thread owns its warpbuffer, rasterizer and
+// reconstructor, and writes only its regions' pixels, so the image does not depend on threads.
+std::vector<RegionCounts> render_regions(const std::vector<const ReferenceTiles*>& refs,
+                                         const std::vector<WarpTransform>& transforms,
+                                         const std::vector<RenderPrimitive>& prims,
+                                         const std::vector<std::vector<std::uint32_t>>& bins,
+                                         const RegionLayout& layout, const RenderParams& params, RenderResult& result) {
+  const int cols = layout.columns(), regions = layout.columns() * layout.rows();
+  const int nthreads = std::max(1, std::min(params.threads, regions));
+  std::vector<RegionCounts> per(static_cast<std::size_t>(nthreads));
+  run_threads(nthreads, [&](int t) {
+    RegionCounts& me = per[std::size_t(t)];
     me.counts.assign(prims.size(), TileWarpCounts{-1, 0});
-    TileRasterizer raster(kp);
-    RegionReconstructor recon(kp);
+    TileRasterizer raster(params.kernel);
+    RegionReconstructor recon(params.kernel);
     Warpbuffer wb;
-    for (int region = t; region < cols * rows; region += nthreads) {
+    for (int region = t; region < regions; region += nthreads) {
       const int rx = region % cols, ry = region / cols;
       layout.prepare(wb, rx, ry);
       for (std::uint32_t p : bins[std::size_t(region)]) {
@@ -155,17 +150,43 @@ RenderResult render_golden(const std::vector<const ReferenceTiles*>& refs, const
       me.holes += rc.hole_pixels;
       me.empty += rc.empty_locations;
     }
-  };
-  run_threads(nthreads, work);
+  });
+  return per;
+}
 
+}  // namespace
+
+RenderResult render_golden(const std::vector<const ReferenceTiles*>& refs, const Camera& desired,
+                           const RenderParams& params) {
+  const KernelParams& kp = params.kernel;
+  for (const ReferenceTiles* r : refs)
+    if (!r->prepared_for(params))
+      throw std::invalid_argument(
+          "render_golden: a reference image was prepared with another tile size, disocclusion step or segmentation");
+  const RegionLayout layout =
+      RegionLayout::of(desired.width(), desired.height(), kp, params.region_width, params.region_height);
+  std::vector<WarpTransform> transforms;
+  for (const ReferenceTiles* r : refs)
+    transforms.push_back(WarpTransform::between(r->image().camera, desired, kp.supersampling));
+  const std::vector<RenderPrimitive> prims = select_primitives(refs, transforms, layout, params);
+  const std::vector<std::vector<std::uint32_t>> bins = bin_primitives(prims, layout, params);
+
+  RenderResult result;
+  result.image = Image(desired.width(), desired.height());
+  result.holes.assign(std::size_t(desired.width()) * desired.height(), 0);
+  const std::vector<RegionCounts> per = render_regions(refs, transforms, prims, bins, layout, params, result);
+
+  RenderStats stats;
+  stats.primitives = std::int64_t(prims.size());
+  for (const auto& bin : bins) stats.bin_entries += std::int64_t(bin.size());
   for (std::size_t p = 0; p < prims.size(); ++p)
-    for (const PerThread& me : per)
+    for (const RegionCounts& me : per)
       if (me.counts[p].samples >= 0) {
         stats.samples += me.counts[p].samples;
         stats.subsamples += me.counts[p].subsamples;
         break;
       }
-  for (const PerThread& me : per) {
+  for (const RegionCounts& me : per) {
     stats.arrivals += me.arrivals;
     stats.hole_pixels += me.holes;
     stats.empty_locations += me.empty;
