@@ -389,29 +389,39 @@ void HostModel::gather_candidates(const std::vector<std::uint32_t>& images, bool
     for (std::uint32_t k : unprepared[m])
       prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
   });
-  // (c) The candidates, image by image, tile by tile, in row order.
-  std::vector<Candidate>& candidates = candidates_;
-  std::vector<std::pair<std::uint32_t, std::uint8_t>>& origin = origin_;  // image and segment of a candidate
-  candidates.clear();
-  origin.clear();
-  std::size_t reaching_primitives = 0;
-  for (std::size_t m = 0; m < images.size(); ++m)
-    for (std::uint32_t k : reaching[m]) reaching_primitives += held[m]->records.count(k);
-  candidates.reserve(reaching_primitives);
-  origin.reserve(reaching_primitives);
-  for (std::size_t m = 0; m < images.size(); ++m) {
+  // (c) The candidates, image by image, tile by tile, in row order: each image's boxes on a
+  // thread (the selection's cost), joined in image order, so they do not depend on the threads.
+  std::vector<std::vector<Candidate>> per_image(images.size());
+  std::vector<std::vector<std::uint8_t>> segment(images.size());  // each candidate's segment
+  std::vector<const ibrw::WarpTransform*> transform(images.size());
+  for (std::size_t m = 0; m < images.size(); ++m) transform[m] = &hf.transforms.at(images[m]);
+  std::size_t reaching_tiles = 0;
+  for (const auto& r : reaching) reaching_tiles += r.size();
+  ibrw::for_each_item(reaching_tiles >= 1024 ? threads_ : 1, images.size(), [&](std::size_t m) {
     const ImageTiles& it = *held[m];
-    const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
+    const ibrw::WarpTransform& w = *transform[m];
     for (std::uint32_t k : reaching[m])
       for (const TileRecords::SegmentRecord* e = it.records.begin(k); e != it.records.end(k); ++e) {
         const ibrw::WarpbufferBox b = ibrw::frustum_box(e->frustum, w, kp_, W, H);
         if (b.empty()) continue;
         const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size,
                                    static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
-        candidates.push_back({pixels ? it.image.get() : nullptr, &w, tile, e->mask, e->samples, e->frustum, b});
-        origin.emplace_back(images[m], e->segment);
+        per_image[m].push_back({pixels ? it.image.get() : nullptr, &w, tile, e->mask, e->samples, e->frustum, b});
+        segment[m].push_back(e->segment);
       }
-    if (pixels && it.image) hf.images[images[m]] = it.image;
+  });
+  std::vector<Candidate>& candidates = candidates_;
+  std::vector<std::pair<std::uint32_t, std::uint8_t>>& origin = origin_;  // image and segment of a candidate
+  candidates.clear();
+  origin.clear();
+  std::size_t found = 0;
+  for (const auto& c : per_image) found += c.size();
+  candidates.reserve(found);
+  origin.reserve(found);
+  for (std::size_t m = 0; m < images.size(); ++m) {
+    for (std::uint8_t seg : segment[m]) origin.emplace_back(images[m], seg);
+    candidates.insert(candidates.end(), per_image[m].begin(), per_image[m].end());
+    if (pixels && held[m]->image) hf.images[images[m]] = held[m]->image;
   }
 }
 

@@ -98,28 +98,19 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<con
     throw std::invalid_argument(fmt::format("tile needs for {} nodes, directory has {}", needs.size(), nodes_));
   FrameTraffic t;
   t.by_node.resize(needs.size());
-  // Holders at the start of the frame, plus nodes that received a tile earlier in this frame: a
-  // bit a node, `words` 64-bit words a tile, the tile's words at slot[tile] x words.
+  // Nodes that received a tile earlier in this frame (the caches hold the frame's start): a bit a
+  // node, `words` 64-bit words a tile, the tile's words at slot[tile] x words. Only missed tiles
+  // get words, so a frame costs its needs, not the caches' contents.
   const std::size_t words = (static_cast<std::size_t>(nodes_) + 63) / 64;
   TileKeyMap& slot = slot_;
   slot.clear();
   std::vector<std::uint64_t>& bits = bits_;
   bits.clear();
-  std::size_t expected = 0;
-  for (int n = 0; n < nodes_; ++n)
-    expected += caches_[static_cast<std::size_t>(n)].size() + needs[static_cast<std::size_t>(n)].size();
-  slot.reserve(expected);
-  auto holders_of = [&](std::uint64_t key) {  // the tile's words, made empty if new
+  auto received_by = [&](std::uint64_t key) {  // the tile's words, made empty if new
     const auto [at, added] = slot.try_emplace(key, bits.size() / words);
     if (added) bits.resize(bits.size() + words, 0);
     return &bits[*at * words];
   };
-  auto set = [](std::uint64_t* h, int n) { h[n / 64] |= std::uint64_t{1} << (n % 64); };
-  auto has = [](const std::uint64_t* h, int n) { return (h[n / 64] >> (n % 64)) & 1; };
-  bits.reserve(expected * words);
-  for (int n = 0; n < nodes_; ++n)
-    caches_[static_cast<std::size_t>(n)].for_each([&](std::uint64_t key, std::uint64_t) { set(holders_of(key), n); });
-
   for (int n = 0; n < nodes_; ++n) {
     auto& out = t.by_node[static_cast<std::size_t>(n)];
     out.reserve(needs[static_cast<std::size_t>(n)].size());
@@ -128,16 +119,17 @@ FrameTraffic TileCacheDirectory::resolve_frame(const std::vector<std::vector<con
       if (holds(contract::NodeId(n), id)) {
         d.source = contract::TileSource::cache;
       } else {
-        std::uint64_t* h = holders_of(id.key());
+        std::uint64_t* h = received_by(id.key());
         // Nearest upstream holder: the ring runs n-1 -> n, so the fewest hops come from the
         // holder with the smallest (n - holder) mod nodes.
         for (int hops = 1; hops < nodes_; ++hops)
-          if (const int k = (n - hops + nodes_) % nodes_; has(h, k)) {
+          if (const int k = (n - hops + nodes_) % nodes_;
+              ((h[k / 64] >> (k % 64)) & 1) || holds(contract::NodeId(k), id)) {
             d.source = contract::TileSource::peer;
             d.from = contract::NodeId(k);
             break;
           }
-        set(h, n);
+        h[n / 64] |= std::uint64_t{1} << (n % 64);
       }
       out.push_back(d);
     }

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "model/contract/ids.hpp"
@@ -88,29 +87,62 @@ struct StreamEntry {
   const TileDelivery* delivery;  // null for a bin
   std::size_t region = 0;        // a bin's region job, an index into the node's regions
 };
+// Node n's items of the host's stream (host_stream's order).
+inline std::vector<StreamEntry> node_stream(const NodeJob& nj, std::size_t n) {
+  const std::size_t jobs = nj.regions.size();
+  // The deliveries not from a cache, and the first region job that uses each: their tiles in an
+  // open-addressing table (a power of two, at least twice their number), probed for each tile job.
+  std::vector<std::uint32_t> wanted;  // delivery indices
+  for (std::size_t i = 0; i < nj.deliveries.size(); ++i)
+    if (nj.deliveries[i].source != TileSource::cache) wanted.push_back(static_cast<std::uint32_t>(i));
+  std::size_t size = 16;
+  while (size < 2 * wanted.size()) size *= 2;
+  constexpr std::uint32_t kFree = ~std::uint32_t{0};
+  std::vector<std::uint32_t> table(size, kFree);  // a delivery index, or kFree
+  auto slot = [&](std::uint64_t key) { return (key * 0x9E3779B97F4A7C15ull >> 32) & (size - 1); };
+  for (std::uint32_t i : wanted) {
+    std::size_t h = slot(nj.deliveries[i].tile.key());
+    while (table[h] != kFree) h = (h + 1) & (size - 1);
+    table[h] = i;
+  }
+  std::vector<std::size_t> job_of(nj.deliveries.size(), jobs);  // jobs: used by none
+  std::size_t left = wanted.size();
+  for (std::size_t r = 0; r < jobs && left > 0; ++r)
+    for (const TileJob& t : nj.regions[r].tiles) {
+      const std::uint64_t key = t.tile.key();
+      for (std::size_t h = slot(key); table[h] != kFree; h = (h + 1) & (size - 1))
+        if (const std::uint32_t i = table[h]; nj.deliveries[i].tile.key() == key && job_of[i] == jobs) {
+          job_of[i] = r;
+          --left;
+        }
+    }
+  // Each job's deliveries in the node's delivery order (a counting sort by job).
+  std::vector<std::size_t> start(jobs + 2, 0);
+  for (std::uint32_t i : wanted) ++start[job_of[i] + 1];
+  for (std::size_t r = 0; r <= jobs; ++r) start[r + 1] += start[r];
+  std::vector<const TileDelivery*> by_job(wanted.size());
+  for (std::size_t i = 0; i < nj.deliveries.size(); ++i)
+    if (nj.deliveries[i].source != TileSource::cache) by_job[start[job_of[i]]++] = &nj.deliveries[i];
+  std::vector<StreamEntry> items;
+  items.reserve(jobs + wanted.size());
+  std::size_t next = 0;
+  for (std::size_t r = 0; r <= jobs; ++r) {
+    if (r < jobs) items.push_back({n, nullptr, r});
+    for (const std::size_t end = start[r]; next < end; ++next) items.push_back({n, by_job[next], r});
+  }
+  return items;
+}
+
 inline std::vector<StreamEntry> host_stream(const FrameJob& job) {
   std::vector<std::vector<StreamEntry>> per_node(job.nodes.size());
-  std::size_t longest = 0;
+  std::size_t longest = 0, total = 0;
   for (std::size_t n = 0; n < job.nodes.size(); ++n) {
-    const NodeJob& nj = job.nodes[n];
-    // The first region job using each tile.
-    std::unordered_map<TileId, std::size_t> first_use;
-    for (std::size_t r = 0; r < nj.regions.size(); ++r)
-      for (const auto& t : nj.regions[r].tiles) first_use.emplace(t.tile, r);
-    std::vector<std::vector<const TileDelivery*>> by_job(nj.regions.size() + 1);  // the last: used by none
-    for (const auto& d : nj.deliveries) {
-      if (d.source == TileSource::cache) continue;
-      const auto it = first_use.find(d.tile);
-      by_job[it == first_use.end() ? nj.regions.size() : it->second].push_back(&d);
-    }
-    auto& items = per_node[n];
-    for (std::size_t r = 0; r <= nj.regions.size(); ++r) {
-      if (r < nj.regions.size()) items.push_back({n, nullptr, r});
-      for (const TileDelivery* d : by_job[r]) items.push_back({n, d, r});
-    }
-    longest = std::max(longest, items.size());
+    per_node[n] = node_stream(job.nodes[n], n);
+    longest = std::max(longest, per_node[n].size());
+    total += per_node[n].size();
   }
   std::vector<StreamEntry> stream;
+  stream.reserve(total);
   for (std::size_t k = 0; k < longest; ++k)
     for (auto& items : per_node)
       if (k < items.size()) stream.push_back(items[k]);

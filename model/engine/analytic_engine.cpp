@@ -31,6 +31,7 @@ class ClosedFormFrame {
         agp_(p.agp_bandwidth, p.agp_latency),
         ring_(p.ring_bandwidth, p.ring_hop_latency),
         cache_(p.tile_cache_bandwidth, sc_core::SC_ZERO_TIME),
+        tile_access_(cache_.serialization(p.tile_bytes)),
         arrival_(std::size_t(nodes_)),
         bin_at_(std::size_t(nodes_)) {
     st_.frame = job.frame;
@@ -70,9 +71,9 @@ class ClosedFormFrame {
                                   : d->source == contract::TileSource::host
                                       ? p_.tile_bytes
                                       : static_cast<std::uint64_t>(p_.forward_request_bytes);
-      const sc_time at = host_t + agp_.serialization(bytes) + agp_.latency();
-      use(0, bytes, agp_.serialization(bytes));
-      host_t += agp_.serialization(bytes);
+      const sc_time ser = agp_.serialization(bytes), at = host_t + ser + agp_.latency();
+      use(0, bytes, ser);
+      host_t += ser;
       const int dst = static_cast<int>(e.node) + 1;
       if (!d) {  // to the warp array's work list
         bin_at_[e.node][e.region] = at + ring_trip(0, dst, bytes);
@@ -94,13 +95,13 @@ class ClosedFormFrame {
       const int peer = d.from.value + 1;
       at += ring_trip(0, peer, bytes);
       ring_use(0, peer, bytes);
-      at += cache_.serialization(tile_bytes);  // the peer reads it from its cache
-      use(port(peer - 1), tile_bytes, cache_.serialization(tile_bytes));
+      at += tile_access_;  // the peer reads it from its cache
+      use(port(peer - 1), tile_bytes, tile_access_);
       at += ring_trip(peer, dst, tile_bytes);
       ring_use(peer, dst, tile_bytes);
     }
-    at += cache_.serialization(tile_bytes);  // written into the node's cache
-    use(port(dst - 1), tile_bytes, cache_.serialization(tile_bytes));
+    at += tile_access_;  // written into the node's cache
+    use(port(dst - 1), tile_bytes, tile_access_);
     return at;
   }
 
@@ -147,8 +148,8 @@ class ClosedFormFrame {
     }
     sc_time ok = ready;
     if (p_.warp_reads) {
-      ok = std::max(ready, warp_start) + cache_.serialization(p_.tile_bytes);
-      use(port(n), p_.tile_bytes, cache_.serialization(p_.tile_bytes));
+      ok = std::max(ready, warp_start) + tile_access_;
+      use(port(n), p_.tile_bytes, tile_access_);
       if (ok > std::max(t, ready)) ns.stall_cache_s += (ok - std::max(t, ready)).to_seconds();
     }
     t = std::max(t, ok);
@@ -163,8 +164,9 @@ class ClosedFormFrame {
   int hops(int from, int to) const { return (to - from + stops_) % stops_; }
   // A ring trip: each hop serializes the message and adds its latency (store and forward).
   sc_time ring_trip(int from, int to, std::uint64_t bytes) const {
+    const sc_time hop = ring_.serialization(bytes) + ring_.latency();
     sc_time t = sc_core::SC_ZERO_TIME;
-    for (int h = 0; h < hops(from, to); ++h) t += ring_.serialization(bytes) + ring_.latency();
+    for (int h = 0; h < hops(from, to); ++h) t += hop;
     return t;
   }
   // A transfer on link_names()'s k-th resource.
@@ -174,7 +176,8 @@ class ClosedFormFrame {
     ++st_.links[k].transfers;
   }
   void ring_use(int from, int to, std::uint64_t bytes) {
-    for (int s = from; s != to; s = (s + 1) % stops_) use(std::size_t(1 + s), bytes, ring_.serialization(bytes));
+    const sc_time ser = ring_.serialization(bytes);
+    for (int s = from; s != to; s = (s + 1) % stops_) use(std::size_t(1 + s), bytes, ser);
   }
   std::size_t port(int n) const { return std::size_t(1 + stops_ + n); }  // node n's tile-cache port
 
@@ -184,6 +187,7 @@ class ClosedFormFrame {
   const int nodes_, stops_;
   const CycleModel cycles_;
   const LinkTiming agp_, ring_, cache_;  // uncontended: each call is an idle link, as at lt
+  const sc_time tile_access_;            // a tile's read or write at a tile-cache port
   FrameStats st_;
   std::vector<std::unordered_map<contract::TileId, Arrival>> arrival_;  // a node's tiles: in its cache when
   std::vector<std::vector<sc_time>> bin_at_;                            // a node's region jobs: bin at the node

@@ -23,9 +23,17 @@ WarpbufferBox frustum_box(const TileFrustum& f, const WarpTransform& w, const Ke
   glm::dvec3 p[8], hp[8];
   double s[8];
   int front = 0;
+  // h = A (u, v, 1) + d b (WarpTransform::h), its (u, v) part once for both depths.
+  const glm::dvec3 db_min = f.d_min * w.b, db_max = f.d_max * w.b;
+  for (int k = 0; k < 4; ++k) {
+    const double u = (k & 1) ? f.u1 : f.u0, v = (k & 2) ? f.v1 : f.v0;
+    const glm::dvec3 a = w.A * glm::dvec3(u, v, 1.0);
+    p[k] = {u, v, f.d_min};
+    p[k + 4] = {u, v, f.d_max};
+    hp[k] = a + db_min;
+    hp[k + 4] = a + db_max;
+  }
   for (int k = 0; k < 8; ++k) {
-    p[k] = {(k & 1) ? f.u1 : f.u0, (k & 2) ? f.v1 : f.v0, (k & 4) ? f.d_max : f.d_min};
-    hp[k] = w.h(p[k].x, p[k].y, p[k].z);
     s[k] = hp[k].z - params.hither * p[k].z;  // >= 0: in front
     front += s[k] >= 0;
   }
