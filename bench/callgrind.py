@@ -7,9 +7,10 @@ Runs bench_ibrw under valgrind's callgrind once a kernel, collecting only inside
 function (--toggle-collect), on one iteration of its benchmark at one thread, and divides the
 instructions by what the kernel processed over the whole process (bench_ibrw's "tally" lines: the
 benchmark's setup calls count too, as they are collected too). Writes OUT.md atomically. Valgrind
-emulates no AVX-512, so the SIMD rasterizer and the SIMD warp (footprint, quad decision and setup)
-run their AVX2 target here; instruction counts are deterministic for a given build, which is what makes them
-regression figures.
+emulates no AVX-512 and cannot run libhwy.so's start-up (RDTSCP), so BENCH_IBRW is the callgrind
+preset's: the SIMD rasterizer and the SIMD warp (footprint, quad decision and setup) compiled for
+Highway's AVX2 target alone, statically dispatched; instruction counts are deterministic for a
+given build, which is what makes them regression figures.
 """
 import os
 import re
@@ -83,10 +84,11 @@ def main():
         "generates (n = subsamples / samples). The bench's case: a ground plane magnified to "
         + (f"n = {n_bench:.2f}" if n_bench else "n = ?") + " subsamples",
         "a sample, the tiles whose boxes meet one 128x128 region. Valgrind emulates no AVX-512, so the",
-        "SIMD rasterizer and the SIMD warp (footprint, quad decision and setup) run their AVX2 target",
-        "here. Lower is better; a rise is a regression.",
+        "SIMD rasterizer and the SIMD warp (footprint, quad decision and setup) are compiled for their",
+        "AVX2 target alone here (the callgrind preset: no libhwy.so, whose start-up valgrind cannot",
+        "run). Lower is better; a rise is a regression.",
         "",
-        f"Build: release preset, git {rev}; {version}.",
+        f"Build: callgrind preset, git {rev}; {version}.",
         "",
         "| kernel | what | instructions | samples | subsamples | instr./sample | instr./subsample | instr./pixel |",
         "|---|---|---:|---:|---:|---:|---:|---:|",

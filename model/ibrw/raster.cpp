@@ -33,9 +33,9 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
     // At most two records a sample, and a whole vector of the widest target beyond, rounded up to
     // whole vectors.
     cap_ = (2 * n + 16 + 15) / 16 * 16;
-    ints_.assign(std::size_t(kIntFields) * cap_, 0);
-    floats_.assign(std::size_t(kFloatFields) * cap_, 0.f);
-    queued_.assign(std::size_t(kQueuedFields) * cap_, 0);
+    ints_.assign(std::size_t(soa::kIntFields) * cap_, 0);
+    floats_.assign(std::size_t(soa::kFloatFields) * cap_, 0.f);
+    queued_.assign(std::size_t(soa::kQueuedFields) * cap_, 0);
   }
   const int width = ref.width(), height = ref.height();
   nrec_ = 0;
@@ -50,10 +50,10 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
   if (kSetUp) {
     // Whole vectors past the last queued record index the footprint's first corner.
     for (std::size_t k = nrec_; k < nrec_ + 16; ++k) {
-      queued_[kQ00 * cap_ + k] = 0;
-      queued_[kQCode * cap_ + k] = 0;
-      queued_[kQNu * cap_ + k] = 1;
-      queued_[kQNv * cap_ + k] = 1;
+      queued_[soa::kQ00 * cap_ + k] = 0;
+      queued_[soa::kQCode * cap_ + k] = 0;
+      queued_[soa::kQNu * cap_ + k] = 1;
+      queued_[soa::kQNv * cap_ + k] = 1;
     }
     if (warp_target_ == kReferenceWarp)
       set_up_records_reference();
@@ -135,7 +135,7 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
         if (bottom <= max_edge && rightside <= max_edge) {
           const int nu = factor(std::max(top, bottom)), nv = factor(std::max(left, rightside));
           counts.subsamples += nu * nv;
-          if (kSetUp) queue_record(k, kRight | kDown, nu, nv);
+          if (kSetUp) queue_record(k, soa::kRight | soa::kDown, nu, nv);
           continue;
         }
       }
@@ -143,8 +143,8 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
       const int nu = right ? factor(top) : 1, nv = down ? factor(left) : 1;
       counts.subsamples += nu + nv - 1;
       if (!kSetUp) continue;
-      queue_record(k, right ? kRight : 0, nu, 1);
-      if (down) queue_record(k, kDown | kFirstRow, 1, nv);
+      queue_record(k, right ? soa::kRight : 0, nu, 1);
+      if (down) queue_record(k, soa::kDown | soa::kFirstRow, 1, nv);
     }
   return counts;
 }
@@ -210,13 +210,14 @@ bool TileRasterizer::lands_in(const DepthImage& ref, const TileCoord& tile, cons
 void TileRasterizer::rasterize_reference(Warpbuffer& wb) const { rasterize<Warpbuffer>(wb); }
 
 void TileRasterizer::queue_record(std::size_t k00, int code, int nu, int nv) {
-  const std::size_t k10 = k00 + std::size_t(code & kRight), k01 = code & kDown ? k00 + std::size_t(stride_) : k00;
+  const std::size_t k10 = k00 + std::size_t(code & soa::kRight),
+                    k01 = code & soa::kDown ? k00 + std::size_t(stride_) : k00;
   if (fp_.far[k00] | fp_.far[k10] | fp_.far[k01] | fp_.far[k10 + k01 - k00]) return;
   const std::size_t k = nrec_++;
-  queued_[kQ00 * cap_ + k] = std::int32_t(k00);
-  queued_[kQCode * cap_ + k] = code;
-  queued_[kQNu * cap_ + k] = nu;
-  queued_[kQNv * cap_ + k] = nv;
+  queued_[soa::kQ00 * cap_ + k] = std::int32_t(k00);
+  queued_[soa::kQCode * cap_ + k] = code;
+  queued_[soa::kQNu * cap_ + k] = nu;
+  queued_[soa::kQNv * cap_ + k] = nv;
 }
 
 // The scalar reference of the quad setup (raster_simd.cpp's SetUpRecords does it a record a lane).
@@ -232,9 +233,9 @@ void TileRasterizer::set_up_records_reference() {
   // 32 bits: v + bias < 2^31 here), and std::floor is a slow emulation on baseline x86-64.
   auto ifloor = [](double v, double bias) { return std::int32_t(v + bias) - std::int32_t(bias); };
   for (std::size_t k = 0; k < n; ++k) {
-    const int code = queued[kQCode * cap + k], nu = queued[kQNu * cap + k], nv = queued[kQNv * cap + k];
-    const std::size_t k00 = std::size_t(queued[kQ00 * cap + k]), k10 = k00 + std::size_t(code & kRight);
-    const std::size_t k01 = code & kDown ? k00 + std::size_t(stride_) : k00, k11 = k10 + k01 - k00;
+    const int code = queued[soa::kQCode * cap + k], nu = queued[soa::kQNu * cap + k], nv = queued[soa::kQNv * cap + k];
+    const std::size_t k00 = std::size_t(queued[soa::kQ00 * cap + k]), k10 = k00 + std::size_t(code & soa::kRight);
+    const std::size_t k01 = code & soa::kDown ? k00 + std::size_t(stride_) : k00, k11 = k10 + k01 - k00;
     const double x00 = cx[k00], y00 = cy[k00], x10 = cx[k10], y10 = cy[k10], x01 = cx[k01], y01 = cy[k01],
                  x11 = cx[k11], y11 = cy[k11];
     const double x_lo = std::min(std::min(x00, x10), std::min(x01, x11));
@@ -242,12 +243,12 @@ void TileRasterizer::set_up_records_reference() {
     const double y_lo = std::min(std::min(y00, y10), std::min(y01, y11));
     const double y_hi = std::max(std::max(y00, y10), std::max(y01, y11));
     const std::int32_t ox = ifloor(x00, 2 * kFar), oy = ifloor(y00, 2 * kFar);
-    ints[kOx * cap + k] = ox;
-    ints[kOy * cap + k] = oy;
-    floats[kXlo * cap + k] = float(x_lo - ox);
-    floats[kXhi * cap + k] = float(x_hi - ox);
-    floats[kYlo * cap + k] = float(y_lo - oy);
-    floats[kYhi * cap + k] = float(y_hi - oy);
+    ints[soa::kOx * cap + k] = ox;
+    ints[soa::kOy * cap + k] = oy;
+    floats[soa::kXlo * cap + k] = float(x_lo - ox);
+    floats[soa::kXhi * cap + k] = float(x_hi - ox);
+    floats[soa::kYlo * cap + k] = float(y_lo - oy);
+    floats[soa::kYhi * cap + k] = float(y_hi - oy);
     // Integer channels x, y, r, g, b of the corners; positions in 16.16 relative to (ox, oy).
     // Corners are within 2 max_edge_locations (< 512) of c00: 2^26 in 16.16 is 1024 locations.
     auto fixed = [&](double v, std::int32_t o) { return ifloor((v - o) * 65536.0 + 0.5, double(1 << 26)) + (1 << 11); };
@@ -264,23 +265,23 @@ void TileRasterizer::set_up_records_reference() {
     // dstep = (p11 - p01 - (p10 - p00)) / (n_u n_v), each integer channel scaled in float and
     // truncated (the differences stay far inside 32 bits), z in float. The left edge below an
     // unconnected quad's sample starts one row down.
-    const bool down = (code & kFirstRow) != 0;
-    ints[kNu * cap + k] = nu;
-    ints[kNv * cap + k] = nv - down;
+    const bool down = (code & soa::kFirstRow) != 0;
+    ints[soa::kNu * cap + k] = nu;
+    ints[soa::kNv * cap + k] = nv - down;
     for (int ch = 0; ch < 5; ++ch) {
       const std::int32_t top = p10[ch] - p00[ch];
       const std::int32_t dl = std::int32_t(float(p01[ch] - p00[ch]) * iv), step = std::int32_t(float(top) * iu);
       const std::int32_t dstep = std::int32_t(float((p11[ch] - p01[ch]) - top) * iuv);
-      ints[std::size_t(kStart + ch) * cap + k] = down ? p00[ch] + dl : p00[ch];
-      ints[std::size_t(kDl + ch) * cap + k] = dl;
-      ints[std::size_t(kStep + ch) * cap + k] = down ? step + dstep : step;
-      ints[std::size_t(kDstep + ch) * cap + k] = dstep;
+      ints[std::size_t(soa::kStart + ch) * cap + k] = down ? p00[ch] + dl : p00[ch];
+      ints[std::size_t(soa::kDl + ch) * cap + k] = dl;
+      ints[std::size_t(soa::kStep + ch) * cap + k] = down ? step + dstep : step;
+      ints[std::size_t(soa::kDstep + ch) * cap + k] = dstep;
     }
     const float dl_z = (z01 - z00) * iv, step_z = (z10 - z00) * iu, dstep_z = ((z11 - z01) - (z10 - z00)) * iuv;
-    floats[kStartZ * cap + k] = down ? z00 + dl_z : z00;
-    floats[kDlZ * cap + k] = dl_z;
-    floats[kStepZ * cap + k] = down ? step_z + dstep_z : step_z;
-    floats[kDstepZ * cap + k] = dstep_z;
+    floats[soa::kStartZ * cap + k] = down ? z00 + dl_z : z00;
+    floats[soa::kDlZ * cap + k] = dl_z;
+    floats[soa::kStepZ * cap + k] = down ? step_z + dstep_z : step_z;
+    floats[soa::kDstepZ * cap + k] = dstep_z;
   }
 }
 

@@ -37,6 +37,7 @@
 
 #include "model/ibrw/image.hpp"
 #include "model/ibrw/params.hpp"
+#include "model/ibrw/raster_soa.hpp"
 #include "model/ibrw/tile.hpp"
 #include "model/ibrw/warp.hpp"
 #include "model/ibrw/warpbuffer.hpp"
@@ -69,9 +70,9 @@ struct TileWarpCounts {
   std::int64_t subsamples = 0;
 };
 
-// An instruction set the SIMD rasterizer is compiled for.
+// An instruction set the SIMD rasterizer is compiled for (a Highway target).
 struct SimdTarget {
-  const char* name;  // AVX3 (AVX-512), AVX2, SSE4, or the baseline's
+  const char* name;  // hwy::TargetName: AVX3 (AVX-512), AVX2, SSE4, SSSE3, SCALAR, NEON, ...
 };
 // Those this processor runs, best first (the last is the baseline, always there).
 std::vector<SimdTarget> simd_targets();
@@ -149,8 +150,8 @@ class TileRasterizer {
   // `checked` when some may fall outside. This is the scalar reference.
   template <class Sink>
   void rasterize(Sink& sink) const;
-  // Into a warpbuffer (the region accumulator): the SIMD path (Highway, the best instruction set
-  // the processor has, chosen at run time, or the named one of simd_targets()), bit for bit the
+  // Into a warpbuffer (the region accumulator): the SIMD path (Highway's dynamic dispatch to the
+  // best instruction set the processor has, or the named one of simd_targets()), bit for bit the
   // warpbuffer the reference makes.
   void rasterize(Warpbuffer& wb, const char* target = nullptr) const;
   void rasterize_reference(Warpbuffer& wb) const;  // the scalar reference into a warpbuffer
@@ -171,29 +172,12 @@ class TileRasterizer {
         fp_.x[k], fp_.y[k], fp_.inv_z[k], {fp_.channel[0][k], fp_.channel[1][k], fp_.channel[2][k]}, fp_.valid[k] != 0};
   }
 
- private:
-  // One grid of subsamples set up at warp time, so that rasterizing into a region only steps it:
-  // nv rows of nu; the row start moves by dl, the step along a row changes by dstep (bilinear
-  // interpolation as forward differences). A connected quad is one record; an unconnected one is
-  // its top edge (or the sample alone) and its left edge below the sample. Records are stored as
-  // structure of arrays (the SIMD path loads one field of a vector of records at once): integer
-  // field f of record k is ints_[f * cap_ + k], float field f is floats_[f * cap_ + k].
- public:
-  enum IntField {
-    kOx,
-    kOy,
-    kNu,
-    kNv,
-    kStart,
-    kDl = kStart + 5,
-    kStep = kDl + 5,
-    kDstep = kStep + 5,
-    kIntFields = kDstep + 5
-  };
-  // (ox, oy): the integer location the channels are relative to; channels x, y, r, g, b.
-  enum FloatField { kXlo, kXhi, kYlo, kYhi, kStartZ, kDlZ, kStepZ, kDstepZ, kFloatFields };
-  // The corners' bounds relative to (ox, oy), and the z channel of start, dl, step, dstep.
-  enum QueuedCode { kRight = 1, kDown = 2, kFirstRow = 4 };  // a queued record's corners (queue_record)
+  // The quad setup's records, for tests: one grid of subsamples set up at warp time, so that
+  // rasterizing into a region only steps it: nv rows of nu; the row start moves by dl, the step
+  // along a row changes by dstep (bilinear interpolation as forward differences). A connected quad
+  // is one record; an unconnected one is its top edge (or the sample alone) and its left edge below
+  // the sample. Structure of arrays: integer field f (soa::IntField, raster_soa.hpp) of record k is
+  // record_ints()[f * record_capacity() + k], float field f (soa::FloatField) likewise.
   std::size_t records() const { return nrec_; }
   std::size_t record_capacity() const { return cap_; }
   const std::int32_t* record_ints() const { return ints_.data(); }
@@ -235,7 +219,7 @@ class TileRasterizer {
 
   KernelParams params_;
   static constexpr int kBestTarget = -1, kReferenceWarp = -2;
-  int warp_target_ = kBestTarget;  // or an index into raster_simd.cpp's compiled targets
+  int warp_target_ = kBestTarget;  // or an index into raster_simd.cpp's Highway dispatch tables
   int stride_ = 0, fw_ = 0, fh_ = 0;
   // The warped footprint, (size + 1)^2 corners row-major with row stride stride_ (and padding for
   // whole vectors past its end), structure of arrays: the disparity, position, 1/z, colour channels,
@@ -250,9 +234,8 @@ class TileRasterizer {
   } fp_;
   std::vector<double> scratch_;    // the SIMD warp's rows of A (u, v, 1) (raster_simd.cpp)
   std::vector<std::int64_t> own_;  // the SIMD decision's row of owned samples (0 or -1)
-  // Queued records, structure of arrays like ints_ (field f of record k at f * cap_ + k), so that
-  // set_up_records() steps through them in lockstep: c00, the code, n_u, n_v (queue_record).
-  enum QueuedField { kQ00, kQCode, kQNu, kQNv, kQueuedFields };
+  // Queued records, structure of arrays like ints_ (soa::QueuedField), so that set_up_records()
+  // steps through them in lockstep.
   std::vector<std::int32_t> queued_;
   std::vector<std::int32_t> ints_;  // sized once for the largest tile; the first nrec_ of each field are live
   std::vector<float> floats_;
@@ -265,15 +248,15 @@ void TileRasterizer::rasterize(Sink& sink) const {
   const float w = float(sink.width()), h = float(sink.height());
   constexpr float pad = 0.125f;  // well beyond the fixed-point stray
   for (std::size_t k = 0; k < nrec_; ++k) {
-    const std::int32_t dx = int_at(kOx, k) - sink.x0(), dy = int_at(kOy, k) - sink.y0();
-    const float x_lo = float(dx) + float_at(kXlo, k), x_hi = float(dx) + float_at(kXhi, k);
-    const float y_lo = float(dy) + float_at(kYlo, k), y_hi = float(dy) + float_at(kYhi, k);
+    const std::int32_t dx = int_at(soa::kOx, k) - sink.x0(), dy = int_at(soa::kOy, k) - sink.y0();
+    const float x_lo = float(dx) + float_at(soa::kXlo, k), x_hi = float(dx) + float_at(soa::kXhi, k);
+    const float y_lo = float(dy) + float_at(soa::kYlo, k), y_hi = float(dy) + float_at(soa::kYhi, k);
     if (x_hi < -pad || y_hi < -pad || x_lo >= w + pad || y_lo >= h + pad) continue;
-    SubsampleChannels left = channels(kStart, kStartZ, k), step = channels(kStep, kStepZ, k);
-    const SubsampleChannels dl = channels(kDl, kDlZ, k), dstep = channels(kDstep, kDstepZ, k);
+    SubsampleChannels left = channels(soa::kStart, soa::kStartZ, k), step = channels(soa::kStep, soa::kStepZ, k);
+    const SubsampleChannels dl = channels(soa::kDl, soa::kDlZ, k), dstep = channels(soa::kDstep, soa::kDstepZ, k);
     left.x += dx * 65536;  // small here: the record meets the sink
     left.y += dy * 65536;
-    const int nu = int_at(kNu, k), nv = int_at(kNv, k);
+    const int nu = int_at(soa::kNu, k), nv = int_at(soa::kNv, k);
     if (x_lo >= pad && y_lo >= pad && x_hi < w - pad && y_hi < h - pad) {
       for (int l = 0; l < nv; ++l, left += dl, step += dstep) sink.template span<false>(left, step, nu);
     } else {

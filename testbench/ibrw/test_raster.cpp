@@ -407,14 +407,13 @@ void compare_warps(TileRasterizer& simd, TileRasterizer& scalar, const DepthImag
     }
   REQUIRE(simd.records() == scalar.records());
   const std::size_t n = simd.records(), cs = simd.record_capacity(), cr = scalar.record_capacity();
-  for (int f = 0; f < TileRasterizer::kIntFields; ++f)
+  for (int f = 0; f < soa::kIntFields; ++f)
     REQUIRE(std::memcmp(simd.record_ints() + f * cs, scalar.record_ints() + f * cr, n * 4) == 0);
-  for (int f = 0; f < TileRasterizer::kFloatFields; ++f)
+  for (int f = 0; f < soa::kFloatFields; ++f)
     REQUIRE(std::memcmp(simd.record_floats() + f * cs, scalar.record_floats() + f * cr, n * 4) == 0);
   st.records += std::int64_t(n);
   for (std::size_t k = 0; k < n; ++k)
-    st.edge_records += scalar.record_ints()[TileRasterizer::kNv * cr + k] == 1 ||
-                       scalar.record_ints()[TileRasterizer::kNu * cr + k] == 1;
+    st.edge_records += scalar.record_ints()[soa::kNv * cr + k] == 1 || scalar.record_ints()[soa::kNu * cr + k] == 1;
 }
 
 }  // namespace
