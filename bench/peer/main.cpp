@@ -1,4 +1,4 @@
-// bench_peer: the golden renderer against the llvmpipe peer (issue 8), frame for frame, in one
+// bench_peer: the golden renderer against the llvmpipe peer, frame for frame, in one
 // process. For each chosen frame of the config's scene.path: the golden renderer (render_golden,
 // every core) and the llvmpipe peer (gl_peer.hpp; --supersampling x2, msaa4 or both) draw it from
 // the same reference images (Scene::images_for the frame's camera) and the same tile selection; each
@@ -117,169 +117,186 @@ struct FrameResult {
   we::peer::PeerFrameStats peer;
 };
 
-int run(int argc, char** argv) {
+// The command line's choices.
+struct Options {
   std::string config_path, out;
   std::vector<std::string> sets;
   int frames = 5, stride = 30, repeat = 3;
   std::string supersampling = "x2";
   bool edge_rule = false, golden_only = false;
-  const int threads = we::ibrw::available_cores();
-  CLI::App app{
-      "bench_peer: the golden renderer against Mesa's llvmpipe drawing the same reference images as "
-      "triangle meshes, frame for frame"};
-  app.add_option("-c,--config", config_path, "architecture config (YAML); default: the paper's defaults");
-  app.add_option("--set", sets, "override one key, KEY=VALUE (repeatable)")->take_all();
-  app.add_option("--frames", frames, "frames to measure")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--stride", stride, "path frames between measured frames (frames 0, K, 2K, ...)")
+};
+
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("-c,--config", o.config_path, "architecture config (YAML); default: the paper's defaults");
+  app.add_option("--set", o.sets, "override one key, KEY=VALUE (repeatable)")->take_all();
+  app.add_option("--frames", o.frames, "frames to measure")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--stride", o.stride, "path frames between measured frames (frames 0, K, 2K, ...)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--repeat", repeat, "timed renders of each frame by each renderer (median kept)")
+  app.add_option("--repeat", o.repeat, "timed renders of each frame by each renderer (median kept)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--supersampling", supersampling,
+  app.add_option("--supersampling", o.supersampling,
                  "llvmpipe's supersampling: x2 (twice the width and height, box-filtered down), msaa4, or both")
       ->check(CLI::IsMember({"x2", "msaa4", "both"}))
       ->capture_default_str();
-  app.add_flag("--edge-rule", edge_rule,
+  app.add_flag("--edge-rule", o.edge_rule,
                "also x2_edges: x2 with a geometry shader dropping triangles whose warped edge exceeds "
                "max_edge_locations (the kernels' per-frame rule), to see how much of the image difference it is");
-  app.add_flag("--golden-only", golden_only,
+  app.add_flag("--golden-only", o.golden_only,
                "time the golden renderer alone, without llvmpipe (no OpenGL needed): the same frames, warm-up "
                "and medians");
-  app.add_option("-o,--out", out, "output folder (peer.json, peer.md, PNGs)")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  app.add_option("-o,--out", o.out, "output folder (peer.json, peer.md, PNGs)")->required();
+}
 
-  we::config::Config cfg = config_path.empty() ? we::config::Config() : we::config::Config::load(config_path);
-  for (const auto& s : sets) cfg.set(s);
-  cfg.set("sim.frames=0");  // the whole path; --frames and --stride choose from it
-  cfg.validate();
-  const we::scenes::Scene scene = we::scenes::Scene::open(cfg.text("scene.name"), cfg.real("scene.scale"));
-  const std::vector<we::ibrw::Camera> path = we::host::output_path(cfg, scene);
+// What every frame is measured with: the config, its scene and path, the frames chosen from it,
+// the render parameters and the peer with its modes (none at --golden-only).
+struct Bench {
+  Options o;
+  int threads = 0;
+  we::config::Config cfg;
+  std::optional<we::scenes::Scene> scene;
+  std::vector<we::ibrw::Camera> path;
   std::vector<int> chosen;
-  for (int k = 0; k < frames && std::size_t(k) * stride < path.size(); ++k) chosen.push_back(k * stride);
-  if (int(chosen.size()) < frames)
-    throw std::invalid_argument(fmt::format("--frames {} --stride {}: path '{}' has only {} frames", frames, stride,
-                                            cfg.text("scene.path"), path.size()));
-
-  we::ibrw::RenderParams rp = we::host::render_params(cfg);
-  rp.threads = threads;
-  const auto res = cfg.resolution("output.resolution");
+  we::ibrw::RenderParams rp;
+  we::config::Resolution res;
   std::optional<we::peer::GlPeer> peer;
-  if (!golden_only) peer.emplace(res.width, res.height, rp.kernel);
-  const std::string renderer = peer ? peer->renderer() : "none (--golden-only)";
-  std::filesystem::create_directories(out);
+  std::string renderer;
   std::vector<PeerMode> modes;
-  if (peer) {
-    if (supersampling != "msaa4") modes.push_back({"x2", we::peer::Supersampling::x2});
-    if (supersampling != "x2") modes.push_back({"msaa4", we::peer::Supersampling::msaa4});
-    if (edge_rule) modes.push_back({"x2_edges", we::peer::Supersampling::x2, true});
-  }
-  const std::size_t nm = modes.size();
+};
 
-  std::vector<FrameResult> results;
+void open_scene_and_frames(Bench& b) {
+  const Options& o = b.o;
+  b.cfg = o.config_path.empty() ? we::config::Config() : we::config::Config::load(o.config_path);
+  for (const auto& s : o.sets) b.cfg.set(s);
+  b.cfg.set("sim.frames=0");  // the whole path; --frames and --stride choose from it
+  b.cfg.validate();
+  b.scene.emplace(we::scenes::Scene::open(b.cfg.text("scene.name"), b.cfg.real("scene.scale")));
+  b.path = we::host::output_path(b.cfg, *b.scene);
+  for (int k = 0; k < o.frames && std::size_t(k) * o.stride < b.path.size(); ++k) b.chosen.push_back(k * o.stride);
+  if (int(b.chosen.size()) < o.frames)
+    throw std::invalid_argument(fmt::format("--frames {} --stride {}: path '{}' has only {} frames", o.frames, o.stride,
+                                            b.cfg.text("scene.path"), b.path.size()));
+}
+
+void open_peer(Bench& b) {
+  b.rp = we::host::render_params(b.cfg);
+  b.rp.threads = b.threads;
+  b.res = b.cfg.resolution("output.resolution");
+  if (!b.o.golden_only) b.peer.emplace(b.res.width, b.res.height, b.rp.kernel);
+  b.renderer = b.peer ? b.peer->renderer() : "none (--golden-only)";
+  std::filesystem::create_directories(b.o.out);
+  if (b.peer) {
+    if (b.o.supersampling != "msaa4") b.modes.push_back({"x2", we::peer::Supersampling::x2});
+    if (b.o.supersampling != "x2") b.modes.push_back({"msaa4", we::peer::Supersampling::msaa4});
+    if (b.o.edge_rule) b.modes.push_back({"x2_edges", we::peer::Supersampling::x2, true});
+  }
+}
+
+// The reference images of the frame's cell, as both renderers hold them: loaded, uploaded to the
+// peer and prepared for the golden renderer once a cell, untimed.
+struct HeldCell {
   std::vector<std::size_t> loaded;  // scene images the peer holds, in handle order
   std::vector<std::shared_ptr<const we::ibrw::DepthImage>> held;
   std::vector<int> handles;
   std::vector<we::ibrw::ReferenceTiles> prepared;  // the golden renderer's retained tiles of the held images
   double prepare_s = 0;
-  for (int f : chosen) {
-    const we::ibrw::Camera& camera = path[std::size_t(f)];
-    const std::vector<std::size_t> ids = scene.images_for(camera.center());
-    const bool new_cell = ids != loaded;
-    if (new_cell) {  // a new cell: load and upload its images (untimed)
-      if (peer) peer->clear_images();
-      held.clear();
-      handles.clear();
-      for (std::size_t i : ids) {
-        held.push_back(scene.image(i));
-        if (peer) handles.push_back(peer->add_image(*held.back()));
-      }
-      loaded = ids;
-      // The golden renderer's retained mode, as the peer builds its meshes once an image: every
-      // tile's frustum (or segment's frustum and mask) once a cell, on the render's threads.
-      std::vector<const we::ibrw::DepthImage*> images;
-      for (const auto& h : held) images.push_back(h.get());
-      prepared.clear();
-      prepare_s = timed([&] { prepared = we::ibrw::prepare_references(images, rp); }).cpu;
-    }
-    std::vector<const we::ibrw::ReferenceTiles*> refs;
-    for (const auto& p : prepared) refs.push_back(&p);
 
-    FrameResult r;
-    r.frame = f;
-    r.images = refs.size();
-    r.prepare_s = prepare_s;
-    r.new_cell = new_cell;
-    for (const auto& p : prepared) r.prepared += std::int64_t(p.primitives().size());
-    std::vector<double> golden_wall, golden_cpu, golden_faults;
-    std::vector<std::vector<double>> peer_wall(nm), peer_cpu(nm), peer_faults(nm);
-    we::ibrw::RenderResult golden;
-    std::vector<we::ibrw::Image> peer_image(nm);
-    for (int rep = 0; rep <= repeat; ++rep) {  // rep 0 warms both up (llvmpipe compiles its shaders)
-      const Timing g = timed([&] { golden = we::ibrw::render_golden(refs, camera, rp); });
-      if (rep) golden_wall.push_back(g.wall), golden_cpu.push_back(g.cpu), golden_faults.push_back(g.faults);
-      for (std::size_t m = 0; m < nm; ++m) {
-        const Timing p = timed([&] { r.peer = peer->render(handles, camera, modes[m].ss, modes[m].edge_rule); });
-        if (rep) peer_wall[m].push_back(p.wall), peer_cpu[m].push_back(p.cpu), peer_faults[m].push_back(p.faults);
-        if (rep == repeat) peer_image[m] = peer->read();
-      }
+  // Whether the camera is in a new cell (its images then loaded).
+  bool hold_for(Bench& b, const we::ibrw::Camera& camera) {
+    const std::vector<std::size_t> ids = b.scene->images_for(camera.center());
+    if (ids == loaded) return false;
+    if (b.peer) b.peer->clear_images();
+    held.clear();
+    handles.clear();
+    for (std::size_t i : ids) {
+      held.push_back(b.scene->image(i));
+      if (b.peer) handles.push_back(b.peer->add_image(*held.back()));
     }
-    r.golden_s = median(golden_wall);
-    r.golden_cpu_s = median(golden_cpu);
-    r.golden_faults = median(golden_faults);
-    r.golden = golden.stats;
-    we::scenes::write_png((std::filesystem::path(out) / fmt::format("frame{:04d}-golden.png", f)).string(),
-                          golden.image);
-    std::string line = fmt::format("bench_peer: frame {}: golden {:.1f} ms", f, 1e3 * r.golden_s);
-    for (std::size_t m = 0; m < nm; ++m) {
-      ModeResult mr;
-      mr.wall_s = median(peer_wall[m]);
-      mr.cpu_s = median(peer_cpu[m]);
-      mr.faults = median(peer_faults[m]);
-      mr.psnr_db = we::ibrw::psnr(golden.image, peer_image[m]);
-      mr.ssim = we::ibrw::ssim(golden.image, peer_image[m]);
-      we::scenes::write_png(
-          (std::filesystem::path(out) / fmt::format("frame{:04d}-llvmpipe-{}.png", f, modes[m].name)).string(),
-          peer_image[m]);
-      line += fmt::format(", llvmpipe {} {:.1f} ms", modes[m].name, 1e3 * mr.wall_s);
-      r.modes.push_back(mr);
-    }
-    results.push_back(r);
-    std::cerr << line << "\n";
+    loaded = ids;
+    // The golden renderer's retained mode, as the peer builds its meshes once an image: every
+    // tile's frustum (or segment's frustum and mask) once a cell, on the render's threads.
+    std::vector<const we::ibrw::DepthImage*> images;
+    for (const auto& h : held) images.push_back(h.get());
+    prepared.clear();
+    prepare_s = timed([&] { prepared = we::ibrw::prepare_references(images, b.rp); }).cpu;
+    return true;
   }
+};
 
-  // peer.json: every figure of every frame; peer.md: the table.
+// The timings of one frame's renders after the warm-up, and the last render's images.
+struct FrameTimings {
+  std::vector<double> golden_wall, golden_cpu, golden_faults;
+  std::vector<std::vector<double>> peer_wall, peer_cpu, peer_faults;
+  we::ibrw::RenderResult golden;
+  std::vector<we::ibrw::Image> peer_image;
+};
+
+FrameTimings time_renders(Bench& b, const std::vector<const we::ibrw::ReferenceTiles*>& refs, const HeldCell& cell,
+                          const we::ibrw::Camera& camera, FrameResult& r) {
+  const std::size_t nm = b.modes.size();
+  FrameTimings t;
+  t.peer_wall.resize(nm), t.peer_cpu.resize(nm), t.peer_faults.resize(nm), t.peer_image.resize(nm);
+  for (int rep = 0; rep <= b.o.repeat; ++rep) {  // rep 0 warms both up (llvmpipe compiles its shaders)
+    const Timing g = timed([&] { t.golden = we::ibrw::render_golden(refs, camera, b.rp); });
+    if (rep) t.golden_wall.push_back(g.wall), t.golden_cpu.push_back(g.cpu), t.golden_faults.push_back(g.faults);
+    for (std::size_t m = 0; m < nm; ++m) {
+      const Timing p =
+          timed([&] { r.peer = b.peer->render(cell.handles, camera, b.modes[m].ss, b.modes[m].edge_rule); });
+      if (rep) t.peer_wall[m].push_back(p.wall), t.peer_cpu[m].push_back(p.cpu), t.peer_faults[m].push_back(p.faults);
+      if (rep == b.o.repeat) t.peer_image[m] = b.peer->read();
+    }
+  }
+  return t;
+}
+
+// One chosen frame by both renderers: timed, its images written and compared; a line on stderr.
+FrameResult measure_frame(Bench& b, HeldCell& cell, int f) {
+  const we::ibrw::Camera& camera = b.path[std::size_t(f)];
+  const bool new_cell = cell.hold_for(b, camera);
+  std::vector<const we::ibrw::ReferenceTiles*> refs;
+  for (const auto& p : cell.prepared) refs.push_back(&p);
+
+  FrameResult r;
+  r.frame = f;
+  r.images = refs.size();
+  r.prepare_s = cell.prepare_s;
+  r.new_cell = new_cell;
+  for (const auto& p : cell.prepared) r.prepared += std::int64_t(p.primitives().size());
+  const FrameTimings t = time_renders(b, refs, cell, camera, r);
+  r.golden_s = median(t.golden_wall);
+  r.golden_cpu_s = median(t.golden_cpu);
+  r.golden_faults = median(t.golden_faults);
+  r.golden = t.golden.stats;
+  we::scenes::write_png((std::filesystem::path(b.o.out) / fmt::format("frame{:04d}-golden.png", f)).string(),
+                        t.golden.image);
+  std::string line = fmt::format("bench_peer: frame {}: golden {:.1f} ms", f, 1e3 * r.golden_s);
+  for (std::size_t m = 0; m < b.modes.size(); ++m) {
+    ModeResult mr;
+    mr.wall_s = median(t.peer_wall[m]);
+    mr.cpu_s = median(t.peer_cpu[m]);
+    mr.faults = median(t.peer_faults[m]);
+    mr.psnr_db = we::ibrw::psnr(t.golden.image, t.peer_image[m]);
+    mr.ssim = we::ibrw::ssim(t.golden.image, t.peer_image[m]);
+    we::scenes::write_png(
+        (std::filesystem::path(b.o.out) / fmt::format("frame{:04d}-llvmpipe-{}.png", f, b.modes[m].name)).string(),
+        t.peer_image[m]);
+    line += fmt::format(", llvmpipe {} {:.1f} ms", b.modes[m].name, 1e3 * mr.wall_s);
+    r.modes.push_back(mr);
+  }
+  std::cerr << line << "\n";
+  return r;
+}
+
+// peer.json: every figure of every frame.
+std::string peer_json(const Bench& b, const std::vector<FrameResult>& results) {
   std::string json = "{\n";
-  json += fmt::format("  \"renderer\": {},\n  \"LP_NUM_THREADS\": {},\n  \"GLIBC_TUNABLES\": {},\n", quoted(renderer),
+  json += fmt::format("  \"renderer\": {},\n  \"LP_NUM_THREADS\": {},\n  \"GLIBC_TUNABLES\": {},\n", quoted(b.renderer),
                       quoted(env_or("LP_NUM_THREADS", "")), quoted(env_or("GLIBC_TUNABLES", "")));
   json += fmt::format("  \"scene\": {},\n  \"path\": {},\n  \"scale\": {},\n  \"width\": {},\n  \"height\": {},\n",
-                      quoted(cfg.text("scene.name")), quoted(cfg.text("scene.path")), cfg.real("scene.scale"),
-                      res.width, res.height);
-  json += fmt::format("  \"golden_threads\": {},\n  \"repeat\": {},\n  \"frames\": [\n", threads, repeat);
-  std::string md = fmt::format(
-      "Golden renderer ({} threads) against llvmpipe ({}; LP_NUM_THREADS={}, GLIBC_TUNABLES={}), {} along {} at "
-      "{}x{}, scene.scale {}: median of {} timed renders a frame after a warm-up. Wall: milliseconds from the call to "
-      "its image (llvmpipe: through glFinish); CPU: the process's user + system CPU milliseconds meanwhile (every "
-      "thread); page faults: the process's minor page faults meanwhile (memory touched afresh). ratio = golden time / "
-      "llvmpipe time (target: at most 1/6 = 0.167, the golden renderer at least 6x "
-      "faster). PSNR (dB) and SSIM of llvmpipe's image against the golden renderer's. tiles: primitives the golden "
-      "renderer selected / tiles llvmpipe drew (the same rule: equal when both select alike).\n\n",
-      threads, renderer, env_or("LP_NUM_THREADS", "unset"), env_or("GLIBC_TUNABLES", "unset"), cfg.text("scene.name"),
-      cfg.text("scene.path"), res.width, res.height, cfg.real("scene.scale"), repeat);
-  std::string head = "| frame | images | golden wall (ms) | golden CPU (ms) | golden page faults |",
-              rule = "|---|---|---|---|---|";
-  for (const PeerMode& m : modes) {
-    head += fmt::format(
-        " llvmpipe {0} wall (ms) | ratio {0} wall | llvmpipe {0} CPU (ms) | ratio {0} CPU | llvmpipe {0} "
-        "page faults | PSNR {0} (dB) | SSIM {0} |",
-        m.name);
-    rule += "---|---|---|---|---|---|---|";
-  }
-  md += head + " target | tiles golden / llvmpipe | llvmpipe triangles |\n" + rule + "---|---|---|\n";
+                      quoted(b.cfg.text("scene.name")), quoted(b.cfg.text("scene.path")), b.cfg.real("scene.scale"),
+                      b.res.width, b.res.height);
+  json += fmt::format("  \"golden_threads\": {},\n  \"repeat\": {},\n  \"frames\": [\n", b.threads, b.o.repeat);
   for (std::size_t k = 0; k < results.size(); ++k) {
     const FrameResult& r = results[k];
     json += fmt::format(
@@ -290,24 +307,52 @@ int run(int argc, char** argv) {
         "\"peer_samples\": {}, \"peer_triangles\": {}, \"peer_draw_ranges\": {}",
         r.frame, r.images, r.golden_s, r.golden_cpu_s, r.golden_faults, r.prepare_s, r.prepared, r.golden.primitives,
         r.golden.samples, r.golden.subsamples, r.peer.tiles, r.peer.samples, r.peer.triangles, r.peer.draw_ranges);
-    md += fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.0f} |", r.frame, r.images, 1e3 * r.golden_s,
-                      1e3 * r.golden_cpu_s, r.golden_faults);
-    for (std::size_t m = 0; m < nm; ++m) {
+    for (std::size_t m = 0; m < b.modes.size(); ++m) {
       const ModeResult& mr = r.modes[m];
       json += fmt::format(
           ", \"llvmpipe_{0}_s\": {1:.6f}, \"llvmpipe_{0}_cpu_s\": {2:.6f}, \"ratio_{0}\": {3:.6f}, \"ratio_{0}_cpu\": "
           "{4:.6f}, "
           "\"psnr_{0}_db\": {5:.3f}, \"ssim_{0}\": {6:.5f}, \"llvmpipe_{0}_page_faults\": {7:.0f}",
-          modes[m].name, mr.wall_s, mr.cpu_s, r.golden_s / mr.wall_s, r.golden_cpu_s / mr.cpu_s, mr.psnr_db, mr.ssim,
+          b.modes[m].name, mr.wall_s, mr.cpu_s, r.golden_s / mr.wall_s, r.golden_cpu_s / mr.cpu_s, mr.psnr_db, mr.ssim,
           mr.faults);
+    }
+    json += k + 1 < results.size() ? "},\n" : "}\n";
+  }
+  return json + "  ]\n}\n";
+}
+
+// peer.md: what was measured and how, then the table, then the cells' preparation.
+std::string peer_md(const Bench& b, const std::vector<FrameResult>& results) {
+  std::string md = fmt::format(
+      "Golden renderer ({} threads) against llvmpipe ({}; LP_NUM_THREADS={}, GLIBC_TUNABLES={}), {} along {} at "
+      "{}x{}, scene.scale {}: median of {} timed renders a frame after a warm-up. Wall: milliseconds from the call to "
+      "its image (llvmpipe: through glFinish); CPU: the process's user + system CPU milliseconds meanwhile (every "
+      "thread); page faults: the process's minor page faults meanwhile (memory touched afresh). ratio = golden time / "
+      "llvmpipe time (target: at most 1/6 = 0.167, the golden renderer at least 6x "
+      "faster). PSNR (dB) and SSIM of llvmpipe's image against the golden renderer's. tiles: primitives the golden "
+      "renderer selected / tiles llvmpipe drew (the same rule: equal when both select alike).\n\n",
+      b.threads, b.renderer, env_or("LP_NUM_THREADS", "unset"), env_or("GLIBC_TUNABLES", "unset"),
+      b.cfg.text("scene.name"), b.cfg.text("scene.path"), b.res.width, b.res.height, b.cfg.real("scene.scale"),
+      b.o.repeat);
+  std::string head = "| frame | images | golden wall (ms) | golden CPU (ms) | golden page faults |",
+              rule = "|---|---|---|---|---|";
+  for (const PeerMode& m : b.modes) {
+    head += fmt::format(
+        " llvmpipe {0} wall (ms) | ratio {0} wall | llvmpipe {0} CPU (ms) | ratio {0} CPU | llvmpipe {0} "
+        "page faults | PSNR {0} (dB) | SSIM {0} |",
+        m.name);
+    rule += "---|---|---|---|---|---|---|";
+  }
+  md += head + " target | tiles golden / llvmpipe | llvmpipe triangles |\n" + rule + "---|---|---|\n";
+  for (const FrameResult& r : results) {
+    md += fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.0f} |", r.frame, r.images, 1e3 * r.golden_s,
+                      1e3 * r.golden_cpu_s, r.golden_faults);
+    for (const ModeResult& mr : r.modes)
       md += fmt::format(" {:.1f} | {:.3f} | {:.1f} | {:.3f} | {:.0f} | {:.2f} | {:.4f} |", 1e3 * mr.wall_s,
                         r.golden_s / mr.wall_s, 1e3 * mr.cpu_s, r.golden_cpu_s / mr.cpu_s, mr.faults, mr.psnr_db,
                         mr.ssim);
-    }
-    json += k + 1 < results.size() ? "},\n" : "}\n";
     md += fmt::format(" ≤ 0.167 | {} / {} | {} |\n", r.golden.primitives, r.peer.tiles, r.peer.triangles);
   }
-  json += "  ]\n}\n";
   md +=
       "\nCPU time of preparing the frame's reference images for the golden renderer (every tile's frustum, or "
       "segment's frustum and mask; once a cell, untimed in the frames, as llvmpipe's meshes are built once an image), "
@@ -317,9 +362,29 @@ int run(int argc, char** argv) {
     if (r.new_cell)
       md += fmt::format("{}frame {} {:.1f} ms ({} primitives)", std::exchange(sep, ", "), r.frame, 1e3 * r.prepare_s,
                         r.prepared);
-  md += ".\n";
-  we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.json", json);
-  we::scenes::write_file_atomically(std::filesystem::path(out) / "peer.md", md);
+  return md + ".\n";
+}
+
+int run(int argc, char** argv) {
+  Bench b;
+  b.threads = we::ibrw::available_cores();
+  CLI::App app{
+      "bench_peer: the golden renderer against Mesa's llvmpipe drawing the same reference images as "
+      "triangle meshes, frame for frame"};
+  add_options(app, b.o);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  open_scene_and_frames(b);
+  open_peer(b);
+  std::vector<FrameResult> results;
+  HeldCell cell;
+  for (int f : b.chosen) results.push_back(measure_frame(b, cell, f));
+  const std::string md = peer_md(b, results);
+  we::scenes::write_file_atomically(std::filesystem::path(b.o.out) / "peer.json", peer_json(b, results));
+  we::scenes::write_file_atomically(std::filesystem::path(b.o.out) / "peer.md", md);
   std::cout << md;
   return 0;
 }
