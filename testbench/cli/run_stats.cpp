@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -49,6 +50,14 @@ std::string shown(const FigureValue& v, int decimals, const char* undefined) {
   return undefined;
 }
 
+// The groups of a table, in order, as one table.
+template <typename T>
+std::vector<T> joined(std::initializer_list<std::vector<T>> groups) {
+  std::vector<T> all;
+  for (const auto& g : groups) all.insert(all.end(), g.begin(), g.end());
+  return all;
+}
+
 std::string markdown_rows(const std::vector<const Figure*>& figures) {
   std::string s = "| figure | unit | definition |\n|---|---|---|\n";
   for (const Figure* f : figures)
@@ -75,9 +84,12 @@ double busiest_warp_s(const model::FrameStats& f) {
   return m;
 }
 
-const std::vector<FrameFigure>& frame_figures() {
+namespace {
+
+// The frame and how long it took.
+std::vector<FrameFigure> frame_time_figures() {
   using R = const FrameRecord&;
-  static const std::vector<FrameFigure> table = {
+  return {
       {{"frame", "", "the frame's index along the path, from 0", 0},
        [](R r) -> FigureValue { return double(r.engine.frame); }},
       {{"frame_time_ms", "ms",
@@ -90,6 +102,13 @@ const std::vector<FrameFigure>& frame_figures() {
       {{"busiest_warp_ms", "ms", "warp-array time of the busiest node: the paper's measure of a frame (section 3.3)",
         6},
        [](R r) -> FigureValue { return busiest_warp_s(r.engine) * 1e3; }},
+  };
+}
+
+// The host's selection and binning (section 3.1).
+std::vector<FrameFigure> selection_figures() {
+  using R = const FrameRecord&;
+  return {
       {{"selected_tiles", "tiles",
         "distinct reference-image tiles with a selected tile or segment (\"Sel. Tiles\", "
         "section 3.1)",
@@ -111,6 +130,13 @@ const std::vector<FrameFigure>& frame_figures() {
         "(section 3.1); measured by warping, so undefined at `sim.detail: predicted`",
         4},
        [](R r) { return r.host.error_percent < 0 ? FigureValue() : FigureValue(r.host.error_percent); }},
+  };
+}
+
+// Where the tiles came from, and the samples they hold.
+std::vector<FrameFigure> tile_and_sample_figures() {
+  using R = const FrameRecord&;
+  return {
       {{"host_tiles", "tiles", "tiles sent by the host over AGP (appendix 1)", 0},
        [](R r) { return count(r.engine.host_tiles); }},
       {{"peer_tiles", "tiles", "tiles forwarded node to node over the ring (appendix 1)", 0},
@@ -125,6 +151,13 @@ const std::vector<FrameFigure>& frame_figures() {
        [](R r) {
          return r.host.samples ? FigureValue(double(r.host.subsamples) / double(r.host.samples)) : FigureValue();
        }},
+  };
+}
+
+// Load balance, and the links' traffic.
+std::vector<FrameFigure> balance_and_traffic_figures() {
+  using R = const FrameRecord&;
+  return {
       {{"imbalance_tiles", "ratio",
         "busiest / least busy node by tiles warped, over nodes with at least one region "
         "(section 3.3); inf when one of them warped none",
@@ -155,6 +188,13 @@ const std::vector<FrameFigure>& frame_figures() {
         "roofline), that resource: `agp`, `ring`, `node_K.tile_cache` or `node_K.reconstruction_buffer`",
         0},
        [](R r) -> FigureValue { return r.engine.bottleneck; }},
+  };
+}
+
+// The frame against its truth.
+std::vector<FrameFigure> image_figures() {
+  using R = const FrameRecord&;
+  return {
       {{"psnr_dB", "dB",
         "PSNR of the frame against its truth over all pixels: the ray-cast ground truth (2x2 rays "
         "a pixel), or the photograph of the view (`run --truth`, or the path's, a TUM sequence's "
@@ -178,6 +218,13 @@ const std::vector<FrameFigure>& frame_figures() {
         "truth's figures",
         6},
        [](R r) { return maybe(r.image.covered_fraction); }},
+  };
+}
+
+// What the nodes, and the critical one, waited for.
+std::vector<FrameFigure> stall_figures() {
+  using R = const FrameRecord&;
+  return {
       {{"bank_stall_ms", "ms",
         "the longest any node's warp array waited in the frame for busy sample processors (bank "
         "contention; 0 except at `at`)",
@@ -196,13 +243,24 @@ const std::vector<FrameFigure>& frame_figures() {
         6},
        [](R r) { return critical_wait_ms(r.engine, &model::NodeFrameStats::stall_peer_s); }},
   };
+}
+
+}  // namespace
+
+const std::vector<FrameFigure>& frame_figures() {
+  static const std::vector<FrameFigure> table =
+      joined<FrameFigure>({frame_time_figures(), selection_figures(), tile_and_sample_figures(),
+                           balance_and_traffic_figures(), image_figures(), stall_figures()});
   return table;
 }
 
-const std::vector<SummaryFigure>& summary_figures() {
+namespace {
+
+// What was run.
+std::vector<SummaryFigure> run_figures() {
   using S = const RunSummary&;
   using C = const config::Config&;
-  static const std::vector<SummaryFigure> table = {
+  return {
       {{"scene", "", "`scene.name`", 0}, nullptr, [](S, C c) -> FigureValue { return c.text("scene.name"); }},
       {{"path", "", "`scene.path`", 0}, nullptr, [](S, C c) -> FigureValue { return c.text("scene.path"); }},
       {{"nodes", "", "`nodes`", 0}, nullptr, [](S, C c) -> FigureValue { return double(c.integer("nodes")); }},
@@ -212,6 +270,14 @@ const std::vector<SummaryFigure>& summary_figures() {
        [](S, C c) -> FigureValue { return c.choice("sim.fidelity"); }},
       {{"detail", "", "`sim.detail`", 0}, nullptr, [](S, C c) -> FigureValue { return c.choice("sim.detail"); }},
       {{"frames", "frames", "frames simulated", 0}, nullptr, [](S s, C) -> FigureValue { return double(s.frames); }},
+  };
+}
+
+// How fast the path ran, and its worst frame.
+std::vector<SummaryFigure> speed_figures() {
+  using S = const RunSummary&;
+  using C = const config::Config&;
+  return {
       {{"sustained_fps_paper", "frames/s",
         "the path's sustained fps as the paper gives it: 1 / the busiest node's "
         "warp-array time in the worst frame (section 3.3)",
@@ -228,6 +294,14 @@ const std::vector<SummaryFigure>& summary_figures() {
       {{"worst_frame_bottleneck", "", "that frame's `bottleneck`", 0},
        "worst frame's bottleneck",
        [](S s, C) { return s.frames ? FigureValue(s.worst_bottleneck) : FigureValue(); }},
+  };
+}
+
+// The frames' work and traffic, over the path.
+std::vector<SummaryFigure> work_figures() {
+  using S = const RunSummary&;
+  using C = const config::Config&;
+  return {
       {{"mean_selected_tiles", "tiles", "`selected_tiles`, mean over frames", 0},
        "selected tiles a frame (mean)",
        [](S s, C) -> FigureValue { return s.mean_selected_tiles; }},
@@ -261,6 +335,14 @@ const std::vector<SummaryFigure>& summary_figures() {
       {{"mean_n", "subsamples/sample", "`n`, mean over frames", 2},
        "subsamples a sample (n, mean)",
        [](S s, C) -> FigureValue { return s.mean_n; }},
+  };
+}
+
+// The frames' quality, over the path.
+std::vector<SummaryFigure> quality_figures() {
+  using S = const RunSummary&;
+  using C = const config::Config&;
+  return {
       {{"mean_psnr_dB", "dB", "`psnr_dB`, mean over the frames that have it; undefined without ground truth", 2},
        "PSNR against ground truth (mean)",
        [](S s, C) { return maybe(s.mean_psnr_db); }},
@@ -286,6 +368,13 @@ const std::vector<SummaryFigure>& summary_figures() {
        "covered fraction of the pixels (mean)",
        [](S s, C) { return maybe(s.mean_covered_fraction); }},
   };
+}
+
+}  // namespace
+
+const std::vector<SummaryFigure>& summary_figures() {
+  static const std::vector<SummaryFigure> table =
+      joined<SummaryFigure>({run_figures(), speed_figures(), work_figures(), quality_figures()});
   return table;
 }
 
