@@ -467,42 +467,58 @@ MeshLayout mesh_layout(const std::map<std::string, double>& options, double scal
   return l;
 }
 
-SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const MeshLayout& l, int width, int height,
-                            double fov_deg) {
-  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-  for (const auto& p : mesh.positions) lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
-  const glm::dvec3 c = 0.5 * (lo + hi);
-  const double r = std::max(0.5 * glm::length(hi - lo), 1e-6);
-  SceneDesc d;
-  d.name = name;
-  d.origin = "mesh " + name;
-  d.width = width, d.height = height, d.fov_deg = fov_deg;
+namespace {
+
+// The mesh's axis-aligned bounds, their centre and the bounding sphere's radius.
+struct MeshBounds {
+  glm::dvec3 lo{std::numeric_limits<double>::max()}, hi{-std::numeric_limits<double>::max()}, c;
+  double r = 0;
+};
+
+MeshBounds mesh_bounds(const Mesh& mesh) {
+  MeshBounds b;
+  for (const auto& p : mesh.positions) b.lo = glm::min(b.lo, glm::dvec3(p)), b.hi = glm::max(b.hi, glm::dvec3(p));
+  b.c = 0.5 * (b.lo + b.hi);
+  b.r = std::max(0.5 * glm::length(b.hi - b.lo), 1e-6);
+  return b;
+}
+
+// The side of a square image of `fov` degrees sampled at the output's rate (times scale), whole
+// 16-pixel tiles.
+int image_side(const MeshLayout& l, const SceneDesc& d, double fov) {
   const double f_out = d.width / (2 * std::tan(glm::radians(d.fov_deg) / 2));
-  // A square image of `fov` degrees sampled at the output's rate (times scale), whole 16-pixel tiles.
-  const auto side = [&](double fov) {
-    return l.size > 0 ? l.size
-                      : std::max(16, 16 * static_cast<int>(
-                                              std::lround(l.scale * f_out * 2 * std::tan(glm::radians(fov) / 2) / 16)));
-  };
-  if (l.kind == MeshLayout::Kind::inside) {
-    // Panoramas on a grid inside the bounds (the town's layout): n a side along each axis, at the
-    // centres of n equal parts; a cell between each 2 x 2 x 2 of them (fewer on an axis of one),
-    // the outer cells reaching the bounds.
-    const glm::dvec3 ext = glm::max(hi - lo, glm::dvec3(1e-6));
+  return l.size > 0
+             ? l.size
+             : std::max(16,
+                        16 * static_cast<int>(std::lround(l.scale * f_out * 2 * std::tan(glm::radians(fov) / 2) / 16)));
+}
+
+// Panoramas on a grid inside the bounds (the town's layout): n a side along each axis, at the
+// centres of n equal parts.
+struct PanoramaGrid {
+  glm::dvec3 lo, hi, ext;
+  int n[3];
+  std::vector<glm::ivec3> place;  // each image's panorama's place on the grid
+
+  PanoramaGrid(const MeshBounds& b, const MeshLayout& l)
+      : lo(b.lo), hi(b.hi), ext(glm::max(b.hi - b.lo, glm::dvec3(1e-6))) {
     const double pitch = l.spacing > 0 ? l.spacing : std::max(ext.x, ext.y) / 3;
-    int n[3];
     for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::clamp(std::lround(ext[a] / pitch), 1L, 16L));
-    const auto at = [&](int a, int i) { return lo[a] + (i + 0.5) * ext[a] / n[a]; };
-    const int face = side(90);  // a cube face is 2 f pixels
-    const auto pano = [&](int i, int j, int k) { return fmt::format("p{}_{}_{}", i, j, k); };
-    std::vector<glm::ivec3> grid;  // each image's panorama's place on the grid
+  }
+  double at(int a, int i) const { return lo[a] + (i + 0.5) * ext[a] / n[a]; }
+  int segments(int a) const { return std::max(1, n[a] - 1); }
+
+  void add_panoramas(SceneDesc& d, int face) {
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
         for (int i = 0; i < n[0]; ++i) {
-          d.add_panorama(pano(i, j, k), {at(0, i), at(1, j), at(2, k)}, face);
-          grid.resize(d.images.size(), glm::ivec3(i, j, k));
+          d.add_panorama(fmt::format("p{}_{}_{}", i, j, k), {at(0, i), at(1, j), at(2, k)}, face);
+          place.resize(d.images.size(), glm::ivec3(i, j, k));
         }
-    const auto segments = [&](int a) { return std::max(1, n[a] - 1); };
+  }
+
+  // A cell between each 2 x 2 x 2 of them (fewer on an axis of one), the outer cells reaching the bounds.
+  void add_cells(SceneDesc& d) const {
     for (int ck = 0; ck < segments(2); ++ck)
       for (int cj = 0; cj < segments(1); ++cj)
         for (int ci = 0; ci < segments(0); ++ci) {
@@ -516,12 +532,15 @@ SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const Mes
           for (std::size_t im = 0; im < d.images.size(); ++im) {
             bool corner = true;
             for (int a = 0; a < 3; ++a)
-              corner = corner && (grid[im][a] == s[a] || (n[a] > 1 && grid[im][a] == s[a] + 1));
+              corner = corner && (place[im][a] == s[a] || (n[a] > 1 && place[im][a] == s[a] + 1));
             if (corner) cell.images.push_back(im);
           }
           d.cells.push_back(cell);
         }
-    // A walk along the longer horizontal side at the first level, looking ahead; a turn at the centre.
+  }
+
+  // A walk along the longer horizontal side at the first level, looking ahead; a turn at the centre.
+  void add_paths(SceneDesc& d, const glm::dvec3& c) const {
     const int along = ext.x >= ext.y ? 0 : 1;
     glm::dvec3 a(c.x, c.y, at(2, 0)), b = a;
     a[along] = lo[along] + 0.1 * ext[along];
@@ -536,15 +555,20 @@ SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const Mes
     rot.kind = CameraPath::Kind::rotation;
     rot.eye = {c.x, c.y, at(2, 0)};
     d.paths.push_back(rot);
-    return d;
   }
-  const double dist = std::max(l.distance, 1.05) * r;
+};
+
+// Images on a ring about the object (and one from the top), one cell holding them all, and paths
+// about it.
+void add_ring_layout(SceneDesc& d, const MeshBounds& bounds, const MeshLayout& l) {
+  const glm::dvec3 c = bounds.c;
+  const double dist = std::max(l.distance, 1.05) * bounds.r;
   // The bounding sphere fills the view with a margin, and the view is wider than the output's by
   // the angle between neighbours on the ring: a frame of the path between two of them sees nothing,
   // object or background, that neither does.
-  const double fit = glm::degrees(2.2 * std::asin(r / dist));
+  const double fit = glm::degrees(2.2 * std::asin(bounds.r / dist));
   const double fov = std::min(150.0, std::max(fit, d.fov_deg + 360.0 / l.images));
-  const int size = side(fov);
+  const int size = image_side(l, d, fov);
   const double e = glm::radians(l.elevation);
   for (int k = 0; k < l.images; ++k) {
     const double a = 2 * M_PI * k / l.images;
@@ -573,6 +597,25 @@ SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const Mes
   rot.eye = c + glm::dvec3(1.15 * dist, 0, 0);
   rot.yaw_deg = 180;  // starts facing the object
   d.paths.push_back(rot);
+}
+
+}  // namespace
+
+SceneDesc mesh_scene_layout(const Mesh& mesh, const std::string& name, const MeshLayout& l, int width, int height,
+                            double fov_deg) {
+  const MeshBounds bounds = mesh_bounds(mesh);
+  SceneDesc d;
+  d.name = name;
+  d.origin = "mesh " + name;
+  d.width = width, d.height = height, d.fov_deg = fov_deg;
+  if (l.kind == MeshLayout::Kind::inside) {
+    PanoramaGrid grid(bounds, l);
+    grid.add_panoramas(d, image_side(l, d, 90));  // a cube face is 2 f pixels
+    grid.add_cells(d);
+    grid.add_paths(d, bounds.c);
+    return d;
+  }
+  add_ring_layout(d, bounds, l);
   return d;
 }
 
@@ -586,15 +629,8 @@ void require_image_file(const std::string& description, const char* key, const s
     throw SceneError(fmt::format("{}: {}: {}: {}", description, key, image, what));
 }
 
-RgbdFrame read_rgbd_description(const std::string& path) {
-  YamlReader r(path, fs::path(path).parent_path().string());
-  const YAML::Node root = load_yaml_file(path, "RGB-D frame description");
-  r.expect_map(root, "",
-               {"color", "depth", "depth_scale", "disparity", "disparity_scale", "disparity_offset", "baseline",
-                "convention", "intrinsics", "pose"});
-  RgbdFrame f;
-  f.color = r.path(r.required(root, "", "color"), "color");
-  // Depth, or a rectified stereo pair's disparity with the baseline that turns it into depth.
+// Depth, or a rectified stereo pair's disparity with the baseline that turns it into depth.
+void read_depth_or_disparity(const YamlReader& r, const YAML::Node& root, RgbdFrame& f) {
   if (root["depth"] && root["disparity"])
     r.fail(root["disparity"], "disparity", "given with depth; expected one of depth or disparity (with baseline)");
   if (root["disparity"]) {
@@ -610,55 +646,76 @@ RgbdFrame read_rgbd_description(const std::string& path) {
     for (const char* key : {"disparity_scale", "disparity_offset", "baseline"})
       if (root[key]) r.fail(root[key], key, "given without disparity; expected it only with a disparity image");
   }
-  const YAML::Node k = r.required(root, "", "intrinsics");
+}
+
+// The intrinsics as written: a map, the 3x3 matrix K by rows, or [fx, fy, cx, cy]; in the file's convention.
+ibrw::Intrinsics read_intrinsics(const YamlReader& r, const YAML::Node& k) {
   if (k.IsMap()) {
     r.expect_map(k, "intrinsics", {"fx", "fy", "cx", "cy"});
-    f.k = {r.positive(r.required(k, "intrinsics", "fx"), "intrinsics.fx"),
-           r.positive(r.required(k, "intrinsics", "fy"), "intrinsics.fy"),
-           r.number(r.required(k, "intrinsics", "cx"), "intrinsics.cx"),
-           r.number(r.required(k, "intrinsics", "cy"), "intrinsics.cy")};
-  } else if (k.IsSequence() && k.size() == 3) {  // the 3x3 matrix K, by rows
+    return {r.positive(r.required(k, "intrinsics", "fx"), "intrinsics.fx"),
+            r.positive(r.required(k, "intrinsics", "fy"), "intrinsics.fy"),
+            r.number(r.required(k, "intrinsics", "cx"), "intrinsics.cx"),
+            r.number(r.required(k, "intrinsics", "cy"), "intrinsics.cy")};
+  }
+  if (k.IsSequence() && k.size() == 3) {  // the 3x3 matrix K, by rows
     std::vector<double> m;
     for (std::size_t i = 0; i < 3; ++i)
       for (double v : r.numbers(k[i], fmt::format("intrinsics[{}]", i), 3)) m.push_back(v);
     if (!(m[0] > 0) || !(m[4] > 0) || m[1] != 0 || m[3] != 0 || m[6] != 0 || m[7] != 0 || m[8] != 1)
       r.fail(k, "intrinsics", "expected K = [[fx, 0, cx], [0, fy, cy], [0, 0, 1]]");
-    f.k = {m[0], m[4], m[2], m[5]};
-  } else {
-    const auto v = r.numbers(k, "intrinsics", 4);
-    if (!(v[0] > 0) || !(v[1] > 0)) r.fail(k, "intrinsics", "expected positive focal lengths [fx, fy, cx, cy]");
-    f.k = {v[0], v[1], v[2], v[3]};
+    return {m[0], m[4], m[2], m[5]};
   }
-  // OpenCV (TUM, Open3D, Kinect SDKs) puts pixel centres at integers, we at i + 1/2: its principal
-  // point is half a pixel short of ours (cx = 319.5 is the centre of a 640-wide image).
+  const auto v = r.numbers(k, "intrinsics", 4);
+  if (!(v[0] > 0) || !(v[1] > 0)) r.fail(k, "intrinsics", "expected positive focal lengths [fx, fy, cx, cy]");
+  return {v[0], v[1], v[2], v[3]};
+}
+
+// OpenCV (TUM, Open3D, Kinect SDKs) puts pixel centres at integers, we at i + 1/2: its principal
+// point is half a pixel short of ours (cx = 319.5 is the centre of a 640-wide image).
+void apply_convention(const YamlReader& r, const YAML::Node& root, ibrw::Intrinsics& k) {
   const std::string convention = root["convention"] ? r.text(root["convention"], "convention") : "opencv";
   if (convention == "opencv") {
-    f.k.cx += 0.5;
-    f.k.cy += 0.5;
+    k.cx += 0.5;
+    k.cy += 0.5;
   } else if (convention != "pixel_corner") {
     r.fail(root["convention"], "convention",
            fmt::format("{} is not a camera convention; expected opencv (pixel centres at integers) or pixel_corner "
                        "(centres at i + 0.5)",
                        config::quoted(convention)));
   }
-  if (const YAML::Node p = root["pose"]) {
-    // Camera to world, 4x4 by rows (16 numbers or 4 rows); the camera is x right, y down, z forward.
-    std::vector<double> m;
-    if (p.IsSequence() && p.size() == 4) {
-      for (std::size_t i = 0; i < 4; ++i)
-        for (double v : r.numbers(p[i], fmt::format("pose[{}]", i), 4)) m.push_back(v);
-    } else {
-      m = r.numbers(p, "pose", 16);
-    }
-    const glm::dmat3 cam_to_world = matrix_by_rows(m, 4);
-    std::string why = rotation_defect(cam_to_world, 1e-4);
-    if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1) why = "last row not 0 0 0 1";
-    if (!why.empty())
-      r.fail(p, "pose",
-             fmt::format("not a rigid camera-to-world transform ({}); expected [R t; 0 0 0 1] with R a rotation", why));
-    f.rotation = glm::transpose(cam_to_world);
-    f.center = {m[3], m[7], m[11]};
+}
+
+// Camera to world, 4x4 by rows (16 numbers or 4 rows); the camera is x right, y down, z forward.
+void read_pose(const YamlReader& r, const YAML::Node& p, RgbdFrame& f) {
+  std::vector<double> m;
+  if (p.IsSequence() && p.size() == 4) {
+    for (std::size_t i = 0; i < 4; ++i)
+      for (double v : r.numbers(p[i], fmt::format("pose[{}]", i), 4)) m.push_back(v);
+  } else {
+    m = r.numbers(p, "pose", 16);
   }
+  const glm::dmat3 cam_to_world = matrix_by_rows(m, 4);
+  std::string why = rotation_defect(cam_to_world, 1e-4);
+  if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1) why = "last row not 0 0 0 1";
+  if (!why.empty())
+    r.fail(p, "pose",
+           fmt::format("not a rigid camera-to-world transform ({}); expected [R t; 0 0 0 1] with R a rotation", why));
+  f.rotation = glm::transpose(cam_to_world);
+  f.center = {m[3], m[7], m[11]};
+}
+
+RgbdFrame read_rgbd_description(const std::string& path) {
+  YamlReader r(path, fs::path(path).parent_path().string());
+  const YAML::Node root = load_yaml_file(path, "RGB-D frame description");
+  r.expect_map(root, "",
+               {"color", "depth", "depth_scale", "disparity", "disparity_scale", "disparity_offset", "baseline",
+                "convention", "intrinsics", "pose"});
+  RgbdFrame f;
+  f.color = r.path(r.required(root, "", "color"), "color");
+  read_depth_or_disparity(r, root, f);
+  f.k = read_intrinsics(r, r.required(root, "", "intrinsics"));
+  apply_convention(r, root, f.k);
+  if (const YAML::Node p = root["pose"]) read_pose(r, p, f);
   int n = 0;
   const char* key = f.disparity.empty() ? "depth" : "disparity";
   const std::string& file = f.disparity.empty() ? f.depth : f.disparity;
