@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <glm/gtc/quaternion.hpp>
+#include <optional>
 #include <sstream>
 
 #include "model/config/quoting.hpp"
@@ -72,37 +73,76 @@ bool is_tum_sequence(const std::string& folder) {
          fs::exists(f / "groundtruth.txt", ec);
 }
 
+namespace {
+
+// The ground truth's poses parsed once, each checked: a quaternion of (nearly) unit length.
+std::vector<Pose6> read_poses(const fs::path& file, const std::vector<Stamped>& truth) {
+  std::vector<Pose6> poses;
+  std::ifstream in(file);
+  std::size_t i = 0;
+  std::string line;
+  for (int n = 1; std::getline(in, line) && i < truth.size(); ++n) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    double v[7];
+    for (int k = 0; k < 7; ++k) {
+      char* end = nullptr;
+      v[k] = std::strtod(truth[i].fields[static_cast<std::size_t>(k)].c_str(), &end);
+      if (*end != '\0' || !std::isfinite(v[k]))
+        throw SceneError(fmt::format("{}:{}: {} is not a number; expected 'timestamp tx ty tz qx qy qz qw'",
+                                     file.string(), n, config::quoted(truth[i].fields[static_cast<std::size_t>(k)])));
+    }
+    const glm::dquat q(v[6], v[3], v[4], v[5]);  // glm: (w, x, y, z)
+    if (std::abs(glm::length(q) - 1) > 1e-3)
+      throw SceneError(fmt::format("{}:{}: quaternion of length {:.4g}; expected a unit quaternion qx qy qz qw",
+                                   file.string(), n, glm::length(q)));
+    poses.push_back({{v[0], v[1], v[2]}, glm::normalize(q)});
+    ++i;
+  }
+  return poses;
+}
+
+// The pose at time t, between the two ground-truth rows about it; none when t is outside the
+// ground truth or its rows about t are too far apart.
+std::optional<Pose6> pose_at(const std::vector<Stamped>& truth, const std::vector<Pose6>& poses, double t,
+                             double max_difference) {
+  const auto it = std::lower_bound(truth.begin(), truth.end(), t, [](const Stamped& r, double v) { return r.t < v; });
+  if (it == truth.end() || (it == truth.begin() && it->t != t)) return std::nullopt;
+  const std::size_t b = static_cast<std::size_t>(it - truth.begin()), a = b == 0 ? 0 : b - 1;
+  if (truth[b].t - truth[a].t > 2 * max_difference + 1e-9 && truth[b].t != t) return std::nullopt;
+  const double s = b == a ? 0 : (t - truth[a].t) / (truth[b].t - truth[a].t);
+  return Pose6{glm::mix(poses[a].position, poses[b].position, s), glm::slerp(poses[a].rotation, poses[b].rotation, s)};
+}
+
+// The frame size from the first colour image's header (the rest must match: checked when read).
+void read_frame_size(const std::string& origin, const std::string& color, int& width, int& height) {
+  int n = 0;
+  if (!fs::is_regular_file(color) || !stbi_info(color.c_str(), &width, &height, &n))
+    throw SceneError(fmt::format("{}: {}: cannot read the colour image's size; expected a PNG or JPEG", origin, color));
+}
+
+// A path needs two keyframes: a single frame is held still for its 1/30 s.
+void add_paths(SceneDesc& d, CameraPath& held, CameraPath& all) {
+  for (CameraPath* p : {&held, &all}) {
+    if (p->keyframes.empty()) continue;
+    if (p->keyframes.size() == 1) {
+      Keyframe again = p->keyframes.back();
+      again.t += 1 / 30.0;
+      again.photo.clear();
+      p->keyframes.push_back(again);
+    }
+    d.paths.push_back(*p);
+  }
+}
+
+}  // namespace
+
 SceneDesc read_tum_sequence(const std::string& folder, const SequenceOptions& o) {
   const fs::path dir(folder);
   const auto rgb = read_list(dir / "rgb.txt", 1, "'timestamp file' a line");
   const auto depth = read_list(dir / "depth.txt", 1, "'timestamp file' a line");
   const auto truth = read_list(dir / "groundtruth.txt", 7, "'timestamp tx ty tz qx qy qz qw' a line");
-  // Poses parsed once, each checked: a quaternion of (nearly) unit length.
-  std::vector<Pose6> poses;
-  {
-    std::ifstream in(dir / "groundtruth.txt");
-    std::size_t i = 0;
-    std::string line;
-    for (int n = 1; std::getline(in, line) && i < truth.size(); ++n) {
-      const auto first = line.find_first_not_of(" \t\r");
-      if (first == std::string::npos || line[first] == '#') continue;
-      double v[7];
-      for (int k = 0; k < 7; ++k) {
-        char* end = nullptr;
-        v[k] = std::strtod(truth[i].fields[static_cast<std::size_t>(k)].c_str(), &end);
-        if (*end != '\0' || !std::isfinite(v[k]))
-          throw SceneError(fmt::format("{}:{}: {} is not a number; expected 'timestamp tx ty tz qx qy qz qw'",
-                                       (dir / "groundtruth.txt").string(), n,
-                                       config::quoted(truth[i].fields[static_cast<std::size_t>(k)])));
-      }
-      const glm::dquat q(v[6], v[3], v[4], v[5]);  // glm: (w, x, y, z)
-      if (std::abs(glm::length(q) - 1) > 1e-3)
-        throw SceneError(fmt::format("{}:{}: quaternion of length {:.4g}; expected a unit quaternion qx qy qz qw",
-                                     (dir / "groundtruth.txt").string(), n, glm::length(q)));
-      poses.push_back({{v[0], v[1], v[2]}, glm::normalize(q)});
-      ++i;
-    }
-  }
+  const std::vector<Pose6> poses = read_poses(dir / "groundtruth.txt", truth);
   SceneDesc d;
   d.name = dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string();
   d.origin = (dir / "rgb.txt").string();
@@ -114,33 +154,21 @@ SceneDesc read_tum_sequence(const std::string& folder, const SequenceOptions& o)
   int width = 0, height = 0;
   for (const auto& c : rgb) {
     const Stamped* dp = nearest(depth, c.t, o.max_difference_s);
-    // The pose at the colour frame's time, between the two ground-truth rows about it.
-    const auto it =
-        std::lower_bound(truth.begin(), truth.end(), c.t, [](const Stamped& r, double v) { return r.t < v; });
-    if (!dp || it == truth.end() || (it == truth.begin() && it->t != c.t)) continue;
-    const std::size_t b = static_cast<std::size_t>(it - truth.begin()), a = b == 0 ? 0 : b - 1;
-    if (truth[b].t - truth[a].t > 2 * o.max_difference_s + 1e-9 && truth[b].t != c.t) continue;
-    const double s = b == a ? 0 : (c.t - truth[a].t) / (truth[b].t - truth[a].t);
-    const glm::dvec3 position = glm::mix(poses[a].position, poses[b].position, s);
-    const glm::dmat3 cam_to_world = glm::mat3_cast(glm::slerp(poses[a].rotation, poses[b].rotation, s));
+    if (!dp) continue;
+    const std::optional<Pose6> pose = pose_at(truth, poses, c.t, o.max_difference_s);
+    if (!pose) continue;
     RgbdFrame f;
     f.color = (dir / c.fields[0]).string();
     f.depth = (dir / dp->fields[0]).string();
     f.depth_scale = o.depth_factor;
     f.k = {o.k.fx, o.k.fy, o.k.cx + 0.5, o.k.cy + 0.5};  // OpenCV's pixel centres at integers, ours at i + 0.5
-    f.rotation = glm::transpose(cam_to_world);
-    f.center = position;
-    if (width == 0) {
-      // The frame size from the first colour image's header (the rest must match: checked when read).
-      int n = 0;
-      if (!fs::is_regular_file(f.color) || !stbi_info(f.color.c_str(), &width, &height, &n))
-        throw SceneError(
-            fmt::format("{}: {}: cannot read the colour image's size; expected a PNG or JPEG", d.origin, f.color));
-    }
+    f.rotation = glm::transpose(glm::mat3_cast(pose->rotation));
+    f.center = pose->position;
+    if (width == 0) read_frame_size(d.origin, f.color, width, height);
     f.width = width, f.height = height;
     Keyframe kf;
     kf.t = frames / 30.0;
-    kf.eye = position;
+    kf.eye = pose->position;
     kf.rotation = f.rotation;
     kf.photo = f.color;
     all.keyframes.push_back(kf);
@@ -165,17 +193,7 @@ SceneDesc read_tum_sequence(const std::string& folder, const SequenceOptions& o)
                     d.origin, o.max_difference_s));
   d.width = width, d.height = height;
   d.fov_deg = glm::degrees(2 * std::atan(0.5 * width / o.k.fx));
-  // A path needs two keyframes: a single frame is held still for its 1/30 s.
-  for (CameraPath* p : {&held, &all}) {
-    if (p->keyframes.empty()) continue;
-    if (p->keyframes.size() == 1) {
-      Keyframe again = p->keyframes.back();
-      again.t += 1 / 30.0;
-      again.photo.clear();
-      p->keyframes.push_back(again);
-    }
-    d.paths.push_back(*p);
-  }
+  add_paths(d, held, all);
   return d;
 }
 
