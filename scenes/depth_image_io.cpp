@@ -519,6 +519,30 @@ glm::vec2 DepthImageReader::depth_range(int tx, int ty) const {
   return {ranges_.at(k), ranges_.at(k + 1)};
 }
 
+namespace {
+
+// The window out of a buffer `stride` pixels wide whose pixel (dx, dy) is the window's (0, 0).
+void copy_window(const glm::vec3* c, const float* z, int stride, int dx, int dy, PixelWindow& out) {
+  const int ww = out.color.width, wh = out.color.height;
+  for (int j = 0; j < wh; ++j)
+    for (int i = 0; i < ww; ++i) {
+      const std::size_t q = static_cast<std::size_t>(dy + j) * stride + dx + i;
+      out.color.at(i, j) = c[q];
+      out.depth[static_cast<std::size_t>(j) * ww + i] = z[q];
+    }
+}
+
+void copy_from_memory(const ibrw::DepthImage& image, PixelWindow& out) {
+  const int ww = out.color.width, wh = out.color.height;
+  for (int j = 0; j < wh; ++j)
+    for (int i = 0; i < ww; ++i) {
+      out.color.at(i, j) = image.color.at(out.x0 + i, out.y0 + j);
+      out.depth[static_cast<std::size_t>(j) * ww + i] = image.z(out.x0 + i, out.y0 + j);
+    }
+}
+
+}  // namespace
+
 PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
   // Clip to the image.
   const int x1 = std::min(width(), x0 + w), y1 = std::min(height(), y0 + h);
@@ -531,26 +555,21 @@ PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
   out.depth.assign(static_cast<std::size_t>(ww) * wh, 0.0f);
   if (ww == 0 || wh == 0) return out;
   if (memory_) {
-    for (int j = 0; j < wh; ++j)
-      for (int i = 0; i < ww; ++i) {
-        out.color.at(i, j) = memory_->color.at(x0 + i, y0 + j);
-        out.depth[static_cast<std::size_t>(j) * ww + i] = memory_->z(x0 + i, y0 + j);
-      }
+    copy_from_memory(*memory_, out);
     return out;
   }
+  read_from_file(out);
+  check_window(out);
+  return out;
+}
+
+void DepthImageReader::read_from_file(PixelWindow& out) const {
+  const int x0 = out.x0, y0 = out.y0, ww = out.color.width, wh = out.color.height;
+  const int x1 = x0 + ww, y1 = y0 + wh;
   std::lock_guard<std::mutex> lock(mutex_);  // one file position: one read at a time
   with_exr_errors(path_, [&] {
     const auto& dw = file_->data_window;
     const int fy0 = dw.min.y + y0;
-    // The window out of a buffer `stride` pixels wide whose pixel (dx, dy) is the window's (0, 0).
-    auto copy_out = [&](const std::vector<glm::vec3>& c, const std::vector<float>& z, int stride, int dx, int dy) {
-      for (int j = 0; j < wh; ++j)
-        for (int i = 0; i < ww; ++i) {
-          const std::size_t q = static_cast<std::size_t>(dy + j) * stride + dx + i;
-          out.color.at(i, j) = c[q];
-          out.depth[static_cast<std::size_t>(j) * ww + i] = z[q];
-        }
-    };
     if (file_->tiles) {
       // Only the tiles covering the window. OpenEXR writes whole tiles into the frame buffer, so
       // they go into a buffer of whole tiles and the window is copied out.
@@ -569,7 +588,7 @@ PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
         std::vector<float> z(c.size());
         file_->tiles->setFrameBuffer(rgbz_frame_buffer(c.data(), z.data(), bo, bw));
         file_->tiles->readTiles(tx0, tx1, ty0, ty1);
-        copy_out(c, z, bw, x0 - bx0, y0 - by0);
+        copy_window(c.data(), z.data(), bw, x0 - bx0, y0 - by0, out);
       }
     } else {
       // Scanline files come a row at a time: read the window's rows whole, keep its columns.
@@ -579,19 +598,22 @@ PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
           rgbz_frame_buffer(c.data(), z.data(), static_cast<std::ptrdiff_t>(fy0) * width() + dw.min.x, width());
       file_->scanlines->setFrameBuffer(rb);
       file_->scanlines->readPixels(fy0, dw.min.y + y1 - 1);
-      copy_out(c, z, width(), x0, 0);
+      copy_window(c.data(), z.data(), width(), x0, 0, out);
     }
     return 0;
   });
-  // Pixels checked like the header: a depth the host would take for a surface, a colour the
-  // reconstruction would spread as NaN, and a depth outside its tile's header range (a range
-  // narrower than its pixels hides the tile's surface from tile selection).
+}
+
+// Pixels checked like the header: a depth the host would take for a surface, a colour the
+// reconstruction would spread as NaN, and a depth outside its tile's header range (a range
+// narrower than its pixels hides the tile's surface from tile selection).
+void DepthImageReader::check_window(const PixelWindow& out) const {
   const int nx = range_tile_ > 0 ? (width() + range_tile_ - 1) / range_tile_ : 0;
-  for (int j = 0; j < wh; ++j)
-    for (int i = 0; i < ww; ++i) {
+  for (int j = 0; j < out.color.height; ++j)
+    for (int i = 0; i < out.color.width; ++i) {
       const float z = out.z(i, j);
       const glm::vec3& c = out.color.at(i, j);
-      const int x = x0 + i, y = y0 + j;
+      const int x = out.x0 + i, y = out.y0 + j;
       if (z < 0)
         throw SceneError(fail(path_, fmt::format("bad depth {} at pixel ({}, {}); expected a depth >= 0, +inf (sky) "
                                                  "or NaN (no sample)",
@@ -607,7 +629,6 @@ PixelWindow DepthImageReader::read(int x0, int y0, int w, int h) const {
                                                  "its tile",
                                                  z, x, y, ranges_[k], ranges_[k + 1], kTileDepthRange)));
     }
-  return out;
 }
 
 }  // namespace we::scenes

@@ -81,6 +81,9 @@ class DepthImageReader {
 
  private:
   struct File;
+  // read()'s steps for a file: the clipped window's pixels, then their checks.
+  void read_from_file(PixelWindow& out) const;
+  void check_window(const PixelWindow& out) const;
   std::string path_;
   std::unique_ptr<File> file_;
   std::shared_ptr<const ibrw::DepthImage> memory_;
