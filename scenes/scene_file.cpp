@@ -438,16 +438,22 @@ std::string relative_to(const std::string& file, const std::string& base) {
   return rel.empty() || *rel.begin() == ".." ? file : rel.string();
 }
 
+// A rotation as the key `rotation`: its 9 numbers by rows.
+void emit_rotation(YAML::Emitter& out, const glm::dmat3& r) {
+  out << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) out << exact(r[col][row]);
+  out << YAML::EndSeq;
+}
+
 void emit_camera(YAML::Emitter& out, const ibrw::Camera& c) {
   const auto& k = c.intrinsics();
   out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "size" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.width() << c.height() << YAML::EndSeq;
   out << YAML::Key << "intrinsics" << YAML::Value << YAML::Flow << YAML::BeginSeq << exact(k.fx) << exact(k.fy)
       << exact(k.cx) << exact(k.cy) << YAML::EndSeq;
-  out << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-  for (int row = 0; row < 3; ++row)
-    for (int col = 0; col < 3; ++col) out << exact(c.rotation()[col][row]);
-  out << YAML::EndSeq << YAML::Key << "center" << YAML::Value;
+  emit_rotation(out, c.rotation());
+  out << YAML::Key << "center" << YAML::Value;
   emit_vec(out, c.center());
   out << YAML::EndMap;
 }
@@ -462,9 +468,9 @@ SceneDesc load_scene_file(const std::string& path) {
   return Reader(path, fs::path(path).parent_path().string()).scene(load_yaml_file(path, "scene file"));
 }
 
-std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
-  YAML::Emitter out;
-  out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << s.name;
+namespace {
+
+void emit_source(YAML::Emitter& out, const SceneDesc& s, const std::string& base_dir) {
   if (s.generator) {
     out << YAML::Key << "generator" << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "name" << YAML::Value << s.generator->name << YAML::Key << "scale" << YAML::Value
@@ -478,10 +484,10 @@ std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
     for (const auto& [k, v] : s.geometry->options) out << YAML::Key << k << YAML::Value << exact(v);
     out << YAML::EndMap;
   }
-  out << YAML::Key << "output" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "resolution"
-      << YAML::Value << fmt::format("{}x{}", s.width, s.height) << YAML::Key << "fov" << YAML::Value
-      << fmt::format("{} deg", exact(s.fov_deg)) << YAML::EndMap;
-  // Every image as its own camera (panorama faces too), so that any camera reads back exactly.
+}
+
+// Every image as its own camera (panorama faces too), so that any camera reads back exactly.
+void emit_images(YAML::Emitter& out, const SceneDesc& s, const std::string& base_dir) {
   out << YAML::Key << "images" << YAML::Value << YAML::BeginSeq;
   for (const auto& im : s.images) {
     out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << im.name;
@@ -493,58 +499,79 @@ std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
-  if (!s.cells.empty()) {
-    out << YAML::Key << "cells" << YAML::Value << YAML::BeginSeq;
-    for (const auto& c : s.cells) {
-      out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name << YAML::Key << "min" << YAML::Value;
-      emit_vec(out, c.lo);
-      out << YAML::Key << "max" << YAML::Value;
-      emit_vec(out, c.hi);
-      out << YAML::Key << "images" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-      for (auto i : c.images) out << s.images[i].name;
-      out << YAML::EndSeq << YAML::EndMap;
-    }
-    out << YAML::EndSeq;
+}
+
+void emit_cells(YAML::Emitter& out, const SceneDesc& s) {
+  if (s.cells.empty()) return;
+  out << YAML::Key << "cells" << YAML::Value << YAML::BeginSeq;
+  for (const auto& c : s.cells) {
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name << YAML::Key << "min" << YAML::Value;
+    emit_vec(out, c.lo);
+    out << YAML::Key << "max" << YAML::Value;
+    emit_vec(out, c.hi);
+    out << YAML::Key << "images" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (auto i : c.images) out << s.images[i].name;
+    out << YAML::EndSeq << YAML::EndMap;
   }
-  if (!s.paths.empty()) {
-    out << YAML::Key << "paths" << YAML::Value << YAML::BeginSeq;
-    for (const auto& p : s.paths) {
-      out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << p.name;
-      if (p.kind == CameraPath::Kind::rotation) {
-        out << YAML::Key << "rotation" << YAML::Value << YAML::BeginMap << YAML::Key << "eye" << YAML::Value;
-        emit_vec(out, p.eye);
-        out << YAML::Key << "rate" << YAML::Value << fmt::format("{} deg/s", exact(p.rate_deg_s)) << YAML::Key
-            << "duration" << YAML::Value << fmt::format("{} s", exact(p.duration_s)) << YAML::Key << "yaw"
-            << YAML::Value << fmt::format("{} deg", exact(p.yaw_deg)) << YAML::Key << "pitch" << YAML::Value
-            << fmt::format("{} deg", exact(p.pitch_deg)) << YAML::EndMap;
-      } else {
-        out << YAML::Key << "keyframes" << YAML::Value << YAML::BeginSeq;
-        for (const auto& k : p.keyframes) {
-          out << YAML::Flow << YAML::BeginMap << YAML::Key << "t" << YAML::Value << fmt::format("{} s", exact(k.t))
-              << YAML::Key << "eye" << YAML::Value;
-          emit_vec(out, k.eye);
-          if (k.rotation) {
-            out << YAML::Key << "rotation" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-            for (int row = 0; row < 3; ++row)
-              for (int col = 0; col < 3; ++col) out << exact((*k.rotation)[col][row]);
-            out << YAML::EndSeq;
-          } else {
-            out << YAML::Key << "target" << YAML::Value;
-            emit_vec(out, k.target);
-            if (k.up != glm::dvec3(0, 0, 1)) {
-              out << YAML::Key << "up" << YAML::Value;
-              emit_vec(out, k.up);
-            }
-          }
-          if (!k.photo.empty()) out << YAML::Key << "photo" << YAML::Value << relative_to(k.photo, base_dir);
-          out << YAML::EndMap;
-        }
-        out << YAML::EndSeq;
-      }
-      out << YAML::EndMap;
+  out << YAML::EndSeq;
+}
+
+void emit_rotation_path(YAML::Emitter& out, const CameraPath& p) {
+  out << YAML::Key << "rotation" << YAML::Value << YAML::BeginMap << YAML::Key << "eye" << YAML::Value;
+  emit_vec(out, p.eye);
+  out << YAML::Key << "rate" << YAML::Value << fmt::format("{} deg/s", exact(p.rate_deg_s)) << YAML::Key << "duration"
+      << YAML::Value << fmt::format("{} s", exact(p.duration_s)) << YAML::Key << "yaw" << YAML::Value
+      << fmt::format("{} deg", exact(p.yaw_deg)) << YAML::Key << "pitch" << YAML::Value
+      << fmt::format("{} deg", exact(p.pitch_deg)) << YAML::EndMap;
+}
+
+void emit_keyframe(YAML::Emitter& out, const Keyframe& k, const std::string& base_dir) {
+  out << YAML::Flow << YAML::BeginMap << YAML::Key << "t" << YAML::Value << fmt::format("{} s", exact(k.t)) << YAML::Key
+      << "eye" << YAML::Value;
+  emit_vec(out, k.eye);
+  if (k.rotation) {
+    emit_rotation(out, *k.rotation);
+  } else {
+    out << YAML::Key << "target" << YAML::Value;
+    emit_vec(out, k.target);
+    if (k.up != glm::dvec3(0, 0, 1)) {
+      out << YAML::Key << "up" << YAML::Value;
+      emit_vec(out, k.up);
     }
-    out << YAML::EndSeq;
   }
+  if (!k.photo.empty()) out << YAML::Key << "photo" << YAML::Value << relative_to(k.photo, base_dir);
+  out << YAML::EndMap;
+}
+
+void emit_paths(YAML::Emitter& out, const SceneDesc& s, const std::string& base_dir) {
+  if (s.paths.empty()) return;
+  out << YAML::Key << "paths" << YAML::Value << YAML::BeginSeq;
+  for (const auto& p : s.paths) {
+    out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << p.name;
+    if (p.kind == CameraPath::Kind::rotation) {
+      emit_rotation_path(out, p);
+    } else {
+      out << YAML::Key << "keyframes" << YAML::Value << YAML::BeginSeq;
+      for (const auto& k : p.keyframes) emit_keyframe(out, k, base_dir);
+      out << YAML::EndSeq;
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+}
+
+}  // namespace
+
+std::string to_yaml(const SceneDesc& s, const std::string& base_dir) {
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << s.name;
+  emit_source(out, s, base_dir);
+  out << YAML::Key << "output" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "resolution"
+      << YAML::Value << fmt::format("{}x{}", s.width, s.height) << YAML::Key << "fov" << YAML::Value
+      << fmt::format("{} deg", exact(s.fov_deg)) << YAML::EndMap;
+  emit_images(out, s, base_dir);
+  emit_cells(out, s);
+  emit_paths(out, s, base_dir);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }
