@@ -40,6 +40,21 @@ void add_config_options(CLI::App& cmd, ConfigOptions& opts) {
       ->take_all();
 }
 
+CLI::App* add_config_command(CLI::App& app, const std::string& name, const std::string& description,
+                             ConfigOptions& opts) {
+  auto* cmd = app.add_subcommand(name, description);
+  add_config_options(*cmd, opts);
+  return cmd;
+}
+
+void OptionalOutput::open(std::optional<RunFolder>& folder) const {
+  if (option->count()) folder.emplace(dir);
+}
+
+void add_optional_output(CLI::App& cmd, OptionalOutput& out, const std::string& description) {
+  out.option = cmd.add_option("-o,--out", out.dir, description);
+}
+
 void add_pose_options(CLI::App& cmd, PoseOptions& opts) {
   auto* eye =
       cmd.add_option("--eye", opts.eye, "a camera given directly: its centre X,Y,Z (with --target or --rotation)")

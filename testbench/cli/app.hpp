@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,6 +41,21 @@ struct ConfigOptions {
   config::Config resolve() const;    // throws config::ConfigError
 };
 void add_config_options(CLI::App& cmd, ConfigOptions& opts);
+// A subcommand of `app` that reads a config: `name`, its help and the config options.
+CLI::App* add_config_command(CLI::App& app, const std::string& name, const std::string& description,
+                             ConfigOptions& opts);
+
+class RunFolder;
+
+// -o,--out DIR of a command that prints its results and writes them into a folder only when asked.
+struct OptionalOutput {
+  std::string dir;
+  const CLI::Option* option = nullptr;  // set by add_optional_output
+  // Opens the folder when -o was given, even empty (then refused as RunFolder refuses a path):
+  // before any work, so a bad -o costs nothing.
+  void open(std::optional<RunFolder>& folder) const;
+};
+void add_optional_output(CLI::App& cmd, OptionalOutput& out, const std::string& description);
 
 // A camera given on the command line: --eye X,Y,Z with --target X,Y,Z (and --up X,Y,Z, +z by
 // default) or --rotation (9 numbers by rows, world to camera: rows the camera's x right, y down, z

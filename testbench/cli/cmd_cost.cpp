@@ -16,22 +16,21 @@ void add_cost_command(CLI::App& app, int argc, char** argv) {
     ConfigOptions config;
     double tiles = 22000;
     bool json = false;
-    std::string out;
+    OptionalOutput out;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("cost",
+  auto* cmd = add_config_command(app, "cost",
                                  "the paper's closed forms for a config: warp rate, warpbuffer bandwidth, "
-                                 "tiles a frame each link carries, ideal frame rate");
-  add_config_options(*cmd, opts->config);
+                                 "tiles a frame each link carries, ideal frame rate",
+                                 opts->config);
   cmd->add_option("--tiles", opts->tiles, "tiles a frame for the frame-rate rows (the paper's OC HDTV Eurotown: 22000)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", opts->json, "print JSON instead of the tables");
-  const auto* out =
-      cmd->add_option("-o,--out", opts->out, "also write cost.json, cost.txt, config.yaml and manifest.json here");
-  cmd->callback([opts, out, argc, argv] {
+  add_optional_output(*cmd, opts->out, "also write cost.json, cost.txt, config.yaml and manifest.json here");
+  cmd->callback([opts, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
     std::optional<RunFolder> folder;
-    if (out->count()) folder.emplace(opts->out);  // given, even empty (then refused)
+    opts->out.open(folder);
     const config::Config cfg = opts->config.resolve();
     const auto report = cost::cost_report(cfg, opts->tiles);
     const std::string text = cost::to_text(report);

@@ -196,19 +196,90 @@ void add_stats_command(CLI::App& app) {
   docs->callback([json] { fmt::print("{}", *json ? figures_json() : figures_markdown()); });
 }
 
+namespace {
+
+struct RunOptions {
+  ConfigOptions config;
+  std::string out = "runs/latest";
+  std::string truth;
+  bool no_truth = false;
+};
+
+// sim.fidelity auto: calibrate, then run at the choice; config.yaml keeps `auto`, the manifest the choice.
+config::Config run_fidelity(const config::Config& asked, nlohmann::ordered_json& manifest_extra) {
+  config::Config cfg = asked;
+  if (asked.choice("sim.fidelity") != "auto") return cfg;
+  const FidelityChoice c = choose_fidelity(asked, std::filesystem::read_symlink("/proc/self/exe").string());
+  cfg.set("sim.fidelity=" + c.fidelity);
+  manifest_extra = c.manifest_fields(asked.real("sim.auto_bound"));
+  fmt::print(stderr, "warpengine-sim: sim.fidelity auto chose {} ({:.3f}% frame-time error against at on {} frames)\n",
+             c.fidelity, c.error_pct, c.frames);
+  return cfg;
+}
+
+void write_run_tables(RunFolder& folder, const std::vector<FrameRecord>& records, const RunSummary& summary,
+                      const config::Config& cfg) {
+  folder.write("stats.csv", stats_csv(records));
+  folder.write("nodes.csv", nodes_csv(records));
+  folder.write("links.csv", links_csv(records));
+  folder.write("summary.json", summary_json(summary, cfg));
+}
+
+void run_path(const RunOptions& opts, int argc, char** argv) {
+  const auto start = std::chrono::steady_clock::now();
+  RunFolder folder(opts.out);
+  const config::Config asked = opts.config.resolve();
+  const std::string vcd2fst = trace_converter(asked);  // before any work: sim.trace_format fst needs it
+  const scenes::Scene scene = open_scene(asked);
+  if (!opts.truth.empty() && asked.choice("sim.detail") != "image")
+    throw std::invalid_argument(
+        fmt::format("--truth: sim.detail is {}, which renders no frames to judge; expected "
+                    "sim.detail: image",
+                    asked.choice("sim.detail")));
+  const std::size_t frames = host::output_frames(asked, scene);
+  // Checked before any frame is made; only the image detail renders frames to judge.
+  const FrameTruth truth(asked, scene, opts.no_truth || asked.choice("sim.detail") != "image", opts.truth, true, 0,
+                         frames);
+  refuse_if_too_big(estimate_path_memory(asked, frames), available_memory());
+  const std::vector<ibrw::Camera> cameras = host::output_path(asked, scene);
+  refuse_if_too_big(estimate_run_memory(asked, scene, cameras, truth.ray_cast()), available_memory());
+  nlohmann::ordered_json manifest_extra = nlohmann::ordered_json::object();
+  const config::Config cfg = run_fidelity(asked, manifest_extra);
+
+  const InterruptScope sigint;
+  PathSource source(cfg, scene, cameras, folder, truth);
+  const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
+  const auto engine =
+      model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
+  source.finish();
+  if (trace && !vcd2fst.empty()) convert_trace(folder.path("trace"), vcd2fst);
+  auto& records = source.records();
+  for (std::size_t i = 0; i < records.size() && i < engine.size(); ++i) records[i].engine = engine[i];
+
+  const RunSummary summary = summarize(records, truth.what());
+  write_run_tables(folder, records, summary, cfg);
+  // Start-up apart from a frame's cost, as scripts/bench parts them: opening the scene, loading its
+  // images and the first frame take this long; the frames after it take the rest of the wall time.
+  if (!records.empty())
+    manifest_extra["first_frame_wall_s"] =
+        std::round(std::chrono::duration<double>(source.first_done() - start).count() * 1e3) / 1e3;
+  const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print("{}", summary_table(summary, cfg));
+  fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall,
+             records.empty() ? 0.0 : wall / double(records.size()));
+  fmt::print("outputs: {}\n", where.string());
+}
+
+}  // namespace
+
 void add_run_command(CLI::App& app, int argc, char** argv) {
-  struct Options {
-    ConfigOptions config;
-    std::string out = "runs/latest";
-    std::string truth;
-    bool no_truth = false;
-  };
-  auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand(
-      "run",
+  auto opts = std::make_shared<RunOptions>();
+  auto* cmd = add_config_command(
+      app, "run",
       "simulate the scene's path through the WarpEngine and write a run folder "
-      "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd or .fst, config.yaml, manifest.json)");
-  add_config_options(*cmd, opts->config);
+      "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd or .fst, config.yaml, manifest.json)",
+      opts->config);
   cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")
       ->capture_default_str();
   auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth,
@@ -220,63 +291,7 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
                   "name are the frames' (PNG, JPEG or EXR); PSNR and SSIM over all pixels and "
                   "over those covered")
       ->excludes(no_truth);
-  cmd->callback([opts, argc, argv] {
-    const auto start = std::chrono::steady_clock::now();
-    RunFolder folder(opts->out);
-    const config::Config asked = opts->config.resolve();
-    const std::string vcd2fst = trace_converter(asked);  // before any work: sim.trace_format fst needs it
-    const scenes::Scene scene = open_scene(asked);
-    if (!opts->truth.empty() && asked.choice("sim.detail") != "image")
-      throw std::invalid_argument(
-          fmt::format("--truth: sim.detail is {}, which renders no frames to judge; expected "
-                      "sim.detail: image",
-                      asked.choice("sim.detail")));
-    const std::size_t frames = host::output_frames(asked, scene);
-    // Checked before any frame is made; only the image detail renders frames to judge.
-    const FrameTruth truth(asked, scene, opts->no_truth || asked.choice("sim.detail") != "image", opts->truth, true, 0,
-                           frames);
-    refuse_if_too_big(estimate_path_memory(asked, frames), available_memory());
-    const std::vector<ibrw::Camera> cameras = host::output_path(asked, scene);
-    refuse_if_too_big(estimate_run_memory(asked, scene, cameras, truth.ray_cast()), available_memory());
-    // sim.fidelity auto: calibrate, then run at the choice; config.yaml keeps `auto`, the manifest the choice.
-    config::Config cfg = asked;
-    nlohmann::ordered_json manifest_extra = nlohmann::ordered_json::object();
-    if (asked.choice("sim.fidelity") == "auto") {
-      const FidelityChoice c = choose_fidelity(asked, std::filesystem::read_symlink("/proc/self/exe").string());
-      cfg.set("sim.fidelity=" + c.fidelity);
-      manifest_extra = c.manifest_fields(asked.real("sim.auto_bound"));
-      fmt::print(stderr,
-                 "warpengine-sim: sim.fidelity auto chose {} ({:.3f}% frame-time error against at on {} frames)\n",
-                 c.fidelity, c.error_pct, c.frames);
-    }
-
-    const InterruptScope sigint;
-    PathSource source(cfg, scene, cameras, folder, truth);
-    const bool trace = cfg.flag("sim.trace") && cfg.choice("sim.fidelity") != "analytic";
-    const auto engine =
-        model::simulate(cfg, source, trace ? folder.path("trace").string() : std::string(), source.spread());
-    source.finish();
-    if (trace && !vcd2fst.empty()) convert_trace(folder.path("trace"), vcd2fst);
-    auto& records = source.records();
-    for (std::size_t i = 0; i < records.size() && i < engine.size(); ++i) records[i].engine = engine[i];
-
-    const RunSummary summary = summarize(records, truth.what());
-    folder.write("stats.csv", stats_csv(records));
-    folder.write("nodes.csv", nodes_csv(records));
-    folder.write("links.csv", links_csv(records));
-    folder.write("summary.json", summary_json(summary, cfg));
-    // Start-up apart from a frame's cost, as scripts/bench parts them: opening the scene, loading its
-    // images and the first frame take this long; the frames after it take the rest of the wall time.
-    if (!records.empty())
-      manifest_extra["first_frame_wall_s"] =
-          std::round(std::chrono::duration<double>(source.first_done() - start).count() * 1e3) / 1e3;
-    const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    fmt::print("{}", summary_table(summary, cfg));
-    fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall,
-               records.empty() ? 0.0 : wall / double(records.size()));
-    fmt::print("outputs: {}\n", where.string());
-  });
+  cmd->callback([opts, argc, argv] { run_path(*opts, argc, argv); });
 }
 
 }  // namespace we::cli

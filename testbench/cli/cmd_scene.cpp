@@ -141,7 +141,7 @@ struct GenerateOptions {
   std::string path = "typ";
   bool all = false;
   bool previews = false;
-  std::string out;
+  OptionalOutput out;
 };
 
 void add_generate_command(CLI::App& scene, int argc, char** argv) {
@@ -150,13 +150,12 @@ void add_generate_command(CLI::App& scene, int argc, char** argv) {
   add_scene_options(*gen_cmd, gen->scene);
   gen_cmd->add_option("-p,--path", gen->path, "the path whose cells to generate (default typ)");
   gen_cmd->add_flag("--all", gen->all, "every image of the scene, not only a path's");
-  const auto* gen_out = gen_cmd->add_option("-o,--out", gen->out,
-                                            "also write a self-contained scene folder: scene.yaml and images/*.exr");
+  add_optional_output(*gen_cmd, gen->out, "also write a self-contained scene folder: scene.yaml and images/*.exr");
   gen_cmd->add_flag("--previews", gen->previews, "with --out, a PNG preview beside each image");
-  gen_cmd->callback([gen, gen_out, argc, argv] {
+  gen_cmd->callback([gen, argc, argv] {
     const auto start = std::chrono::steady_clock::now();
     std::optional<RunFolder> folder;
-    if (gen_out->count()) folder.emplace(gen->out);  // given, even empty (then refused)
+    gen->out.open(folder);
     const auto s = gen->scene.open();
     std::vector<std::size_t> wanted;
     if (gen->all) {
