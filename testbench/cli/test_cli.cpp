@@ -7,6 +7,8 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "common/process.hpp"
 #include "testbench/cli/run_folder.hpp"
@@ -14,20 +16,22 @@
 
 using we::test::lines;
 using we::test::run_process;
+using we::test::sim;
 using we::test::TempDir;
 
 namespace {
-const std::string sim = WE_SIM_EXE;
-
+// Runs the simulator with `args`, which must succeed and print each of `texts`.
+void check_prints(const std::string& args, const std::vector<std::string>& texts) {
+  const auto r = run_process(sim + args);
+  INFO(args << "\n" << r.err);
+  CHECK(r.exit_code == 0);
+  for (const auto& t : texts) CHECK_THAT(r.out, Catch::Contains(t));
+}
 }  // namespace
 
 TEST_CASE("cli: --help lists the subcommands, --version names SystemC", "[cli]") {
-  auto r = run_process(sim + " --help");
-  CHECK(r.exit_code == 0);
-  CHECK_THAT(r.out, Catch::Contains("config") && Catch::Contains("cost"));
-  r = run_process(sim + " --version");
-  CHECK(r.exit_code == 0);
-  CHECK_THAT(r.out, Catch::Contains("SystemC 2.3.4") && Catch::Contains("C++17"));
+  check_prints(" --help", {"config", "cost"});
+  check_prints(" --version", {"SystemC 2.3.4", "C++17"});
 }
 
 TEST_CASE("cli: build-info names the revision and the executable's content hash, as manifests do", "[cli]") {
@@ -51,22 +55,15 @@ TEST_CASE("cli: no or an unknown subcommand is a usage error, exit 2", "[cli][er
 }
 
 TEST_CASE("cli: config explain, list, dump and check", "[cli][config]") {
-  auto r = run_process(sim + " config explain ring.bandwidth");
-  CHECK(r.exit_code == 0);
-  CHECK_THAT(r.out, Catch::Contains("8 Gb/s") && Catch::Contains("bandwidth"));
-  r = run_process(sim + " config explain ring.bandwith");
+  check_prints(" config explain ring.bandwidth", {"8 Gb/s", "bandwidth"});
+  const auto r = run_process(sim + " config explain ring.bandwith");
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("did you mean ring.bandwidth"));
-  r = run_process(sim + " config list");
-  CHECK_THAT(r.out, Catch::Contains("warp_array.clock"));
-  r = run_process(sim + " config dump --set nodes=9 --set 'ring.bandwidth=64 Gb/s'");
-  CHECK(r.exit_code == 0);
-  CHECK_THAT(r.out, Catch::Contains("nodes: 9") && Catch::Contains("bandwidth: 64 Gb/s"));
-  r = run_process(sim + " config check --config configs/warpengine.yaml");
-  CHECK(r.exit_code == 0);
-  r = run_process(sim + " config explain tile_cache.capacity");
-  CHECK_THAT(r.out, Catch::Contains("prefixes: decimal (powers of 1000): kB") &&
-                        Catch::Contains("binary (powers of 1024): KiB"));
+  check_prints(" config list", {"warp_array.clock"});
+  check_prints(" config dump --set nodes=9 --set 'ring.bandwidth=64 Gb/s'", {"nodes: 9", "bandwidth: 64 Gb/s"});
+  check_prints(" config check --config configs/warpengine.yaml", {});
+  check_prints(" config explain tile_cache.capacity",
+               {"prefixes: decimal (powers of 1000): kB", "binary (powers of 1024): KiB"});
 }
 
 TEST_CASE("cli: config check checks the --set overrides it is given", "[cli][config][errors]") {

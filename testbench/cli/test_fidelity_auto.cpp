@@ -6,14 +6,12 @@
 #include "testbench/cli/fidelity_auto.hpp"
 
 using we::test::run_process;
+using we::test::sim;
 using we::test::slurp;
 using we::test::TempDir;
 
 namespace {
-const std::string sim = WE_SIM_EXE;
-const std::string small =
-    " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
-    " --set sim.frames=3 --set sim.trace=false --set sim.fidelity=auto --no-truth";
+const std::string small = we::test::small_box + " --set sim.trace=false --set sim.fidelity=auto --no-truth";
 }  // namespace
 
 TEST_CASE("fidelity auto: the cheapest fidelity within the bound, else the last", "[cli][fidelity]") {

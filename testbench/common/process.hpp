@@ -20,6 +20,16 @@
 
 namespace we::test {
 
+#ifdef WE_SIM_EXE
+// The simulator the build made, as the command-line tests run it.
+inline const std::string sim = WE_SIM_EXE;
+#endif
+
+// The small box most command-line tests run: two nodes, three frames of 160x108, seconds a run.
+inline const std::string small_box =
+    " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
+    " --set sim.frames=3";
+
 struct ProcessResult {
   int exit_code = -1;
   std::string out;

@@ -13,7 +13,7 @@
 namespace we::test {
 
 // The executable, stopped after 60 s: a case that would block (reading a FIFO) fails, never hangs.
-inline const std::string sim = "timeout 60 " WE_SIM_EXE;
+inline const std::string timed_sim = "timeout 60 " WE_SIM_EXE;
 inline const std::filesystem::path corpus = WE_CORPUS_DIR;
 // Small, so a good case (and a bad one that is found late) costs little.
 inline const std::string small =
@@ -27,7 +27,7 @@ inline ProcessResult expect_refused(const TempDir& dir, const std::string& args,
   namespace fs = std::filesystem;
   std::vector<fs::path> before;
   for (const auto& e : fs::directory_iterator(dir.path)) before.push_back(e.path());
-  const auto r = run_process(sim + " run" + args + " -o " + (dir.path / "run").string());
+  const auto r = run_process(timed_sim + " run" + args + " -o " + (dir.path / "run").string());
   INFO(args.substr(0, 1000) << "\nstderr: " << r.err.substr(0, 1000));
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);

@@ -53,8 +53,8 @@ TEST_CASE("bad input: a good EXR runs, so each defect below is what the refusal 
   we::scenes::write_depth_image((dir.path / "a.exr").string(), good_depth_image());
   write_image_scene(dir.path / "scene.yaml", "a.exr");
   const auto r =
-      run_process(sim + " run" + small + " --no-truth --set scene.name=" + (dir.path / "scene.yaml").string() + " -o " +
-                  (dir.path / "run").string());
+      run_process(timed_sim + " run" + small + " --no-truth --set scene.name=" + (dir.path / "scene.yaml").string() +
+                  " -o " + (dir.path / "run").string());
   INFO(r.err);
   CHECK(r.exit_code == 0);
   CHECK(fs::exists(dir.path / "run" / "stats.csv"));

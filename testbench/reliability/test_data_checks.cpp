@@ -44,7 +44,7 @@ std::vector<fs::path> cached_images(const fs::path& cache) {
 
 // A run of the plane unit scene with the scene cache at `cache`, into `out`; its result.
 ProcessResult run_plane(const fs::path& cache, const fs::path& out) {
-  return run_process("WARPENGINE_CACHE=" + cache.string() + " " + sim + " run" + small +
+  return run_process("WARPENGINE_CACHE=" + cache.string() + " " + timed_sim + " run" + small +
                      " --no-truth --set scene.name=plane -o " + out.string());
 }
 

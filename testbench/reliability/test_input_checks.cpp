@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 // A run that must succeed, at the corpus's small size; its stats.csv.
 std::string run_ok(const fs::path& out, const std::string& args) {
-  const auto r = run_process(sim + " run" + small + " --no-truth" + args + " -o '" + out.string() + "'");
+  const auto r = run_process(timed_sim + " run" + small + " --no-truth" + args + " -o '" + out.string() + "'");
   INFO(args << "\nstderr: " << r.err);
   REQUIRE(r.exit_code == 0);
   return slurp(out / "stats.csv");
@@ -122,7 +122,7 @@ TEST_CASE("input checks: a scene file's generator samples at its own scale times
   const auto file_alone = run_ok(dir.path / "alone", " --set scene.name=" + file.string() + " --set scene.scale=1");
   CHECK(file_at_fifth == box_at_tenth);
   CHECK(file_alone != box_at_tenth);
-  const auto info = run_process(sim + " scene info " + file.string() + " --scale 0.2");
+  const auto info = run_process(timed_sim + " scene info " + file.string() + " --scale 0.2");
   CHECK_THAT(info.out, Catch::Contains("generator box at scale 0.1\n"));
 }
 

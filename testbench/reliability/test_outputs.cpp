@@ -20,8 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string sim = WE_SIM_EXE;
-
 // Every command that takes -o, small enough to finish in a second or two.
 const std::vector<std::string> kCommands = {
     " run --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set sim.frames=2 --no-truth",
@@ -80,6 +78,18 @@ std::set<std::string> names_in(const fs::path& dir) {
   std::set<std::string> s;
   for (const auto& e : fs::directory_iterator(dir)) s.insert(e.path().filename().string());
   return s;
+}
+
+// The long run stopped by `signals` must leave the earlier run in `out` as it was and no staging
+// folder behind; returns its wait status.
+int stopped_status(const TempDir& dir, const fs::path& out, const std::map<std::string, std::string>& earlier,
+                   std::initializer_list<int> signals) {
+  const Stopped r = stop_long_run(dir, out, signals);
+  INFO(r.err);
+  REQUIRE(r.progressed);
+  CHECK(results_of(out) == earlier);
+  CHECK(names_in(dir.path) == std::set<std::string>{"cache", "err.txt", "run"});
+  return r.status;
 }
 
 }  // namespace
@@ -200,14 +210,11 @@ TEST_CASE("outputs: SIGTERM, SIGHUP and a second SIGINT remove the staging folde
   for (const int sig : {SIGTERM, SIGHUP, SIGINT}) {
     DYNAMIC_SECTION("signal " << sig) {
       // Two SIGINTs: the first asks for a stop after the frame in flight, the second ends the run now.
-      const Stopped r = sig == SIGINT ? stop_long_run(dir, out, {SIGINT, SIGINT}) : stop_long_run(dir, out, {sig});
-      INFO(r.err);
-      REQUIRE(r.progressed);
+      const int status = sig == SIGINT ? stopped_status(dir, out, earlier, {SIGINT, SIGINT})
+                                       : stopped_status(dir, out, earlier, {sig});
       // Stopped by the signal itself (so a batch system sees it), or at 130 when the two SIGINTs
       // came before the first was acted on.
-      CHECK((WIFSIGNALED(r.status) ? WTERMSIG(r.status) == sig : WEXITSTATUS(r.status) == 130));
-      CHECK(results_of(out) == earlier);
-      CHECK(names_in(dir.path) == std::set<std::string>{"cache", "err.txt", "run"});
+      CHECK((WIFSIGNALED(status) ? WTERMSIG(status) == sig : WEXITSTATUS(status) == 130));
     }
   }
 }
@@ -219,12 +226,8 @@ TEST_CASE("outputs: two SIGTERMs at once still remove the staging folder before 
   TempDir dir;
   const auto out = dir.path / "run";
   const auto earlier = earlier_run(dir, out);
-  const Stopped r = stop_long_run(dir, out, {SIGTERM, SIGTERM});
-  INFO(r.err);
-  REQUIRE(r.progressed);
-  CHECK((WIFSIGNALED(r.status) && WTERMSIG(r.status) == SIGTERM));
-  CHECK(results_of(out) == earlier);
-  CHECK(names_in(dir.path) == std::set<std::string>{"cache", "err.txt", "run"});
+  const int status = stopped_status(dir, out, earlier, {SIGTERM, SIGTERM});
+  CHECK((WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM));
 }
 
 TEST_CASE("outputs: a staging folder left by a killed run is removed by the next run into the same folder",

@@ -21,10 +21,6 @@
 using namespace we::test;
 namespace fs = std::filesystem;
 
-namespace {
-const std::string sim = WE_SIM_EXE;
-}  // namespace
-
 TEST_CASE("determinism: twice, and at 1 and 2 worker threads, every result is the same byte for byte",
           "[reliability][determinism]") {
   TempDir dir;

@@ -9,19 +9,12 @@
 
 #include "common/process.hpp"
 
-using we::test::lines;
-using we::test::run_process;
-using we::test::slurp;
-using we::test::TempDir;
+using namespace we::test;
 
 namespace {
-const std::string sim = WE_SIM_EXE;
-const std::string small =
-    " --set scene.name=box --set scene.scale=0.1 --set output.resolution=160x108 --set nodes=2"
-    " --set sim.frames=3";
 // Runs the small box with `more` arguments into DIR/run, which must succeed; what it printed.
-we::test::ProcessResult run_small(const TempDir& dir, const std::string& more = "") {
-  const auto r = run_process(sim + " run" + small + more + " -o " + (dir.path / "run").string());
+ProcessResult run_small(const TempDir& dir, const std::string& more = "") {
+  const auto r = run_process(sim + " run" + small_box + more + " -o " + (dir.path / "run").string());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   return r;
@@ -81,7 +74,7 @@ TEST_CASE("run cli: figures not measured are empty in stats.csv and null in summ
 TEST_CASE("run cli: the same config gives the same stats and frames, byte for byte", "[run][cli][determinism]") {
   TempDir dir;
   const auto a = dir.path / "a", b = dir.path / "b";
-  REQUIRE(run_process(sim + " run" + small + " --set sim.fidelity=at -o " + a.string()).exit_code == 0);
+  REQUIRE(run_process(sim + " run" + small_box + " --set sim.fidelity=at -o " + a.string()).exit_code == 0);
   REQUIRE(run_process(sim + " run --config " + (a / "config.yaml").string() + " -o " + b.string()).exit_code == 0);
   CHECK(slurp(a / "stats.csv") == slurp(b / "stats.csv"));
   CHECK(slurp(a / "frames/0001.png") == slurp(b / "frames/0001.png"));
@@ -93,7 +86,7 @@ TEST_CASE("run cli: every fidelity and detail runs and analytic writes no trace"
   for (const char* fd : {"analytic predicted", "lt counts", "at image"}) {
     const std::string f(fd);
     const auto out = dir.path / f.substr(0, f.find(' '));
-    const auto r = run_process(sim + " run" + small + " --set sim.fidelity=" + f.substr(0, f.find(' ')) +
+    const auto r = run_process(sim + " run" + small_box + " --set sim.fidelity=" + f.substr(0, f.find(' ')) +
                                " --set sim.detail=" + f.substr(f.find(' ') + 1) + " -o " + out.string());
     INFO(fd << ": " << r.err);
     CHECK(r.exit_code == 0);
@@ -135,7 +128,8 @@ TEST_CASE("run cli: sim.trace_format fst writes trace.fst, the VCD's signals, an
   TempDir dir;
   const auto vcd = dir.path / "vcd", fst = dir.path / "fst";
   // Without vcd2fst: one line naming it and the package, before any work, and no run folder.
-  auto r = run_process("PATH=/nonexistent " + sim + " run" + small + " --set sim.trace_format=fst -o " + fst.string());
+  auto r =
+      run_process("PATH=/nonexistent " + sim + " run" + small_box + " --set sim.trace_format=fst -o " + fst.string());
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
   CHECK_THAT(r.err, Catch::Contains("sim.trace_format: fst needs vcd2fst") && Catch::Contains("gtkwave"));
@@ -145,8 +139,8 @@ TEST_CASE("run cli: sim.trace_format fst writes trace.fst, the VCD's signals, an
     return;
   }
   const std::string at = " --set sim.fidelity=at";
-  REQUIRE(run_process(sim + " run" + small + at + " -o " + vcd.string()).exit_code == 0);
-  r = run_process(sim + " run" + small + at + " --set sim.trace_format=fst -o " + fst.string());
+  REQUIRE(run_process(sim + " run" + small_box + at + " -o " + vcd.string()).exit_code == 0);
+  r = run_process(sim + " run" + small_box + at + " --set sim.trace_format=fst -o " + fst.string());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK_FALSE(std::filesystem::exists(fst / "trace.vcd"));
@@ -177,7 +171,7 @@ TEST_CASE("run cli: an unknown scene or path is one line, exit 2, and no run fol
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);
   CHECK_FALSE(std::filesystem::exists(out));
-  r = run_process(sim + " run" + small + " --set scene.path=zigzag -o " + out.string());
+  r = run_process(sim + " run" + small_box + " --set scene.path=zigzag -o " + out.string());
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("zigzag"));
   CHECK(std::filesystem::is_empty(dir.path));
@@ -186,12 +180,12 @@ TEST_CASE("run cli: an unknown scene or path is one line, exit 2, and no run fol
 TEST_CASE("host cli: the efficiency and communication tables for each mode", "[host][cli]") {
   TempDir dir;
   const auto out = dir.path / "host";
-  auto r = run_process(sim + " host" + small + " --modes vfc,vfcts -o " + out.string());
+  auto r = run_process(sim + " host" + small_box + " --modes vfc,vfcts -o " + out.string());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("Efficiency") && Catch::Contains("Communication") && Catch::Contains("vfcts"));
   CHECK(lines(slurp(out / "host.csv")) == 1 + 2 * 3);  // header, two modes of three frames
-  r = run_process(sim + " host" + small + " --modes vfc,occlusion");
+  r = run_process(sim + " host" + small_box + " --modes vfc,occlusion");
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("host.mode: 'occlusion' is not one of the choices"));
 }

@@ -10,12 +10,11 @@
 #include "common/process.hpp"
 
 using we::test::run_process;
+using we::test::sim;
 using we::test::slurp;
 using we::test::TempDir;
 
 namespace {
-const std::string sim = WE_SIM_EXE;
-
 // The town with greedy allocation every frame (regions move, tiles go node to node), a slow ring,
 // one tile-cache chip and the warp array's loads on its port: every resource has work.
 const std::string kContended =

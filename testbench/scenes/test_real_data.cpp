@@ -19,10 +19,10 @@
 #include "test_util.hpp"
 
 using we::test::run_process;
+using we::test::sim;
 using namespace we;
 
 namespace {
-const std::string sim = WE_SIM_EXE;
 const std::string kData = "/usr/share/doc/opencv-doc/examples/data/";
 
 bool have_aloe() {

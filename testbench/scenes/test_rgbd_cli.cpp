@@ -20,12 +20,12 @@
 using Catch::Matchers::Contains;
 using we::test::lines;
 using we::test::run_process;
+using we::test::sim;
 using we::test::slurp;
 using namespace we;
 using namespace we::scenes::test;
 
 namespace {
-const std::string sim = WE_SIM_EXE;
 constexpr int kW = 64, kH = 48;  // fx = fy = 32: a 90-degree field of view
 
 // A textured plane tilted away from the camera at 2 to 2.9 m, seen from the origin along world +y,

@@ -12,10 +12,7 @@
 using Catch::Matchers::Contains;
 using we::test::lines;
 using we::test::run_process;
-
-namespace {
-const std::string sim = WE_SIM_EXE;
-}  // namespace
+using we::test::sim;
 
 TEST_CASE("scenes: scene list and info", "[scenes][cli]") {
   we::scenes::test::TempDir dir;

@@ -16,12 +16,12 @@
 #include "common/process.hpp"
 
 using we::test::run_process;
+using we::test::sim;
 using we::test::slurp;
 using we::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-const std::string sim = WE_SIM_EXE;
 const std::string scenes = WE_STABILITY_SCENES;
 // Small everywhere: a 320x216 output in 64x64 regions (5x4 of them over 4 nodes).
 const std::string small =
