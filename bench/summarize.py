@@ -65,7 +65,7 @@ def stat(runs, name, key):
 
 STARTUPS = {"predicted": "startup", "counts": "startup-counts", "image": "startup-image"}  # 1-frame runs by detail
 CASES = list(STARTUPS.values()) + [f"{f}-{d}" for f in ("analytic", "lt", "at") for d in ("predicted", "counts", "image")] + [
-    "long-lt-image", "hdtv-lt-image"]
+    "long-lt-image", "hdtv-lt-image", "hdtv32-startup", "hdtv32-at-counts"]
 runs = {}
 for name in CASES:
     meas = load("runs", name + ".measure.json")
@@ -213,6 +213,24 @@ figure("town at HDTV, lt + image: peak resident memory", hdtv and hdtv["peak_rss
        judge=bool(hdtv) and not quick,
        note=(f"{hdtv['frames']} frames, scene.scale {machine.get('scale')} (the VGA-rate cache)"
              + ("; --quick: not judged" if quick else "")) if hdtv else "not measured: run scripts/bench --long")
+hdtv32, hdtv32_first = runs.get("hdtv32-at-counts"), runs.get("hdtv32-startup")
+hdtv32_frame = ((hdtv32["wall_time_s"] - hdtv32_first["wall_time_s"]) / (hdtv32["frames"] - 1)
+                if hdtv32 and hdtv32_first and hdtv32["frames"] > 1 else None)
+hdtv32_note = (f"{hdtv32['frames']} frames against 1, scene.scale {machine.get('scale')}; sustained "
+               f"{hdtv32['sustained_fps_modeled']:.1f} fps modeled, {hdtv32['sustained_fps_paper']:.1f} the paper's way "
+               f"(the paper: 38 fps); worst frame's bottleneck {hdtv32['worst_frame_bottleneck']}") if hdtv32 else (
+    "not measured: run scripts/bench --long")
+figure("town at HDTV, oc, 32 nodes, greedy, at + counts: a frame beyond start-up", hdtv32_frame, "s", op="<",
+       bound=1, judge=bool(hdtv32) and not quick, note=hdtv32_note + ("; --quick: not judged" if quick else ""))
+figure("town at HDTV, oc, 32 nodes, greedy, at + counts: peak resident memory", hdtv32 and hdtv32["peak_rss_MiB"],
+       "MiB", op="<", bound=4096, judge=bool(hdtv32) and not quick,
+       note=None if hdtv32 else "not measured: run scripts/bench --long")
+sweep = load("runs", "efficiency-sweep.measure.json")
+figure("the paper's efficiency sweep at full size (9 points, whole paths): wall time",
+       sweep and sweep.get("rc") == 0 and sweep["wall_s"], "s", op="<", bound=600,
+       judge=bool(sweep) and not quick and float(machine.get("scale", 0)) == 1.0,
+       note=(f"scene.scale {machine.get('scale')}, its scenes cached first (untimed), points a core each"
+             + ("; --quick: not judged" if quick else "")) if sweep else "not measured: run scripts/bench --long")
 # The committed instruction counts (scripts/bench --callgrind): read, not measured by this run.
 callgrind_md = os.path.join(os.path.dirname(os.path.abspath(__file__)), "callgrind.md")
 callgrind = {}

@@ -389,8 +389,14 @@ void HostModel::gather_candidates(const std::vector<std::uint32_t>& images, bool
     for (std::uint32_t k : unprepared[m])
       prepare(*held[m], static_cast<int>(k % held[m]->tiles_x), static_cast<int>(k / held[m]->tiles_x), pixels);
   });
-  // (c) The candidates, image by image, tile by tile, in row order: each image's boxes on a
-  // thread (the selection's cost), joined in image order, so they do not depend on the threads.
+  box_candidates(images, held, reaching, pixels, hf);
+}
+
+// (c) The candidates, image by image, tile by tile, in row order: each image's boxes on a thread
+// (the selection's cost), joined in image order, so they do not depend on the threads.
+void HostModel::box_candidates(const std::vector<std::uint32_t>& images, const std::vector<ImageTiles*>& held,
+                               const std::vector<std::vector<std::uint32_t>>& reaching, bool pixels, HostFrame& hf) {
+  const int W = grid_.width(), H = grid_.height();
   std::vector<std::vector<Candidate>> per_image(images.size());
   std::vector<std::vector<std::uint8_t>> segment(images.size());  // each candidate's segment
   std::vector<const ibrw::WarpTransform*> transform(images.size());

@@ -203,6 +203,9 @@ class HostModel {
   Selection select(const std::vector<std::uint32_t>& images, bool counts, HostFrame& hf);
   // select()'s candidates (candidates_, origin_): the primitives whose boxes meet the screen.
   void gather_candidates(const std::vector<std::uint32_t>& images, bool pixels, HostFrame& hf);
+  // gather_candidates' last step: the reaching tiles' primitives whose boxes meet the screen.
+  void box_candidates(const std::vector<std::uint32_t>& images, const std::vector<ImageTiles*>& held,
+                      const std::vector<std::vector<std::uint32_t>>& reaching, bool pixels, HostFrame& hf);
   void count(const Selection& sel, const PlanDetail& detail, Binned& binned, HostFrame& hf);
   // count()'s host warps: subsamples, landed regions (`landed`, per primitive) and, with `banks`, loads.
   void count_warps(const Selection& sel, const contract::WarpbufferBanks* banks, Binned& binned,

@@ -63,6 +63,8 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
   return counts;
 }
 
+// The scalar reference of raster_simd-inl.h's WarpTile, step for step in one body so that the two
+// read side by side (the tests compare them bit for bit).
 template <bool kSetUp>
 TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                                                    const std::uint8_t* mask, int ni, int nj) {

@@ -37,7 +37,9 @@ unsigned MaskBits(D d, hn::Mask<D> m) {
   return unsigned(bits[0]);
 }
 
-// Records [0, n) of the arrays (field stride cap) into the warpbuffer; returns the arrivals.
+// Records [0, n) of the arrays (field stride cap) into the warpbuffer; returns the arrivals. One
+// body, as the three hot kernels here are: their vectors stay in registers across the steps, which
+// calls between functions per target would spill.
 std::int64_t RasterizeRecords(const std::int32_t* ints, const float* floats, std::size_t cap, std::size_t n, Target t) {
   const hn::ScalableTag<std::int32_t> di;
   const hn::RebindToUnsigned<decltype(di)> du;
