@@ -2,6 +2,7 @@
 #include "model/ibrw/render.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <memory>
 #include <stdexcept>
 
@@ -119,8 +120,9 @@ struct RegionCounts {
   std::int64_t arrivals = 0, holes = 0, empty = 0;
 };
 
-// Regions, split over threads by index; each thread owns its warpbuffer, rasterizer and
-// reconstructor, and writes only its regions' pixels, so the image does not depend on threads.
+// Regions, taken by the threads one at a time, the largest bins first (so that no thread is left
+// with a long region at the end); each thread owns its warpbuffer, rasterizer and reconstructor
+// and writes only its regions' pixels, and the counts are sums, so nothing depends on threads.
 std::vector<RegionCounts> render_regions(const std::vector<const ReferenceTiles*>& refs,
                                          const std::vector<WarpTransform>& transforms,
                                          const std::vector<RenderPrimitive>& prims,
@@ -129,14 +131,19 @@ std::vector<RegionCounts> render_regions(const std::vector<const ReferenceTiles*
   const int cols = layout.columns(), regions = layout.columns() * layout.rows();
   const int nthreads = std::max(1, std::min(params.threads, regions));
   std::vector<RegionCounts> per(static_cast<std::size_t>(nthreads));
+  std::vector<int> order(static_cast<std::size_t>(regions));
+  for (int r = 0; r < regions; ++r) order[std::size_t(r)] = r;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return bins[std::size_t(a)].size() > bins[std::size_t(b)].size(); });
+  std::atomic<std::size_t> next{0};
   run_threads(nthreads, [&](int t) {
     RegionCounts& me = per[std::size_t(t)];
     me.counts.assign(prims.size(), TileWarpCounts{-1, 0});
     TileRasterizer raster(params.kernel);
     RegionReconstructor recon(params.kernel);
     Warpbuffer wb;
-    for (int region = t; region < regions; region += nthreads) {
-      const int rx = region % cols, ry = region / cols;
+    for (std::size_t k; (k = next.fetch_add(1)) < order.size();) {
+      const int region = order[k], rx = region % cols, ry = region / cols;
       layout.prepare(wb, rx, ry);
       for (std::uint32_t p : bins[std::size_t(region)]) {
         const RenderPrimitive& prim = prims[p];
