@@ -67,7 +67,7 @@ sim:
   fidelity: lt                  # analytic | lt | at | auto
   auto_bound: 2                 # auto: the cheapest within 2 % of at's frame times
   quantum: 100 us                # lt: decoupling and bandwidth-charging window
-  threads: 0                    # ray-casting worker threads, 0: one a core
+  threads: 0                    # worker threads (ray casting, host, golden renderer), 0: one a core it may use
 
 scene:
   name: town                    # the Eurotown analog (3)

@@ -417,8 +417,9 @@ const std::vector<ParamSpec> kTable = {
      0,
      256,
      {},
-     "worker threads of the ray caster (reference images, ground truth), the golden renderer, the host's tile reading "
-     "and counting warps, and the run's image detail (0: one a core); results do not depend on it",
+     "worker threads of the ray caster (reference images, ground truth), the golden renderer, the host's tile reading, "
+     "boxes and counting warps, and the run's image detail (0: one a core of the process's affinity mask); results "
+     "do not depend on it",
      ""},
     {"scene.name",
      T::text,
