@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Callgrind instruction counts of the IBRW kernels, per sample and per subsample (issue 8).
+"""Callgrind instruction counts of the IBRW kernels, per sample and per subsample.
 
     python3 bench/callgrind.py BENCH_IBRW OUT.md
 

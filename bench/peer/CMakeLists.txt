@@ -1,4 +1,4 @@
-# The llvmpipe peer of issue 8 (bench_peer): built only when OpenGL and EGL (libgl-dev, libegl-dev)
+# The llvmpipe peer (bench_peer): built only when OpenGL and EGL (libgl-dev, libegl-dev)
 # are present; scripts/bench installs them, with Mesa's llvmpipe, before it builds this.
 find_package(OpenGL COMPONENTS OpenGL EGL)
 if(NOT (OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND))

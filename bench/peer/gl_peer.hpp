@@ -1,4 +1,4 @@
-// The llvmpipe peer (issue 8): the reference depth images the golden renderer warps, drawn instead
+// The llvmpipe peer: the reference depth images the golden renderer warps, drawn instead
 // as triangle meshes by Mesa's llvmpipe (software OpenGL, headless through EGL surfaceless).
 //
 // Each reference image is one mesh uploaded once: a vertex a sample (its reference pixel centre

@@ -1,4 +1,4 @@
-# libFuzzer executables of the readers (issue 9), built only by the `fuzz` preset (clang,
+# libFuzzer executables of the readers, built only by the `fuzz` preset (clang,
 # WE_FUZZ=ON); scripts/fuzz builds and runs them. No SystemC. The targets themselves (targets.cpp)
 # are also compiled into the reliability test, which replays the inputs the fuzzers found.
 add_library(we_fuzz_targets STATIC targets.cpp)

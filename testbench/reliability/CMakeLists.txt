@@ -1,4 +1,4 @@
-# Reliability (issue 9): the bad-input corpus, fuzz-found regressions, determinism, interruption
+# Reliability: the bad-input corpus, fuzz-found regressions, determinism, interruption
 # and memory refusal, the data checks; all but the regressions run the real executable as a user runs it.
 we_test(test_reliability
   SOURCES test_bad_input.cpp test_data_checks.cpp test_input_checks.cpp test_run_reliability.cpp test_outputs.cpp
