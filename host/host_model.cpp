@@ -490,7 +490,6 @@ void HostModel::count_warps(const Selection& sel, const contract::WarpbufferBank
   const Bins& bins = binned.bins;
   const std::vector<std::size_t>& selected = sel.selected;
   const std::vector<Candidate>& candidates = candidates_;
-  const int W = grid_.width(), H = grid_.height();
   PrimitiveEntries& bin_entries = binned.entries;
   std::optional<FrameLayouts> layouts;
   if (banks) {
@@ -510,7 +509,7 @@ void HostModel::count_warps(const Selection& sel, const contract::WarpbufferBank
                  : FrameLayouts::Place{layouts->quadrants, r % quadrants_->columns(), r / quadrants_->columns()};
   };
   landed.resize(selected.size());
-  const ibrw::RegionGridSpec spec{W, H, grid_.region_width(), grid_.region_height()};
+  const ibrw::RegionLayout spec = FrameLayouts(cfg_, hf.camera, kp_).whole;
   constexpr std::size_t kChunk = 32;  // primitives a thread takes at a time
   std::atomic<std::size_t> next{0};
   auto work = [&](int) {

@@ -162,8 +162,8 @@ TileWarpCounts TileRasterizer::count(const DepthImage& ref, const TileCoord& til
 }
 
 TileWarpCounts TileRasterizer::landed_regions(const TileWarpCounts& counts, const DepthImage& ref,
-                                              const TileCoord& tile, const std::uint8_t* mask,
-                                              const RegionGridSpec& grid, std::vector<std::uint32_t>& regions) {
+                                              const TileCoord& tile, const std::uint8_t* mask, const RegionLayout& grid,
+                                              std::vector<std::uint32_t>& regions) {
   regions.clear();
   const int ni = std::max(0, std::min(tile.size, ref.width() - tile.i0));
   const int nj = std::max(0, std::min(tile.size, ref.height() - tile.j0));
@@ -183,13 +183,13 @@ TileWarpCounts TileRasterizer::landed_regions(const TileWarpCounts& counts, cons
 }
 
 TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
-                                    const std::uint8_t* mask, const RegionGridSpec& grid,
+                                    const std::uint8_t* mask, const RegionLayout& grid,
                                     std::vector<std::uint32_t>& regions) {
   return landed_regions(warp(ref, tile, w, mask), ref, tile, mask, grid, regions);
 }
 
 TileWarpCounts TileRasterizer::count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
-                                     const std::uint8_t* mask, const RegionGridSpec& grid,
+                                     const std::uint8_t* mask, const RegionLayout& grid,
                                      std::vector<std::uint32_t>& regions) {
   return landed_regions(count(ref, tile, w, mask), ref, tile, mask, grid, regions);
 }

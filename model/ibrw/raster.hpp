@@ -77,32 +77,31 @@ struct SimdTarget {
 // Those this processor runs, best first (the last is the baseline, always there).
 std::vector<SimdTarget> simd_targets();
 
-// A screen of width x height warpbuffer locations cut into region_width x region_height regions,
-// row-major, the last column and row partial (RegionLayout's, and the host's RegionGrid).
-struct RegionGridSpec {
-  int width = 0, height = 0;
-  int region_width = 256, region_height = 256;
-  int columns() const { return (width + region_width - 1) / region_width; }
-};
-
-// The regions samples land in, as TileRasterizer's landed regions collect them (unsorted, each
-// region once a run): the last region a sample landed in is kept as a rectangle of locations, so
-// that neighbours, which mostly share one, need no division.
+// The regions of a RegionLayout that samples land in, as TileRasterizer's landed regions collect
+// them (unsorted, each region once a run): the last region a sample landed in is kept as a
+// rectangle of locations, so that neighbours, which mostly share one, need no division.
 struct LandedRegionCollector {
-  const RegionGridSpec& grid;
+  LandedRegionCollector(const RegionLayout& layout, std::vector<std::uint32_t>& into)
+      : regions(into),
+        width(layout.width_locations()),
+        height(layout.height_locations()),
+        region_width(layout.region_width * layout.supersampling),
+        region_height(layout.region_height * layout.supersampling),
+        columns(layout.columns()) {}
+
   std::vector<std::uint32_t>& regions;
-  int columns = grid.columns();
+  int width, height, region_width, region_height, columns;  // in locations
   double x0 = 0, x1 = -1, y0 = 0, y1 = -1;
 
   bool in_last(double x, double y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
   void add(double x, double y) {
-    if (in_last(x, y) || !(x >= 0 && x < grid.width && y >= 0 && y < grid.height)) return;
-    const int rx = int(x) / grid.region_width, ry = int(y) / grid.region_height;
+    if (in_last(x, y) || !(x >= 0 && x < width && y >= 0 && y < height)) return;
+    const int rx = int(x) / region_width, ry = int(y) / region_height;
     regions.push_back(std::uint32_t(ry * columns + rx));
-    x0 = double(rx) * grid.region_width;
-    x1 = x0 + grid.region_width;
-    y0 = double(ry) * grid.region_height;
-    y1 = y0 + grid.region_height;
+    x0 = double(rx) * region_width;
+    x1 = x0 + region_width;
+    y0 = double(ry) * region_height;
+    y1 = y0 + region_height;
   }
 };
 
@@ -123,7 +122,7 @@ class TileRasterizer {
   // not among them is the paper's error (3.1: binned, yet no sample lands there). The tile stays
   // set up, so rasterize() may follow without warping again.
   TileWarpCounts warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w, const std::uint8_t* mask,
-                      const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
+                      const RegionLayout& grid, std::vector<std::uint32_t>& regions);
 
   // The same counts (and landed regions) for less: the footprint is warped (corner() gives x, y,
   // 1/z and validity; not the colour) and the quads are decided and counted, but nothing is set
@@ -132,7 +131,7 @@ class TileRasterizer {
   TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                        const std::uint8_t* mask = nullptr);
   TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w, const std::uint8_t* mask,
-                       const RegionGridSpec& grid, std::vector<std::uint32_t>& regions);
+                       const RegionLayout& grid, std::vector<std::uint32_t>& regions);
   // Whether any of the last warped tile's own samples (valid, in `mask`) lands in the locations
   // [x0, x1) x [y0, y1), x0, y0 >= 0: the landed-regions test for one region, stopping at the first
   // sample that lands (the image detail asks it of each bin entry's render warp).
@@ -205,7 +204,7 @@ class TileRasterizer {
   // By set_warp_target's choice: the scalar reference, or raster_simd.cpp's (lanes skip together
   // while all stay in the last region), simd_landed_regions.
   TileWarpCounts landed_regions(const TileWarpCounts& counts, const DepthImage& ref, const TileCoord& tile,
-                                const std::uint8_t* mask, const RegionGridSpec& grid,
+                                const std::uint8_t* mask, const RegionLayout& grid,
                                 std::vector<std::uint32_t>& regions);
   void simd_landed_regions(int ni, int nj, const std::uint8_t* mask, int mask_stride, LandedRegionCollector& c);
   // Queues a record: its first corner c00 (a footprint index), which of the others are its

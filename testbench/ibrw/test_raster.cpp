@@ -375,7 +375,7 @@ struct WarpComparison {
 // One tile warped (or counted) by a SIMD target and by the scalar reference: counts, landed
 // regions, every footprint corner and every record field the same bit for bit.
 void compare_warps(TileRasterizer& simd, TileRasterizer& scalar, const DepthImage& ref, const TileCoord& tile,
-                   const WarpTransform& wt, const std::uint8_t* m, const RegionGridSpec& grid, bool set_up,
+                   const WarpTransform& wt, const std::uint8_t* m, const RegionLayout& grid, bool set_up,
                    WarpComparison& st) {
   auto bits = [](auto u, auto v) { return std::memcmp(&u, &v, sizeof u) == 0; };
   std::vector<std::uint32_t> simd_regions, scalar_regions;
@@ -460,7 +460,7 @@ TEST_CASE(
       }
       const Camera des = Camera::look_at(72, 60, fov, eye, at);
       const WarpTransform wt = WarpTransform::between(ref.camera, des, 2);
-      const RegionGridSpec grid{144, 120, 48, 32};
+      const RegionLayout grid{72, 60, 24, 16, 2, 0};  // 144 x 120 locations, 48 x 32 a region
       TileRasterizer simd(p), scalar(p);
       simd.set_warp_target(target.name);
       scalar.set_warp_target("reference");
@@ -511,7 +511,7 @@ TEST_CASE("ibrw raster: the SIMD warp drops far corners' records as the referenc
       scalar.set_warp_target("reference");
       for (int j0 = 0; j0 < ref.height(); j0 += 16)
         for (int i0 = 0; i0 < ref.width(); i0 += 16)
-          compare_warps(simd, scalar, ref, {i0, j0, 16}, wt, nullptr, RegionGridSpec{144, 120, 48, 32}, true, st);
+          compare_warps(simd, scalar, ref, {i0, j0, 16}, wt, nullptr, RegionLayout{72, 60, 24, 16, 2, 0}, true, st);
     }
   }
   std::printf("SIMD warp against scalar, far corners: %lld far out, %lld records\n", (long long)st.far,
@@ -528,7 +528,7 @@ TEST_CASE("ibrw raster: one warp gives the counts and the regions the tile's sam
   const DepthImage ref = render_analytic(scene, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5);
   const Camera des = Camera::look_at(100, 70, 60, {0.3, 0.1, 1.9}, {3, 0.2, 0});
   const WarpTransform w = WarpTransform::between(ref.camera, des, 2);
-  const RegionGridSpec grid{200, 140, 48, 32};
+  const RegionLayout grid{100, 70, 24, 16, 2, 0};  // 200 x 140 locations, 48 x 32 a region
   KernelParams p;
   TileRasterizer once(p), plain(p), counter(p);
   std::vector<std::uint8_t> half(16 * 16);
@@ -557,10 +557,12 @@ TEST_CASE("ibrw raster: one warp gives the counts and the regions the tile's sam
             if (y.valid) REQUIRE((x.x == y.x && x.y == y.y && x.inv_z == y.inv_z));
           }
         std::vector<std::uint32_t> want;
-        for (int ry = 0; ry * grid.region_height < grid.height; ++ry)
-          for (int rx = 0; rx * grid.region_width < grid.width; ++rx) {
-            const int x0 = rx * grid.region_width, x1 = std::min(x0 + grid.region_width, grid.width);
-            const int y0 = ry * grid.region_height, y1 = std::min(y0 + grid.region_height, grid.height);
+        const int W = grid.width_locations(), H = grid.height_locations();  // regions RW x RH locations
+        const int RW = grid.region_width * grid.supersampling, RH = grid.region_height * grid.supersampling;
+        for (int ry = 0; ry * RH < H; ++ry)
+          for (int rx = 0; rx * RW < W; ++rx) {
+            const int x0 = rx * RW, x1 = std::min(x0 + RW, W);
+            const int y0 = ry * RH, y1 = std::min(y0 + RH, H);
             bool lands = false;
             for (int b = 0; b < 16 && b + j0 < ref.height(); ++b)
               for (int a = 0; a < 16 && a + i0 < ref.width(); ++a) {
