@@ -397,37 +397,40 @@ void HostModel::gather_candidates(const std::vector<std::uint32_t>& images, bool
 void HostModel::box_candidates(const std::vector<std::uint32_t>& images, const std::vector<ImageTiles*>& held,
                                const std::vector<std::vector<std::uint32_t>>& reaching, bool pixels, HostFrame& hf) {
   const int W = grid_.width(), H = grid_.height();
-  std::vector<std::vector<Candidate>> per_image(images.size());
-  std::vector<std::vector<std::uint8_t>> segment(images.size());  // each candidate's segment
-  std::vector<const ibrw::WarpTransform*> transform(images.size());
-  for (std::size_t m = 0; m < images.size(); ++m) transform[m] = &hf.transforms.at(images[m]);
-  std::size_t reaching_tiles = 0;
-  for (const auto& r : reaching) reaching_tiles += r.size();
-  ibrw::for_each_item(reaching_tiles >= 1024 ? threads_ : 1, images.size(), [&](std::size_t m) {
+  // Each image's primitives own a run of boxes_ (image m's from first[m]), so the threads, an image
+  // each, write apart; the candidates are then assembled in image order, as on one thread.
+  std::vector<std::size_t> first(images.size() + 1, 0);
+  for (std::size_t m = 0; m < images.size(); ++m) {
+    first[m + 1] = first[m];
+    for (std::uint32_t k : reaching[m]) first[m + 1] += held[m]->records.count(k);
+  }
+  boxes_.resize(first.back());
+  ibrw::for_each_item(first.back() >= 1024 ? threads_ : 1, images.size(), [&](std::size_t m) {
     const ImageTiles& it = *held[m];
-    const ibrw::WarpTransform& w = *transform[m];
+    const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
+    std::size_t at = first[m];
     for (std::uint32_t k : reaching[m])
-      for (const TileRecords::SegmentRecord* e = it.records.begin(k); e != it.records.end(k); ++e) {
-        const ibrw::WarpbufferBox b = ibrw::frustum_box(e->frustum, w, kp_, W, H);
-        if (b.empty()) continue;
-        const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size,
-                                   static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
-        per_image[m].push_back({pixels ? it.image.get() : nullptr, &w, tile, e->mask, e->samples, e->frustum, b});
-        segment[m].push_back(e->segment);
-      }
+      for (const TileRecords::SegmentRecord* e = it.records.begin(k); e != it.records.end(k); ++e)
+        boxes_[at++] = ibrw::frustum_box(e->frustum, w, kp_, W, H);
   });
   std::vector<Candidate>& candidates = candidates_;
   std::vector<std::pair<std::uint32_t, std::uint8_t>>& origin = origin_;  // image and segment of a candidate
   candidates.clear();
   origin.clear();
-  std::size_t found = 0;
-  for (const auto& c : per_image) found += c.size();
-  candidates.reserve(found);
-  origin.reserve(found);
   for (std::size_t m = 0; m < images.size(); ++m) {
-    for (std::uint8_t seg : segment[m]) origin.emplace_back(images[m], seg);
-    candidates.insert(candidates.end(), per_image[m].begin(), per_image[m].end());
-    if (pixels && held[m]->image) hf.images[images[m]] = held[m]->image;
+    const ImageTiles& it = *held[m];
+    const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
+    std::size_t at = first[m];
+    for (std::uint32_t k : reaching[m])
+      for (const TileRecords::SegmentRecord* e = it.records.begin(k); e != it.records.end(k); ++e) {
+        const ibrw::WarpbufferBox& b = boxes_[at++];
+        if (b.empty()) continue;
+        const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size,
+                                   static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
+        candidates.push_back({pixels ? it.image.get() : nullptr, &w, tile, e->mask, e->samples, e->frustum, b});
+        origin.emplace_back(images[m], e->segment);
+      }
+    if (pixels && it.image) hf.images[images[m]] = it.image;
   }
 }
 

@@ -237,6 +237,7 @@ class HostModel {
   // pages faulted in) again every frame.
   std::vector<Candidate> candidates_;
   std::vector<std::pair<std::uint32_t, std::uint8_t>> origin_;
+  std::vector<ibrw::WarpbufferBox> boxes_;  // box_candidates' boxes of the reaching primitives, kept across frames
   std::vector<std::uint64_t> seen_;
 };
 

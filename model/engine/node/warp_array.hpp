@@ -26,7 +26,7 @@ class CycleModel {
   std::uint64_t warp_cycles() const { return tile_.warp; }
   const sc_core::sc_time& warp_time() const { return warp_time_; }
   // Memoized by cycle count: tiles share few counts, and a time costs a rounding from double.
-  const sc_core::sc_time& output_time(const contract::TileJob& t) const {
+  sc_core::sc_time output_time(const contract::TileJob& t) const {
     const std::uint64_t c = output_cycles(t);
     if (c >= output_time_.size()) {
       output_time_.resize(c + 1);
