@@ -34,38 +34,53 @@ class FrustumCulling final : public TileSelector {
   bool segments_;
 };
 
-// A candidate as an occluder: its warped footprint as quads of kQuad x kQuad samples (outline and
-// farthest depth of each), and how far its sampling rate is from one sample a desired pixel.
+// The candidates as occluders: each one's warped footprint as quads of kQuad x kQuad samples
+// (outline and farthest depth of each), and how far its sampling rate is from one sample a desired
+// pixel. Flat arrays kept from frame to frame: a frame has hundreds of thousands of candidates, and
+// a few vectors each made allocation a third of oc's time.
 constexpr int kQuad = 4;
 
-struct Occluder {
+struct Occluders {
   struct Quad {
-    std::vector<double> xs, ys;
-    double far = kInf;
+    std::uint32_t begin, size;  // its outline: xs, ys [begin, begin + size)
+    double far;
   };
+  struct Entry {
+    std::uint32_t quad_begin, quad_end;
+    double badness;  // |ln(desired pixels a reference sample)|; +inf when not an occluder
+  };
+  std::vector<double> xs, ys;
   std::vector<Quad> quads;
-  double badness = kInf;  // |ln(desired pixels a reference sample)|; +inf when not an occluder
+  std::vector<Entry> entries;
+
+  void clear() {
+    xs.clear();
+    ys.clear();
+    quads.clear();
+    entries.clear();
+  }
+  void fill(OcclusionBuffer& buffer, std::size_t k) const {
+    for (std::uint32_t q = entries[k].quad_begin; q < entries[k].quad_end; ++q)
+      buffer.fill(&xs[quads[q].begin], &ys[quads[q].begin], quads[q].size, quads[q].far);
+  }
 };
 
-void fill(OcclusionBuffer& buffer, const Occluder& o) {
-  for (const auto& q : o.quads) buffer.fill(q.xs, q.ys, q.far);
-}
-
-// The candidate warped; an occluder only when it is a whole tile that the rasterizer draws as one
-// closed sheet: every footprint sample in front and not sky, every quad connected and no warped
-// edge longer than max_edge_locations (so no quad falls apart into edges and points).
-Occluder as_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibrw::KernelParams& kp) {
-  Occluder o;
+// Appends the candidate warped to `out`; an occluder only when it is a whole tile that the rasterizer
+// draws as one closed sheet: every footprint sample in front and not sky, every quad connected and
+// no warped edge longer than max_edge_locations (so no quad falls apart into edges and points).
+void add_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibrw::KernelParams& kp, Occluders& out) {
+  const auto first_quad = static_cast<std::uint32_t>(out.quads.size());
+  out.entries.push_back({first_quad, first_quad, kInf});
   const ibrw::DepthImage& ref = *c.ref;
   const int ni = std::min(c.tile.size, ref.width() - c.tile.i0), nj = std::min(c.tile.size, ref.height() - c.tile.j0);
-  if (c.samples < ni * nj) return o;           // a part of a tile spanning several surfaces
+  if (c.samples < ni * nj) return;             // a part of a tile spanning several surfaces
   raster.count(ref, c.tile, *c.warp, c.mask);  // corners only: nothing is rasterized
   const int fw = raster.footprint_width(), fh = raster.footprint_height();
-  if (fw < 2 || fh < 2) return o;
+  if (fw < 2 || fh < 2) return;
   for (int b = 0; b < fh; ++b)
     for (int a = 0; a < fw; ++a) {
       const auto& k = raster.corner(a, b);
-      if (!k.valid || !(k.inv_z > 0)) return o;
+      if (!k.valid || !(k.inv_z > 0)) return;
     }
   auto chebyshev = [](const ibrw::TileRasterizer::Corner& p, const ibrw::TileRasterizer::Corner& q) {
     return std::max(std::abs(p.x - q.x), std::abs(p.y - q.y));
@@ -75,28 +90,25 @@ Occluder as_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibr
     for (int a = 0; a + 1 < fw; ++a) {
       if (!ibrw::disparities_connect(disparity(a, b), disparity(a + 1, b), disparity(a, b + 1), disparity(a + 1, b + 1),
                                      kp.max_disparity_step))
-        return o;
+        return;
       const auto &c00 = raster.corner(a, b), &c10 = raster.corner(a + 1, b), &c01 = raster.corner(a, b + 1),
                  &c11 = raster.corner(a + 1, b + 1);
       if (std::max({chebyshev(c00, c10), chebyshev(c01, c11), chebyshev(c00, c01), chebyshev(c10, c11)}) >
           kp.max_edge_locations)
-        return o;
+        return;
     }
   // Each quad's outline, clockwise in the image (top row, right column, bottom row, left column);
   // quads share their edges, so together they leave no crack.
   double area = 0;
-  o.quads.reserve(static_cast<std::size_t>((fw - 2) / kQuad + 1) * static_cast<std::size_t>((fh - 2) / kQuad + 1));
   for (int qb = 0; qb + 1 < fh; qb += kQuad)
     for (int qa = 0; qa + 1 < fw; qa += kQuad) {
       const int a1 = std::min(qa + kQuad, fw - 1), b1 = std::min(qb + kQuad, fh - 1);
-      Occluder::Quad q;
-      q.xs.reserve(4 * kQuad);  // the outline's samples: at most kQuad a side
-      q.ys.reserve(4 * kQuad);
+      const std::size_t begin = out.xs.size();
       double far = 0;
       auto push = [&](int a, int b) {
         const auto& k = raster.corner(a, b);
-        q.xs.push_back(k.x);
-        q.ys.push_back(k.y);
+        out.xs.push_back(k.x);
+        out.ys.push_back(k.y);
         far = std::max(far, 1.0 / static_cast<double>(k.inv_z));
       };
       for (int a = qa; a <= a1; ++a) push(a, qb);
@@ -105,17 +117,17 @@ Occluder as_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibr
       for (int b = b1 - 1; b > qb; --b) push(qa, b);
       for (int b = qb + 1; b < b1; ++b)  // the inner samples bound the depth too
         for (int a = qa + 1; a < a1; ++a) far = std::max(far, 1.0 / static_cast<double>(raster.corner(a, b).inv_z));
-      q.far = far * (1 + 1e-6);  // 1/z is single precision: never nearer than the surface
-      for (std::size_t k = 0, n = q.xs.size(); k < n; ++k) {
-        const std::size_t l = (k + 1) % n;
-        area += q.xs[k] * q.ys[l] - q.xs[l] * q.ys[k];
-      }
-      o.quads.push_back(std::move(q));
+      const std::size_t n = out.xs.size() - begin;
+      const double *qx = &out.xs[begin], *qy = &out.ys[begin];
+      for (std::size_t k = 0; k + 1 < n; ++k) area += qx[k] * qy[k + 1] - qx[k + 1] * qy[k];
+      area += qx[n - 1] * qy[0] - qx[0] * qy[n - 1];  // the closing edge, last as before
+      // 1/z is single precision: never nearer than the surface.
+      out.quads.push_back({static_cast<std::uint32_t>(begin), static_cast<std::uint32_t>(n), far * (1 + 1e-6)});
     }
   const double s = c.warp->scale;
   const double pixels_a_sample = std::abs(0.5 * area) / (s * s) / (double(fw - 1) * (fh - 1));
-  o.badness = pixels_a_sample > 0 ? std::abs(std::log(pixels_a_sample)) : kInf;
-  return o;
+  out.entries.back().quad_end = static_cast<std::uint32_t>(out.quads.size());
+  out.entries.back().badness = pixels_a_sample > 0 ? std::abs(std::log(pixels_a_sample)) : kInf;
 }
 
 class OcclusionCulling final : public TileSelector {
@@ -137,29 +149,28 @@ class OcclusionCulling final : public TileSelector {
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return nearest[a] < nearest[b]; });
     std::vector<std::size_t> kept;
-    std::vector<Occluder> occluders;
+    occluders_.clear();
     for (std::size_t i : order) {
       if (buffer.hidden(cands[i].box, nearest[i])) continue;
-      Occluder o = as_occluder(cands[i], raster_, kp_);
-      fill(buffer, o);
+      add_occluder(cands[i], raster_, kp_, occluders_);
+      occluders_.fill(buffer, kept.size());
       kept.push_back(i);
-      occluders.push_back(std::move(o));
     }
 
     // 2. Coincident tiles: best sampled first; a candidate whose box is covered by what is already
     // kept at its own depth (within the tolerance) shows the same surface again, and goes.
     std::vector<std::size_t> by_rate(kept.size());
     std::iota(by_rate.begin(), by_rate.end(), 0);
-    std::stable_sort(by_rate.begin(), by_rate.end(),
-                     [&](std::size_t a, std::size_t b) { return occluders[a].badness < occluders[b].badness; });
+    std::stable_sort(by_rate.begin(), by_rate.end(), [&](std::size_t a, std::size_t b) {
+      return occluders_.entries[a].badness < occluders_.entries[b].badness;
+    });
     buffer.clear();
     std::vector<std::size_t> out;
     for (std::size_t k : by_rate) {
       const std::size_t i = kept[k];
       const double limit = std::isfinite(nearest[i]) ? nearest[i] + coincidence_ * std::abs(nearest[i]) : nearest[i];
       if (buffer.hidden(cands[i].box, limit)) continue;
-      const Occluder& o = occluders[k];
-      fill(buffer, o);
+      occluders_.fill(buffer, k);
       out.push_back(i);
     }
     std::sort(out.begin(), out.end());
@@ -171,6 +182,7 @@ class OcclusionCulling final : public TileSelector {
   int divisor_;
   double coincidence_;
   ibrw::TileRasterizer raster_;
+  Occluders occluders_;  // this frame's, their storage kept for the next
 };
 
 }  // namespace
@@ -198,11 +210,10 @@ OcclusionBuffer::OcclusionBuffer(int width, int height, int cell)
 
 void OcclusionBuffer::clear() { std::fill(depth_.begin(), depth_.end(), kInf); }
 
-void OcclusionBuffer::fill(const std::vector<double>& xs, const std::vector<double>& ys, double depth) {
-  const std::size_t n = xs.size();
+void OcclusionBuffer::fill(const double* xs, const double* ys, std::size_t n, double depth) {
   if (n < 3) return;
   const double s = cell_;
-  const auto [ylo, yhi] = std::minmax_element(ys.begin(), ys.end());
+  const auto [ylo, yhi] = std::minmax_element(ys, ys + n);
   const int r0 = std::max(0, static_cast<int>(std::ceil(*ylo / s - 0.5)));
   const int r1 = std::min(rows_ - 1, static_cast<int>(std::floor(*yhi / s - 0.5)));
   std::vector<std::pair<double, int>>& crossings = crossings_;

@@ -10,6 +10,8 @@
 //          pixel) is kept and the others culled.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -66,9 +68,12 @@ class OcclusionBuffer {
  public:
   OcclusionBuffer(int width, int height, int cell);
   void clear();
-  // The samples the closed polygon (warpbuffer locations, nonzero winding) encloses take
-  // min(sample, depth), `depth` being the farthest of the polygon's surface.
-  void fill(const std::vector<double>& xs, const std::vector<double>& ys, double depth);
+  // The samples the closed polygon of `n` points (warpbuffer locations, nonzero winding) encloses
+  // take min(sample, depth), `depth` being the farthest of the polygon's surface.
+  void fill(const double* xs, const double* ys, std::size_t n, double depth);
+  void fill(const std::vector<double>& xs, const std::vector<double>& ys, double depth) {
+    fill(xs.data(), ys.data(), std::min(xs.size(), ys.size()), depth);
+  }
   bool hidden(const ibrw::WarpbufferBox& box, double limit) const;
   int columns() const { return cols_; }
   int rows() const { return rows_; }
