@@ -206,7 +206,7 @@ def figure_units(folders):
 def write_tables(out_dir, rows, frames, per_point=None):
     """results.csv (a row a point) and results.sqlite (tables points, frames and every table of
     `per_point`, {table: {point id: [rows]}}, such as nodes and links), atomically."""
-    cols = _columns(rows)
+    cols = _columns(rows) or ["point", "label", "status", "error"]  # no point finished yet: the header alone
     tables = {"frames": frames, **(per_point or {})}
 
     def csv_out(tmp):
