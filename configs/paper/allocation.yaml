@@ -15,4 +15,7 @@ set:
 axes:
   host.allocation: [static, greedy, quasi_static]
   nodes: [4, 9, 16, 24]
+full:
+  scene.scale: 1
+  sim.frames: 0
 run_args: [--no-truth]

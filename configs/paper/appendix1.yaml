@@ -14,4 +14,7 @@ set:
 axes:
   scene.name: [town, helicopter, room]
   host.mode: [vfc, oc]
+full:
+  scene.scale: 1
+  sim.frames: 0
 run_args: [--no-truth]

@@ -11,7 +11,10 @@ set:
   sim.fidelity: analytic
   sim.detail: predicted
   sim.trace: false
-  host.mode: vfc
 axes:
   scene.path: [typ, rot]
+  host.mode: [vfc, oc]          # oc for the cell transition's cost in oc
+full:
+  scene.scale: 1
+  sim.frames: 0
 run_args: [--no-truth]

@@ -4,7 +4,6 @@
 # 0.5; the paper samples at the output's rate, scale 1) and the first 8 frames of each typ path
 # (the paper: whole paths). The engine's timing does not change these figures, so the fastest
 # fidelity (analytic) is used; counts detail measures the error by warping every tile.
-# Full size: scripts/sweep configs/paper/efficiency.yaml --set scene.scale=1 --set sim.frames=0
 name: efficiency
 base: ../warpengine.yaml
 set:
@@ -16,4 +15,7 @@ set:
 axes:
   scene.name: [town, helicopter, room]
   host.mode: [vfc, vfcts, oc]
+full:                  # the paper's size: scripts/sweep --full, scripts/paper
+  scene.scale: 1
+  sim.frames: 0
 run_args: [--no-truth]

@@ -12,4 +12,7 @@ axes:
   scene.name: [town, helicopter, room]
   sim.fidelity: [analytic, lt, at]
   sim.detail: [predicted, counts, image]
+full:                  # the paper's scenes at full size; 8 frames, the first one start-up
+  scene.scale: 1
+  sim.frames: 8
 run_args: [--no-truth]

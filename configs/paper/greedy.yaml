@@ -17,4 +17,11 @@ axes:
   host.mode: [oc, vfc]              # the paper's is oc; vfc beside it
   nodes: [16, 32]
   host.allocation: [greedy, static]
+# Full size (`full`): HDTV's reference images (2.8K cube faces, scene.scale 2.7778) and the paper's
+# case alone (oc), over the first 120 frames (4 s, to just past the cell transition at frame 114): a
+# frame costs 2.3 s here at 32 nodes, so the whole path (478 frames) would take 18 minutes a point.
+full:
+  scene.scale: 2.7778
+  sim.frames: 120
+  host.mode: [oc]
 run_args: [--no-truth]

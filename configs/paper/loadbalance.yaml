@@ -15,4 +15,7 @@ axes:
   scene.name: [town, helicopter, room]
   host.mode: [vfc, oc]
   nodes: [4, 9, 16, 24, 30, 32]
+full:
+  scene.scale: 1
+  sim.frames: 0
 run_args: [--no-truth]

@@ -15,3 +15,5 @@ axes:
   scene.scale: [0.25, 0.5]
   reconstruction.method: [forward, splat]
   host.mode: [vfc, vfcts]
+full:                  # the paper's sampling rate (1) beside half of it; 4 frames
+  scene.scale: [0.5, 1]

@@ -17,3 +17,5 @@ zip:
 axes:
   nodes: [4, 24]
   host.mode: [vfc, vfcts]
+full:                  # full sampling rate; 4 frames, each ray cast for its ground truth
+  scene.scale: 1

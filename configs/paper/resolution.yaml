@@ -16,4 +16,7 @@ zip:
   - {output.resolution: [VGA, XVGA, HDTV], scene.scale: [0.25, 0.4444, 0.6944]}
 axes:
   host.mode: [vfc, vfcts, oc]
+full:                  # the full rate, the whole typ path
+  scene.scale: [1, 1.7778, 2.7778]
+  sim.frames: 0
 run_args: [--no-truth]

@@ -1,9 +1,10 @@
 """scripts/sweep: runs a sweep file's points with warpengine-sim, resumably, and tabulates them.
 
-    sweep.py SIM SWEEP.yaml [-j N] [--out DIR] [--set KEY=VALUE...] [--keep-stale] [--merge DIR...]
+    sweep.py SIM SWEEP.yaml [-j N] [--full] [--out DIR] [--set KEY=VALUE...] [--keep-stale] [--merge DIR...]
              [--emit slurm [--time T] [--mem M] [--cpus-per-task N] [--max-running N] [--partition P]
               [--account A] [--sbatch OPTION...] [--submit-dir DIR]]
 
+--full runs the sweep file's `full` points (the paper's size) into OUT (default results/full/NAME).
 OUT (default results/NAME) holds runs/ID (each point's run folder), logs/ID.log, logs/ID.failed,
 points.json (every point: id, label, overrides, command), results.csv and results.sqlite. A point
 finished by another build (its manifest's git_revision or sim_hash is not SIM's) is run again,
@@ -44,26 +45,31 @@ def current_build(sim):
 
 
 class Progress:
-    """One status line on stderr: done, failed, running, elapsed time and ETA."""
+    """One status line on stderr: done, failed, running, elapsed time and ETA. A point's weight (its
+    expected cost; 1 each by default) is what the ETA counts: the time so far over the weight done."""
 
-    def __init__(self, total, skipped):
+    def __init__(self, total, skipped, total_weight=None, skipped_weight=None):
         self.total, self.done, self.failed, self.running = total, skipped, 0, 0
-        self.start, self.ran = time.monotonic(), 0
+        self.total_weight = total if total_weight is None else total_weight
+        self.weight_done = skipped if skipped_weight is None else skipped_weight
+        self.start, self.ran_weight = time.monotonic(), 0.0
         self.tty = sys.stderr.isatty()
         self.lock = threading.Lock()
 
-    def update(self, started=0, finished=0, failed=0, label=""):
+    def update(self, started=0, finished=0, failed=0, label="", weight=1.0):
         with self.lock:
             self.running += started - finished - failed
             self.done += finished
             self.failed += failed
-            self.ran += finished + failed
+            if finished or failed:
+                self.weight_done += weight
+                self.ran_weight += weight
             el = time.monotonic() - self.start
-            left = self.total - self.done - self.failed
-            eta = f"{el / self.ran * left:.0f} s" if self.ran else "?"
+            left = max(0.0, self.total_weight - self.weight_done)
+            eta = f"{el / self.ran_weight * left:.0f} s" if self.ran_weight else "?"
             width = 30
-            n = (self.done + self.failed) * width // max(1, self.total)
-            bar = "#" * n + "-" * (width - n)
+            n = int(self.weight_done * width / max(1e-9, self.total_weight)) if self.total_weight else width
+            bar = "#" * min(width, n) + "-" * (width - min(width, n))
             line = (f"[{bar}] {self.done}/{self.total} done, {self.failed} failed, {self.running} running, "
                     f"{el:.0f} s, ETA {eta}")
             if self.tty:
@@ -84,7 +90,7 @@ class Runner:
         self.lock = threading.Lock()
         self.stopping = False
 
-    def run_point(self, p, progress):
+    def run_point(self, p, progress, weight=1.0):
         if self.stopping:
             return
         log_path = os.path.join(self.out, "logs", p.id + ".log")
@@ -110,7 +116,7 @@ class Runner:
             return
         run_dir = os.path.join(self.out, "runs", p.id)
         if rc == 0 and results.finished(run_dir):
-            progress.update(finished=1, label=p.label)
+            progress.update(finished=1, label=p.label, weight=weight)
             return
         # A folder still there is another build's (a rerun stale point): not this build's result.
         shutil.rmtree(run_dir, ignore_errors=True)
@@ -119,7 +125,7 @@ class Runner:
         reason = lines[-1] if lines else f"exit code {rc}"
         with open(failed_path, "w") as f:
             json.dump({"exit_code": rc, "error": reason}, f)
-        progress.update(failed=1, label=f"{p.label}: {reason}")
+        progress.update(failed=1, label=f"{p.label}: {reason}", weight=weight)
 
     def stop(self, *_):
         self.stopping = True
@@ -163,6 +169,11 @@ def check_points(sim, sweep):
     if r.returncode != 0:
         lines = r.stderr.strip().splitlines() or [f"exit code {r.returncode}"]
         raise SweepError(lines[-1].replace("warpengine-sim: error: ", "", 1) + "; nothing run")
+
+
+def default_out(sweep):
+    """results/NAME, or results/full/NAME for a sweep's full points, in the checkout."""
+    return os.path.join(os.environ.get("WE_ROOT", "."), "results", *(["full"] if sweep.full else []), sweep.name)
 
 
 def write_points(out, sweep, sim):
@@ -249,6 +260,8 @@ def emit_slurm(out, sweep, sim, keep_stale, a):
     scenes = "\n".join(f"    \"$sim\" scene generate {shlex.join([name, '--scale', scale, '-p', path])}"
                        for name, scale, path in scene_jobs(sim, sweep))
     q = lambda path: shlex.quote(rel(path))
+    # The merge names the same points: the same --full and --set as this call.
+    again = "".join(" " + shlex.quote(x) for x in (["--full"] if sweep.full else []) + [f"--set={s}" for s in a.set])
     sbatch = "\n".join(f"#SBATCH {o}" for o in opts)
     script = f"""#!/bin/bash
 # Slurm job array of sweep '{sweep.name}' ({n} points), written by scripts/sweep --emit slurm.
@@ -298,7 +311,7 @@ case $stage in
     exit 0 ;;
   point) ;;
   merge)
-    WARPENGINE_SIM=$sim exec {q(os.path.join(root, "scripts", "sweep"))} {q(sweep.path)} --out "$out" --merge "$out" ;;
+    WARPENGINE_SIM=$sim exec {q(os.path.join(root, "scripts", "sweep"))} {q(sweep.path)}{again} --out "$out" --merge "$out" ;;
   *) echo "sweep.slurm: stage '$stage': expected scenes, scenes-only, point or merge" >&2; exit 2 ;;
 esac
 case ${{SLURM_ARRAY_TASK_ID:?the point stage is a job array task}} in
@@ -362,6 +375,7 @@ def main(argv):
     ap.add_argument("sweep")
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--out")
+    ap.add_argument("--full", action="store_true", help="the sweep file's full points (the paper's size)")
     ap.add_argument("--emit", choices=["slurm"])
     ap.add_argument("--merge", nargs="+", metavar="DIR")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
@@ -391,9 +405,8 @@ def main(argv):
             slurm_options(a)  # a bad option before anything is written
         if not os.path.isfile(a.sweep):
             raise SweepError(f"{a.sweep}: sweep file: expected an existing file")
-        sweep = Sweep(a.sweep, config_keys(a.sim), a.set)
-        out = results.check_output(a.out or os.path.join(os.environ.get("WE_ROOT", "."), "results", sweep.name),
-                                   "points.json", "sweep's result folder")
+        sweep = Sweep(a.sweep, config_keys(a.sim), a.set, full=a.full)
+        out = results.check_output(a.out or default_out(sweep), "points.json", "sweep's result folder")
         if not a.merge:
             check_points(a.sim, sweep)
         for sub in ("runs", "logs"):

@@ -12,8 +12,12 @@
       - {output.resolution: [VGA, HDTV], nodes: [4, 32]}   # each group is one more axis
     combine: product                 # product (default) or zip (every axis moves together)
     run_args: [--no-truth]           # optional extra arguments of `warpengine-sim run`
+    full:                            # optional: the paper's size, which `scripts/sweep --full` applies
+      sim.frames: 0                  #   a value: replaces or adds the key in set
+      scene.scale: [1, 1.78]         #   a list (or range): an axis's values instead of its own
 
-A point is the base config, `set`, then one value of every axis. Errors raise SweepError with
+A point is the base config, `set`, then one value of every axis; with --full, `full` first amends
+both (a list replaces an axis's values, as many as its zip group has), and --set still comes last. Errors raise SweepError with
 "file:line: key: [what; ]expected ...", before anything is queued or written: a file that is not
 UTF-8, a YAML alias (an anchor's copies multiply without bound), a key given twice, a non-finite
 range, more than MAX_POINTS points, a name that is not one folder under results/, a point twice.
@@ -34,7 +38,7 @@ class SweepError(Exception):
     pass
 
 
-TOP_KEYS = ("name", "base", "set", "axes", "zip", "combine", "run_args")
+TOP_KEYS = ("name", "base", "set", "axes", "zip", "combine", "run_args", "full")
 
 
 def _shown(text):
@@ -145,6 +149,39 @@ def _axis_values(path, node, key):
     raise _err(path, node, key, "a list of values or a range {from: A, to: B, step: S}")
 
 
+def _full(path, node):
+    """The `full` mapping's (scalars {key: (value, node)}, lists {key: ([values], node)}), dotted keys."""
+    scalars, lists = {}, {}
+    if node is None:
+        return scalars, lists
+    for k, v in _mapping(path, node, "full"):
+        if isinstance(v, (yaml.SequenceNode, yaml.MappingNode)):
+            lists[k.value] = (_axis_values(path, v, f"full.{k.value}"), k)
+        else:
+            scalars[k.value] = (_text(_scalar(path, v, f"full.{k.value}")), k)
+    return scalars, lists
+
+
+def _full_axes(path, groups, lists, scalars):
+    """The axis groups with `full`'s lists in place of their keys' values; a key no axis moves takes
+    no list, and an axis key no value (it would be overridden by the axis anyway)."""
+    axis_keys = {key for g in groups for key, _ in g}
+    for key, (_, node) in scalars.items():
+        if key in axis_keys:
+            raise _err(path, node, f"full.{key}", "a list of values (an axis moves this key)")
+    for key, (_, node) in lists.items():
+        if key not in axis_keys:
+            raise _err(path, node, f"full.{key}", "a single value (no axis moves this key), or an axis key")
+    out = []
+    for g in groups:
+        g = [(key, lists[key][0] if key in lists else vals) for key, vals in g]
+        if len({len(vals) for _, vals in g}) > 1:
+            key = next(k for k, _ in g if k in lists)
+            raise _err(path, lists[key][1], f"full.{key}", "as many values as the other keys of its zip group")
+        out.append(g)
+    return out
+
+
 class _Loader(yaml.SafeLoader):
     """Composes a sweep file's nodes, refusing aliases: copies of an anchor multiply without bound."""
 
@@ -177,8 +214,8 @@ def _not_utf8(data):
 class Sweep:
     """A parsed sweep file: its points, each an ordered list of (key, value) overrides."""
 
-    def __init__(self, path, config_keys=None, extra_sets=()):
-        self.path = path
+    def __init__(self, path, config_keys=None, extra_sets=(), full=False):
+        self.path, self.full = path, full
         with open(path, "rb") as f:
             data = f.read()
         bad = _not_utf8(data)
@@ -219,6 +256,11 @@ class Sweep:
         fixed = {}
         if "set" in fields:
             _flatten(path, fields["set"][1], "", fixed)
+        scalars, lists = _full(path, fields.get("full", (None, None))[1])
+        if full:
+            if "full" not in fields:
+                raise _err(path, root, "full", "a 'full' mapping (the paper's size) for --full")
+            fixed.update(scalars)
         for assignment in extra_sets:
             key, eq, value = assignment.partition("=")
             if not eq or not key:
@@ -255,6 +297,9 @@ class Sweep:
                 groups.append(group)
         if not groups:
             raise _err(path, root, "axes", "at least one axis (axes: {KEY: [values]}) or zip group")
+        if "full" in fields:  # checked with or without --full, so the quick runs catch a bad one
+            full_groups = _full_axes(path, groups, lists, scalars)
+            groups = full_groups if full else groups
         if self.combine == "zip":
             lengths = {len(vals) for g in groups for _, vals in g}
             if len(lengths) > 1:
@@ -288,6 +333,9 @@ class Sweep:
             for key in seen:
                 if key not in config_keys:
                     raise _err(path, nodes[key], key, "a config key (see warpengine-sim config list)")
+            for key, (_, node) in scalars.items():
+                if key not in config_keys:
+                    raise _err(path, node, f"full.{key}", "a config key (see warpengine-sim config list)")
         self.fixed = [(k, v) for k, (v, _) in fixed.items()]
         self.axis_keys = [key for g in groups for key, _ in g]
         base_text = ""

@@ -166,8 +166,12 @@ void add_generate_command(CLI::App& scene, int argc, char** argv) {
     Progress progress(fmt::format("generating {} images of {}", wanted.size(), s.name()));
     s.generate(wanted, [&](std::size_t done, std::size_t total) { progress(done, total); });
     const double secs = progress.seconds();
-    fmt::print("{}: {} images ready in {:.1f} s, cached in {}\n", s.name(), wanted.size(), secs,
-               scenes::scene_cache_dir().string());
+    // What the path's images hold in the cache: the disk a study of this scene, scale and path needs.
+    std::uintmax_t bytes = 0;
+    for (std::size_t i : wanted)
+      if (s.cached(i)) bytes += std::filesystem::file_size(s.cache_path(i));
+    fmt::print("{}: {} images ready in {:.1f} s, {:.1f} MiB in the cache {}\n", s.name(), wanted.size(), secs,
+               bytes / 1048576.0, scenes::scene_cache_dir().string());
     if (!folder) return;
     scenes::SceneDesc d = s.desc();
     const std::string base = folder->path("scene.yaml").parent_path().string();
