@@ -243,7 +243,9 @@ def speed_accuracy(rep, name, rows, frames):
                   "such figure (one frame), its wall time / its frames, start-up included, marked *.\n\n")
     markers = {"analytic": "o", "lt": "s", "at": "^", "auto": "D"}
     colours = {"predicted": "C0", "counts": "C1", "image": "C2"}
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    psnr = [r for r in good if r.get("mean_psnr_dB") is not None]  # image detail against the ground truth
+    fig, axs = plt.subplots(1, 2 if psnr else 1, figsize=(12 if psnr else 7, 4.5), squeeze=False)
+    ax = axs[0][0]
     body = []
     for values, rs in groups_by(good, others).items():
         ref = max(rs, key=reference_rank)
@@ -257,9 +259,12 @@ def speed_accuracy(rep, name, rows, frames):
             if wall is not None and err is not None:
                 ax.scatter(max(wall, 1e-4), max(err, 1e-4), marker=markers.get(fid, "x"), color=colours.get(det, "k"),
                            s=50)
+            if psnr and wall is not None and r.get("mean_psnr_dB") is not None:
+                axs[0][1].scatter(max(wall, 1e-4), r["mean_psnr_dB"], marker=markers.get(fid, "x"),
+                                  color=colours.get(det, "k"), s=50)
             body.append([text(r, a) for a in others]
-                        + [fid, det, fmt(r.get("startup_s")), fmt(wall) + ("*" if whole else ""), fmt(err),
-                           "yes" if r is ref else ""])
+                        + [fid, det, fmt(r.get("startup_s")), fmt(wall) + ("*" if whole else ""), fmt(err)]
+                        + ([fmt(r.get("mean_psnr_dB"))] if psnr else []) + ["yes" if r is ref else ""])
     for fid in sorted({text(r, "sim.fidelity") for r in good}, key=lambda f: FIDELITY_RANK.get(f, 9)):
         ax.scatter([], [], marker=markers.get(fid, "x"), color="gray", label=f"fidelity {fid}")
     for det in sorted({text(r, "sim.detail") for r in good}, key=lambda d: DETAIL_RANK.get(d, 9)):
@@ -272,10 +277,18 @@ def speed_accuracy(rep, name, rows, frames):
     ax.set_ylabel("frame-time error (%)")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
+    if psnr:
+        a2 = axs[0][1]
+        a2.set_xscale("log")
+        readable_log(a2.xaxis)
+        a2.set_xlabel("simulation wall time a frame beyond start-up (s)")
+        a2.set_ylabel("PSNR against the ray-cast ground truth (dB)")
+        a2.grid(alpha=0.3)
     rep.plot(fig, f"{re.sub(r'[^A-Za-z0-9_.-]', '_', name)}_speed_vs_accuracy.png",
              f"Sweep {name}: simulation wall time a frame beyond start-up against frame-time error against the "
              f"reference, a marker "
-             f"a fidelity, a colour a detail (an error of 0.0001%: exact, the reference itself)")
+             f"a fidelity, a colour a detail (an error of 0.0001%: exact, the reference itself)"
+             + ("; right, the image detail's PSNR against the ground truth" if psnr else ""))
     rep.md.append(table(others + ["fidelity", "detail", "start-up s", "wall s a frame beyond start-up",
-                                  "frame-time error %", "reference"], body)
+                                  "frame-time error %"] + (["PSNR dB"] if psnr else []) + ["reference"], body)
                   + "\n")

@@ -15,6 +15,7 @@ import glob
 import json
 import math
 import os
+import statistics
 import subprocess
 import sys
 
@@ -23,7 +24,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from weexp import anysweep, paper, results  # noqa: E402
+from weexp import anysweep, claims, paper, results  # noqa: E402
 from weexp.anysweep import failed_note, table  # noqa: E402
 
 FIDELITIES = ["analytic", "lt", "at"]
@@ -43,6 +44,18 @@ def num(v, fmt="{:.3f}"):
     if v is None or v == "" or (isinstance(v, float) and (math.isnan(v) or v < 0 and fmt != "{:+.1f}")):
         return "n/a"
     return fmt.format(v)
+
+
+def cfg_value(rows, key, value):
+    """The text a row's cfg column holds for `value` (a number), as find() compares it."""
+    for r in rows:
+        v = cfg(r, key)
+        try:
+            if float(v) == value:
+                return v
+        except ValueError:
+            pass
+    return str(value)
 
 
 def find(rows, **want):
@@ -65,6 +78,25 @@ def sizes_note(rows):
 class Report:
     def __init__(self, data, out):
         self.data, self.out, self.md = data, out, []
+        self.ratios, self.largest = [], []  # this table's (|log ratio|, ratio, where); each table's largest
+
+    def vs(self, where, theirs, ours, fmt):
+        """The cells [the paper's, ours, ours / the paper's]; the ratio is kept for the table's largest."""
+        if isinstance(ours, float) and math.isnan(ours):
+            ours = None
+        ratio = ours / theirs if ours is not None and theirs else None
+        if ratio:
+            self.ratios.append((abs(math.log(ratio)), ratio, where))
+        return [fmt.format(theirs), num(ours, fmt), num(ratio, "{:.2f}")]
+
+    def paper_table(self, title, header, body):
+        """A table of the paper's numbers beside ours, and a line naming its largest ratio."""
+        self.md.append(table(header, body))
+        if self.ratios:
+            _, ratio, where = max(self.ratios)
+            self.largest.append((title, ratio, where))
+            self.md.append(f"\nLargest difference: ours / the paper's = {ratio:.2f} ({where}).\n")
+        self.ratios = []
 
     def sweep(self, name):
         """A sweep's (point rows, {point id: frames}); empty where it did not run."""
@@ -95,17 +127,66 @@ class Report:
         body = []
         for (scene, mode), (sel, ov, err) in paper.EFFICIENCY.items():
             r = find(rows, scene__name=scene, host__mode=mode)
-            body.append([paper.SCENES[scene], mode, sel, num(r and r["mean_selected_tiles"], "{:.0f}"), f"{ov:.3f}",
-                         num(r and r["mean_overlap"]), f"{err:.2f}", num(r and r["mean_error_pct"], "{:.2f}")])
-        self.md.append(table(["scene", "mode", "sel. tiles paper", "ours", "overlap paper", "ours", "error % paper", "ours"], body))
+            at = f"{scene} {mode}"
+            body.append([paper.SCENES[scene], mode]
+                        + self.vs(f"{at}, selected tiles", sel, r and r["mean_selected_tiles"], "{:.0f}")
+                        + self.vs(f"{at}, overlap", ov, r and r["mean_overlap"], "{:.3f}")
+                        + self.vs(f"{at}, error", err, r and r["mean_error_pct"], "{:.2f}"))
+        self.paper_table("Efficiency", ["scene", "mode", "sel. tiles paper", "ours", "ratio", "overlap paper", "ours",
+                                        "ratio", "error % paper", "ours", "ratio"], body)
         self.md.append("\nWhy they differ: our scenes are procedural analogs of Eurotown, the Kamov and the reading "
-                       "room (other geometry, other reference-image layout), sampled at a lower rate and over the "
-                       "first frames of the path only. A tile's count goes with the reference images' samples, so at "
-                       "scene.scale s a point selects about s squared of what scale 1 would (expected, not measured "
-                       "here); each tile covers about 1/s squared times as many pixels on screen, which raises overlap "
-                       "and error. Our oc culls most on the town, whose panoramas see the same facades many times, and "
-                       "little on the Kamov analog, whose nine images around one object see little of the same "
-                       "surface twice.\n\n")
+                       "room, not the paper's models, so what each selects also depends on geometry and image "
+                       "placement this table cannot separate from the rest. Measured: the sampling rate, in the "
+                       "ablation below (selected tiles, overlap, error and n against scene.scale), and frame 0, "
+                       "which counts here as any other (the efficiency figures do not depend on a warm start).\n\n")
+
+    def sampling(self):
+        rows = self.section("Sampling rate against efficiency (an ablation)", "sampling",
+                            "The reference images' sampling rate (scene.scale: 1 is the output's, the paper's) against "
+                            "selected tiles, overlap factor and error, VGA, 128x128 regions: how much of a difference "
+                            "from the efficiency table a lower rate makes, and how n, the subsamples a sample (the "
+                            "paper: 8 to 16 with 2x2 supersampling), follows it. k is the measured exponent of selected "
+                            "tiles against the scale (tiles ~ scale^k between the lowest and highest scale).")
+        if not rows:
+            return
+        scales = sorted({float(cfg(r, "scene.scale")) for r in rows})
+        body = []
+        for scene in paper.SCENES:
+            for mode in ("vfc", "oc"):
+                rs = [find(rows, scene__name=scene, host__mode=mode, scene__scale=cfg_value(rows, "scene.scale", sc))
+                      for sc in scales]
+                if not all(rs):
+                    continue
+                t0, t1 = rs[0]["mean_selected_tiles"], rs[-1]["mean_selected_tiles"]
+                k = math.log(t1 / t0) / math.log(scales[-1] / scales[0]) if t0 and t1 and len(scales) > 1 else None
+                body.append([paper.SCENES[scene], mode]
+                            + [" / ".join(num(r[c], f) for r in rs) for c, f in
+                               (("mean_selected_tiles", "{:.0f}"), ("mean_overlap", "{:.3f}"), ("mean_error_pct", "{:.2f}"),
+                                ("mean_n", "{:.2f}"))]
+                            + [num(k, "{:.2f}")])
+        shown = " / ".join(f"{x:g}" for x in scales)
+        self.md.append(table(["scene", "mode", f"sel. tiles at {shown}", f"overlap at {shown}", f"error % at {shown}",
+                              f"n (subsamples a sample) at {shown}", "k"], body) + "\n")
+
+    def coincidence(self):
+        rows = self.section("Occlusion culling's coincidence tolerance (an ablation)", "coincidence",
+                            "oc's coincident-tile arbitration: a segment covered, within this relative depth, by a "
+                            "better-sampled one counts as the same surface and goes (host.oc_coincidence; the paper "
+                            "gives no value, ours defaults to 0.05). Selected tiles, overlap and error in oc mode "
+                            "against it, VGA, beside the paper's oc row of the efficiency table.")
+        if not rows:
+            return
+        tols = sorted({float(cfg(r, "host.oc_coincidence")) for r in rows})
+        body = []
+        for scene in paper.SCENES:
+            sel, ov, err = paper.EFFICIENCY[(scene, "oc")]
+            for t in tols:
+                r = find(rows, scene__name=scene, host__oc_coincidence=cfg_value(rows, "host.oc_coincidence", t))
+                if r:
+                    body.append([paper.SCENES[scene], f"{t:g}", sel, num(r["mean_selected_tiles"], "{:.0f}"),
+                                 f"{ov:.3f}", num(r["mean_overlap"]), f"{err:.2f}", num(r["mean_error_pct"], "{:.2f}")])
+        self.md.append(table(["scene", "tolerance", "oc sel. tiles paper", "ours", "overlap paper", "ours",
+                              "error % paper", "ours"], body) + "\n")
 
     def resolution(self):
         rows = self.section("Overlap against resolution (section 3.1, second table)", "resolution",
@@ -113,57 +194,78 @@ class Report:
         body = []
         for (res, mode), (sel, tpp, ov, err) in paper.RESOLUTION.items():
             r = find(rows, output__resolution=res, host__mode=mode)
-            body.append([res, mode, sel, num(r and r["mean_selected_tiles"], "{:.0f}"), f"{tpp:.4f}",
-                         num(r and r["mean_tiles_per_pixel"], "{:.4f}"), f"{ov:.3f}", num(r and r["mean_overlap"]),
-                         f"{err:.2f}", num(r and r["mean_error_pct"], "{:.2f}")])
-        self.md.append(table(["res", "mode", "sel. tiles paper", "ours", "tiles/pixel paper", "ours", "overlap paper",
-                              "ours", "error % paper", "ours"], body))
-        self.md.append("\nWhy they differ: tiles a pixel scales with scene.scale squared (ours is below 1), and the "
-                       "paper's path for this table is another, shorter one; the invariance of overlap with "
-                       "resolution is the figure to compare.\n\n")
+            at = f"{res} {mode}"
+            body.append([res, mode] + self.vs(f"{at}, selected tiles", sel, r and r["mean_selected_tiles"], "{:.0f}")
+                        + self.vs(f"{at}, tiles a pixel", tpp, r and r["mean_tiles_per_pixel"], "{:.4f}")
+                        + self.vs(f"{at}, overlap", ov, r and r["mean_overlap"], "{:.3f}")
+                        + self.vs(f"{at}, error", err, r and r["mean_error_pct"], "{:.2f}"))
+        self.paper_table("Overlap against resolution", ["res", "mode", "sel. tiles paper", "ours", "ratio",
+                                                        "tiles/pixel paper", "ours", "ratio", "overlap paper", "ours",
+                                                        "ratio", "error % paper", "ours", "ratio"], body)
+        self.md.append("\nWhy they differ: the paper's path for this table is another, shorter one (its text); "
+                       "ours is typ. The figure to compare is how little overlap and tiles a pixel change with "
+                       "resolution (the claims section below checks it).\n\n")
 
-    def _comm(self, rows, keyed, key_cols, lookup):
+    def _comm(self, name, rows, keyed, key_cols, lookup):
+        """Ours beyond frame 0 beside the paper's (frame 0 loads every tile it needs from the host, a
+        start the paper's walks do not have), and ours with it."""
+        frames = self.sweep(name)[1]
+
+        def beyond_first(r, col, f):
+            fr = [x[col] for x in frames.get(r["point"], [])[1:] if x.get(col) is not None] if r else []
+            return f(fr) if fr else None
+
         body = []
         for key, (ha, hm, na, nm) in keyed.items():
             r = lookup(rows, key)
-            body.append(list(key_cols(key)) + [ha, num(r and r["mean_host_tiles"], "{:.0f}"), hm,
-                                               num(r and r["max_host_tiles"], "{:.0f}"), na,
-                                               num(r and r["mean_peer_tiles"], "{:.0f}"), nm,
-                                               num(r and r["max_peer_tiles"], "{:.0f}")])
+            at = " ".join(str(k) for k in key)
+            cells = list(key_cols(key))
+            for what, col, (pa, pm), (avg, mx) in (("host", "host_tiles", (ha, hm), ("mean_host_tiles", "max_host_tiles")),
+                                                  ("nodes", "peer_tiles", (na, nm), ("mean_peer_tiles", "max_peer_tiles"))):
+                cells += self.vs(f"{at}, {what} avg", pa, beyond_first(r, col, statistics.fmean), "{:.0f}")
+                cells += [num(r and r[avg], "{:.0f}")]
+                cells += self.vs(f"{at}, {what} max", pm, beyond_first(r, col, max), "{:.0f}")
+                cells += [num(r and r[mx], "{:.0f}")]
+            body.append(cells)
         return body
+
+    COMM_HEADER = [h for what in ("host", "nodes") for h in
+                   (f"{what} avg paper", "ours", "ratio", "with frame 0", f"{what} max paper", "ours", "ratio",
+                    "with frame 0")]
 
     def appendix1(self):
         rows = self.section("Communication along typ (appendix 1)", "appendix1",
                             "Tiles a frame from the host over AGP and node to node over the ring, mean and max; VGA, "
-                            "4 nodes, static interleaved allocation, a tile dropped when unused for a frame.")
-        body = self._comm(rows, paper.APPENDIX1, lambda k: (paper.SCENES[k[0]], k[1]),
+                            "4 nodes, static interleaved allocation, a tile dropped when unused for a frame. Ours "
+                            "beyond frame 0 (the ratio's), and with it: frame 0 sends every tile it needs.")
+        body = self._comm("appendix1", rows, paper.APPENDIX1, lambda k: (paper.SCENES[k[0]], k[1]),
                           lambda rs, k: find(rs, scene__name=k[0], host__mode=k[1]))
-        self.md.append(table(["scene", "mode", "host avg paper", "ours", "host max paper", "ours", "nodes avg paper",
-                              "ours", "nodes max paper", "ours"], body))
-        self.md.append("\nWhy they differ: the paper's path is whole (its maxima include cell transitions, and its "
-                       "Eurotown figures leave the transitions out); ours is the first frames of our analog's path at "
-                       "a lower sampling rate, so fewer and larger tiles move, and our maxima include frame 0, when "
-                       "every tile the frame needs comes from the host (the paper's do not appear to).\n\n")
+        self.paper_table("Appendix 1", ["scene", "mode"] + self.COMM_HEADER, body)
+        self.md.append("\nWhy they differ: frame 0 sends every tile it needs from the host (the 'with frame 0' "
+                       "columns), which the paper's walks, starting warm, do not show, so the ratios compare the "
+                       "frames after it. The paper's Eurotown figures leave cell transitions out (its text); ours "
+                       "include them, and the communication section below shows the transition frame by frame.\n\n")
 
     def appendix2(self):
         rows = self.section("Communication by resolution, typ and rot (appendix 2)", "appendix2",
                             "The town: tiles a frame, host and node to node, mean and max, for a typical walk and a "
                             "90 deg/s rotation.")
-        body = self._comm(rows, paper.APPENDIX2, lambda k: k,
+        body = self._comm("appendix2", rows, paper.APPENDIX2, lambda k: k,
                           lambda rs, k: find(rs, output__resolution=k[0], scene__path=k[1], host__mode=k[2]))
-        self.md.append(table(["res", "path", "mode", "host avg paper", "ours", "host max paper", "ours",
-                              "nodes avg paper", "ours", "nodes max paper", "ours"], body))
-        self.md.append("\nWhy they differ: as for appendix 1; rot's node-to-node traffic grows with the turn, and a "
-                       "prefix of the path sees only part of the turn.\n\n")
+        self.paper_table("Appendix 2", ["res", "path", "mode"] + self.COMM_HEADER, body)
+        self.md.append("\nWhy they differ: as for appendix 1.\n\n")
 
     def _lb(self, rows, keyed, key_cols, lookup):
         body = []
         for key, (it, itm, fps) in keyed.items():
             r = lookup(rows, key)
-            body.append(list(key_cols(key)) + [it, num(r and r["mean_imbalance_tiles"], "{:.2f}"), itm,
-                                               num(r and r["mean_imbalance_time"], "{:.2f}"), fps,
-                                               num(r and r["sustained_fps_paper"], "{:.1f}")])
+            at = " ".join(str(k) for k in key)
+            body.append(list(key_cols(key)) + self.vs(f"{at}, imbalance by tiles", it, r and r["mean_imbalance_tiles"], "{:.2f}")
+                        + self.vs(f"{at}, imbalance by time", itm, r and r["mean_imbalance_time"], "{:.2f}")
+                        + self.vs(f"{at}, fps", fps, r and r["sustained_fps_paper"], "{:.1f}"))
         return body
+
+    LB_HEADER = ["imb. tiles paper", "ours", "ratio", "imb. time paper", "ours", "ratio", "fps paper", "ours", "ratio"]
 
     def loadbalance(self):
         rows = self.section("Load balance (section 3.3, first table)", "loadbalance",
@@ -171,11 +273,11 @@ class Report:
                             "sustained fps: 1 / the busiest warp array in the worst frame; VGA, static allocation.")
         body = self._lb(rows, paper.LOADBALANCE, lambda k: (paper.SCENES[k[0]], k[1], k[2]),
                         lambda rs, k: find(rs, scene__name=k[0], host__mode=k[1], nodes=k[2]))
-        self.md.append(table(["scene", "mode", "nodes", "imb. tiles paper", "ours", "imb. time paper", "ours",
-                              "fps paper", "ours"], body))
-        self.md.append("\nWhy they differ: the imbalance depends on where each scene's tiles fall on screen, and "
-                       "our analogs place them differently; the fps follows the busiest node's tiles, about scale "
-                       "squared of scale 1's, so at scene.scale below 1 ours run faster than the paper's would.\n\n")
+        self.paper_table("Load balance", ["scene", "mode", "nodes"] + self.LB_HEADER, body)
+        self.md.append("\nWhy they differ: a node's time is its tiles' cycles (docs/timing-model.md), so the "
+                       "sustained fps follows the busiest node's share of the selected tiles: where ours select more "
+                       "tiles than the paper's (efficiency table), ours run slower; the imbalance follows where each "
+                       "scene's tiles fall on screen, which our analogs' geometry decides.\n\n")
         if rows:
             self.fps_plot(rows)
 
@@ -184,8 +286,7 @@ class Report:
                             "The town at XVGA and HDTV, static allocation.")
         body = self._lb(rows, paper.LOADBALANCE_HIRES, lambda k: k,
                         lambda rs, k: find(rs, output__resolution=k[0], host__mode=k[1], nodes=k[2]))
-        self.md.append(table(["res", "mode", "nodes", "imb. tiles paper", "ours", "imb. time paper", "ours",
-                              "fps paper", "ours"], body))
+        self.paper_table("Load balance at higher resolutions", ["res", "mode", "nodes"] + self.LB_HEADER, body)
         self.md.append("\nWhy they differ: as for the VGA table.\n\n")
 
     def fps_plot(self, rows):
@@ -235,17 +336,24 @@ class Report:
         for nodes, (imb, fps) in paper.GREEDY.items():
             for mode, pol in [(m, p) for m in modes for p in ("greedy", "static")]:
                 r = find(rows, nodes=nodes, host__allocation=pol, host__mode=mode)
-                paper_row = pol == "greedy" and mode == "oc"
-                pimb, pfps = (f"{imb:.3f}", fps) if paper_row else ("", "")
-                pmax = f"{paper.GREEDY_MAX_PEER_TILES}" if paper_row else ""
-                body.append([nodes, mode, pol, pimb, num(r and r["mean_imbalance_time"], "{:.3f}"), pfps,
-                             num(r and r["sustained_fps_paper"], "{:.1f}"), num(r and r["sustained_fps_modeled"], "{:.1f}"),
-                             pmax, num(r and r["max_peer_tiles"], "{:.0f}")])
-        self.md.append(table(["nodes", "mode", "allocation", "time imb. paper", "ours", "fps paper", "ours (warp array)",
-                              "ours (modeled)", "max node-to-node paper", "ours"], body))
-        self.md.append("\nWhy they differ: our HDTV town is sampled at a quarter of the rate and run for a few "
-                       "frames; the paper's maximum node-to-node figure is over its whole path. The modeled fps "
-                       "includes the ring and AGP, which the paper's figure leaves out.\n\n")
+                at = f"{nodes} nodes {mode} {pol}"
+                if pol == "greedy" and mode == "oc":  # the paper's case
+                    cells = (self.vs(f"{at}, time imbalance", imb, r and r["mean_imbalance_time"], "{:.3f}")
+                             + self.vs(f"{at}, fps", fps, r and r["sustained_fps_paper"], "{:.1f}")
+                             + [num(r and r["sustained_fps_modeled"], "{:.1f}")]
+                             + self.vs(f"{at}, max node-to-node tiles", paper.GREEDY_MAX_PEER_TILES,
+                                       r and r["max_peer_tiles"], "{:.0f}"))
+                else:
+                    cells = ["", num(r and r["mean_imbalance_time"], "{:.3f}"), "", "",
+                             num(r and r["sustained_fps_paper"], "{:.1f}"), "",
+                             num(r and r["sustained_fps_modeled"], "{:.1f}"), "", num(r and r["max_peer_tiles"], "{:.0f}"), ""]
+                body.append([nodes, mode, pol] + cells)
+        self.paper_table("Greedy allocation", ["nodes", "mode", "allocation", "time imb. paper", "ours", "ratio",
+                                               "fps paper", "ours (warp array)", "ratio", "ours (modeled)",
+                                               "max node-to-node paper", "ours", "ratio"], body)
+        self.md.append("\nWhy they differ: the modeled fps includes the ring and AGP, which the paper's figure "
+                       "leaves out; the paper's maximum node-to-node figure is over its whole path, ours over the "
+                       "frames named above.\n\n")
 
     def regions(self):
         rows = self.section("Region size", "regions",
@@ -382,6 +490,27 @@ class Report:
             self.md.append("One sampling rate and reconstruction only: `configs/paper/quality.yaml` varies them.\n\n")
         self.md.append(table(["sweep"] + varying + ["modeled fps", "PSNR dB"], body) + "\n")
 
+    def claims(self):
+        """The paper's qualitative claims whose sweeps are among the results, each with its verdict."""
+        ran = {cid for cid, _, names, _ in claims.CLAIMS if all(n in self.data for n in names)}
+        body = [[text, ours, {True: "holds", False: "**does not hold**", None: "not measured"}[holds]]
+                for cid, text, ours, holds in claims.check_all(self.data) if cid in ran]
+        if not body:
+            return
+        self.md.append("## The paper's claims\n\n")
+        self.md.append("Each qualitative claim of the paper, the figures of ours that decide it, and whether it holds "
+                       "here (testbench/sweep/python/test_paper.py asserts the verdicts at the quick scale):\n\n")
+        self.md.append(table(["the paper", "ours", "verdict"], body) + "\n")
+
+    def differences(self):
+        """Each paper table's largest ratio between ours and the paper's, at the top of the paper's part."""
+        if not self.largest:
+            return ""
+        body = [[title, f"{ratio:.2f}", where] for title, ratio, where in self.largest]
+        return ("## Largest differences from the paper\n\nFor each of the paper's tables, the figure where ours is "
+                "furthest from the paper's (ratio ours / the paper's; the tables below give every figure):\n\n"
+                + table(["table", "ratio", "where"], body) + "\n")
+
     # ---- stability -------------------------------------------------------------------------------
     def stability(self, folders):
         recs = []
@@ -412,6 +541,8 @@ class Report:
 # The paper's experiments: the sweeps (configs/paper/NAME.yaml) each section reads, and the section.
 PAPER_SECTIONS = [
     (("efficiency",), Report.efficiency),
+    (("sampling",), Report.sampling),
+    (("coincidence",), Report.coincidence),
     (("resolution",), Report.resolution),
     (("appendix1",), Report.appendix1),
     (("appendix2",), Report.appendix2),
@@ -457,11 +588,14 @@ def main(argv):
         anysweep.sweep_section(rep, name, t.points, frames, a.metric, units)
         anysweep.speed_accuracy(rep, name, t.points, frames)
     # The paper's comparisons, each only where its sweep ran.
+    paper_part = len(rep.md)
     for names, section in PAPER_SECTIONS:
         if any(n in data for n in names):
             section(rep)
     if any(n in data for names, _ in PAPER_SECTIONS for n in names):
+        rep.claims()
         rep.frames(None if a.no_frames else a.sim)
+        rep.md.insert(paper_part, rep.differences())  # the summary first, then the tables it names
     rep.stability(stab)
     rep.write()
     print(f"report: {os.path.join(a.out, 'REPORT.md')} ({len(folders)} result folders)")
