@@ -188,6 +188,23 @@ class Report:
         self.md.append(table(["scene", "tolerance", "oc sel. tiles paper", "ours", "overlap paper", "ours",
                               "error % paper", "ours"], body) + "\n")
 
+    def capacity(self):
+        rows = self.section("Tile-cache capacity against host traffic (an ablation)", "capacity",
+                            "The town along typ in vfc mode on 4 nodes: host tiles a frame beyond frame 0 (mean and "
+                            "max) against tile_cache.capacity (one chip a node; 256 Mbit holds 16 Ktiles of 2 KB), "
+                            "beside the selected tiles a frame, for appendix 2's host figures.")
+        if not rows:
+            return
+        frames = self.sweep("capacity")[1]
+        body = []
+        order = {"VGA": 0, "XVGA": 1, "HDTV": 2}
+        for r in sorted(rows, key=lambda r: (order.get(cfg(r, "output.resolution"), 3), r["cfg.tile_cache.capacity[B]"])):
+            host = [f["host_tiles"] for f in frames.get(r["point"], [])[1:] if f.get("host_tiles") is not None]
+            body.append([cfg(r, "output.resolution"), cfg(r, "tile_cache.capacity"),
+                         num(r["mean_selected_tiles"], "{:.0f}"),
+                         num(statistics.fmean(host) if host else None, "{:.0f}"), num(max(host, default=None), "{:.0f}")])
+        self.md.append(table(["res", "capacity", "sel. tiles", "host tiles beyond frame 0, mean", "max"], body) + "\n")
+
     def resolution(self):
         rows = self.section("Overlap against resolution (section 3.1, second table)", "resolution",
                             "The town at VGA, XVGA and HDTV: selected tiles, tiles a pixel, overlap and error.")
@@ -253,7 +270,9 @@ class Report:
         body = self._comm("appendix2", rows, paper.APPENDIX2, lambda k: k,
                           lambda rs, k: find(rs, output__resolution=k[0], scene__path=k[1], host__mode=k[2]))
         self.paper_table("Appendix 2", ["res", "path", "mode"] + self.COMM_HEADER, body)
-        self.md.append("\nWhy they differ: as for appendix 1.\n\n")
+        self.md.append("\nWhy they differ: as for appendix 1, and at XVGA and HDTV the frame's tiles outgrow the "
+                       "tile caches (4 nodes x 16 Ktiles at the default 256 Mbit): the capacity ablation below "
+                       "measures the host traffic with larger caches.\n\n")
 
     def _lb(self, rows, keyed, key_cols, lookup):
         body = []
@@ -546,6 +565,7 @@ PAPER_SECTIONS = [
     (("resolution",), Report.resolution),
     (("appendix1",), Report.appendix1),
     (("appendix2",), Report.appendix2),
+    (("capacity",), Report.capacity),
     (("communication", "appendix2", "appendix1"), Report.communication_plot),
     (("loadbalance",), Report.loadbalance),
     (("loadbalance_hires",), Report.loadbalance_hires),
