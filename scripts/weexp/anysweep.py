@@ -11,6 +11,8 @@ import re
 import matplotlib.pyplot as plt
 from matplotlib.ticker import EngFormatter, FuncFormatter, LogLocator
 
+from weexp.results import cfg as text
+
 DEFAULT_METRICS = ("sustained_fps_modeled", "sustained_fps_paper", "mean_frame_time_ms", "mean_imbalance_time",
                    "mean_psnr_dB", "startup_s", "wall_per_frame_beyond_startup_s")
 FIDELITY_RANK = {"analytic": 0, "lt": 1, "at": 2}
@@ -47,9 +49,6 @@ def axes_of(rows):
     return keys
 
 
-def text(r, key):
-    v = r.get("cfg." + key)
-    return "" if v is None else str(v)
 
 
 def metric(r, name, frames):

@@ -7,25 +7,13 @@ them at the quick scale, so a change that breaks one fails CI.
 """
 import statistics
 
-from weexp import paper
+from weexp import paper, results
 
 MISSING = ("a point is missing or failed", None)
 
 
 def _ok(t):
-    return [r for r in t.points if r.get("status") == "ok"] if t else []
-
-
-def _cfg(r, key):
-    v = r.get("cfg." + key)
-    return "" if v is None else str(v)
-
-
-def _find(rows, **want):
-    for r in rows:
-        if all(_cfg(r, k.replace("__", ".")) == str(v) for k, v in want.items()):
-            return r
-    return None
+    return results.ok(t.points) if t else []
 
 
 def _need(*rows):
@@ -37,7 +25,7 @@ def vfcts_below_vfc(data):
     rows = _ok(data.get("efficiency"))
     parts, holds = [], True
     for scene in paper.SCENES:
-        v, s = _find(rows, scene__name=scene, host__mode="vfc"), _find(rows, scene__name=scene, host__mode="vfcts")
+        v, s = results.find(rows, scene__name=scene, host__mode="vfc"), results.find(rows, scene__name=scene, host__mode="vfcts")
         if not _need(v, s):
             return MISSING
         parts.append(f"{scene}: overlap {v['mean_overlap']:.3f} -> {s['mean_overlap']:.3f}, "
@@ -48,11 +36,11 @@ def vfcts_below_vfc(data):
 
 def helicopter_segmentation(data):
     rows = _ok(data.get("efficiency"))
-    v, s = (_find(rows, scene__name="helicopter", host__mode=m) for m in ("vfc", "vfcts"))
+    v, s = (results.find(rows, scene__name="helicopter", host__mode=m) for m in ("vfc", "vfcts"))
     if not _need(v, s):
         return MISSING
     ev, es = v["mean_error_pct"], s["mean_error_pct"]
-    others = [r["mean_error_pct"] for r in rows if _cfg(r, "host.mode") == "vfc" and _cfg(r, "scene.name") != "helicopter"]
+    others = [r["mean_error_pct"] for r in rows if results.cfg(r, "host.mode") == "vfc" and results.cfg(r, "scene.name") != "helicopter"]
     return (f"vfc error {ev:.2f} % (the other scenes' at most {max(others):.2f} %), vfcts {es:.2f} %",
             bool(others) and ev > max(others) and es <= ev / 2)
 
@@ -60,7 +48,7 @@ def helicopter_segmentation(data):
 def _oc_fewer(scene):
     def check(data):
         rows = _ok(data.get("efficiency"))
-        v, o = _find(rows, scene__name=scene, host__mode="vfc"), _find(rows, scene__name=scene, host__mode="oc")
+        v, o = results.find(rows, scene__name=scene, host__mode="vfc"), results.find(rows, scene__name=scene, host__mode="oc")
         if not _need(v, o):
             return MISSING
         ratio = v["mean_selected_tiles"] / max(1e-9, o["mean_selected_tiles"])
@@ -74,7 +62,7 @@ def _invariant(column, fmt, bound):
         rows = _ok(data.get("resolution"))
         parts, holds = [], True
         for mode in ("vfc", "vfcts", "oc"):
-            rs = [_find(rows, output__resolution=res, host__mode=mode) for res in ("VGA", "XVGA", "HDTV")]
+            rs = [results.find(rows, output__resolution=res, host__mode=mode) for res in ("VGA", "XVGA", "HDTV")]
             if not _need(*rs):
                 return MISSING
             vals = [r[column] for r in rs]
@@ -87,7 +75,7 @@ def _invariant(column, fmt, bound):
 def _greedy(data, *cases):
     """The greedy sweep's oc rows for each (nodes, allocation); None where one is missing."""
     rows = _ok(data.get("greedy"))
-    found = [_find(rows, host__mode="oc", nodes=n, host__allocation=a) for n, a in cases]
+    found = [results.find(rows, host__mode="oc", nodes=n, host__allocation=a) for n, a in cases]
     return found if _need(*found) else None
 
 
@@ -113,14 +101,14 @@ def greedy_32_faster(data):
 
 def _transition(t, r):
     """(largest host tiles of a frame after the first, the path's median host tiles a frame) of a point."""
-    fr = [f["host_tiles"] for f in t.frames_of(r["point"])][1:]
+    fr = results.after_first(t.frames_of(r["point"]), "host_tiles")
     return (max(fr), statistics.median(fr)) if fr else (None, None)
 
 
 def cell_transition(data):
     t = data.get("communication")
     rows = _ok(t)
-    v, o = (_find(rows, scene__path="typ", host__mode=m) for m in ("vfc", "oc"))
+    v, o = (results.find(rows, scene__path="typ", host__mode=m) for m in ("vfc", "oc"))
     if not _need(v, o):
         return MISSING
     (vmax, vmed), (omax, omed) = _transition(t, v), _transition(t, o)

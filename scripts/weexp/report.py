@@ -26,43 +26,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from weexp import anysweep, claims, paper, results  # noqa: E402
 from weexp.anysweep import failed_note, table  # noqa: E402
+from weexp.results import cfg, find, ok  # noqa: E402
 
 FIDELITIES = ["analytic", "lt", "at"]
 DETAILS = ["predicted", "counts", "image"]
-
-
-def ok(rows):
-    return [r for r in rows if r.get("status") == "ok"]
-
-
-def cfg(r, key):
-    v = r.get("cfg." + key)
-    return "" if v is None else str(v)
 
 
 def num(v, fmt="{:.3f}"):
     if v is None or v == "" or (isinstance(v, float) and (math.isnan(v) or v < 0 and fmt != "{:+.1f}")):
         return "n/a"
     return fmt.format(v)
-
-
-def cfg_value(rows, key, value):
-    """The text a row's cfg column holds for `value` (a number), as find() compares it."""
-    for r in rows:
-        v = cfg(r, key)
-        try:
-            if float(v) == value:
-                return v
-        except ValueError:
-            pass
-    return str(value)
-
-
-def find(rows, **want):
-    for r in rows:
-        if all(cfg(r, k.replace("__", ".")) == str(v) for k, v in want.items()):
-            return r
-    return None
 
 
 def sizes_note(rows):
@@ -153,7 +126,7 @@ class Report:
         body = []
         for scene in paper.SCENES:
             for mode in ("vfc", "oc"):
-                rs = [find(rows, scene__name=scene, host__mode=mode, scene__scale=cfg_value(rows, "scene.scale", sc))
+                rs = [find(rows, scene__name=scene, host__mode=mode, scene__scale=sc)
                       for sc in scales]
                 if not all(rs):
                     continue
@@ -181,7 +154,7 @@ class Report:
         for scene in paper.SCENES:
             sel, ov, err = paper.EFFICIENCY[(scene, "oc")]
             for t in tols:
-                r = find(rows, scene__name=scene, host__oc_coincidence=cfg_value(rows, "host.oc_coincidence", t))
+                r = find(rows, scene__name=scene, host__oc_coincidence=t)
                 if r:
                     body.append([paper.SCENES[scene], f"{t:g}", sel, num(r["mean_selected_tiles"], "{:.0f}"),
                                  f"{ov:.3f}", num(r["mean_overlap"]), f"{err:.2f}", num(r["mean_error_pct"], "{:.2f}")])
@@ -199,7 +172,7 @@ class Report:
         body = []
         order = {"VGA": 0, "XVGA": 1, "HDTV": 2}
         for r in sorted(rows, key=lambda r: (order.get(cfg(r, "output.resolution"), 3), r["cfg.tile_cache.capacity[B]"])):
-            host = [f["host_tiles"] for f in frames.get(r["point"], [])[1:] if f.get("host_tiles") is not None]
+            host = results.after_first(frames.get(r["point"], []), "host_tiles")
             body.append([cfg(r, "output.resolution"), cfg(r, "tile_cache.capacity"),
                          num(r["mean_selected_tiles"], "{:.0f}"),
                          num(statistics.fmean(host) if host else None, "{:.0f}"), num(max(host, default=None), "{:.0f}")])
@@ -229,7 +202,7 @@ class Report:
         frames = self.sweep(name)[1]
 
         def beyond_first(r, col, f):
-            fr = [x[col] for x in frames.get(r["point"], [])[1:] if x.get(col) is not None] if r else []
+            fr = results.after_first(frames.get(r["point"], []), col) if r else []
             return f(fr) if fr else None
 
         body = []

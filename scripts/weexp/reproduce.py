@@ -70,7 +70,7 @@ def write_costs(root_out, mode, sweeps, outs, jobs, cache_cost):
     for sw in sweeps:
         walls = {p.label: point_wall(outs[sw.name], p) for p in sw.points}
         data["points"][sw.name] = {k: v for k, v in walls.items() if v is not None}
-        need = [j for j in jobs[sw.name]]
+        need = jobs[sw.name]
         disk = sum(cache_cost[j][1] for j in need if j in cache_cost)
         gen = sum(cache_cost[j][0] for j in need if j in cache_cost)
         done = [v for v in walls.values() if v is not None]
@@ -144,10 +144,10 @@ def main(argv):
     todo, skipped, skipped_w = [], 0, 0.0
     runners = {sw.name: sweeprun.Runner(a.sim, outs[sw.name], a.jobs) for sw in sweeps}
     for sw in sweeps:
+        keep = sweeprun.kept_points(outs[sw.name], sw.points, build, a.keep_stale)[2]
         for p in sw.points:
             w = known.get((sw.name, p.label), fallback)
-            run = os.path.join(outs[sw.name], "runs", p.id)
-            if results.finished(run) and (a.keep_stale or results.build_of(results.read_manifest(run)) == build):
+            if p.id in keep:
                 skipped, skipped_w = skipped + 1, skipped_w + w
             else:
                 todo.append((w, sw.name, p))
@@ -168,6 +168,7 @@ def main(argv):
         for f in [pool.submit(runners[n].run_point, p, progress, w) for w, n, p in todo]:
             f.result()
     progress.end()
+    pool_seconds = time.monotonic() - t0
     failed = 0
     for sw in sweeps:
         rows = sweeprun.tabulate(outs[sw.name], sw.points, a.sim)
@@ -176,7 +177,7 @@ def main(argv):
     if any(r.stopping for r in runners.values()):
         print("paper: interrupted; finished points are kept, run again to resume", file=sys.stderr)
         return 130
-    print(f"paper: points took {time.monotonic() - t0:.0f} s wall; {failed} failed; costs: "
+    print(f"paper: points took {pool_seconds:.0f} s wall; {failed} failed; costs: "
           f"{os.path.join(root_out, 'costs.md')}", file=sys.stderr)
     if not a.no_report:
         rargs = [outs[sw.name] for sw in sweeps] + ["--out", os.path.join(root_out, "report")]

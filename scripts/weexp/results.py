@@ -203,6 +203,40 @@ def figure_units(folders):
     return units
 
 
+def ok(rows):
+    """The points that finished."""
+    return [r for r in rows if r.get("status") == "ok"]
+
+
+def cfg(r, key):
+    """A point's config value as text ("" where it has none)."""
+    v = r.get("cfg." + key)
+    return "" if v is None else str(v)
+
+
+def _same(text, want):
+    if text == str(want):
+        return True
+    try:
+        return float(text) == float(want)  # 1 and 1.0, 0.25 and "0.25"
+    except ValueError:
+        return False
+
+
+def find(rows, **want):
+    """The first row whose config has every value wanted (key dots written __: host__mode="oc"); None."""
+    for r in rows:
+        if all(_same(cfg(r, k.replace("__", ".")), v) for k, v in want.items()):
+            return r
+    return None
+
+
+def after_first(frames, column):
+    """A column's values over a point's frames after frame 0 (which loads every tile it needs from
+    the host, a start a warm walk does not have), the frames not measured left out."""
+    return [f[column] for f in frames[1:] if f.get(column) is not None]
+
+
 def write_tables(out_dir, rows, frames, per_point=None):
     """results.csv (a row a point) and results.sqlite (tables points, frames and every table of
     `per_point`, {table: {point id: [rows]}}, such as nodes and links), atomically."""

@@ -171,6 +171,14 @@ def check_points(sim, sweep):
         raise SweepError(lines[-1].replace("warpengine-sim: error: ", "", 1) + "; nothing run")
 
 
+def kept_points(out, points, build, keep_stale):
+    """The ids of the points finished in OUT, of those another build finished, and of those not to
+    run again: this build's, or with keep_stale every finished one."""
+    done = {p.id for p in points if results.finished(os.path.join(out, "runs", p.id))}
+    stale = {i for i in done if results.build_of(results.read_manifest(os.path.join(out, "runs", i))) != build}
+    return done, stale, done if keep_stale else done - stale
+
+
 def default_out(sweep):
     """results/NAME, or results/full/NAME for a sweep's full points, in the checkout."""
     return os.path.join(os.environ.get("WE_ROOT", "."), "results", *(["full"] if sweep.full else []), sweep.name)
@@ -431,9 +439,7 @@ def main(argv):
         return 2
     # A killed run's staging folder is removed by the next run into runs/ once its process is gone
     # (never here: a Slurm array's other tasks may be running into the same folder).
-    done = {p.id for p in sweep.points if results.finished(os.path.join(out, "runs", p.id))}
-    stale = {i for i in done if results.build_of(results.read_manifest(os.path.join(out, "runs", i))) != build}
-    keep = done if a.keep_stale else done - stale
+    done, stale, keep = kept_points(out, sweep.points, build, a.keep_stale)
     todo = [p for p in sweep.points if p.id not in keep]
     skipped = len(keep)
     stale_note = (f"{len(stale)} finished by another build, {'kept (--keep-stale)' if a.keep_stale else 'rerun'}, "
