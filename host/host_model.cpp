@@ -164,6 +164,7 @@ HostModel::ImageTiles HostModel::open_image(std::uint32_t image) const {
   const auto n = static_cast<std::size_t>(t.tiles_x) * static_cast<std::size_t>(t.tiles_y);
   t.records = TileRecords(t.tiles_x, t.tiles_y, ts);
   t.pixels_in.assign(n, 0);
+  t.one_surface.assign(n, 0);
   if (const std::string file = r.file(); !file.empty()) {
     TileRecordsKey key;
     key.content = scenes::file_content_hash(file);
@@ -418,7 +419,7 @@ void HostModel::box_candidates(const std::vector<std::uint32_t>& images, const s
   candidates.clear();
   origin.clear();
   for (std::size_t m = 0; m < images.size(); ++m) {
-    const ImageTiles& it = *held[m];
+    ImageTiles& it = *held[m];
     const ibrw::WarpTransform& w = hf.transforms.at(images[m]);
     std::size_t at = first[m];
     for (std::uint32_t k : reaching[m])
@@ -427,7 +428,8 @@ void HostModel::box_candidates(const std::vector<std::uint32_t>& images, const s
         if (b.empty()) continue;
         const ibrw::TileCoord tile{static_cast<int>(k % it.tiles_x) * kp_.tile_size,
                                    static_cast<int>(k / it.tiles_x) * kp_.tile_size, kp_.tile_size};
-        candidates.push_back({pixels ? it.image.get() : nullptr, &w, tile, e->mask, e->samples, e->frustum, b});
+        candidates.push_back(
+            {pixels ? it.image.get() : nullptr, &w, tile, e->mask, e->samples, e->frustum, b, &it.one_surface[k]});
         origin.emplace_back(images[m], e->segment);
       }
     if (pixels && it.image) hf.images[images[m]] = it.image;

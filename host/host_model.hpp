@@ -185,6 +185,7 @@ class HostModel {
     std::vector<ibrw::TileFrustum> group_bound;
     std::vector<std::uint8_t> block_loaded;  // per kBlock x kBlock block of pixels
     std::vector<std::uint8_t> pixels_in;     // per tile: its footprint's pixels read
+    std::vector<std::uint8_t> one_surface;   // per tile: occlusion culling's memo (Candidate::one_surface)
     TileRecords records;
     std::optional<TileRecordsKey> key;  // the records file's key (none for an image in memory)
   };

@@ -52,6 +52,7 @@ struct Occluders {
   std::vector<double> xs, ys;
   std::vector<Quad> quads;
   std::vector<Entry> entries;
+  std::vector<double> disparity_rows;  // one_surface's scratch: two footprint rows' disparities
 
   void clear() {
     xs.clear();
@@ -65,6 +66,26 @@ struct Occluders {
   }
 };
 
+// Whether every quad of the tile's fw x fh footprint connects in its reference image: one surface,
+// which no view changes, so the tile's memo keeps it for the cell.
+bool one_surface(const Candidate& c, int fw, int fh, const ibrw::KernelParams& kp, std::vector<double>& rows) {
+  if (c.one_surface && *c.one_surface) return *c.one_surface == 1;
+  rows.resize(2 * static_cast<std::size_t>(fw));
+  double *above = rows.data(), *below = above + fw;
+  auto disparities = [&](int b, double* d) {
+    for (int a = 0; a < fw; ++a) d[a] = ibrw::disparity_of(c.ref->z(c.tile.i0 + a, c.tile.j0 + b));
+  };
+  bool one = true;
+  disparities(0, above);
+  for (int b = 0; one && b + 1 < fh; ++b, std::swap(above, below)) {
+    disparities(b + 1, below);
+    for (int a = 0; one && a + 1 < fw; ++a)
+      one = ibrw::disparities_connect(above[a], above[a + 1], below[a], below[a + 1], kp.max_disparity_step);
+  }
+  if (c.one_surface) *c.one_surface = one ? 1 : 2;
+  return one;
+}
+
 // Appends the candidate warped to `out`; an occluder only when it is a whole tile that the rasterizer
 // draws as one closed sheet: every footprint sample in front and not sky, every quad connected and
 // no warped edge longer than max_edge_locations (so no quad falls apart into edges and points).
@@ -73,30 +94,12 @@ void add_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibrw::
   out.entries.push_back({first_quad, first_quad, kInf});
   const ibrw::DepthImage& ref = *c.ref;
   const int ni = std::min(c.tile.size, ref.width() - c.tile.i0), nj = std::min(c.tile.size, ref.height() - c.tile.j0);
-  if (c.samples < ni * nj) return;             // a part of a tile spanning several surfaces
+  if (c.samples < ni * nj) return;  // a part of a tile spanning several surfaces
+  const int fw = ibrw::TileRasterizer::footprint_extent(c.tile.size, ref.width(), c.tile.i0);
+  const int fh = ibrw::TileRasterizer::footprint_extent(c.tile.size, ref.height(), c.tile.j0);
+  if (fw < 2 || fh < 2 || !one_surface(c, fw, fh, kp, out.disparity_rows)) return;
   raster.count(ref, c.tile, *c.warp, c.mask);  // corners only: nothing is rasterized
-  const int fw = raster.footprint_width(), fh = raster.footprint_height();
-  if (fw < 2 || fh < 2) return;
-  for (int b = 0; b < fh; ++b)
-    for (int a = 0; a < fw; ++a) {
-      const auto& k = raster.corner(a, b);
-      if (!k.valid || !(k.inv_z > 0)) return;
-    }
-  auto chebyshev = [](const ibrw::TileRasterizer::Corner& p, const ibrw::TileRasterizer::Corner& q) {
-    return std::max(std::abs(p.x - q.x), std::abs(p.y - q.y));
-  };
-  auto disparity = [&](int a, int b) { return ibrw::disparity_of(ref.z(c.tile.i0 + a, c.tile.j0 + b)); };
-  for (int b = 0; b + 1 < fh; ++b)
-    for (int a = 0; a + 1 < fw; ++a) {
-      if (!ibrw::disparities_connect(disparity(a, b), disparity(a + 1, b), disparity(a, b + 1), disparity(a + 1, b + 1),
-                                     kp.max_disparity_step))
-        return;
-      const auto &c00 = raster.corner(a, b), &c10 = raster.corner(a + 1, b), &c01 = raster.corner(a, b + 1),
-                 &c11 = raster.corner(a + 1, b + 1);
-      if (std::max({chebyshev(c00, c10), chebyshev(c01, c11), chebyshev(c00, c01), chebyshev(c10, c11)}) >
-          kp.max_edge_locations)
-        return;
-    }
+  if (!raster.footprint_in_front() || !raster.footprint_edges_within(kp.max_edge_locations)) return;
   // Each quad's outline, clockwise in the image (top row, right column, bottom row, left column);
   // quads share their edges, so together they leave no crack.
   double area = 0;
@@ -104,19 +107,17 @@ void add_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibrw::
     for (int qa = 0; qa + 1 < fw; qa += kQuad) {
       const int a1 = std::min(qa + kQuad, fw - 1), b1 = std::min(qb + kQuad, fh - 1);
       const std::size_t begin = out.xs.size();
-      double far = 0;
       auto push = [&](int a, int b) {
         const auto& k = raster.corner(a, b);
         out.xs.push_back(k.x);
         out.ys.push_back(k.y);
-        far = std::max(far, 1.0 / static_cast<double>(k.inv_z));
       };
       for (int a = qa; a <= a1; ++a) push(a, qb);
       for (int b = qb + 1; b <= b1; ++b) push(a1, b);
       for (int a = a1 - 1; a >= qa; --a) push(a, b1);
       for (int b = b1 - 1; b > qb; --b) push(qa, b);
-      for (int b = qb + 1; b < b1; ++b)  // the inner samples bound the depth too
-        for (int a = qa + 1; a < a1; ++a) far = std::max(far, 1.0 / static_cast<double>(raster.corner(a, b).inv_z));
+      // Its farthest corner, inner ones included (1/x falls as x rises, rounded too).
+      const double far = 1.0 / static_cast<double>(raster.least_inv_z(qa, qb, a1, b1));
       const std::size_t n = out.xs.size() - begin;
       const double *qx = &out.xs[begin], *qy = &out.ys[begin];
       for (std::size_t k = 0; k + 1 < n; ++k) area += qx[k] * qy[k + 1] - qx[k + 1] * qy[k];
@@ -222,7 +223,7 @@ void OcclusionBuffer::fill(const double* xs, const double* ys, std::size_t n, do
     const double py = (r + 0.5) * s;
     crossings.clear();
     for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t l = (k + 1) % n;
+      const std::size_t l = k + 1 < n ? k + 1 : 0;
       if ((ys[k] <= py) == (ys[l] <= py)) continue;
       crossings.emplace_back(xs[k] + (py - ys[k]) * (xs[l] - xs[k]) / (ys[l] - ys[k]), ys[l] > ys[k] ? 1 : -1);
     }

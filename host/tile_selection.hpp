@@ -36,6 +36,9 @@ struct Candidate {
   int samples = 0;
   ibrw::TileFrustum frustum;
   ibrw::WarpbufferBox box;  // non-empty
+  // Whether the tile's footprint is one surface in its reference image, which no view changes: a
+  // selector's memo for the cell (0 not yet known, 1 one, 2 not; null: none kept).
+  std::uint8_t* one_surface = nullptr;
 };
 
 class TileSelector {

@@ -41,8 +41,8 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
   nrec_ = 0;
   const int ni = std::max(0, std::min(tile.size, width - tile.i0));
   const int nj = std::max(0, std::min(tile.size, height - tile.j0));
-  fw_ = std::max(0, std::min(tile.size + 1, width - tile.i0));
-  fh_ = std::max(0, std::min(tile.size + 1, height - tile.j0));
+  fw_ = footprint_extent(tile.size, width, tile.i0);
+  fh_ = footprint_extent(tile.size, height, tile.j0);
   if (ni == 0 || nj == 0) return {};
   const TileWarpCounts counts = warp_target_ == kReferenceWarp
                                     ? warp_tile_reference<kSetUp>(ref, tile, w, mask, ni, nj)
@@ -61,6 +61,38 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
       set_up_records();
   }
   return counts;
+}
+
+bool TileRasterizer::footprint_in_front() const {
+  for (int b = 0; b < fh_; ++b)
+    for (int a = 0; a < fw_; ++a) {
+      const std::size_t k = std::size_t(b) * stride_ + a;
+      if (!fp_.valid[k] || !(fp_.inv_z[k] > 0)) return false;
+    }
+  return true;
+}
+
+bool TileRasterizer::footprint_edges_within(double limit) const {
+  // One comparison an edge, or-ed: no chain of maxima to wait on, and it vectorizes.
+  bool longer = false;
+  for (int b = 0; b < fh_; ++b) {
+    const double *x = &fp_.x[std::size_t(b) * stride_], *y = &fp_.y[std::size_t(b) * stride_];
+    for (int a = 0; a + 1 < fw_; ++a)
+      longer |= (std::abs(x[a + 1] - x[a]) > limit) | (std::abs(y[a + 1] - y[a]) > limit);
+    if (b + 1 == fh_) break;
+    for (int a = 0; a < fw_; ++a)
+      longer |= (std::abs(x[a + stride_] - x[a]) > limit) | (std::abs(y[a + stride_] - y[a]) > limit);
+  }
+  return !longer;
+}
+
+float TileRasterizer::least_inv_z(int a0, int b0, int a1, int b1) const {
+  float least = fp_.inv_z[std::size_t(b0) * stride_ + a0];
+  for (int b = b0; b <= b1; ++b) {
+    const float* inv_z = &fp_.inv_z[std::size_t(b) * stride_];
+    for (int a = a0; a <= a1; ++a) least = inv_z[a] < least ? inv_z[a] : least;
+  }
+  return least;
 }
 
 // The scalar reference of raster_simd-inl.h's WarpTile, step for step in one body so that the two

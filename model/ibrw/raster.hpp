@@ -31,6 +31,7 @@
 // for bit (set_warp_target).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -165,6 +166,19 @@ class TileRasterizer {
   };
   int footprint_width() const { return fw_; }
   int footprint_height() const { return fh_; }
+  // The corners a tile's footprint has across (or down) an image `extent` samples wide (or high)
+  // from `origin`: the tile's samples and the next tile's first, the apron that joins neighbouring
+  // tiles, clipped to the image.
+  static int footprint_extent(int tile_size, int extent, int origin) {
+    return std::max(0, std::min(tile_size + 1, extent - origin));
+  }
+  // Of the last warped footprint: whether every corner is valid and in front of the desired camera,
+  // and whether no edge between neighbouring corners (all valid) is longer than `limit` locations
+  // in x or in y.
+  bool footprint_in_front() const;
+  bool footprint_edges_within(double limit) const;
+  // The least 1/z of the corners [a0, a1] x [b0, b1] (all valid): the farthest of them.
+  float least_inv_z(int a0, int b0, int a1, int b1) const;
   Corner corner(int a, int b) const {
     const std::size_t k = std::size_t(b) * stride_ + a;
     return {
