@@ -16,66 +16,105 @@ namespace {
 
 enum class Prefix { none, decimal, binary };
 
+// A unit's name, held in the table itself so that a prefix and a base unit can be joined at compile
+// time (a name longer than it holds does not compile).
+class Name {
+ public:
+  constexpr Name() = default;
+  constexpr Name(const char* name) : Name("", name) {}  // a unit without a prefix
+  constexpr Name(std::string_view prefix, std::string_view base) {
+    for (char c : prefix) chars_[size_++] = c;
+    for (char c : base) chars_[size_++] = c;
+  }
+  constexpr std::string_view view() const { return {chars_.data(), size_}; }
+
+ private:
+  std::array<char, 8> chars_{};
+  std::size_t size_ = 0;
+};
+
 struct Unit {
-  std::string_view name;
-  double scale;  // base units per one of these
+  Name name;
+  double scale = 0;  // base units per one of these
   Prefix prefix = Prefix::none;
   bool alias = false;  // another accepted spelling, listed after the units themselves
 };
 
-constexpr auto dec = Prefix::decimal;
-constexpr auto bin = Prefix::binary;
+// A prefix's symbol, the factor it multiplies by and which kind it is.
+struct Multiple {
+  std::string_view symbol;
+  double factor;
+  Prefix prefix;
+};
 
-constexpr std::array frequency_units{Unit{"Hz", 1}, Unit{"kHz", 1e3, dec}, Unit{"MHz", 1e6, dec},
-                                     Unit{"GHz", 1e9, dec}};
+constexpr double kilo = 1e3, mega = 1e6, giga = 1e9;
+constexpr double kibi = 1024, mebi = kibi * kibi, gibi = mebi * kibi;
+
+constexpr std::array<Multiple, 3> si{
+    {{"k", kilo, Prefix::decimal}, {"M", mega, Prefix::decimal}, {"G", giga, Prefix::decimal}}};
+constexpr std::array<Multiple, 4> si_fractions{{{"m", 1e-3, Prefix::decimal},
+                                                {"u", 1e-6, Prefix::decimal},
+                                                {"n", 1e-9, Prefix::decimal},
+                                                {"p", 1e-12, Prefix::decimal}}};
+constexpr std::array<Multiple, 3> iec{
+    {{"Ki", kibi, Prefix::binary}, {"Mi", mebi, Prefix::binary}, {"Gi", gibi, Prefix::binary}}};
+// The memory chips' K, M and G: powers of 1024.
+constexpr std::array<Multiple, 3> memory{
+    {{"K", kibi, Prefix::binary}, {"M", mebi, Prefix::binary}, {"G", gibi, Prefix::binary}}};
+// A capital K for kilo, as people also write it.
+constexpr std::array<Multiple, 1> capital_kilo{{{"K", kilo, Prefix::decimal}}};
+
+// `base` (worth `scale` base units of its dimension) with each of `multiples` before it.
+template <std::size_t M>
+constexpr std::array<Unit, M> prefixed(std::string_view base, double scale, const std::array<Multiple, M>& multiples,
+                                       bool alias = false) {
+  std::array<Unit, M> units{};
+  for (std::size_t i = 0; i < M; ++i)
+    units[i] = Unit{Name(multiples[i].symbol, base), scale * multiples[i].factor, multiples[i].prefix, alias};
+  return units;
+}
+
+// The units of `parts`, in order: one dimension's table.
+template <std::size_t... N>
+constexpr std::array<Unit, (N + ...)> table(const std::array<Unit, N>&... parts) {
+  std::array<Unit, (N + ...)> units{};
+  std::size_t next = 0;
+  const auto append = [&units, &next](const auto& part) {
+    for (const Unit& u : part) units[next++] = u;
+  };
+  (append(parts), ...);
+  return units;
+}
+
+// `base` itself, then prefixed by each of `multiples`.
+template <std::size_t M>
+constexpr std::array<Unit, M + 1> family(std::string_view base, double scale, const std::array<Multiple, M>& multiples,
+                                         bool alias = false) {
+  return table(std::array{Unit{Name("", base), scale, Prefix::none, alias}}, prefixed(base, scale, multiples, alias));
+}
+
+constexpr double byte = 1;
+constexpr double bit = byte / 8;
+
+constexpr auto frequency_units = family("Hz", 1, si);
 // Bytes and bits per second; 'B' is a byte, 'b' a bit, as in the paper (533 MB/s, 8 Gb/s). The
 // "ps" spellings are the datasheets' (Gbps: gigabits, GBps: gigabytes).
-constexpr std::array bandwidth_units{Unit{"b/s", 0.125},
-                                     Unit{"kb/s", 125, dec},
-                                     Unit{"Mb/s", 125e3, dec},
-                                     Unit{"Gb/s", 125e6, dec},
-                                     Unit{"B/s", 1},
-                                     Unit{"kB/s", 1e3, dec},
-                                     Unit{"MB/s", 1e6, dec},
-                                     Unit{"GB/s", 1e9, dec},
-                                     Unit{"KiB/s", 1024.0, bin},
-                                     Unit{"MiB/s", 1048576.0, bin},
-                                     Unit{"GiB/s", 1073741824.0, bin},
-                                     Unit{"Kb/s", 125, dec, true},
-                                     Unit{"KB/s", 1e3, dec, true},
-                                     Unit{"bps", 0.125, Prefix::none, true},
-                                     Unit{"kbps", 125, dec, true},
-                                     Unit{"Mbps", 125e3, dec, true},
-                                     Unit{"Gbps", 125e6, dec, true},
-                                     Unit{"kBps", 1e3, dec, true},
-                                     Unit{"MBps", 1e6, dec, true},
-                                     Unit{"GBps", 1e9, dec, true}};
-constexpr std::array time_units{Unit{"s", 1}, Unit{"ms", 1e-3, dec}, Unit{"us", 1e-6, dec}, Unit{"ns", 1e-9, dec},
-                                Unit{"ps", 1e-12, dec}};
+constexpr auto bandwidth_units =
+    table(family("b/s", bit, si), family("B/s", byte, si), prefixed("B/s", byte, iec),
+          prefixed("b/s", bit, capital_kilo, true), prefixed("B/s", byte, capital_kilo, true),
+          family("bps", bit, si, true), prefixed("Bps", byte, si, true));
+constexpr auto time_units = family("s", 1, si_fractions);
 // Kbit, Mbit and Gbit are binary, as memory chips are sized (a 256 Mbit SDRAM holds 2^28 bits);
 // Kibit, Mibit and Gibit say so explicitly.
-constexpr std::array size_units{Unit{"B", 1},
-                                Unit{"kB", 1e3, dec},
-                                Unit{"MB", 1e6, dec},
-                                Unit{"GB", 1e9, dec},
-                                Unit{"KiB", 1024.0, bin},
-                                Unit{"MiB", 1048576.0, bin},
-                                Unit{"GiB", 1073741824.0, bin},
-                                Unit{"bit", 0.125},
-                                Unit{"Kbit", 128, bin},
-                                Unit{"Mbit", 131072, bin},
-                                Unit{"Gbit", 134217728, bin},
-                                Unit{"KB", 1e3, dec, true},
-                                Unit{"Kibit", 128, bin, true},
-                                Unit{"Mibit", 131072, bin, true},
-                                Unit{"Gibit", 134217728, bin, true}};
+constexpr auto size_units = table(family("B", byte, si), prefixed("B", byte, iec), family("bit", bit, memory),
+                                  prefixed("B", byte, capital_kilo, true), prefixed("bit", bit, iec, true));
 constexpr std::array angle_units{Unit{"deg", 1}, Unit{"rad", 57.29577951308232},
                                  Unit{"degrees", 1, Prefix::none, true}};
 
 template <std::size_t N>
 std::optional<double> scale_of(const std::array<Unit, N>& units, std::string_view name) {
   for (const auto& u : units)
-    if (u.name == name) return u.scale;
+    if (u.name.view() == name) return u.scale;
   return std::nullopt;
 }
 
@@ -86,7 +125,7 @@ std::string names_of(const std::array<Unit, N>& units, Keep keep) {
   for (const auto& u : units) {
     if (!keep(u)) continue;
     if (!s.empty()) s += ", ";
-    s += u.name;
+    s += u.name.view();
   }
   return s;
 }
