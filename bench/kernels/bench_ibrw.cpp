@@ -173,26 +173,29 @@ void BM_Box(benchmark::State& state) {
   state.counters["samples/s"] = benchmark::Counter(double(samples), benchmark::Counter::kIsRate);
 }
 
-// The warp alone (footprint, quad setup): samples/s.
-void BM_Warp(benchmark::State& state) {
-  const Setup& s = setup();
-  TileRasterizer r(s.params);
-  LocalTally warped;
-  for (auto _ : state)
-    for (const TileCoord& t : s.tiles) counted_warp(r, s.ref, t, s.w, warped);
-  warped.add_to(tally_warp);
-  set_counters(state, warped.samples, warped.subsamples);
-}
-
-// The count-only warp (footprint and counts, no quad setup; the `counts` detail's need): samples/s.
-void BM_Count(benchmark::State& state) {
+// Times `kernel(rasterizer, setup, tile)`, which returns the tile's counts, over the region's tiles;
+// adds what it counted to `total`.
+template <typename Kernel>
+void each_tile(benchmark::State& state, Tally& total, Kernel kernel) {
   const Setup& s = setup();
   TileRasterizer r(s.params);
   LocalTally counted;
   for (auto _ : state)
-    for (const TileCoord& t : s.tiles) counted.add(r.count(s.ref, t, s.w));
-  counted.add_to(tally_count);
+    for (const TileCoord& t : s.tiles) counted.add(kernel(r, s, t));
+  counted.add_to(total);
   set_counters(state, counted.samples, counted.subsamples);
+}
+
+// The warp alone (footprint, quad setup): samples/s.
+void BM_Warp(benchmark::State& state) {
+  each_tile(state, tally_warp,
+            [](TileRasterizer& r, const Setup& s, const TileCoord& t) { return r.warp(s.ref, t, s.w); });
+}
+
+// The count-only warp (footprint and counts, no quad setup; the `counts` detail's need): samples/s.
+void BM_Count(benchmark::State& state) {
+  each_tile(state, tally_count,
+            [](TileRasterizer& r, const Setup& s, const TileCoord& t) { return r.count(s.ref, t, s.w); });
 }
 
 // Reconstruction of one region (128 x 128 pixels) from a filled warpbuffer.
