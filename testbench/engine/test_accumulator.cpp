@@ -7,6 +7,7 @@
 #include <memory>
 #include <numeric>
 
+#include "common/engine_jobs.hpp"
 #include "host/host_model.hpp"
 #include "model/engine/warp_engine.hpp"
 #include "scenes/scene.hpp"
@@ -14,34 +15,13 @@
 #include "testbench/harness/subsample_spreads.hpp"
 
 using namespace we::model;
+using namespace we::test;  // common/engine_jobs.hpp: configs, frames and what they cost
 using namespace we::harness;
 using we::config::Config;
 using we::contract::FrameJob;
-using we::contract::NodeJob;
-using we::contract::RegionId;
-using we::contract::TileId;
-using we::contract::TileJob;
+using we::contract::TileSource;
 
 namespace {
-
-Config config(const char* fidelity) {
-  Config c;
-  c.set("nodes=1");
-  c.set(std::string("sim.fidelity=") + fidelity);
-  return c;
-}
-
-// One node, one region of `tiles` resident tiles of 8 x 256 subsamples each.
-std::vector<FrameJob> one_region(int tiles) {
-  FrameJob f;
-  NodeJob nj;
-  we::contract::RegionJob rj{RegionId(0), {}};
-  for (int t = 0; t < tiles; ++t) rj.tiles.push_back(TileJob{TileId{0, std::uint16_t(t), 0, 0}, 0, 256, 8 * 256});
-  nj.regions.push_back(rj);
-  f.nodes.push_back(nj);
-  f.regions = 1;
-  return {f};
-}
 
 // Every tile's subsamples split over the processors by fixed weights.
 struct FixedSpread final : SubsampleSpread {
@@ -58,16 +38,6 @@ struct FixedSpread final : SubsampleSpread {
     }
   }
 };
-
-double cycles_s(double cycles) { return sc_core::sc_time(cycles / 300e6, sc_core::SC_SEC).to_seconds(); }
-// A tile of 8 x 256 subsamples: the warp and the output phase, each rounded to the picosecond.
-const double kTile = cycles_s(2000) + cycles_s(2048);
-
-// The region's filter (128 x 128 pixels at 1 cycle each) and its 64 KB over one hop to the frame buffer.
-double region_tail_s() { return cycles_s(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9; }
-// Before it, the region job's bin (16 bytes and 8 a tile) from the host: AGP's 1 us and 533 MB/s,
-// one ring hop of 10 ns at 1 GB/s.
-double region_head_s(int tiles) { return 1e-6 + (16 + 8.0 * tiles) / 533e6 + 10e-9 + (16 + 8.0 * tiles) / 1e9; }
 
 }  // namespace
 
@@ -90,21 +60,21 @@ TEST_CASE("region accumulator: locations interleave over the sample processors i
 
 TEST_CASE("region accumulator: an even spread costs no stall, and analytic, lt and at agree exactly",
           "[engine][accumulator][fidelity]") {
-  const auto frames = one_region(20);
+  const std::vector<FrameJob> frames = {frame({1}, 20, TileSource::cache)};
   FixedSpread even;
   even.weights = {1, 1, 1, 1};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
-  WarpEngine lt("lt_engine", EngineParams::from(config("lt")), la),
-      at("at_engine", EngineParams::from(config("at")), lb, &even);
+  WarpEngine lt("lt_engine", EngineParams::from(engine_config(1, "lt")), la),
+      at("at_engine", EngineParams::from(engine_config(1, "at")), lb, &even);
   sc_core::sc_start();
-  const auto an = simulate(config("analytic"), frames);
+  const auto an = simulate(engine_config(1, "analytic"), frames);
   REQUIRE(at.stats().size() == 1);
   const auto& a = at.stats()[0];
   CHECK(a.nodes[0].stall_bank_s == 0);
   CHECK(a.frame_time_s == lt.stats()[0].frame_time_s);
   CHECK(a.frame_time_s == an[0].frame_time_s);
-  CHECK(a.frame_time_s == Approx(region_head_s(20) + 20 * kTile + region_tail_s()).margin(5e-12));
+  CHECK(a.frame_time_s == Approx(bin_arrival(20, 1) + 20 * kTile + region_tail_s(128 * 128)).margin(5e-12));
   // Each processor resolved a quarter of the subsamples at 4 cycles each: the warp array's output time.
   const auto& acc = at.node(0).region_accumulator();
   for (int p = 0; p < 4; ++p) CHECK(acc.processor(p).subsamples() == 20 * 512);
@@ -118,16 +88,16 @@ TEST_CASE(
     "[engine][accumulator]") {
   FixedSpread one;
   one.weights = {1, 0, 0, 0};
-  const auto jobs = one_region(20);
+  const std::vector<FrameJob> jobs = {frame({1}, 20, TileSource::cache)};
   we::contract::FrameList frames(jobs);
-  const auto st = simulate(config("at"), frames, {}, &one);
+  const auto st = simulate(engine_config(1, "at"), frames, {}, &one);
   REQUIRE(st.size() == 1);
   // A tile: 2000 warp cycles, then 2048 subsamples through one processor at 4 cycles each (8192).
   // Its queue of 64 lets the warp array go on 256 cycles before the processor is done, so the
   // next tile's warp ends 2000 - 256 = 1744 cycles after the processor finished: each tile after
   // the first adds 1744 + 8192 = 9936 cycles, and the region swaps when the processor is done.
   const double done = cycles_s(2000 + 8192 + 19 * 9936);
-  CHECK(st[0].frame_time_s == Approx(region_head_s(20) + done + region_tail_s()).epsilon(1e-7));
+  CHECK(st[0].frame_time_s == Approx(bin_arrival(20, 1) + done + region_tail_s(128 * 128)).epsilon(1e-7));
   // Each tile waits 8192 - 256 - 2048 cycles for the queue, and the region's end 256 for the backlog.
   CHECK(st[0].nodes[0].stall_bank_s == Approx(cycles_s(20 * 5888 + 256)).epsilon(1e-7));
   CHECK(st[0].nodes[0].warp_s == Approx(20 * kTile).epsilon(1e-12));  // the cycle model's part
@@ -143,11 +113,11 @@ TEST_CASE(
 TEST_CASE("region accumulator: at lt the sample processors are not modelled", "[engine][accumulator]") {
   FixedSpread one;
   one.weights = {1, 0, 0, 0};
-  const auto jobs = one_region(5);
+  const std::vector<FrameJob> jobs = {frame({1}, 5, TileSource::cache)};
   we::contract::FrameList frames(jobs);
-  const auto st = simulate(config("lt"), frames, {}, &one);
+  const auto st = simulate(engine_config(1, "lt"), frames, {}, &one);
   CHECK(st[0].nodes[0].stall_bank_s == 0);
-  CHECK(st[0].frame_time_s == Approx(region_head_s(5) + 5 * kTile + region_tail_s()).margin(5e-12));
+  CHECK(st[0].frame_time_s == Approx(bin_arrival(5, 1) + 5 * kTile + region_tail_s(128 * 128)).margin(5e-12));
 }
 
 namespace {

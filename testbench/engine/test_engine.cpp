@@ -4,68 +4,23 @@
 #include <set>
 #include <sstream>
 
+#include "common/engine_jobs.hpp"
 #include "common/process.hpp"
 #include "model/engine/warp_engine.hpp"
 #include "testbench/cli/run_stats.hpp"
 
 using namespace we::model;
+using namespace we::test;  // common/engine_jobs.hpp: configs, frames and what they cost
 using we::config::Config;
 using we::contract::FrameJob;
-using we::contract::NodeJob;
 using we::contract::RegionId;
 using we::contract::TileDelivery;
 using we::contract::TileId;
 using we::contract::TileJob;
 using we::contract::TileSource;
 
-namespace {
-
-Config config(int nodes, const char* fidelity) {
-  Config c;
-  c.set("nodes=" + std::to_string(nodes));
-  c.set(std::string("sim.fidelity=") + fidelity);
-  return c;
-}
-
-// A frame in which node n renders `regions_per_node[n]` regions of `tiles` tiles each, the tiles
-// from `source` (cache: already resident), each with n = 8 subsamples a sample.
-FrameJob frame(const std::vector<int>& regions_per_node, int tiles, TileSource source, int frame_no = 0) {
-  FrameJob f;
-  f.frame = frame_no;
-  std::uint16_t next = 0;
-  int region = 0;
-  for (std::size_t n = 0; n < regions_per_node.size(); ++n) {
-    NodeJob nj;
-    for (int r = 0; r < regions_per_node[n]; ++r) {
-      we::contract::RegionJob rj{RegionId(region++), {}};
-      for (int t = 0; t < tiles; ++t) {
-        const TileId id{static_cast<std::uint32_t>(n), next++, 0, 0};
-        rj.tiles.push_back(TileJob{id, 0, 256, 8 * 256});
-        if (source != TileSource::cache) nj.deliveries.push_back(TileDelivery{id, source, {}});
-      }
-      nj.regions.push_back(rj);
-    }
-    f.nodes.push_back(nj);
-  }
-  f.regions = region;
-  return f;
-}
-
-double seconds(double cycles) { return sc_core::sc_time(cycles / 300e6, sc_core::SC_SEC).to_seconds(); }
-// A tile of n = 8: the warp and the output phase (8 x 256 cycles), each rounded to the picosecond.
-const double kTile = seconds(2000) + seconds(8 * 256);
-// A region job's bin of `tiles` tiles: its bytes (a 16-byte header and 8 a tile), and when it
-// reaches a node `hops` stops from the host: AGP's 1 us latency and 533 MB/s, each hop 10 ns and
-// 1 GB/s (store and forward).
-double bin_bytes(int tiles) { return 16 + 8.0 * tiles; }
-double bin_arrival(int tiles, int hops) {
-  return 1e-6 + bin_bytes(tiles) / 533e6 + hops * (10e-9 + bin_bytes(tiles) / 1e9);
-}
-
-}  // namespace
-
 TEST_CASE("engine: a tile costs exactly the cycle model's 2000 + n x 256 cycles at lt", "[engine][cycles]") {
-  const auto stats = simulate(config(1, "lt"), {frame({1}, 20, TileSource::cache)});
+  const auto stats = simulate(engine_config(1, "lt"), {frame({1}, 20, TileSource::cache)});
   REQUIRE(stats.size() == 1);
   const auto& n = stats[0].nodes[0];
   CHECK(n.tiles == 20);
@@ -74,7 +29,7 @@ TEST_CASE("engine: a tile costs exactly the cycle model's 2000 + n x 256 cycles 
   CHECK(n.stall_peer_s == 0);
   // The frame: the region job's bin from the host, 20 tiles, then the region's filter (128 x 128
   // pixels at 1 cycle each) and its 64 KB of pixels over one ring hop to the frame buffer.
-  const double expected = bin_arrival(20, 1) + 20 * kTile + seconds(128 * 128) + 10e-9 + 128 * 128 * 4 / 1e9;
+  const double expected = bin_arrival(20, 1) + 20 * kTile + region_tail_s(128 * 128);
   CHECK(stats[0].frame_time_s == Approx(expected).epsilon(1e-9));
   CHECK(stats[0].bottleneck == "node_0.warp_array");
 }
@@ -84,12 +39,12 @@ TEST_CASE("engine: a split region's quadrant filters and sends a quarter of a re
   // reconstruction and pixel transfer cover 64 x 64 pixels, at every fidelity.
   FrameJob f = frame({1}, 20, TileSource::cache);
   f.nodes[0].regions[0].quadrant = 2;
-  const double expected = bin_arrival(20, 1) + 20 * kTile + seconds(64 * 64) + 10e-9 + 64 * 64 * 4 / 1e9;
+  const double expected = bin_arrival(20, 1) + 20 * kTile + region_tail_s(64 * 64);
   for (const char* fidelity : {"lt", "analytic"}) {
     INFO(fidelity);
-    const auto stats = simulate(config(1, fidelity), {f});
+    const auto stats = simulate(engine_config(1, fidelity), {f});
     REQUIRE(stats.size() == 1);
-    CHECK(stats[0].nodes[0].reconstruction_busy_s == Approx(seconds(64 * 64)).epsilon(1e-9));
+    CHECK(stats[0].nodes[0].reconstruction_busy_s == Approx(cycles_s(64 * 64)).epsilon(1e-9));
     CHECK(stats[0].frame_time_s == Approx(expected).margin(5e-12));  // each term rounded to the picosecond
   }
 }
@@ -100,7 +55,7 @@ TEST_CASE("engine: a tile from the host arrives after AGP, the ring's hops and t
   // the bin's 24 bytes and the tile's 2 KB at 533 MB/s, three hops of 10 ns and 2 KB at 1 GB/s on
   // the ring (each hop serializes the whole tile: store and forward), then 2 KB into the tile
   // cache at 133 MB/s.
-  const auto stats = simulate(config(3, "lt"), {frame({0, 0, 1}, 1, TileSource::host)});
+  const auto stats = simulate(engine_config(3, "lt"), {frame({0, 0, 1}, 1, TileSource::host)});
   const double arrival = 1e-6 + (bin_bytes(1) + 2048) / 533e6 + 3 * (10e-9 + 2048 / 1e9) + 2048 / 133e6;
   CHECK(stats[0].nodes[2].stall_host_s == Approx(arrival).epsilon(1e-6));
   CHECK(stats[0].nodes[2].stall_peer_s == 0);
@@ -113,7 +68,7 @@ TEST_CASE("engine: lt and at agree exactly when nothing is contended", "[engine]
   // share a link or port, and no work for the sample processors at the swap (which lt does not
   // model). Two engines in one kernel must not interfere: both run side by side.
   const std::vector<FrameJob> frames = {frame({3}, 6, TileSource::cache, 0), frame({2}, 9, TileSource::cache, 1)};
-  Config lt = config(1, "lt"), at = config(1, "at");
+  Config lt = engine_config(1, "lt"), at = engine_config(1, "at");
   for (Config* c : {&lt, &at}) {
     c->set("ring.bandwidth=64 Gb/s");
     c->set("reconstruction.steal_cycles_per_pixel=0");
@@ -141,7 +96,7 @@ TEST_CASE("engine: lt and analytic count the same work and respect capacity wher
   FrameJob mixed = frame({2, 1, 2}, 5, TileSource::host, 0);
   for (auto& d : mixed.nodes[2].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::contract::NodeId(0)};
   const std::vector<FrameJob> frames = {mixed, frame({1, 2, 1}, 3, TileSource::cache, 1)};
-  Config lt = config(3, "lt"), an = config(3, "analytic"), at = config(3, "at");
+  Config lt = engine_config(3, "lt"), an = engine_config(3, "analytic"), at = engine_config(3, "at");
   for (Config* cfg : {&lt, &an, &at})
     cfg->set("frame_buffer.pixel_bytes=8 B");  // so the link into the frame buffer binds
   lt.set("sim.quantum=1 us");  // a window shorter than a region's pixels on the link: lt sees them queue
@@ -186,8 +141,8 @@ TEST_CASE("engine: at is slower than lt when the AGP link is contended", "[engin
   const std::vector<FrameJob> frames = {frame({2, 2, 2, 2}, 40, TileSource::host)};
   tlm::tlm_global_quantum::instance().set(sc_core::sc_time(1, sc_core::SC_US));
   we::contract::FrameList la(frames), lb(frames);
-  WarpEngine a("lt_engine", EngineParams::from(config(4, "lt")), la),
-      b("at_engine", EngineParams::from(config(4, "at")), lb);
+  WarpEngine a("lt_engine", EngineParams::from(engine_config(4, "lt")), la),
+      b("at_engine", EngineParams::from(engine_config(4, "at")), lb);
   sc_core::sc_start();
   CHECK(b.stats()[0].frame_time_s > a.stats()[0].frame_time_s);
 }
@@ -198,14 +153,14 @@ TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and 
   // 4 ms of warping and 300 x 15.4 us = 4.6 ms of tile-cache writes a node: the host link sets the
   // pace. The frame before renders the same regions from tiles already cached.
   const std::vector<int> one_each(8, 1);
-  const auto stats = simulate(config(8, "at"),
+  const auto stats = simulate(engine_config(8, "at"),
                               {frame(one_each, 300, TileSource::cache, 0), frame(one_each, 300, TileSource::host, 1)});
   REQUIRE(stats.size() == 2);
   CHECK(stats[0].bottleneck == "node_7.warp_array");  // its bin is the last of eight on AGP
   // The eight bins over AGP, warping, then eight regions' 64 KB of pixels queueing on the ring to
   // the frame buffer.
   CHECK(stats[0].frame_time_s ==
-        Approx(8 * bin_bytes(300) / 533e6 + 300 * seconds(4048) + seconds(128 * 128) + 8 * 128 * 128 * 4 / 1e9)
+        Approx(8 * bin_bytes(300) / 533e6 + 300 * cycles_s(4048) + cycles_s(128 * 128) + 8 * 128 * 128 * 4 / 1e9)
             .epsilon(0.01));
   CHECK(stats[1].bottleneck == "host_tiles");  // the critical node waited for the host's tiles most
   CHECK(stats[1].frame_time_s >= 2400 * 2048 / 533e6);
@@ -217,12 +172,12 @@ TEST_CASE("engine: a cell transition that overflows AGP stretches the frame and 
   const auto summary = we::cli::summarize(records);
   CHECK(summary.worst_frame == 1);
   CHECK(summary.worst_bottleneck == "host_tiles");
-  CHECK_THAT(we::cli::summary_table(summary, config(8, "at")),
+  CHECK_THAT(we::cli::summary_table(summary, engine_config(8, "at")),
              Catch::Contains("worst frame's bottleneck") && Catch::Contains("  host_tiles\n"));
 }
 
 TEST_CASE("engine: more nodes than regions leave the spares idle", "[engine][nodes]") {
-  const auto stats = simulate(config(8, "lt"), {frame({1, 1, 1, 0, 0, 0, 0, 0}, 2, TileSource::cache)});
+  const auto stats = simulate(engine_config(8, "lt"), {frame({1, 1, 1, 0, 0, 0, 0, 0}, 2, TileSource::cache)});
   CHECK(stats[0].nodes[0].tiles == 2);
   CHECK(stats[0].nodes[7].tiles == 0);
   CHECK(stats[0].nodes[7].warp_s == 0);
@@ -235,7 +190,8 @@ TEST_CASE("engine: 1 node and 128 nodes both run", "[engine][nodes]") {
   std::vector<FrameJob> small = {frame({5}, 3, TileSource::host)};
   std::vector<FrameJob> big = {frame(one_each, 2, TileSource::host)};
   we::contract::FrameList ls(small), lb(big);
-  WarpEngine a("one", EngineParams::from(config(1, "at")), ls), b("many", EngineParams::from(config(128, "at")), lb);
+  WarpEngine a("one", EngineParams::from(engine_config(1, "at")), ls),
+      b("many", EngineParams::from(engine_config(128, "at")), lb);
   sc_core::sc_start();
   CHECK(a.stats()[0].nodes[0].tiles == 15);
   CHECK(b.stats()[0].nodes[127].tiles == 2);
@@ -245,7 +201,7 @@ TEST_CASE("engine: 1 node and 128 nodes both run", "[engine][nodes]") {
 TEST_CASE("engine: peers forward tiles they hold, over the ring, not AGP", "[engine][links]") {
   FrameJob f = frame({0, 1}, 4, TileSource::peer);
   for (auto& d : f.nodes[1].deliveries) d.from = we::contract::NodeId(0);
-  const auto stats = simulate(config(2, "lt"), {f});
+  const auto stats = simulate(engine_config(2, "lt"), {f});
   CHECK(stats[0].peer_tiles == 4);
   CHECK(stats[0].host_tiles == 0);
   // Four forward requests and node 1's bin (its header, an entry for each of its four tiles) cross AGP.
@@ -257,7 +213,7 @@ TEST_CASE("engine: the VCD trace at tiles level has every node's state and tile,
           "[engine][trace]") {
   we::test::TempDir dir;
   const std::string base = (dir.path / "trace").string();
-  Config cfg = config(2, "lt");
+  Config cfg = engine_config(2, "lt");
   cfg.set("sim.trace_level=tiles");
   const auto stats =
       simulate(cfg, {frame({1, 1}, 3, TileSource::host, 0), frame({1, 1}, 3, TileSource::cache, 1)}, base);
@@ -313,7 +269,7 @@ TEST_CASE("engine: the regions-level trace keeps states, regions and links, drop
   std::vector<std::unique_ptr<we::model::TraceLayout>> layouts;
   for (const char* level : {"off", "regions", "tiles"}) {
     lists.push_back(std::make_unique<we::contract::FrameList>(frames));
-    engines.push_back(std::make_unique<WarpEngine>(level, EngineParams::from(config(3, "lt")), *lists.back()));
+    engines.push_back(std::make_unique<WarpEngine>(level, EngineParams::from(engine_config(3, "lt")), *lists.back()));
     if (std::string(level) == "off") continue;
     files.push_back(sc_core::sc_create_vcd_trace_file((dir.path / level).string().c_str()));
     layouts.push_back(std::make_unique<we::model::TraceLayout>(files.back()));
@@ -367,7 +323,7 @@ std::vector<FrameJob> head_of_line_frame(int m) {
 }
 
 Config saturated_ring(int depth) {
-  Config c = config(5, "at");
+  Config c = engine_config(5, "at");
   c.set("ring.bandwidth=2 Gb/s");
   c.set("tile_cache.bandwidth=100 GB/s");
   c.set("ring.buffer_depth=" + std::to_string(depth));
@@ -442,7 +398,7 @@ TEST_CASE("engine: analytic's frame is never shorter than a resource's busy time
   for (auto& d : cold.nodes[0].deliveries) d.source = TileSource::cache;
   for (std::size_t n = 1; n < 4; ++n)
     for (auto& d : cold.nodes[n].deliveries) d = TileDelivery{d.tile, TileSource::peer, we::contract::NodeId(0)};
-  const auto st = simulate(config(4, "analytic"), {cold});
+  const auto st = simulate(engine_config(4, "analytic"), {cold});
   REQUIRE(st.size() == 1);
   for (const auto& nd : st[0].nodes) {
     CHECK(st[0].frame_time_s >= nd.tile_cache_busy_s);
@@ -465,7 +421,7 @@ TEST_CASE("engine: at reserves every hop in time order, so a cold all-peer frame
   FrameJob cold = frame({1, 1, 1, 1}, 400, TileSource::peer, 0);
   for (std::size_t n = 0; n < 4; ++n)
     for (auto& d : cold.nodes[n].deliveries) d.from = we::contract::NodeId(static_cast<int>((n + 1) % 4));
-  const auto st = simulate(config(4, "at"), {cold});
+  const auto st = simulate(engine_config(4, "at"), {cold});
   REQUIRE(st.size() == 1);
   double busiest = 0;
   for (const auto& nd : st[0].nodes) busiest = std::max(busiest, nd.tile_cache_busy_s);
@@ -473,7 +429,7 @@ TEST_CASE("engine: at reserves every hop in time order, so a cold all-peer frame
   // At least the work, and within the last tile's warp and write, a region's filter and the four
   // regions' pixels on the link into the frame buffer of it (measured: 12.65 ms against the
   // ports' 12.32 ms; 28.3 ms when every hop was reserved as the host issued it).
-  const double tail = seconds(4048) + 4 * 2048 / 133e6 + seconds(128 * 128) + 4 * 128 * 128 * 4 / 1e9;
+  const double tail = cycles_s(4048) + 4 * 2048 / 133e6 + cycles_s(128 * 128) + 4 * 128 * 128 * 4 / 1e9;
   CHECK(st[0].frame_time_s >= busiest);
   CHECK(st[0].frame_time_s <= busiest + tail);
 }
@@ -525,7 +481,7 @@ TEST_CASE("engine: at's trace shows no tile-cache port idle while a request wait
     for (auto& d : cold.nodes[n].deliveries) d.from = we::contract::NodeId(static_cast<int>((n + 1) % 4));
   we::test::TempDir dir;
   const std::string base = (dir.path / "trace").string();
-  Config cfg = config(4, "at");
+  Config cfg = engine_config(4, "at");
   cfg.set("sim.trace_level=tiles");
   simulate(cfg, {cold}, base);
   const auto changes = vcd_changes(we::test::slurp(base + ".vcd"));
