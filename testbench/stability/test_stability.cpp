@@ -27,6 +27,8 @@ const std::string scenes = WE_STABILITY_SCENES;
 const std::string small =
     " --set output.resolution=320x216 --set region.width=64 --set region.height=64"
     " --set sim.trace=false --set nodes=4";
+// The cases on tiles and links: the town at a quarter of its size, subsamples predicted, no truth.
+const std::string town = " --set scene.name=town --set scene.scale=0.25 --set sim.detail=predicted --no-truth";
 
 // Every number of summary.json, by key.
 std::map<std::string, double> summary(const fs::path& run) {
@@ -80,9 +82,10 @@ std::map<std::string, double> run_well_defined(const fs::path& out, const std::s
   return s;
 }
 
+using Figures = std::vector<std::pair<std::string, double>>;
+
 // WE_STABILITY_DIR/<name>.json: what the case measured, figure by figure, and a sentence on it.
-void record(const std::string& name, const std::string& what,
-            const std::vector<std::pair<std::string, double>>& figures) {
+void record(const std::string& name, const std::string& what, const Figures& figures) {
   fs::create_directories(WE_STABILITY_DIR);
   std::ostringstream j;
   j << "{\n  \"case\": \"" << name << "\",\n  \"what\": \"" << what << "\",\n  \"figures\": {";
@@ -96,32 +99,77 @@ void record(const std::string& name, const std::string& what,
 }
 
 double max_of(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
+
+// One run of a case: its name (its folder, and the prefix of its figures) and its summary.
+struct Run {
+  std::string name;
+  std::map<std::string, double> summary;
+  double at(const std::string& key) const { return summary.at(key); }
+};
+
+// A figure a case records of its runs, "<run>_<name>": the summary's `key`, by default the name.
+struct Figure {
+  std::string name, key;
+  Figure(const char* same) : name(same), key(same) {}  // implicit: a plain key names its own figure
+  explicit Figure(std::string n, std::string k) : name(std::move(n)), key(std::move(k)) {}
+};
+
+// The figures of each run in turn (run by run), or of each figure in turn (figure by figure).
+Figures by_run(std::initializer_list<Run> runs, std::initializer_list<Figure> figures) {
+  Figures out;
+  for (const Run& r : runs)
+    for (const Figure& f : figures) out.emplace_back(r.name + "_" + f.name, r.at(f.key));
+  return out;
+}
+Figures by_figure(std::initializer_list<Run> runs, std::initializer_list<Figure> figures) {
+  Figures out;
+  for (const Figure& f : figures)
+    for (const Run& r : runs) out.emplace_back(r.name + "_" + f.name, r.at(f.key));
+  return out;
+}
+// The figures of `parts`, in order.
+Figures join(std::initializer_list<Figures> parts) {
+  Figures out;
+  for (const Figures& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+// The runs of one case, each into its own folder of a temp dir: `frames` frames, the case's
+// settings, then the run's own.
+class Case {
+ public:
+  Case(int frames, const std::string& settings)
+      : settings_(" --set sim.frames=" + std::to_string(frames) + settings), frames_(frames) {}
+  Run run(const std::string& name, const std::string& more = "") const {
+    return {name, run_well_defined(dir_.path / name, settings_ + more, frames_)};
+  }
+  // One column of a run's stats.csv.
+  std::vector<double> column(const std::string& run, const std::string& name) const {
+    return ::column(dir_.path / run, name);
+  }
+
+ private:
+  TempDir dir_;
+  std::string settings_;
+  int frames_;
+};
 }  // namespace
 
 TEST_CASE("stability: vfc on the helicopter, whose top image's tiles straddle it and the ground", "[stability]") {
-  TempDir d;
-  const std::string base =
-      " --set scene.name=helicopter --set scene.scale=0.5 --set sim.frames=2 --set sim.detail=counts"
-      " --set sim.fidelity=analytic --no-truth";
-  const auto vfc = run_well_defined(d.path / "vfc", base + " --set host.mode=vfc", 2);
-  const auto ts = run_well_defined(d.path / "vfcts", base + " --set host.mode=vfcts", 2);
+  const Case c(2,
+               " --set scene.name=helicopter --set scene.scale=0.5 --set sim.detail=counts --set sim.fidelity=analytic"
+               " --no-truth");
+  const Run vfc = c.run("vfc", " --set host.mode=vfc"), ts = c.run("vfcts", " --set host.mode=vfcts");
   CHECK(vfc.at("mean_error_pct") >= 0);
   CHECK(vfc.at("mean_error_pct") <= 100);
   record("vfc_helicopter", "bin entries warped for nothing (error) and overlap, vfc against vfcts, on the helicopter",
-         {{"vfc_error_pct", vfc.at("mean_error_pct")},
-          {"vfcts_error_pct", ts.at("mean_error_pct")},
-          {"vfc_overlap", vfc.at("mean_overlap")},
-          {"vfcts_overlap", ts.at("mean_overlap")}});
+         by_figure({vfc, ts}, {Figure("error_pct", "mean_error_pct"), Figure("overlap", "mean_overlap")}));
 }
 
 TEST_CASE("stability: a camera inside the frustum of the tiles it sees, close to their samples", "[stability]") {
-  TempDir d;
-  const auto s = run_well_defined(d.path / "run",
-                                  " --set scene.name=" + scenes +
-                                      "/box_inside.yaml --set sim.frames=4"
-                                      " --set sim.fidelity=analytic",
-                                  4);
-  const auto holes = column(d.path / "run", "hole_fraction");
+  const Case c(4, " --set scene.name=" + scenes + "/box_inside.yaml --set sim.fidelity=analytic");
+  const Run s = c.run("run");
+  const auto holes = c.column("run", "hole_fraction");
   for (double h : holes) CHECK((h >= 0 && h <= 1));
   CHECK(s.at("min_psnr_dB") > 0);
   record("camera_inside_tile_frustum", "image quality as the camera flies into the tiles' frusta (magnified samples)",
@@ -132,30 +180,21 @@ TEST_CASE("stability: a camera inside the frustum of the tiles it sees, close to
 }
 
 TEST_CASE("stability: the rot path, 90 degrees a second, against typ", "[stability]") {
-  TempDir d;
-  const std::string base =
-      " --set scene.name=town --set scene.scale=0.25 --set sim.frames=6 --set sim.detail=predicted"
-      " --set sim.fidelity=analytic --no-truth";
-  const auto rot = run_well_defined(d.path / "rot", base + " --set scene.path=rot", 6);
-  const auto typ = run_well_defined(d.path / "typ", base + " --set scene.path=typ", 6);
+  const Case c(6, town + " --set sim.fidelity=analytic");
+  const Run rot = c.run("rot", " --set scene.path=rot"), typ = c.run("typ", " --set scene.path=typ");
   // Turning sweeps the tiles across the screen's regions, so more of them change node each frame
   // than on the walk (measured: 512 against 292 a frame).
   CHECK(rot.at("mean_peer_tiles") > 1.2 * typ.at("mean_peer_tiles"));
   record("rot_path", "node-to-node and host tiles a frame while turning at 90 deg/s, against the typ walk",
-         {{"rot_mean_peer_tiles", rot.at("mean_peer_tiles")},
-          {"typ_mean_peer_tiles", typ.at("mean_peer_tiles")},
-          {"rot_max_host_tiles", rot.at("max_host_tiles")},
-          {"typ_max_host_tiles", typ.at("max_host_tiles")}});
+         by_figure({rot, typ}, {"mean_peer_tiles", "max_host_tiles"}));
 }
 
 TEST_CASE("stability: a cell transition replaces half of the reference images at once", "[stability]") {
-  TempDir d;
-  const auto s = run_well_defined(d.path / "run",
-                                  " --set scene.name=" + scenes +
-                                      "/town_transition.yaml"
-                                      " --set sim.frames=7 --set sim.detail=predicted --set sim.fidelity=at --no-truth",
-                                  7);
-  const auto host = column(d.path / "run", "host_tiles");
+  const Case c(7, " --set scene.name=" + scenes +
+                      "/town_transition.yaml --set sim.detail=predicted --set sim.fidelity=at"
+                      " --no-truth");
+  c.run("run");
+  const auto host = c.column("run", "host_tiles");
   REQUIRE(host.size() == 7);
   // After the first frame, the frame crossing x = 35 downloads the most from the host.
   double steady = 0;
@@ -165,38 +204,28 @@ TEST_CASE("stability: a cell transition replaces half of the reference images at
   record("cell_transition", "host tiles in the transition frame against the steady frames around it",
          {{"transition_host_tiles", peak},
           {"steady_host_tiles_max", steady},
-          {"max_frame_time_ms", max_of(column(d.path / "run", "frame_time_ms"))}});
+          {"max_frame_time_ms", max_of(c.column("run", "frame_time_ms"))}});
 }
 
 TEST_CASE("stability: greedy allocation every frame moves regions and storms the ring", "[stability]") {
-  TempDir d;
-  const std::string base =
-      " --set scene.name=town --set scene.scale=0.25 --set sim.frames=6 --set sim.detail=predicted"
-      " --set sim.fidelity=at --set nodes=8 --no-truth";
-  const auto greedy = run_well_defined(d.path / "greedy", base + " --set host.allocation=greedy", 6);
-  const auto stat = run_well_defined(d.path / "static", base + " --set host.allocation=static", 6);
+  const Case c(6, town + " --set sim.fidelity=at --set nodes=8");
+  const Run greedy = c.run("greedy", " --set host.allocation=greedy");
+  const Run stat = c.run("static", " --set host.allocation=static");
   // Greedy reallocation every frame balances the nodes better and moves regions, so more tiles go
   // node to node (measured: imbalance 2.18 against 4.80, 445 against 378 peer tiles a frame).
   CHECK(greedy.at("mean_peer_tiles") > stat.at("mean_peer_tiles"));
   CHECK(greedy.at("mean_imbalance_time") < stat.at("mean_imbalance_time"));
   record("greedy_storm", "node-to-node tiles a frame, greedy every frame against static interleaving (8 nodes)",
-         {{"greedy_mean_peer_tiles", greedy.at("mean_peer_tiles")},
-          {"greedy_max_peer_tiles", greedy.at("max_peer_tiles")},
-          {"static_mean_peer_tiles", stat.at("mean_peer_tiles")},
-          {"static_max_peer_tiles", stat.at("max_peer_tiles")},
-          {"greedy_imbalance_time", greedy.at("mean_imbalance_time")},
-          {"static_imbalance_time", stat.at("mean_imbalance_time")}});
+         join({by_run({greedy, stat}, {"mean_peer_tiles", "max_peer_tiles"}),
+               by_figure({greedy, stat}, {Figure("imbalance_time", "mean_imbalance_time")})}));
 }
 
 TEST_CASE("stability: lt on a saturated ring against at", "[stability]") {
-  TempDir d;
-  const std::string base =
-      " --set scene.name=town --set scene.scale=0.25 --set sim.frames=3 --set sim.detail=predicted"
-      " --set 'ring.bandwidth=0.05 Gb/s' --set host.allocation=greedy --no-truth";
-  run_well_defined(d.path / "lt", base + " --set sim.fidelity=lt", 3);
-  run_well_defined(d.path / "at", base + " --set sim.fidelity=at", 3);
-  const auto lt = column(d.path / "lt", "frame_time_ms"), at = column(d.path / "at", "frame_time_ms");
-  const auto util = column(d.path / "at", "ring_busiest_util_pct");
+  const Case c(3, town + " --set 'ring.bandwidth=0.05 Gb/s' --set host.allocation=greedy");
+  c.run("lt", " --set sim.fidelity=lt");
+  c.run("at", " --set sim.fidelity=at");
+  const auto lt = c.column("lt", "frame_time_ms"), at = c.column("at", "frame_time_ms");
+  const auto util = c.column("at", "ring_busiest_util_pct");
   double worst = 0;
   for (std::size_t k = 0; k < lt.size(); ++k) {
     CHECK(at[k] >= lt[k] * (1 - 1e-9));  // contention only delays
@@ -214,34 +243,21 @@ TEST_CASE("stability: lt on a saturated ring against at", "[stability]") {
 }
 
 TEST_CASE("stability: a tile cache too small for a region's bin", "[stability]") {
-  TempDir d;
-  const std::string base =
-      " --set scene.name=town --set scene.scale=0.25 --set sim.frames=3 --set sim.detail=predicted"
-      " --set sim.fidelity=at --set host.cache_policy=lru --no-truth";
-  const auto tiny = run_well_defined(d.path / "tiny", base + " --set 'tile_cache.capacity=0.25 Mbit'", 3);
-  const auto big = run_well_defined(d.path / "big", base, 3);
+  const Case c(3, town + " --set sim.fidelity=at --set host.cache_policy=lru");
+  const Run tiny = c.run("tiny", " --set 'tile_cache.capacity=0.25 Mbit'"), big = c.run("big");
   CHECK(tiny.at("mean_host_tiles") + tiny.at("mean_peer_tiles") >=
         big.at("mean_host_tiles") + big.at("mean_peer_tiles"));
   record("tile_cache_too_small", "tiles moved a frame with a 16-tile LRU tile cache against the paper's 16 Ktiles",
-         {{"tiny_mean_host_tiles", tiny.at("mean_host_tiles")},
-          {"tiny_mean_peer_tiles", tiny.at("mean_peer_tiles")},
-          {"big_mean_host_tiles", big.at("mean_host_tiles")},
-          {"big_mean_peer_tiles", big.at("mean_peer_tiles")},
-          {"tiny_sustained_fps_modeled", tiny.at("sustained_fps_modeled")},
-          {"big_sustained_fps_modeled", big.at("sustained_fps_modeled")}});
+         join({by_run({tiny, big}, {"mean_host_tiles", "mean_peer_tiles"}),
+               by_figure({tiny, big}, {"sustained_fps_modeled"})}));
 }
 
 TEST_CASE("stability: noisy range-finder depth in the reading room", "[stability]") {
-  TempDir d;
-  const std::string base = " --set scene.scale=0.5 --set sim.frames=2 --set sim.fidelity=analytic";
-  const auto noisy = run_well_defined(d.path / "noisy", base + " --set scene.name=" + scenes + "/room_noisy.yaml", 2);
-  const auto clean = run_well_defined(d.path / "clean", base + " --set scene.name=room", 2);
+  const Case c(2, " --set scene.scale=0.5 --set sim.fidelity=analytic");
+  const Run noisy = c.run("noisy", " --set scene.name=" + scenes + "/room_noisy.yaml");
+  const Run clean = c.run("clean", " --set scene.name=room");
   CHECK(noisy.at("mean_psnr_dB") > 0);
   record("noisy_depth", "image quality, error and overlap with 5 cm depth noise against clean depth (room)",
-         {{"noisy_mean_psnr_dB", noisy.at("mean_psnr_dB")},
-          {"clean_mean_psnr_dB", clean.at("mean_psnr_dB")},
-          {"noisy_error_pct", noisy.at("mean_error_pct")},
-          {"clean_error_pct", clean.at("mean_error_pct")},
-          {"noisy_overlap", noisy.at("mean_overlap")},
-          {"clean_overlap", clean.at("mean_overlap")}});
+         by_figure({noisy, clean},
+                   {"mean_psnr_dB", Figure("error_pct", "mean_error_pct"), Figure("overlap", "mean_overlap")}));
 }
