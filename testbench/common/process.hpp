@@ -23,6 +23,14 @@ namespace we::test {
 #ifdef WE_SIM_EXE
 // The simulator the build made, as the command-line tests run it.
 inline const std::string sim = WE_SIM_EXE;
+
+#ifdef WE_SOURCE_DIR
+// The command line of one of scripts/ (sweep, report) as a user runs it, on `simulator`: by default
+// the one the build made.
+inline std::string script(const std::string& name, const std::string& simulator = sim) {
+  return "WARPENGINE_SIM=" + simulator + " " + WE_SOURCE_DIR + "/scripts/" + name;
+}
+#endif
 #endif
 
 // The small box most command-line tests run: two nodes, three frames of 160x108, seconds a run.

@@ -255,15 +255,14 @@ TEST_CASE("outputs: scripts/sweep and scripts/report refuse an --out folder they
   const auto sweep_file = dir.path / "s.yaml";
   std::ofstream(sweep_file)
       << "name: s\nset:\n  scene.name: box\n  scene.scale: 0.1\n  sim.frames: 1\naxes:\n  nodes: [1, 2]\n";
-  const std::string env = std::string("WARPENGINE_SIM=") + sim + " ";
-  const auto s = run_process(env + WE_SOURCE_DIR + "/scripts/sweep " + sweep_file.string() + " --out " + u.string());
+  const auto s = run_process(script("sweep") + " " + sweep_file.string() + " --out " + u.string());
   INFO(s.err);
   CHECK(s.exit_code == 2);
   CHECK(lines(s.err) == 1);
   CHECK_THAT(s.err, Catch::Contains("--out " + u.string() + ": is a folder that is not a sweep's result folder"));
   const auto file = dir.path / "f";
   std::ofstream(file) << "x";
-  const auto r = run_process(env + WE_SOURCE_DIR + "/scripts/report --no-frames --stability --out " + file.string());
+  const auto r = run_process(script("report") + " --no-frames --stability --out " + file.string());
   INFO(r.err);
   CHECK(r.exit_code == 2);
   CHECK(lines(r.err) == 1);

@@ -17,8 +17,8 @@ using we::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-const std::string sweep = std::string("WARPENGINE_SIM=") + WE_SIM_EXE + " " + WE_SOURCE_DIR + "/scripts/sweep";
-const std::string report = std::string("WARPENGINE_SIM=") + WE_SIM_EXE + " " + WE_SOURCE_DIR + "/scripts/report";
+const std::string sweep = we::test::script("sweep");
+const std::string report = we::test::script("report");
 
 // A sweep of the box at a small size, `frames` frames a point: `more_set` lines appended to its set, then its axes.
 fs::path write_box_sweep(const fs::path& dir, const std::string& name, int frames, const std::string& more_set,
@@ -139,8 +139,7 @@ TEST_CASE("sweep: a point finished by another build is rerun, or kept with --kee
   std::ofstream(broken) << "#!/bin/sh\n[ \"$1\" = run ] && { echo 'simulated failure' >&2; exit 1; }\nexec "
                         << WE_SIM_EXE << " \"$@\"\n";
   fs::permissions(broken, fs::perms::owner_all);
-  r = run_process("WARPENGINE_SIM=" + broken.string() + " " + WE_SOURCE_DIR + "/scripts/sweep " + f.string() +
-                  " --out " + out.string());
+  r = run_process(we::test::script("sweep", broken.string()) + " " + f.string() + " --out " + out.string());
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err,
              Catch::Contains("1 finished by another build, rerun, 1 to run") && Catch::Contains("simulated failure"));
