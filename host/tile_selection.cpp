@@ -98,7 +98,7 @@ void add_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibrw::
   const int fw = ibrw::TileRasterizer::footprint_extent(c.tile.size, ref.width(), c.tile.i0);
   const int fh = ibrw::TileRasterizer::footprint_extent(c.tile.size, ref.height(), c.tile.j0);
   if (fw < 2 || fh < 2 || !one_surface(c, fw, fh, kp, out.disparity_rows)) return;
-  raster.count(ref, c.tile, *c.warp, c.mask);  // corners only: nothing is rasterized
+  raster.footprint(ref, c.tile, *c.warp);
   if (!raster.footprint_in_front() || !raster.footprint_edges_within(kp.max_edge_locations)) return;
   // Each quad's outline, clockwise in the image (top row, right column, bottom row, left column);
   // quads share their edges, so together they leave no crack.

@@ -14,7 +14,7 @@ TileRasterizer::TileRasterizer(const KernelParams& params) : params_(params) {
   }
 }
 
-template <bool kSetUp>
+template <TileRasterizer::Stage kStage>
 TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                                          const std::uint8_t* mask) {
   const int stride = tile.size + 1;
@@ -45,9 +45,9 @@ TileWarpCounts TileRasterizer::warp_tile(const DepthImage& ref, const TileCoord&
   fh_ = footprint_extent(tile.size, height, tile.j0);
   if (ni == 0 || nj == 0) return {};
   const TileWarpCounts counts = warp_target_ == kReferenceWarp
-                                    ? warp_tile_reference<kSetUp>(ref, tile, w, mask, ni, nj)
-                                    : simd_warp_footprint(ref, tile, w, mask, ni, nj, kSetUp);
-  if (kSetUp) {
+                                    ? warp_tile_reference<kStage>(ref, tile, w, mask, ni, nj)
+                                    : simd_warp_footprint(ref, tile, w, mask, ni, nj, kStage);
+  if (kStage == Stage::set_up) {
     // Whole vectors past the last queued record index the footprint's first corner.
     for (std::size_t k = nrec_; k < nrec_ + 16; ++k) {
       queued_[soa::kQ00 * cap_ + k] = 0;
@@ -97,7 +97,7 @@ float TileRasterizer::least_inv_z(int a0, int b0, int a1, int b1) const {
 
 // The scalar reference of raster_simd-inl.h's WarpTile, step for step in one body so that the two
 // read side by side (the tests compare them bit for bit).
-template <bool kSetUp>
+template <TileRasterizer::Stage kStage>
 TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                                                    const std::uint8_t* mask, int ni, int nj) {
   TileWarpCounts counts;
@@ -111,7 +111,7 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
                    fp_.x[k] = p.x;
                    fp_.y[k] = p.y;
                    fp_.inv_z[k] = static_cast<float>(p.inv_z);
-                   if (!kSetUp) return;
+                   if (kStage != Stage::set_up) return;
                    // Corners so far out that no screen is near are never drawn (and would not fit the
                    // fixed point): x or y below -kFar or above kFar.
                    constexpr double kFar = double(1 << 24);
@@ -124,6 +124,7 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
                    fp_.channel[1][k] = std::int32_t(fix(rgb.g));
                    fp_.channel[2][k] = std::int32_t(fix(rgb.b));
                  });
+  if (kStage == Stage::footprint) return counts;
 
   const bool splat = params_.reconstruction == Reconstruction::splat;
   // Factors are bytes and the setup's fixed point assumes short edges: at most 255 locations.
@@ -149,7 +150,7 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
       ++counts.samples;
       if (splat) {
         counts.subsamples += 1;
-        if (kSetUp) queue_record(k, 0, 1, 1);
+        if (kStage == Stage::set_up) queue_record(k, 0, 1, 1);
         continue;
       }
       const bool has_right = a + 1 < fw_, has_down = b + 1 < fh_;
@@ -169,14 +170,14 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
         if (bottom <= max_edge && rightside <= max_edge) {
           const int nu = factor(std::max(top, bottom)), nv = factor(std::max(left, rightside));
           counts.subsamples += nu * nv;
-          if (kSetUp) queue_record(k, soa::kRight | soa::kDown, nu, nv);
+          if (kStage == Stage::set_up) queue_record(k, soa::kRight | soa::kDown, nu, nv);
           continue;
         }
       }
       // Unconnected quad: the top edge (or the sample alone), then the left edge below the sample.
       const int nu = right ? factor(top) : 1, nv = down ? factor(left) : 1;
       counts.subsamples += nu + nv - 1;
-      if (!kSetUp) continue;
+      if (kStage != Stage::set_up) continue;
       queue_record(k, right ? soa::kRight : 0, nu, 1);
       if (down) queue_record(k, soa::kDown | soa::kFirstRow, 1, nv);
     }
@@ -185,12 +186,16 @@ TileWarpCounts TileRasterizer::warp_tile_reference(const DepthImage& ref, const 
 
 TileWarpCounts TileRasterizer::warp(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                                     const std::uint8_t* mask) {
-  return warp_tile<true>(ref, tile, w, mask);
+  return warp_tile<Stage::set_up>(ref, tile, w, mask);
 }
 
 TileWarpCounts TileRasterizer::count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                                      const std::uint8_t* mask) {
-  return warp_tile<false>(ref, tile, w, mask);
+  return warp_tile<Stage::counts>(ref, tile, w, mask);
+}
+
+void TileRasterizer::footprint(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w) {
+  warp_tile<Stage::footprint>(ref, tile, w, nullptr);
 }
 
 TileWarpCounts TileRasterizer::landed_regions(const TileWarpCounts& counts, const DepthImage& ref,

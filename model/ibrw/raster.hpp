@@ -133,6 +133,8 @@ class TileRasterizer {
                        const std::uint8_t* mask = nullptr);
   TileWarpCounts count(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w, const std::uint8_t* mask,
                        const RegionLayout& grid, std::vector<std::uint32_t>& regions);
+  // The footprint alone (corner() and the summaries below): no quad decision, no counts.
+  void footprint(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w);
   // Whether any of the last warped tile's own samples (valid, in `mask`) lands in the locations
   // [x0, x1) x [y0, y1), x0, y0 >= 0: the landed-regions test for one region, stopping at the first
   // sample that lands (the image detail asks it of each bin entry's render warp).
@@ -204,16 +206,19 @@ class TileRasterizer {
   std::int32_t int_at(int field, std::size_t k) const { return ints_[std::size_t(field) * cap_ + k]; }
   float float_at(int field, std::size_t k) const { return floats_[std::size_t(field) * cap_ + k]; }
 
-  template <bool kSetUp>
+  // How far a warp goes: the footprint alone (footprint()), the quad decision and counts too
+  // (count()), or the records set up as well (warp()).
+  enum class Stage { footprint, counts, set_up };
+  template <Stage kStage>
   TileWarpCounts warp_tile(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                            const std::uint8_t* mask);
   // The scalar reference of the footprint warp and the quad decision (warp_tile runs it, or the
   // SIMD one of raster_simd.cpp, simd_warp_footprint, by set_warp_target's choice).
-  template <bool kSetUp>
+  template <Stage kStage>
   TileWarpCounts warp_tile_reference(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
                                      const std::uint8_t* mask, int ni, int nj);
   TileWarpCounts simd_warp_footprint(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
-                                     const std::uint8_t* mask, int ni, int nj, bool set_up);
+                                     const std::uint8_t* mask, int ni, int nj, Stage stage);
   // The regions the last warped tile's own samples land in (into `regions`); returns `counts`.
   // By set_warp_target's choice: the scalar reference, or raster_simd.cpp's (lanes skip together
   // while all stay in the last region), simd_landed_regions.

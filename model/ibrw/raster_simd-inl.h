@@ -239,6 +239,8 @@ void WarpTile(WarpArrays& a) {
     }
   }
 
+  if (a.footprint_only) return;  // samples, subsamples and nrec stay 0
+
   // The quad decision, a row of owned samples at a time.
   for (int i = 0; i < a.ni + N; ++i) a.own[i] = -std::int64_t(i < a.ni);  // a mask's rows are copied in below
   const VD max_edge = hn::Set(dd, a.max_edge), t = hn::Set(dd, a.max_step), eps = hn::Set(dd, 1e-6);

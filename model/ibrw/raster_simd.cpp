@@ -79,7 +79,7 @@ void TileRasterizer::set_warp_target(const char* target) {
 }
 
 TileWarpCounts TileRasterizer::simd_warp_footprint(const DepthImage& ref, const TileCoord& tile, const WarpTransform& w,
-                                                   const std::uint8_t* mask, int ni, int nj, bool set_up) {
+                                                   const std::uint8_t* mask, int ni, int nj, Stage stage) {
   static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "the SIMD warp reads colours as 3 floats a sample");
   const std::size_t first = std::size_t(tile.j0) * std::size_t(ref.width()) + std::size_t(tile.i0);
   simd::WarpArrays a{};
@@ -105,7 +105,8 @@ TileWarpCounts TileRasterizer::simd_warp_footprint(const DepthImage& ref, const 
   a.max_edge = std::min(params_.max_edge_locations, 255.0);
   a.max_step = params_.max_disparity_step;
   a.splat = params_.reconstruction == Reconstruction::splat;
-  a.set_up = set_up;
+  a.set_up = stage == Stage::set_up;
+  a.footprint_only = stage == Stage::footprint;
   a.d = fp_.d.data();
   a.x = fp_.x.data();
   a.y = fp_.y.data();

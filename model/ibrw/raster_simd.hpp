@@ -39,6 +39,7 @@ struct WarpArrays {
   double row[3], du[3], dv[3], b[3];
   double hither, max_edge, max_step;
   bool splat, set_up;
+  bool footprint_only;  // the footprint alone: no decision, no counts
   double *d, *x, *y;
   float* inv_z;
   std::int32_t* channel[3];

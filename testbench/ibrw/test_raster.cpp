@@ -520,51 +520,66 @@ TEST_CASE("ibrw raster: the SIMD warp drops far corners' records as the referenc
   CHECK(st.records > 1000);
 }
 
-TEST_CASE("ibrw raster: the footprint's summaries agree with its corners", "[ibrw][raster]") {
-  // footprint_in_front, footprint_edges_within and least_inv_z (occlusion culling's occluder tests)
-  // against the corners one by one, for tiles wholly in front, tiles partly off the image and a
-  // view whose hither plane cuts the ground.
+TEST_CASE("ibrw raster: the footprint alone and its summaries agree with the counting warp's corners",
+          "[ibrw][raster]") {
+  // footprint() (occlusion culling's warp) gives count()'s corners bit for bit on every target and
+  // the reference; footprint_in_front, footprint_edges_within and least_inv_z agree with the
+  // corners one by one, for tiles wholly in front, tiles partly off the image and a view whose
+  // hither plane cuts the ground.
   const test::Scene scene = test::ground_plane();
   const DepthImage ref = render_analytic(scene, Camera::look_at(96, 80, 80, {0, 0, 2}, {3, 0, 0}), 0.5);
   KernelParams p;
-  TileRasterizer r(p);
+  TileRasterizer r(p), counter(p);
+  std::vector<const char*> targets{"reference"};
+  for (const SimdTarget& t : simd_targets()) targets.push_back(t.name);
   int in_front = 0, behind = 0, long_edges = 0;
-  for (const Camera& des : {Camera::look_at(100, 70, 60, {0.3, 0.1, 1.9}, {3, 0.2, 0}),
-                            Camera::look_at(100, 70, 60, {2.5, 0, 0.05}, {3, 0, 0})}) {
-    const WarpTransform w = WarpTransform::between(ref.camera, des, 2);
-    for (int j0 = 0; j0 < ref.height(); j0 += 16)
-      for (int i0 = 0; i0 < ref.width(); i0 += 16) {
-        r.count(ref, TileCoord{i0, j0, 16}, w);
-        const int fw = r.footprint_width(), fh = r.footprint_height();
-        REQUIRE(fw == TileRasterizer::footprint_extent(16, ref.width(), i0));
-        REQUIRE(fh == TileRasterizer::footprint_extent(16, ref.height(), j0));
-        bool front = true;
-        for (int b = 0; b < fh; ++b)
-          for (int a = 0; a < fw; ++a) front &= r.corner(a, b).valid && r.corner(a, b).inv_z > 0;
-        REQUIRE(r.footprint_in_front() == front);
-        if (!front) {
-          ++behind;
-          continue;
-        }
-        ++in_front;
-        double longest = 0;
-        float least = r.corner(0, 0).inv_z;
-        for (int b = 0; b < fh; ++b)
-          for (int a = 0; a < fw; ++a) {
-            const auto k = r.corner(a, b);
-            least = std::min(least, k.inv_z);
-            for (const auto& [da, db] : {std::pair{1, 0}, std::pair{0, 1}})
-              if (a + da < fw && b + db < fh) {
-                const auto q = r.corner(a + da, b + db);
-                longest = std::max({longest, std::abs(q.x - k.x), std::abs(q.y - k.y)});
-              }
+  for (const char* target : targets)
+    for (const Camera& des : {Camera::look_at(100, 70, 60, {0.3, 0.1, 1.9}, {3, 0.2, 0}),
+                              Camera::look_at(100, 70, 60, {2.5, 0, 0.05}, {3, 0, 0})}) {
+      INFO("target " << target);
+      r.set_warp_target(target);
+      const WarpTransform w = WarpTransform::between(ref.camera, des, 2);
+      for (int j0 = 0; j0 < ref.height(); j0 += 16)
+        for (int i0 = 0; i0 < ref.width(); i0 += 16) {
+          r.footprint(ref, TileCoord{i0, j0, 16}, w);
+          counter.count(ref, TileCoord{i0, j0, 16}, w);
+          const int fw = r.footprint_width(), fh = r.footprint_height();
+          REQUIRE((fw == counter.footprint_width() && fh == counter.footprint_height()));
+          for (int b = 0; b < fh; ++b)
+            for (int a = 0; a < fw; ++a) {
+              const auto x = r.corner(a, b), y = counter.corner(a, b);
+              REQUIRE(x.valid == y.valid);
+              if (y.valid) REQUIRE((x.x == y.x && x.y == y.y && x.inv_z == y.inv_z));
+            }
+          REQUIRE(fw == TileRasterizer::footprint_extent(16, ref.width(), i0));
+          REQUIRE(fh == TileRasterizer::footprint_extent(16, ref.height(), j0));
+          bool front = true;
+          for (int b = 0; b < fh; ++b)
+            for (int a = 0; a < fw; ++a) front &= r.corner(a, b).valid && r.corner(a, b).inv_z > 0;
+          REQUIRE(r.footprint_in_front() == front);
+          if (!front) {
+            ++behind;
+            continue;
           }
-        REQUIRE(r.least_inv_z(0, 0, fw - 1, fh - 1) == least);
-        REQUIRE(r.footprint_edges_within(longest));
-        REQUIRE_FALSE(r.footprint_edges_within(std::nextafter(longest, 0.0)));
-        long_edges += !r.footprint_edges_within(p.max_edge_locations);
-      }
-  }
+          ++in_front;
+          double longest = 0;
+          float least = r.corner(0, 0).inv_z;
+          for (int b = 0; b < fh; ++b)
+            for (int a = 0; a < fw; ++a) {
+              const auto k = r.corner(a, b);
+              least = std::min(least, k.inv_z);
+              for (const auto& [da, db] : {std::pair{1, 0}, std::pair{0, 1}})
+                if (a + da < fw && b + db < fh) {
+                  const auto q = r.corner(a + da, b + db);
+                  longest = std::max({longest, std::abs(q.x - k.x), std::abs(q.y - k.y)});
+                }
+            }
+          REQUIRE(r.least_inv_z(0, 0, fw - 1, fh - 1) == least);
+          REQUIRE(r.footprint_edges_within(longest));
+          REQUIRE_FALSE(r.footprint_edges_within(std::nextafter(longest, 0.0)));
+          long_edges += !r.footprint_edges_within(p.max_edge_locations);
+        }
+    }
   CHECK(in_front > 10);
   CHECK(behind > 0);
   CHECK(long_edges > 0);
