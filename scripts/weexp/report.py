@@ -178,6 +178,37 @@ class Report:
                          num(statistics.fmean(host) if host else None, "{:.0f}"), num(max(host, default=None), "{:.0f}")])
         self.md.append(table(["res", "capacity", "sel. tiles", "host tiles beyond frame 0, mean", "max"], body) + "\n")
 
+    def aspect(self):
+        rows = self.section("Tiles a pixel against the image's aspect (an ablation)", "aspect",
+                            "The town along typ in vfc mode at the paper's three resolutions and at XVGA's and "
+                            "HDTV's widths with VGA's aspect (1280x864, 2000x1350), the reference images at the "
+                            "output's rate throughout: selected tiles, tiles a pixel and overlap. The horizontal "
+                            "field of view is the same in all, so the aspect sets how much of the scene above and "
+                            "below the horizon each sees.")
+        if not rows:
+            return
+        def size(res):  # the simulator's named resolutions (docs/config.md), else WxH
+            w, h = paper.RESOLUTIONS.get(res) or res.split("x")
+            return int(w), int(h)
+
+        body = []
+        for r in sorted(rows, key=lambda r: (size(cfg(r, "output.resolution"))[0], -size(cfg(r, "output.resolution"))[1])):
+            res = cfg(r, "output.resolution")
+            w, h = size(res)
+            body.append([res, f"{w}x{h}", f"{w / h:.3f}", num(r["mean_selected_tiles"], "{:.0f}"),
+                         num(r["mean_tiles_per_pixel"], "{:.4f}"), num(r["mean_overlap"], "{:.3f}")])
+        self.md.append(table(["res", "pixels", "aspect", "sel. tiles", "tiles a pixel", "overlap"], body) + "\n")
+
+        def spread(names):  # the largest tiles a pixel over the least, among these resolutions
+            tpp = [r["mean_tiles_per_pixel"] for n in names for r in [find(rows, output__resolution=n)] if r]
+            return max(tpp) / min(tpp) if len(tpp) == len(names) and min(tpp) > 0 else None
+
+        native, same = spread(["VGA", "XVGA", "HDTV"]), spread(["VGA", "1280x864", "2000x1350"])
+        if native and same:
+            self.md.append(f"\nTiles a pixel spreads {native:.2f}x (largest over least) across the paper's three "
+                           f"resolutions and {same:.2f}x across the same widths at VGA's aspect: the resolution "
+                           "table's spread is the aspect's more than the size's.\n\n")
+
     def resolution(self):
         rows = self.section("Overlap against resolution (section 3.1, second table)", "resolution",
                             "The town at VGA, XVGA and HDTV: selected tiles, tiles a pixel, overlap and error.")
@@ -194,7 +225,9 @@ class Report:
                                                         "ratio", "error % paper", "ours", "ratio"], body)
         self.md.append("\nWhy they differ: the paper's path for this table is another, shorter one (its text); "
                        "ours is typ. The figure to compare is how little overlap and tiles a pixel change with "
-                       "resolution (the claims section below checks it).\n\n")
+                       "resolution (the claims section below checks it); how much of tiles a pixel's change is the "
+                       "three images' aspects, at one horizontal field of view, the aspect ablation below "
+                       "measures.\n\n")
 
     def _comm(self, name, rows, keyed, key_cols, lookup):
         """Ours beyond frame 0 beside the paper's (frame 0 loads every tile it needs from the host, a
@@ -536,6 +569,7 @@ PAPER_SECTIONS = [
     (("sampling",), Report.sampling),
     (("coincidence",), Report.coincidence),
     (("resolution",), Report.resolution),
+    (("aspect",), Report.aspect),
     (("appendix1",), Report.appendix1),
     (("appendix2",), Report.appendix2),
     (("capacity",), Report.capacity),

@@ -74,7 +74,7 @@ class Full(unittest.TestCase):
 
     def test_every_paper_sweep_has_its_full_size(self):
         files = sorted(glob.glob(os.path.join(ROOT, "configs", "paper", "*.yaml")))
-        self.assertEqual(len(files), 15)
+        self.assertEqual(len(files), 16)
         for f in files:
             with self.subTest(sweep=os.path.basename(f)):
                 quick, full = Sweep(f), Sweep(f, full=True)
