@@ -238,8 +238,7 @@ def speed_accuracy(rep, name, rows, frames):
                   + (", ".join(f"`{a}`" for a in others) if others else "sweep") +
                   ". Wall time a frame: a frame's cost beyond start-up, (the run's wall time - its start-up) / "
                   "(its frames - 1), the start-up being the wall time until its first frame was done (opening the "
-                  "scene, loading its images, the first frame), as scripts/bench parts them, and judging frames "
-                  "against their ground truth left out of both (the manifest's truth_wall_s); where a run has no "
+                  "scene, loading its images, the first frame), as scripts/bench parts them; where a run has no "
                   "such figure (one frame), its wall time / its frames, start-up included, marked *.\n\n")
     markers = {"analytic": "o", "lt": "s", "at": "^", "auto": "D"}
     colours = {"predicted": "C0", "counts": "C1", "image": "C2"}

@@ -23,12 +23,9 @@ POINT_COLUMNS = {
     "wall_time_s": ("s", "the run's wall time, from its manifest.json"),
     "wall_per_frame_s": ("s", "wall time / frames, start-up included"),
     "startup_s": ("s", "start-up: the wall time until the first frame was done (opening the scene, loading its "
-                       "images, the first frame), manifest.json's first_frame_wall_s less its first_frame_truth_wall_s; "
-                       "scripts/bench's 1-frame run"),
-    "wall_per_frame_beyond_startup_s": ("s", "a frame's cost beyond start-up: (wall time - start-up - the other "
-                                             "frames' judging against their truth, truth_wall_s - "
-                                             "first_frame_truth_wall_s) / (frames - 1), as scripts/bench counts "
-                                             "it; empty for a run of one frame"),
+                       "images, the first frame), manifest.json's first_frame_wall_s; scripts/bench's 1-frame run"),
+    "wall_per_frame_beyond_startup_s": ("s", "a frame's cost beyond start-up: (wall time - start-up) / (frames - 1), "
+                                             "as scripts/bench counts it; empty for a run of one frame"),
     "mean_frame_time_ms": ("ms", "frame_time_ms, mean over frames"),
 }
 # Hex ids and hashes stay text in results.sqlite: one that happens to be all digits is no number.
@@ -126,15 +123,13 @@ def config_columns(sim, run_dirs):
 
 def beyond_startup(manifest, frames):
     """(start-up s, s a frame beyond it) of a run: its wall time until the first frame was done, and the
-    rest of its wall time over the other frames, judging frames against their truth left out of both
-    (the manifest's truth_wall_s, first_frame_truth_wall_s); None where the run has no such figure (one
-    frame, or a run made before first_frame_wall_s was recorded)."""
+    rest of its wall time over the other frames; None where the run has no such figure (one frame, or a
+    run made before first_frame_wall_s was recorded). A run that judges its frames against a truth
+    counts the judging in both (it overlaps the next frame's planning, so it cannot be taken out)."""
     wall, first = manifest.get("wall_time_s"), manifest.get("first_frame_wall_s")
     if not isinstance(wall, (int, float)) or not isinstance(first, (int, float)):
         return None, None
-    truth, first_truth = manifest.get("truth_wall_s", 0.0), manifest.get("first_frame_truth_wall_s", 0.0)
-    rest = max(wall - first - (truth - first_truth), 0.0)
-    return max(first - first_truth, 0.0), (rest / (frames - 1) if frames > 1 else None)
+    return first, (max(wall - first, 0.0) / (frames - 1) if frames > 1 else None)
 
 
 def point_row(point_id, label, run_dir, cfg_columns):

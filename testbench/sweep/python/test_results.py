@@ -145,9 +145,6 @@ class StartUp(unittest.TestCase):
         self.assertEqual(results.beyond_startup({"wall_time_s": 3.0, "first_frame_wall_s": 1.0}, 5), (1.0, 0.5))
         self.assertEqual(results.beyond_startup({"wall_time_s": 1.2, "first_frame_wall_s": 1.0}, 1), (1.0, None))
         self.assertEqual(results.beyond_startup({"wall_time_s": 3.0}, 5), (None, None))  # an older run's manifest
-        # Judging frames against their truth is neither start-up nor a frame's cost.
-        self.assertEqual(results.beyond_startup({"wall_time_s": 5.0, "first_frame_wall_s": 1.5, "truth_wall_s": 1.5,
-                                                 "first_frame_truth_wall_s": 0.5}, 5), (1.0, 0.625))
 
     def test_speed_against_accuracy_charts_the_cost_beyond_startup(self):
         from weexp import anysweep
