@@ -73,17 +73,17 @@ bool TileRasterizer::footprint_in_front() const {
 }
 
 bool TileRasterizer::footprint_edges_within(double limit) const {
-  // One comparison an edge, or-ed: no chain of maxima to wait on, and it vectorizes.
-  bool longer = false;
+  // One comparison an edge, or-ed: no chain of maxima to wait on.
+  int longer = 0;
   for (int b = 0; b < fh_; ++b) {
     const double *x = &fp_.x[std::size_t(b) * stride_], *y = &fp_.y[std::size_t(b) * stride_];
     for (int a = 0; a + 1 < fw_; ++a)
-      longer |= (std::abs(x[a + 1] - x[a]) > limit) | (std::abs(y[a + 1] - y[a]) > limit);
+      longer |= int(std::abs(x[a + 1] - x[a]) > limit) | int(std::abs(y[a + 1] - y[a]) > limit);
     if (b + 1 == fh_) break;
     for (int a = 0; a < fw_; ++a)
-      longer |= (std::abs(x[a + stride_] - x[a]) > limit) | (std::abs(y[a + stride_] - y[a]) > limit);
+      longer |= int(std::abs(x[a + stride_] - x[a]) > limit) | int(std::abs(y[a + stride_] - y[a]) > limit);
   }
-  return !longer;
+  return longer == 0;
 }
 
 float TileRasterizer::least_inv_z(int a0, int b0, int a1, int b1) const {
