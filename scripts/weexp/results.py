@@ -124,8 +124,7 @@ def config_columns(sim, run_dirs):
 def beyond_startup(manifest, frames):
     """(start-up s, s a frame beyond it) of a run: its wall time until the first frame was done, and the
     rest of its wall time over the other frames; None where the run has no such figure (one frame, or a
-    run made before first_frame_wall_s was recorded). A run that judges its frames against a truth
-    counts the judging in both (it overlaps the next frame's planning, so it cannot be taken out)."""
+    run made before first_frame_wall_s was recorded)."""
     wall, first = manifest.get("wall_time_s"), manifest.get("first_frame_wall_s")
     if not isinstance(wall, (int, float)) or not isinstance(first, (int, float)):
         return None, None

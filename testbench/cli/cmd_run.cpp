@@ -107,10 +107,6 @@ class PathSource final : public contract::FrameSource {
   std::vector<FrameRecord>& records() { return records_; }
   // When the first frame was done (its image made and judged): the run's start-up ends there.
   std::chrono::steady_clock::time_point first_done() const { return first_done_; }
-  // Wall time spent judging frames against their truth (ray casting it, comparing), s: every
-  // frame's and the first's, so that a frame's cost can be told apart from its judging.
-  double truth_s() const { return truth_s_; }
-  double first_truth_s() const { return first_truth_s_; }
   model::SubsampleSpread* spread() {
     if (rendered_spread_) return rendered_spread_.get();
     return warped_spread_.get();
@@ -149,12 +145,8 @@ class PathSource final : public contract::FrameSource {
       const std::string base = fmt::format("frames/{:04d}", job.frame);
       writer_.add(folder_.path(base + ".png").string(), folder_.path(base + ".exr").string(), current_.frame->camera,
                   renderer->image());
-      const auto judging = std::chrono::steady_clock::now();
       r.image = truth_.judge(static_cast<std::size_t>(job.frame), current_.frame->camera, renderer->image(),
                              renderer->holes());
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - judging).count();
-      truth_s_ += s;
-      if (records_.empty()) first_truth_s_ = s;
     }
     if (records_.empty()) first_done_ = std::chrono::steady_clock::now();
     records_.push_back(r);
@@ -180,7 +172,6 @@ class PathSource final : public contract::FrameSource {
   const FrameTruth& truth_;
   int threads_;
   std::chrono::steady_clock::time_point start_, first_done_;
-  double truth_s_ = 0, first_truth_s_ = 0;
   std::size_t next_ = 0;
   std::unique_ptr<harness::RenderedSpread> rendered_spread_;
   std::unique_ptr<harness::HostFrameSpread> warped_spread_;
@@ -269,14 +260,9 @@ void run_path(const RunOptions& opts, int argc, char** argv) {
   write_run_tables(folder, records, summary, cfg);
   // Start-up apart from a frame's cost, as scripts/bench parts them: opening the scene, loading its
   // images and the first frame take this long; the frames after it take the rest of the wall time.
-  auto ms = [](double s) { return std::round(s * 1e3) / 1e3; };
-  if (!records.empty()) {
-    manifest_extra["first_frame_wall_s"] = ms(std::chrono::duration<double>(source.first_done() - start).count());
-    if (truth.enabled()) {
-      manifest_extra["truth_wall_s"] = ms(source.truth_s());
-      manifest_extra["first_frame_truth_wall_s"] = ms(source.first_truth_s());
-    }
-  }
+  if (!records.empty())
+    manifest_extra["first_frame_wall_s"] =
+        std::round(std::chrono::duration<double>(source.first_done() - start).count() * 1e3) / 1e3;
   const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   fmt::print("{}", summary_table(summary, cfg));

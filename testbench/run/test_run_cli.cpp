@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,17 +34,6 @@ TEST_CASE("run cli: writes frames, stats, summary, trace, config and manifest", 
   CHECK(lines(slurp(out / "stats.csv")) == 4);  // header and three frames
   CHECK_THAT(slurp(out / "summary.json"), Catch::Contains("\"sustained_fps_paper\""));
   CHECK_THAT(slurp(out / "config.yaml"), Catch::Contains("name: box"));
-  // Judging the frames against the ray-cast truth is timed apart from them, within the run's wall time.
-  const auto manifest = nlohmann::json::parse(slurp(out / "manifest.json"));
-  const double wall = manifest.at("wall_time_s"), first = manifest.at("first_frame_wall_s");
-  const double truth = manifest.at("truth_wall_s"), first_truth = manifest.at("first_frame_truth_wall_s");
-  CHECK(first_truth >= 0);
-  CHECK(first_truth <= truth);
-  CHECK(first_truth <= first);
-  CHECK(truth <= wall);
-  const auto no_truth = run_process(sim + " run" + small_box + " --no-truth -o " + (dir.path / "no_truth").string());
-  REQUIRE(no_truth.exit_code == 0);
-  CHECK_FALSE(nlohmann::json::parse(slurp(dir.path / "no_truth" / "manifest.json")).contains("truth_wall_s"));
 }
 
 // A figure the run did not measure is an empty cell and null, never -1 (which an average would count).
