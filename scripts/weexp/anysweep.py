@@ -49,8 +49,6 @@ def axes_of(rows):
     return keys
 
 
-
-
 def metric(r, name, frames):
     """A point's value of a metric, or None where it has none (not measured, or a failed point)."""
     if name.startswith("frames."):

@@ -9,6 +9,12 @@ SCENES = {"town": "Eurotown", "helicopter": "Kamov", "room": "Reading room"}
 # The resolutions the paper names, in pixels (the simulator's output.resolution names).
 RESOLUTIONS = {"VGA": (720, 486), "XVGA": (1280, 1024), "HDTV": (2000, 1000)}
 
+
+def resolution_size(res):
+    """(width, height) in pixels of an output.resolution: a name above, else WxH."""
+    w, h = RESOLUTIONS.get(res) or res.split("x")
+    return int(w), int(h)
+
 # Section 3.1, first table (VGA 720x486, 128x128 regions): (scene, mode) -> (sel. tiles, overlap, error %).
 EFFICIENCY = {
     ("town", "vfc"): (17056, 1.330, 8.16),

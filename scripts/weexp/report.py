@@ -170,8 +170,8 @@ class Report:
             return
         frames = self.sweep("capacity")[1]
         body = []
-        order = {"VGA": 0, "XVGA": 1, "HDTV": 2}
-        for r in sorted(rows, key=lambda r: (order.get(cfg(r, "output.resolution"), 3), r["cfg.tile_cache.capacity[B]"])):
+        for r in sorted(rows, key=lambda r: (paper.resolution_size(cfg(r, "output.resolution")),
+                                             r["cfg.tile_cache.capacity[B]"])):
             host = results.after_first(frames.get(r["point"], []), "host_tiles")
             body.append([cfg(r, "output.resolution"), cfg(r, "tile_cache.capacity"),
                          num(r["mean_selected_tiles"], "{:.0f}"),
@@ -187,14 +187,10 @@ class Report:
                             "below the horizon each sees.")
         if not rows:
             return
-        def size(res):  # the simulator's named resolutions (docs/config.md), else WxH
-            w, h = paper.RESOLUTIONS.get(res) or res.split("x")
-            return int(w), int(h)
-
         body = []
-        for r in sorted(rows, key=lambda r: (size(cfg(r, "output.resolution"))[0], -size(cfg(r, "output.resolution"))[1])):
+        for r in sorted(rows, key=lambda r: paper.resolution_size(cfg(r, "output.resolution"))):
             res = cfg(r, "output.resolution")
-            w, h = size(res)
+            w, h = paper.resolution_size(res)
             body.append([res, f"{w}x{h}", f"{w / h:.3f}", num(r["mean_selected_tiles"], "{:.0f}"),
                          num(r["mean_tiles_per_pixel"], "{:.4f}"), num(r["mean_overlap"], "{:.3f}")])
         self.md.append(table(["res", "pixels", "aspect", "sel. tiles", "tiles a pixel", "overlap"], body) + "\n")
