@@ -47,11 +47,13 @@ struct Occluders {
   };
   struct Entry {
     std::uint32_t quad_begin, quad_end;
-    double badness;  // |ln(desired pixels a reference sample)|; +inf when not an occluder
+    std::size_t span_begin, span_end;  // the buffer spans its first fill recorded
+    double badness;                    // |ln(desired pixels a reference sample)|; +inf when not an occluder
   };
   std::vector<double> xs, ys;
   std::vector<Quad> quads;
   std::vector<Entry> entries;
+  std::vector<OcclusionBuffer::Span> spans;
   std::vector<double> disparity_rows;  // one_surface's scratch: two footprint rows' disparities
 
   void clear() {
@@ -59,10 +61,18 @@ struct Occluders {
     ys.clear();
     quads.clear();
     entries.clear();
+    spans.clear();
   }
-  void fill(OcclusionBuffer& buffer, std::size_t k) const {
-    for (std::uint32_t q = entries[k].quad_begin; q < entries[k].quad_end; ++q)
-      buffer.fill(&xs[quads[q].begin], &ys[quads[q].begin], quads[q].size, quads[q].far);
+  // The first fill scans the quads' outlines; a fill of a cleared buffer replays the spans it found.
+  void fill(OcclusionBuffer& buffer, std::size_t k) {
+    Entry& e = entries[k];
+    e.span_begin = spans.size();
+    for (std::uint32_t q = e.quad_begin; q < e.quad_end; ++q)
+      buffer.fill(&xs[quads[q].begin], &ys[quads[q].begin], quads[q].size, quads[q].far, spans);
+    e.span_end = spans.size();
+  }
+  void fill_again(OcclusionBuffer& buffer, std::size_t k) const {
+    buffer.fill(spans.data() + entries[k].span_begin, spans.data() + entries[k].span_end);
   }
 };
 
@@ -91,7 +101,7 @@ bool one_surface(const Candidate& c, int fw, int fh, const ibrw::KernelParams& k
 // no warped edge longer than max_edge_locations (so no quad falls apart into edges and points).
 void add_occluder(const Candidate& c, ibrw::TileRasterizer& raster, const ibrw::KernelParams& kp, Occluders& out) {
   const auto first_quad = static_cast<std::uint32_t>(out.quads.size());
-  out.entries.push_back({first_quad, first_quad, kInf});
+  out.entries.push_back({first_quad, first_quad, 0, 0, kInf});
   const ibrw::DepthImage& ref = *c.ref;
   const int ni = std::min(c.tile.size, ref.width() - c.tile.i0), nj = std::min(c.tile.size, ref.height() - c.tile.j0);
   if (c.samples < ni * nj) return;  // a part of a tile spanning several surfaces
@@ -171,7 +181,7 @@ class OcclusionCulling final : public TileSelector {
       const std::size_t i = kept[k];
       const double limit = std::isfinite(nearest[i]) ? nearest[i] + coincidence_ * std::abs(nearest[i]) : nearest[i];
       if (buffer.hidden(cands[i].box, limit)) continue;
-      occluders_.fill(buffer, k);
+      occluders_.fill_again(buffer, k);
       out.push_back(i);
     }
     std::sort(out.begin(), out.end());
@@ -211,7 +221,7 @@ OcclusionBuffer::OcclusionBuffer(int width, int height, int cell)
 
 void OcclusionBuffer::clear() { std::fill(depth_.begin(), depth_.end(), kInf); }
 
-void OcclusionBuffer::fill(const double* xs, const double* ys, std::size_t n, double depth) {
+void OcclusionBuffer::fill(const double* xs, const double* ys, std::size_t n, double depth, std::vector<Span>& spans) {
   if (n < 3) return;
   const double s = cell_;
   const auto [ylo, yhi] = std::minmax_element(ys, ys + n);
@@ -236,9 +246,17 @@ void OcclusionBuffer::fill(const double* xs, const double* ys, std::size_t n, do
       // Samples whose centre (c + 0.5) s is in [xa, xb).
       const int ca = std::max(0, static_cast<int>(std::ceil(crossings[k].first / s - 0.5)));
       const int cb = std::min(cols_, static_cast<int>(std::ceil(crossings[k + 1].first / s - 0.5)));
+      if (ca >= cb) continue;
       for (int c = ca; c < cb; ++c) row[c] = std::min(row[c], depth);
+      const auto first = static_cast<std::uint32_t>(r * cols_);
+      spans.push_back({first + ca, first + cb, depth});
     }
   }
+}
+
+void OcclusionBuffer::fill(const Span* begin, const Span* end) {
+  for (const Span* s = begin; s != end; ++s)
+    for (std::uint32_t c = s->begin; c < s->end; ++c) depth_[c] = std::min(depth_[c], s->depth);
 }
 
 bool OcclusionBuffer::hidden(const ibrw::WarpbufferBox& box, double limit) const {

@@ -69,14 +69,24 @@ double nearest_depth(const ibrw::TileFrustum& f, const ibrw::WarpTransform& w);
 // the blocks it meets is below z: nothing in it can show unless nearer than z (at the samples).
 class OcclusionBuffer {
  public:
+  // Samples [begin, end) of the buffer in row-major order (within one row), and the depth they took.
+  struct Span {
+    std::uint32_t begin, end;
+    double depth;
+  };
   OcclusionBuffer(int width, int height, int cell);
   void clear();
   // The samples the closed polygon of `n` points (warpbuffer locations, nonzero winding) encloses
-  // take min(sample, depth), `depth` being the farthest of the polygon's surface.
-  void fill(const double* xs, const double* ys, std::size_t n, double depth);
+  // take min(sample, depth), `depth` being the farthest of the polygon's surface; the spans they
+  // form are appended to `spans`, so that the same polygon can fill a cleared buffer again without
+  // being scanned again.
+  void fill(const double* xs, const double* ys, std::size_t n, double depth, std::vector<Span>& spans);
   void fill(const std::vector<double>& xs, const std::vector<double>& ys, double depth) {
-    fill(xs.data(), ys.data(), std::min(xs.size(), ys.size()), depth);
+    std::vector<Span> spans;
+    fill(xs.data(), ys.data(), std::min(xs.size(), ys.size()), depth, spans);
   }
+  // Spans a fill recorded take min(sample, their depth) again.
+  void fill(const Span* begin, const Span* end);
   bool hidden(const ibrw::WarpbufferBox& box, double limit) const;
   int columns() const { return cols_; }
   int rows() const { return rows_; }

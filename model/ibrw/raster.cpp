@@ -72,7 +72,7 @@ bool TileRasterizer::footprint_in_front() const {
   return true;
 }
 
-bool TileRasterizer::footprint_edges_within(double limit) const {
+bool TileRasterizer::footprint_edges_within_reference(double limit) const {
   // One comparison an edge, or-ed: no chain of maxima to wait on.
   int longer = 0;
   for (int b = 0; b < fh_; ++b) {
@@ -86,7 +86,7 @@ bool TileRasterizer::footprint_edges_within(double limit) const {
   return longer == 0;
 }
 
-float TileRasterizer::least_inv_z(int a0, int b0, int a1, int b1) const {
+float TileRasterizer::least_inv_z_reference(int a0, int b0, int a1, int b1) const {
   float least = fp_.inv_z[std::size_t(b0) * stride_ + a0];
   for (int b = b0; b <= b1; ++b) {
     const float* inv_z = &fp_.inv_z[std::size_t(b) * stride_];

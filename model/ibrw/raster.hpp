@@ -176,10 +176,11 @@ class TileRasterizer {
   }
   // Of the last warped footprint: whether every corner is valid and in front of the desired camera,
   // and whether no edge between neighbouring corners (all valid) is longer than `limit` locations
-  // in x or in y.
+  // in x or in y. The last two by set_warp_target's choice (raster_simd.cpp's vector forms, or
+  // their scalar references), alike bit for bit.
   bool footprint_in_front() const;
   bool footprint_edges_within(double limit) const;
-  // The least 1/z of the corners [a0, a1] x [b0, b1] (all valid): the farthest of them.
+  // The least 1/z of the corners [a0, a1] x [b0, b1] (all valid and in front): the farthest of them.
   float least_inv_z(int a0, int b0, int a1, int b1) const;
   Corner corner(int a, int b) const {
     const std::size_t k = std::size_t(b) * stride_ + a;
@@ -234,6 +235,8 @@ class TileRasterizer {
   void queue_record(std::size_t k00, int code, int nu, int nv);
   void set_up_records();            // by the target set_warp_target chose (raster_simd.cpp)
   void set_up_records_reference();  // the scalar reference
+  bool footprint_edges_within_reference(double limit) const;
+  float least_inv_z_reference(int a0, int b0, int a1, int b1) const;
 
   KernelParams params_;
   static constexpr int kBestTarget = -1, kReferenceWarp = -2;

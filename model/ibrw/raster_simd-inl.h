@@ -382,6 +382,45 @@ void LandedRegions(const LandedArrays& a, LandedRegionCollector& c) {
   }
 }
 
+// The footprint's summaries for occlusion culling (TileRasterizer::footprint_edges_within and
+// least_inv_z are their scalar references): whole vectors along a row, the row's tail masked off
+// (the footprint's padding makes the loads past it safe). Comparisons and minima are exact, so the
+// answers are the reference's whatever the order.
+bool FootprintEdgesWithin(const double* x, const double* y, int fw, int fh, int stride, double limit) {
+  const hn::ScalableTag<double> dd;
+  const int N = int(hn::Lanes(dd));
+  const auto lim = hn::Set(dd, limit);
+  auto longer = hn::FirstN(dd, 0);
+  // Edges from (a, b) to the corner `step` further on, for `count` corners of row b from a.
+  auto edges = [&](const double* xr, const double* yr, int a, std::size_t step, int count) {
+    const auto dx = hn::Sub(hn::LoadU(dd, xr + a + step), hn::LoadU(dd, xr + a));
+    const auto dy = hn::Sub(hn::LoadU(dd, yr + a + step), hn::LoadU(dd, yr + a));
+    const auto over = hn::Or(hn::Gt(hn::Abs(dx), lim), hn::Gt(hn::Abs(dy), lim));
+    longer = hn::Or(longer, hn::And(hn::FirstN(dd, std::size_t(count)), over));
+  };
+  for (int b = 0; b < fh; ++b) {
+    const double *xr = x + std::size_t(b) * stride, *yr = y + std::size_t(b) * stride;
+    for (int a = 0; a + 1 < fw; a += N) edges(xr, yr, a, 1, fw - 1 - a);
+    if (b + 1 == fh) break;
+    for (int a = 0; a < fw; a += N) edges(xr, yr, a, std::size_t(stride), fw - a);
+  }
+  return hn::AllFalse(dd, longer);
+}
+
+float LeastInvZ(const float* inv_z, int stride, int a0, int b0, int a1, int b1) {
+  const hn::ScalableTag<float> df;
+  const int N = int(hn::Lanes(df));
+  auto least = hn::Set(df, inv_z[std::size_t(b0) * stride + a0]);
+  for (int b = b0; b <= b1; ++b) {
+    const float* row = inv_z + std::size_t(b) * stride;
+    for (int a = a0; a <= a1; a += N) {
+      const auto v = hn::LoadU(df, row + a);
+      least = hn::IfThenElse(hn::And(hn::FirstN(df, std::size_t(a1 + 1 - a)), hn::Lt(v, least)), v, least);
+    }
+  }
+  return hn::GetLane(hn::MinOfLanes(df, least));
+}
+
 // The quad setup (TileRasterizer::set_up_records_reference, the scalar reference) of records
 // [0, n), a record a lane: its corners gathered from the footprint; positions in doubles, two
 // vectors of them a step, so that the 32-bit channels (16.16 positions, colour, 1/z) fill whole

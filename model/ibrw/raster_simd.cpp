@@ -27,6 +27,8 @@ HWY_EXPORT(RasterizeRecords);
 HWY_EXPORT(SetUpRecords);
 HWY_EXPORT(WarpTile);
 HWY_EXPORT(LandedRegions);
+HWY_EXPORT(FootprintEdgesWithin);
+HWY_EXPORT(LeastInvZ);
 
 // Kernel FN of the target `index` names: the best (kBestTarget, Highway's choice) or an index into
 // the HWY_EXPORT tables (table_index).
@@ -123,6 +125,16 @@ TileWarpCounts TileRasterizer::simd_warp_footprint(const DepthImage& ref, const 
   WE_IBRW_KERNEL(WarpTile, warp_target_)(a);
   nrec_ = a.nrec;
   return {int(a.samples), a.subsamples};
+}
+
+bool TileRasterizer::footprint_edges_within(double limit) const {
+  if (warp_target_ == kReferenceWarp) return footprint_edges_within_reference(limit);
+  return WE_IBRW_KERNEL(FootprintEdgesWithin, warp_target_)(fp_.x.data(), fp_.y.data(), fw_, fh_, stride_, limit);
+}
+
+float TileRasterizer::least_inv_z(int a0, int b0, int a1, int b1) const {
+  if (warp_target_ == kReferenceWarp) return least_inv_z_reference(a0, b0, a1, b1);
+  return WE_IBRW_KERNEL(LeastInvZ, warp_target_)(fp_.inv_z.data(), stride_, a0, b0, a1, b1);
 }
 
 void TileRasterizer::simd_landed_regions(int ni, int nj, const std::uint8_t* mask, int mask_stride,

@@ -105,6 +105,29 @@ TEST_CASE("tile selection: the occlusion buffer covers the samples inside a poly
   CHECK(d.hidden({0, 0, 64, 64}, 2.0));
 }
 
+TEST_CASE("tile selection: an occlusion buffer filled again from recorded spans equals the scanned fill",
+          "[host][selection]") {
+  // Random quads (either winding, some off the buffer, some self-crossing) at random depths.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> at(-20, 100), depth(1, 50);
+  OcclusionBuffer scanned(80, 60, 4), replayed(80, 60, 4);
+  std::vector<OcclusionBuffer::Span> spans;
+  for (int q = 0; q < 300; ++q) {
+    std::vector<double> xs(4 + q % 5), ys(xs.size());
+    for (std::size_t k = 0; k < xs.size(); ++k) xs[k] = at(rng), ys[k] = at(rng);
+    scanned.fill(xs.data(), ys.data(), xs.size(), depth(rng), spans);
+  }
+  REQUIRE(!spans.empty());
+  replayed.fill(spans.data(), spans.data() + spans.size());
+  int covered = 0;
+  for (int r = 0; r < scanned.rows(); ++r)
+    for (int c = 0; c < scanned.columns(); ++c) {
+      CHECK(replayed.at(c, r) == scanned.at(c, r));
+      covered += std::isfinite(scanned.at(c, r));
+    }
+  CHECK(covered > 0);
+}
+
 TEST_CASE("tile selection: nearest_depth bounds every warped sample of a tile from below", "[host][selection]") {
   const ibrw::KernelParams kp;
   // A tilted plane seen from the reference; desired cameras around it.

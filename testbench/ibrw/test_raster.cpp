@@ -575,6 +575,14 @@ TEST_CASE("ibrw raster: the footprint alone and its summaries agree with the cou
                 }
             }
           REQUIRE(r.least_inv_z(0, 0, fw - 1, fh - 1) == least);
+          for (int qb = 0; qb + 1 < fh; qb += 4)  // occlusion culling's quads, tails included
+            for (int qa = 0; qa + 1 < fw; qa += 4) {
+              const int a1 = std::min(qa + 4, fw - 1), b1 = std::min(qb + 4, fh - 1);
+              float quad = r.corner(qa, qb).inv_z;
+              for (int b = qb; b <= b1; ++b)
+                for (int a = qa; a <= a1; ++a) quad = std::min(quad, r.corner(a, b).inv_z);
+              REQUIRE(r.least_inv_z(qa, qb, a1, b1) == quad);
+            }
           REQUIRE(r.footprint_edges_within(longest));
           REQUIRE_FALSE(r.footprint_edges_within(std::nextafter(longest, 0.0)));
           long_edges += !r.footprint_edges_within(p.max_edge_locations);
