@@ -105,32 +105,6 @@ void join(ibrw::TileFrustum& into, const ibrw::TileFrustum& f) {
   into.d_min = std::min(into.d_min, f.d_min), into.d_max = std::max(into.d_max, f.d_max);
 }
 
-// Every bin entry of a list of bins (numbered bin by bin, each bin's in order), listed by
-// primitive too, so that a primitive's one counting warp counts the loads of all its entries.
-struct PrimitiveEntries {
-  struct At {
-    std::uint32_t bin;
-    std::size_t entry;
-  };
-  std::vector<std::size_t> first;  // bin b's first entry; the last, one past every entry
-  std::vector<std::size_t> start;  // primitive i's entries are at[start[i], start[i + 1])
-  std::vector<At> at;
-
-  PrimitiveEntries() = default;
-  PrimitiveEntries(const std::vector<const std::vector<std::uint32_t>*>& bins, std::size_t primitives)
-      : first{0}, start(primitives + 1, 0) {
-    for (const auto* b : bins) {
-      first.push_back(first.back() + b->size());
-      for (std::uint32_t i : *b) ++start[i + 1];
-    }
-    for (std::size_t i = 0; i < primitives; ++i) start[i + 1] += start[i];
-    at.resize(first.back());
-    std::vector<std::size_t> next(start.begin(), start.end() - 1);
-    for (std::size_t b = 0; b < bins.size(); ++b)
-      for (std::size_t k = 0; k < bins[b]->size(); ++k)
-        at[next[(*bins[b])[k]]++] = {static_cast<std::uint32_t>(b), first[b] + k};
-  }
-};
 }  // namespace
 
 ibrw::TileFrustum HostModel::header_bound(const ImageTiles& t, int tx, int ty) const {
@@ -250,38 +224,26 @@ HostModel::~HostModel() {
   for (const auto& [image, it] : tiles_) save_records(it);
 }
 
-// What selection (steps 2-3) leaves for the steps after it.
-struct HostModel::Selection {
-  std::vector<std::size_t> selected;  // candidates_' indices, in the order of hf.primitives
-  std::vector<ScreenBox> boxes;       // each selected primitive's screen box
-  // A tile's segments are consecutive candidates, and the selection keeps their order: a primitive
-  // starts a new distinct tile when its tile is not the previous one's. tile_of: its tile's number.
-  std::vector<std::uint32_t> tile_of;
-  std::uint32_t distinct_tiles = 0;
-};
-
-// Binning's bins (step 4): the regions' and, under split allocation, the half-size grid's, whose
-// regions are the quadrants; and, when loads are counted, every entry of both listed by primitive.
-struct HostModel::Binned {
-  Bins bins, quadrant_bins;
-  PrimitiveEntries entries;  // whole bins [0, regions), then the quadrant bins
-};
-
 HostFrame HostModel::plan(const ibrw::Camera& camera, int frame, const PlanDetail& detail) {
   HostFrame hf;
   hf.camera = camera;
   hf.job.frame = frame;
   const std::vector<std::uint32_t> images = hold_cell(camera);
   const Selection selection = select(images, detail.counts(), hf);
-  Binned binned;
-  binned.bins = bin_tiles(grid_, selection.boxes);
-  hf.figures.binned = binned.bins.binned_tiles;
-  hf.figures.overlap = binned.bins.overlap_factor();
-  if (quadrants_) binned.quadrant_bins = bin_tiles(*quadrants_, selection.boxes);
+  Binned binned = bin(selection, hf);
   count(selection, detail, binned, hf);
   const std::vector<WorkUnit> units = allocate(binned, hf);
   make_jobs(units, selection, binned, detail.loads() != nullptr, hf);
   return hf;
+}
+
+HostModel::Binned HostModel::bin(const Selection& sel, HostFrame& hf) const {
+  Binned binned;
+  binned.bins = bin_tiles(grid_, sel.boxes);
+  hf.figures.binned = binned.bins.binned_tiles;
+  hf.figures.overlap = binned.bins.overlap_factor();
+  if (quadrants_) binned.quadrant_bins = bin_tiles(*quadrants_, sel.boxes);
+  return binned;
 }
 
 std::vector<std::uint32_t> HostModel::hold_cell(const ibrw::Camera& camera) {

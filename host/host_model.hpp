@@ -152,6 +152,33 @@ class PlanDetail {
   const contract::WarpbufferBanks* loads_ = nullptr;
 };
 
+// Every bin entry of a list of bins (numbered bin by bin, each bin's in order), listed by
+// primitive too, so that a primitive's one counting warp counts the loads of all its entries.
+struct PrimitiveEntries {
+  struct At {
+    std::uint32_t bin;
+    std::size_t entry;
+  };
+  std::vector<std::size_t> first;  // bin b's first entry; the last, one past every entry
+  std::vector<std::size_t> start;  // primitive i's entries are at[start[i], start[i + 1])
+  std::vector<At> at;
+
+  PrimitiveEntries() = default;
+  PrimitiveEntries(const std::vector<const std::vector<std::uint32_t>*>& bins, std::size_t primitives)
+      : first{0}, start(primitives + 1, 0) {
+    for (const auto* b : bins) {
+      first.push_back(first.back() + b->size());
+      for (std::uint32_t i : *b) ++start[i + 1];
+    }
+    for (std::size_t i = 0; i < primitives; ++i) start[i + 1] += start[i];
+    at.resize(first.back());
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (std::size_t b = 0; b < bins.size(); ++b)
+      for (std::size_t k = 0; k < bins[b]->size(); ++k)
+        at[next[(*bins[b])[k]]++] = {static_cast<std::uint32_t>(b), first[b] + k};
+  }
+};
+
 class HostModel {
  public:
   HostModel(const config::Config& cfg, const scenes::Scene& scene);
@@ -163,6 +190,39 @@ class HostModel {
   // (1), the primitives selected (2-3), binned (4), their subsamples known as `detail` says, the
   // regions allocated (5), and the nodes' jobs and deliveries made from the directory (6-7).
   HostFrame plan(const ibrw::Camera& camera, int frame, const PlanDetail& detail);
+
+  // plan()'s steps, in order, each filling in `hf` (its camera and frame set first) and leaving
+  // the next what it needs; plan() is exactly these calls.
+  // The selected primitives (candidates' indices, in the order of hf.primitives) and their boxes.
+  struct Selection {
+    std::vector<std::size_t> selected;
+    std::vector<ScreenBox> boxes;
+    // A tile's segments are consecutive candidates, and the selection keeps their order: a
+    // primitive starts a new distinct tile when its tile is not the previous one's. tile_of: its
+    // tile's number.
+    std::vector<std::uint32_t> tile_of;
+    std::uint32_t distinct_tiles = 0;
+  };
+  // Binning's bins (step 4): the regions' and, under split allocation, the half-size grid's, whose
+  // regions are the quadrants; and, when loads are counted, every entry of both listed by primitive.
+  struct Binned {
+    Bins bins, quadrant_bins;
+    PrimitiveEntries entries;  // whole bins [0, regions), then the quadrant bins
+  };
+  // 1. The camera's cell's images, opened as they enter; the other cells' let go.
+  std::vector<std::uint32_t> hold_cell(const ibrw::Camera& camera);
+  // 2-3. The primitives whose boxes meet the screen, and the selector's choice of them
+  // (hf.primitives); `counts`: their pixels are read for counting warps.
+  Selection select(const std::vector<std::uint32_t>& images, bool counts, HostFrame& hf);
+  // 4. The selection's boxes binned into the regions (hf.figures' binned and overlap).
+  Binned bin(const Selection& sel, HostFrame& hf) const;
+  // Each primitive's subsamples and the error figure, as `detail` says.
+  void count(const Selection& sel, const PlanDetail& detail, Binned& binned, HostFrame& hf);
+  // 5. The regions (or quadrants) given to nodes from their predicted cycles.
+  std::vector<WorkUnit> allocate(const Binned& binned, HostFrame& hf);
+  // 6-7. Each node's region jobs and the tiles delivered to it, from the tile cache's directory.
+  void make_jobs(const std::vector<WorkUnit>& units, const Selection& sel, const Binned& binned, bool loads,
+                 HostFrame& hf);
 
   const RegionGrid& grid() const { return grid_; }
 
@@ -197,23 +257,14 @@ class HostModel {
   // have them; and with `pixels`, its pixels read in for the kernels. Touches only `it`: images are
   // prepared on several threads, each image on one.
   void prepare(ImageTiles& it, int tx, int ty, bool pixels);
-  // plan()'s steps, in order; what one leaves for the next (defined in host_model.cpp).
-  struct Selection;
-  struct Binned;
-  std::vector<std::uint32_t> hold_cell(const ibrw::Camera& camera);
-  Selection select(const std::vector<std::uint32_t>& images, bool counts, HostFrame& hf);
   // select()'s candidates (candidates_, origin_): the primitives whose boxes meet the screen.
   void gather_candidates(const std::vector<std::uint32_t>& images, bool pixels, HostFrame& hf);
   // gather_candidates' last step: the reaching tiles' primitives whose boxes meet the screen.
   void box_candidates(const std::vector<std::uint32_t>& images, const std::vector<ImageTiles*>& held,
                       const std::vector<std::vector<std::uint32_t>>& reaching, bool pixels, HostFrame& hf);
-  void count(const Selection& sel, const PlanDetail& detail, Binned& binned, HostFrame& hf);
   // count()'s host warps: subsamples, landed regions (`landed`, per primitive) and, with `banks`, loads.
   void count_warps(const Selection& sel, const contract::WarpbufferBanks* banks, Binned& binned,
                    std::vector<std::vector<std::uint32_t>>& landed, HostFrame& hf);
-  std::vector<WorkUnit> allocate(const Binned& binned, HostFrame& hf);
-  void make_jobs(const std::vector<WorkUnit>& units, const Selection& sel, const Binned& binned, bool loads,
-                 HostFrame& hf);
   // The half-size grid's region that is quadrant q of `region` (split allocation), -1 past the screen.
   int quadrant_bin(int region, int q) const;
   // Writes an image's records file when this run made tiles it lacked (best effort: a cache that

@@ -244,6 +244,68 @@ TEST_CASE("host: counting over 1, 2 and 3 threads gives the same primitives, fig
   CHECK(most > 3 * 64);  // enough primitives that every thread takes some (64 a thread at least)
 }
 
+// plan()'s steps called one at a time, at the start of the walk and past a cell transition: each
+// leaves what it says, and together they make plan()'s frame.
+TEST_CASE("host: plan's steps one at a time hold the cell, select, bin, count, allocate and make plan()'s jobs",
+          "[host]") {
+  const config::Config cfg = small_town("typ");
+  const auto cameras = host::output_path(cfg, town());
+  host::HostModel steps(cfg, town()), whole(cfg, town());
+  const int nodes = static_cast<int>(cfg.integer("nodes"));
+  for (const std::size_t k : {std::size_t(0), cameras.size() / 2, cameras.size() - 1}) {
+    INFO("frame " << k);
+    const ibrw::Camera& camera = cameras[k];
+    host::HostFrame hf;
+    hf.camera = camera;
+    hf.job.frame = static_cast<int>(k);
+    // 1. The images of the camera's cell.
+    const std::vector<std::uint32_t> images = steps.hold_cell(camera);
+    const std::vector<std::size_t> cell = town().images_for(camera.center());
+    REQUIRE(!images.empty());
+    CHECK(std::equal(images.begin(), images.end(), cell.begin(), cell.end()));
+    // 2-3. Primitives, each with a box that meets the screen; distinct tiles numbered in order.
+    const host::HostModel::Selection sel = steps.select(images, true, hf);
+    REQUIRE(!sel.selected.empty());
+    REQUIRE(sel.selected.size() == hf.primitives.size());
+    REQUIRE(sel.boxes.size() == sel.selected.size());
+    REQUIRE(sel.tile_of.size() == sel.selected.size());
+    const host::RegionGrid& grid = steps.grid();
+    for (std::size_t p = 0; p < sel.boxes.size(); ++p) {
+      const host::ScreenBox& b = sel.boxes[p];
+      REQUIRE_FALSE(b.empty());
+      REQUIRE((b.x1 > 0 && b.y1 > 0 && b.x0 < grid.width() && b.y0 < grid.height()));
+      REQUIRE(sel.tile_of[p] <= (p == 0 ? 0 : sel.tile_of[p - 1] + 1));
+    }
+    CHECK(sel.distinct_tiles == sel.tile_of.back() + 1);
+    // 4. Every primitive in a bin; the figures are the bins'.
+    host::HostModel::Binned binned = steps.bin(sel, hf);
+    REQUIRE(binned.bins.tiles.size() == static_cast<std::size_t>(grid.regions()));
+    std::size_t entries = 0;
+    std::vector<int> bins_of(sel.selected.size(), 0);
+    for (const auto& bin : binned.bins.tiles)
+      for (std::uint32_t p : bin) ++entries, ++bins_of[p];
+    CHECK(hf.figures.binned == entries);
+    CHECK(std::count(bins_of.begin(), bins_of.end(), 0) == 0);
+    CHECK(hf.figures.overlap == binned.bins.overlap_factor());
+    CHECK(hf.figures.overlap >= 1.0);
+    // Counting: every primitive's subsamples.
+    steps.count(sel, host::PlanDetail::counted(), binned, hf);
+    CHECK(hf.figures.subsamples > 0);
+    // 5. Each region with a bin given to one node.
+    const std::vector<host::WorkUnit> units = steps.allocate(binned, hf);
+    std::vector<int> given(static_cast<std::size_t>(grid.regions()), 0);
+    for (const host::WorkUnit& u : units) {
+      REQUIRE((u.node.value >= 0 && u.node.value < nodes));
+      ++given[static_cast<std::size_t>(u.region.value)];
+    }
+    for (int r = 0; r < grid.regions(); ++r)
+      if (!binned.bins.tiles[static_cast<std::size_t>(r)].empty()) CHECK(given[static_cast<std::size_t>(r)] == 1);
+    // 6-7. The jobs: what plan() makes of the same frame.
+    steps.make_jobs(units, sel, binned, false, hf);
+    check_same_plan(hf, whole.plan(camera, static_cast<int>(k), host::PlanDetail::counted()));
+  }
+}
+
 // A real second camera's calibration (OpenCV's convention: pixel centres at integers) as the
 // desired camera: its K is the calibration's with cx, cy moved half a pixel, and a point projects
 // where that camera puts it.
