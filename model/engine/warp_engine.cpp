@@ -38,12 +38,12 @@ WarpEngine::WarpEngine(sc_core::sc_module_name name, const EngineParams& p, cont
   }
   host_ =
       std::make_unique<HostPort>("host_port", p, raw, fb_, frames, stats_, [this](FrameStats& st) { frame_done(st); });
-  host_->to_agp.bind(agp_.from_host);
+  host_->to_agp.bind(agp_.in);
   agp_.to_ring.bind(ring_.stop(0).inject);
   for (int i = 0; i < n; ++i) {
     Node& node = *nodes_[static_cast<std::size_t>(i)];
     RingStop& stop = ring_.stop(i + 1);
-    stop.eject.bind(node.network_interface().from_ring);
+    stop.eject.bind(node.network_interface().in);
     node.network_interface().to_ring.bind(stop.inject);
     // At `at` a node's forwards wait for its stop's injection slots, its pixels for the link.
     node.tile_cache().set_injection(&stop.injection_slots());

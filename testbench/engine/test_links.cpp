@@ -54,7 +54,7 @@ struct RingBench {
       : arbiter(contended ? &Arbiter::shared() : nullptr),
         ring("ring", stops, 1e9, sc_time(10, SC_NS), arbiter, 8),
         agp("agp", LinkTiming(1e12, sc_core::SC_ZERO_TIME), arbiter, &ring.stop(0).injection_slots()) {
-    src.out.bind(agp.from_host);
+    src.out.bind(agp.in);
     agp.to_ring.bind(ring.stop(0).inject);
     for (int i = 0; i < stops; ++i) {
       sinks.push_back(std::make_unique<Sink>(("sink_" + std::to_string(i)).c_str()));

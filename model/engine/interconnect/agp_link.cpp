@@ -4,13 +4,7 @@
 namespace we::model {
 
 AgpLink::AgpLink(sc_core::sc_module_name name, const LinkTiming& timing, Arbiter* arbiter, Slots* host_stop)
-    : sc_module(name),
-      from_host("from_host"),
-      to_ring("to_ring"),
-      timing_(timing),
-      arbiter_(arbiter),
-      host_stop_(host_stop) {
-  from_host.register_b_transport(this, &AgpLink::b_transport);
+    : RingDevice(name, "from_host"), timing_(timing), arbiter_(arbiter), host_stop_(host_stop) {
   if (arbiter_) {
     SC_HAS_PROCESS(AgpLink);
     SC_METHOD(decide);
@@ -43,7 +37,7 @@ void AgpLink::decide() {
     timing_.queued(queue_.size());
     host_stop_->reserve();
     sc_core::sc_time delay = arbiter_->start(timing_, free_at_, m.bytes);
-    send_on_ring(to_ring.operator->(), m.route, m.bytes, delay);
+    send(m.route, m.bytes, delay);
   }
   timing_.waiting(static_cast<int>(queue_.size()));
 }

@@ -4,9 +4,6 @@
 // buffer has a slot for it (reserved as it starts), so a full ring holds AGP and the host's stream.
 #pragma once
 
-#include <tlm_utils/simple_initiator_socket.h>
-#include <tlm_utils/simple_target_socket.h>
-
 #include <deque>
 #include <systemc>
 #include <tlm>
@@ -17,17 +14,16 @@
 
 namespace we::model {
 
-class AgpLink : public sc_core::sc_module {
+// `in` (from_host) takes the host port's messages.
+class AgpLink : public RingDevice<AgpLink> {
  public:
-  tlm_utils::simple_target_socket<AgpLink> from_host;
-  tlm_utils::simple_initiator_socket<AgpLink> to_ring;
-
   // `arbiter` and `host_stop` only at `at`.
   AgpLink(sc_core::sc_module_name name, const LinkTiming& timing, Arbiter* arbiter, Slots* host_stop);
   const LinkTiming& timing() const { return timing_; }
   LinkTiming& timing() { return timing_; }
 
  private:
+  friend RingDevice<AgpLink>;
   void b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
   void decide();
   LinkTiming timing_;

@@ -58,6 +58,25 @@ struct RingPayload {
 // Sends one ring message through `socket`; `delay` in and out as in b_transport.
 void send_on_ring(tlm::tlm_fw_transport_if<>* socket, const RingRoute& route, unsigned bytes, sc_core::sc_time& delay);
 
+// A stop's device that takes transactions in at one target socket and sends onto the ring through
+// one initiator socket (the AGP link at the host's stop, a node's network interface at its own):
+// the two sockets, `in` named as the device names its source, which routes to Device::b_transport.
+template <class Device>
+class RingDevice : public sc_core::sc_module {
+ public:
+  tlm_utils::simple_target_socket<Device> in;
+  tlm_utils::simple_initiator_socket<Device> to_ring;
+
+ protected:
+  RingDevice(sc_core::sc_module_name name, const char* in_name) : sc_module(name), in(in_name), to_ring("to_ring") {
+    in.register_b_transport(static_cast<Device*>(this), &Device::b_transport);
+  }
+  // One ring message sent, as send_on_ring.
+  void send(const RingRoute& route, unsigned bytes, sc_core::sc_time& delay) {
+    send_on_ring(to_ring.operator->(), route, bytes, delay);
+  }
+};
+
 // A message in a stop's buffer, present from `at`; buffers keep them in timing.md's order.
 struct BufferedMessage {
   sc_core::sc_time at;

@@ -5,14 +5,7 @@ namespace we::model {
 
 NetworkInterface::NetworkInterface(sc_core::sc_module_name name, int stop, std::uint64_t tile_bytes, TileCache& cache,
                                    bool contended)
-    : sc_module(name),
-      from_ring("from_ring"),
-      to_ring("to_ring"),
-      stop_(stop),
-      tile_bytes_(tile_bytes),
-      cache_(cache),
-      contended_(contended) {
-  from_ring.register_b_transport(this, &NetworkInterface::b_transport);
+    : RingDevice(name, "from_ring"), stop_(stop), tile_bytes_(tile_bytes), cache_(cache), contended_(contended) {
   if (!contended_) {
     SC_HAS_PROCESS(NetworkInterface);
     SC_METHOD(send_forwards);
@@ -46,7 +39,7 @@ bool NetworkInterface::bin_arrival(std::size_t job, sc_core::sc_time& at) const 
 
 void NetworkInterface::send(RingRoute route, unsigned bytes, sc_core::sc_time& delay) {
   route.src = stop_;
-  send_on_ring(to_ring.operator->(), route, bytes, delay);
+  RingDevice::send(route, bytes, delay);
 }
 
 void NetworkInterface::written(contract::TileId tile, const sc_core::sc_time& at) {

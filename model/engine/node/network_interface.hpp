@@ -4,9 +4,6 @@
 // a tile from its cache and sending it to a peer, and sends finished pixels to the frame buffer.
 #pragma once
 
-#include <tlm_utils/simple_initiator_socket.h>
-#include <tlm_utils/simple_target_socket.h>
-
 #include <map>
 #include <systemc>
 #include <tlm>
@@ -19,11 +16,9 @@
 
 namespace we::model {
 
-class NetworkInterface : public sc_core::sc_module {
+// `in` (from_ring) takes what the ring delivers to the node's stop.
+class NetworkInterface : public RingDevice<NetworkInterface> {
  public:
-  tlm_utils::simple_target_socket<NetworkInterface> from_ring;
-  tlm_utils::simple_initiator_socket<NetworkInterface> to_ring;
-
   NetworkInterface(sc_core::sc_module_name name, int stop, std::uint64_t tile_bytes, TileCache& cache, bool contended);
 
   // When `tile` is (or will be, its write under way) in the tile cache; false if not yet known this frame.
@@ -48,6 +43,7 @@ class NetworkInterface : public sc_core::sc_module {
   void forward(contract::TileId tile, int to, const sc_core::sc_time& at);
 
  private:
+  friend RingDevice<NetworkInterface>;
   void b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
   // At `lt`: sends the forwards whose reads have ended by now.
   void send_forwards();
