@@ -3,9 +3,12 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/config/config.hpp"
@@ -44,6 +47,27 @@ void add_config_options(CLI::App& cmd, ConfigOptions& opts);
 // A subcommand of `app` that reads a config: `name`, its help and the config options.
 CLI::App* add_config_command(CLI::App& app, const std::string& name, const std::string& description,
                              ConfigOptions& opts);
+// The command line as typed, for manifests.
+std::string command_line(int argc, char** argv);
+// A command as it was invoked, for its run folder's manifest: the command line as typed and when
+// the command began.
+struct Invocation {
+  std::string command_line;
+  std::chrono::steady_clock::time_point start;
+};
+// The same with its options, a new Options (the config options its member `config`) that the
+// command keeps, and run(options, invocation) when it is chosen. Returns both, for the options of
+// the command's own.
+template <class Options, class Run>
+std::pair<CLI::App*, Options*> add_config_command(CLI::App& app, const std::string& name,
+                                                  const std::string& description, int argc, char** argv, Run run) {
+  auto opts = std::make_shared<Options>();
+  CLI::App* cmd = add_config_command(app, name, description, opts->config);
+  cmd->callback([opts, argc, argv, run] {
+    run(*opts, Invocation{command_line(argc, argv), std::chrono::steady_clock::now()});
+  });
+  return {cmd, opts.get()};
+}
 
 class RunFolder;
 
@@ -75,9 +99,6 @@ scenes::OutputView output_view(const config::Config& cfg);
 // The config's scene (scene.name at scene.scale), ray casting on host::worker_threads(cfg) threads;
 // a mesh's built-in layout planned for output_view(cfg).
 scenes::Scene open_scene(const config::Config& cfg);
-
-// The command line as typed, for manifests.
-std::string command_line(int argc, char** argv);
 
 void add_config_commands(CLI::App& app);
 void add_cost_command(CLI::App& app, int argc, char** argv);

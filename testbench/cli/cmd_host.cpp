@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -89,8 +88,7 @@ std::string host_tables(const config::Config& base, std::size_t frames, const st
   return text;
 }
 
-void run_host(const HostOptions& opts, int argc, char** argv) {
-  const auto start = std::chrono::steady_clock::now();
+void run_host(const HostOptions& opts, const Invocation& invocation) {
   std::optional<RunFolder> folder;
   opts.out.open(folder);
   const config::Config base = opts.config.resolve();
@@ -105,7 +103,7 @@ void run_host(const HostOptions& opts, int argc, char** argv) {
       "mode,frame,selected_tiles,selected_primitives,tiles_per_pixel,binned,overlap,error_pct,host_tiles,"
       "peer_tiles,cache_hits\n";
   std::vector<ModeFigures> table;
-  Progress progress{start, cameras.size() * opts.modes.size()};
+  Progress progress{invocation.start, cameras.size() * opts.modes.size()};
   for (const auto& m : opts.modes) table.push_back(plan_path(base, scene, cameras, m, csv, progress));
   if (progress.done) std::fprintf(stderr, "\n");
 
@@ -114,20 +112,20 @@ void run_host(const HostOptions& opts, int argc, char** argv) {
   if (!folder) return;
   folder->write("host.txt", text);
   folder->write("host.csv", csv);
-  fmt::print(stderr, "warpengine-sim: wrote {}\n", finish(*folder, base, command_line(argc, argv), start).string());
+  fmt::print(stderr, "warpengine-sim: wrote {}\n",
+             finish(*folder, base, invocation.command_line, invocation.start).string());
 }
 
 }  // namespace
 
 void add_host_command(CLI::App& app, int argc, char** argv) {
-  auto opts = std::make_shared<HostOptions>();
-  auto* cmd = add_config_command(app, "host",
-                                 "the host alone along the scene's path: the paper's efficiency table "
-                                 "(section 3.1) and communication table (appendix 1) for each selection mode",
-                                 opts->config);
+  auto [cmd, opts] = add_config_command<HostOptions>(app, "host",
+                                                     "the host alone along the scene's path: the paper's efficiency "
+                                                     "table (section 3.1) and communication table (appendix 1) for "
+                                                     "each selection mode",
+                                                     argc, argv, run_host);
   cmd->add_option("--modes", opts->modes, "selection modes to compare")->delimiter(',')->capture_default_str();
   add_optional_output(*cmd, opts->out, "also write host.csv (a row a frame and mode), config.yaml, manifest.json here");
-  cmd->callback([opts, argc, argv] { run_host(*opts, argc, argv); });
 }
 
 }  // namespace we::cli

@@ -59,8 +59,7 @@ std::string quality_line(const FrameTruth& truth, const ImageFigures& fig, const
   return holes;
 }
 
-void run_render(const RenderOptions& opts, int argc, char** argv) {
-  const auto start = std::chrono::steady_clock::now();
+void run_render(const RenderOptions& opts, const Invocation& invocation) {
   RunFolder folder(opts.out);
   ConfigOptions co = opts.config;
   if (!opts.scene.empty()) co.sets.insert(co.sets.begin(), "scene.name=" + opts.scene);
@@ -93,17 +92,15 @@ void run_render(const RenderOptions& opts, int argc, char** argv) {
       r.stats.n);
   folder.write("render.txt", text);
   fmt::print("{}", text);
-  fmt::print("outputs: {}\n", finish(folder, cfg, command_line(argc, argv), start).string());
+  fmt::print("outputs: {}\n", finish(folder, cfg, invocation.command_line, invocation.start).string());
 }
 
 }  // namespace
 
 void add_render_command(CLI::App& app, int argc, char** argv) {
-  auto opts = std::make_shared<RenderOptions>();
-  auto* cmd = add_config_command(app, "render",
-                                 "render one frame with the golden renderer (no architecture) and compare "
-                                 "it with the ground truth",
-                                 opts->config);
+  auto [cmd, opts] = add_config_command<RenderOptions>(
+      app, "render", "render one frame with the golden renderer (no architecture) and compare it with the ground truth",
+      argc, argv, run_render);
   cmd->add_option("--scene", opts->scene, "the scene (sets scene.name)");
   cmd->add_option("--path", opts->path, "the camera path (sets scene.path)");
   cmd->add_option("--frame", opts->frame, "frame of the path, from 0")->check(CLI::NonNegativeNumber);
@@ -118,7 +115,6 @@ void add_render_command(CLI::App& app, int argc, char** argv) {
   cmd->add_option("-o,--out", opts->out,
                   "output folder (render.exr, render.png, truth.png, config.yaml, manifest.json)")
       ->capture_default_str();
-  cmd->callback([opts, argc, argv] { run_render(*opts, argc, argv); });
 }
 
 }  // namespace we::cli

@@ -225,8 +225,7 @@ void write_run_tables(RunFolder& folder, const std::vector<FrameRecord>& records
   folder.write("summary.json", summary_json(summary, cfg));
 }
 
-void run_path(const RunOptions& opts, int argc, char** argv) {
-  const auto start = std::chrono::steady_clock::now();
+void run_path(const RunOptions& opts, const Invocation& invocation) {
   RunFolder folder(opts.out);
   const config::Config asked = opts.config.resolve();
   const std::string vcd2fst = trace_converter(asked);  // before any work: sim.trace_format fst needs it
@@ -262,9 +261,9 @@ void run_path(const RunOptions& opts, int argc, char** argv) {
   // images and the first frame take this long; the frames after it take the rest of the wall time.
   if (!records.empty())
     manifest_extra["first_frame_wall_s"] =
-        std::round(std::chrono::duration<double>(source.first_done() - start).count() * 1e3) / 1e3;
-  const auto& where = finish(folder, asked, command_line(argc, argv), start, manifest_extra);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::round(std::chrono::duration<double>(source.first_done() - invocation.start).count() * 1e3) / 1e3;
+  const auto& where = finish(folder, asked, invocation.command_line, invocation.start, manifest_extra);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - invocation.start).count();
   fmt::print("{}", summary_table(summary, cfg));
   fmt::print("  {:<44} {:>12.1f} s ({:.3f} s a frame)\n", "wall time", wall,
              records.empty() ? 0.0 : wall / double(records.size()));
@@ -274,12 +273,11 @@ void run_path(const RunOptions& opts, int argc, char** argv) {
 }  // namespace
 
 void add_run_command(CLI::App& app, int argc, char** argv) {
-  auto opts = std::make_shared<RunOptions>();
-  auto* cmd = add_config_command(
+  auto [cmd, opts] = add_config_command<RunOptions>(
       app, "run",
       "simulate the scene's path through the WarpEngine and write a run folder "
       "(frames, stats.csv, nodes.csv, links.csv, summary.json, trace.vcd or .fst, config.yaml, manifest.json)",
-      opts->config);
+      argc, argv, run_path);
   cmd->add_option("-o,--out", opts->out, "the run folder (replaced whole when the run completes)")
       ->capture_default_str();
   auto* no_truth = cmd->add_flag("--no-truth", opts->no_truth,
@@ -291,7 +289,6 @@ void add_run_command(CLI::App& app, int argc, char** argv) {
                   "name are the frames' (PNG, JPEG or EXR); PSNR and SSIM over all pixels and "
                   "over those covered")
       ->excludes(no_truth);
-  cmd->callback([opts, argc, argv] { run_path(*opts, argc, argv); });
 }
 
 }  // namespace we::cli

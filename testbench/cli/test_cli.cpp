@@ -14,10 +14,7 @@
 #include "testbench/cli/run_folder.hpp"
 #include "testbench/cli/run_stats.hpp"
 
-using we::test::lines;
-using we::test::run_process;
-using we::test::sim;
-using we::test::TempDir;
+using namespace we::test;  // the helpers of common/process.hpp
 
 namespace {
 // Runs the simulator with `args`, which must succeed and print each of `texts`.

@@ -5,10 +5,7 @@
 #include "common/process.hpp"
 #include "testbench/cli/fidelity_auto.hpp"
 
-using we::test::run_process;
-using we::test::sim;
-using we::test::slurp;
-using we::test::TempDir;
+using namespace we::test;  // the helpers of common/process.hpp
 
 namespace {
 const std::string small = we::test::small_box + " --set sim.trace=false --set sim.fidelity=auto --no-truth";

@@ -10,8 +10,7 @@
 #include "testbench/cli/frame_writer.hpp"
 
 using we::cli::FrameWriter;
-using we::test::slurp;
-using we::test::TempDir;
+using namespace we::test;  // the helpers of common/process.hpp
 
 namespace {
 

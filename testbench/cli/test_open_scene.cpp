@@ -9,7 +9,7 @@
 #include "common/process.hpp"
 #include "testbench/cli/app.hpp"
 
-using we::test::TempDir;
+using namespace we::test;  // the helpers of common/process.hpp
 using namespace we;
 
 namespace {

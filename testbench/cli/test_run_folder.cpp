@@ -6,8 +6,7 @@
 #include "testbench/cli/run_folder.hpp"
 
 using we::cli::RunFolder;
-using we::test::slurp;
-using we::test::TempDir;
+using namespace we::test;  // the helpers of common/process.hpp
 namespace fs = std::filesystem;
 
 namespace {

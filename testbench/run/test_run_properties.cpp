@@ -9,10 +9,7 @@
 
 #include "common/process.hpp"
 
-using we::test::run_process;
-using we::test::sim;
-using we::test::slurp;
-using we::test::TempDir;
+using namespace we::test;  // the helpers of common/process.hpp
 
 namespace {
 // The town with greedy allocation every frame (regions move, tiles go node to node), a slow ring,

@@ -15,10 +15,7 @@
 
 #include "common/process.hpp"
 
-using we::test::run_process;
-using we::test::sim;
-using we::test::slurp;
-using we::test::TempDir;
+using namespace we::test;  // the helpers of common/process.hpp
 namespace fs = std::filesystem;
 
 namespace {

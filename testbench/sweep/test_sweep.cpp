@@ -10,10 +10,7 @@
 
 #include "common/process.hpp"
 
-using we::test::lines;
-using we::test::run_process;
-using we::test::slurp;
-using we::test::TempDir;
+using namespace we::test;  // the helpers of common/process.hpp
 namespace fs = std::filesystem;
 
 namespace {
