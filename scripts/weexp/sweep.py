@@ -91,8 +91,10 @@ class Runner:
         self.stopping = False
 
     def run_point(self, p, progress, weight=1.0):
+        """Runs point p into OUT/runs/ID: True when it finished, False when it failed (logs/ID.failed), None
+        when stopped (what its folder holds then is no result of this call's)."""
         if self.stopping:
-            return
+            return None
         log_path = os.path.join(self.out, "logs", p.id + ".log")
         failed_path = os.path.join(self.out, "logs", p.id + ".failed")
         if os.path.exists(failed_path):
@@ -113,11 +115,11 @@ class Runner:
                     self.live.discard(proc)
         if self.stopping:
             progress.update(finished=0, failed=0, started=-1)
-            return
+            return None
         run_dir = os.path.join(self.out, "runs", p.id)
         if rc == 0 and results.finished(run_dir):
             progress.update(finished=1, label=p.label, weight=weight)
-            return
+            return True
         # A folder still there is another build's (a rerun stale point): not this build's result.
         shutil.rmtree(run_dir, ignore_errors=True)
         with open(log_path) as f:
@@ -126,6 +128,7 @@ class Runner:
         with open(failed_path, "w") as f:
             json.dump({"exit_code": rc, "error": reason}, f)
         progress.update(failed=1, label=f"{p.label}: {reason}", weight=weight)
+        return False
 
     def stop(self, *_):
         self.stopping = True

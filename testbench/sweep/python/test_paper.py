@@ -1,9 +1,11 @@
-"""The paper's experiments: sweep files' `full` (the paper's size), scripts/paper, and the paper's
-qualitative claims (weexp/claims.py) asserted at the quick scale.
+"""The paper's experiments: sweep files' `full` (the paper's size), scripts/paper (one run for a
+simulation several sweeps share), and the paper's qualitative claims (weexp/claims.py) asserted at
+the quick scale.
 
     WARPENGINE_SIM=build/default/testbench/warpengine-sim /usr/bin/python3 test_paper.py -v
 """
 import glob
+import json
 import os
 import shutil
 import subprocess
@@ -101,6 +103,96 @@ class PaperCommand(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
         self.assertIn("--only nosuch: expected one of", r.stderr)
         self.assertFalse(os.path.exists(os.path.join(tmp, "new")))
+
+
+# Two paper sweeps sharing one simulation, its config written differently: sweep a sets the scene
+# and nodes=4 with --set and leaves host.mode at its default (vfc); sweep b takes the scene from a
+# config file, nodes from the defaults (4) and sets host.mode=vfc.
+SHARED = {
+    "base.yaml": "scene:\n  name: box\noutput:\n  resolution: 160x108\nsim:\n  trace: false\n",
+    "paper/a.yaml": "set:\n  scene.name: box\n  scene.scale: 0.1\n  output.resolution: 160x108\n  sim.frames: 1\n"
+                    "  sim.trace: false\naxes:\n  nodes: [2, 4]\nrun_args: [--no-truth]\n",
+    "paper/b.yaml": "base: ../base.yaml\nset:\n  scene.scale: 0.1\n  sim.frames: 1\naxes:\n  host.mode: [vfc, oc]\n"
+                    "run_args: [--no-truth]\n",
+}
+
+
+@has_sim
+class SharedSimulation(unittest.TestCase):
+    """scripts/paper runs a simulation that points of several sweeps share once, and gives the others its result."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="weexp-shared-")
+        self.addCleanup(shutil.rmtree, self.tmp)
+        for name, text in SHARED.items():
+            os.makedirs(os.path.dirname(os.path.join(self.tmp, "configs", name)), exist_ok=True)
+            with open(os.path.join(self.tmp, "configs", name), "w") as f:
+                f.write(text)
+        self.count, self.sim = os.path.join(self.tmp, "runs-started"), os.path.join(self.tmp, "sim")
+        open(self.count, "w").close()
+        with open(self.sim, "w") as f:  # the simulator, counting its runs; WE_TEST_FAIL=1 makes every run fail
+            f.write(f'#!/bin/sh\nif [ "$1" = run ]; then\n  echo run >> "{self.count}"\n'
+                    '  if [ -n "${WE_TEST_FAIL:-}" ]; then echo "made to fail" >&2; exit 3; fi\nfi\n'
+                    f'exec "{os.path.abspath(SIM)}" "$@"\n')
+        os.chmod(self.sim, 0o755)
+        self.out = os.path.join(self.tmp, "out")
+
+    def paper(self, **env):
+        r = subprocess.run([sys.executable, "-m", "weexp.reproduce", self.sim, "--quick", "-j", "2", "--out", self.out,
+                            "--no-report"], capture_output=True, text=True,
+                           env=dict(os.environ, WE_ROOT=self.tmp, PYTHONPATH=os.path.join(ROOT, "scripts"), **env))
+        with open(self.count) as f:
+            return r, len(f.read().split())
+
+    def point(self, sweep, label):
+        """(run folder, log) of the sweep's point of that label."""
+        with open(os.path.join(self.out, sweep, "points.json")) as f:
+            pid = next(p["id"] for p in json.load(f)["points"] if p["label"] == label)
+        return os.path.join(self.out, sweep, "runs", pid), os.path.join(self.out, sweep, "logs", pid)
+
+    def test_one_run_for_both_sweeps_and_none_again(self):
+        r, runs = self.paper()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("4 points, 3 distinct simulations, 0 finished already, 3 to run and 1 to copy", r.stderr)
+        self.assertEqual(runs, 3)
+        (ran, _), (copied, log) = self.point("a", "nodes=4"), self.point("b", "host.mode=vfc")
+        self.assertTrue(results.finished(ran) and results.finished(copied))
+        for name in ("stats.csv", "summary.json", "manifest.json"):
+            with open(os.path.join(ran, name), "rb") as f, open(os.path.join(copied, name), "rb") as g:
+                self.assertEqual(f.read(), g.read(), name)
+        self.assertTrue(os.path.samefile(os.path.join(ran, "stats.csv"), os.path.join(copied, "stats.csv")))  # a link
+        with open(log + ".log") as f:
+            self.assertIn(f"the same simulation as {ran} ", f.read())
+        with open(os.path.join(self.out, "costs.json")) as f:
+            costs = json.load(f)["quick"]
+        walls = [results.read_manifest(d)["wall_time_s"] for d in (self.point("a", "nodes=2")[0], ran,
+                                                                  self.point("b", "host.mode=oc")[0])]
+        self.assertAlmostEqual(sum(s["point_seconds"] for s in costs["sweeps"].values()), sum(walls))
+        self.assertEqual([costs["sweeps"][n]["shared_points"] for n in ("a", "b")], [0, 1])
+
+        r, runs = self.paper()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("4 finished already, 0 to run and 0 to copy", r.stderr)
+        self.assertEqual(runs, 3)
+        shutil.rmtree(copied)  # the copy gone: made again from the run that is there
+        r, runs = self.paper()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("3 finished already, 0 to run and 1 to copy", r.stderr)
+        self.assertEqual(runs, 3)
+        self.assertTrue(results.finished(copied))
+
+    def test_a_failed_run_fails_every_point_of_its_simulation(self):
+        r, runs = self.paper(WE_TEST_FAIL="1")
+        self.assertEqual(r.returncode, 1, r.stderr)
+        self.assertEqual(runs, 3)
+        self.assertIn("; 4 failed;", r.stderr)
+        (ran, ran_log), (copied, log) = self.point("a", "nodes=4"), self.point("b", "host.mode=vfc")
+        for d, lg in ((ran, ran_log), (copied, log)):
+            self.assertFalse(os.path.exists(d))
+            with open(lg + ".failed") as f:
+                self.assertEqual(json.load(f)["error"], "made to fail")
+        with open(log + ".log") as f:
+            self.assertIn(f"the same simulation as {ran}, which failed: see {ran_log}.log", f.read())
 
 
 # The claims that do not hold at the quick scale (scene.scale 0.25 to 0.5, a few frames), each with
