@@ -4,14 +4,11 @@
 namespace we::model {
 
 AgpLink::AgpLink(sc_core::sc_module_name name, const LinkTiming& timing, Arbiter* arbiter, Slots* host_stop)
-    : RingDevice(name, "from_host"), timing_(timing), arbiter_(arbiter), host_stop_(host_stop) {
-  if (arbiter_) {
-    SC_HAS_PROCESS(AgpLink);
-    SC_METHOD(decide);
-    sensitive << arbiter_->round();
-    dont_initialize();
-  }
-}
+    : RingDevice(name, "from_host"),
+      RoundResource(arbiter),
+      timing_(timing),
+      arbiter_(arbiter),
+      host_stop_(host_stop) {}
 
 void AgpLink::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
   trans.set_response_status(tlm::TLM_OK_RESPONSE);

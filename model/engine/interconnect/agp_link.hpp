@@ -15,7 +15,7 @@
 namespace we::model {
 
 // `in` (from_host) takes the host port's messages.
-class AgpLink : public RingDevice<AgpLink> {
+class AgpLink : public RingDevice<AgpLink>, private RoundResource {
  public:
   // `arbiter` and `host_stop` only at `at`.
   AgpLink(sc_core::sc_module_name name, const LinkTiming& timing, Arbiter* arbiter, Slots* host_stop);
@@ -25,7 +25,7 @@ class AgpLink : public RingDevice<AgpLink> {
  private:
   friend RingDevice<AgpLink>;
   void b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
-  void decide();
+  void decide() override;  // the link's round at `at`: the next message, when the host stop has a slot
   LinkTiming timing_;
   Arbiter* arbiter_;
   Slots* host_stop_;

@@ -1,6 +1,8 @@
 // Decision rounds, after each instant's other activity.
 #include "model/engine/interconnect/arbiter.hpp"
 
+#include <algorithm>
+
 namespace we::model {
 
 Arbiter& Arbiter::shared() {
@@ -45,8 +47,20 @@ void Arbiter::settle() {
   // A round after a wake, and again while rounds start or free something.
   if (!woken_ && !freed && !progress_) return;
   woken_ = progress_ = false;
-  round_.notify();                       // every resource decides in this evaluation phase
-  again_.notify(sc_core::SC_ZERO_TIME);  // and once they have, the next round if this one moved anything
+  // Last joined first, the order the kernel ran the resources' processes in when each was one: the
+  // decisions do not depend on it, but a buffer's high-water mark within an instant does.
+  for (auto r = resources_.rbegin(); r != resources_.rend(); ++r) (*r)->decide();
+  again_.notify(sc_core::SC_ZERO_TIME);  // the next round if this one moved anything
+}
+
+RoundResource::RoundResource(Arbiter* arbiter) : arbiter_(arbiter) {
+  if (arbiter_) arbiter_->resources_.push_back(this);
+}
+
+RoundResource::~RoundResource() {
+  if (!arbiter_) return;
+  auto& rs = arbiter_->resources_;
+  rs.erase(std::find(rs.begin(), rs.end(), this));
 }
 
 }  // namespace we::model

@@ -31,6 +31,7 @@ const RingRoute& route_of(const tlm::tlm_generic_payload& trans) {
 
 RingStop::RingStop(sc_core::sc_module_name name, int index, const LinkTiming& link, Arbiter* arbiter, int depth)
     : sc_module(name),
+      RoundResource(arbiter),
       upstream("upstream"),
       downstream("downstream"),
       inject("inject"),
@@ -42,12 +43,6 @@ RingStop::RingStop(sc_core::sc_module_name name, int index, const LinkTiming& li
       injection_slots_(static_cast<std::uint64_t>(depth)) {
   upstream.register_b_transport(this, &RingStop::from_upstream);
   inject.register_b_transport(this, &RingStop::from_device);
-  if (arbiter_) {
-    SC_HAS_PROCESS(RingStop);
-    SC_METHOD(decide);
-    sensitive << arbiter_->round();
-    dont_initialize();
-  }
 }
 
 void RingStop::from_upstream(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {

@@ -92,7 +92,7 @@ struct BufferedMessage {
   }
 };
 
-class RingStop : public sc_core::sc_module {
+class RingStop : public sc_core::sc_module, private RoundResource {
  public:
   tlm_utils::simple_target_socket<RingStop> upstream;       // from the previous stop
   tlm_utils::simple_initiator_socket<RingStop> downstream;  // to the next stop
@@ -115,8 +115,8 @@ class RingStop : public sc_core::sc_module {
   void from_device(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
   void hold(std::multiset<BufferedMessage>& buffer, const tlm::tlm_generic_payload& trans,
             const sc_core::sc_time& delay);
-  // The link's process at `at`: sends the next message if it is idle and one may go.
-  void decide();
+  // The link's round at `at`: sends the next message if it is idle and one may go.
+  void decide() override;
   void send(std::multiset<BufferedMessage>& buffer, Slots& slots);
   // An uncontended hop (lt).
   void hop(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);

@@ -5,17 +5,11 @@ namespace we::model {
 
 TileCache::TileCache(sc_core::sc_module_name name, const EngineParams& p, Arbiter* arbiter)
     : sc_module(name),
+      RoundResource(arbiter),
       port_(p.tile_cache_bandwidth, sc_core::SC_ZERO_TIME),
       capacity_tiles_(p.tile_cache_tiles),
       tile_bytes_(p.tile_bytes),
-      arbiter_(arbiter) {
-  if (arbiter_) {
-    SC_HAS_PROCESS(TileCache);
-    SC_METHOD(decide);
-    sensitive << arbiter_->round();
-    dont_initialize();
-  }
-}
+      arbiter_(arbiter) {}
 
 void TileCache::request(const Request& r) {
   (r.use == Use::forward ? forwards_ : others_).insert(r);

@@ -20,7 +20,7 @@
 
 namespace we::model {
 
-class TileCache : public sc_core::sc_module {
+class TileCache : public sc_core::sc_module, private RoundResource {
  public:
   enum class Use : std::uint8_t { write, forward, load };  // in this order at equal times
   struct Request {
@@ -52,7 +52,7 @@ class TileCache : public sc_core::sc_module {
   LinkTiming& port() { return port_; }
 
  private:
-  void decide();
+  void decide() override;  // the port's round at `at`: the first present request that can start
   LinkTiming port_;
   std::uint64_t capacity_tiles_, tile_bytes_;
   Arbiter* arbiter_;
