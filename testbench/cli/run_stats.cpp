@@ -449,7 +449,9 @@ const std::vector<RowFigure>& link_figures() {
        [](F f, I k) { return count(f.links[k].transfers); }},
       {{"queue_high_water", "messages",
         "the most messages (at a port: requests) waiting for it at once, those on their "
-        "way in included; `at` only, empty elsewhere",
+        "way in included; `at` only, empty elsewhere. Within an instant's decision round the "
+        "resources decide in a fixed order (the last made first) and the count follows it: a "
+        "message that arrives and one that leaves in one round may or may not count together",
         0},
        [](F f, I k) {
          const auto& q = f.links[k].queue_high_water;
