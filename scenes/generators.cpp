@@ -89,7 +89,11 @@ constexpr double kStreet0 = -5;
 GeneratedScene town(const GeneratorSpec& spec, SceneDesc base) {
   const int n = static_cast<int>(option(spec, "blocks"));
   const double cell_height = option(spec, "cell_height");
+  const int k_blocks = static_cast<int>(option(spec, "cell_blocks"));
   if (n < 1 || n > 64) throw SceneError(fmt::format("generator town: blocks {}: expected 1 to 64", n));
+  if (k_blocks < 1 || n % k_blocks != 0 || option(spec, "cell_blocks") != k_blocks)
+    throw SceneError(fmt::format("generator town: cell_blocks {}: expected a whole number that divides blocks ({})",
+                                 option(spec, "cell_blocks"), n));
   GeneratedScene g{std::move(base), {}, {}};
   Mesh& m = g.mesh;
   const float extent = n * kPitch;
@@ -111,22 +115,23 @@ GeneratedScene town(const GeneratorSpec& spec, SceneDesc base) {
     }
   SceneDesc& d = g.desc;
   const int size = size_for(d, spec);
-  // Panoramas at the street crossings, on two levels: a regular 3D grid.
+  // Panoramas at every cell_blocks-th street crossing, on two levels: a regular 3D grid.
   auto pano = [](int i, int j, int k) { return fmt::format("p{}_{}_{}", i, j, k); };
-  const double z0 = 2, z1 = z0 + cell_height;
+  const double z0 = 2, z1 = z0 + cell_height, pitch = double(kPitch) * k_blocks;
+  const int cells = n / k_blocks;
   for (int k = 0; k < 2; ++k)
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i)
-        d.add_panorama(pano(i, j, k), dvec3(kStreet0 + kPitch * i, kStreet0 + kPitch * j, k ? z1 : z0), size);
+    for (int j = 0; j <= cells; ++j)
+      for (int i = 0; i <= cells; ++i)
+        d.add_panorama(pano(i, j, k), dvec3(kStreet0 + pitch * i, kStreet0 + pitch * j, k ? z1 : z0), size);
   // A cell between 8 panoramas: crossing into a neighbour keeps 4 and replaces 4.
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
+  for (int j = 0; j < cells; ++j)
+    for (int i = 0; i < cells; ++i) {
       std::vector<std::string> corners;
       for (int k = 0; k < 2; ++k)
         for (int dj = 0; dj < 2; ++dj)
           for (int di = 0; di < 2; ++di) corners.push_back(pano(i + di, j + dj, k));
-      add_cell(d, fmt::format("c{}_{}", i, j), dvec3(kStreet0 + kPitch * i, kStreet0 + kPitch * j, z0),
-               dvec3(kStreet0 + kPitch * (i + 1), kStreet0 + kPitch * (j + 1), z1), corners);
+      add_cell(d, fmt::format("c{}_{}", i, j), dvec3(kStreet0 + pitch * i, kStreet0 + pitch * j, z0),
+               dvec3(kStreet0 + pitch * (i + 1), kStreet0 + pitch * (j + 1), z1), corners);
     }
   // typ: down the first street, round a corner and up the next (a drive at 10 m/s, 4 m up).
   const int m2 = std::min(n, 2);
@@ -322,9 +327,9 @@ const std::map<std::string, Builder>& builders() {
 const std::vector<GeneratorInfo>& generator_list() {
   static const std::vector<GeneratorInfo> list{
       {"town",
-       "a grid of city blocks with textured facades and streets; panoramas on a regular 3D grid, a cell "
-       "between each 8 (the paper's Eurotown)",
-       {{"blocks", 4}, {"cell_height", 8}}},
+       "a grid of city blocks with textured facades and streets; panoramas on a regular 3D grid, at every "
+       "cell_blocks-th street crossing, a cell between each 8 (the paper's Eurotown)",
+       {{"blocks", 4}, {"cell_height", 8}, {"cell_blocks", 1}}},
       {"helicopter",
        "a helicopter with thin rotor blades hovering over a field; eight images around it and one from "
        "above (the paper's Kamov)",

@@ -39,19 +39,22 @@ MiB = 1 << 20
 
 
 def fill_cache(sim, jobs):
-    """Generates each (scene, scale, path) once, one at a time: {job: (seconds, bytes its images hold
-    in the cache)}; `scene generate` prints the bytes."""
+    """Generates each (scene, scale, path, options) once, one at a time: {job: (seconds, bytes its
+    images hold in the cache)}; `scene generate` prints the bytes."""
     cost = {}
-    for i, (name, scale, path) in enumerate(jobs, 1):
+    for i, job in enumerate(jobs, 1):
+        name, scale, path, options = job
+        args = [name, "--scale", scale, "-p", path, *options]
         t0 = time.monotonic()
-        r = subprocess.run([sim, "scene", "generate", name, "--scale", scale, "-p", path], capture_output=True, text=True)
+        r = subprocess.run([sim, "scene", "generate"] + args, capture_output=True, text=True)
         m = re.search(r"([0-9.]+) MiB in the cache", r.stdout)
         if r.returncode != 0 or not m:
             lines = r.stderr.strip().splitlines() or [f"exit code {r.returncode}"]
-            raise SweepError(f"scene generate {name} --scale {scale} -p {path}: {lines[-1]}")
-        cost[(name, scale, path)] = (time.monotonic() - t0, float(m.group(1)) * MiB)
-        s, b = cost[(name, scale, path)]
-        print(f"paper: scene {i}/{len(jobs)}: {name} at scale {scale} along {path}: {s:.1f} s, "
+            raise SweepError(f"scene generate {' '.join(args)}: {lines[-1]}")
+        cost[job] = (time.monotonic() - t0, float(m.group(1)) * MiB)
+        s, b = cost[job]
+        with_options = f" with {' '.join(options[1::2])}" if options else ""
+        print(f"paper: scene {i}/{len(jobs)}: {name} at scale {scale} along {path}{with_options}: {s:.1f} s, "
               f"{b / MiB:.0f} MiB in the cache", file=sys.stderr)
     return cost
 
@@ -195,7 +198,7 @@ def write_costs(root_out, mode, sweeps, outs, jobs, cache_cost, ident):
                 counted.add(ident[(sw.name, p.id)])
                 runs.append(walls[p.label])
         data["sweeps"][sw.name] = {"points": len(sw.points), "finished": len(done), "point_seconds": sum(runs),
-                                   "shared_points": len(done) - len(runs), "scene_jobs": [list(j) for j in need],
+                                   "shared_points": len(done) - len(runs), "scene_jobs": [list(j[:3]) + list(j[3]) for j in need],
                                    "cache_bytes": disk, "cache_seconds": gen}
         rows.append(f"| `{sw.name}` | {len(done)}/{len(sw.points)} | {len(done) - len(runs)} | {sum(runs):.0f} | "
                     f"{max(done) if done else 0:.0f} | {len(need)} | {gen:.0f} | {disk / MiB:.0f} |")

@@ -227,7 +227,8 @@ def slurm_options(a):
 
 
 def scene_jobs(sim, sweep):
-    """The distinct (scene.name, scene.scale, scene.path) of the sweep's points: what fills the scene cache."""
+    """The distinct (scene.name, scene.scale, scene.path, scene.options as `scene generate` arguments) of
+    the sweep's points: what fills the scene cache."""
     r = subprocess.run([sim, "config", "dump"] + (["--config", sweep.base] if sweep.base else []),
                        capture_output=True, text=True)
     if r.returncode != 0:
@@ -236,7 +237,10 @@ def scene_jobs(sim, sweep):
     out = []
     for p in sweep.points:
         o = dict(p.overrides)
+        options = dict(base.get("options") or {})
+        options.update({k[len("scene.options."):]: v for k, v in o.items() if k.startswith("scene.options.")})
         s = tuple(str(o.get(f"scene.{k}", base.get(k))) for k in ("name", "scale", "path"))
+        s += (tuple(a for k, v in sorted(options.items()) for a in ("--option", f"{k}={v}")),)
         if s not in out:
             out.append(s)
     return out
@@ -268,8 +272,8 @@ def emit_slurm(out, sweep, sim, keep_stale, a):
         args = [rel(x) if sweep.base and x == sweep.base else x for x in p.args]
         threads = "" if any(k == "sim.threads" for k, _ in p.overrides) else ' --set "sim.threads=$threads"'
         cases.append(f"    {i}) id={p.id}; args=({shlex.join(args)}{threads}) ;;")
-    scenes = "\n".join(f"    \"$sim\" scene generate {shlex.join([name, '--scale', scale, '-p', path])}"
-                       for name, scale, path in scene_jobs(sim, sweep))
+    scenes = "\n".join(f"    \"$sim\" scene generate {shlex.join([name, '--scale', scale, '-p', path, *options])}"
+                       for name, scale, path, options in scene_jobs(sim, sweep))
     q = lambda path: shlex.quote(rel(path))
     # The merge names the same points: the same --full and --set as this call.
     again = "".join(" " + shlex.quote(x) for x in (["--full"] if sweep.full else []) + [f"--set={s}" for s in a.set])

@@ -50,6 +50,18 @@ def _shown(text):
     return quoted + (f"...' ({len(text)} characters)" if len(text) > 80 else "'")
 
 
+class _KnownKeys:
+    """`config list`'s keys, in which a last part KEY (scene.options.KEY) stands for any name."""
+
+    def __init__(self, keys):
+        self.keys = set(keys)
+        self.families = {k[:-len("KEY")] for k in self.keys if k.endswith(".KEY")}
+
+    def __contains__(self, key):
+        head, _, last = key.rpartition(".")
+        return key in self.keys or (bool(last) and head + "." in self.families)
+
+
 def _err(path, node, key, expected, what=None):
     line = node.start_mark.line + 1 if node is not None else 1
     return SweepError(f"{path}:{line}: {_shown(key)}: {what + '; ' if what else ''}expected {expected}")
@@ -325,6 +337,7 @@ class Sweep:
             raise _err(path, fields.get("axes", fields.get("zip"))[0], "axes",
                        f"at most {MAX_POINTS} points (split the sweep)", f"{total} points in all")
         if config_keys is not None:
+            config_keys = _KnownKeys(config_keys)
             for key, (_, node) in fixed.items():
                 if key not in config_keys:
                     if node is None:

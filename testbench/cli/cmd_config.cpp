@@ -17,7 +17,7 @@ namespace {
 using nlohmann::ordered_json;
 
 // A resolved config as a sweep's table has it: every key's value, a quantity's in its base unit
-// under "KEY[unit]" beside its text form under "KEY".
+// under "KEY[unit]" beside its text form under "KEY", and each scene option set.
 ordered_json config_columns(const config::Config& c) {
   ordered_json j = ordered_json::object();
   for (const auto& p : config::param_table()) {
@@ -41,6 +41,7 @@ ordered_json config_columns(const config::Config& c) {
         j[key] = c.value_text(key);
     }
   }
+  for (const auto& [name, v] : c.scene_options()) j["scene.options." + name] = v;  // the table's KEY
   return j;
 }
 

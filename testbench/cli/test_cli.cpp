@@ -242,6 +242,12 @@ TEST_CASE("cli: config check --each checks a sweep's points; config values gives
   CHECK(j["agp.latency[s]"].get<double>() == Approx(1e-6));
   CHECK(j["sim.trace"] == true);
   CHECK(j["host.mode"] == "vfc");
+  CHECK(j.find("scene.options.blocks") == j.end());  // only the options set
+  // A scene option is a column too: two configs apart only by one are two points of a sweep.
+  std::ofstream(d.path / "o.yaml") << "scene:\n  name: town\n  options:\n    cell_blocks: 2\n";
+  r = run_process(sim + " config values " + (d.path / "o.yaml").string());
+  REQUIRE(r.exit_code == 0);
+  CHECK(nlohmann::json::parse(r.out)["scene.options.cell_blocks"].get<double>() == 2);
 }
 
 TEST_CASE("cli: the README stays short, and every page and picture it links is there", "[cli][docs]") {

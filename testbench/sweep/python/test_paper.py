@@ -58,6 +58,16 @@ class Full(unittest.TestCase):
         full = self.sweep(SWEEP, full=True, extra_sets=["sim.frames=3"])
         self.assertEqual({dict(p.overrides)["sim.frames"] for p in full.points}, {"3"})
 
+    def test_a_scene_option_is_a_key_and_an_axis(self):
+        # `config list` names the family scene.options.KEY: any option name is a key, nothing else is.
+        keys = {"scene.name", "nodes", "scene.options.KEY"}
+        sw = self.sweep("set: {scene.name: town}\naxes:\n  scene.options.cell_blocks: [1, 2]\n", config_keys=keys)
+        self.assertEqual([dict(p.overrides)["scene.options.cell_blocks"] for p in sw.points], ["1", "2"])
+        for bad in ("scene.optionsx.cell_blocks", "scene.options", "scene.cell_blocks"):
+            with self.subTest(key=bad), self.assertRaises(SweepError) as e:
+                self.sweep(f"axes:\n  {bad}: [1, 2]\n", config_keys=keys)
+            self.assertIn("expected a config key", str(e.exception))
+
     def test_bad_full_entries_name_file_line_and_key(self):
         cases = [
             ("full:\n  nodes: 4\n", "s.yaml:10: full.nodes: expected a list of values (an axis moves this key)"),
@@ -76,7 +86,7 @@ class Full(unittest.TestCase):
 
     def test_every_paper_sweep_has_its_full_size(self):
         files = sorted(glob.glob(os.path.join(ROOT, "configs", "paper", "*.yaml")))
-        self.assertEqual(len(files), 16)
+        self.assertEqual(len(files), 17)
         for f in files:
             with self.subTest(sweep=os.path.basename(f)):
                 quick, full = Sweep(f), Sweep(f, full=True)
