@@ -110,7 +110,8 @@ class Report:
         self.md.append("\nWhy they differ: our scenes are procedural analogs of Eurotown, the Kamov and the reading "
                        "room, not the paper's models, so what each selects also depends on geometry and image "
                        "placement this table cannot separate from the rest. Measured: the sampling rate, in the "
-                       "ablation below (selected tiles, overlap, error and n against scene.scale), and frame 0, "
+                       "ablation below (selected tiles, overlap, error and n against scene.scale), the reference "
+                       "images' placement (the cells ablation: the town's panoramas spaced wider), and frame 0, "
                        "which counts here as any other (the efficiency figures do not depend on a warm start).\n\n")
 
     def sampling(self):
@@ -204,6 +205,39 @@ class Report:
             self.md.append(f"\nTiles a pixel spreads {native:.2f}x (largest over least) across the paper's three "
                            f"resolutions and {same:.2f}x across the same widths at VGA's aspect: the resolution "
                            "table's spread is the aspect's more than the size's.\n\n")
+
+    def cells(self):
+        rows = self.section("The reference images' placement against efficiency (an ablation)", "cells",
+                            "The town along typ at VGA, the reference images at the output's rate: panoramas at "
+                            "every street crossing (cells of one block, 40 m across, the default) or at every "
+                            "other (cells of 2 x 2 blocks, 80 m), their two levels 8 m or 16 m apart. Selected "
+                            "tiles, overlap, error and n (subsamples a sample; the paper: 8 to 16) beside the "
+                            "paper's efficiency row; the panoramas a level are (4 / cell_blocks + 1)^2.")
+        if not rows:
+            return
+        body = []
+        for mode in ("vfc", "oc"):
+            sel, ov, err = paper.EFFICIENCY[("town", mode)]
+            for r in sorted((r for r in rows if cfg(r, "host.mode") == mode),
+                            key=lambda r: (float(cfg(r, "scene.options.cell_blocks") or 1),
+                                           float(cfg(r, "scene.options.cell_height") or 8))):
+                k = float(cfg(r, "scene.options.cell_blocks") or 1)
+                body.append([mode, f"{40 * k:g} m x {float(cfg(r, 'scene.options.cell_height') or 8):g} m",
+                             f"{(4 / k + 1) ** 2:.0f}", sel, num(r["mean_selected_tiles"], "{:.0f}"), f"{ov:.3f}",
+                             num(r["mean_overlap"]), f"{err:.2f}", num(r["mean_error_pct"], "{:.2f}"),
+                             num(r["mean_n"], "{:.2f}")])
+        self.md.append(table(["mode", "cell", "panoramas a level", "sel. tiles paper", "ours", "overlap paper",
+                              "ours", "error % paper", "ours", "n"], body) + "\n")
+        one = find(rows, host__mode="vfc", scene__options__cell_blocks=1)
+        two = find(rows, host__mode="vfc", scene__options__cell_blocks=2, scene__options__cell_height=8)
+        if one and two and one["mean_selected_tiles"] and one["mean_n"]:
+            t, n1, n2 = two["mean_selected_tiles"] / one["mean_selected_tiles"], one["mean_n"], two["mean_n"]
+            away = t > 1 and n2 < n1
+            self.md.append(f"\nIn vfc, cells of 2 x 2 blocks select {t:.2f}x the tiles of one-block cells and n goes "
+                           f"from {n1:.2f} to {n2:.2f}"
+                           + (": reference images spaced wider move both figures away from the paper's (fewer "
+                              "tiles than ours, n of 8 to 16), so their placement does not explain the gap.\n\n"
+                              if away else ".\n\n"))
 
     def resolution(self):
         rows = self.section("Overlap against resolution (section 3.1, second table)", "resolution",
@@ -564,6 +598,7 @@ PAPER_SECTIONS = [
     (("efficiency",), Report.efficiency),
     (("sampling",), Report.sampling),
     (("coincidence",), Report.coincidence),
+    (("cells",), Report.cells),
     (("resolution",), Report.resolution),
     (("aspect",), Report.aspect),
     (("appendix1",), Report.appendix1),
